@@ -1,0 +1,235 @@
+//! The two cable models of SPEC section 2, one cable at a time.
+//!
+//! A cable runs from the end-effector P to its pulley exit point B. Its geometry is
+//! the horizontal span `l`, the vertical span `c = z_B - z_P` and the horizontal unit
+//! vector from P towards B. The catenary functions are generic over
+//! [`num_dual::DualNum`] so that the tension solver gets exact first and second
+//! derivatives with respect to the horizontal force H from the same formulas.
+
+use num_dual::DualNum;
+use serde::{Deserialize, Serialize};
+
+use crate::error::InputError;
+
+/// Which cable model to use (the paper's `s`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CableModel {
+    /// s = 1: massless straight cable.
+    Straight,
+    /// s = 2: inextensible catenary under its own weight.
+    Catenary,
+}
+
+impl CableModel {
+    /// Both models, straight first (the paper's order s = 1, 2).
+    pub const ALL: [CableModel; 2] = [CableModel::Straight, CableModel::Catenary];
+
+    /// `"straight"` or `"catenary"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CableModel::Straight => "straight",
+            CableModel::Catenary => "catenary",
+        }
+    }
+}
+
+impl std::str::FromStr for CableModel {
+    type Err = InputError;
+    fn from_str(text: &str) -> Result<Self, InputError> {
+        match text {
+            "straight" | "1" => Ok(CableModel::Straight),
+            "catenary" | "2" => Ok(CableModel::Catenary),
+            other => Err(InputError::invalid(
+                "model",
+                format!("expected \"straight\" or \"catenary\", got {other:?}"),
+            )),
+        }
+    }
+}
+
+/// Where a cable runs: from the end-effector P to the pulley B (SPEC section 2).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CableSpan {
+    /// Horizontal span `l = |(B - P)_xy|`, m (positive).
+    pub horizontal: f64,
+    /// Vertical span `c = z_B - z_P`, m (positive when the pulley is above P).
+    pub vertical: f64,
+    /// Horizontal unit vector from P towards B.
+    pub direction: [f64; 2],
+}
+
+impl CableSpan {
+    /// The span from `position` to `pulley`. `min_horizontal` is the smallest
+    /// horizontal span accepted: a cable exactly above or below P has no horizontal
+    /// direction and is rejected.
+    pub fn between(
+        position: [f64; 3],
+        pulley: [f64; 3],
+        min_horizontal: f64,
+        cable: usize,
+    ) -> Result<Self, InputError> {
+        let dx = pulley[0] - position[0];
+        let dy = pulley[1] - position[1];
+        let horizontal = dx.hypot(dy);
+        if horizontal.is_nan() || horizontal <= min_horizontal {
+            return Err(InputError::invalid(
+                "pose.position",
+                format!(
+                    "the end-effector is directly under pulley {} (horizontal span {horizontal:.3e} m): \
+                     the cable has no horizontal direction",
+                    cable + 1
+                ),
+            ));
+        }
+        Ok(CableSpan {
+            horizontal,
+            vertical: pulley[2] - position[2],
+            direction: [dx / horizontal, dy / horizontal],
+        })
+    }
+
+    /// Chord slope `c / l`.
+    pub fn chord_slope(&self) -> f64 {
+        self.vertical / self.horizontal
+    }
+
+    /// Chord length `sqrt(l^2 + c^2)`.
+    pub fn chord_length(&self) -> f64 {
+        self.horizontal.hypot(self.vertical)
+    }
+}
+
+/// Everything one cable reports (SPEC section 3): forces, slopes, length and sag.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CableState {
+    /// Horizontal force H, N.
+    pub horizontal_force: f64,
+    /// Tension at the end-effector end T_P, N.
+    pub tension_effector: f64,
+    /// Tension at the pulley end T_B, N.
+    pub tension_pulley: f64,
+    /// Vertical force the cable exerts on P, `V_P = H tan(gamma_P)`, N.
+    pub vertical_force_effector: f64,
+    /// Slope at P, `tan(gamma_P)` (negative when the cable arrives from below).
+    pub slope_effector: f64,
+    /// Slope at the pulley, `tan(gamma_B)`.
+    pub slope_pulley: f64,
+    /// Chord slope `c / l`.
+    pub chord_slope: f64,
+    /// Cable length L, m.
+    pub length: f64,
+    /// Sag d: largest vertical gap between cable and chord, m.
+    pub sag: f64,
+    /// Sag-to-span ratio `d / l`.
+    pub sag_ratio: f64,
+}
+
+impl CableState {
+    /// The massless straight cable pulling with horizontal force `horizontal_force`:
+    /// `T = H |B - P| / l`, slope `c / l`, length `|B - P|`, sag 0.
+    pub fn straight(span: &CableSpan, horizontal_force: f64) -> Self {
+        let chord_slope = span.chord_slope();
+        let tension = horizontal_force * span.chord_length() / span.horizontal;
+        CableState {
+            horizontal_force,
+            tension_effector: tension,
+            tension_pulley: tension,
+            vertical_force_effector: horizontal_force * chord_slope,
+            slope_effector: chord_slope,
+            slope_pulley: chord_slope,
+            chord_slope,
+            length: span.chord_length(),
+            sag: 0.0,
+            sag_ratio: 0.0,
+        }
+    }
+
+    /// The catenary with weight per metre `weight` and horizontal force `H > 0`
+    /// (SPEC section 2): with `beta = w l / (2H)`,
+    /// `alpha = beta + asinh(beta (c/l) / sinh beta)`:
+    /// `tan(gamma_B) = sinh alpha`, `tan(gamma_P) = sinh(alpha - 2 beta)`,
+    /// `T_P = H cosh(alpha - 2 beta)`, `T_B = H cosh alpha`,
+    /// `L = sqrt(c^2 + (2H/w)^2 sinh^2 beta)`,
+    /// `d = (H/w)[cosh alpha - sqrt(1 + c^2/l^2) - (c/l)(alpha - asinh(c/l))]`.
+    pub fn catenary(span: &CableSpan, weight: f64, horizontal_force: f64) -> Self {
+        let h = horizontal_force;
+        let ends = CatenaryEnds::new(span, weight, h);
+        let beta = ends.beta;
+        let length = span
+            .vertical
+            .hypot(2.0 * h / weight * beta.sinh());
+        let sag = catenary_sag(span, weight, h);
+        CableState {
+            horizontal_force: h,
+            tension_effector: ends.tension_effector,
+            tension_pulley: ends.tension_pulley,
+            vertical_force_effector: ends.vertical_force_effector,
+            slope_effector: ends.slope_effector,
+            slope_pulley: ends.alpha.sinh(),
+            chord_slope: span.chord_slope(),
+            length,
+            sag,
+            sag_ratio: sag / span.horizontal,
+        }
+    }
+
+    /// The state of a cable of either model.
+    pub fn of_model(model: CableModel, span: &CableSpan, weight: f64, horizontal_force: f64) -> Self {
+        match model {
+            CableModel::Straight => CableState::straight(span, horizontal_force),
+            CableModel::Catenary => CableState::catenary(span, weight, horizontal_force),
+        }
+    }
+}
+
+/// The end quantities of a catenary that depend on H, generic over dual numbers.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CatenaryEnds<D> {
+    pub beta: D,
+    pub alpha: D,
+    pub slope_effector: D,
+    pub vertical_force_effector: D,
+    pub tension_effector: D,
+    pub tension_pulley: D,
+}
+
+impl<D: DualNum<Primitive = f64> + Copy> CatenaryEnds<D> {
+    pub fn new(span: &CableSpan, weight: f64, h: D) -> Self {
+        let k = span.chord_slope();
+        let beta = h.recip() * (0.5 * weight * span.horizontal);
+        let alpha = beta + (beta / beta.sinh() * k).asinh();
+        let phi = alpha - beta * 2.0;
+        CatenaryEnds {
+            beta,
+            alpha,
+            slope_effector: phi.sinh(),
+            vertical_force_effector: h * phi.sinh(),
+            tension_effector: h * phi.cosh(),
+            tension_pulley: h * alpha.cosh(),
+        }
+    }
+}
+
+/// Catenary sag `d(H)` of SPEC section 2, generic so that its derivative in H is exact.
+pub(crate) fn catenary_sag<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan, weight: f64, h: D) -> D {
+    let k = span.chord_slope();
+    let ends = CatenaryEnds::new(span, weight, h);
+    h * (1.0 / weight) * (ends.alpha.cosh() - (1.0 + k * k).sqrt() - (ends.alpha - k.asinh()) * k)
+}
+
+/// Points of the catenary profile from P (`s = 0`) to B (`s = l`), as
+/// `(horizontal distance from P, height above P)`:
+/// `z(s) = (H/w)[cosh(w s / H + alpha - 2 beta) - cosh(alpha - 2 beta)]`.
+pub fn catenary_profile(span: &CableSpan, weight: f64, horizontal_force: f64, points: usize) -> Vec<[f64; 2]> {
+    let ends = CatenaryEnds::new(span, weight, horizontal_force);
+    let start = ends.alpha - 2.0 * ends.beta;
+    let scale = horizontal_force / weight;
+    let last = points.max(2) - 1;
+    (0..=last)
+        .map(|i| {
+            let s = span.horizontal * i as f64 / last as f64;
+            [s, scale * ((s / scale + start).cosh() - start.cosh())]
+        })
+        .collect()
+}

@@ -1,0 +1,28 @@
+//! # cablestab
+//!
+//! Tensions and stability of long-span 4-1 cable robots: a point-mass end-effector
+//! hanging from four cables. The science is `SPEC.md` (shared with the project);
+//! section numbers in this documentation refer to it.
+//!
+//! - [`robot`]: the robot description (SPEC 1);
+//! - [`cable`]: straight and catenary cables (SPEC 2), [`single_cable`] the calculator (SPEC 7);
+//! - [`tension`]: the exact min-variance tension distribution (SPEC 3);
+//! - [`stability`]: the stability index (SPEC 4);
+//! - [`gra`]: grey relational analysis (SPEC 6);
+//! - [`trajectory`] and [`study`]: the paper's spiral study (SPEC 5);
+//! - [`workspace`]: feasibility and Omega_s over a grid.
+//!
+//! The crate does no I/O; every door (CLI, FMU, browser) only translates.
+
+pub mod cable;
+pub mod error;
+pub mod pose;
+pub mod robot;
+pub mod single_cable;
+pub mod tension;
+
+pub use cable::{CableModel, CableSpan, CableState};
+pub use error::InputError;
+pub use pose::PoseInput;
+pub use robot::{Robot, RobotSpec, StabilityWeights};
+pub use tension::{tension_distribution, Constraint, Infeasibility, SolveError, TensionDistribution};

@@ -1,0 +1,74 @@
+//! The per-pose input (SPEC section 1) and the cable geometry it implies.
+
+use serde::{Deserialize, Serialize};
+
+use crate::cable::CableSpan;
+use crate::error::{finite3, InputError};
+use crate::robot::Robot;
+
+/// Position, velocity, acceleration and external force on the end-effector, SI units,
+/// base frame z up. Missing fields in JSON default to zero.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PoseInput {
+    /// Position P, m.
+    pub position: [f64; 3],
+    /// Velocity v, m/s.
+    pub velocity: [f64; 3],
+    /// Acceleration a, m/s^2.
+    pub acceleration: [f64; 3],
+    /// External force f_e on the end-effector, N.
+    pub external_force: [f64; 3],
+}
+
+impl PoseInput {
+    /// A pose at rest at `position`.
+    pub fn at_rest(position: [f64; 3]) -> Self {
+        PoseInput {
+            position,
+            ..PoseInput::default()
+        }
+    }
+
+    /// The same pose with no acceleration and no external force (how Q and M are
+    /// solved, SPEC section 4).
+    pub fn static_at(position: [f64; 3]) -> Self {
+        PoseInput::at_rest(position)
+    }
+
+    /// Checks that every number is finite, naming the first one that is not.
+    pub fn validate(&self) -> Result<(), InputError> {
+        finite3("pose.position", self.position)?;
+        finite3("pose.velocity", self.velocity)?;
+        finite3("pose.acceleration", self.acceleration)?;
+        finite3("pose.external_force", self.external_force)?;
+        Ok(())
+    }
+
+    /// Speed `|v|`, m/s.
+    pub fn speed(&self) -> f64 {
+        norm3(self.velocity)
+    }
+
+    /// The force the cables must supply, `F = m_p (a + g e_z) - f_e` (SPEC section 3).
+    pub fn required_force(&self, robot: &Robot) -> [f64; 3] {
+        let spec = robot.spec();
+        let m = spec.end_effector_mass;
+        [
+            m * self.acceleration[0] - self.external_force[0],
+            m * self.acceleration[1] - self.external_force[1],
+            m * (self.acceleration[2] + spec.gravity) - self.external_force[2],
+        ]
+    }
+}
+
+/// The four cable spans at `position`; rejects a pose directly under a pulley.
+pub fn cable_spans(robot: &Robot, position: [f64; 3]) -> Result<[CableSpan; 4], InputError> {
+    let min_horizontal = 1e-9 * robot.size();
+    let span = |i: usize| CableSpan::between(position, robot.pulley(i), min_horizontal, i);
+    Ok([span(0)?, span(1)?, span(2)?, span(3)?])
+}
+
+pub(crate) fn norm3(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}

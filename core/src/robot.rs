@@ -1,0 +1,249 @@
+//! The robot description (SPEC section 1).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{finite, finite3, positive, InputError};
+
+/// Weights of the stability index, SPEC section 4:
+/// `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StabilityWeights {
+    /// Weight of the horizontal tension factor R_Th.
+    pub p1: f64,
+    /// Weight of the horizontal position factor R_sh.
+    pub p2: f64,
+    /// Weight of the vertical tension factor R_Tv.
+    pub q1: f64,
+    /// Weight of the vertical position factor R_sv.
+    pub q2: f64,
+}
+
+impl Default for StabilityWeights {
+    fn default() -> Self {
+        StabilityWeights {
+            p1: 0.5,
+            p2: 0.5,
+            q1: 0.5,
+            q2: 0.5,
+        }
+    }
+}
+
+/// A 4-1 cable robot: four pulleys, cable and end-effector data, limits and the
+/// weights of the stability index (SPEC section 1). All SI units.
+///
+/// Built only through [`Robot::new`] or deserialisation, both of which validate, so a
+/// `Robot` in hand is always usable. Missing fields in JSON/TOML take the paper's
+/// values; unknown fields are an error (a typo must not pass silently).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RobotSpec", into = "RobotSpec")]
+pub struct Robot {
+    spec: RobotSpec,
+}
+
+/// The plain, unvalidated fields of a [`Robot`]; [`Robot::new`] checks them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobotSpec {
+    /// Pulley exit points B_1..B_4 in the base frame (z up), m.
+    pub pulleys: [[f64; 3]; 4],
+    /// Cable linear density rho, kg/m.
+    pub cable_density: f64,
+    /// End-effector mass m_p, kg.
+    pub end_effector_mass: f64,
+    /// Lower tension bound T_min, N (applies at the end-effector end).
+    pub tension_min: f64,
+    /// Upper tension bound T_max, N (applies at both ends).
+    pub tension_max: f64,
+    /// Sag-to-span limit r_max (catenary model only).
+    pub sag_ratio_max: f64,
+    /// Gravitational acceleration g, m/s^2.
+    pub gravity: f64,
+    /// Maximum extreme speed v_max of the velocity function f(v), m/s.
+    pub speed_max: f64,
+    /// Weights p1, p2, q1, q2 of the stability index.
+    pub weights: StabilityWeights,
+    /// Height z_M of the top of the vertical midline, m; `None` means computed
+    /// (SPEC section 4: highest midline point with a feasible static distribution).
+    pub midline_top: Option<f64>,
+}
+
+impl Default for RobotSpec {
+    /// The paper's camera robot (SPEC section 1, paper Table 1).
+    fn default() -> Self {
+        RobotSpec {
+            pulleys: [
+                [0.0, 0.0, 23.0],
+                [100.0, 0.0, 23.0],
+                [100.0, 90.0, 23.0],
+                [0.0, 90.0, 23.0],
+            ],
+            cable_density: 0.188,
+            end_effector_mass: 50.0,
+            tension_min: 10.0,
+            tension_max: 10_000.0,
+            sag_ratio_max: 0.10,
+            gravity: 9.8,
+            speed_max: 10.0,
+            weights: StabilityWeights::default(),
+            midline_top: None,
+        }
+    }
+}
+
+impl Default for Robot {
+    fn default() -> Self {
+        Robot::new(RobotSpec::default()).expect("the paper's robot is valid")
+    }
+}
+
+impl TryFrom<RobotSpec> for Robot {
+    type Error = InputError;
+    fn try_from(spec: RobotSpec) -> Result<Self, InputError> {
+        Robot::new(spec)
+    }
+}
+
+impl From<Robot> for RobotSpec {
+    fn from(robot: Robot) -> Self {
+        robot.spec
+    }
+}
+
+impl Robot {
+    /// Validates `spec`: finite numbers, positive mass, density, gravity, bounds and
+    /// speed, `0 < T_min < T_max`, `0 < r_max`, non-negative weights with
+    /// `p1 + p2 > 0` and `q1 + q2 > 0`, and four pulleys whose horizontal positions
+    /// are distinct and not collinear (otherwise the structure matrix is rank-deficient
+    /// everywhere).
+    pub fn new(spec: RobotSpec) -> Result<Self, InputError> {
+        for (i, pulley) in spec.pulleys.iter().enumerate() {
+            finite3(&format!("robot.pulleys[{}]", i + 1), *pulley)?;
+        }
+        positive("robot.cable_density", spec.cable_density)?;
+        positive("robot.end_effector_mass", spec.end_effector_mass)?;
+        positive("robot.tension_min", spec.tension_min)?;
+        positive("robot.tension_max", spec.tension_max)?;
+        if spec.tension_min >= spec.tension_max {
+            return Err(InputError::invalid(
+                "robot.tension_min",
+                format!(
+                    "must be below tension_max ({} N), got {} N",
+                    spec.tension_max, spec.tension_min
+                ),
+            ));
+        }
+        positive("robot.sag_ratio_max", spec.sag_ratio_max)?;
+        positive("robot.gravity", spec.gravity)?;
+        positive("robot.speed_max", spec.speed_max)?;
+        let w = spec.weights;
+        for (name, value) in [("p1", w.p1), ("p2", w.p2), ("q1", w.q1), ("q2", w.q2)] {
+            let field = format!("robot.weights.{name}");
+            finite(&field, value)?;
+            if value < 0.0 {
+                return Err(InputError::invalid(field, format!("must not be negative, got {value}")));
+            }
+        }
+        if w.p1 + w.p2 <= 0.0 || w.q1 + w.q2 <= 0.0 {
+            return Err(InputError::invalid(
+                "robot.weights",
+                "p1 + p2 and q1 + q2 must both be positive",
+            ));
+        }
+        if let Some(z) = spec.midline_top {
+            finite("robot.midline_top", z)?;
+        }
+        check_pulley_layout(&spec.pulleys)?;
+        Ok(Robot { spec })
+    }
+
+    /// The validated fields.
+    pub fn spec(&self) -> &RobotSpec {
+        &self.spec
+    }
+
+    /// Pulley exit point B_i (i = 0..3).
+    pub fn pulley(&self, i: usize) -> [f64; 3] {
+        self.spec.pulleys[i]
+    }
+
+    /// Weight per metre of cable, `w = rho g` (SPEC section 2), N/m.
+    pub fn cable_weight_per_length(&self) -> f64 {
+        self.spec.cable_density * self.spec.gravity
+    }
+
+    /// Centroid (x_c, y_c) of the pulleys' horizontal positions: the vertical midline
+    /// of SPEC section 4.
+    pub fn midline(&self) -> [f64; 2] {
+        let p = &self.spec.pulleys;
+        [
+            p.iter().map(|b| b[0]).sum::<f64>() / 4.0,
+            p.iter().map(|b| b[1]).sum::<f64>() / 4.0,
+        ]
+    }
+
+    /// Lowest pulley height: above it the cables cannot hold the end-effector up.
+    pub fn lowest_pulley_height(&self) -> f64 {
+        self.spec.pulleys.iter().map(|b| b[2]).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Horizontal bounding box of the pulleys, `([x_min, y_min], [x_max, y_max])`.
+    pub fn horizontal_extent(&self) -> ([f64; 2], [f64; 2]) {
+        let p = &self.spec.pulleys;
+        let fold = |axis: usize, f: fn(f64, f64) -> f64, start: f64| {
+            p.iter().map(|b| b[axis]).fold(start, f)
+        };
+        (
+            [fold(0, f64::min, f64::INFINITY), fold(1, f64::min, f64::INFINITY)],
+            [fold(0, f64::max, f64::NEG_INFINITY), fold(1, f64::max, f64::NEG_INFINITY)],
+        )
+    }
+
+    /// A length scale of the frame (largest horizontal pulley distance), m; used to
+    /// make geometric tolerances relative.
+    pub fn size(&self) -> f64 {
+        let (lo, hi) = self.horizontal_extent();
+        (hi[0] - lo[0]).max(hi[1] - lo[1])
+    }
+}
+
+/// Rejects coincident pulleys and pulleys whose horizontal positions lie on one line.
+fn check_pulley_layout(pulleys: &[[f64; 3]; 4]) -> Result<(), InputError> {
+    let scale = pulleys
+        .iter()
+        .flat_map(|a| pulleys.iter().map(move |b| (a[0] - b[0]).hypot(a[1] - b[1])))
+        .fold(0.0, f64::max);
+    if scale <= 0.0 {
+        return Err(InputError::invalid("robot.pulleys", "all four pulleys coincide"));
+    }
+    for i in 0..4 {
+        for j in i + 1..4 {
+            let d = (pulleys[i][0] - pulleys[j][0]).hypot(pulleys[i][1] - pulleys[j][1]);
+            if d <= 1e-9 * scale {
+                return Err(InputError::invalid(
+                    format!("robot.pulleys[{}]", j + 1),
+                    format!("horizontally coincides with pulley {}", i + 1),
+                ));
+            }
+        }
+    }
+    // Twice the largest triangle area among the pulleys: zero means all collinear.
+    let mut largest_area = 0.0_f64;
+    for i in 0..4 {
+        for j in 0..4 {
+            for k in 0..4 {
+                let (a, b, c) = (pulleys[i], pulleys[j], pulleys[k]);
+                let cross = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+                largest_area = largest_area.max(cross.abs());
+            }
+        }
+    }
+    if largest_area <= 1e-9 * scale * scale {
+        return Err(InputError::invalid(
+            "robot.pulleys",
+            "the pulleys are collinear in plan view: the structure matrix is rank-deficient",
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,146 @@
+//! The inequality constraints of SPEC section 3, cable by cable.
+
+use num_dual::Dual2_64;
+use serde::{Deserialize, Serialize};
+
+use crate::cable::{catenary_sag, CableSpan, CatenaryEnds};
+
+/// A constraint that can close the feasible interval. Cable indices are 0-based;
+/// messages number cables from 1 as the paper does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Constraint {
+    /// `T_P,i >= T_min`.
+    TensionMin { cable: usize },
+    /// `T_B,i <= T_max`.
+    TensionMax { cable: usize },
+    /// `d_i / l_i <= r_max` (catenary only).
+    SagRatio { cable: usize },
+    /// No distribution with positive horizontal forces balances the load at all.
+    Equilibrium,
+}
+
+impl std::fmt::Display for Constraint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Constraint::TensionMin { cable } => write!(f, "T_min on cable {}", cable + 1),
+            Constraint::TensionMax { cable } => write!(f, "T_max on cable {}", cable + 1),
+            Constraint::SagRatio { cable } => write!(f, "sag ratio r_max on cable {}", cable + 1),
+            Constraint::Equilibrium => write!(f, "equilibrium (no positive cable forces hold the load)"),
+        }
+    }
+}
+
+impl Constraint {
+    /// The cable this constraint belongs to, if any.
+    pub fn cable(&self) -> Option<usize> {
+        match *self {
+            Constraint::TensionMin { cable }
+            | Constraint::TensionMax { cable }
+            | Constraint::SagRatio { cable } => Some(cable),
+            Constraint::Equilibrium => None,
+        }
+    }
+}
+
+/// The range of horizontal force one catenary may carry: `lower <= H <= upper`.
+///
+/// Every bound of SPEC section 3 depends on its own cable's H only, and on the taut
+/// branch (`d/l <= r_max`) the sag falls and both end tensions grow with H, so the
+/// three constraints of a cable reduce to this interval.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ForceRange {
+    pub lower: f64,
+    pub lower_constraint: Constraint,
+    pub upper: f64,
+    pub upper_constraint: Constraint,
+}
+
+/// The cable data the bounds need.
+pub(crate) struct Limits {
+    pub weight: f64,
+    pub tension_min: f64,
+    pub tension_max: f64,
+    pub sag_ratio_max: f64,
+}
+
+impl Limits {
+    /// The admissible H of one catenary; `Err` with both constraints when the cable
+    /// alone cannot satisfy them (for example the sag limit needs more than T_max).
+    pub fn catenary_range(&self, cable: usize, span: &CableSpan) -> Result<ForceRange, [Constraint; 2]> {
+        let k = span.chord_slope();
+        let ends = |h: f64| CatenaryEnds::new(span, self.weight, Dual2_64::from_re(h).derivative());
+        // Sag limit: d(H)/l = r_max; the parabolic estimate w l sqrt(1+k^2)/(8 r_max)
+        // starts Newton within a few percent.
+        let guess = self.weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
+        let sag_force = increasing_root(
+            |h| {
+                let excess = -(catenary_sag(span, self.weight, Dual2_64::from_re(h).derivative()) * (1.0 / span.horizontal)
+                    - self.sag_ratio_max);
+                (excess.re, excess.v1)
+            },
+            guess,
+            0.0,
+        );
+        let mut range = ForceRange {
+            lower: sag_force,
+            lower_constraint: Constraint::SagRatio { cable },
+            upper: f64::INFINITY,
+            upper_constraint: Constraint::TensionMax { cable },
+        };
+        if ends(range.lower).tension_effector.re < self.tension_min {
+            range.lower = increasing_root(
+                |h| {
+                    let t = ends(h).tension_effector - self.tension_min;
+                    (t.re, t.v1)
+                },
+                self.tension_min,
+                sag_force,
+            );
+            range.lower_constraint = Constraint::TensionMin { cable };
+        }
+        if ends(range.lower).tension_pulley.re > self.tension_max {
+            return Err([range.lower_constraint, range.upper_constraint]);
+        }
+        range.upper = increasing_root(
+            |h| {
+                let t = ends(h).tension_pulley - self.tension_max;
+                (t.re, t.v1)
+            },
+            self.tension_max / (1.0 + k * k).sqrt(),
+            range.lower,
+        );
+        Ok(range)
+    }
+}
+
+/// The root of an increasing function of H > 0 given as `(value, derivative)`, by
+/// Newton in log H safeguarded with a bracket that is widened by factors of two.
+/// The bracket never goes below `floor`, where the function must be negative.
+fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> f64 {
+    let (mut lo, mut hi) = (guess.max(floor), guess.max(floor));
+    while f(lo).0 > 0.0 && lo > floor.max(1e-300) {
+        lo = (0.5 * lo).max(floor);
+    }
+    while f(hi).0 < 0.0 && hi < 1e300 {
+        hi *= 2.0;
+    }
+    let mut h = guess.clamp(lo, hi);
+    for _ in 0..100 {
+        let (value, slope) = f(h);
+        if value > 0.0 {
+            hi = h;
+        } else {
+            lo = h;
+        }
+        let mut next = h - value / slope;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - h).abs() <= 1e-15 * h || hi - lo <= 1e-15 * hi {
+            return next;
+        }
+        h = next;
+    }
+    h
+}

@@ -1,0 +1,211 @@
+//! Exact min-variance tension distribution (SPEC section 3).
+//!
+//! Equilibrium of the point mass, `sum_i H_i [u_i; tan(gamma_P,i)] = F` with
+//! `F = m_p (a + g e_z) - f_e`, leaves a one-parameter family of horizontal forces.
+//! The parameter is `lambda = n . H`, where `n` is the unit null vector of the chord
+//! (straight-cable) structure matrix, oriented with `n_1 > 0`. Among the family the
+//! solver picks the distribution that minimises `(1/4) sum_i (T_P,i - mean T_P)^2`
+//! subject to `T_min <= T_P,i`, `T_B,i <= T_max` and, for catenaries, `d_i/l_i <= r_max`.
+
+mod catenary;
+mod constraint;
+mod straight;
+
+use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::cable::{CableModel, CableSpan, CableState};
+use crate::error::InputError;
+use crate::pose::{cable_spans, PoseInput};
+use crate::robot::Robot;
+
+pub use constraint::Constraint;
+
+/// A solved pose: the distribution that minimises the tension variance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TensionDistribution {
+    /// The cable model used.
+    pub model: CableModel,
+    /// The four cables, in pulley order.
+    pub cables: [CableState; 4],
+    /// Relative equilibrium residual `|sum_i H_i [u_i; tan gamma_P,i] - F| / |F|`.
+    pub residual: f64,
+    /// The family parameter of this distribution, `lambda = n . H`, N.
+    pub lambda: f64,
+    /// The feasible interval of lambda `[lower, upper]` (infinite where unbounded).
+    pub lambda_interval: [f64; 2],
+    /// Newton iterations spent (0 for the straight closed form).
+    pub iterations: u32,
+}
+
+impl TensionDistribution {
+    /// Tensions at the end-effector end, `T_P,i`.
+    pub fn tensions(&self) -> [f64; 4] {
+        self.cables.map(|c| c.tension_effector)
+    }
+
+    /// Horizontal forces `H_i`: the warm start for the next pose of a trajectory.
+    pub fn horizontal_forces(&self) -> [f64; 4] {
+        self.cables.map(|c| c.horizontal_force)
+    }
+
+    /// Index (0-based) of the cable with the smallest `T_P`: the weakest constraint.
+    pub fn weakest_cable(&self) -> usize {
+        let tensions = self.tensions();
+        (0..4)
+            .min_by(|&a, &b| tensions[a].total_cmp(&tensions[b]))
+            .unwrap_or(0)
+    }
+}
+
+/// Why no distribution satisfies the bounds at a pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Infeasibility {
+    /// The constraints that close the feasible interval from each side.
+    pub binding: Vec<Constraint>,
+    /// The (empty) interval of lambda the constraints leave, when it could be computed.
+    pub lambda_interval: Option<[f64; 2]>,
+}
+
+impl std::fmt::Display for Infeasibility {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "infeasible pose, binding: ")?;
+        for (i, c) in self.binding.iter().enumerate() {
+            if i > 0 {
+                write!(f, ", ")?;
+            }
+            write!(f, "{c}")?;
+        }
+        Ok(())
+    }
+}
+
+/// Failure to produce a distribution.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolveError {
+    /// The input itself is unusable.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The input is fine but no distribution satisfies the bounds.
+    #[error("{0}")]
+    Infeasible(Infeasibility),
+}
+
+/// The data of one pose that both solvers share.
+#[derive(Debug, Clone)]
+pub(crate) struct Problem {
+    pub spans: [CableSpan; 4],
+    /// The force the cables must supply, N.
+    pub force: Vector3<f64>,
+    /// Unit null vector of the chord structure matrix (`n_1 > 0`).
+    pub null: Vector4<f64>,
+    /// Chord structure matrix, columns `[u_i; c_i / l_i]`.
+    pub chord_matrix: Matrix3x4<f64>,
+    pub weight: f64,
+    pub tension_min: f64,
+    pub tension_max: f64,
+    pub sag_ratio_max: f64,
+}
+
+impl Problem {
+    fn new(robot: &Robot, pose: &PoseInput) -> Result<Self, InputError> {
+        pose.validate()?;
+        let spans = cable_spans(robot, pose.position)?;
+        let chord_matrix = Matrix3x4::from_fn(|row, i| match row {
+            0 => spans[i].direction[0],
+            1 => spans[i].direction[1],
+            _ => spans[i].chord_slope(),
+        });
+        let null = null_vector(&chord_matrix).ok_or_else(|| {
+            InputError::invalid(
+                "pose.position",
+                "the structure matrix is rank-deficient here (the cables cannot span the load, \
+                 for example at the pulleys' height)",
+            )
+        })?;
+        let spec = robot.spec();
+        Ok(Problem {
+            spans,
+            force: Vector3::from(pose.required_force(robot)),
+            null,
+            chord_matrix,
+            weight: robot.cable_weight_per_length(),
+            tension_min: spec.tension_min,
+            tension_max: spec.tension_max,
+            sag_ratio_max: spec.sag_ratio_max,
+        })
+    }
+
+    /// Scale of the load for relative tolerances (never zero).
+    fn force_scale(&self) -> f64 {
+        self.force.norm().max(self.tension_min)
+    }
+
+    /// Builds the reported distribution from horizontal forces.
+    fn distribution(
+        &self,
+        model: CableModel,
+        horizontal_forces: &Vector4<f64>,
+        lambda_interval: [f64; 2],
+        iterations: u32,
+    ) -> TensionDistribution {
+        let cables: [CableState; 4] = std::array::from_fn(|i| {
+            CableState::of_model(model, &self.spans[i], self.weight, horizontal_forces[i])
+        });
+        let mut net = Vector3::zeros();
+        for (i, cable) in cables.iter().enumerate() {
+            net += Vector3::new(
+                cable.horizontal_force * self.spans[i].direction[0],
+                cable.horizontal_force * self.spans[i].direction[1],
+                cable.vertical_force_effector,
+            );
+        }
+        TensionDistribution {
+            model,
+            cables,
+            residual: (net - self.force).norm() / self.force_scale(),
+            lambda: self.null.dot(horizontal_forces),
+            lambda_interval,
+            iterations,
+        }
+    }
+}
+
+/// The unit null vector of a full-rank 3x4 matrix from its signed 3x3 minors,
+/// oriented with a positive first component; `None` when the rank is below 3.
+fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
+    let minor = |skip: usize| {
+        let columns: Vec<_> = (0..4).filter(|&c| c != skip).map(|c| matrix.column(c)).collect();
+        Matrix3::from_columns(&columns).determinant()
+    };
+    let mut null = Vector4::new(minor(0), -minor(1), minor(2), -minor(3));
+    let scale = matrix.norm().powi(3);
+    let norm = null.norm();
+    if !(norm > 1e-12 * scale) {
+        return None;
+    }
+    null /= norm;
+    if null[0] < 0.0 {
+        null = -null;
+    }
+    Some(null)
+}
+
+/// Solves the min-variance tension distribution of SPEC section 3 at `pose`.
+///
+/// `warm_start` is the horizontal forces of a nearby solved pose (the previous sample
+/// of a trajectory); the catenary solver starts from it and usually needs two or three
+/// Newton steps. The straight model is a closed form and ignores it.
+pub fn tension_distribution(
+    robot: &Robot,
+    model: CableModel,
+    pose: &PoseInput,
+    warm_start: Option<&[f64; 4]>,
+) -> Result<TensionDistribution, SolveError> {
+    let problem = Problem::new(robot, pose)?;
+    match model {
+        CableModel::Straight => straight::solve(&problem),
+        CableModel::Catenary => catenary::solve(&problem, warm_start),
+    }
+}
