@@ -1,1 +1,72 @@
-fn main(){}
+//! `cablestab`: the command-line door to the core. Every command prints a readable
+//! table, or JSON with `--json`; errors are one line on stderr and a non-zero exit.
+
+mod commands;
+mod config;
+mod plots;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Tensions and stability of long-span 4-1 cable robots.
+#[derive(Parser)]
+#[command(name = "cablestab", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Tensions and stability of one pose.
+    Pose(commands::pose::Args),
+    /// Every pose of a CSV file, warm-started row to row.
+    Batch(commands::batch::Args),
+    /// The paper's study (SPEC section 5).
+    Study(commands::study::Args),
+    /// Grey relational analysis of a CSV file.
+    Gra(commands::gra::Args),
+    /// One catenary on its own: sag, length and tensions.
+    Cable(commands::cable::Args),
+    /// Workspace map: feasibility and Omega_s over an x-y grid.
+    Map(commands::map::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if e.use_stderr() => {
+            // One line: clap's message without its usage block.
+            let message = e.to_string();
+            let text: Vec<&str> = message
+                .lines()
+                .take_while(|line| !line.starts_with("Usage:"))
+                .map(str::trim)
+                .filter(|line| !line.is_empty() && !line.starts_with("tip:"))
+                .collect();
+            eprintln!("cablestab: {}", text.join(" ").trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+        Err(e) => {
+            // --help and --version.
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+    };
+    let result = match cli.command {
+        Command::Pose(args) => commands::pose::run(args),
+        Command::Batch(args) => commands::batch::run(args),
+        Command::Study(args) => commands::study::run(args),
+        Command::Gra(args) => commands::gra::run(args),
+        Command::Cable(args) => commands::cable::run(args),
+        Command::Map(args) => commands::map::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("cablestab: error: {}", message.replace('\n', " "));
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -156,9 +156,7 @@ impl CableState {
         let h = horizontal_force;
         let ends = CatenaryEnds::new(span, weight, h);
         let beta = ends.beta;
-        let length = span
-            .vertical
-            .hypot(2.0 * h / weight * beta.sinh());
+        let length = span.vertical.hypot(2.0 * h / weight * beta.sinh());
         let sag = catenary_sag(span, weight, h);
         CableState {
             horizontal_force: h,

@@ -26,3 +26,10 @@ pub use error::InputError;
 pub use pose::PoseInput;
 pub use robot::{Robot, RobotSpec, StabilityWeights};
 pub use tension::{tension_distribution, Constraint, Infeasibility, SolveError, TensionDistribution};
+pub mod gra;
+pub mod stability;
+pub mod study;
+pub mod trajectory;
+pub mod workspace;
+
+pub use stability::{PoseReport, Stability, StabilityContext, StabilityFactors, StabilityFlags};

@@ -191,12 +191,13 @@ impl Robot {
     /// Horizontal bounding box of the pulleys, `([x_min, y_min], [x_max, y_max])`.
     pub fn horizontal_extent(&self) -> ([f64; 2], [f64; 2]) {
         let p = &self.spec.pulleys;
-        let fold = |axis: usize, f: fn(f64, f64) -> f64, start: f64| {
-            p.iter().map(|b| b[axis]).fold(start, f)
-        };
+        let fold = |axis: usize, f: fn(f64, f64) -> f64, start: f64| p.iter().map(|b| b[axis]).fold(start, f);
         (
             [fold(0, f64::min, f64::INFINITY), fold(1, f64::min, f64::INFINITY)],
-            [fold(0, f64::max, f64::NEG_INFINITY), fold(1, f64::max, f64::NEG_INFINITY)],
+            [
+                fold(0, f64::max, f64::NEG_INFINITY),
+                fold(1, f64::max, f64::NEG_INFINITY),
+            ],
         )
     }
 

@@ -12,7 +12,11 @@ fn close(actual: f64, expected: f64, decimals: i32) {
 
 #[test]
 fn one_catenary_matches_the_spec() {
-    let span = CableSpan { horizontal: 100.0, vertical: 13.0, direction: [1.0, 0.0] };
+    let span = CableSpan {
+        horizontal: 100.0,
+        vertical: 13.0,
+        direction: [1.0, 0.0],
+    };
     let cable = CableState::catenary(&span, 0.188 * 9.8, 800.0);
     close(cable.slope_effector, 0.014203, 6);
     close(cable.slope_pulley, 0.246946, 6);

@@ -42,10 +42,7 @@ fn main() -> ExitCode {
 fn test() -> Result<(), String> {
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
     shell::cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
-    shell::cargo_env(
-        &["doc", "--workspace", "--no-deps"],
-        &[("RUSTDOCFLAGS", "-D warnings")],
-    )?;
+    shell::cargo_env(&["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])?;
     shell::cargo(&["test", "--workspace"])?;
     fmu::test()?;
     www::test()?;
@@ -55,7 +52,15 @@ fn test() -> Result<(), String> {
 /// The paper study through the CLI (what `serve` ran before the page existed).
 fn study() -> Result<(), String> {
     shell::cargo(&[
-        "run", "--release", "-p", "cablestab-cli", "--", "study", "paper", "--out", "target/study",
+        "run",
+        "--release",
+        "-p",
+        "cablestab-cli",
+        "--",
+        "study",
+        "paper",
+        "--out",
+        "target/study",
     ])
 }
 

@@ -111,8 +111,8 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
                 let mean_term = if i == k { 0.75 } else { -0.25 };
                 kkt[(i, k)] = 0.5 * mean_term * point.tension[i].v1 * point.tension[k].v1;
             }
-            kkt[(i, i)] += 0.5 * (point.tension[i].re - tension_mean) * point.tension[i].v2
-                - nu[2] * point.vertical[i].v2;
+            kkt[(i, i)] +=
+                0.5 * (point.tension[i].re - tension_mean) * point.tension[i].v2 - nu[2] * point.vertical[i].v2;
             for row in 0..3 {
                 kkt[(i, 4 + row)] = -jacobian[(row, i)];
                 kkt[(4 + row, i)] = jacobian[(row, i)];
@@ -253,10 +253,17 @@ fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
 
 /// Golden-section search of the variance over `[lower, upper]` in lambda, each point
 /// projected onto the curve: the slow, sure path when Newton on the KKT system fails.
-fn minimise_on_interval(problem: &Problem, lower: &Endpoint, upper: &Endpoint, iterations: &mut u32) -> Option<Vector4<f64>> {
+fn minimise_on_interval(
+    problem: &Problem,
+    lower: &Endpoint,
+    upper: &Endpoint,
+    iterations: &mut u32,
+) -> Option<Vector4<f64>> {
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     let project = |lambda: f64, guess: Vector4<f64>, iterations: &mut u32| -> Option<(Vector4<f64>, f64)> {
-        let (h, spent) = solve_on_curve(problem, guess, |h: &Vector4<f64>| (problem.null.dot(h) - lambda, problem.null))?;
+        let (h, spent) = solve_on_curve(problem, guess, |h: &Vector4<f64>| {
+            (problem.null.dot(h) - lambda, problem.null)
+        })?;
         *iterations += spent;
         Some((h, CurvePoint::new(problem, &h).variance()))
     };
@@ -323,9 +330,10 @@ pub(crate) fn solve(problem: &Problem, warm_start: Option<&[f64; 4]>) -> Result<
     // Start from the warm start, else from the straight optimum, each H kept inside
     // its range so that the catenary formulas stay on the taut branch.
     let straight = StraightOptimum::new(problem);
-    let straight_start = straight
-        .horizontal_forces(problem, straight.lambda())
-        .map(|x| if x.is_finite() { x } else { 0.0 });
+    let straight_start =
+        straight
+            .horizontal_forces(problem, straight.lambda())
+            .map(|x| if x.is_finite() { x } else { 0.0 });
     let straight_start = Vector4::from_fn(|i, _| straight_start[i].clamp(ranges[i].lower, ranges[i].upper));
     let warm = warm_start
         .map(|w| Vector4::from_column_slice(w))
@@ -362,7 +370,9 @@ pub(crate) fn solve(problem: &Problem, warm_start: Option<&[f64; 4]>) -> Result<
         })
     };
     if interval[0] > interval[1] {
-        return Err(infeasible(lower.into_iter().chain(upper).map(|e| e.constraint).collect()));
+        return Err(infeasible(
+            lower.into_iter().chain(upper).map(|e| e.constraint).collect(),
+        ));
     }
     let origin_lambda = problem.null.dot(&origin);
     let chosen = match (kkt.is_some(), lower, upper) {

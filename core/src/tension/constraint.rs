@@ -35,9 +35,9 @@ impl Constraint {
     /// The cable this constraint belongs to, if any.
     pub fn cable(&self) -> Option<usize> {
         match *self {
-            Constraint::TensionMin { cable }
-            | Constraint::TensionMax { cable }
-            | Constraint::SagRatio { cable } => Some(cable),
+            Constraint::TensionMin { cable } | Constraint::TensionMax { cable } | Constraint::SagRatio { cable } => {
+                Some(cable)
+            }
             Constraint::Equilibrium => None,
         }
     }
@@ -75,7 +75,8 @@ impl Limits {
         let guess = self.weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
         let sag_force = increasing_root(
             |h| {
-                let excess = -(catenary_sag(span, self.weight, Dual2_64::from_re(h).derivative()) * (1.0 / span.horizontal)
+                let excess = -(catenary_sag(span, self.weight, Dual2_64::from_re(h).derivative())
+                    * (1.0 / span.horizontal)
                     - self.sag_ratio_max);
                 (excess.re, excess.v1)
             },

@@ -53,9 +53,7 @@ impl TensionDistribution {
     /// Index (0-based) of the cable with the smallest `T_P`: the weakest constraint.
     pub fn weakest_cable(&self) -> usize {
         let tensions = self.tensions();
-        (0..4)
-            .min_by(|&a, &b| tensions[a].total_cmp(&tensions[b]))
-            .unwrap_or(0)
+        (0..4).min_by(|&a, &b| tensions[a].total_cmp(&tensions[b])).unwrap_or(0)
     }
 }
 
@@ -150,9 +148,8 @@ impl Problem {
         lambda_interval: [f64; 2],
         iterations: u32,
     ) -> TensionDistribution {
-        let cables: [CableState; 4] = std::array::from_fn(|i| {
-            CableState::of_model(model, &self.spans[i], self.weight, horizontal_forces[i])
-        });
+        let cables: [CableState; 4] =
+            std::array::from_fn(|i| CableState::of_model(model, &self.spans[i], self.weight, horizontal_forces[i]));
         let mut net = Vector3::zeros();
         for (i, cable) in cables.iter().enumerate() {
             net += Vector3::new(

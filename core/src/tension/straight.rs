@@ -26,9 +26,7 @@ impl StraightOptimum {
         let gram = j * j.transpose();
         // Full rank is checked in Problem::new, so the Gram matrix is invertible.
         let particular = j.transpose() * gram.lu().solve(&problem.force).unwrap_or_default();
-        let secant = Vector4::from_fn(|i, _| {
-            problem.spans[i].chord_length() / problem.spans[i].horizontal
-        });
+        let secant = Vector4::from_fn(|i, _| problem.spans[i].chord_length() / problem.spans[i].horizontal);
         let a = particular.component_mul(&secant);
         let b = problem.null.component_mul(&secant);
         let (a_mean, b_mean) = (a.mean(), b.mean());
@@ -40,7 +38,11 @@ impl StraightOptimum {
             .sum();
         // A flat variance (spread 0) leaves every lambda optimal; the lower end of the
         // interval is then chosen below, the least-tension distribution.
-        let unconstrained_lambda = if spread > 0.0 { -covariance / spread } else { f64::NEG_INFINITY };
+        let unconstrained_lambda = if spread > 0.0 {
+            -covariance / spread
+        } else {
+            f64::NEG_INFINITY
+        };
 
         let mut interval = [f64::NEG_INFINITY, f64::INFINITY];
         let (mut lower_binding, mut upper_binding) = (None, None);

@@ -1,0 +1,248 @@
+//! `cablestab batch`: a CSV of poses in, a CSV of results out.
+//!
+//! Rows are warm-started from the previous row. The file is cut into chunks that run
+//! in parallel, each chunk warm-started within itself: the catenary optimum is unique,
+//! so chunking changes results only at round-off level.
+
+use std::path::PathBuf;
+
+use cablestab::stability::TrajectoryWarmStart;
+use cablestab::{PoseInput, PoseReport, StabilityContext};
+use rayon::prelude::*;
+
+use crate::config::RobotArgs;
+
+/// Input columns; the external force columns are optional.
+const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
+const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
+/// Output columns after the input columns.
+pub const RESULT_COLUMNS: [&str; 30] = [
+    "feasible",
+    "T1",
+    "T2",
+    "T3",
+    "T4",
+    "TB1",
+    "TB2",
+    "TB3",
+    "TB4",
+    "H1",
+    "H2",
+    "H3",
+    "H4",
+    "L1",
+    "L2",
+    "L3",
+    "L4",
+    "sag1",
+    "sag2",
+    "sag3",
+    "sag4",
+    "omega_s",
+    "f_v",
+    "omega_d",
+    "R_Th",
+    "R_sh",
+    "R_Tv",
+    "R_sv",
+    "residual",
+    "iterations",
+];
+const CHUNK: usize = 2048;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Input CSV with columns t,x,y,z,vx,vy,vz,ax,ay,az[,fex,fey,fez].
+    #[arg(long)]
+    input: PathBuf,
+    /// Output CSV.
+    #[arg(long)]
+    output: PathBuf,
+    /// Print a JSON summary instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+struct Row {
+    time: f64,
+    pose: PoseInput,
+    has_force: bool,
+}
+
+fn read_rows(path: &PathBuf) -> Result<Vec<Row>, String> {
+    let name = path.display();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .map_err(|e| format!("{name}: {e}"))?;
+    let headers = reader.headers().map_err(|e| format!("{name}: {e}"))?.clone();
+    let index = |column: &str| headers.iter().position(|h| h == column);
+    let mut required = [0usize; 10];
+    for (slot, column) in required.iter_mut().zip(REQUIRED) {
+        *slot =
+            index(column).ok_or_else(|| format!("{name}: missing column {column:?} (need {})", REQUIRED.join(",")))?;
+    }
+    let optional: Vec<Option<usize>> = OPTIONAL.iter().map(|c| index(c)).collect();
+    let has_force = optional.iter().all(Option::is_some);
+    if !has_force && optional.iter().any(Option::is_some) {
+        return Err(format!("{name}: give all of fex,fey,fez or none"));
+    }
+    let mut rows = Vec::new();
+    for (number, record) in reader.records().enumerate() {
+        let line = number + 2;
+        let record = record.map_err(|e| format!("{name}: line {line}: {e}"))?;
+        let field = |column: usize, label: &str| -> Result<f64, String> {
+            let text = record.get(column).unwrap_or("");
+            let value: f64 = text
+                .parse()
+                .map_err(|_| format!("{name}: line {line}, column {label}: {text:?} is not a number"))?;
+            if value.is_finite() {
+                Ok(value)
+            } else {
+                Err(format!(
+                    "{name}: line {line}, column {label}: must be finite, got {text}"
+                ))
+            }
+        };
+        let v: Vec<f64> = required
+            .iter()
+            .zip(REQUIRED)
+            .map(|(&c, l)| field(c, l))
+            .collect::<Result<_, _>>()?;
+        let force = match has_force {
+            true => [
+                field(optional[0].unwrap_or(0), "fex")?,
+                field(optional[1].unwrap_or(0), "fey")?,
+                field(optional[2].unwrap_or(0), "fez")?,
+            ],
+            false => [0.0; 3],
+        };
+        rows.push(Row {
+            time: v[0],
+            pose: PoseInput {
+                position: [v[1], v[2], v[3]],
+                velocity: [v[4], v[5], v[6]],
+                acceleration: [v[7], v[8], v[9]],
+                external_force: force,
+            },
+            has_force,
+        });
+    }
+    if rows.is_empty() {
+        return Err(format!("{name}: no data rows"));
+    }
+    Ok(rows)
+}
+
+/// The result columns of one report: zeros where infeasible (`feasible` = 0 says so).
+pub fn result_fields(report: &PoseReport) -> Vec<String> {
+    let mut fields = Vec::with_capacity(RESULT_COLUMNS.len());
+    let s = &report.stability;
+    match &report.distribution {
+        Some(d) => {
+            fields.push(if s.flags.infeasible { "0" } else { "1" }.to_string());
+            for pick in [
+                |c: &cablestab::CableState| c.tension_effector,
+                |c: &cablestab::CableState| c.tension_pulley,
+                |c: &cablestab::CableState| c.horizontal_force,
+                |c: &cablestab::CableState| c.length,
+                |c: &cablestab::CableState| c.sag,
+            ] {
+                fields.extend(d.cables.iter().map(|c| pick(c).to_string()));
+            }
+        }
+        None => {
+            fields.push("0".into());
+            fields.extend(std::iter::repeat_n("0".to_string(), 20));
+        }
+    }
+    let f = &s.factors;
+    for value in [
+        s.omega_s,
+        s.velocity_factor,
+        s.omega_d,
+        f.tension_horizontal,
+        f.position_horizontal,
+        f.tension_vertical,
+        f.position_vertical,
+    ] {
+        fields.push(value.to_string());
+    }
+    match &report.distribution {
+        Some(d) => {
+            fields.push(d.residual.to_string());
+            fields.push(d.iterations.to_string());
+        }
+        None => fields.extend(["0".to_string(), "0".to_string()]),
+    }
+    fields
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
+    let rows = read_rows(&args.input)?;
+    let reports: Vec<PoseReport> = rows
+        .par_chunks(CHUNK)
+        .enumerate()
+        .map(|(chunk, rows)| {
+            let mut warm = TrajectoryWarmStart::default();
+            rows.iter()
+                .enumerate()
+                .map(|(i, row)| {
+                    context
+                        .evaluate_along(&row.pose, &mut warm)
+                        .map_err(|e| format!("{}: line {}: {e}", args.input.display(), chunk * CHUNK + i + 2))
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .flatten()
+        .collect();
+
+    let mut writer = csv::Writer::from_path(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
+    let has_force = rows[0].has_force;
+    let mut header: Vec<&str> = REQUIRED.to_vec();
+    if has_force {
+        header.extend(OPTIONAL);
+    }
+    header.extend(RESULT_COLUMNS);
+    writer.write_record(&header).map_err(|e| e.to_string())?;
+    let mut infeasible = 0;
+    for (row, report) in rows.iter().zip(&reports) {
+        let p = &row.pose;
+        let mut record: Vec<String> = std::iter::once(row.time)
+            .chain(p.position)
+            .chain(p.velocity)
+            .chain(p.acceleration)
+            .map(|v| v.to_string())
+            .collect();
+        if has_force {
+            record.extend(p.external_force.iter().map(|v| v.to_string()));
+        }
+        let results = result_fields(report);
+        if results[0] == "0" {
+            infeasible += 1;
+        }
+        record.extend(results);
+        writer.write_record(&record).map_err(|e| e.to_string())?;
+    }
+    writer.flush().map_err(|e| e.to_string())?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({"rows": rows.len(), "infeasible": infeasible, "output": args.output, "model": context.model(), "midline_top": context.midline_top()})
+        );
+    } else {
+        println!(
+            "{} poses ({} cables), {} infeasible, written to {}",
+            rows.len(),
+            context.model().name(),
+            infeasible,
+            args.output.display()
+        );
+    }
+    Ok(())
+}

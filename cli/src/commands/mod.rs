@@ -1,0 +1,8 @@
+//! One module per command.
+
+pub mod batch;
+pub mod cable;
+pub mod gra;
+pub mod map;
+pub mod pose;
+pub mod study;

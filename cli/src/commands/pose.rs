@@ -1,0 +1,147 @@
+//! `cablestab pose`: one pose.
+
+use cablestab::{PoseInput, PoseReport, StabilityContext};
+
+use crate::config::{to_json, RobotArgs};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Position x, m.
+    #[arg(long, allow_negative_numbers = true)]
+    x: f64,
+    /// Position y, m.
+    #[arg(long, allow_negative_numbers = true)]
+    y: f64,
+    /// Position z, m.
+    #[arg(long, allow_negative_numbers = true)]
+    z: f64,
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, help = "Velocity x, m/s")]
+    vx: f64,
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, help = "Velocity y, m/s")]
+    vy: f64,
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, help = "Velocity z, m/s")]
+    vz: f64,
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        help = "Acceleration x, m/s^2"
+    )]
+    ax: f64,
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        help = "Acceleration y, m/s^2"
+    )]
+    ay: f64,
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        help = "Acceleration z, m/s^2"
+    )]
+    az: f64,
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        help = "External force x, N"
+    )]
+    fex: f64,
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        help = "External force y, N"
+    )]
+    fey: f64,
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        help = "External force z, N"
+    )]
+    fez: f64,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
+    let pose = PoseInput {
+        position: [args.x, args.y, args.z],
+        velocity: [args.vx, args.vy, args.vz],
+        acceleration: [args.ax, args.ay, args.az],
+        external_force: [args.fex, args.fey, args.fez],
+    };
+    let report = context.evaluate(&pose, None).map_err(|e| e.to_string())?;
+    if args.json {
+        println!("{}", to_json(&report)?);
+    } else {
+        print!("{}", table(&report, context.midline_top()));
+    }
+    Ok(())
+}
+
+fn table(report: &PoseReport, midline_top: f64) -> String {
+    let mut out = String::new();
+    let p = report.pose.position;
+    out += &format!(
+        "pose ({}, {}, {}) m, |v| = {:.4} m/s, {} cables, z_M = {midline_top:.3} m\n",
+        p[0],
+        p[1],
+        p[2],
+        report.pose.speed(),
+        report.model.name()
+    );
+    match (&report.distribution, &report.infeasibility) {
+        (Some(d), _) => {
+            out += "cable    T_P [N]     T_B [N]     H [N]     L [m]    sag [m]  sag/span\n";
+            for (i, c) in d.cables.iter().enumerate() {
+                out += &format!(
+                    "{:>5} {:>10.4} {:>11.4} {:>9.4} {:>9.4} {:>9.4} {:>9.5}\n",
+                    i + 1,
+                    c.tension_effector,
+                    c.tension_pulley,
+                    c.horizontal_force,
+                    c.length,
+                    c.sag,
+                    c.sag_ratio
+                );
+            }
+            out += &format!(
+                "residual {:.2e}, lambda {:.4} in [{:.4}, {:.4}], {} iterations\n",
+                d.residual, d.lambda, d.lambda_interval[0], d.lambda_interval[1], d.iterations
+            );
+        }
+        (None, Some(why)) => out += &format!("{why}\n"),
+        (None, None) => {}
+    }
+    let s = &report.stability;
+    if s.flags.infeasible {
+        out += "stability: none (infeasible at P or at its midline point Q): Omega_s = Omega_d = 0\n";
+    } else {
+        let f = &s.factors;
+        out += &format!(
+            "R_Th {:.6}  R_sh {:.6}  R_Tv {:.6}  R_sv {:.6}\nOmega_s {:.6}  f(v) {:.6}  Omega_d {:.6}\n",
+            f.tension_horizontal,
+            f.position_horizontal,
+            f.tension_vertical,
+            f.position_vertical,
+            s.omega_s,
+            s.velocity_factor,
+            s.omega_d
+        );
+    }
+    if s.flags.speed_exceeded {
+        out += "warning: |v| exceeds v_max, f(v) clamped at 0\n";
+    }
+    if s.flags.outside_unit_interval {
+        out += "note: the index lies outside [0, 1]\n";
+    }
+    out
+}

@@ -1,0 +1,330 @@
+//! The stability index (SPEC section 4).
+//!
+//! For a pose P the index compares the weakest cable (smallest `T_P`) at P with the
+//! weakest cable at Q, the midline point at P's height, and Q with M, the top of the
+//! midline:
+//!
+//! | factor | definition |
+//! |---|---|
+//! | R_Th | `T_P,min / T_Q,min` |
+//! | R_sh | `tan(gamma_P) / tan(gamma_Q)` (chord slopes) |
+//! | R_Tv | `T_Q,min / T_M,min` |
+//! | R_sv | `tan(gamma_M) / tan(gamma_Q)` |
+//!
+//! `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`, `f(v) = 1 - |v|^2 / v_max^2`
+//! (clamped at 0) and `Omega_d = Omega_s f(v)`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::cable::CableModel;
+use crate::error::InputError;
+use crate::pose::PoseInput;
+use crate::robot::Robot;
+use crate::tension::{tension_distribution, Infeasibility, SolveError, TensionDistribution};
+
+/// Bisection tolerance on z_M, m (SPEC section 4: 1 mm).
+const MIDLINE_TOLERANCE: f64 = 1e-3;
+
+/// The four factors of SPEC section 4.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct StabilityFactors {
+    /// Horizontal tension factor `R_Th = T_P,min / T_Q,min`.
+    pub tension_horizontal: f64,
+    /// Horizontal position factor `R_sh = tan(gamma_P) / tan(gamma_Q)`.
+    pub position_horizontal: f64,
+    /// Vertical tension factor `R_Tv = T_Q,min / T_M,min`.
+    pub tension_vertical: f64,
+    /// Vertical position factor `R_sv = tan(gamma_M) / tan(gamma_Q)`.
+    pub position_vertical: f64,
+}
+
+/// What the index says about itself beyond its value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct StabilityFlags {
+    /// P or its Q has no feasible distribution: the index is 0 by definition.
+    pub infeasible: bool,
+    /// `|v| > v_max`: f(v) was clamped at 0.
+    pub speed_exceeded: bool,
+    /// Omega_s or Omega_d lies outside [0, 1] (the paper's range holds only "generally").
+    pub outside_unit_interval: bool,
+}
+
+/// The stability of one pose.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Stability {
+    /// The four factors (all 0 when infeasible).
+    pub factors: StabilityFactors,
+    /// Static index Omega_s.
+    pub omega_s: f64,
+    /// Velocity function f(v).
+    pub velocity_factor: f64,
+    /// Dynamic index `Omega_d = Omega_s f(v)`.
+    pub omega_d: f64,
+    /// Index (0-based) of the weakest cable at P, when feasible.
+    pub weakest_cable: Option<usize>,
+    /// Flags.
+    pub flags: StabilityFlags,
+}
+
+/// Everything the core says about one pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseReport {
+    /// The pose evaluated.
+    pub pose: PoseInput,
+    /// The cable model used.
+    pub model: CableModel,
+    /// The tension distribution at P, when feasible.
+    pub distribution: Option<TensionDistribution>,
+    /// Why P has no distribution, when infeasible.
+    pub infeasibility: Option<Infeasibility>,
+    /// The stability index.
+    pub stability: Stability,
+}
+
+impl PoseReport {
+    /// True when P has a feasible distribution.
+    pub fn feasible(&self) -> bool {
+        self.distribution.is_some()
+    }
+}
+
+/// The weakest cable of a solved pose: its tension `T_P` and chord slope `c/l`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct WeakestCable {
+    /// Smallest tension at the end-effector end, N.
+    pub tension: f64,
+    /// That cable's chord slope `c / l`.
+    pub chord_slope: f64,
+}
+
+impl WeakestCable {
+    fn of(distribution: &TensionDistribution) -> Self {
+        let cable = distribution.cables[distribution.weakest_cable()];
+        WeakestCable {
+            tension: cable.tension_effector,
+            chord_slope: cable.chord_slope,
+        }
+    }
+}
+
+/// Warm starts carried from one trajectory sample to the next: the horizontal forces
+/// at P and at Q.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TrajectoryWarmStart {
+    /// Horizontal forces at the previous P.
+    pub effector: Option<[f64; 4]>,
+    /// Horizontal forces at the previous Q.
+    pub midline: Option<[f64; 4]>,
+}
+
+/// A robot and cable model with the top of the midline M solved once (z_M cached).
+#[derive(Debug, Clone)]
+pub struct StabilityContext {
+    robot: Robot,
+    model: CableModel,
+    midline_top: f64,
+    top: WeakestCable,
+}
+
+impl StabilityContext {
+    /// Prepares the index for `robot` and `model`: takes z_M from the robot, or
+    /// computes it as the highest midline point with a feasible static distribution
+    /// (bisection to 1 mm).
+    pub fn new(robot: Robot, model: CableModel) -> Result<Self, InputError> {
+        let midline_top = match robot.spec().midline_top {
+            Some(z) => z,
+            None => highest_feasible_midline_point(&robot, model)?,
+        };
+        let [xc, yc] = robot.midline();
+        let top = match tension_distribution(&robot, model, &PoseInput::static_at([xc, yc, midline_top]), None) {
+            Ok(distribution) => WeakestCable::of(&distribution),
+            Err(SolveError::Input(e)) => {
+                return Err(InputError::invalid(
+                    "robot.midline_top",
+                    format!("cannot be solved: {e}"),
+                ))
+            }
+            Err(SolveError::Infeasible(why)) => {
+                return Err(InputError::invalid(
+                    "robot.midline_top",
+                    format!("z_M = {midline_top} m has no feasible static distribution ({why})"),
+                ))
+            }
+        };
+        Ok(StabilityContext {
+            robot,
+            model,
+            midline_top,
+            top,
+        })
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The cable model.
+    pub fn model(&self) -> CableModel {
+        self.model
+    }
+
+    /// Height z_M of the top of the midline, m.
+    pub fn midline_top(&self) -> f64 {
+        self.midline_top
+    }
+
+    /// The weakest cable at M.
+    pub fn top(&self) -> WeakestCable {
+        self.top
+    }
+
+    /// Evaluates one pose; `warm_start` is the horizontal forces at a nearby P.
+    pub fn evaluate(&self, pose: &PoseInput, warm_start: Option<&[f64; 4]>) -> Result<PoseReport, InputError> {
+        let mut warm = TrajectoryWarmStart {
+            effector: warm_start.copied(),
+            midline: None,
+        };
+        self.evaluate_along(pose, &mut warm)
+    }
+
+    /// Evaluates one sample of a trajectory, warm-starting P and Q from the previous
+    /// sample and updating `warm` for the next.
+    pub fn evaluate_along(&self, pose: &PoseInput, warm: &mut TrajectoryWarmStart) -> Result<PoseReport, InputError> {
+        pose.validate()?;
+        let (midline, midline_forces) = self.midline_at(pose.position[2], warm.midline.as_ref())?;
+        warm.midline = midline_forces.or(warm.midline);
+        let report = self.evaluate_given_midline(pose, warm.effector.as_ref(), midline)?;
+        if let Some(d) = &report.distribution {
+            warm.effector = Some(d.horizontal_forces());
+        }
+        Ok(report)
+    }
+
+    /// The weakest cable at Q = (x_c, y_c, z) solved statically, `None` when Q is
+    /// infeasible, with Q's horizontal forces for warm starts.
+    pub fn midline_at(
+        &self,
+        height: f64,
+        warm_start: Option<&[f64; 4]>,
+    ) -> Result<(Option<WeakestCable>, Option<[f64; 4]>), InputError> {
+        let [xc, yc] = self.robot.midline();
+        match tension_distribution(
+            &self.robot,
+            self.model,
+            &PoseInput::static_at([xc, yc, height]),
+            warm_start,
+        ) {
+            Ok(d) => Ok((Some(WeakestCable::of(&d)), Some(d.horizontal_forces()))),
+            Err(SolveError::Infeasible(_)) => Ok((None, None)),
+            Err(SolveError::Input(e)) => Err(e),
+        }
+    }
+
+    /// Evaluates a pose whose midline point Q is already solved (`None`: infeasible).
+    pub fn evaluate_given_midline(
+        &self,
+        pose: &PoseInput,
+        warm_start: Option<&[f64; 4]>,
+        midline: Option<WeakestCable>,
+    ) -> Result<PoseReport, InputError> {
+        let (distribution, infeasibility) = match tension_distribution(&self.robot, self.model, pose, warm_start) {
+            Ok(d) => (Some(d), None),
+            Err(SolveError::Infeasible(why)) => (None, Some(why)),
+            Err(SolveError::Input(e)) => return Err(e),
+        };
+        let (velocity_factor, speed_exceeded) = velocity_factor(pose.speed(), self.robot.spec().speed_max);
+        let stability = match (&distribution, midline) {
+            (Some(d), Some(q)) => {
+                let p = WeakestCable::of(d);
+                let m = self.top;
+                let factors = StabilityFactors {
+                    tension_horizontal: p.tension / q.tension,
+                    position_horizontal: p.chord_slope / q.chord_slope,
+                    tension_vertical: q.tension / m.tension,
+                    position_vertical: m.chord_slope / q.chord_slope,
+                };
+                let omega_s = static_index(&factors, &self.robot);
+                let omega_d = omega_s * velocity_factor;
+                let unit = 0.0..=1.0;
+                Stability {
+                    factors,
+                    omega_s,
+                    velocity_factor,
+                    omega_d,
+                    weakest_cable: Some(d.weakest_cable()),
+                    flags: StabilityFlags {
+                        infeasible: false,
+                        speed_exceeded,
+                        outside_unit_interval: !unit.contains(&omega_s) || !unit.contains(&omega_d),
+                    },
+                }
+            }
+            _ => Stability {
+                velocity_factor,
+                flags: StabilityFlags {
+                    infeasible: true,
+                    speed_exceeded,
+                    outside_unit_interval: false,
+                },
+                ..Stability::default()
+            },
+        };
+        Ok(PoseReport {
+            pose: *pose,
+            model: self.model,
+            distribution,
+            infeasibility,
+            stability,
+        })
+    }
+}
+
+/// `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`.
+pub fn static_index(factors: &StabilityFactors, robot: &Robot) -> f64 {
+    let w = robot.spec().weights;
+    (w.p1 * factors.tension_horizontal + w.p2 * factors.position_horizontal)
+        * (w.q1 * factors.tension_vertical + w.q2 * factors.position_vertical)
+}
+
+/// The velocity function `f(v) = 1 - v^2 / v_max^2`, clamped at 0; the flag is true
+/// when it was clamped (`|v| > v_max`).
+pub fn velocity_factor(speed: f64, speed_max: f64) -> (f64, bool) {
+    let value = 1.0 - (speed / speed_max).powi(2);
+    if value < 0.0 {
+        (0.0, true)
+    } else {
+        (value, false)
+    }
+}
+
+/// The highest point of the vertical midline where a static distribution is
+/// feasible, by bisection to 1 mm below the lowest pulley (where no cable can hold
+/// the end-effector up).
+pub fn highest_feasible_midline_point(robot: &Robot, model: CableModel) -> Result<f64, InputError> {
+    let [xc, yc] = robot.midline();
+    let feasible = |z: f64| tension_distribution(robot, model, &PoseInput::static_at([xc, yc, z]), None).is_ok();
+    let mut high = robot.lowest_pulley_height();
+    let mut drop = 1.0;
+    let mut low = high - drop;
+    while !feasible(low) {
+        high = low;
+        drop *= 2.0;
+        low = robot.lowest_pulley_height() - drop;
+        if drop > 1e5 * robot.size().max(1.0) {
+            return Err(InputError::invalid(
+                "robot",
+                "no point of the vertical midline has a feasible static distribution",
+            ));
+        }
+    }
+    while high - low > MIDLINE_TOLERANCE {
+        let middle = 0.5 * (low + high);
+        if feasible(middle) {
+            low = middle;
+        } else {
+            high = middle;
+        }
+    }
+    Ok(low)
+}
