@@ -1,0 +1,500 @@
+//! The logic of the bindings, in plain Rust on `serde_json::Value`, testable natively.
+//!
+//! Every function returns an [`ApiError`] (message and, where the core names one, the
+//! field) instead of panicking. Objects go out through `serde_json::Value`, where a
+//! non-finite number becomes `null`; series are checked by [`check_series`].
+
+use std::collections::BTreeMap;
+
+use cablestab::cable::catenary_profile;
+use cablestab::gra::{self, Criterion, GraOptions};
+use cablestab::pose::cable_spans;
+use cablestab::single_cable::CableGiven;
+use cablestab::stability::{PoseReport, StabilityContext};
+use cablestab::study::{paper_study, StudyParameters};
+use cablestab::workspace::{workspace_row, WorkspaceGrid};
+use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec};
+use serde::Deserialize;
+use serde_json::{json, Value};
+
+/// A failure as the page shows it: the core's message and the field it names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ApiError {
+    pub message: String,
+    /// Dotted path such as `robot.tension_min`, when known.
+    pub field: Option<String>,
+}
+
+impl ApiError {
+    pub fn plain(message: impl Into<String>) -> Self {
+        ApiError {
+            message: message.into(),
+            field: None,
+        }
+    }
+
+    /// From a deserialisation message: the core's validation messages start with the
+    /// dotted field path and a colon (`robot.tension_min: must be positive, got -1`).
+    pub fn from_message(message: &str) -> Self {
+        let field = message
+            .split_once(": ")
+            .map(|(head, _)| head)
+            .filter(|head| !head.is_empty() && !head.contains(' '))
+            .map(str::to_string);
+        ApiError {
+            message: message.to_string(),
+            field,
+        }
+    }
+}
+
+impl From<InputError> for ApiError {
+    fn from(error: InputError) -> Self {
+        ApiError {
+            message: error.to_string(),
+            field: Some(error.field().to_string()),
+        }
+    }
+}
+
+fn json_of<T: serde::Serialize>(value: &T) -> Result<Value, ApiError> {
+    serde_json::to_value(value).map_err(|e| ApiError::plain(format!("internal: {e}")))
+}
+
+/// Fails when a series holds NaN or an infinity (the page must never see one).
+pub fn check_series(values: &[f64], name: &str) -> Result<(), ApiError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(ApiError::plain(format!(
+            "{name}: sample {} is not a finite number ({})",
+            k + 1,
+            values[k]
+        ))),
+    }
+}
+
+fn model_of(name: &str) -> Result<CableModel, ApiError> {
+    name.parse::<CableModel>().map_err(ApiError::from)
+}
+
+/// The paper's robot with every field filled in.
+pub fn default_robot() -> Value {
+    json_of(&Robot::default()).unwrap_or(Value::Null)
+}
+
+/// Validates a robot and returns it with every field filled in.
+pub fn validate_robot(spec: RobotSpec) -> Result<Value, ApiError> {
+    json_of(&Robot::new(spec)?)
+}
+
+/// The single-cable calculator plus its profile.
+pub fn solve_cable(span: f64, rise: f64, weight: f64, given: CableGiven, points: usize) -> Result<Value, ApiError> {
+    let state = cablestab::single_cable::solve_cable(span, rise, weight, given)?;
+    let geometry = cablestab::CableSpan {
+        horizontal: span,
+        vertical: rise,
+        direction: [1.0, 0.0],
+    };
+    let profile = catenary_profile(&geometry, weight, state.horizontal_force, points.clamp(2, 2000));
+    let mut value = json_of(&state)?;
+    value["profile"] = json_of(&profile)?;
+    Ok(value)
+}
+
+/// A workspace grid from the page.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridInput {
+    pub height: f64,
+    pub nx: usize,
+    pub ny: usize,
+    pub x_range: [f64; 2],
+    pub y_range: [f64; 2],
+}
+
+impl GridInput {
+    fn grid(&self) -> WorkspaceGrid {
+        WorkspaceGrid {
+            height: self.height,
+            nx: self.nx,
+            ny: self.ny,
+            x_range: self.x_range,
+            y_range: self.y_range,
+        }
+    }
+}
+
+/// One row of the workspace map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub y: f64,
+    pub x: Vec<f64>,
+    pub omega_s: Vec<f64>,
+    pub feasible: Vec<u8>,
+}
+
+/// The study: named series and a JSON summary (tables, extremes, z_M).
+#[derive(Debug, Clone)]
+pub struct Study {
+    pub series: Vec<(String, Vec<f64>)>,
+    pub summary: Value,
+}
+
+fn gra_error(error: impl std::fmt::Display) -> ApiError {
+    ApiError::from_message(&error.to_string())
+}
+
+/// GRA of sequences: `(degrees, ranks)`.
+pub fn gra_sequences(
+    reference: &[f64],
+    comparisons: &[Vec<f64>],
+    options: &GraOptions,
+) -> Result<(Vec<f64>, Vec<usize>), ApiError> {
+    let result = gra::sequences(reference, comparisons, options).map_err(gra_error)?;
+    Ok((result.degrees, result.ranks))
+}
+
+/// GRA of a decision matrix: `(degrees, ranks)`.
+pub fn gra_decision_matrix(
+    alternatives: &[Vec<f64>],
+    criteria: &[Criterion],
+    options: &GraOptions,
+) -> Result<(Vec<f64>, Vec<usize>), ApiError> {
+    let result = gra::decision_matrix(alternatives, criteria, options).map_err(gra_error)?;
+    Ok((result.degrees, result.ranks))
+}
+
+/// A validated robot with a stability context per cable model.
+pub struct Calculator {
+    robot: Robot,
+    straight: StabilityContext,
+    catenary: StabilityContext,
+}
+
+impl Calculator {
+    pub fn new(spec: RobotSpec) -> Result<Self, ApiError> {
+        let robot = Robot::new(spec)?;
+        Ok(Calculator {
+            straight: StabilityContext::new(robot.clone(), CableModel::Straight)?,
+            catenary: StabilityContext::new(robot.clone(), CableModel::Catenary)?,
+            robot,
+        })
+    }
+
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    pub fn robot_json(&self) -> Value {
+        json_of(&self.robot).unwrap_or(Value::Null)
+    }
+
+    fn context(&self, model: CableModel) -> &StabilityContext {
+        match model {
+            CableModel::Straight => &self.straight,
+            CableModel::Catenary => &self.catenary,
+        }
+    }
+
+    pub fn midline_top(&self) -> Value {
+        json!({
+            "straight": finite_or_null(self.straight.midline_top()),
+            "catenary": finite_or_null(self.catenary.midline_top()),
+        })
+    }
+
+    /// The core's report of one pose, as the CLI prints it.
+    pub fn report(&self, pose: &PoseInput, model: CableModel) -> Result<PoseReport, ApiError> {
+        Ok(self.context(model).evaluate(pose, None)?)
+    }
+
+    /// The report as JSON plus `profiles`: 3D points of each cable from P to B_i
+    /// (the catenary's actual shape; the chord for straight cables).
+    pub fn pose(&self, pose: &PoseInput, model: &str) -> Result<Value, ApiError> {
+        let model = model_of(model)?;
+        let report = self.report(pose, model)?;
+        let mut value = json_of(&report)?;
+        value["profiles"] = self.profiles(pose, &report, model)?;
+        Ok(value)
+    }
+
+    pub fn pose_both(&self, pose: &PoseInput) -> Result<Value, ApiError> {
+        Ok(json!({
+            "straight": self.pose(pose, "straight")?,
+            "catenary": self.pose(pose, "catenary")?,
+        }))
+    }
+
+    fn profiles(&self, pose: &PoseInput, report: &PoseReport, model: CableModel) -> Result<Value, ApiError> {
+        let Some(distribution) = &report.distribution else {
+            return Ok(Value::Null);
+        };
+        let spans = cable_spans(&self.robot, pose.position)?;
+        let p = pose.position;
+        let weight = self.robot.cable_weight_per_length();
+        let curves: Vec<Vec<[f64; 3]>> = (0..4)
+            .map(|i| {
+                let span = &spans[i];
+                let points = match model {
+                    CableModel::Straight => vec![[0.0, 0.0], [span.horizontal, span.vertical]],
+                    CableModel::Catenary => catenary_profile(span, weight, distribution.cables[i].horizontal_force, 33),
+                };
+                points
+                    .iter()
+                    .map(|[s, z]| [p[0] + s * span.direction[0], p[1] + s * span.direction[1], p[2] + z])
+                    .collect()
+            })
+            .collect();
+        json_of(&curves)
+    }
+
+    pub fn workspace_grid(&self, height: f64, nx: usize, ny: usize) -> Result<Value, ApiError> {
+        check_grid_size(nx, ny)?;
+        let grid = WorkspaceGrid::over_frame(&self.robot, height, nx, ny);
+        Ok(json!({
+            "height": grid.height, "nx": grid.nx, "ny": grid.ny,
+            "x_range": grid.x_range, "y_range": grid.y_range,
+        }))
+    }
+
+    pub fn workspace_row(&self, grid: &GridInput, model: &str, row: usize) -> Result<Row, ApiError> {
+        check_grid_size(grid.nx, grid.ny)?;
+        if row >= grid.ny {
+            return Err(ApiError::plain(format!(
+                "row: must be below ny = {}, got {row}",
+                grid.ny
+            )));
+        }
+        let cells = workspace_row(self.context(model_of(model)?), &grid.grid(), row)?;
+        Ok(Row {
+            y: cells.first().map_or(f64::NAN, |c| c.y),
+            x: cells.iter().map(|c| c.x).collect(),
+            omega_s: cells
+                .iter()
+                .map(|c| {
+                    if c.feasible && c.omega_s.is_finite() {
+                        c.omega_s
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            feasible: cells.iter().map(|c| u8::from(c.feasible)).collect(),
+        })
+    }
+
+    /// The paper study: series by name, and a summary without the series.
+    pub fn paper_study(&self, params: &StudyParameters) -> Result<Study, ApiError> {
+        if params.samples < 2 || params.samples > 100_000 {
+            return Err(ApiError {
+                message: format!("samples: must be between 2 and 100000, got {}", params.samples),
+                field: Some("samples".into()),
+            });
+        }
+        let study = paper_study(&self.robot, params)?;
+        let mut series: Vec<(String, Vec<f64>)> = vec![
+            ("times".into(), study.times.clone()),
+            ("x".into(), study.positions.iter().map(|p| p[0]).collect()),
+            ("y".into(), study.positions.iter().map(|p| p[1]).collect()),
+            ("z".into(), study.positions.iter().map(|p| p[2]).collect()),
+            ("speed".into(), study.speeds.clone()),
+        ];
+        for (name, omega) in ["omega_d11", "omega_d12", "omega_d21", "omega_d22"]
+            .iter()
+            .zip(&study.omega)
+        {
+            series.push((name.to_string(), omega.clone()));
+        }
+        series.push(("epsilon".into(), study.epsilon.clone()));
+        for tensions in &study.tensions {
+            for i in 0..4 {
+                series.push((
+                    format!("{}_T{}", tensions.model.name(), i + 1),
+                    tensions.series.iter().map(|t| t[i]).collect(),
+                ));
+            }
+        }
+        let mut summary = json_of(&study)?;
+        if let Value::Object(map) = &mut summary {
+            for key in ["times", "positions", "speeds", "omega", "epsilon"] {
+                map.remove(key);
+            }
+            if let Some(Value::Array(models)) = map.get_mut("tensions") {
+                for model in models {
+                    if let Value::Object(m) = model {
+                        m.remove("series");
+                    }
+                }
+            }
+        }
+        Ok(Study { series, summary })
+    }
+}
+
+fn check_grid_size(nx: usize, ny: usize) -> Result<(), ApiError> {
+    if !(2..=1000).contains(&nx) || !(2..=1000).contains(&ny) {
+        return Err(ApiError {
+            message: format!("grid: nx and ny must be between 2 and 1000, got {nx} x {ny}"),
+            field: Some("grid".into()),
+        });
+    }
+    Ok(())
+}
+
+fn finite_or_null(value: f64) -> Value {
+    if value.is_finite() {
+        json!(value)
+    } else {
+        Value::Null
+    }
+}
+
+/// Series by name as a map (for tests and exports).
+pub fn series_map(study: &Study) -> BTreeMap<&str, &[f64]> {
+    study.series.iter().map(|(k, v)| (k.as_str(), v.as_slice())).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_robot_has_every_field() {
+        let robot = default_robot();
+        assert_eq!(robot["cable_density"], json!(0.188));
+        assert_eq!(robot["pulleys"][2], json!([100.0, 90.0, 23.0]));
+    }
+
+    #[test]
+    fn bad_robot_names_the_field() {
+        let spec = RobotSpec {
+            tension_min: -1.0,
+            ..RobotSpec::default()
+        };
+        let error = validate_robot(spec).unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("robot.tension_min"));
+        assert!(error.message.contains("must be positive"), "{}", error.message);
+    }
+
+    #[test]
+    fn message_field_is_parsed() {
+        let e = ApiError::from_message("robot.gravity: must be positive, got 0");
+        assert_eq!(e.field.as_deref(), Some("robot.gravity"));
+        let e = ApiError::from_message("unknown field `foo`, expected one of ...");
+        assert_eq!(e.field, None);
+    }
+
+    #[test]
+    fn single_cable_matches_the_worked_numbers() {
+        let value = solve_cable(100.0, 13.0, 0.188 * 9.8, CableGiven::HorizontalForce(800.0), 11).unwrap();
+        let close = |key: &str, want: f64| {
+            let got = value[key].as_f64().unwrap();
+            assert!((got - want).abs() <= 1e-6 * want.abs(), "{key}: {got} vs {want}");
+        };
+        close("tension_effector", 800.080682);
+        close("tension_pulley", 824.031882);
+        close("length", 101.060757);
+        close("sag", 2.906094);
+        assert_eq!(value["profile"].as_array().unwrap().len(), 11);
+        let last = &value["profile"][10];
+        assert!((last[0].as_f64().unwrap() - 100.0).abs() < 1e-9);
+        assert!((last[1].as_f64().unwrap() - 13.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn single_cable_errors_are_messages() {
+        let error = solve_cable(100.0, 13.0, 1.8, CableGiven::Length(50.0), 11).unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("length"));
+        let error = solve_cable(-1.0, 13.0, 1.8, CableGiven::HorizontalForce(1.0), 11).unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("span"));
+    }
+
+    #[test]
+    fn series_with_nan_are_rejected() {
+        assert!(check_series(&[1.0, 2.0], "a").is_ok());
+        let error = check_series(&[1.0, f64::NAN], "omega").unwrap_err();
+        assert!(error.message.starts_with("omega: sample 2"), "{}", error.message);
+    }
+
+    #[test]
+    fn pose_reports_both_models_with_profiles() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let pose = PoseInput {
+            position: [28.5, 20.0, 10.0],
+            acceleration: [-3.947842, 0.0, -0.2],
+            ..PoseInput::default()
+        };
+        let both = calc.pose_both(&pose).unwrap();
+        let straight = &both["straight"]["distribution"]["cables"];
+        let want = [849.2521, 442.2346, 270.6154, 423.5681];
+        for (i, w) in want.iter().enumerate() {
+            let t = straight[i]["tension_effector"].as_f64().unwrap();
+            assert!((t - w).abs() < 1e-3, "cable {}: {t}", i + 1);
+        }
+        assert_eq!(both["catenary"]["profiles"].as_array().unwrap().len(), 4);
+        assert_eq!(both["catenary"]["profiles"][0].as_array().unwrap().len(), 33);
+        let end = &both["catenary"]["profiles"][1][32];
+        assert!((end[0].as_f64().unwrap() - 100.0).abs() < 1e-9);
+        assert!((end[2].as_f64().unwrap() - 23.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn pose_under_a_pulley_is_an_error_not_a_panic() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let error = calc
+            .pose(&PoseInput::at_rest([0.0, 0.0, 10.0]), "catenary")
+            .unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("pose.position"));
+        let error = calc
+            .pose(&PoseInput::at_rest([50.0, 45.0, 10.0]), "elastic")
+            .unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("model"));
+    }
+
+    #[test]
+    fn workspace_rows_have_nx_cells() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let grid: GridInput = serde_json::from_value(calc.workspace_grid(10.0, 11, 7).unwrap()).unwrap();
+        for row in 0..7 {
+            let r = calc.workspace_row(&grid, "straight", row).unwrap();
+            assert_eq!(r.x.len(), 11);
+            assert!(r.omega_s.iter().all(|v| v.is_finite()));
+        }
+        assert!(calc.workspace_row(&grid, "straight", 7).is_err());
+        assert!(calc.workspace_grid(10.0, 1, 7).is_err());
+    }
+
+    #[test]
+    fn study_series_are_finite_and_named() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let input = StudyParameters {
+            samples: 51,
+            ..StudyParameters::default()
+        };
+        let study = calc.paper_study(&input).unwrap();
+        let map = series_map(&study);
+        for name in ["times", "x", "omega_d22", "epsilon", "catenary_T4", "straight_T1"] {
+            assert_eq!(map[name].len(), 51, "{name}");
+            check_series(map[name], name).unwrap();
+        }
+        assert_eq!(study.summary["sensitivity"].as_array().unwrap().len(), 2);
+        assert!(study.summary.get("times").is_none());
+    }
+
+    #[test]
+    fn gra_options_are_checked() {
+        let reference = vec![1.0, 2.0, 3.0, 2.5];
+        let comparisons = vec![vec![1.0, 2.1, 2.9, 2.4], vec![3.0, 1.0, 2.0, 4.0]];
+        let (degrees, ranks) = gra_sequences(&reference, &comparisons, &GraOptions::default()).unwrap();
+        assert!(degrees[0] > degrees[1]);
+        assert_eq!(ranks, vec![1, 2]);
+        let bad = GraOptions {
+            zeta: 0.0,
+            ..GraOptions::default()
+        };
+        assert!(gra_sequences(&reference, &comparisons, &bad).is_err());
+        let constant = vec![vec![1.0, 1.0, 1.0, 1.0]];
+        let error = gra_sequences(&reference, &constant, &GraOptions::default()).unwrap_err();
+        assert!(!error.message.is_empty());
+    }
+}

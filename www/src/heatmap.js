@@ -1,0 +1,187 @@
+// Heat map of Omega_s over x-y with axes, a colour bar, pulley markers and a hover
+// read-out; infeasible cells are hatched grey. Rows arrive one at a time.
+
+import { fmt, rgb, viridis } from './util.js';
+
+const MARGIN = { left: 56, right: 96, top: 18, bottom: 44 };
+
+export class Heatmap {
+  constructor(canvas, tip) {
+    this.canvas = canvas;
+    this.tip = tip;
+    this.grid = null;
+    canvas.addEventListener('mousemove', (e) => this.hover(e));
+    canvas.addEventListener('mouseleave', () => { this.tip.hidden = true; });
+    new ResizeObserver(() => this.resize()).observe(canvas);
+  }
+
+  resize() {
+    const ratio = window.devicePixelRatio || 1;
+    const w = Math.max(300, this.canvas.clientWidth);
+    const h = Math.max(240, this.canvas.clientHeight);
+    if (this.canvas.width !== Math.round(w * ratio) || this.canvas.height !== Math.round(h * ratio)) {
+      this.canvas.width = Math.round(w * ratio);
+      this.canvas.height = Math.round(h * ratio);
+      this.draw();
+    }
+  }
+
+  /** Starts a new map: grid {nx, ny, x_range, y_range}, pulleys, marker [x, y]. */
+  start(grid, pulleys, marker) {
+    this.grid = grid;
+    this.pulleys = pulleys;
+    this.marker = marker;
+    this.omega = new Float64Array(grid.nx * grid.ny);
+    this.feasible = new Uint8Array(grid.nx * grid.ny);
+    this.known = new Uint8Array(grid.ny);
+    this.image = new ImageData(grid.nx, grid.ny);
+    this.range = [Infinity, -Infinity];
+    this.draw();
+  }
+
+  setRow(row, omega, feasible) {
+    const { nx } = this.grid;
+    this.omega.set(omega, row * nx);
+    this.feasible.set(feasible, row * nx);
+    this.known[row] = 1;
+    for (let i = 0; i < nx; i++) {
+      if (feasible[i]) {
+        this.range[0] = Math.min(this.range[0], omega[i]);
+        this.range[1] = Math.max(this.range[1], omega[i]);
+      }
+    }
+  }
+
+  /** Re-colours every known row (the colour range grows as rows arrive). */
+  paint() {
+    if (!this.grid) return;
+    const { nx, ny } = this.grid;
+    const data = this.image.data;
+    const [lo, hi] = this.range;
+    const span = hi > lo ? hi - lo : 1;
+    for (let j = 0; j < ny; j++) {
+      const imageRow = ny - 1 - j; // y up
+      for (let i = 0; i < nx; i++) {
+        const k = j * nx + i;
+        const o = 4 * (imageRow * nx + i);
+        let c;
+        if (!this.known[j]) c = [241, 245, 249];
+        else if (!this.feasible[k]) c = (i + j) % 2 ? [203, 213, 225] : [186, 196, 210];
+        else c = viridis((this.omega[k] - lo) / span);
+        data[o] = c[0]; data[o + 1] = c[1]; data[o + 2] = c[2]; data[o + 3] = 255;
+      }
+    }
+    this.draw();
+  }
+
+  plotBox() {
+    const ratio = window.devicePixelRatio || 1;
+    const W = this.canvas.width, H = this.canvas.height;
+    const g = this.grid;
+    const aw = W - (MARGIN.left + MARGIN.right) * ratio;
+    const ah = H - (MARGIN.top + MARGIN.bottom) * ratio;
+    const sx = g.x_range[1] - g.x_range[0], sy = g.y_range[1] - g.y_range[0];
+    const scale = Math.min(aw / sx, ah / sy);
+    return { ratio, x: MARGIN.left * ratio, y: MARGIN.top * ratio, w: sx * scale, h: sy * scale };
+  }
+
+  draw() {
+    const ctx = this.canvas.getContext('2d');
+    const W = this.canvas.width, H = this.canvas.height;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.fillStyle = '#ffffff';
+    ctx.fillRect(0, 0, W, H);
+    if (!this.grid) return;
+    const g = this.grid;
+    const box = this.plotBox();
+    const r = box.ratio;
+    const bitmap = document.createElement('canvas');
+    bitmap.width = g.nx; bitmap.height = g.ny;
+    bitmap.getContext('2d').putImageData(this.image, 0, 0);
+    ctx.imageSmoothingEnabled = false;
+    // Cells are centred on grid points: extend by half a cell.
+    const cw = box.w / (g.nx - 1), ch = box.h / (g.ny - 1);
+    ctx.drawImage(bitmap, box.x - cw / 2, box.y - ch / 2, box.w + cw, box.h + ch);
+    const X = (x) => box.x + ((x - g.x_range[0]) / (g.x_range[1] - g.x_range[0])) * box.w;
+    const Y = (y) => box.y + box.h - ((y - g.y_range[0]) / (g.y_range[1] - g.y_range[0])) * box.h;
+    // Axes.
+    ctx.strokeStyle = '#334155'; ctx.lineWidth = r;
+    ctx.strokeRect(box.x - cw / 2, box.y - ch / 2, box.w + cw, box.h + ch);
+    ctx.fillStyle = '#334155';
+    ctx.font = `${11 * r}px system-ui, sans-serif`;
+    ctx.textAlign = 'center';
+    for (const x of ticks(g.x_range)) {
+      ctx.fillText(fmt(x, 3), X(x), box.y + box.h + ch / 2 + 16 * r);
+    }
+    ctx.fillText('x (m)', box.x + box.w / 2, box.y + box.h + ch / 2 + 34 * r);
+    ctx.textAlign = 'right';
+    for (const y of ticks(g.y_range)) ctx.fillText(fmt(y, 3), box.x - cw / 2 - 6 * r, Y(y) + 4 * r);
+    ctx.save();
+    ctx.translate(14 * r, box.y + box.h / 2);
+    ctx.rotate(-Math.PI / 2);
+    ctx.textAlign = 'center';
+    ctx.fillText('y (m)', 0, 0);
+    ctx.restore();
+    // Pulleys and the pose marker.
+    ctx.textAlign = 'left';
+    (this.pulleys || []).forEach((b, i) => {
+      ctx.fillStyle = '#0f172a';
+      ctx.beginPath(); ctx.arc(X(b[0]), Y(b[1]), 5 * r, 0, 2 * Math.PI); ctx.fill();
+      ctx.font = `600 ${11 * r}px system-ui, sans-serif`;
+      ctx.fillText(`B${i + 1}`, X(b[0]) + 6 * r, Y(b[1]) - 6 * r);
+    });
+    if (this.marker) {
+      const [mx, my] = this.marker;
+      ctx.strokeStyle = '#f59e0b'; ctx.lineWidth = 2.5 * r;
+      ctx.strokeRect(X(mx) - 6 * r, Y(my) - 6 * r, 12 * r, 12 * r);
+    }
+    // Colour bar.
+    const bx = box.x + box.w + cw / 2 + 24 * r, by = box.y, bh = box.h, bw = 16 * r;
+    for (let k = 0; k < bh; k++) {
+      ctx.fillStyle = rgb(viridis(1 - k / bh));
+      ctx.fillRect(bx, by + k, bw, 1.5);
+    }
+    ctx.strokeStyle = '#334155'; ctx.lineWidth = r; ctx.strokeRect(bx, by, bw, bh);
+    const [lo, hi] = this.range;
+    ctx.fillStyle = '#334155';
+    ctx.font = `${11 * r}px system-ui, sans-serif`;
+    if (hi >= lo) {
+      ctx.fillText(fmt(hi, 3), bx + bw + 4 * r, by + 8 * r);
+      ctx.fillText(fmt((lo + hi) / 2, 3), bx + bw + 4 * r, by + bh / 2 + 4 * r);
+      ctx.fillText(fmt(lo, 3), bx + bw + 4 * r, by + bh);
+    }
+    ctx.fillText('Ωs', bx, by - 4 * r + 0);
+    ctx.fillStyle = '#cbd5e1';
+    ctx.fillRect(bx, by + bh + 12 * r, bw, 12 * r);
+    ctx.fillStyle = '#334155';
+    ctx.fillText('infeasible', bx - 10 * r, by + bh + 38 * r);
+  }
+
+  hover(e) {
+    if (!this.grid) return;
+    const g = this.grid;
+    const box = this.plotBox();
+    const rect = this.canvas.getBoundingClientRect();
+    const px = (e.clientX - rect.left) * box.ratio, py = (e.clientY - rect.top) * box.ratio;
+    const i = Math.round(((px - box.x) / box.w) * (g.nx - 1));
+    const j = Math.round(((box.y + box.h - py) / box.h) * (g.ny - 1));
+    if (i < 0 || j < 0 || i >= g.nx || j >= g.ny || !this.known[j]) { this.tip.hidden = true; return; }
+    const k = j * g.nx + i;
+    const x = g.x_range[0] + (i * (g.x_range[1] - g.x_range[0])) / (g.nx - 1);
+    const y = g.y_range[0] + (j * (g.y_range[1] - g.y_range[0])) / (g.ny - 1);
+    this.tip.hidden = false;
+    this.tip.style.left = `${e.clientX - rect.left + 14}px`;
+    this.tip.style.top = `${e.clientY - rect.top + 10}px`;
+    this.tip.textContent = this.feasible[k] ? `x ${fmt(x, 4)}  y ${fmt(y, 4)}  Ωs ${fmt(this.omega[k], 5)}` : `x ${fmt(x, 4)}  y ${fmt(y, 4)}  infeasible`;
+  }
+}
+
+function ticks([a, b]) {
+  const raw = (b - a) / 8;
+  const p = 10 ** Math.floor(Math.log10(raw));
+  const m = raw / p;
+  const step = (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
+  const out = [];
+  for (let v = Math.ceil(a / step) * step; v <= b + 1e-9; v += step) out.push(v);
+  return out;
+}

@@ -1,0 +1,185 @@
+// A small orbitable 3D view on a 2D canvas: perspective projection of the frame,
+// the pulleys, the end-effector and the cable shapes coloured by local tension.
+// Drag to orbit, wheel (or pinch) to zoom, double-click to reset.
+
+import { CABLE_COLOURS, fmt, rgb, tensionColour } from './util.js';
+
+export class View3D {
+  constructor(canvas, legend) {
+    this.canvas = canvas;
+    this.legend = legend;
+    this.scene = null;
+    this.reset();
+    this.attach();
+    new ResizeObserver(() => this.resize()).observe(canvas);
+  }
+
+  reset() {
+    this.yaw = -0.65;
+    this.pitch = 0.42;
+    this.zoom = 1;
+    this.draw();
+  }
+
+  attach() {
+    let last = null;
+    const c = this.canvas;
+    c.addEventListener('pointerdown', (e) => {
+      last = [e.clientX, e.clientY];
+      c.setPointerCapture(e.pointerId);
+    });
+    c.addEventListener('pointermove', (e) => {
+      if (!last) return;
+      this.yaw -= (e.clientX - last[0]) * 0.008;
+      this.pitch = Math.min(1.5, Math.max(-0.2, this.pitch + (e.clientY - last[1]) * 0.006));
+      last = [e.clientX, e.clientY];
+      this.draw();
+    });
+    const end = () => { last = null; };
+    c.addEventListener('pointerup', end);
+    c.addEventListener('pointercancel', end);
+    c.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      this.zoom = Math.min(4, Math.max(0.4, this.zoom * Math.exp(-e.deltaY * 0.001)));
+      this.draw();
+    }, { passive: false });
+    c.addEventListener('dblclick', () => this.reset());
+  }
+
+  resize() {
+    const ratio = window.devicePixelRatio || 1;
+    const w = Math.max(200, this.canvas.clientWidth);
+    const h = Math.max(200, this.canvas.clientHeight);
+    if (this.canvas.width !== Math.round(w * ratio)) {
+      this.canvas.width = Math.round(w * ratio);
+      this.canvas.height = Math.round(h * ratio);
+    }
+    this.draw();
+  }
+
+  /** scene: {pulleys: [[x,y,z]x4], position: [x,y,z], cables: [{points: [[x,y,z]...], H, T_P, T_B}] | null, tensionRange: [lo, hi]} */
+  setScene(scene) {
+    this.scene = scene;
+    this.draw();
+  }
+
+  draw() {
+    const s = this.scene;
+    const ctx = this.canvas.getContext('2d');
+    const W = this.canvas.width;
+    const H = this.canvas.height;
+    const ratio = window.devicePixelRatio || 1;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    const bg = ctx.createLinearGradient(0, 0, 0, H);
+    bg.addColorStop(0, '#f8fafc');
+    bg.addColorStop(1, '#e2e8f0');
+    ctx.fillStyle = bg;
+    ctx.fillRect(0, 0, W, H);
+    if (!s) return;
+    const xs = s.pulleys.map((p) => p[0]);
+    const ys = s.pulleys.map((p) => p[1]);
+    const zs = s.pulleys.map((p) => p[2]);
+    const centre = [(Math.min(...xs) + Math.max(...xs)) / 2, (Math.min(...ys) + Math.max(...ys)) / 2, Math.max(...zs) / 2];
+    const size = Math.max(Math.max(...xs) - Math.min(...xs), Math.max(...ys) - Math.min(...ys), Math.max(...zs), 1);
+    const cy = Math.cos(this.yaw), sy = Math.sin(this.yaw);
+    const cp = Math.cos(this.pitch), sp = Math.sin(this.pitch);
+    const distance = 2.2 * size;
+    const focal = (Math.min(W, H * 1.6) * 1.05 * this.zoom * distance) / size;
+    const project = ([x, y, z]) => {
+      const dx = x - centre[0], dy = y - centre[1], dz = z - centre[2];
+      const rx = cy * dx - sy * dy;
+      const ry = sy * dx + cy * dy;
+      const depth = distance + cp * ry + sp * dz;
+      const up = cp * dz - sp * ry;
+      const f = focal / Math.max(depth, 0.05 * distance);
+      return [W / 2 + rx * f, H * 0.55 - up * f, depth];
+    };
+    const line = (a, b, style, width = 1, dash = []) => {
+      const p = project(a), q = project(b);
+      ctx.strokeStyle = style;
+      ctx.lineWidth = width * ratio;
+      ctx.setLineDash(dash.map((d) => d * ratio));
+      ctx.beginPath();
+      ctx.moveTo(p[0], p[1]);
+      ctx.lineTo(q[0], q[1]);
+      ctx.stroke();
+    };
+    // Ground grid.
+    const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+    const step = niceStep((x1 - x0) / 10);
+    for (let x = Math.ceil(x0 / step) * step; x <= x1 + 1e-9; x += step) line([x, y0, 0], [x, y1, 0], '#cbd5e1');
+    for (let y = Math.ceil(y0 / step) * step; y <= y1 + 1e-9; y += step) line([x0, y, 0], [x1, y, 0], '#cbd5e1');
+    // Frame: posts and the top outline.
+    s.pulleys.forEach((b, i) => {
+      line([b[0], b[1], 0], b, '#475569', 3);
+      line(b, s.pulleys[(i + 1) % 4], '#94a3b8', 1, [6, 5]);
+    });
+    // Midline.
+    const mid = [xs.reduce((a, b) => a + b) / 4, ys.reduce((a, b) => a + b) / 4];
+    line([mid[0], mid[1], 0], [mid[0], mid[1], Math.max(...zs)], '#a3a3a3', 1, [2, 4]);
+    // End-effector shadow and drop line.
+    const P = s.position;
+    line([P[0], P[1], 0], P, '#64748b', 1, [3, 3]);
+    const shadow = project([P[0], P[1], 0]);
+    ctx.setLineDash([]);
+    ctx.fillStyle = 'rgba(15,23,42,0.25)';
+    ctx.beginPath();
+    ctx.ellipse(shadow[0], shadow[1], 7 * ratio, 3 * ratio, 0, 0, 2 * Math.PI);
+    ctx.fill();
+    // Cables, segment by segment, coloured by the local tension H sqrt(1 + slope^2).
+    const [lo, hi] = s.tensionRange || [0, 1];
+    const span = Math.max(hi - lo, 1e-9);
+    (s.cables || []).forEach((cable, i) => {
+      const pts = cable.points;
+      for (let k = 0; k + 1 < pts.length; k++) {
+        const a = pts[k], b = pts[k + 1];
+        const horizontal = Math.hypot(b[0] - a[0], b[1] - a[1]);
+        const slope = (b[2] - a[2]) / Math.max(horizontal, 1e-12);
+        const t = cable.H * Math.sqrt(1 + slope * slope);
+        line(a, b, rgb(tensionColour((t - lo) / span)), 3.2);
+      }
+      const label = project(pts[Math.floor(pts.length * 0.55)]);
+      ctx.font = `${11 * ratio}px system-ui, sans-serif`;
+      ctx.fillStyle = CABLE_COLOURS[i];
+      ctx.fillText(`${i + 1}`, label[0] + 5 * ratio, label[1] - 5 * ratio);
+    });
+    if (!s.cables) {
+      s.pulleys.forEach((b) => line(P, b, '#9ca3af', 1.5, [4, 4]));
+    }
+    // Pulleys and labels.
+    s.pulleys.forEach((b, i) => {
+      const p = project(b);
+      ctx.setLineDash([]);
+      ctx.fillStyle = '#0f172a';
+      ctx.beginPath();
+      ctx.arc(p[0], p[1], 5 * ratio, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.fillStyle = '#0f172a';
+      ctx.font = `600 ${12 * ratio}px system-ui, sans-serif`;
+      ctx.fillText(`B${i + 1}`, p[0] + 7 * ratio, p[1] - 7 * ratio);
+    });
+    // End-effector.
+    const e = project(P);
+    ctx.fillStyle = s.cables ? '#f59e0b' : '#ef4444';
+    ctx.strokeStyle = '#78350f';
+    ctx.lineWidth = 1.5 * ratio;
+    ctx.fillRect(e[0] - 6 * ratio, e[1] - 6 * ratio, 12 * ratio, 12 * ratio);
+    ctx.strokeRect(e[0] - 6 * ratio, e[1] - 6 * ratio, 12 * ratio, 12 * ratio);
+    ctx.fillStyle = '#334155';
+    ctx.font = `${11 * ratio}px system-ui, sans-serif`;
+    ctx.fillText(`P (${fmt(P[0], 4)}, ${fmt(P[1], 4)}, ${fmt(P[2], 4)}) m`, e[0] + 10 * ratio, e[1] + 16 * ratio);
+    ctx.fillStyle = '#64748b';
+    ctx.fillText('drag to orbit · wheel to zoom · double-click to reset', 10 * ratio, H - 10 * ratio);
+    if (this.legend) {
+      this.legend.innerHTML = s.cables
+        ? `<span>${fmt(lo, 4)} N</span><i class="ramp"></i><span>${fmt(hi, 4)} N</span><span class="sub">local tension along the cables</span>`
+        : `<span class="warn">infeasible pose: no tension distribution</span>`;
+    }
+  }
+}
+
+function niceStep(raw) {
+  const p = 10 ** Math.floor(Math.log10(raw));
+  const m = raw / p;
+  return (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
+}
