@@ -210,10 +210,41 @@ impl<D: DualNum<Primitive = f64> + Copy> CatenaryEnds<D> {
 }
 
 /// Catenary sag `d(H)` of SPEC section 2, generic so that its derivative in H is exact.
+///
+/// The formula `d = (H/w)[cosh alpha - sqrt(1 + k^2) - k(alpha - asinh k)]` (k = c/l)
+/// loses every digit to cancellation for light or taut cables (H/w huge, bracket tiny).
+/// With `delta = alpha - asinh k` the bracket is rewritten exactly as
+/// `sqrt(1 + k^2) 2 sinh^2(delta/2) + k (sinh delta - delta)`, and delta itself as
+/// `beta + asinh(x) - asinh(k)`, `x = k beta / sinh beta`, through
+/// `asinh x - asinh k = asinh((x^2 - k^2) / (x sqrt(1+k^2) + k sqrt(1+x^2)))`, with
+/// `beta / sinh beta - 1` and `sinh delta - delta` from their series when small.
 pub(crate) fn catenary_sag<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan, weight: f64, h: D) -> D {
     let k = span.chord_slope();
-    let ends = CatenaryEnds::new(span, weight, h);
-    h * (1.0 / weight) * (ends.alpha.cosh() - (1.0 + k * k).sqrt() - (ends.alpha - k.asinh()) * k)
+    let beta = h.recip() * (0.5 * weight * span.horizontal);
+    let secant = (1.0 + k * k).sqrt();
+    // m = beta / sinh(beta) - 1
+    let m = if beta.re().abs() < 1e-2 {
+        let b2 = beta * beta;
+        b2 * (-1.0 / 6.0) + b2 * b2 * (7.0 / 360.0) - b2 * b2 * b2 * (31.0 / 15120.0)
+    } else {
+        beta / beta.sinh() - 1.0
+    };
+    let x = (m + 1.0) * k;
+    let asinh_difference = if k == 0.0 {
+        D::from(0.0)
+    } else {
+        (m * (m + 2.0) * (k * k) / (x * secant + (x * x + 1.0).sqrt() * k)).asinh()
+    };
+    let delta = beta + asinh_difference;
+    // sinh(delta) - delta
+    let sinh_excess = if delta.re().abs() < 1e-2 {
+        let d2 = delta * delta;
+        delta * d2 * (1.0 / 6.0) + delta * d2 * d2 * (1.0 / 120.0) + delta * d2 * d2 * d2 * (1.0 / 5040.0)
+    } else {
+        delta.sinh() - delta
+    };
+    let half = (delta * 0.5).sinh();
+    h * (1.0 / weight) * (half * half * (2.0 * secant) + sinh_excess * k)
 }
 
 /// Points of the catenary profile from P (`s = 0`) to B (`s = l`), as

@@ -51,8 +51,8 @@ pub fn solve_cable(span: f64, rise: f64, weight: f64, given: CableGiven) -> Resu
 /// The positive root of `sinh(beta)/beta = ratio` for `ratio > 1`.
 fn solve_sinhc(ratio: f64) -> f64 {
     let f = |b: f64| b.sinh() / b - ratio;
-    // sinh(b)/b >= 1 + b^2/6 bounds the root above by sqrt(6(ratio-1)); and
-    // sinh(b)/b >= e^b/(2b)/... is loose, so bracket by doubling.
+    // sinh(b)/b >= 1 + b^2/6, so the root lies below sqrt(6(ratio-1)): a good start
+    // for small sags; for deep ones the bracket is widened by doubling.
     let mut lo = 0.0_f64;
     let mut hi = (6.0 * (ratio - 1.0)).sqrt().max(1e-8);
     while f(hi) < 0.0 {

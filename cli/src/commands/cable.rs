@@ -8,19 +8,19 @@ use crate::config::to_json;
 #[command(group(clap::ArgGroup::new("given").required(true).args(["horizontal_force", "length"])))]
 pub struct Args {
     /// Horizontal span l, m.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     span: f64,
     /// Rise c of the upper end over the lower end, m.
     #[arg(long, allow_negative_numbers = true)]
     rise: f64,
     /// Weight per metre w, N/m.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     weight: f64,
     /// Horizontal force H, N.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     horizontal_force: Option<f64>,
     /// Cable length L, m (H is solved for).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     length: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]

@@ -20,7 +20,7 @@ pub struct Args {
     #[arg(long, default_value_t = -0.2, allow_negative_numbers = true)]
     accel: f64,
     /// Duration, s.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     duration: f64,
     /// Samples including both ends.
     #[arg(long, default_value_t = 1001)]

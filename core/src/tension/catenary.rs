@@ -334,7 +334,7 @@ pub(crate) fn solve(problem: &Problem, warm_start: Option<&[f64; 4]>) -> Result<
         straight
             .horizontal_forces(problem, straight.lambda())
             .map(|x| if x.is_finite() { x } else { 0.0 });
-    let straight_start = Vector4::from_fn(|i, _| straight_start[i].clamp(ranges[i].lower, ranges[i].upper));
+    let straight_start = Vector4::from_fn(|i, _| straight_start[i].max(ranges[i].lower).min(ranges[i].upper));
     let warm = warm_start
         .map(|w| Vector4::from_column_slice(w))
         .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0));

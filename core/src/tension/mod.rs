@@ -179,7 +179,7 @@ fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
     let mut null = Vector4::new(minor(0), -minor(1), minor(2), -minor(3));
     let scale = matrix.norm().powi(3);
     let norm = null.norm();
-    if !(norm > 1e-12 * scale) {
+    if norm.is_nan() || norm <= 1e-12 * scale {
         return None;
     }
     null /= norm;

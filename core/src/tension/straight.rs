@@ -88,9 +88,15 @@ impl StraightOptimum {
         self.interval[0] <= self.interval[1]
     }
 
-    /// The optimum lambda, clamped into the feasible interval.
+    /// The optimum lambda, clamped into the feasible interval (the middle of the
+    /// empty interval when infeasible, a starting guess for the catenary solver).
     pub fn lambda(&self) -> f64 {
-        self.unconstrained_lambda.clamp(self.interval[0], self.interval[1])
+        let [lower, upper] = self.interval;
+        if lower > upper {
+            0.5 * (lower + upper)
+        } else {
+            self.unconstrained_lambda.max(lower).min(upper)
+        }
     }
 
     pub fn horizontal_forces(&self, problem: &Problem, lambda: f64) -> Vector4<f64> {
