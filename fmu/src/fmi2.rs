@@ -1,0 +1,817 @@
+//! FMI 2.0 for Model Exchange and Co-Simulation: every function of
+//! `fmi2Functions.h`, exported without prefix.
+//!
+//! Each function checks its allowed states (the masks below, after the standard's
+//! state machine), then hands over to [`Instance`]. Declarations follow the types of
+//! `fmi2TypesPlatform.h`: `fmi2Boolean` is `int`, `fmi2Real` is `double`,
+//! `fmi2ValueReference` is `unsigned int`.
+#![allow(non_snake_case)]
+#![allow(clippy::missing_safety_doc)] // the safety contract is the FMI standard's
+#![allow(clippy::too_many_arguments)] // the signatures are the standard's
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CString};
+
+use crate::description::{token, FmiVersion};
+use crate::instance::{
+    call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, Snapshot, State, Status,
+};
+use crate::variables::Kind;
+
+type Component = *mut c_void;
+type Fmi2Status = c_int;
+type Fmi2Boolean = c_int;
+type ValueReference = c_uint;
+
+/// `fmi2CallbackLogger` (variadic: the message is a printf format).
+pub type CallbackLogger = Option<
+    unsafe extern "C" fn(
+        env: *mut c_void,
+        instance: *const c_char,
+        status: c_int,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    ),
+>;
+
+/// `fmi2CallbackFunctions`.
+#[repr(C)]
+pub struct CallbackFunctions {
+    /// Log callback.
+    pub logger: CallbackLogger,
+    /// Memory allocation (unused: the unit uses Rust's allocator).
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    /// Memory release (unused).
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    /// Asynchronous step callback (unused: steps are synchronous).
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    /// The importer's environment pointer, passed back to the logger.
+    pub component_environment: *mut c_void,
+}
+
+/// `fmi2EventInfo`.
+#[repr(C)]
+pub struct EventInfo {
+    /// Another event iteration is needed.
+    pub new_discrete_states_needed: Fmi2Boolean,
+    /// The model asks to stop.
+    pub terminate_simulation: Fmi2Boolean,
+    /// Nominal values of the states changed.
+    pub nominals_of_continuous_states_changed: Fmi2Boolean,
+    /// Values of the states changed.
+    pub values_of_continuous_states_changed: Fmi2Boolean,
+    /// `next_event_time` is defined.
+    pub next_event_time_defined: Fmi2Boolean,
+    /// Next time event.
+    pub next_event_time: f64,
+}
+
+// Allowed states (FMI 2.0 state machine; StepMode = stepComplete).
+const I: u32 = State::Instantiated as u32;
+const IM: u32 = State::InitializationMode as u32;
+const EM: u32 = State::EventMode as u32;
+const CT: u32 = State::ContinuousTimeMode as u32;
+const SC: u32 = State::StepMode as u32;
+const SF: u32 = State::StepFailed as u32;
+const T: u32 = State::Terminated as u32;
+const E: u32 = State::Error as u32;
+const F: u32 = State::Fatal as u32;
+const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SC | SF | T | E;
+const MASK_GET: u32 = IM | EM | CT | SC | SF | T | E;
+const MASK_SET_REAL: u32 = I | IM | EM | CT | SC;
+const MASK_SET_OTHER: u32 = I | IM | EM | SC;
+const MASK_TERMINATE: u32 = EM | CT | SC | SF;
+const MASK_STATUS: u32 = SC | SF | T;
+
+fn status(s: Status) -> Fmi2Status {
+    s as Fmi2Status
+}
+
+fn log_sink(callbacks: &CallbackFunctions, name: &str) -> Option<LogSink> {
+    let logger = callbacks.logger?;
+    let env = callbacks.component_environment;
+    let name = CString::new(name.replace('\0', " ")).unwrap_or_default();
+    Some(Box::new(move |s: Status, category: &str, message: &str| {
+        let category = CString::new(category).unwrap_or_default();
+        let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // The message goes as an argument of "%s": a '%' in it must not be read as a
+        // format directive.
+        // SAFETY: the importer's logger, called with valid strings.
+        unsafe {
+            logger(
+                env,
+                name.as_ptr(),
+                s as c_int,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            )
+        };
+    }))
+}
+
+/// `fmi2GetTypesPlatform`.
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `fmi2GetVersion`.
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2Instantiate`: checks the GUID against this binary's description and the
+/// instance name; returns null (after logging) when either is wrong.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instance_name: *const c_char,
+    fmu_type: c_int,
+    fmu_guid: *const c_char,
+    _fmu_resource_location: *const c_char,
+    functions: *const CallbackFunctions,
+    _visible: Fmi2Boolean,
+    logging_on: Fmi2Boolean,
+) -> Component {
+    guarded(std::ptr::null_mut(), || {
+        // SAFETY: the importer passes valid pointers or null.
+        let Some(callbacks) = (unsafe { functions.as_ref() }) else {
+            return std::ptr::null_mut();
+        };
+        let name = unsafe { string(instance_name) }.unwrap_or_default();
+        let logger = Logger::new(log_sink(callbacks, &name), logging_on != 0);
+        let refuse = |message: String| {
+            logger.log(Status::Error, "logStatusError", &message);
+            std::ptr::null_mut()
+        };
+        if name.is_empty() {
+            return refuse("fmi2Instantiate: the instance name must not be empty".into());
+        }
+        let expected = token(FmiVersion::Fmi2);
+        let guid = unsafe { string(fmu_guid) }.unwrap_or_default();
+        if guid != expected {
+            return refuse(format!(
+                "fmi2Instantiate: GUID {guid:?} does not match this binary's {expected:?} (modelDescription.xml and binary differ)"
+            ));
+        }
+        let interface = match fmu_type {
+            0 => Interface::ModelExchange,
+            1 => Interface::CoSimulation,
+            other => return refuse(format!("fmi2Instantiate: unknown fmuType {other}")),
+        };
+        Box::into_raw(Box::new(Instance::new(name, interface, logger))) as Component
+    })
+}
+
+/// `fmi2FreeInstance`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
+    if !c.is_null() {
+        // SAFETY: c came from fmi2Instantiate and is freed once.
+        guarded((), || drop(unsafe { Box::from_raw(c as *mut Instance) }));
+    }
+}
+
+/// `fmi2SetDebugLogging`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: Component,
+    logging_on: Fmi2Boolean,
+    n: usize,
+    categories: *const *const c_char,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2SetDebugLogging", ANY_BUT_FATAL, |inst| {
+            let Some(pointers) = slice(categories, n) else {
+                inst.error("fmi2SetDebugLogging: categories is null");
+                return Status::Error;
+            };
+            let names: Vec<String> = pointers.iter().map(|&p| string(p).unwrap_or_default()).collect();
+            match inst.logger.set_debug_logging(logging_on != 0, &names) {
+                Ok(()) => Status::Ok,
+                Err(e) => {
+                    inst.error(&format!("fmi2SetDebugLogging: {e}"));
+                    Status::Error
+                }
+            }
+        })
+    })
+}
+
+/// `fmi2SetupExperiment`: the start time.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: Component,
+    _tolerance_defined: Fmi2Boolean,
+    _tolerance: f64,
+    start_time: f64,
+    _stop_time_defined: Fmi2Boolean,
+    _stop_time: f64,
+) -> Fmi2Status {
+    status(unsafe { call(c, "fmi2SetupExperiment", I, |inst| inst.set_time(start_time)) })
+}
+
+/// `fmi2EnterInitializationMode`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2EnterInitializationMode", I, |inst| {
+            inst.state = State::InitializationMode;
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2ExitInitializationMode`: builds the robot and computes the first outputs.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2ExitInitializationMode", IM, |inst| {
+            inst.exit_initialization("fmi2ExitInitializationMode")
+        })
+    })
+}
+
+/// `fmi2Terminate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2Terminate", MASK_TERMINATE, |inst| {
+            inst.state = State::Terminated;
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2Reset`: start values, state Instantiated (also the way out of the error state).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: Component) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2Reset", ANY_BUT_FATAL, |inst| {
+            inst.reset();
+            Status::Ok
+        })
+    })
+}
+
+unsafe fn get(
+    c: Component,
+    function: &str,
+    kind: Kind,
+    vr: *const ValueReference,
+    nvr: usize,
+    write: impl FnMut(usize, f64),
+) -> Fmi2Status {
+    let mut write = write;
+    status(unsafe {
+        call(c, function, MASK_GET, |inst| {
+            let Some(vrs) = slice(vr, nvr) else {
+                inst.error(&format!("{function}: vr is null"));
+                return Status::Error;
+            };
+            inst.get(function, kind, vrs, &mut write)
+        })
+    })
+}
+
+unsafe fn set(
+    c: Component,
+    function: &str,
+    mask: u32,
+    kind: Kind,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: Option<Vec<f64>>,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, function, mask, |inst| {
+            let (Some(vrs), Some(values)) = (slice(vr, nvr), values) else {
+                inst.error(&format!("{function}: vr or value is null"));
+                return Status::Error;
+            };
+            inst.set(function, kind, vrs, &values)
+        })
+    })
+}
+
+/// `fmi2GetReal`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *mut f64,
+) -> Fmi2Status {
+    let Some(out) = (unsafe { slice_mut(value, nvr) }) else {
+        return status(Status::Error);
+    };
+    unsafe { get(c, "fmi2GetReal", Kind::Real, vr, nvr, |i, v| out[i] = v) }
+}
+
+/// `fmi2GetInteger`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *mut c_int,
+) -> Fmi2Status {
+    let Some(out) = (unsafe { slice_mut(value, nvr) }) else {
+        return status(Status::Error);
+    };
+    unsafe { get(c, "fmi2GetInteger", Kind::Integer, vr, nvr, |i, v| out[i] = v as c_int) }
+}
+
+/// `fmi2GetBoolean`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    let Some(out) = (unsafe { slice_mut(value, nvr) }) else {
+        return status(Status::Error);
+    };
+    unsafe {
+        get(c, "fmi2GetBoolean", Kind::Boolean, vr, nvr, |i, v| {
+            out[i] = (v != 0.0) as Fmi2Boolean
+        })
+    }
+}
+
+/// `fmi2GetString`: the unit has no String variables.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: Component,
+    _vr: *const ValueReference,
+    nvr: usize,
+    _value: *mut *const c_char,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetString", MASK_GET, |inst| {
+            no_strings(inst, "fmi2GetString", nvr)
+        })
+    })
+}
+
+fn no_strings(inst: &Instance, function: &str, nvr: usize) -> Status {
+    if nvr == 0 {
+        Status::Ok
+    } else {
+        inst.error(&format!("{function}: the unit has no String variables"));
+        Status::Error
+    }
+}
+
+/// `fmi2SetReal`: NaN and infinities are refused with Error, naming the variable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *const f64,
+) -> Fmi2Status {
+    let values = unsafe { slice(value, nvr) }.map(|v| v.to_vec());
+    unsafe { set(c, "fmi2SetReal", MASK_SET_REAL, Kind::Real, vr, nvr, values) }
+}
+
+/// `fmi2SetInteger`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *const c_int,
+) -> Fmi2Status {
+    let values = unsafe { slice(value, nvr) }.map(|v| v.iter().map(|&x| x as f64).collect());
+    unsafe { set(c, "fmi2SetInteger", MASK_SET_OTHER, Kind::Integer, vr, nvr, values) }
+}
+
+/// `fmi2SetBoolean`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: Component,
+    vr: *const ValueReference,
+    nvr: usize,
+    value: *const Fmi2Boolean,
+) -> Fmi2Status {
+    let values = unsafe { slice(value, nvr) }.map(|v| v.iter().map(|&x| (x != 0) as u8 as f64).collect());
+    unsafe { set(c, "fmi2SetBoolean", MASK_SET_OTHER, Kind::Boolean, vr, nvr, values) }
+}
+
+/// `fmi2SetString`: the unit has no String variables.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: Component,
+    _vr: *const ValueReference,
+    nvr: usize,
+    _value: *const *const c_char,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2SetString", MASK_SET_OTHER, |inst| {
+            no_strings(inst, "fmi2SetString", nvr)
+        })
+    })
+}
+
+/// `fmi2GetFMUstate`: a copy of the state (reusing `*state` when it is one already).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetFMUstate", ANY_BUT_FATAL, |inst| {
+            let Some(slot) = state.as_mut() else {
+                inst.error("fmi2GetFMUstate: FMUstate is null");
+                return Status::Error;
+            };
+            let snapshot = inst.snapshot();
+            if slot.is_null() {
+                *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
+            } else {
+                *(*slot as *mut Snapshot) = snapshot;
+            }
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2SetFMUstate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2SetFMUstate", ANY_BUT_FATAL, |inst| {
+            match (state as *const Snapshot).as_ref() {
+                Some(snapshot) => {
+                    inst.restore(snapshot);
+                    Status::Ok
+                }
+                None => {
+                    inst.error("fmi2SetFMUstate: FMUstate is null");
+                    Status::Error
+                }
+            }
+        })
+    })
+}
+
+/// `fmi2FreeFMUstate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2FreeFMUstate", ANY_BUT_FATAL, |_| {
+            if let Some(slot) = state.as_mut() {
+                if !slot.is_null() {
+                    drop(Box::from_raw(*slot as *mut Snapshot));
+                    *slot = std::ptr::null_mut();
+                }
+            }
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2SerializedFMUstateSize`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Component, _state: *mut c_void, size: *mut usize) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2SerializedFMUstateSize", ANY_BUT_FATAL, |inst| {
+            match size.as_mut() {
+                Some(size) => {
+                    *size = Snapshot::serialized_size();
+                    Status::Ok
+                }
+                None => {
+                    inst.error("fmi2SerializedFMUstateSize: size is null");
+                    Status::Error
+                }
+            }
+        })
+    })
+}
+
+/// `fmi2SerializeFMUstate`: the versioned byte form of [`Snapshot`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: Component,
+    state: *mut c_void,
+    bytes: *mut c_char,
+    size: usize,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2SerializeFMUstate", ANY_BUT_FATAL, |inst| {
+            let (Some(snapshot), Some(out)) = ((state as *const Snapshot).as_ref(), slice_mut(bytes as *mut u8, size))
+            else {
+                inst.error("fmi2SerializeFMUstate: FMUstate or serializedState is null");
+                return Status::Error;
+            };
+            let data = snapshot.serialize();
+            if data.len() != size {
+                inst.error(&format!(
+                    "fmi2SerializeFMUstate: size is {size}, must be {}",
+                    data.len()
+                ));
+                return Status::Error;
+            }
+            out.copy_from_slice(&data);
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: Component,
+    bytes: *const c_char,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2DeSerializeFMUstate", ANY_BUT_FATAL, |inst| {
+            let (Some(data), Some(slot)) = (slice(bytes as *const u8, size), state.as_mut()) else {
+                inst.error("fmi2DeSerializeFMUstate: serializedState or FMUstate is null");
+                return Status::Error;
+            };
+            match Snapshot::deserialize(data) {
+                Ok(snapshot) => {
+                    *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
+                    Status::Ok
+                }
+                Err(e) => {
+                    inst.error(&format!("fmi2DeSerializeFMUstate: {e}"));
+                    Status::Error
+                }
+            }
+        })
+    })
+}
+
+fn unsupported(inst: &Instance, function: &str, why: &str) -> Status {
+    inst.error(&format!("{function}: not supported ({why})"));
+    Status::Error
+}
+
+/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative` is false).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: Component,
+    _unknowns: *const ValueReference,
+    _n_unknowns: usize,
+    _knowns: *const ValueReference,
+    _n_knowns: usize,
+    _dv_known: *const f64,
+    _dv_unknown: *mut f64,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetDirectionalDerivative", MASK_GET, |inst| {
+            unsupported(
+                inst,
+                "fmi2GetDirectionalDerivative",
+                "providesDirectionalDerivative=false",
+            )
+        })
+    })
+}
+
+// ---- Model Exchange ----
+
+/// `fmi2EnterEventMode`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2EnterEventMode", EM | CT, |inst| {
+            inst.state = State::EventMode;
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2NewDiscreteStates`: no discrete states, no time events.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Component, info: *mut EventInfo) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2NewDiscreteStates", EM, |inst| {
+            let Some(info) = info.as_mut() else {
+                inst.error("fmi2NewDiscreteStates: eventInfo is null");
+                return Status::Error;
+            };
+            *info = EventInfo {
+                new_discrete_states_needed: 0,
+                terminate_simulation: 0,
+                nominals_of_continuous_states_changed: 0,
+                values_of_continuous_states_changed: 0,
+                next_event_time_defined: 0,
+                next_event_time: 0.0,
+            };
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2EnterContinuousTimeMode`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2EnterContinuousTimeMode", EM, |inst| {
+            inst.state = State::ContinuousTimeMode;
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2CompletedIntegratorStep`: never asks for an event.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: Component,
+    _no_set_prior: Fmi2Boolean,
+    enter_event_mode: *mut Fmi2Boolean,
+    terminate_simulation: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2CompletedIntegratorStep", CT, |inst| {
+            let (Some(enter), Some(terminate)) = (enter_event_mode.as_mut(), terminate_simulation.as_mut()) else {
+                inst.error("fmi2CompletedIntegratorStep: null argument");
+                return Status::Error;
+            };
+            *enter = 0;
+            *terminate = 0;
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi2SetTime`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: Component, time: f64) -> Fmi2Status {
+    status(unsafe { call(c, "fmi2SetTime", EM | CT, |inst| inst.set_time(time)) })
+}
+
+fn no_states(inst: &Instance, function: &str, n: usize) -> Status {
+    if n == 0 {
+        Status::Ok
+    } else {
+        inst.error(&format!(
+            "{function}: the unit has no continuous states or event indicators (n must be 0, got {n})"
+        ));
+        Status::Error
+    }
+}
+
+/// `fmi2SetContinuousStates`: the unit has no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(c: Component, _x: *const f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2SetContinuousStates", CT, |inst| {
+            no_states(inst, "fmi2SetContinuousStates", nx)
+        })
+    })
+}
+
+/// `fmi2GetDerivatives`: the unit has no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(c: Component, _dx: *mut f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetDerivatives", EM | CT | T | E, |inst| {
+            no_states(inst, "fmi2GetDerivatives", nx)
+        })
+    })
+}
+
+/// `fmi2GetEventIndicators`: the unit has none.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(c: Component, _z: *mut f64, ni: usize) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetEventIndicators", IM | EM | CT | T | E, |inst| {
+            no_states(inst, "fmi2GetEventIndicators", ni)
+        })
+    })
+}
+
+/// `fmi2GetContinuousStates`: the unit has no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(c: Component, _x: *mut f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetContinuousStates", IM | EM | CT | T | E, |inst| {
+            no_states(inst, "fmi2GetContinuousStates", nx)
+        })
+    })
+}
+
+/// `fmi2GetNominalsOfContinuousStates`: the unit has no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: Component, _x: *mut f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetNominalsOfContinuousStates", I | EM | CT | T | E, |inst| {
+            no_states(inst, "fmi2GetNominalsOfContinuousStates", nx)
+        })
+    })
+}
+
+// ---- Co-Simulation ----
+
+/// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs` is false).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: Component,
+    _vr: *const ValueReference,
+    _nvr: usize,
+    _order: *const c_int,
+    _value: *const f64,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2SetRealInputDerivatives", I | IM | SC, |inst| {
+            unsupported(inst, "fmi2SetRealInputDerivatives", "canInterpolateInputs=false")
+        })
+    })
+}
+
+/// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder` is 0).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: Component,
+    _vr: *const ValueReference,
+    _nvr: usize,
+    _order: *const c_int,
+    _value: *mut f64,
+) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetRealOutputDerivatives", SC | SF | T | E, |inst| {
+            unsupported(inst, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=0")
+        })
+    })
+}
+
+/// `fmi2DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
+/// core cannot evaluate gives Discard (state stepFailed; the master may retry).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(c: Component, current: f64, step: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2DoStep", SC, |inst| {
+            let s = inst.do_step("fmi2DoStep", current, step);
+            if s == Status::Discard {
+                inst.state = State::StepFailed;
+            }
+            s
+        })
+    })
+}
+
+/// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Fmi2Status {
+    status(unsafe { call(c, "fmi2CancelStep", 0, |_| Status::Error) })
+}
+
+/// `fmi2GetStatus`: only meaningful for asynchronous steps, which the unit does not do.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
+    status(unsafe { call(c, "fmi2GetStatus", MASK_STATUS, |_| Status::Discard) })
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (kind 2) is the unit's time.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetRealStatus", MASK_STATUS, |inst| {
+            match (kind, value.as_mut()) {
+                (2, Some(value)) => {
+                    *value = inst.time;
+                    Status::Ok
+                }
+                _ => Status::Discard,
+            }
+        })
+    })
+}
+
+/// `fmi2GetIntegerStatus`: no integer status is defined.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
+    status(unsafe { call(c, "fmi2GetIntegerStatus", MASK_STATUS, |_| Status::Discard) })
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (kind 3) is always false.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+    status(unsafe {
+        call(c, "fmi2GetBooleanStatus", MASK_STATUS, |_| {
+            match (kind, value.as_mut()) {
+                (3, Some(value)) => {
+                    *value = 0;
+                    Status::Ok
+                }
+                _ => Status::Discard,
+            }
+        })
+    })
+}
+
+/// `fmi2GetStringStatus`: `fmi2PendingStatus` never applies.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(c: Component, _kind: c_int, _value: *mut *const c_char) -> Fmi2Status {
+    status(unsafe { call(c, "fmi2GetStringStatus", MASK_STATUS, |_| Status::Discard) })
+}
+
+/// Used by tests and the benchmark: the allowed-state mask covering every state.
+pub const ALL_STATES: u32 = ANY_BUT_FATAL | F;

@@ -1,0 +1,1146 @@
+//! FMI 3.0 for Model Exchange and Co-Simulation: every function of
+//! `fmi3Functions.h`, exported without prefix.
+//!
+//! Declarations follow `fmi3PlatformTypes.h`: `fmi3Boolean` is C `bool` (read as a
+//! byte, so that a value other than 0 or 1 from C is not undefined behaviour),
+//! `fmi3ValueReference` is `uint32_t`. The unit has Float64, Int32 and Boolean
+//! variables only; the getters and setters of the other types accept empty calls and
+//! refuse any value reference.
+#![allow(non_snake_case)]
+#![allow(clippy::missing_safety_doc)] // the safety contract is the FMI standard's
+#![allow(clippy::too_many_arguments)] // the signatures are the standard's
+
+use std::ffi::{c_char, c_int, c_void, CString};
+
+use crate::description::{token, FmiVersion};
+use crate::instance::{
+    call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, Snapshot, State, Status,
+};
+use crate::variables::{by_vr, Causality, Kind, VARIABLES};
+
+type Instance3 = *mut c_void;
+type Fmi3Status = c_int;
+type Fmi3Boolean = u8;
+type ValueReference = u32;
+
+/// `fmi3LogMessageCallback`.
+pub type LogMessageCallback =
+    Option<unsafe extern "C" fn(env: *mut c_void, status: c_int, category: *const c_char, message: *const c_char)>;
+
+/// `fmi3IntermediateUpdateCallback` (accepted, never called: no intermediate updates).
+pub type IntermediateUpdateCallback = Option<
+    unsafe extern "C" fn(
+        env: *mut c_void,
+        time: f64,
+        set_requested: bool,
+        get_allowed: bool,
+        step_finished: bool,
+        can_return_early: bool,
+        early_return_requested: *mut bool,
+        early_return_time: *mut f64,
+    ),
+>;
+
+/// `fmi3ClockUpdateCallback`.
+pub type ClockUpdateCallback = Option<unsafe extern "C" fn(env: *mut c_void)>;
+/// `fmi3LockPreemptionCallback` / `fmi3UnlockPreemptionCallback`.
+pub type PreemptionCallback = Option<unsafe extern "C" fn()>;
+
+const I: u32 = State::Instantiated as u32;
+const IM: u32 = State::InitializationMode as u32;
+const EM: u32 = State::EventMode as u32;
+const CT: u32 = State::ContinuousTimeMode as u32;
+const SM: u32 = State::StepMode as u32;
+const T: u32 = State::Terminated as u32;
+const E: u32 = State::Error as u32;
+const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SM | T | E | State::StepFailed as u32;
+const MASK_GET: u32 = IM | EM | CT | SM | T | E;
+const MASK_SET_FLOAT: u32 = I | IM | EM | CT | SM;
+const MASK_SET_OTHER: u32 = I | IM | EM | SM;
+const MASK_ME_EVAL: u32 = IM | EM | CT | T | E;
+
+fn status(s: Status) -> Fmi3Status {
+    s as Fmi3Status
+}
+
+fn log_sink(callback: LogMessageCallback, env: *mut c_void) -> Option<LogSink> {
+    let callback = callback?;
+    Some(Box::new(move |s: Status, category: &str, message: &str| {
+        let category = CString::new(category).unwrap_or_default();
+        let message = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the importer's callback, called with valid strings.
+        unsafe { callback(env, s as c_int, category.as_ptr(), message.as_ptr()) };
+    }))
+}
+
+unsafe fn instantiate(
+    function: &str,
+    interface: Interface,
+    name: *const c_char,
+    instantiation_token: *const c_char,
+    logging_on: bool,
+    env: *mut c_void,
+    log: LogMessageCallback,
+) -> Instance3 {
+    guarded(std::ptr::null_mut(), || {
+        let name = unsafe { string(name) }.unwrap_or_default();
+        let logger = Logger::new(log_sink(log, env), logging_on);
+        let refuse = |message: String| {
+            logger.log(Status::Error, "logStatusError", &message);
+            std::ptr::null_mut()
+        };
+        if name.is_empty() {
+            return refuse(format!("{function}: the instance name must not be empty"));
+        }
+        let expected = token(FmiVersion::Fmi3);
+        let given = unsafe { string(instantiation_token) }.unwrap_or_default();
+        if given != expected {
+            return refuse(format!(
+                "{function}: instantiationToken {given:?} does not match this binary's {expected:?} \
+                 (modelDescription.xml and binary differ)"
+            ));
+        }
+        Box::into_raw(Box::new(Instance::new(name, interface, logger))) as Instance3
+    })
+}
+
+/// `fmi3GetVersion`.
+#[no_mangle]
+pub extern "C" fn fmi3GetVersion() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// `fmi3SetDebugLogging`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetDebugLogging(
+    instance: Instance3,
+    logging_on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3SetDebugLogging", ANY_BUT_FATAL, |inst| {
+            let Some(pointers) = slice(categories, n) else {
+                inst.error("fmi3SetDebugLogging: categories is null");
+                return Status::Error;
+            };
+            let names: Vec<String> = pointers.iter().map(|&p| string(p).unwrap_or_default()).collect();
+            match inst.logger.set_debug_logging(logging_on, &names) {
+                Ok(()) => Status::Ok,
+                Err(e) => {
+                    inst.error(&format!("fmi3SetDebugLogging: {e}"));
+                    Status::Error
+                }
+            }
+        })
+    })
+}
+
+/// `fmi3InstantiateModelExchange`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+    instance_name: *const c_char,
+    instantiation_token: *const c_char,
+    _resource_path: *const c_char,
+    _visible: bool,
+    logging_on: bool,
+    instance_environment: *mut c_void,
+    log_message: LogMessageCallback,
+) -> Instance3 {
+    unsafe {
+        instantiate(
+            "fmi3InstantiateModelExchange",
+            Interface::ModelExchange,
+            instance_name,
+            instantiation_token,
+            logging_on,
+            instance_environment,
+            log_message,
+        )
+    }
+}
+
+/// `fmi3InstantiateCoSimulation`: no event mode, no early return, no intermediate
+/// updates (the description says so; requests for them are refused).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+    instance_name: *const c_char,
+    instantiation_token: *const c_char,
+    _resource_path: *const c_char,
+    _visible: bool,
+    logging_on: bool,
+    event_mode_used: bool,
+    _early_return_allowed: bool,
+    _required_intermediate_variables: *const ValueReference,
+    n_required_intermediate_variables: usize,
+    instance_environment: *mut c_void,
+    log_message: LogMessageCallback,
+    _intermediate_update: IntermediateUpdateCallback,
+) -> Instance3 {
+    let instance = unsafe {
+        instantiate(
+            "fmi3InstantiateCoSimulation",
+            Interface::CoSimulation,
+            instance_name,
+            instantiation_token,
+            logging_on,
+            instance_environment,
+            log_message,
+        )
+    };
+    if !instance.is_null() && (event_mode_used || n_required_intermediate_variables > 0) {
+        // SAFETY: just created.
+        let inst = unsafe { Box::from_raw(instance as *mut Instance) };
+        inst.error(
+            "fmi3InstantiateCoSimulation: event mode and intermediate variables are not supported (hasEventMode=false)",
+        );
+        return std::ptr::null_mut();
+    }
+    instance
+}
+
+/// `fmi3InstantiateScheduledExecution`: not supported (no ScheduledExecution interface).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+    _instance_name: *const c_char,
+    _instantiation_token: *const c_char,
+    _resource_path: *const c_char,
+    _visible: bool,
+    logging_on: bool,
+    instance_environment: *mut c_void,
+    log_message: LogMessageCallback,
+    _clock_update: ClockUpdateCallback,
+    _lock_preemption: PreemptionCallback,
+    _unlock_preemption: PreemptionCallback,
+) -> Instance3 {
+    guarded(std::ptr::null_mut(), || {
+        Logger::new(log_sink(log_message, instance_environment), logging_on).log(
+            Status::Error,
+            "logStatusError",
+            "fmi3InstantiateScheduledExecution: the unit provides Model Exchange and Co-Simulation only",
+        );
+        std::ptr::null_mut()
+    })
+}
+
+/// `fmi3FreeInstance`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3FreeInstance(instance: Instance3) {
+    if !instance.is_null() {
+        // SAFETY: from an instantiate function, freed once.
+        guarded((), || drop(unsafe { Box::from_raw(instance as *mut Instance) }));
+    }
+}
+
+/// `fmi3EnterInitializationMode`: the start time.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterInitializationMode(
+    instance: Instance3,
+    _tolerance_defined: bool,
+    _tolerance: f64,
+    start_time: f64,
+    _stop_time_defined: bool,
+    _stop_time: f64,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3EnterInitializationMode", I, |inst| {
+            let s = inst.set_time(start_time);
+            if s == Status::Ok {
+                inst.state = State::InitializationMode;
+            }
+            s
+        })
+    })
+}
+
+/// `fmi3ExitInitializationMode`: builds the robot and computes the first outputs.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: Instance3) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3ExitInitializationMode", IM, |inst| {
+            inst.exit_initialization("fmi3ExitInitializationMode")
+        })
+    })
+}
+
+/// `fmi3EnterEventMode` (Model Exchange).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterEventMode(instance: Instance3) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3EnterEventMode", CT, |inst| {
+            inst.state = State::EventMode;
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3Terminate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3Terminate(instance: Instance3) -> Fmi3Status {
+    status(unsafe {
+        call(
+            instance,
+            "fmi3Terminate",
+            EM | CT | SM | State::StepFailed as u32,
+            |inst| {
+                inst.state = State::Terminated;
+                Status::Ok
+            },
+        )
+    })
+}
+
+/// `fmi3Reset`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3Reset(instance: Instance3) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3Reset", ANY_BUT_FATAL, |inst| {
+            inst.reset();
+            Status::Ok
+        })
+    })
+}
+
+fn check_counts(inst: &Instance, function: &str, nvr: usize, n_values: usize) -> Result<(), Status> {
+    if nvr == n_values {
+        Ok(())
+    } else {
+        inst.error(&format!(
+            "{function}: nValues = {n_values} must equal nValueReferences = {nvr} (all variables are scalars)"
+        ));
+        Err(Status::Error)
+    }
+}
+
+unsafe fn get(
+    instance: Instance3,
+    function: &str,
+    kind: Kind,
+    vr: *const ValueReference,
+    nvr: usize,
+    n_values: usize,
+    write: impl FnMut(usize, f64),
+) -> Fmi3Status {
+    let mut write = write;
+    status(unsafe {
+        call(instance, function, MASK_GET, |inst| {
+            if let Err(s) = check_counts(inst, function, nvr, n_values) {
+                return s;
+            }
+            let Some(vrs) = slice(vr, nvr) else {
+                inst.error(&format!("{function}: valueReferences is null"));
+                return Status::Error;
+            };
+            inst.get(function, kind, vrs, &mut write)
+        })
+    })
+}
+
+unsafe fn set(
+    instance: Instance3,
+    function: &str,
+    mask: u32,
+    kind: Kind,
+    vr: *const ValueReference,
+    nvr: usize,
+    n_values: usize,
+    values: Option<Vec<f64>>,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, function, mask, |inst| {
+            if let Err(s) = check_counts(inst, function, nvr, n_values) {
+                return s;
+            }
+            let (Some(vrs), Some(values)) = (slice(vr, nvr), values) else {
+                inst.error(&format!("{function}: valueReferences or values is null"));
+                return Status::Error;
+            };
+            inst.set(function, kind, vrs, &values)
+        })
+    })
+}
+
+/// `fmi3GetFloat64`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetFloat64(
+    instance: Instance3,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *mut f64,
+    n_values: usize,
+) -> Fmi3Status {
+    let Some(out) = (unsafe { slice_mut(values, n_values) }) else {
+        return status(Status::Error);
+    };
+    unsafe {
+        get(instance, "fmi3GetFloat64", Kind::Real, vr, nvr, n_values, |i, v| {
+            out[i] = v
+        })
+    }
+}
+
+/// `fmi3GetInt32`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetInt32(
+    instance: Instance3,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *mut i32,
+    n_values: usize,
+) -> Fmi3Status {
+    let Some(out) = (unsafe { slice_mut(values, n_values) }) else {
+        return status(Status::Error);
+    };
+    unsafe {
+        get(instance, "fmi3GetInt32", Kind::Integer, vr, nvr, n_values, |i, v| {
+            out[i] = v as i32
+        })
+    }
+}
+
+/// `fmi3GetBoolean`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetBoolean(
+    instance: Instance3,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *mut Fmi3Boolean,
+    n_values: usize,
+) -> Fmi3Status {
+    let Some(out) = (unsafe { slice_mut(values, n_values) }) else {
+        return status(Status::Error);
+    };
+    unsafe {
+        get(instance, "fmi3GetBoolean", Kind::Boolean, vr, nvr, n_values, |i, v| {
+            out[i] = (v != 0.0) as u8
+        })
+    }
+}
+
+/// `fmi3SetFloat64`: NaN and infinities are refused with Error, naming the variable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetFloat64(
+    instance: Instance3,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const f64,
+    n_values: usize,
+) -> Fmi3Status {
+    let v = unsafe { slice(values, n_values) }.map(|v| v.to_vec());
+    unsafe {
+        set(
+            instance,
+            "fmi3SetFloat64",
+            MASK_SET_FLOAT,
+            Kind::Real,
+            vr,
+            nvr,
+            n_values,
+            v,
+        )
+    }
+}
+
+/// `fmi3SetInt32`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetInt32(
+    instance: Instance3,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const i32,
+    n_values: usize,
+) -> Fmi3Status {
+    let v = unsafe { slice(values, n_values) }.map(|v| v.iter().map(|&x| x as f64).collect());
+    unsafe {
+        set(
+            instance,
+            "fmi3SetInt32",
+            MASK_SET_OTHER,
+            Kind::Integer,
+            vr,
+            nvr,
+            n_values,
+            v,
+        )
+    }
+}
+
+/// `fmi3SetBoolean`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetBoolean(
+    instance: Instance3,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const Fmi3Boolean,
+    n_values: usize,
+) -> Fmi3Status {
+    let v = unsafe { slice(values, n_values) }.map(|v| v.iter().map(|&x| (x != 0) as u8 as f64).collect());
+    unsafe {
+        set(
+            instance,
+            "fmi3SetBoolean",
+            MASK_SET_OTHER,
+            Kind::Boolean,
+            vr,
+            nvr,
+            n_values,
+            v,
+        )
+    }
+}
+
+fn no_variables_of_type(inst: &Instance, function: &str, nvr: usize) -> Status {
+    if nvr == 0 {
+        Status::Ok
+    } else {
+        inst.error(&format!("{function}: the unit has no variables of this type"));
+        Status::Error
+    }
+}
+
+macro_rules! no_such_type {
+    ($($get:ident, $set:ident, $t:ty;)*) => {$(
+        #[doc = concat!("`", stringify!($get), "`: the unit has no variables of this type.")]
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(instance: Instance3, _vr: *const ValueReference, nvr: usize, _values: *mut $t, _n: usize) -> Fmi3Status {
+            status(unsafe { call(instance, stringify!($get), MASK_GET, |inst| no_variables_of_type(inst, stringify!($get), nvr)) })
+        }
+        #[doc = concat!("`", stringify!($set), "`: the unit has no variables of this type.")]
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(instance: Instance3, _vr: *const ValueReference, nvr: usize, _values: *const $t, _n: usize) -> Fmi3Status {
+            status(unsafe { call(instance, stringify!($set), MASK_SET_OTHER | CT, |inst| no_variables_of_type(inst, stringify!($set), nvr)) })
+        }
+    )*};
+}
+
+no_such_type! {
+    fmi3GetFloat32, fmi3SetFloat32, f32;
+    fmi3GetInt8, fmi3SetInt8, i8;
+    fmi3GetUInt8, fmi3SetUInt8, u8;
+    fmi3GetInt16, fmi3SetInt16, i16;
+    fmi3GetUInt16, fmi3SetUInt16, u16;
+    fmi3GetUInt32, fmi3SetUInt32, u32;
+    fmi3GetInt64, fmi3SetInt64, i64;
+    fmi3GetUInt64, fmi3SetUInt64, u64;
+    fmi3GetString, fmi3SetString, *const c_char;
+}
+
+/// `fmi3GetBinary`: no Binary variables.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetBinary(
+    instance: Instance3,
+    _vr: *const ValueReference,
+    nvr: usize,
+    _sizes: *mut usize,
+    _values: *mut *const u8,
+    _n: usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetBinary", MASK_GET, |inst| {
+            no_variables_of_type(inst, "fmi3GetBinary", nvr)
+        })
+    })
+}
+
+/// `fmi3SetBinary`: no Binary variables.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetBinary(
+    instance: Instance3,
+    _vr: *const ValueReference,
+    nvr: usize,
+    _sizes: *const usize,
+    _values: *const *const u8,
+    _n: usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3SetBinary", MASK_SET_OTHER, |inst| {
+            no_variables_of_type(inst, "fmi3SetBinary", nvr)
+        })
+    })
+}
+
+/// `fmi3GetClock`: no clocks.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetClock(
+    instance: Instance3,
+    _vr: *const ValueReference,
+    nvr: usize,
+    _values: *mut Fmi3Boolean,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetClock", ANY_BUT_FATAL, |inst| {
+            no_variables_of_type(inst, "fmi3GetClock", nvr)
+        })
+    })
+}
+
+/// `fmi3SetClock`: no clocks.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetClock(
+    instance: Instance3,
+    _vr: *const ValueReference,
+    nvr: usize,
+    _values: *const Fmi3Boolean,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3SetClock", ANY_BUT_FATAL, |inst| {
+            no_variables_of_type(inst, "fmi3SetClock", nvr)
+        })
+    })
+}
+
+/// The inputs (and time) output `vr` depends on, as in the ModelStructure.
+fn dependencies_of(vr: ValueReference) -> Option<Vec<ValueReference>> {
+    let output = by_vr(vr).filter(|v| v.causality == Causality::Output)?;
+    Some(
+        VARIABLES
+            .iter()
+            .filter(|v| {
+                v.causality == Causality::Independent || (v.causality == Causality::Input && output.depends.contains(v))
+            })
+            .map(|v| v.vr)
+            .collect(),
+    )
+}
+
+/// `fmi3GetNumberOfVariableDependencies`: from the variable table.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+    instance: Instance3,
+    vr: ValueReference,
+    n: *mut usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(
+            instance,
+            "fmi3GetNumberOfVariableDependencies",
+            ANY_BUT_FATAL,
+            |inst| match (dependencies_of(vr), n.as_mut()) {
+                (Some(deps), Some(n)) => {
+                    *n = deps.len();
+                    Status::Ok
+                }
+                _ => {
+                    inst.error(&format!(
+                        "fmi3GetNumberOfVariableDependencies: vr {vr} is not an output (or n is null)"
+                    ));
+                    Status::Error
+                }
+            },
+        )
+    })
+}
+
+/// `fmi3GetVariableDependencies`: from the variable table (all kinds `fmi3Dependent`).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetVariableDependencies(
+    instance: Instance3,
+    dependent: ValueReference,
+    element_indices_of_dependent: *mut usize,
+    independents: *mut ValueReference,
+    element_indices_of_independents: *mut usize,
+    dependency_kinds: *mut c_int,
+    n: usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetVariableDependencies", ANY_BUT_FATAL, |inst| {
+            let Some(deps) = dependencies_of(dependent) else {
+                inst.error(&format!("fmi3GetVariableDependencies: vr {dependent} is not an output"));
+                return Status::Error;
+            };
+            let outs = (
+                slice_mut(element_indices_of_dependent, n),
+                slice_mut(independents, n),
+                slice_mut(element_indices_of_independents, n),
+                slice_mut(dependency_kinds, n),
+            );
+            let (Some(a), Some(b), Some(c), Some(d)) = outs else {
+                inst.error("fmi3GetVariableDependencies: null argument");
+                return Status::Error;
+            };
+            if n != deps.len() {
+                inst.error(&format!(
+                    "fmi3GetVariableDependencies: nDependencies must be {}",
+                    deps.len()
+                ));
+                return Status::Error;
+            }
+            for (i, vr) in deps.into_iter().enumerate() {
+                a[i] = 0;
+                b[i] = vr;
+                c[i] = 0;
+                d[i] = 5; // fmi3Dependent
+            }
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3GetFMUState`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetFMUState", ANY_BUT_FATAL, |inst| {
+            let Some(slot) = state.as_mut() else {
+                inst.error("fmi3GetFMUState: FMUState is null");
+                return Status::Error;
+            };
+            let snapshot = inst.snapshot();
+            if slot.is_null() {
+                *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
+            } else {
+                *(*slot as *mut Snapshot) = snapshot;
+            }
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3SetFMUState`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetFMUState(instance: Instance3, state: *mut c_void) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3SetFMUState", ANY_BUT_FATAL, |inst| {
+            match (state as *const Snapshot).as_ref() {
+                Some(snapshot) => {
+                    inst.restore(snapshot);
+                    Status::Ok
+                }
+                None => {
+                    inst.error("fmi3SetFMUState: FMUState is null");
+                    Status::Error
+                }
+            }
+        })
+    })
+}
+
+/// `fmi3FreeFMUState`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3FreeFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3FreeFMUState", ANY_BUT_FATAL, |_| {
+            if let Some(slot) = state.as_mut() {
+                if !slot.is_null() {
+                    drop(Box::from_raw(*slot as *mut Snapshot));
+                    *slot = std::ptr::null_mut();
+                }
+            }
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3SerializedFMUStateSize`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    instance: Instance3,
+    _state: *mut c_void,
+    size: *mut usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(
+            instance,
+            "fmi3SerializedFMUStateSize",
+            ANY_BUT_FATAL,
+            |inst| match size.as_mut() {
+                Some(size) => {
+                    *size = Snapshot::serialized_size();
+                    Status::Ok
+                }
+                None => {
+                    inst.error("fmi3SerializedFMUStateSize: size is null");
+                    Status::Error
+                }
+            },
+        )
+    })
+}
+
+/// `fmi3SerializeFMUState`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    instance: Instance3,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3SerializeFMUState", ANY_BUT_FATAL, |inst| {
+            let (Some(snapshot), Some(out)) = ((state as *const Snapshot).as_ref(), slice_mut(bytes, size)) else {
+                inst.error("fmi3SerializeFMUState: FMUState or serializedState is null");
+                return Status::Error;
+            };
+            let data = snapshot.serialize();
+            if data.len() != size {
+                inst.error(&format!(
+                    "fmi3SerializeFMUState: size is {size}, must be {}",
+                    data.len()
+                ));
+                return Status::Error;
+            }
+            out.copy_from_slice(&data);
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3DeserializeFMUState`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    instance: Instance3,
+    bytes: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3DeserializeFMUState", ANY_BUT_FATAL, |inst| {
+            let (Some(data), Some(slot)) = (slice(bytes, size), state.as_mut()) else {
+                inst.error("fmi3DeserializeFMUState: serializedState or FMUState is null");
+                return Status::Error;
+            };
+            match Snapshot::deserialize(data) {
+                Ok(snapshot) => {
+                    *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
+                    Status::Ok
+                }
+                Err(e) => {
+                    inst.error(&format!("fmi3DeserializeFMUState: {e}"));
+                    Status::Error
+                }
+            }
+        })
+    })
+}
+
+fn unsupported(inst: &Instance, function: &str, why: &str) -> Status {
+    inst.error(&format!("{function}: not supported ({why})"));
+    Status::Error
+}
+
+/// `fmi3GetDirectionalDerivative`: not provided.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+    instance: Instance3,
+    _unknowns: *const ValueReference,
+    _n_unknowns: usize,
+    _knowns: *const ValueReference,
+    _n_knowns: usize,
+    _seed: *const f64,
+    _n_seed: usize,
+    _sensitivity: *mut f64,
+    _n_sensitivity: usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetDirectionalDerivative", MASK_ME_EVAL | SM, |inst| {
+            unsupported(
+                inst,
+                "fmi3GetDirectionalDerivative",
+                "providesDirectionalDerivatives=false",
+            )
+        })
+    })
+}
+
+/// `fmi3GetAdjointDerivative`: not provided.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetAdjointDerivative(
+    instance: Instance3,
+    _unknowns: *const ValueReference,
+    _n_unknowns: usize,
+    _knowns: *const ValueReference,
+    _n_knowns: usize,
+    _seed: *const f64,
+    _n_seed: usize,
+    _sensitivity: *mut f64,
+    _n_sensitivity: usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetAdjointDerivative", MASK_ME_EVAL | SM, |inst| {
+            unsupported(inst, "fmi3GetAdjointDerivative", "providesAdjointDerivatives=false")
+        })
+    })
+}
+
+/// `fmi3EnterConfigurationMode`: no structural parameters.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: Instance3) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3EnterConfigurationMode", I | SM | EM, |inst| {
+            unsupported(
+                inst,
+                "fmi3EnterConfigurationMode",
+                "the unit has no structural parameters",
+            )
+        })
+    })
+}
+
+/// `fmi3ExitConfigurationMode`: never in configuration mode.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: Instance3) -> Fmi3Status {
+    status(unsafe { call(instance, "fmi3ExitConfigurationMode", 0, |_| Status::Error) })
+}
+
+macro_rules! no_clocks {
+    ($($name:ident($($arg:ident: $t:ty),*);)*) => {$(
+        #[doc = concat!("`", stringify!($name), "`: the unit has no clocks.")]
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(instance: Instance3, _vr: *const ValueReference, nvr: usize, $($arg: $t),*) -> Fmi3Status {
+            $(let _ = $arg;)*
+            status(unsafe { call(instance, stringify!($name), ANY_BUT_FATAL, |inst| no_variables_of_type(inst, stringify!($name), nvr)) })
+        }
+    )*};
+}
+
+no_clocks! {
+    fmi3GetIntervalDecimal(intervals: *mut f64, qualifiers: *mut c_int);
+    fmi3GetIntervalFraction(counters: *mut u64, resolutions: *mut u64, qualifiers: *mut c_int);
+    fmi3GetShiftDecimal(shifts: *mut f64);
+    fmi3GetShiftFraction(counters: *mut u64, resolutions: *mut u64);
+    fmi3SetIntervalDecimal(intervals: *const f64);
+    fmi3SetIntervalFraction(counters: *const u64, resolutions: *const u64);
+    fmi3SetShiftDecimal(shifts: *const f64);
+    fmi3SetShiftFraction(counters: *const u64, resolutions: *const u64);
+}
+
+/// `fmi3EvaluateDiscreteStates`: nothing discrete to evaluate.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: Instance3) -> Fmi3Status {
+    status(unsafe { call(instance, "fmi3EvaluateDiscreteStates", EM, |_| Status::Ok) })
+}
+
+/// `fmi3UpdateDiscreteStates`: no discrete states, no time events.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    instance: Instance3,
+    discrete_states_need_update: *mut bool,
+    terminate_simulation: *mut bool,
+    nominals_changed: *mut bool,
+    values_changed: *mut bool,
+    next_event_time_defined: *mut bool,
+    next_event_time: *mut f64,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3UpdateDiscreteStates", EM, |_| {
+            for flag in [
+                discrete_states_need_update,
+                terminate_simulation,
+                nominals_changed,
+                values_changed,
+                next_event_time_defined,
+            ] {
+                if let Some(flag) = flag.as_mut() {
+                    *flag = false;
+                }
+            }
+            if let Some(t) = next_event_time.as_mut() {
+                *t = 0.0;
+            }
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3EnterContinuousTimeMode`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: Instance3) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3EnterContinuousTimeMode", EM, |inst| {
+            inst.state = State::ContinuousTimeMode;
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3CompletedIntegratorStep`: never asks for an event.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    instance: Instance3,
+    _no_set_prior: bool,
+    enter_event_mode: *mut bool,
+    terminate_simulation: *mut bool,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3CompletedIntegratorStep", CT, |_| {
+            for flag in [enter_event_mode, terminate_simulation] {
+                if let Some(flag) = flag.as_mut() {
+                    *flag = false;
+                }
+            }
+            Status::Ok
+        })
+    })
+}
+
+/// `fmi3SetTime`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetTime(instance: Instance3, time: f64) -> Fmi3Status {
+    status(unsafe { call(instance, "fmi3SetTime", EM | CT, |inst| inst.set_time(time)) })
+}
+
+fn no_states(inst: &Instance, function: &str, n: usize) -> Status {
+    if n == 0 {
+        Status::Ok
+    } else {
+        inst.error(&format!(
+            "{function}: the unit has no continuous states or event indicators (n must be 0, got {n})"
+        ));
+        Status::Error
+    }
+}
+
+/// `fmi3SetContinuousStates`: no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetContinuousStates(instance: Instance3, _x: *const f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3SetContinuousStates", CT, |inst| {
+            no_states(inst, "fmi3SetContinuousStates", n)
+        })
+    })
+}
+
+/// `fmi3GetContinuousStateDerivatives`: no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(instance: Instance3, _dx: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetContinuousStateDerivatives", MASK_ME_EVAL, |inst| {
+            no_states(inst, "fmi3GetContinuousStateDerivatives", n)
+        })
+    })
+}
+
+/// `fmi3GetEventIndicators`: none.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetEventIndicators(instance: Instance3, _z: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetEventIndicators", MASK_ME_EVAL, |inst| {
+            no_states(inst, "fmi3GetEventIndicators", n)
+        })
+    })
+}
+
+/// `fmi3GetContinuousStates`: no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStates(instance: Instance3, _x: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetContinuousStates", MASK_ME_EVAL, |inst| {
+            no_states(inst, "fmi3GetContinuousStates", n)
+        })
+    })
+}
+
+/// `fmi3GetNominalsOfContinuousStates`: no states.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(instance: Instance3, _x: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetNominalsOfContinuousStates", MASK_ME_EVAL, |inst| {
+            no_states(inst, "fmi3GetNominalsOfContinuousStates", n)
+        })
+    })
+}
+
+/// `fmi3GetNumberOfEventIndicators`: 0.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: Instance3, n: *mut usize) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetNumberOfEventIndicators", ANY_BUT_FATAL, |inst| {
+            write_zero(inst, n)
+        })
+    })
+}
+
+/// `fmi3GetNumberOfContinuousStates`: 0.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: Instance3, n: *mut usize) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetNumberOfContinuousStates", ANY_BUT_FATAL, |inst| {
+            write_zero(inst, n)
+        })
+    })
+}
+
+unsafe fn write_zero(inst: &Instance, n: *mut usize) -> Status {
+    match unsafe { n.as_mut() } {
+        Some(n) => {
+            *n = 0;
+            Status::Ok
+        }
+        None => {
+            inst.error("null argument");
+            Status::Error
+        }
+    }
+}
+
+/// `fmi3EnterStepMode`: only after event mode, which the Co-Simulation interface does
+/// not use (`hasEventMode` is false).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterStepMode(instance: Instance3) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3EnterStepMode", EM, |inst| {
+            if inst.interface == Interface::CoSimulation {
+                inst.state = State::StepMode;
+                Status::Ok
+            } else {
+                unsupported(inst, "fmi3EnterStepMode", "Model Exchange instance")
+            }
+        })
+    })
+}
+
+/// `fmi3GetOutputDerivatives`: not provided (`maxOutputDerivativeOrder` is 0).
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetOutputDerivatives(
+    instance: Instance3,
+    _vr: *const ValueReference,
+    _nvr: usize,
+    _orders: *const i32,
+    _values: *mut f64,
+    _n: usize,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3GetOutputDerivatives", SM | T | E, |inst| {
+            unsupported(inst, "fmi3GetOutputDerivatives", "maxOutputDerivativeOrder=0")
+        })
+    })
+}
+
+/// `fmi3DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
+/// core cannot evaluate gives Discard.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3DoStep(
+    instance: Instance3,
+    current: f64,
+    step: f64,
+    _no_set_prior: bool,
+    event_handling_needed: *mut bool,
+    terminate_simulation: *mut bool,
+    early_return: *mut bool,
+    last_successful_time: *mut f64,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, "fmi3DoStep", SM, |inst| {
+            let s = inst.do_step("fmi3DoStep", current, step);
+            for flag in [event_handling_needed, terminate_simulation, early_return] {
+                if let Some(flag) = flag.as_mut() {
+                    *flag = false;
+                }
+            }
+            if let Some(t) = last_successful_time.as_mut() {
+                *t = if s <= Status::Warning { inst.time } else { current };
+            }
+            s
+        })
+    })
+}
+
+/// `fmi3ActivateModelPartition`: Scheduled Execution is not provided.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ActivateModelPartition(
+    instance: Instance3,
+    _clock: ValueReference,
+    _time: f64,
+) -> Fmi3Status {
+    status(unsafe { call(instance, "fmi3ActivateModelPartition", 0, |_| Status::Error) })
+}

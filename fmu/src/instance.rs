@@ -1,0 +1,639 @@
+//! One FMU instance, shared by the FMI 2.0 and FMI 3.0 layers: the values, the call
+//! state, logging, evaluation and the FMU state snapshots.
+//!
+//! Everything an instance needs lives in it (no global mutable state), so any number
+//! of instances can run, each in its own thread.
+
+use std::ffi::c_void;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use cablestab::stability::TrajectoryWarmStart;
+
+use crate::description::LOG_CATEGORIES;
+use crate::model::{compute, describe, zero_outputs, Outcome, Setup};
+use crate::variables::{by_vr, start_values, vr, Causality, Kind, Variable, COUNT, VARIABLES};
+
+/// Return status, with the numbering FMI 2.0 and FMI 3.0 share.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(i32)]
+pub enum Status {
+    /// All well.
+    Ok = 0,
+    /// Computation continues; something was logged.
+    Warning = 1,
+    /// This call could not be carried out; it may be retried.
+    Discard = 2,
+    /// The instance is in the error state until reset.
+    Error = 3,
+    /// The instance cannot be used any more.
+    Fatal = 4,
+}
+
+/// The call-sequence state: the union of the FMI 2.0 and FMI 3.0 state machines,
+/// as bits so that each function's allowed states are one mask.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u32)]
+pub enum State {
+    /// After instantiation.
+    Instantiated = 1,
+    /// Between enter and exit initialisation mode.
+    InitializationMode = 2,
+    /// Model Exchange event mode.
+    EventMode = 4,
+    /// Model Exchange continuous-time mode.
+    ContinuousTimeMode = 8,
+    /// Co-Simulation, ready for a step (FMI 2 stepComplete, FMI 3 Step Mode).
+    StepMode = 16,
+    /// Co-Simulation step discarded (FMI 2 stepFailed).
+    StepFailed = 32,
+    /// After terminate.
+    Terminated = 64,
+    /// After an Error status: only reset, free, getters and FMU state restore.
+    Error = 128,
+    /// After a Fatal status: only free.
+    Fatal = 256,
+}
+
+impl State {
+    /// The bit of this state in an allowed-state mask.
+    pub fn bit(self) -> u32 {
+        self as u32
+    }
+}
+
+/// Model Exchange or Co-Simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Model Exchange: the importer sets the time and reads the outputs.
+    ModelExchange,
+    /// Co-Simulation: the unit advances in `doStep`.
+    CoSimulation,
+}
+
+/// The importer's log callback, wrapped: `(status, category, message)`.
+pub type LogSink = Box<dyn Fn(Status, &str, &str)>;
+
+/// Logging through the importer's callback with its declared categories.
+pub struct Logger {
+    sink: Option<LogSink>,
+    logging_on: bool,
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+impl Logger {
+    /// A logger that forwards to `sink`; debug categories start as `logging_on` says.
+    pub fn new(sink: Option<LogSink>, logging_on: bool) -> Self {
+        Logger {
+            sink,
+            logging_on,
+            enabled: [true; LOG_CATEGORIES.len()],
+        }
+    }
+
+    fn category_enabled(&self, category: &str) -> bool {
+        LOG_CATEGORIES
+            .iter()
+            .position(|(name, _)| *name == category)
+            .is_some_and(|i| self.enabled[i])
+    }
+
+    /// Sends a message. Warnings, errors and fatal messages always go to the
+    /// callback (an importer needs them to tell the user why a call failed); other
+    /// categories only when logging is on and the category enabled.
+    pub fn log(&self, status: Status, category: &str, message: &str) {
+        let Some(sink) = &self.sink else { return };
+        let always = status >= Status::Warning;
+        if always || (self.logging_on && self.category_enabled(category)) {
+            sink(status, category, message);
+        }
+    }
+
+    /// `fmiXSetDebugLogging`: switches debug logging and, when `categories` is not
+    /// empty, enables exactly those categories. Unknown names are an error.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
+        self.logging_on = on;
+        if categories.is_empty() {
+            self.enabled = [on; LOG_CATEGORIES.len()];
+            return Ok(());
+        }
+        let mut enabled = [false; LOG_CATEGORIES.len()];
+        for name in categories {
+            let i = LOG_CATEGORIES
+                .iter()
+                .position(|(known, _)| known == name)
+                .ok_or_else(|| format!("unknown log category \"{name}\""))?;
+            enabled[i] = on;
+        }
+        self.enabled = enabled;
+        Ok(())
+    }
+
+    /// Whether `logCalls` messages would be sent (to avoid formatting them otherwise).
+    pub fn calls_enabled(&self) -> bool {
+        self.sink.is_some() && self.logging_on && self.category_enabled("logCalls")
+    }
+}
+
+/// A copy of everything that determines the future of an instance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    values: [f64; COUNT],
+    time: f64,
+    warm: TrajectoryWarmStart,
+    infeasible: bool,
+    dirty: bool,
+}
+
+/// Magic and version of the serialised FMU state. Version 1: magic, version (u32),
+/// variable count (u32), values, time, flags (u8: dirty, infeasible, warm P, warm Q),
+/// warm starts (2 x 4 f64), all little-endian.
+const STATE_MAGIC: &[u8; 8] = b"CBLSTAB\0";
+const STATE_VERSION: u32 = 1;
+
+impl Snapshot {
+    /// Serialised size in bytes.
+    pub fn serialized_size() -> usize {
+        8 + 4 + 4 + 8 * COUNT + 8 + 1 + 8 * 8
+    }
+
+    /// The versioned byte form.
+    pub fn serialize(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(Self::serialized_size());
+        out.extend_from_slice(STATE_MAGIC);
+        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        out.extend_from_slice(&(COUNT as u32).to_le_bytes());
+        for v in self.values {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
+        out.extend_from_slice(&self.time.to_le_bytes());
+        let flags = self.dirty as u8
+            | (self.infeasible as u8) << 1
+            | (self.warm.effector.is_some() as u8) << 2
+            | (self.warm.midline.is_some() as u8) << 3;
+        out.push(flags);
+        for forces in [self.warm.effector, self.warm.midline] {
+            for v in forces.unwrap_or([0.0; 4]) {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        out
+    }
+
+    /// Reads the byte form back; checks magic, version and size.
+    pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+        if bytes.len() != Self::serialized_size() {
+            return Err(format!(
+                "serialized state has {} bytes, expected {}",
+                bytes.len(),
+                Self::serialized_size()
+            ));
+        }
+        if &bytes[..8] != STATE_MAGIC {
+            return Err("not a serialized CableRobot state".into());
+        }
+        let u32_at = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
+        let f64_at = |at: usize| f64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
+        if u32_at(8) != STATE_VERSION {
+            return Err(format!(
+                "serialized state version {} is not supported (expected {STATE_VERSION})",
+                u32_at(8)
+            ));
+        }
+        if u32_at(12) as usize != COUNT {
+            return Err(format!(
+                "serialized state has {} variables, expected {COUNT}",
+                u32_at(12)
+            ));
+        }
+        let mut at = 16;
+        let values = std::array::from_fn(|i| f64_at(at + 8 * i));
+        at += 8 * COUNT;
+        let time = f64_at(at);
+        at += 8;
+        let flags = bytes[at];
+        at += 1;
+        let forces = |start: usize| -> [f64; 4] { std::array::from_fn(|i| f64_at(start + 8 * i)) };
+        let warm = TrajectoryWarmStart {
+            effector: (flags & 4 != 0).then(|| forces(at)),
+            midline: (flags & 8 != 0).then(|| forces(at + 32)),
+        };
+        Ok(Snapshot {
+            values,
+            time,
+            warm,
+            infeasible: flags & 2 != 0,
+            dirty: flags & 1 != 0,
+        })
+    }
+}
+
+/// One FMU instance.
+pub struct Instance {
+    /// The instance name given at instantiation.
+    pub name: String,
+    /// Model Exchange or Co-Simulation.
+    pub interface: Interface,
+    /// The call-sequence state.
+    pub state: State,
+    /// Every variable's value, indexed by value reference.
+    pub values: [f64; COUNT],
+    /// Current time, s.
+    pub time: f64,
+    /// Logging.
+    pub logger: Logger,
+    setup: Option<Setup>,
+    warm: TrajectoryWarmStart,
+    /// Outputs are stale (an input, a parameter or the time changed).
+    dirty: bool,
+    /// The last evaluation was infeasible: warn only when entering infeasibility.
+    infeasible: bool,
+}
+
+impl Instance {
+    /// A fresh instance with the start values.
+    pub fn new(name: String, interface: Interface, logger: Logger) -> Self {
+        Instance {
+            name,
+            interface,
+            state: State::Instantiated,
+            values: start_values(),
+            time: 0.0,
+            logger,
+            setup: None,
+            warm: TrajectoryWarmStart::default(),
+            dirty: true,
+            infeasible: false,
+        }
+    }
+
+    /// Logs an error.
+    pub fn error(&self, message: &str) {
+        self.logger.log(Status::Error, "logStatusError", message);
+    }
+
+    /// Back to the start values, state Instantiated (`fmiXReset`). The solved robot
+    /// is kept when the start parameters equal the ones it was built from.
+    pub fn reset(&mut self) {
+        self.values = start_values();
+        self.time = 0.0;
+        self.warm = TrajectoryWarmStart::default();
+        self.dirty = true;
+        self.infeasible = false;
+        self.state = State::Instantiated;
+        if !self.setup.as_ref().is_some_and(|s| s.matches(&self.values)) {
+            self.setup = None;
+        }
+    }
+
+    /// Checks that every value reference exists and has type `kind`.
+    fn variables(&self, function: &str, vrs: &[u32], kind: Kind) -> Result<Vec<&'static Variable>, Status> {
+        vrs.iter()
+            .map(|&r| match by_vr(r) {
+                Some(v) if v.kind == kind => Ok(v),
+                Some(v) => {
+                    self.error(&format!(
+                        "{function}: variable {} (vr {r}) is of type {:?}, not {kind:?}",
+                        v.name, v.kind
+                    ));
+                    Err(Status::Error)
+                }
+                None => {
+                    self.error(&format!("{function}: unknown value reference {r}"));
+                    Err(Status::Error)
+                }
+            })
+            .collect()
+    }
+
+    /// Sets values of type `kind`. Refuses outputs and time, parameters after
+    /// initialisation (they are fixed), and NaN or infinite reals, naming the
+    /// variable; nothing is changed then.
+    pub fn set(&mut self, function: &str, kind: Kind, vrs: &[u32], values: &[f64]) -> Status {
+        let variables = match self.variables(function, vrs, kind) {
+            Ok(v) => v,
+            Err(status) => return status,
+        };
+        let parameters_settable = matches!(self.state, State::Instantiated | State::InitializationMode);
+        for (v, &value) in variables.iter().zip(values) {
+            let problem = match v.causality {
+                Causality::Output | Causality::Independent => {
+                    Some(format!("{} is an {} and cannot be set", v.name, v.causality.name()))
+                }
+                Causality::Parameter if !parameters_settable => Some(format!(
+                    "parameter {} is fixed after initialisation (reset the instance to change it)",
+                    v.name
+                )),
+                _ if !value.is_finite() => Some(format!("{} = {value}: must be a finite number", v.name)),
+                _ => None,
+            };
+            if let Some(problem) = problem {
+                self.error(&format!("{function}: {problem}"));
+                return Status::Error;
+            }
+        }
+        for (v, &value) in variables.iter().zip(values) {
+            self.values[v.vr as usize] = value;
+        }
+        self.dirty = true;
+        Status::Ok
+    }
+
+    /// Reads values of type `kind` into `out`, evaluating first when outputs are
+    /// stale. A pose that cannot be evaluated gives `Discard` in Model Exchange (the
+    /// importer may retry with other inputs) and zero outputs.
+    pub fn get(&mut self, function: &str, kind: Kind, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Status {
+        let variables = match self.variables(function, vrs, kind) {
+            Ok(v) => v,
+            Err(status) => return status,
+        };
+        let mut status = Status::Ok;
+        let wants_outputs = variables.iter().any(|v| v.causality == Causality::Output);
+        let can_evaluate = !matches!(
+            self.state,
+            State::Error | State::Fatal | State::Terminated | State::StepFailed
+        );
+        if self.dirty && wants_outputs && can_evaluate {
+            status = self.evaluate(function);
+        }
+        for (i, v) in variables.iter().enumerate() {
+            let value = if v.vr == vr::TIME {
+                self.time
+            } else {
+                self.values[v.vr as usize]
+            };
+            out(i, value);
+        }
+        status
+    }
+
+    /// Builds the robot from the parameters when they changed (or never were).
+    fn ensure_setup(&mut self, function: &str) -> Result<&Setup, Status> {
+        if !self.setup.as_ref().is_some_and(|s| s.matches(&self.values)) {
+            match Setup::new(&self.values) {
+                Ok(setup) => {
+                    self.logger.log(
+                        Status::Ok,
+                        "logEvents",
+                        &format!(
+                            "robot ready: {} cables, z_M = {} m",
+                            setup.context.model().name(),
+                            setup.context.midline_top()
+                        ),
+                    );
+                    self.setup = Some(setup);
+                    self.warm = TrajectoryWarmStart::default();
+                }
+                Err(e) => {
+                    self.error(&format!("{function}: bad parameter {}", e.0));
+                    return Err(Status::Error);
+                }
+            }
+        }
+        Ok(self.setup.as_ref().expect("just built"))
+    }
+
+    /// Evaluates the pose at the current time (or with the current inputs).
+    pub fn evaluate(&mut self, function: &str) -> Status {
+        if let Err(status) = self.ensure_setup(function) {
+            zero_outputs(&mut self.values);
+            return status;
+        }
+        let setup = self.setup.as_ref().expect("ensured");
+        let result = compute(setup, &mut self.values, self.time, &mut self.warm);
+        self.dirty = false;
+        match result {
+            Ok(Outcome::Feasible) => {
+                if self.infeasible {
+                    self.logger.log(
+                        Status::Ok,
+                        "logEvents",
+                        &format!("t = {} s: the pose is feasible again", self.time),
+                    );
+                }
+                self.infeasible = false;
+                Status::Ok
+            }
+            Ok(Outcome::Infeasible(why)) => {
+                if !self.infeasible {
+                    let reason = match why {
+                        Some(why) => why.to_string(),
+                        None => "the midline point Q at this height has no feasible static distribution".into(),
+                    };
+                    self.logger.log(
+                        Status::Warning,
+                        "logStatusWarning",
+                        &format!(
+                            "t = {} s: the robot enters infeasibility ({reason}); outputs are 0",
+                            self.time
+                        ),
+                    );
+                }
+                self.infeasible = true;
+                // The pose is the world's, not an error: report the warning only in the log.
+                Status::Ok
+            }
+            Err(e) => {
+                zero_outputs(&mut self.values);
+                self.dirty = true;
+                let message = format!(
+                    "{function}: t = {} s: cannot evaluate the pose: {}",
+                    self.time,
+                    describe(&e)
+                );
+                self.logger.log(Status::Discard, "logStatusDiscard", &message);
+                Status::Discard
+            }
+        }
+    }
+
+    /// Leaves initialisation: builds the robot and computes the first outputs.
+    pub fn exit_initialization(&mut self, function: &str) -> Status {
+        let status = self.evaluate(function);
+        if status >= Status::Error {
+            return status;
+        }
+        self.state = match self.interface {
+            Interface::ModelExchange => State::EventMode,
+            Interface::CoSimulation => State::StepMode,
+        };
+        status
+    }
+
+    /// Sets the time (Model Exchange); outputs follow it in spiral mode.
+    pub fn set_time(&mut self, time: f64) -> Status {
+        if !time.is_finite() {
+            self.error(&format!("SetTime: time = {time}: must be a finite number"));
+            return Status::Error;
+        }
+        self.time = time;
+        self.dirty = true;
+        Status::Ok
+    }
+
+    /// One Co-Simulation step from `current` by `step`: the outputs at the end of the
+    /// step, with the inputs as set before it.
+    pub fn do_step(&mut self, function: &str, current: f64, step: f64) -> Status {
+        if !current.is_finite() || !step.is_finite() || step < 0.0 {
+            self.error(&format!(
+                "{function}: communication point {current} and step size {step} must be finite, step >= 0"
+            ));
+            return Status::Error;
+        }
+        let tolerance = 1e-9 * current.abs().max(1.0);
+        if (current - self.time).abs() > tolerance {
+            self.error(&format!(
+                "{function}: current communication point {current} differs from the time of the unit {}",
+                self.time
+            ));
+            return Status::Error;
+        }
+        self.time = current + step;
+        self.dirty = true;
+        let status = self.evaluate(function);
+        if status == Status::Discard {
+            // The step did not happen: a retry starts from the same point.
+            self.time = current;
+        }
+        status
+    }
+
+    /// A copy of the state.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            values: self.values,
+            time: self.time,
+            warm: self.warm,
+            infeasible: self.infeasible,
+            dirty: self.dirty,
+        }
+    }
+
+    /// Restores a copy; the robot is rebuilt only when its parameters differ.
+    pub fn restore(&mut self, snapshot: &Snapshot) {
+        self.values = snapshot.values;
+        self.time = snapshot.time;
+        self.warm = snapshot.warm;
+        self.infeasible = snapshot.infeasible;
+        self.dirty = snapshot.dirty;
+        if !self.setup.as_ref().is_some_and(|s| s.matches(&self.values)) {
+            self.setup = None;
+        }
+    }
+}
+
+/// Runs `body` on the instance behind `pointer` if the current state is in
+/// `allowed`: logs and returns Error otherwise. A panic in `body` is caught, logged
+/// and turned into Fatal; it never unwinds into the importer. Error and Fatal results
+/// move the instance into the matching state, as the standards say.
+///
+/// # Safety
+/// `pointer` must be null or an instance returned by this library and not yet freed,
+/// used by one thread at a time.
+pub unsafe fn call(
+    pointer: *mut c_void,
+    function: &str,
+    allowed: u32,
+    body: impl FnOnce(&mut Instance) -> Status,
+) -> Status {
+    if pointer.is_null() {
+        return Status::Error;
+    }
+    // SAFETY: the caller guarantees a live instance used by one thread.
+    let instance = unsafe { &mut *(pointer as *mut Instance) };
+    if instance.logger.calls_enabled() {
+        instance.logger.log(Status::Ok, "logCalls", function);
+    }
+    if instance.state.bit() & allowed == 0 {
+        let message = format!(
+            "{function}: illegal call sequence (not allowed in state {:?})",
+            instance.state
+        );
+        instance.error(&message);
+        if instance.state != State::Fatal {
+            instance.state = State::Error;
+        }
+        return Status::Error;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *instance)));
+    match result {
+        Ok(status) => {
+            match status {
+                Status::Error => instance.state = State::Error,
+                Status::Fatal => instance.state = State::Fatal,
+                _ => {}
+            }
+            status
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            instance.state = State::Fatal;
+            instance.logger.log(
+                Status::Fatal,
+                "logStatusFatal",
+                &format!("{function}: internal error: {what}"),
+            );
+            Status::Fatal
+        }
+    }
+}
+
+/// Runs `body` catching panics, for functions without an instance (instantiate).
+pub fn guarded<T>(fallback: T, body: impl FnOnce() -> T) -> T {
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or(fallback)
+}
+
+/// Reads a C array; null with `n = 0` is an empty slice.
+///
+/// # Safety
+/// `pointer` must point to `n` valid elements when `n > 0`.
+pub unsafe fn slice<'a, T>(pointer: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        Some(&[])
+    } else if pointer.is_null() {
+        None
+    } else {
+        // SAFETY: the caller guarantees n valid elements.
+        Some(unsafe { std::slice::from_raw_parts(pointer, n) })
+    }
+}
+
+/// A writable C array; null with `n = 0` is an empty slice.
+///
+/// # Safety
+/// `pointer` must point to `n` valid, writable elements when `n > 0`.
+pub unsafe fn slice_mut<'a, T>(pointer: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        Some(&mut [])
+    } else if pointer.is_null() {
+        None
+    } else {
+        // SAFETY: the caller guarantees n valid elements.
+        Some(unsafe { std::slice::from_raw_parts_mut(pointer, n) })
+    }
+}
+
+/// Reads a C string (lossy), `None` for null.
+///
+/// # Safety
+/// `pointer` must be null or a NUL-terminated string.
+pub unsafe fn string(pointer: *const std::ffi::c_char) -> Option<String> {
+    if pointer.is_null() {
+        None
+    } else {
+        // SAFETY: the caller guarantees a NUL-terminated string.
+        Some(
+            unsafe { std::ffi::CStr::from_ptr(pointer) }
+                .to_string_lossy()
+                .into_owned(),
+        )
+    }
+}
+
+/// All variables, for the FMI 3 dependency queries.
+pub fn variables() -> &'static [Variable] {
+    VARIABLES
+}

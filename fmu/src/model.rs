@@ -1,0 +1,288 @@
+//! The model: FMU parameter values in, core calls, FMU output values out.
+//!
+//! This is the only place that talks to the core. [`compute`] evaluates one pose and
+//! writes every output; the FMI layers ([`crate::fmi2`], [`crate::fmi3`]) only move
+//! values and manage the call sequence.
+
+use cablestab::stability::TrajectoryWarmStart;
+use cablestab::trajectory::Spiral;
+use cablestab::{
+    CableModel, Infeasibility, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights,
+};
+
+use crate::variables::{cables, vr, COUNT};
+
+/// Where the pose comes from (parameter `trajectory_source`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PoseSource {
+    /// The inputs x..fz.
+    Inputs,
+    /// The paper's spiral evaluated at the simulation time.
+    Spiral(Spiral),
+}
+
+/// Everything the parameters fix: the solved robot (z_M cached) and the options.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// Robot, cable model and z_M.
+    pub context: StabilityContext,
+    /// Whether Omega_d includes the velocity function.
+    pub velocity_influence: bool,
+    /// Pose source.
+    pub source: PoseSource,
+    /// The parameter values this setup was built from (to tell when to rebuild).
+    pub parameters: Vec<f64>,
+}
+
+/// A parameter problem, naming the FMU variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterError(pub String);
+
+/// The FMU variable behind a field name of the core's errors, so that a message
+/// names what the user of the FMU can change.
+pub fn fmu_name(field: &str) -> &'static str {
+    match field {
+        "robot.cable_density" => "rho",
+        "robot.end_effector_mass" => "m_p",
+        "robot.tension_min" => "T_min",
+        "robot.tension_max" => "T_max",
+        "robot.sag_ratio_max" => "r_max",
+        "robot.gravity" => "g",
+        "robot.speed_max" => "v_max",
+        "robot.midline_top" => "z_M",
+        f if f.starts_with("robot.weights") => "p1, p2, q1, q2",
+        f if f.starts_with("robot.pulleys") => "B1_x .. B4_z",
+        f if f.starts_with("spiral") => "spiral_*",
+        "pose.position.x" => "x",
+        "pose.position.y" => "y",
+        "pose.position.z" => "z",
+        f if f.starts_with("pose.position") => "x, y, z",
+        f if f.starts_with("pose.velocity") => "vx, vy, vz",
+        f if f.starts_with("pose.acceleration") => "ax, ay, az",
+        f if f.starts_with("pose.external_force") => "fex, fey, fez",
+        _ => "parameters",
+    }
+}
+
+/// One line for the log: the FMU variable(s), then the core's message.
+pub fn describe(error: &InputError) -> String {
+    format!("{}: {error}", fmu_name(error.field()))
+}
+
+fn parameter_values(values: &[f64; COUNT]) -> Vec<f64> {
+    values[vr::B1_X as usize..=vr::SPIRAL_A as usize].to_vec()
+}
+
+impl Setup {
+    /// Builds the robot from the parameter values: validates them (through the core)
+    /// and computes z_M when `z_M = 0`.
+    pub fn new(values: &[f64; COUNT]) -> Result<Setup, ParameterError> {
+        let v = |r: u32| values[r as usize];
+        let pulleys = std::array::from_fn(|i| {
+            let first = vr::B1_X + 3 * i as u32;
+            [v(first), v(first + 1), v(first + 2)]
+        });
+        let z_m = v(vr::Z_M);
+        let spec = RobotSpec {
+            pulleys,
+            cable_density: v(vr::RHO),
+            end_effector_mass: v(vr::MASS),
+            tension_min: v(vr::T_MIN),
+            tension_max: v(vr::T_MAX),
+            sag_ratio_max: v(vr::R_MAX),
+            gravity: v(vr::GRAVITY),
+            speed_max: v(vr::V_MAX),
+            weights: StabilityWeights {
+                p1: v(vr::P1),
+                p2: v(vr::P2),
+                q1: v(vr::Q1),
+                q2: v(vr::Q2),
+            },
+            midline_top: if z_m == 0.0 { None } else { Some(z_m) },
+        };
+        let model = match v(vr::CABLE_MODEL) as i32 {
+            1 => CableModel::Straight,
+            2 => CableModel::Catenary,
+            other => {
+                return Err(ParameterError(format!(
+                    "cable_model: must be 1 (straight) or 2 (catenary), got {other}"
+                )))
+            }
+        };
+        let source = match v(vr::TRAJECTORY_SOURCE) as i32 {
+            0 => PoseSource::Inputs,
+            1 => {
+                let spiral = Spiral {
+                    radius: v(vr::SPIRAL_RADIUS),
+                    angular_speed: v(vr::SPIRAL_OMEGA),
+                    centre: [v(vr::SPIRAL_XC), v(vr::SPIRAL_YC)],
+                    start_height: v(vr::SPIRAL_Z0),
+                    start_speed: v(vr::SPIRAL_V0),
+                    acceleration: v(vr::SPIRAL_A),
+                };
+                spiral.validate().map_err(|e| ParameterError(describe(&e)))?;
+                PoseSource::Spiral(spiral)
+            }
+            other => {
+                return Err(ParameterError(format!(
+                    "trajectory_source: must be 0 (inputs) or 1 (built-in spiral), got {other}"
+                )))
+            }
+        };
+        let robot = Robot::new(spec).map_err(|e| ParameterError(describe(&e)))?;
+        let context = StabilityContext::new(robot, model).map_err(|e| ParameterError(describe(&e)))?;
+        Ok(Setup {
+            context,
+            velocity_influence: v(vr::VELOCITY_INFLUENCE) != 0.0,
+            source,
+            parameters: parameter_values(values),
+        })
+    }
+
+    /// Whether this setup was built from the parameter values in `values`.
+    pub fn matches(&self, values: &[f64; COUNT]) -> bool {
+        // Bitwise comparison: a parameter set to the same value keeps the setup.
+        self.parameters.len() == (vr::SPIRAL_A - vr::B1_X + 1) as usize
+            && self
+                .parameters
+                .iter()
+                .zip(parameter_values(values))
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+
+    /// The pose at `time`: the inputs, or the spiral.
+    pub fn pose(&self, values: &[f64; COUNT], time: f64) -> PoseInput {
+        match self.source {
+            PoseSource::Spiral(spiral) => spiral.pose(time),
+            PoseSource::Inputs => {
+                let v = |r: u32| values[r as usize];
+                PoseInput {
+                    position: [v(vr::X), v(vr::Y), v(vr::Z)],
+                    velocity: [v(vr::VX), v(vr::VY), v(vr::VZ)],
+                    acceleration: [v(vr::AX), v(vr::AY), v(vr::AZ)],
+                    external_force: [v(vr::FX), v(vr::FY), v(vr::FZ)],
+                }
+            }
+        }
+    }
+}
+
+/// What one evaluation found besides the outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// A feasible pose.
+    Feasible,
+    /// No distribution within the bounds (the outputs are zero, `feasible` = 0).
+    Infeasible(Option<Infeasibility>),
+}
+
+/// Sets every output to zero (an infeasible or failed pose: never NaN).
+pub fn zero_outputs(values: &mut [f64; COUNT]) {
+    for value in &mut values[vr::T1 as usize..=vr::POSE_Z as usize] {
+        *value = 0.0;
+    }
+}
+
+/// Evaluates the pose at `time` and writes all outputs into `values`.
+///
+/// `warm` carries the horizontal forces at P and Q from the previous evaluation (as
+/// the CLI's trajectory evaluation does), so consecutive steps need few Newton
+/// iterations. An infeasible pose is not an error: outputs are zero, `feasible` = 0.
+/// An `Err` is a pose the core cannot work with at all (for example directly under a
+/// pulley); the outputs are then zero too.
+pub fn compute(
+    setup: &Setup,
+    values: &mut [f64; COUNT],
+    time: f64,
+    warm: &mut TrajectoryWarmStart,
+) -> Result<Outcome, InputError> {
+    let pose = setup.pose(values, time);
+    zero_outputs(values);
+    values[vr::POSE_X as usize] = pose.position[0];
+    values[vr::POSE_Y as usize] = pose.position[1];
+    values[vr::POSE_Z as usize] = pose.position[2];
+    let report = setup.context.evaluate_along(&pose, warm)?;
+    let stability = &report.stability;
+    let f_v = if setup.velocity_influence {
+        stability.velocity_factor
+    } else {
+        1.0
+    };
+    values[vr::F_V as usize] = f_v;
+    let Some(distribution) = report.distribution.as_ref().filter(|_| !stability.flags.infeasible) else {
+        return Ok(Outcome::Infeasible(report.infeasibility.clone()));
+    };
+    let set = |values: &mut [f64; COUNT], first: u32, of: &dyn Fn(usize) -> f64| {
+        for (i, r) in cables(first).into_iter().enumerate() {
+            values[r as usize] = of(i);
+        }
+    };
+    let c = &distribution.cables;
+    set(values, vr::T1, &|i| c[i].tension_effector);
+    set(values, vr::TB1, &|i| c[i].tension_pulley);
+    set(values, vr::H1, &|i| c[i].horizontal_force);
+    set(values, vr::L1, &|i| c[i].length);
+    set(values, vr::SAG1, &|i| c[i].sag);
+    set(values, vr::SAG_RATIO1, &|i| c[i].sag_ratio);
+    values[vr::OMEGA_S as usize] = stability.omega_s;
+    values[vr::OMEGA_D as usize] = if setup.velocity_influence {
+        stability.omega_d
+    } else {
+        stability.omega_s
+    };
+    let factors = &stability.factors;
+    values[vr::R_TH as usize] = factors.tension_horizontal;
+    values[vr::R_SH as usize] = factors.position_horizontal;
+    values[vr::R_TV as usize] = factors.tension_vertical;
+    values[vr::R_SV as usize] = factors.position_vertical;
+    values[vr::WEAKEST_CABLE as usize] = stability.weakest_cable.map_or(0.0, |i| (i + 1) as f64);
+    values[vr::FEASIBLE as usize] = 1.0;
+    values[vr::RESIDUAL as usize] = distribution.residual;
+    Ok(Outcome::Feasible)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::variables::start_values;
+
+    #[test]
+    fn straight_start_pose_matches_the_spec() {
+        let mut values = start_values();
+        values[vr::CABLE_MODEL as usize] = 1.0;
+        values[vr::TRAJECTORY_SOURCE as usize] = 0.0;
+        let setup = Setup::new(&values).unwrap();
+        let mut warm = TrajectoryWarmStart::default();
+        assert_eq!(compute(&setup, &mut values, 0.0, &mut warm), Ok(Outcome::Feasible));
+        // SPEC section 9, straight cables at the spiral's t = 0.
+        let expected = [849.2521, 442.2346, 270.6154, 423.5681];
+        for (i, t) in expected.iter().enumerate() {
+            let got = values[(vr::T1 + i as u32) as usize];
+            assert!((got - t).abs() < 1e-3, "T{} = {got}", i + 1);
+        }
+        assert_eq!(values[vr::FEASIBLE as usize], 1.0);
+    }
+
+    #[test]
+    fn spiral_mode_equals_inputs_mode_at_start() {
+        let mut a = start_values();
+        let setup_a = Setup::new(&a).unwrap();
+        let mut b = start_values();
+        b[vr::TRAJECTORY_SOURCE as usize] = 0.0;
+        let setup_b = Setup::new(&b).unwrap();
+        compute(&setup_a, &mut a, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        compute(&setup_b, &mut b, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        for r in vr::T1..=vr::POSE_Z {
+            let (x, y) = (a[r as usize], b[r as usize]);
+            assert!((x - y).abs() <= 1e-9 * x.abs().max(1.0), "vr {r}: {x} vs {y}");
+        }
+    }
+
+    #[test]
+    fn bad_parameter_names_the_variable() {
+        let mut values = start_values();
+        values[vr::T_MIN as usize] = -1.0;
+        let error = Setup::new(&values).unwrap_err();
+        assert!(error.0.starts_with("T_min"), "{}", error.0);
+    }
+}
