@@ -14,7 +14,7 @@ use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{paper_study, StudyParameters};
 use cablestab::workspace::{workspace_row, WorkspaceGrid};
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 /// A failure as the page shows it: the core's message and the field it names.
@@ -101,8 +101,28 @@ pub fn solve_cable(span: f64, rise: f64, weight: f64, given: CableGiven, points:
     Ok(value)
 }
 
+/// The dotted path of the first key of `given` that `known` (the parsed value
+/// serialised back) does not have; objects only, arrays are compared element-wise.
+pub fn unknown_field(given: &Value, known: &Value, path: &str) -> Option<String> {
+    match (given, known) {
+        (Value::Object(g), Value::Object(k)) => g.iter().find_map(|(key, value)| {
+            let here = format!("{path}.{key}");
+            match k.get(key) {
+                None => Some(here),
+                Some(inner) => unknown_field(value, inner, &here),
+            }
+        }),
+        (Value::Array(g), Value::Array(k)) => g
+            .iter()
+            .zip(k)
+            .enumerate()
+            .find_map(|(i, (a, b))| unknown_field(a, b, &format!("{path}[{}]", i + 1))),
+        _ => None,
+    }
+}
+
 /// A workspace grid from the page.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GridInput {
     pub height: f64,
@@ -374,6 +394,21 @@ mod tests {
         let error = validate_robot(spec).unwrap_err();
         assert_eq!(error.field.as_deref(), Some("robot.tension_min"));
         assert!(error.message.contains("must be positive"), "{}", error.message);
+    }
+
+    #[test]
+    fn unknown_fields_are_found() {
+        let known = json!({"a": 1, "b": {"c": 2}, "d": [{"e": 1}]});
+        assert_eq!(unknown_field(&json!({"a": 1}), &known, "x"), None);
+        assert_eq!(unknown_field(&json!({"f": 1}), &known, "x").as_deref(), Some("x.f"));
+        assert_eq!(
+            unknown_field(&json!({"b": {"g": 1}}), &known, "x").as_deref(),
+            Some("x.b.g")
+        );
+        assert_eq!(
+            unknown_field(&json!({"d": [{"h": 1}]}), &known, "x").as_deref(),
+            Some("x.d[1].h")
+        );
     }
 
     #[test]

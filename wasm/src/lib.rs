@@ -32,7 +32,7 @@ fn to_js(value: &serde_json::Value) -> Result<JsValue, JsValue> {
         .map_err(|e| js_error(ApiError::plain(e.to_string())))
 }
 
-fn from_js<T: serde::de::DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsValue> {
+fn from_js<T: serde::de::DeserializeOwned + Serialize>(value: JsValue, what: &str) -> Result<T, JsValue> {
     // A missing argument means "all defaults": an empty object.
     let value = if value.is_undefined() || value.is_null() {
         Object::new().into()
@@ -40,12 +40,24 @@ fn from_js<T: serde::de::DeserializeOwned>(value: JsValue, what: &str) -> Result
         value
     };
     // Only shape errors come from here (the core validates after): name the argument.
-    serde_wasm_bindgen::from_value(value).map_err(|e| {
+    let shape = |message: String, field: String| {
         js_error(ApiError {
-            message: format!("{what}: {e}"),
-            field: Some(what.to_string()),
+            message,
+            field: Some(field),
         })
-    })
+    };
+    let typed: T =
+        serde_wasm_bindgen::from_value(value.clone()).map_err(|e| shape(format!("{what}: {e}"), what.into()))?;
+    // serde-wasm-bindgen looks up known fields only, so a typo would pass silently:
+    // compare the keys given with the fields of the result.
+    let given: serde_json::Value =
+        serde_wasm_bindgen::from_value(value).map_err(|e| shape(format!("{what}: {e}"), what.into()))?;
+    let known = serde_json::to_value(&typed).map_err(|e| shape(format!("{what}: {e}"), what.into()))?;
+    if let Some(path) = api::unknown_field(&given, &known, what) {
+        let (parent, name) = path.rsplit_once('.').unwrap_or((what, &path));
+        return Err(shape(format!("{parent}: unknown field `{name}`"), path.clone()));
+    }
+    Ok(typed)
 }
 
 fn float64(values: &[f64], name: &str) -> Result<Float64Array, JsValue> {

@@ -243,9 +243,9 @@ const WORKSPACE_FIELDS = [
 
 const CABLE_FIELDS = [
   ['span', 'horizontal span l', 'm'],
-  ['rise', 'rise c (pulley above low end)', 'm'],
-  ['weight', 'weight per metre w', 'N/m'],
-  ['value', 'given value', ''],
+  ['rise', 'rise c (high end above low end)', 'm'],
+  ['weight', 'weight per metre w = ρg', 'N/m'],
+  ['value', 'horizontal force H', 'N'],
 ];
 
 const getPath = (obj, path) => path.split('.').reduce((o, k) => (o == null ? o : o[k]), obj);
@@ -299,6 +299,11 @@ function applyRobot(spec) {
 
 // ---------------------------------------------------------------- pose
 
+/** Records when the first numbers of any view reached the screen. */
+function numbersShown() {
+  if (timings.firstNumbers === null) timings.firstNumbers = performance.now();
+}
+
 function computePose() {
   if (!calculator) return;
   const pose = readPoseForm();
@@ -309,7 +314,7 @@ function computePose() {
     results.pose = both;
     renderPose(both);
     writeHash();
-    if (timings.firstNumbers === null) timings.firstNumbers = performance.now();
+    numbersShown();
   } catch (e) {
     showError('pose', errorField(e), errorMessage(e));
   }
@@ -426,7 +431,7 @@ function makePlot(key, el, opts, data) {
     return;
   }
   if (plots[key]) plots[key].destroy();
-  plots[key] = new uPlot({ width: plotWidth(el), height: 260, ...opts }, data, el);
+  plots[key] = new uPlot({ width: plotWidth(el), height: 260, scales: { x: { time: false } }, ...opts }, data, el);
 }
 
 function computeStudy() {
@@ -443,6 +448,7 @@ function computeStudy() {
     results.study = study;
     renderStudy();
     timings.studyRender.push(performance.now() - t0);
+    numbersShown();
     $('#study-info').textContent = `${params.samples} samples × 2 models solved in ${fmt(t1 - t0, 3)} ms (rendered in ${fmt(performance.now() - t0, 3)} ms); z_M = ${fmt(study.summary.midline_top[0], 6)} m straight, ${fmt(study.summary.midline_top[1], 6)} m catenary`;
     writeHash();
   } catch (e) {
@@ -556,7 +562,7 @@ function computeWorkspace() {
       progress.value = msg.done / msg.total;
       $('#workspace-status').textContent = `row ${msg.done} / ${msg.total}`;
       const now = performance.now();
-      if (now - lastPaint > 60) { heatmap.paint(); lastPaint = now; }
+      if (now - lastPaint > 60) { heatmap.paint(); lastPaint = now; numbersShown(); }
     } else if (msg.kind === 'done') {
       heatmap.paint();
       const wall = performance.now() - started;
@@ -578,9 +584,22 @@ function computeWorkspace() {
 
 // ---------------------------------------------------------------- single cable
 
+function cableLabel() {
+  const length = $('#cable-given').value === 'length';
+  const field = $('#cable-value').closest('.field');
+  field.querySelector('label').textContent = length ? 'cable length L' : 'horizontal force H';
+  field.querySelector('.unit').textContent = length ? 'm' : 'N';
+}
+
 function computeCable() {
   const values = readParamForm('cable', CABLE_FIELDS, state.cable);
   values.given = $('#cable-given').value;
+  if (values.given !== state.cable.given && results.cable) {
+    // Switching between H and L: carry the current cable over, so it stays the same.
+    values.value = values.given === 'length' ? results.cable.length : results.cable.horizontal_force;
+    $('#cable-value').value = String(values.value);
+  }
+  cableLabel();
   try {
     const r = solveCable(values.span, values.rise, values.weight, { [values.given]: values.value }, 101);
     clearErrors('cable');
@@ -594,6 +613,7 @@ function computeCable() {
     const xs = r.profile.map((p) => p[0]);
     const zs = r.profile.map((p) => p[1]);
     const chord = xs.map((x) => (values.rise * x) / values.span);
+    numbersShown();
     makePlot('cable', $('#plot-cable'), { series: [{ label: 's (m)' }, { label: 'cable', stroke: '#c2410c', width: 2.5 }, { label: 'chord', stroke: '#64748b', dash: [5, 4] }], axes: [{ label: 'horizontal distance (m)' }, { label: 'height (m)', size: 60 }] }, [xs, zs, chord]);
     writeHash();
   } catch (e) {
@@ -702,8 +722,9 @@ async function main() {
   $('#workspace-form').insertAdjacentHTML('beforeend', `<div class="field"><label>cable model</label><select id="workspace-model"><option value="catenary">catenary</option><option value="straight">straight</option></select><span class="unit"></span></div>`);
   $('#workspace-model').value = state.workspace.model;
   buildParamForm($('#cable-form'), 'cable', CABLE_FIELDS, state.cable);
-  $('#cable-form').insertAdjacentHTML('beforeend', `<div class="field"><label>given</label><select id="cable-given"><option value="horizontal_force">horizontal force H (N)</option><option value="length">length L (m)</option></select><span class="unit"></span></div>`);
+  $('#cable-form').insertAdjacentHTML('afterbegin', `<div class="field wide"><label>known besides span and weight</label><select id="cable-given"><option value="horizontal_force">horizontal force H</option><option value="length">cable length L</option></select></div>`);
   $('#cable-given').value = state.cable.given;
+  cableLabel();
   $('#zeta').value = String(state.zeta);
   $('#view3d-model').value = state.model3d;
 

@@ -82,7 +82,8 @@ export class Heatmap {
     const ah = H - (MARGIN.top + MARGIN.bottom) * ratio;
     const sx = g.x_range[1] - g.x_range[0], sy = g.y_range[1] - g.y_range[0];
     const scale = Math.min(aw / sx, ah / sy);
-    return { ratio, x: MARGIN.left * ratio, y: MARGIN.top * ratio, w: sx * scale, h: sy * scale };
+    const x = MARGIN.left * ratio + Math.max(0, (aw - sx * scale) / 2);
+    return { ratio, x, y: MARGIN.top * ratio, w: sx * scale, h: sy * scale };
   }
 
   draw() {

@@ -84,7 +84,7 @@ export class View3D {
     const cy = Math.cos(this.yaw), sy = Math.sin(this.yaw);
     const cp = Math.cos(this.pitch), sp = Math.sin(this.pitch);
     const distance = 2.2 * size;
-    const focal = (Math.min(W, H * 1.6) * 1.05 * this.zoom * distance) / size;
+    const focal = (Math.min(W, H * 1.5) * 0.62 * this.zoom * distance) / size;
     const project = ([x, y, z]) => {
       const dx = x - centre[0], dy = y - centre[1], dz = z - centre[2];
       const rx = cy * dx - sy * dy;

@@ -18,10 +18,11 @@ use std::path::{Component, Path, PathBuf};
 use std::process::Command;
 use std::sync::Arc;
 
-use crate::shell::{cargo, root, run};
+use crate::shell::{cargo, cargo_env, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
+const WASM_OPT_LEVEL: &str = "s";
 const ADDRESS: &str = "127.0.0.1:8000";
 const CHROMIUM: &str = "/usr/bin/chromium";
 
@@ -32,15 +33,20 @@ fn out_dir() -> PathBuf {
 /// Builds the page into target/www.
 pub fn build() -> Result<(), String> {
     ensure_wasm_target()?;
-    cargo(&[
-        "build",
-        "-p",
-        "cablestab-wasm",
-        "--target",
-        WASM_TARGET,
-        "--profile",
-        PROFILE,
-    ])?;
+    // opt-level "s" instead of the profile's "z": measured in Chromium it is about twice
+    // as fast on the study (~75 ms against ~150 ms for 1001 samples) for ~20 KB more.
+    cargo_env(
+        &[
+            "build",
+            "-p",
+            "cablestab-wasm",
+            "--target",
+            WASM_TARGET,
+            "--profile",
+            PROFILE,
+        ],
+        &[("CARGO_PROFILE_RELEASE_WASM_OPT_LEVEL", WASM_OPT_LEVEL)],
+    )?;
     let bindgen = ensure_wasm_bindgen()?;
     let out = out_dir();
     if out.exists() {

@@ -1,0 +1,163 @@
+// Unit tests of the wasm API in Node (node --test), on the bindings that
+// `cargo xtask www` built into target/www/pkg: the same module the page loads.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const pkg = path.join(root, 'target/www/pkg');
+const api = await import(path.join(pkg, 'cablestab_wasm.js'));
+api.initSync({ module: fs.readFileSync(path.join(pkg, 'cablestab_wasm_bg.wasm')) });
+const { Calculator, defaultRobot, validateRobot, solveCable, graSequences, graDecisionMatrix } = api;
+
+const close = (got, want, rel = 1e-6) => assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${got} vs ${want}`);
+
+/** Every number in a plain object is finite (NaN and infinities become null). */
+function assertNoNaN(value, where = 'value') {
+  if (typeof value === 'number') assert.ok(Number.isFinite(value), `${where} is ${value}`);
+  else if (ArrayBuffer.isView(value)) value.forEach((v, i) => assert.ok(Number.isFinite(v), `${where}[${i}] is ${v}`));
+  else if (value && typeof value === 'object') for (const [k, v] of Object.entries(value)) assertNoNaN(v, `${where}.${k}`);
+}
+
+/** Runs `fn`, expects a thrown JS Error, returns it. */
+function thrown(fn) {
+  try {
+    fn();
+  } catch (e) {
+    assert.ok(e instanceof Error, `threw a ${typeof e}, not an Error: ${e}`);
+    return e;
+  }
+  assert.fail('did not throw');
+}
+
+test('defaultRobot is the paper robot and validates', () => {
+  const robot = defaultRobot();
+  assert.deepEqual(robot.pulleys[2], [100, 90, 23]);
+  assert.equal(robot.cable_density, 0.188);
+  assert.equal(robot.midline_top, null);
+  assert.deepEqual(validateRobot({}), robot);
+});
+
+test('a bad robot throws the core message with the field', () => {
+  const e = thrown(() => validateRobot({ ...defaultRobot(), tension_min: -5 }));
+  assert.equal(e.field, 'robot.tension_min');
+  assert.match(e.message, /^robot\.tension_min: must be positive, got -5$/);
+  const nan = thrown(() => validateRobot({ ...defaultRobot(), gravity: NaN }));
+  assert.equal(nan.field, 'robot.gravity');
+  assert.match(nan.message, /finite/);
+  const unknown = thrown(() => validateRobot({ mass: 3 }));
+  assert.match(unknown.message, /unknown field/);
+  const collinear = thrown(() => validateRobot({ pulleys: [[0, 0, 23], [50, 0, 23], [100, 0, 23], [75, 0, 23]] }));
+  assert.equal(collinear.field, 'robot.pulleys');
+});
+
+test('pose: both models, worked straight tensions, no NaN', () => {
+  const calc = new Calculator(defaultRobot());
+  const both = calc.poseBoth({ position: [28.5, 20, 10], acceleration: [-3.947842, 0, -0.2] });
+  const want = [849.2521, 442.2346, 270.6154, 423.5681];
+  both.straight.distribution.cables.forEach((c, i) => close(c.tension_effector, want[i], 1e-6));
+  assert.equal(both.catenary.model, 'catenary');
+  assert.equal(both.catenary.profiles.length, 4);
+  assertNoNaN(both.straight.stability, 'straight.stability');
+  assertNoNaN(both.catenary.distribution.cables, 'catenary.cables');
+  const top = calc.midlineTop();
+  assert.ok(top.straight > 10 && top.straight < 23, `z_M ${top.straight}`);
+  calc.free();
+});
+
+test('pose errors are Errors with a field, and the calculator keeps working', () => {
+  const calc = new Calculator(defaultRobot());
+  const under = thrown(() => calc.pose({ position: [0, 0, 10] }, 'catenary'));
+  assert.equal(under.field, 'pose.position');
+  assert.match(under.message, /directly under pulley 1/);
+  const model = thrown(() => calc.pose({ position: [50, 45, 10] }, 'elastic'));
+  assert.equal(model.field, 'model');
+  const nan = thrown(() => calc.pose({ position: [NaN, 45, 10] }, 'straight'));
+  assert.equal(nan.field, 'pose.position.x');
+  const report = calc.pose({ position: [50, 45, 10] }, 'straight');
+  assert.ok(report.stability.omega_s > 0);
+  calc.free();
+});
+
+test('an infeasible pose reports zero stability, not NaN', () => {
+  const calc = new Calculator(defaultRobot());
+  const report = calc.pose({ position: [50, 45, 22.99] }, 'catenary');
+  assert.equal(report.distribution, null);
+  assert.ok(report.infeasibility.binding.length > 0);
+  assert.equal(report.stability.omega_d, 0);
+  assert.equal(report.stability.flags.infeasible, true);
+  assert.equal(report.profiles, null);
+  calc.free();
+});
+
+test('paper study: Float64Array series, summary tables', () => {
+  const calc = new Calculator(defaultRobot());
+  const study = calc.paperStudy({ samples: 101 });
+  for (const key of ['times', 'x', 'y', 'z', 'speed', 'omega_d11', 'omega_d12', 'omega_d21', 'omega_d22', 'epsilon', 'straight_T1', 'catenary_T4']) {
+    assert.ok(study[key] instanceof Float64Array, key);
+    assert.equal(study[key].length, 101, key);
+    assertNoNaN(study[key], key);
+  }
+  assert.equal(study.times[100], 10);
+  assert.equal(study.summary.sensitivity.length, 2);
+  assert.deepEqual(study.summary.sensitivity[0].factors, ['x', 'y', 'z', 'T1', 'T2', 'T3', 'T4', 'v']);
+  // The GRA of the exported series reproduces the core's table.
+  const r = graSequences(study.omega_d22, [study.x, study.y, study.z, study.catenary_T1, study.catenary_T2, study.catenary_T3, study.catenary_T4, study.speed], { zeta: 0.5 });
+  Array.from(r.degrees).forEach((d, i) => close(d, study.summary.sensitivity[0].degrees[i], 1e-12));
+  assert.deepEqual(Array.from(r.ranks), study.summary.sensitivity[0].ranks);
+  const bad = thrown(() => calc.paperStudy({ samples: 1 }));
+  assert.match(bad.message, /samples/);
+  const typo = thrown(() => calc.paperStudy({ sample: 10 }));
+  assert.equal(typo.field, 'study.sample');
+  assert.match(typo.message, /unknown field `sample`/);
+  calc.free();
+});
+
+test('GRA in both modes, errors as Errors', () => {
+  const r = graSequences(new Float64Array([1, 2, 3, 2.5]), [[1, 2.1, 2.9, 2.4], new Float64Array([3, 1, 2, 4])], {});
+  assert.ok(r.degrees instanceof Float64Array);
+  assert.ok(r.ranks instanceof Uint32Array);
+  assert.deepEqual(Array.from(r.ranks), [1, 2]);
+  const m = graDecisionMatrix([[1, 10], [2, 5], [3, 1]], ['larger-better', 'smaller-better'], { zeta: 0.5 });
+  assert.equal(m.degrees.length, 3);
+  assert.equal(m.ranks[2], 1);
+  thrown(() => graSequences([1, 2, 3], [[1, 1, 1]], {}));
+  thrown(() => graSequences([1, 2, 3], [[1, 2, 3]], { zeta: 2 }));
+  thrown(() => graDecisionMatrix([[1, 2]], ['bigger'], {}));
+});
+
+test('single cable: worked numbers, inverse, errors', () => {
+  const w = 0.188 * 9.8;
+  const c = solveCable(100, 13, w, { horizontal_force: 800 }, 11);
+  close(c.tension_effector, 800.080682);
+  close(c.tension_pulley, 824.031882);
+  close(c.length, 101.060757);
+  close(c.sag, 2.906094);
+  assert.equal(c.profile.length, 11);
+  const inverse = solveCable(100, 13, w, { length: c.length }, 11);
+  close(inverse.horizontal_force, 800, 1e-9);
+  const short = thrown(() => solveCable(100, 13, w, { length: 50 }, 11));
+  assert.equal(short.field, 'length');
+  const span = thrown(() => solveCable(0, 13, w, { horizontal_force: 800 }, 11));
+  assert.equal(span.field, 'span');
+});
+
+test('workspace rows: typed arrays of nx cells, omega 0 where infeasible', () => {
+  const calc = new Calculator(defaultRobot());
+  const grid = calc.workspaceGrid(10, 21, 19);
+  assert.equal(grid.nx, 21);
+  let cells = 0;
+  for (let row = 0; row < grid.ny; row++) {
+    const r = calc.workspaceRow(grid, 'straight', row);
+    assert.ok(r.omega_s instanceof Float64Array && r.feasible instanceof Uint8Array);
+    r.feasible.forEach((f, i) => { if (!f) assert.equal(r.omega_s[i], 0); });
+    cells += r.x.length;
+  }
+  assert.equal(cells, 21 * 19);
+  thrown(() => calc.workspaceRow(grid, 'straight', 19));
+  thrown(() => calc.workspaceGrid(10, 1, 5));
+  calc.free();
+});
