@@ -442,10 +442,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fm
     status(unsafe {
         call(c, "fmi2SetFMUstate", ANY_BUT_FATAL, |inst| {
             match (state as *const Snapshot).as_ref() {
-                Some(snapshot) => {
-                    inst.restore(snapshot);
-                    Status::Ok
-                }
+                Some(snapshot) => inst.restore("fmi2SetFMUstate", snapshot),
                 None => {
                     inst.error("fmi2SetFMUstate: FMUstate is null");
                     Status::Error

@@ -702,10 +702,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: Instance3, state: *mut c_void
     status(unsafe {
         call(instance, "fmi3SetFMUState", ANY_BUT_FATAL, |inst| {
             match (state as *const Snapshot).as_ref() {
-                Some(snapshot) => {
-                    inst.restore(snapshot);
-                    Status::Ok
-                }
+                Some(snapshot) => inst.restore("fmi3SetFMUState", snapshot),
                 None => {
                     inst.error("fmi3SetFMUState: FMUState is null");
                     Status::Error

@@ -508,16 +508,19 @@ impl Instance {
         }
     }
 
-    /// Restores a copy; the robot is rebuilt only when its parameters differ.
-    pub fn restore(&mut self, snapshot: &Snapshot) {
+    /// Restores a copy. The robot is rebuilt (before the warm starts are restored, so
+    /// that the continuation is bit-identical) only when its parameters differ.
+    pub fn restore(&mut self, function: &str, snapshot: &Snapshot) -> Status {
         self.values = snapshot.values;
         self.time = snapshot.time;
-        self.warm = snapshot.warm;
         self.infeasible = snapshot.infeasible;
         self.dirty = snapshot.dirty;
-        if !self.setup.as_ref().is_some_and(|s| s.matches(&self.values)) {
-            self.setup = None;
-        }
+        let status = match self.ensure_setup(function) {
+            Ok(_) => Status::Ok,
+            Err(status) => status,
+        };
+        self.warm = snapshot.warm;
+        status
     }
 }
 

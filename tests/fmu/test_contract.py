@@ -1,0 +1,318 @@
+"""The FMI contract: call sequence, logging, bad input, instances in threads, FMU
+state, exported symbols."""
+
+import math
+import re
+import subprocess
+import threading
+from ctypes import byref, c_double, c_int, c_void_p
+
+import pytest
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Model,
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.fmi3 import FMU3Model, FMU3Slave
+
+from conftest import LIBRARY, vrs
+
+ERROR = 3
+
+
+class Log:
+    """Collects (status, category, message) from either standard's callback."""
+
+    def __init__(self):
+        self.lines = []
+
+    def fmi2_callbacks(self):
+        from ctypes import CDLL
+        from ctypes.util import find_library
+
+        libc = CDLL(find_library("c"))
+
+        def logger(env, name, status, category, message):
+            self.lines.append((status, category.decode(), message.decode()))
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(libc.calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
+        from fmpy.logging import addLoggerProxy
+
+        # fmpy formats the variadic message natively before calling Python.
+        addLoggerProxy(byref(callbacks))
+        self._keep = (logger, callbacks)
+        return callbacks
+
+    def fmi3_callback(self, env, status, category, message):
+        self.lines.append((status, category.decode(), message.decode()))
+
+    def errors(self):
+        return [m for s, _, m in self.lines if s == ERROR]
+
+    def warnings(self):
+        return [m for s, _, m in self.lines if s == 1]
+
+
+def slave(unzipped, version, name="a", log=None, model_exchange=False):
+    directory, md = unzipped[version]
+    cls = {(2, False): FMU2Slave, (2, True): FMU2Model, (3, False): FMU3Slave, (3, True): FMU3Model}[
+        (version, model_exchange)
+    ]
+    interface = md.modelExchange if model_exchange else md.coSimulation
+    fmu = cls(
+        guid=md.guid, unzipDirectory=directory, modelIdentifier=interface.modelIdentifier, instanceName=name
+    )
+    log = log or Log()
+    if version == 2:
+        fmu.instantiate(callbacks=log.fmi2_callbacks())
+    else:
+        fmu.instantiate(logMessage=log.fmi3_callback)
+    return fmu, md, log
+
+
+def initialize(fmu, version, parameters=None, md=None):
+    if version == 2:
+        fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    for name, value in (parameters or {}).items():
+        set_real(fmu, version, vrs(md, name), [value])
+    fmu.exitInitializationMode()
+
+
+def set_real(fmu, version, refs, values):
+    (fmu.setReal if version == 2 else fmu.setFloat64)(refs, values)
+
+
+def get_real(fmu, version, refs):
+    return (fmu.getReal if version == 2 else fmu.getFloat64)(refs)
+
+
+def step(fmu, version, t, h):
+    if version == 2:
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+    else:
+        fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+
+
+OUT = ["T1", "T2", "T3", "T4", "omega_d", "feasible"]
+
+
+def run_steps(fmu, version, md, start, steps, h=0.01):
+    out = vrs(md, *OUT)
+    rows = []
+    for k in range(steps):
+        t = start + k * h
+        step(fmu, version, t, h)
+        rows.append(get_real(fmu, version, out))
+    return rows
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_wrong_state_gives_error_and_reset_recovers(unzipped, version):
+    fmu, md, log = slave(unzipped, version)
+    with pytest.raises(FMICallException) as error:
+        step(fmu, version, 0.0, 0.01)  # before initialisation
+    assert error.value.status == ERROR
+    assert any("illegal call sequence" in m for m in log.errors())
+    with pytest.raises(FMICallException):
+        fmu.exitInitializationMode()  # still refused: the instance is in the error state
+    fmu.reset()
+    initialize(fmu, version)
+    rows = run_steps(fmu, version, md, 0.0, 5)
+    assert rows[-1][OUT.index("feasible")] == 1.0
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_model_exchange_call_on_co_simulation_instance_is_refused(unzipped, version):
+    fmu, md, log = slave(unzipped, version)
+    initialize(fmu, version)
+    assert raw_set_time(fmu, version, 1.0) == ERROR
+    assert any("fmi%dSetTime" % version in m for m in log.errors())
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_nan_input_is_an_error_naming_the_variable(unzipped, version):
+    fmu, md, log = slave(unzipped, version)
+    initialize(fmu, version)
+    with pytest.raises(FMICallException) as error:
+        set_real(fmu, version, vrs(md, "z"), [math.nan])
+    assert error.value.status == ERROR
+    assert any(re.search(r"\bz = NaN: must be a finite number", m) for m in log.errors()), log.lines
+    with pytest.raises(FMICallException):
+        set_real(fmu, version, vrs(md, "ax"), [math.inf])  # error state until reset
+    fmu.reset()
+    initialize(fmu, version)
+    with pytest.raises(FMICallException):
+        set_real(fmu, version, vrs(md, "ax"), [math.inf])
+    assert any("ax = inf" in m for m in log.errors())
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_bad_parameter_is_an_error_naming_it(unzipped, version):
+    fmu, md, log = slave(unzipped, version)
+    if version == 2:
+        fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    set_real(fmu, version, vrs(md, "T_min"), [-5.0])
+    with pytest.raises(FMICallException):
+        fmu.exitInitializationMode()
+    assert any("T_min" in m for m in log.errors()), log.lines
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_wrong_guid_is_refused(unzipped, version):
+    directory, md = unzipped[version]
+    cls = FMU2Slave if version == 2 else FMU3Slave
+    fmu = cls(guid="{not-the-guid}", unzipDirectory=directory, modelIdentifier="CableRobot", instanceName="x")
+    log = Log()
+    with pytest.raises(Exception, match="instantiate"):
+        if version == 2:
+            fmu.instantiate(callbacks=log.fmi2_callbacks())
+        else:
+            fmu.instantiate(logMessage=log.fmi3_callback)
+    assert any("does not match" in m for m in log.errors())
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_infeasible_pose_zero_outputs_one_warning_per_entry(unzipped, version):
+    fmu, md, log = slave(unzipped, version)
+    if version == 2:
+        fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    (fmu.setInteger if version == 2 else fmu.setInt32)(vrs(md, "trajectory_source"), [0])
+    fmu.exitInitializationMode()
+    up = vrs(md, "fez")
+    out = vrs(md, "feasible", "T1", "T2", "omega_s", "omega_d")
+    t = 0.0
+    seen = []
+    # feasible, infeasible (cables cannot push up), still infeasible, feasible, infeasible
+    for force in [0.0, 1e6, 1e6, 0.0, 1e6]:
+        set_real(fmu, version, up, [force])
+        step(fmu, version, t, 0.01)
+        t += 0.01
+        seen.append(get_real(fmu, version, out))
+    assert [row[0] for row in seen] == [1.0, 0.0, 0.0, 1.0, 0.0]
+    for row in seen:
+        assert all(math.isfinite(v) for v in row)
+        if row[0] == 0.0:
+            assert row[1:] == [0.0, 0.0, 0.0, 0.0]
+    warnings = [m for m in log.warnings() if "infeasib" in m]
+    assert len(warnings) == 2, log.lines
+    assert "binding" in warnings[0]
+    fmu.freeInstance()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_two_instances_in_two_threads_equal_one_at_a_time(unzipped, version):
+    parameters = [{"m_p": 50.0}, {"m_p": 80.0, "rho": 0.3}]
+
+    def run(p, name, results):
+        fmu, md, _ = slave(unzipped, version, name=name)
+        initialize(fmu, version, p, md)
+        results[name] = run_steps(fmu, version, md, 0.0, 1000)
+        fmu.terminate()
+        fmu.freeInstance()
+
+    alone = {}
+    for i, p in enumerate(parameters):
+        run(p, f"i{i}", alone)
+    together = {}
+    threads = [threading.Thread(target=run, args=(p, f"i{i}", together)) for i, p in enumerate(parameters)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert together == alone
+    assert alone["i0"] != alone["i1"]
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_serialized_state_restored_in_fresh_instance_continues_identically(unzipped, version):
+    fmu, md, _ = slave(unzipped, version, name="original")
+    initialize(fmu, version, {"m_p": 60.0}, md)
+    run_steps(fmu, version, md, 0.0, 300)
+    if version == 2:
+        state = fmu.getFMUstate()
+        data = fmu.serializeFMUstate(state)
+        fmu.freeFMUstate(state)
+    else:
+        state = fmu.getFMUState()
+        data = fmu.serializeFMUState(state)
+        fmu.freeFMUState(state)
+    assert bytes(data[:8]) == b"CBLSTAB\0"
+    expected = run_steps(fmu, version, md, 3.0, 300)
+    fmu.freeInstance()
+
+    fresh, md, _ = slave(unzipped, version, name="restored")
+    initialize(fresh, version)
+    if version == 2:
+        state = fresh.deSerializeFMUstate(data)
+        fresh.setFMUstate(state)
+        fresh.freeFMUstate(state)
+    else:
+        state = fresh.deserializeFMUState(data)
+        fresh.setFMUState(state)
+        fresh.freeFMUState(state)
+    assert get_real(fresh, version, vrs(md, "m_p")) == [60.0]
+    assert run_steps(fresh, version, md, 3.0, 300) == expected
+    fresh.freeInstance()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_model_exchange_outputs_follow_time(unzipped, version):
+    fmu, md, _ = slave(unzipped, version, model_exchange=True)
+    initialize(fmu, version)
+    fmu.enterContinuousTimeMode()
+    fmu.setTime(2.5)
+    [z] = get_real(fmu, version, vrs(md, "pose_z"))
+    assert z == pytest.approx(10.0 - 0.1 * 2.5**2)
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def raw_set_time(fmu, version, time):
+    """Calls fmiXSetTime, which fmpy's Co-Simulation classes do not offer."""
+    function = getattr(fmu.dll, "fmi%dSetTime" % version)
+    function.argtypes = [c_void_p, c_double]
+    function.restype = c_int
+    return function(fmu.component, time)
+
+
+def test_exports_exactly_the_standard_functions():
+    import fmpy
+
+    headers = pathlib_headers(fmpy)
+    declared = set()
+    for header in headers:
+        declared |= set(re.findall(r"FMI[23]_Export\s+\w+TYPE\s+(fmi[23]\w+)\s*;", header.read_text()))
+    assert len(declared) == 44 + 75
+    symbols = subprocess.run(
+        ["nm", "-D", "--defined-only", str(LIBRARY)], check=True, capture_output=True, text=True
+    ).stdout.split()
+    exported = {s for s in symbols if s.startswith(("fmi2", "fmi3"))}
+    assert exported == declared
+    assert {s for s in symbols if s.startswith("cablestab_")} >= {
+        "cablestab_robot_new",
+        "cablestab_solve",
+        "cablestab_last_error",
+        "cablestab_robot_free",
+    }
+
+
+def pathlib_headers(fmpy):
+    import pathlib
+
+    code = pathlib.Path(fmpy.__file__).parent / "c-code"
+    return [code / "fmi2Functions.h", code / "fmi3Functions.h"]
