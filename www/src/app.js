@@ -377,6 +377,10 @@ function renderPose(both) {
   st += `<tr><th>weakest cable</th>${MODELS.map((m) => `<td>${S(m).weakest_cable === null ? '—' : S(m).weakest_cable + 1}</td>`).join('')}</tr>`;
   st += `<tr><th>flags</th>${MODELS.map((m) => `<td>${flagText(S(m).flags)}</td>`).join('')}</tr></tbody>`;
   $('#stability-table').innerHTML = st;
+  const scale = Math.max(1, ...rows.flatMap(([, get]) => MODELS.map((m) => get(m) || 0)));
+  const short = ['R<sub>Th</sub>', 'R<sub>sh</sub>', 'R<sub>Tv</sub>', 'R<sub>sv</sub>', 'Ω<sub>s</sub>', 'f(v)', 'Ω<sub>d</sub>'];
+  $('#factor-bars').innerHTML = '<div class="key"><span><b style="background:var(--straight)"></b>straight</span><span><b style="background:var(--catenary)"></b>catenary</span><span>scale 0 – ' + fmt(scale, 3) + '</span></div>' +
+    rows.map(([, get], k) => `<div class="frow"><span>${short[k]}</span><div class="pair">${MODELS.map((m) => `<i class="${m}" style="width:${(Math.max(0, get(m) || 0) / scale) * 100}%"></i>`).join('')}</div></div>`).join('');
 
   $('#big-numbers').innerHTML = MODELS.map((m) => {
     const s = S(m);
@@ -464,7 +468,7 @@ function renderStudy() {
   const tData = [t];
   for (const m of MODELS) {
     for (let i = 0; i < 4; i++) {
-      tSeries.push({ label: `${m === 'straight' ? 'S' : 'C'}·T${i + 1}`, stroke: CABLE_COLOURS[i], width: m === 'catenary' ? 2 : 1.5, dash: m === 'straight' ? [6, 4] : undefined, value: (u, v) => fmt(v, 5) });
+      tSeries.push({ label: `T${i + 1} ${m}`, stroke: CABLE_COLOURS[i], width: m === 'catenary' ? 2 : 1.5, dash: m === 'straight' ? [6, 4] : undefined, value: (u, v) => fmt(v, 5) });
       tData.push(s[`${m}_T${i + 1}`]);
     }
   }

@@ -306,6 +306,13 @@ fn serve_forever(server: &tiny_http::Server, dir: &Path) {
 mod tests {
     use super::*;
 
+    /// The whole browser suite on its own: `cargo test -p xtask -- --ignored browser`.
+    #[test]
+    #[ignore = "builds the page and runs Chromium; part of `cargo xtask test`"]
+    fn browser_suite() {
+        super::test().unwrap();
+    }
+
     #[test]
     fn request_paths_stay_inside_the_directory() {
         let dir = Path::new("/srv/www");
