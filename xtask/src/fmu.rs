@@ -147,6 +147,6 @@ pub fn test() -> Result<(), String> {
         .arg("-lcablestab_fmu")
         .arg("-lm"))?;
     run(Command::new(&python)
-        .args(["-m", "pytest", "-q", "tests/fmu"])
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/fmu"])
         .env("CABLESTAB_ROOT", root()))
 }

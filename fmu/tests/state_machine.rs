@@ -1,0 +1,254 @@
+//! The call-sequence contract through the exported functions, as an importer calls
+//! them (FMI 3.0, whose log callback is not variadic and so can be written in Rust;
+//! FMI 2.0 without a logger).
+
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+
+use cablestab_fmu::description::{token, FmiVersion};
+use cablestab_fmu::fmi2::{self, CallbackFunctions};
+use cablestab_fmu::fmi3;
+use cablestab_fmu::variables::vr;
+
+const OK: c_int = 0;
+const ERROR: c_int = 3;
+
+/// Collects messages; the environment pointer is a `*mut Vec<(i32, String)>`.
+unsafe extern "C" fn collect(env: *mut c_void, status: c_int, category: *const c_char, message: *const c_char) {
+    let log = unsafe { &mut *(env as *mut Vec<(c_int, String, String)>) };
+    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    log.push((status, text(category), text(message)));
+}
+
+struct Unit {
+    instance: *mut c_void,
+    // Boxed: the Vec's own address is the log environment and must not move.
+    #[allow(clippy::box_collection)]
+    log: Box<Vec<(c_int, String, String)>>,
+}
+
+impl Unit {
+    fn co_simulation(token_text: &str) -> Option<Unit> {
+        let mut log: Box<Vec<(c_int, String, String)>> = Box::default();
+        let name = CString::new("test").unwrap();
+        let instantiation_token = CString::new(token_text).unwrap();
+        let env = &mut *log as *mut Vec<(c_int, String, String)> as *mut c_void;
+        let instance = unsafe {
+            fmi3::fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                instantiation_token.as_ptr(),
+                std::ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                env,
+                Some(collect),
+                None,
+            )
+        };
+        if instance.is_null() {
+            assert!(
+                log.iter().any(|(s, _, m)| *s == ERROR && m.contains("does not match")),
+                "{log:?}"
+            );
+            return None;
+        }
+        Some(Unit { instance, log })
+    }
+
+    fn initialize(&self) -> c_int {
+        unsafe {
+            let s = fmi3::fmi3EnterInitializationMode(self.instance, false, 0.0, 0.0, false, 0.0);
+            if s != OK {
+                return s;
+            }
+            fmi3::fmi3ExitInitializationMode(self.instance)
+        }
+    }
+
+    fn step(&self, t: f64, h: f64) -> c_int {
+        let (mut a, mut b, mut c, mut last) = (false, false, false, 0.0);
+        unsafe { fmi3::fmi3DoStep(self.instance, t, h, true, &mut a, &mut b, &mut c, &mut last) }
+    }
+
+    fn get(&self, refs: &[u32]) -> Vec<f64> {
+        let mut values = vec![0.0; refs.len()];
+        let s = unsafe {
+            fmi3::fmi3GetFloat64(
+                self.instance,
+                refs.as_ptr(),
+                refs.len(),
+                values.as_mut_ptr(),
+                refs.len(),
+            )
+        };
+        assert_eq!(s, OK);
+        values
+    }
+
+    fn errors(&self) -> Vec<&str> {
+        self.log
+            .iter()
+            .filter(|(s, _, _)| *s == ERROR)
+            .map(|(_, _, m)| m.as_str())
+            .collect()
+    }
+}
+
+impl Drop for Unit {
+    fn drop(&mut self) {
+        unsafe { fmi3::fmi3FreeInstance(self.instance) };
+    }
+}
+
+#[test]
+fn wrong_token_is_refused_and_logged() {
+    assert!(Unit::co_simulation("{00000000-0000-0000-0000-000000000000}").is_none());
+}
+
+#[test]
+fn illegal_calls_give_error_and_reset_recovers() {
+    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    assert_eq!(unit.step(0.0, 0.1), ERROR);
+    assert!(unit.errors()[0].contains("fmi3DoStep: illegal call sequence"));
+    // In the error state only reset, free, getters and FMU state calls are allowed.
+    assert_eq!(
+        unsafe { fmi3::fmi3EnterInitializationMode(unit.instance, false, 0.0, 0.0, false, 0.0) },
+        ERROR
+    );
+    assert_eq!(unsafe { fmi3::fmi3Reset(unit.instance) }, OK);
+    assert_eq!(unit.initialize(), OK);
+    assert_eq!(unit.step(0.0, 0.1), OK);
+    assert_eq!(unit.get(&[vr::FEASIBLE]), vec![1.0]);
+    // A step from the wrong time is refused.
+    assert_eq!(unit.step(5.0, 0.1), ERROR);
+}
+
+#[test]
+fn setters_refuse_outputs_fixed_parameters_and_nan() {
+    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    assert_eq!(unit.initialize(), OK);
+    let set = |r: u32, v: f64| unsafe { fmi3::fmi3SetFloat64(unit.instance, [r].as_ptr(), 1, [v].as_ptr(), 1) };
+    assert_eq!(set(vr::X, 30.0), OK);
+    assert_eq!(set(vr::T1, 1.0), ERROR);
+    assert!(unit.errors().last().unwrap().contains("T1 is an output"));
+    unsafe { fmi3::fmi3Reset(unit.instance) };
+    assert_eq!(unit.initialize(), OK);
+    assert_eq!(set(vr::MASS, 60.0), ERROR);
+    assert!(unit
+        .errors()
+        .last()
+        .unwrap()
+        .contains("m_p is fixed after initialisation"));
+    unsafe { fmi3::fmi3Reset(unit.instance) };
+    assert_eq!(unit.initialize(), OK);
+    assert_eq!(set(vr::VX, f64::NAN), ERROR);
+    assert!(unit.errors().last().unwrap().contains("vx = NaN"));
+    // Type and count mismatches.
+    unsafe { fmi3::fmi3Reset(unit.instance) };
+    assert_eq!(unit.initialize(), OK);
+    let mut n = [0i32];
+    assert_eq!(
+        unsafe { fmi3::fmi3GetInt32(unit.instance, [vr::X].as_ptr(), 1, n.as_mut_ptr(), 1) },
+        ERROR
+    );
+}
+
+#[test]
+fn state_round_trip_through_bytes() {
+    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    assert_eq!(unit.initialize(), OK);
+    for k in 0..50 {
+        assert_eq!(unit.step(k as f64 * 0.02, 0.02), OK);
+    }
+    let mut state = std::ptr::null_mut();
+    let mut size = 0usize;
+    let mut restored = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(fmi3::fmi3GetFMUState(unit.instance, &mut state), OK);
+        assert_eq!(fmi3::fmi3SerializedFMUStateSize(unit.instance, state, &mut size), OK);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            fmi3::fmi3SerializeFMUState(unit.instance, state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        assert_eq!(fmi3::fmi3FreeFMUState(unit.instance, &mut state), OK);
+        assert!(state.is_null());
+        let before = unit.get(&[vr::T1, vr::OMEGA_D, vr::POSE_Z]);
+        assert_eq!(unit.step(1.0, 0.5), OK);
+        assert_ne!(unit.get(&[vr::T1]), before[..1]);
+        // A corrupted version number is refused.
+        let mut bad = bytes.clone();
+        bad[8] = 99;
+        assert_eq!(
+            fmi3::fmi3DeserializeFMUState(unit.instance, bad.as_ptr(), size, &mut restored),
+            ERROR
+        );
+        assert_eq!(fmi3::fmi3Reset(unit.instance), OK);
+        assert_eq!(unit.initialize(), OK);
+        assert_eq!(
+            fmi3::fmi3DeserializeFMUState(unit.instance, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
+        assert_eq!(fmi3::fmi3SetFMUState(unit.instance, restored), OK);
+        assert_eq!(fmi3::fmi3FreeFMUState(unit.instance, &mut restored), OK);
+        assert_eq!(unit.get(&[vr::T1, vr::OMEGA_D, vr::POSE_Z]), before);
+    }
+    assert_eq!(unit.step(1.0, 0.5), OK);
+}
+
+#[test]
+fn debug_logging_categories() {
+    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    let names = [
+        CString::new("logEvents").unwrap(),
+        CString::new("noSuchCategory").unwrap(),
+    ];
+    let pointers: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+    unsafe {
+        assert_eq!(fmi3::fmi3SetDebugLogging(unit.instance, true, 1, pointers.as_ptr()), OK);
+        assert_eq!(unit.initialize(), OK);
+        assert!(unit
+            .log
+            .iter()
+            .any(|(s, c, m)| *s == OK && c == "logEvents" && m.contains("robot ready")));
+        assert_eq!(
+            fmi3::fmi3SetDebugLogging(unit.instance, true, 2, pointers.as_ptr()),
+            ERROR
+        );
+    }
+}
+
+#[test]
+fn fmi2_sequence_without_logger() {
+    let callbacks = CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let name = CString::new("fmi2").unwrap();
+    let guid = CString::new(token(FmiVersion::Fmi2)).unwrap();
+    unsafe {
+        let c = fmi2::fmi2Instantiate(name.as_ptr(), 0, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!(fmi2::fmi2SetTime(c, 1.0), ERROR); // not in Instantiated
+        assert_eq!(fmi2::fmi2Reset(c), OK);
+        assert_eq!(fmi2::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2::fmi2EnterInitializationMode(c), OK);
+        assert_eq!(fmi2::fmi2ExitInitializationMode(c), OK);
+        assert_eq!(fmi2::fmi2EnterContinuousTimeMode(c), OK);
+        assert_eq!(fmi2::fmi2SetTime(c, 5.0), OK);
+        let mut z = [0.0];
+        assert_eq!(fmi2::fmi2GetReal(c, [vr::POSE_Z].as_ptr(), 1, z.as_mut_ptr()), OK);
+        assert!((z[0] - 7.5).abs() < 1e-12);
+        assert_eq!(fmi2::fmi2DoStep(c, 5.0, 0.1, 1), ERROR); // a Model Exchange instance
+        fmi2::fmi2FreeInstance(c);
+        // Wrong GUID: null.
+        let wrong = CString::new("{x}").unwrap();
+        assert!(fmi2::fmi2Instantiate(name.as_ptr(), 1, wrong.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
+    }
+}
