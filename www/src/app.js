@@ -106,7 +106,11 @@ function clearErrors(scope) {
 }
 
 const errorField = (e) => (e && e.field) || null;
-const errorMessage = (e) => (e && e.message) || String(e);
+const errorMessage = (e) => {
+  // A trap would mean a bug in the core (the bindings never panic by design).
+  if (e instanceof WebAssembly.RuntimeError) return `internal error in the core, please report it: ${e.message}`;
+  return (e && e.message) || String(e);
+};
 
 // ---------------------------------------------------------------- forms
 

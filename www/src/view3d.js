@@ -104,8 +104,14 @@ export class View3D {
       ctx.lineTo(q[0], q[1]);
       ctx.stroke();
     };
-    // Ground grid.
+    // Ground: a floor under the pulleys' footprint and a grid.
     const [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(...ys), Math.max(...ys)];
+    ctx.setLineDash([]);
+    ctx.fillStyle = 'rgba(148, 163, 184, 0.18)';
+    ctx.beginPath();
+    s.pulleys.map((b) => project([b[0], b[1], 0])).forEach(([px, py], i) => (i ? ctx.lineTo(px, py) : ctx.moveTo(px, py)));
+    ctx.closePath();
+    ctx.fill();
     const step = niceStep((x1 - x0) / 10);
     for (let x = Math.ceil(x0 / step) * step; x <= x1 + 1e-9; x += step) line([x, y0, 0], [x, y1, 0], '#cbd5e1');
     for (let y = Math.ceil(y0 / step) * step; y <= y1 + 1e-9; y += step) line([x0, y, 0], [x1, y, 0], '#cbd5e1');

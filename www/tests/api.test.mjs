@@ -161,3 +161,54 @@ test('workspace rows: typed arrays of nx cells, omega 0 where infeasible', () =>
   thrown(() => calc.workspaceGrid(10, 1, 5));
   calc.free();
 });
+
+test('random and extreme inputs give results or Errors, never a trap or NaN', () => {
+  // A fixed-seed generator, so a failure is reproducible.
+  let seed = 20221212;
+  const random = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const extremes = [0, -0, 1e-300, -1e-300, 1e300, -1e300, 1e-9, 23, 23.000000001, 50, 45, NaN, Infinity, -Infinity];
+  const pick = () => (random() < 0.3 ? extremes[Math.floor(random() * extremes.length)] : (random() - 0.3) * 150);
+  const vector = () => [pick(), pick(), pick()];
+  const calc = new Calculator(defaultRobot());
+  let results = 0;
+  let errors = 0;
+  for (let k = 0; k < 400; k++) {
+    const pose = { position: [random() * 100, random() * 90, random() * 30 - 5], velocity: vector(), acceleration: vector(), external_force: vector() };
+    if (k % 3 === 0) pose.position = vector();
+    for (const model of ['straight', 'catenary']) {
+      try {
+        const report = calc.pose(pose, model);
+        assertNoNaN(report.stability, `pose ${k} ${model} stability`);
+        if (report.distribution) assertNoNaN(report.distribution.cables, `pose ${k} ${model} cables`);
+        results++;
+      } catch (e) {
+        assert.ok(!(e instanceof WebAssembly.RuntimeError), `trap for ${JSON.stringify(pose)} ${model}: ${e}`);
+        assert.ok(e instanceof Error && e.message.length > 0, `pose ${k}: ${e}`);
+        errors++;
+      }
+    }
+  }
+  assert.ok(results > 100 && errors > 50, `${results} results, ${errors} errors`);
+  for (let k = 0; k < 150; k++) {
+    const spec = defaultRobot();
+    const keys = ['cable_density', 'end_effector_mass', 'tension_min', 'tension_max', 'sag_ratio_max', 'gravity', 'speed_max', 'midline_top'];
+    spec[keys[k % keys.length]] = pick();
+    if (k % 5 === 0) spec.pulleys[k % 4] = vector();
+    try {
+      const c = new Calculator(spec);
+      c.poseBoth({ position: [40 + random() * 20, 35 + random() * 20, random() * 20] });
+      c.free();
+    } catch (e) {
+      assert.ok(!(e instanceof WebAssembly.RuntimeError), `trap for robot ${JSON.stringify(spec)}: ${e}`);
+      assert.ok(e instanceof Error && e.message.length > 0);
+    }
+  }
+  for (let k = 0; k < 200; k++) {
+    try {
+      solveCable(pick(), pick(), pick(), random() < 0.5 ? { horizontal_force: pick() } : { length: pick() }, 5);
+    } catch (e) {
+      assert.ok(!(e instanceof WebAssembly.RuntimeError), `trap in solveCable: ${e}`);
+    }
+  }
+  calc.free();
+});

@@ -223,13 +223,7 @@ fn ensure_chromium() -> Result<(), String> {
     eprintln!("xtask: {CHROMIUM} is missing; installing Debian's chromium");
     run(Command::new("apt-get").arg("update"))?;
     run(Command::new("apt-get")
-        .args([
-            "install",
-            "-y",
-            "--no-install-recommends",
-            "chromium",
-            "fonts-dejavu-core",
-        ])
+        .args(["install", "-y", "chromium", "fonts-dejavu-core"])
         .env("DEBIAN_FRONTEND", "noninteractive"))
 }
 
