@@ -640,3 +640,48 @@ pub unsafe fn string(pointer: *const std::ffi::c_char) -> Option<String> {
 pub fn variables() -> &'static [Variable] {
     VARIABLES
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    fn instance(log: Rc<RefCell<Vec<(Status, String)>>>) -> Box<Instance> {
+        let sink: LogSink = Box::new(move |s, _, m| log.borrow_mut().push((s, m.to_string())));
+        Box::new(Instance::new(
+            "t".into(),
+            Interface::CoSimulation,
+            Logger::new(Some(sink), false),
+        ))
+    }
+
+    #[test]
+    fn a_panic_is_caught_logged_and_fatal() {
+        let log = Rc::new(RefCell::new(Vec::new()));
+        let pointer = Box::into_raw(instance(log.clone())) as *mut c_void;
+        let all = u32::MAX;
+        let status = unsafe { call(pointer, "fmi2DoStep", all, |_| panic!("boom")) };
+        assert_eq!(status, Status::Fatal);
+        assert!(log
+            .borrow()
+            .iter()
+            .any(|(s, m)| *s == Status::Fatal && m.contains("boom")));
+        // Fatal: nothing but free is allowed any more.
+        let reset = unsafe { call(pointer, "fmi2Reset", all & !State::Fatal.bit(), |_| Status::Ok) };
+        assert_eq!(reset, Status::Error);
+        drop(unsafe { Box::from_raw(pointer as *mut Instance) });
+    }
+
+    #[test]
+    fn snapshot_bytes_round_trip() {
+        let mut inst = instance(Rc::new(RefCell::new(Vec::new())));
+        inst.state = State::StepMode;
+        assert_eq!(inst.do_step("step", 0.0, 0.5), Status::Ok);
+        let snapshot = inst.snapshot();
+        let bytes = snapshot.serialize();
+        assert_eq!(bytes.len(), Snapshot::serialized_size());
+        assert_eq!(Snapshot::deserialize(&bytes), Ok(snapshot));
+        assert!(Snapshot::deserialize(&bytes[1..]).is_err());
+    }
+}

@@ -106,7 +106,11 @@ fn venv() -> Result<PathBuf, String> {
     let venv = root().join("target/venv");
     let python = venv.join("bin/python");
     if !python.exists() {
-        run(Command::new("python3").args(["-m", "venv"]).arg(&venv))?;
+        run(Command::new("python3").args(["-m", "venv"]).arg(&venv)).map_err(|e| {
+            format!(
+                "{e}: creating a virtual environment needs Python's venv module (Debian: apt-get install python3-venv)"
+            )
+        })?;
     }
     let ready = Command::new(&python)
         .args(["-c", "import fmpy, pytest; assert fmpy.__version__ == '0.3.32'"])
