@@ -64,8 +64,13 @@ pub(crate) fn positive(field: &str, value: f64) -> Result<f64, InputError> {
 
 /// Checks every component of a 3-vector, naming it `field.x`, `field.y`, `field.z`.
 pub(crate) fn finite3(field: &str, value: [f64; 3]) -> Result<[f64; 3], InputError> {
-    for (axis, component) in ["x", "y", "z"].iter().zip(value) {
-        finite(&format!("{field}.{axis}"), component)?;
+    // The field name is only built for the error: this runs for every pose.
+    match ["x", "y", "z"]
+        .iter()
+        .zip(value)
+        .find(|(_, component)| !component.is_finite())
+    {
+        None => Ok(value),
+        Some((axis, component)) => finite(&format!("{field}.{axis}"), component).map(|_| value),
     }
-    Ok(value)
 }

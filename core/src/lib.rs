@@ -25,7 +25,9 @@ pub use cable::{CableModel, CableSpan, CableState};
 pub use error::InputError;
 pub use pose::PoseInput;
 pub use robot::{Robot, RobotSpec, StabilityWeights};
-pub use tension::{tension_distribution, Constraint, Infeasibility, SolveError, TensionDistribution};
+pub use tension::{
+    solve_tensions, tension_distribution, Constraint, Infeasibility, SolveError, SolveOptions, TensionDistribution,
+};
 pub mod gra;
 pub mod stability;
 pub mod study;

@@ -20,7 +20,12 @@ use crate::cable::CableModel;
 use crate::error::InputError;
 use crate::pose::PoseInput;
 use crate::robot::Robot;
-use crate::tension::{tension_distribution, Infeasibility, SolveError, TensionDistribution};
+use crate::tension::{
+    solve_tensions, tension_distribution, Infeasibility, SolveError, SolveOptions, TensionDistribution,
+};
+
+/// Trajectory samples skip the lambda interval (see [`SolveOptions`]).
+const TRAJECTORY: SolveOptions = SolveOptions { lambda_interval: false };
 
 /// Bisection tolerance on z_M, m (SPEC section 4: 1 mm).
 const MIDLINE_TOLERANCE: f64 = 1e-3;
@@ -209,12 +214,8 @@ impl StabilityContext {
         warm_start: Option<&[f64; 4]>,
     ) -> Result<(Option<WeakestCable>, Option<[f64; 4]>), InputError> {
         let [xc, yc] = self.robot.midline();
-        match tension_distribution(
-            &self.robot,
-            self.model,
-            &PoseInput::static_at([xc, yc, height]),
-            warm_start,
-        ) {
+        let pose = PoseInput::static_at([xc, yc, height]);
+        match solve_tensions(&self.robot, self.model, &pose, warm_start, TRAJECTORY) {
             Ok(d) => Ok((Some(WeakestCable::of(&d)), Some(d.horizontal_forces()))),
             Err(SolveError::Infeasible(_)) => Ok((None, None)),
             Err(SolveError::Input(e)) => Err(e),
@@ -228,7 +229,13 @@ impl StabilityContext {
         warm_start: Option<&[f64; 4]>,
         midline: Option<WeakestCable>,
     ) -> Result<PoseReport, InputError> {
-        let (distribution, infeasibility) = match tension_distribution(&self.robot, self.model, pose, warm_start) {
+        // A single pose reports the lambda interval; trajectory samples skip it.
+        let options = if warm_start.is_some() {
+            TRAJECTORY
+        } else {
+            SolveOptions::default()
+        };
+        let (distribution, infeasibility) = match solve_tensions(&self.robot, self.model, pose, warm_start, options) {
             Ok(d) => (Some(d), None),
             Err(SolveError::Infeasible(why)) => (None, Some(why)),
             Err(SolveError::Input(e)) => return Err(e),

@@ -15,8 +15,9 @@ fn study_is_consistent_with_single_pose_solves() {
     assert_eq!(study.times[100], 10.0);
     // z from 10 m down to 0 m in one turn.
     assert!((study.positions[0][2] - 10.0).abs() < 1e-12 && study.positions[100][2].abs() < 1e-12);
-    // Each sample's tensions equal a cold single-pose solve (warm starts change nothing).
-    for k in [0, 37, 100] {
+    // Each sample's tensions equal a cold single-pose solve: warm starts and the
+    // trajectory fast path (no lambda interval) change nothing.
+    for k in 0..study.times.len() {
         let pose = parameters.spiral.pose(study.times[k]);
         for (m, model) in CableModel::ALL.into_iter().enumerate() {
             let cold = tension_distribution(&robot, model, &pose, None).unwrap();

@@ -185,7 +185,10 @@ fn binding_sag_constraint_is_reported_and_respected() {
             match tension_distribution(&robot, CableModel::Catenary, &p, None) {
                 Ok(solved) => {
                     for c in &solved.cables {
-                        assert!(c.sag_ratio <= robot.spec().sag_ratio_max * (1.0 + 1e-9));
+                        assert!(
+                            c.sag_ratio <= robot.spec().sag_ratio_max * (1.0 + 1e-9),
+                            "{x} {z} {c:?}"
+                        );
                     }
                     binding_seen |= solved.cables.iter().any(|c| (c.sag_ratio - 0.1).abs() < 1e-9);
                 }
@@ -246,7 +249,8 @@ proptest! {
                 prop_assert!(c.tension_pulley <= spec.tension_max * (1.0 + 1e-9));
                 prop_assert!(c.tension_effector.is_finite() && c.horizontal_force > 0.0);
             }
-            prop_assert!(d.lambda >= d.lambda_interval[0] - 1e-6 && d.lambda <= d.lambda_interval[1] + 1e-6);
+            let [lower, upper] = d.lambda_interval.expect("a single pose reports its interval");
+            prop_assert!(d.lambda >= lower - 1e-6 && d.lambda <= upper + 1e-6);
             // A warm start from a neighbour reaches the same optimum.
             let near = pose([x + 0.05, y, z], [ax, ay, az]);
             if let (Ok(cold), Ok(warm)) = (

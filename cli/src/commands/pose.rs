@@ -113,9 +113,12 @@ fn table(report: &PoseReport, midline_top: f64) -> String {
                     c.sag_ratio
                 );
             }
+            let interval = d
+                .lambda_interval
+                .map_or_else(String::new, |[lo, hi]| format!(" in [{lo:.4}, {hi:.4}]"));
             out += &format!(
-                "residual {:.2e}, lambda {:.4} in [{:.4}, {:.4}], {} iterations\n",
-                d.residual, d.lambda, d.lambda_interval[0], d.lambda_interval[1], d.iterations
+                "residual {:.2e}, lambda {:.4}{interval}, {} iterations\n",
+                d.residual, d.lambda, d.iterations
             );
         }
         (None, Some(why)) => out += &format!("{why}\n"),

@@ -15,7 +15,7 @@ use num_dual::Dual2_64;
 
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::straight::StraightOptimum;
-use super::{Infeasibility, Problem, SolveError, TensionDistribution};
+use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
 use crate::cable::{CableModel, CatenaryEnds};
 
 const MAX_ITERATIONS: u32 = 60;
@@ -237,6 +237,34 @@ fn endpoint(
     None
 }
 
+/// Which endpoint of the feasible interval is the optimum when the curve point `h`
+/// (the unconstrained optimum) breaks bounds: -1 for the lower endpoint (`h` lies
+/// below the interval), +1 for the upper; `None` when `h` breaks nothing or breaks
+/// bounds that point to both sides.
+fn repair_direction(problem: &Problem, ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Option<f64> {
+    let t = tangent(problem, h)?;
+    let mut direction = None;
+    for (i, range) in ranges.iter().enumerate() {
+        // Moving lambda by +1 changes H_i by t_i: a low H_i is restored by moving
+        // with sign(t_i), a high one against it.
+        let needed = if h[i] < range.lower * (1.0 - FEASIBILITY_TOLERANCE) {
+            t[i].signum()
+        } else if h[i] > range.upper * (1.0 + FEASIBILITY_TOLERANCE) {
+            -t[i].signum()
+        } else {
+            continue;
+        };
+        // Restoring by increasing lambda means the interval lies above: its lower end.
+        let side = -needed;
+        match direction {
+            None => direction = Some(side),
+            Some(d) if d != side => return None,
+            Some(_) => {}
+        }
+    }
+    direction
+}
+
 /// The constraints that `h` breaks.
 fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
     let mut broken = Vec::new();
@@ -300,13 +328,31 @@ fn minimise_on_interval(
         .min_by(|x, y| variance_of(x).total_cmp(&variance_of(y)))
 }
 
-pub(crate) fn solve(problem: &Problem, warm_start: Option<&[f64; 4]>) -> Result<TensionDistribution, SolveError> {
+pub(crate) fn solve(
+    problem: &Problem,
+    warm_start: Option<&[f64; 4]>,
+    options: SolveOptions,
+) -> Result<TensionDistribution, SolveError> {
     let limits = Limits {
         weight: problem.weight,
         tension_min: problem.tension_min,
         tension_max: problem.tension_max,
         sag_ratio_max: problem.sag_ratio_max,
     };
+    // Fast path along trajectories: a warm-started KKT point that keeps every bound
+    // is the optimum (the variance is unimodal on the curve); only the interval,
+    // which nobody asked for, is left out.
+    if !options.lambda_interval {
+        let warm = warm_start
+            .map(|w| Vector4::from_column_slice(w))
+            .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0));
+        if let Some((h, iterations)) = warm.and_then(|w| kkt_point(problem, w)) {
+            let distribution = problem.distribution(CableModel::Catenary, &h, None, iterations);
+            if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
+                return Ok(distribution);
+            }
+        }
+    }
     let mut ranges = Vec::with_capacity(4);
     for cable in 0..4 {
         match limits.catenary_range(cable, &problem.spans[cable]) {
@@ -357,6 +403,18 @@ pub(crate) fn solve(problem: &Problem, warm_start: Option<&[f64; 4]>) -> Result<
             h
         }
     };
+    // Without the interval wanted, a KKT point that breaks a bound needs only the
+    // endpoint on the side it breaks: when that endpoint keeps every bound it is the
+    // optimum. Anything else takes the full path below.
+    if !options.lambda_interval && kkt.is_some() {
+        if let Some(direction) = repair_direction(problem, &ranges, &origin) {
+            if let Some(end) = endpoint(problem, &ranges, &origin, direction, &mut iterations) {
+                if violated(&ranges, &end.h).is_empty() {
+                    return Ok(problem.distribution(CableModel::Catenary, &end.h, None, iterations));
+                }
+            }
+        }
+    }
     let lower = endpoint(problem, &ranges, &origin, -1.0, &mut iterations);
     let upper = endpoint(problem, &ranges, &origin, 1.0, &mut iterations);
     let interval = [
@@ -388,5 +446,5 @@ pub(crate) fn solve(problem: &Problem, warm_start: Option<&[f64; 4]>) -> Result<
     if !broken.is_empty() {
         return Err(infeasible(broken));
     }
-    Ok(problem.distribution(CableModel::Catenary, &chosen, interval, iterations))
+    Ok(problem.distribution(CableModel::Catenary, &chosen, Some(interval), iterations))
 }

@@ -3,7 +3,7 @@
 use num_dual::Dual2_64;
 use serde::{Deserialize, Serialize};
 
-use crate::cable::{catenary_sag, CableSpan, CatenaryEnds};
+use crate::cable::{catenary_sag, CableSpan, CableState, CatenaryEnds};
 
 /// A constraint that can close the feasible interval. Cable indices are 0-based;
 /// messages number cables from 1 as the paper does.
@@ -65,6 +65,16 @@ pub(crate) struct Limits {
 }
 
 impl Limits {
+    /// True when every cable keeps `T_P >= T_min`, `T_B <= T_max` and
+    /// `d/l <= r_max`, each to the relative `tolerance`.
+    pub fn keeps_bounds(&self, cables: &[CableState; 4], tolerance: f64) -> bool {
+        cables.iter().all(|c| {
+            c.tension_effector >= self.tension_min * (1.0 - tolerance)
+                && c.tension_pulley <= self.tension_max * (1.0 + tolerance)
+                && c.sag_ratio <= self.sag_ratio_max * (1.0 + tolerance)
+        })
+    }
+
     /// The admissible H of one catenary; `Err` with both constraints when the cable
     /// alone cannot satisfy them (for example the sag limit needs more than T_max).
     pub fn catenary_range(&self, cable: usize, span: &CableSpan) -> Result<ForceRange, [Constraint; 2]> {
@@ -116,19 +126,17 @@ impl Limits {
 }
 
 /// The root of an increasing function of H > 0 given as `(value, derivative)`, by
-/// Newton in log H safeguarded with a bracket that is widened by factors of two.
-/// The bracket never goes below `floor`, where the function must be negative.
+/// Newton safeguarded with a bracket: bisection inside it, doubling above it while
+/// no positive value has been seen. `floor` is a point where the function is known
+/// to be negative (or 0 when none is known); the root lies above it.
 fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> f64 {
-    let (mut lo, mut hi) = (guess.max(floor), guess.max(floor));
-    while f(lo).0 > 0.0 && lo > floor.max(1e-300) {
-        lo = (0.5 * lo).max(floor);
-    }
-    while f(hi).0 < 0.0 && hi < 1e300 {
-        hi *= 2.0;
-    }
-    let mut h = guess.clamp(lo, hi);
-    for _ in 0..100 {
+    let (mut lo, mut hi) = (floor, f64::INFINITY);
+    let mut h = guess.max(floor);
+    for _ in 0..200 {
         let (value, slope) = f(h);
+        if value == 0.0 {
+            return h;
+        }
         if value > 0.0 {
             hi = h;
         } else {
@@ -136,9 +144,13 @@ fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> f64
         }
         let mut next = h - value / slope;
         if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
+            next = if hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                2.0 * h.max(f64::MIN_POSITIVE)
+            };
         }
-        if (next - h).abs() <= 1e-15 * h || hi - lo <= 1e-15 * hi {
+        if (next - h).abs() <= 1e-14 * h || (hi.is_finite() && hi - lo <= 1e-15 * hi) {
             return next;
         }
         h = next;

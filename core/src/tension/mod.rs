@@ -33,8 +33,10 @@ pub struct TensionDistribution {
     pub residual: f64,
     /// The family parameter of this distribution, `lambda = n . H`, N.
     pub lambda: f64,
-    /// The feasible interval of lambda `[lower, upper]` (infinite where unbounded).
-    pub lambda_interval: [f64; 2],
+    /// The feasible interval of lambda `[lower, upper]` (infinite where unbounded);
+    /// `None` when the caller did not ask for it and the optimum is interior
+    /// (see [`SolveOptions::lambda_interval`]).
+    pub lambda_interval: Option<[f64; 2]>,
     /// Newton iterations spent (0 for the straight closed form).
     pub iterations: u32,
 }
@@ -145,7 +147,7 @@ impl Problem {
         &self,
         model: CableModel,
         horizontal_forces: &Vector4<f64>,
-        lambda_interval: [f64; 2],
+        lambda_interval: Option<[f64; 2]>,
         iterations: u32,
     ) -> TensionDistribution {
         let cables: [CableState; 4] =
@@ -173,8 +175,8 @@ impl Problem {
 /// oriented with a positive first component; `None` when the rank is below 3.
 fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
     let minor = |skip: usize| {
-        let columns: Vec<_> = (0..4).filter(|&c| c != skip).map(|c| matrix.column(c)).collect();
-        Matrix3::from_columns(&columns).determinant()
+        let column = |k: usize| matrix.column(if k < skip { k } else { k + 1 }).into_owned();
+        Matrix3::from_columns(&[column(0), column(1), column(2)]).determinant()
     };
     let mut null = Vector4::new(minor(0), -minor(1), minor(2), -minor(3));
     let scale = matrix.norm().powi(3);
@@ -189,7 +191,23 @@ fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
     Some(null)
 }
 
-/// Solves the min-variance tension distribution of SPEC section 3 at `pose`.
+/// Options of [`solve_tensions`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SolveOptions {
+    /// Compute the feasible lambda interval even when no bound is active. For
+    /// catenaries this costs two extra curve solves and the per-cable force ranges,
+    /// most of the time of a warm-started pose; trajectories leave it off.
+    pub lambda_interval: bool,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions { lambda_interval: true }
+    }
+}
+
+/// Solves the min-variance tension distribution of SPEC section 3 at `pose`,
+/// reporting the feasible lambda interval.
 ///
 /// `warm_start` is the horizontal forces of a nearby solved pose (the previous sample
 /// of a trajectory); the catenary solver starts from it and usually needs two or three
@@ -200,9 +218,20 @@ pub fn tension_distribution(
     pose: &PoseInput,
     warm_start: Option<&[f64; 4]>,
 ) -> Result<TensionDistribution, SolveError> {
+    solve_tensions(robot, model, pose, warm_start, SolveOptions::default())
+}
+
+/// [`tension_distribution`] with options.
+pub fn solve_tensions(
+    robot: &Robot,
+    model: CableModel,
+    pose: &PoseInput,
+    warm_start: Option<&[f64; 4]>,
+    options: SolveOptions,
+) -> Result<TensionDistribution, SolveError> {
     let problem = Problem::new(robot, pose)?;
     match model {
         CableModel::Straight => straight::solve(&problem),
-        CableModel::Catenary => catenary::solve(&problem, warm_start),
+        CableModel::Catenary => catenary::solve(&problem, warm_start, options),
     }
 }
