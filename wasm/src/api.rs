@@ -12,6 +12,7 @@ use cablestab::pose::cable_spans;
 use cablestab::single_cable::CableGiven;
 use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{paper_study, StudyParameters};
+use cablestab::trajectory::evaluate_trajectory;
 use cablestab::workspace::{workspace_row, WorkspaceGrid};
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec};
 use serde::{Deserialize, Serialize};
@@ -303,6 +304,38 @@ impl Calculator {
         })
     }
 
+    /// A pose sequence in order, each warm-started from the previous: series by name
+    /// (`T1`..`T4` at P and `H1`..`H4`, 0 where infeasible; `feasible` 1/0;
+    /// `omega_s`, `velocity_factor`, `omega_d`).
+    pub fn trajectory(&self, poses: &[PoseInput], model: &str) -> Result<Vec<(String, Vec<f64>)>, ApiError> {
+        if poses.is_empty() || poses.len() > 100_000 {
+            return Err(ApiError {
+                message: format!("poses: need between 1 and 100000 poses, got {}", poses.len()),
+                field: Some("poses".into()),
+            });
+        }
+        let reports = evaluate_trajectory(self.context(model_of(model)?), poses)?;
+        let mut series: Vec<(String, Vec<f64>)> = Vec::new();
+        let cable = |i: usize, f: fn(&cablestab::CableState) -> f64| -> Vec<f64> {
+            reports
+                .iter()
+                .map(|r| r.distribution.as_ref().map_or(0.0, |d| f(&d.cables[i])))
+                .collect()
+        };
+        for i in 0..4 {
+            series.push((format!("T{}", i + 1), cable(i, |c| c.tension_effector)));
+        }
+        for i in 0..4 {
+            series.push((format!("H{}", i + 1), cable(i, |c| c.horizontal_force)));
+        }
+        let stability = |f: fn(&PoseReport) -> f64| -> Vec<f64> { reports.iter().map(f).collect() };
+        series.push(("feasible".into(), stability(|r| if r.feasible() { 1.0 } else { 0.0 })));
+        series.push(("omega_s".into(), stability(|r| r.stability.omega_s)));
+        series.push(("velocity_factor".into(), stability(|r| r.stability.velocity_factor)));
+        series.push(("omega_d".into(), stability(|r| r.stability.omega_d)));
+        Ok(series)
+    }
+
     /// The paper study: series by name, and a summary without the series.
     pub fn paper_study(&self, params: &StudyParameters) -> Result<Study, ApiError> {
         if params.samples < 2 || params.samples > 100_000 {
@@ -514,6 +547,21 @@ mod tests {
         }
         assert_eq!(study.summary["sensitivity"].as_array().unwrap().len(), 2);
         assert!(study.summary.get("times").is_none());
+    }
+
+    #[test]
+    fn trajectory_series_follow_the_poses() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let spiral = cablestab::trajectory::Spiral::default();
+        let poses: Vec<PoseInput> = (0..21).map(|k| spiral.pose(k as f64 * 0.5)).collect();
+        let series = calc.trajectory(&poses, "catenary").unwrap();
+        let map: BTreeMap<_, _> = series.iter().map(|(k, v)| (k.as_str(), v)).collect();
+        assert_eq!(map["T1"].len(), 21);
+        assert!(map["feasible"].iter().all(|&f| f == 1.0));
+        let single = calc.report(&poses[7], CableModel::Catenary).unwrap();
+        let t = single.distribution.unwrap().cables[2].tension_effector;
+        assert!((map["T3"][7] - t).abs() <= 1e-9 * t);
+        assert!(calc.trajectory(&[], "catenary").is_err());
     }
 
     #[test]

@@ -154,6 +154,19 @@ impl Calculator {
         Ok(out.into())
     }
 
+    /// A trajectory: an array of poses, evaluated in order with warm starts. Returns
+    /// Float64Arrays `T1`..`T4` (tension at P), `H1`..`H4`, `feasible` (1/0; tensions
+    /// are 0 where infeasible), `omega_s`, `velocity_factor`, `omega_d`.
+    pub fn trajectory(&self, poses: JsValue, model: &str) -> Result<JsValue, JsValue> {
+        let poses: Vec<cablestab::PoseInput> = from_js(poses, "poses")?;
+        let series = self.inner.trajectory(&poses, model).map_err(js_error)?;
+        let out = Object::new();
+        for (name, values) in &series {
+            set(&out, name, &float64(values, name)?.into());
+        }
+        Ok(out.into())
+    }
+
     /// The paper's study (SPEC section 5) with `params` (`{spiral, duration, samples}`,
     /// missing fields = paper defaults). Series are Float64Arrays.
     #[wasm_bindgen(js_name = paperStudy)]

@@ -82,6 +82,7 @@ function showError(scope, field, message) {
     key = cut > 0 ? key.slice(0, cut) : '';
   }
   slot = slot || $(`[data-error="${scope}"]`);
+  if (scope === 'robot') document.body.classList.add('robot-invalid');
   if (slot) {
     slot.textContent = message;
     slot.classList.add('shown');
@@ -93,6 +94,7 @@ function showError(scope, field, message) {
 }
 
 function clearErrors(scope) {
+  if (scope === 'robot') document.body.classList.remove('robot-invalid');
   for (const slot of $$(`[data-error]`)) {
     const key = slot.dataset.error;
     if (key === scope || key.startsWith(`${scope}.`) || key.startsWith(`${scope}[`)) {

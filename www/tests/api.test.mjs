@@ -116,6 +116,20 @@ test('paper study: Float64Array series, summary tables', () => {
   calc.free();
 });
 
+test('trajectory: warm-started series equal single poses', () => {
+  const calc = new Calculator(defaultRobot());
+  const poses = Array.from({ length: 11 }, (_, k) => ({ position: [30 + 2 * k, 40, 12 - 0.5 * k], velocity: [2, 0, -0.5] }));
+  const r = calc.trajectory(poses, 'catenary');
+  assert.ok(r.T1 instanceof Float64Array && r.T1.length === 11);
+  assert.ok(Array.from(r.feasible).every((f) => f === 1));
+  const single = calc.pose(poses[6], 'catenary');
+  close(r.T2[6], single.distribution.cables[1].tension_effector, 1e-9);
+  close(r.omega_d[6], single.stability.omega_d, 1e-9);
+  assert.equal(thrown(() => calc.trajectory([{ position: [1, 2, 3], speed: 2 }], 'catenary')).field, 'poses[1].speed');
+  thrown(() => calc.trajectory([], 'straight'));
+  calc.free();
+});
+
 test('GRA in both modes, errors as Errors', () => {
   const r = graSequences(new Float64Array([1, 2, 3, 2.5]), [[1, 2.1, 2.9, 2.4], new Float64Array([3, 1, 2, 4])], {});
   assert.ok(r.degrees instanceof Float64Array);

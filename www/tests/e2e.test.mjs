@@ -88,7 +88,7 @@ after(async () => {
 });
 
 test('the page loads with no console error and shows numbers within 1 s', async () => {
-  await page.goto(URL_BASE);
+  await page.goto(URL_BASE, { waitUntil: 'domcontentloaded', timeout: 60000 });
   await ready(page);
   const t = await page.evaluate(() => window.cablestab.timings);
   measured.wasm_init_ms = t.load;
@@ -221,6 +221,7 @@ test('the workspace map finishes in the worker with the right cell count', async
   const t = await page.evaluate(() => window.cablestab.timings.workspace);
   measured.workspace_201x181_worker_ms = t.worker;
   measured.workspace_201x181_wall_ms = t.wall;
+  assert.ok(t.worker < 6000, `the map took ${t.worker} ms in the worker`);
   assert.ok(measured.frame_during_map_ms < 500, `a frame took ${measured.frame_during_map_ms} ms during the map`);
   const csvText = await exported(page, 'workspace', 'csv');
   assert.equal(csvText.trim().split('\n').length, cells + 1);
@@ -254,7 +255,7 @@ test('a link with state restores the same numbers', async () => {
   const robot = await exported(page, 'robot');
   const other = await context.newPage();
   watch(other, 'linked page');
-  await other.goto(link);
+  await other.goto(link, { waitUntil: 'domcontentloaded', timeout: 60000 });
   await ready(other);
   assert.equal(await exported(other, 'pose'), original);
   assert.equal(await exported(other, 'robot'), robot);
@@ -271,7 +272,7 @@ test('a link with state restores the same numbers', async () => {
   await other.close();
   const third = await context.newPage();
   watch(third, 'study link');
-  await third.goto(studyLink);
+  await third.goto(studyLink, { waitUntil: 'domcontentloaded', timeout: 60000 });
   await ready(third);
   await third.waitForFunction(() => window.cablestab.results.gra !== null);
   assert.equal(await exported(third, 'gra'), gra);

@@ -18,11 +18,11 @@ use std::path::{Component, Path, PathBuf};
 use std::process::Command;
 use std::sync::Arc;
 
-use crate::shell::{cargo, cargo_env, root, run};
+use crate::shell::{cargo, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
-const WASM_OPT_LEVEL: &str = "s";
+const CORE_OPT_LEVEL: &str = "s";
 const ADDRESS: &str = "127.0.0.1:8000";
 const CHROMIUM: &str = "/usr/bin/chromium";
 
@@ -33,20 +33,19 @@ fn out_dir() -> PathBuf {
 /// Builds the page into target/www.
 pub fn build() -> Result<(), String> {
     ensure_wasm_target()?;
-    // opt-level "s" instead of the profile's "z": measured in Chromium it is about twice
-    // as fast on the study (~75 ms against ~150 ms for 1001 samples) for ~20 KB more.
-    cargo_env(
-        &[
-            "build",
-            "-p",
-            "cablestab-wasm",
-            "--target",
-            WASM_TARGET,
-            "--profile",
-            PROFILE,
-        ],
-        &[("CARGO_PROFILE_RELEASE_WASM_OPT_LEVEL", WASM_OPT_LEVEL)],
-    )?;
+    // The profile's opt-level "z" everywhere but in the core, which gets "s": measured in
+    // Chromium the study then takes ~55 ms instead of ~150 ms, for ~14 KB more.
+    cargo(&[
+        "build",
+        "-p",
+        "cablestab-wasm",
+        "--target",
+        WASM_TARGET,
+        "--profile",
+        PROFILE,
+        "--config",
+        &format!("profile.{PROFILE}.package.cablestab.opt-level=\"{CORE_OPT_LEVEL}\""),
+    ])?;
     let bindgen = ensure_wasm_bindgen()?;
     let out = out_dir();
     if out.exists() {
@@ -78,8 +77,9 @@ pub fn build() -> Result<(), String> {
         .map(|m| m.len())
         .unwrap_or(0);
     eprintln!(
-        "xtask: page built in {} (wasm module {:.1} KB before gzip)",
+        "xtask: page built in {} (wasm module {} bytes = {:.1} KiB before gzip)",
         out.display(),
+        size,
         size as f64 / 1024.0
     );
     Ok(())
@@ -162,38 +162,43 @@ fn locked_wasm_bindgen_version() -> Result<String, String> {
     Err("Cargo.lock has no wasm-bindgen package".into())
 }
 
-/// A wasm-bindgen CLI of the locked version: target/tools, ~/.cargo/bin or PATH,
-/// else `cargo install` into target/tools.
+/// A wasm-bindgen CLI of the locked version: on PATH, in `~/.cargo/bin`, or in the
+/// versioned cache `$CARGO_HOME/cablestab-tools/wasm-bindgen-<version>` (kept across
+/// clones and `cargo clean`), else `cargo install`ed into that cache.
 fn ensure_wasm_bindgen() -> Result<PathBuf, String> {
     let version = locked_wasm_bindgen_version()?;
     let wanted = format!("wasm-bindgen {version}");
-    let tools = root().join("target/tools");
-    let mut candidates = vec![tools.join("bin/wasm-bindgen")];
-    if let Some(home) = std::env::var_os("CARGO_HOME") {
-        candidates.push(PathBuf::from(home).join("bin/wasm-bindgen"));
-    }
-    if let Some(home) = std::env::var_os("HOME") {
-        candidates.push(PathBuf::from(home).join(".cargo/bin/wasm-bindgen"));
-    }
-    candidates.push(PathBuf::from("wasm-bindgen"));
+    let cargo_home = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")))
+        .unwrap_or_else(|| root().join("target"));
+    let cache = cargo_home.join(format!("cablestab-tools/wasm-bindgen-{version}"));
+    let candidates = [
+        cache.join("bin/wasm-bindgen"),
+        root().join("target/tools/bin/wasm-bindgen"),
+        cargo_home.join("bin/wasm-bindgen"),
+        PathBuf::from("wasm-bindgen"),
+    ];
     for candidate in &candidates {
-        let output = Command::new(candidate).arg("--version").output();
-        if let Ok(output) = output {
+        if let Ok(output) = Command::new(candidate).arg("--version").output() {
             if String::from_utf8_lossy(&output.stdout).trim() == wanted {
                 return Ok(candidate.clone());
             }
         }
     }
-    eprintln!("xtask: installing wasm-bindgen-cli {version} into target/tools (a few minutes, once)");
+    eprintln!(
+        "xtask: installing wasm-bindgen-cli {version} into {} (a few minutes, once)",
+        cache.display()
+    );
     cargo(&[
         "install",
         "wasm-bindgen-cli",
         "--version",
         &version,
         "--root",
-        &tools.to_string_lossy(),
+        &cache.to_string_lossy(),
     ])?;
-    Ok(tools.join("bin/wasm-bindgen"))
+    Ok(cache.join("bin/wasm-bindgen"))
 }
 
 /// `npm ci` in www/ when node_modules is missing or older than the lock file.
@@ -280,20 +285,27 @@ fn resolve(dir: &Path, url: &str) -> Option<PathBuf> {
     Some(file)
 }
 
+/// Answers every request in its own thread (a slow client never holds up the others)
+/// until the server is unblocked.
 fn serve_forever(server: &tiny_http::Server, dir: &Path) {
     for request in server.incoming_requests() {
-        let response = match resolve(dir, request.url()).and_then(|f| fs::read(&f).ok().map(|b| (f, b))) {
-            Some((file, bytes)) => {
-                let kind = tiny_http::Header::from_bytes("Content-Type", content_type(&file)).expect("valid header");
-                let cache = tiny_http::Header::from_bytes("Cache-Control", "no-cache").expect("valid header");
-                tiny_http::Response::from_data(bytes)
-                    .with_header(kind)
-                    .with_header(cache)
-            }
-            None => tiny_http::Response::from_string("not found").with_status_code(404),
-        };
-        let _ = request.respond(response);
+        let dir = dir.to_path_buf();
+        std::thread::spawn(move || respond(request, &dir));
     }
+}
+
+fn respond(request: tiny_http::Request, dir: &Path) {
+    let response = match resolve(dir, request.url()).and_then(|f| fs::read(&f).ok().map(|b| (f, b))) {
+        Some((file, bytes)) => {
+            let kind = tiny_http::Header::from_bytes("Content-Type", content_type(&file)).expect("valid header");
+            let cache = tiny_http::Header::from_bytes("Cache-Control", "no-cache").expect("valid header");
+            tiny_http::Response::from_data(bytes)
+                .with_header(kind)
+                .with_header(cache)
+        }
+        None => tiny_http::Response::from_string("not found").with_status_code(404),
+    };
+    let _ = request.respond(response);
 }
 
 #[cfg(test)]
