@@ -620,6 +620,13 @@ function computeCable() {
       ['slope_effector', 'tan γ at the low end', ''], ['slope_pulley', 'tan γ at the high end', ''], ['length', 'L length', 'm'], ['sag', 'd sag', 'm'], ['sag_ratio', 'd / l', ''],
     ];
     $('#cable-result').innerHTML = `<tbody>${rows.map(([k, label, unit]) => `<tr><th>${label}</th>${cell(r[k], `cable.${k}`, 7)}<td class="unit">${unit}</td></tr>`).join('')}</tbody>`;
+    const robot = state.robot;
+    const checks = [
+      [r.sag_ratio <= robot.sag_ratio_max, `sag ratio ${fmt(r.sag_ratio, 4)} ${r.sag_ratio <= robot.sag_ratio_max ? '≤' : '>'} r_max = ${robot.sag_ratio_max}`],
+      [Math.max(r.tension_effector, r.tension_pulley) <= robot.tension_max, `largest tension ${fmt(Math.max(r.tension_effector, r.tension_pulley), 5)} N ${Math.max(r.tension_effector, r.tension_pulley) <= robot.tension_max ? '≤' : '>'} T_max = ${robot.tension_max} N`],
+      [Math.min(r.tension_effector, r.tension_pulley) >= robot.tension_min, `smallest tension ${fmt(Math.min(r.tension_effector, r.tension_pulley), 5)} N ${Math.min(r.tension_effector, r.tension_pulley) >= robot.tension_min ? '≥' : '<'} T_min = ${robot.tension_min} N`],
+    ];
+    $('#cable-checks').innerHTML = `<div class="sub">against the robot's limits</div>${checks.map(([ok, text]) => `<div class="${ok ? 'okay' : 'warn'}">${ok ? '✓' : '✗'} ${text}</div>`).join('')}`;
     const xs = r.profile.map((p) => p[0]);
     const zs = r.profile.map((p) => p[1]);
     const chord = xs.map((x) => (values.rise * x) / values.span);

@@ -3,7 +3,7 @@
 
 import { fmt, rgb, viridis } from './util.js';
 
-const MARGIN = { left: 56, right: 96, top: 18, bottom: 44 };
+const MARGIN = { left: 56, right: 120, top: 22, bottom: 44 };
 
 export class Heatmap {
   constructor(canvas, tip) {
@@ -112,11 +112,11 @@ export class Heatmap {
     ctx.font = `${11 * r}px system-ui, sans-serif`;
     ctx.textAlign = 'center';
     for (const x of ticks(g.x_range)) {
-      ctx.fillText(fmt(x, 3), X(x), box.y + box.h + ch / 2 + 16 * r);
+      ctx.fillText(tickLabel(x), X(x), box.y + box.h + ch / 2 + 16 * r);
     }
     ctx.fillText('x (m)', box.x + box.w / 2, box.y + box.h + ch / 2 + 34 * r);
     ctx.textAlign = 'right';
-    for (const y of ticks(g.y_range)) ctx.fillText(fmt(y, 3), box.x - cw / 2 - 6 * r, Y(y) + 4 * r);
+    for (const y of ticks(g.y_range)) ctx.fillText(tickLabel(y), box.x - cw / 2 - 6 * r, Y(y) + 4 * r);
     ctx.save();
     ctx.translate(14 * r, box.y + box.h / 2);
     ctx.rotate(-Math.PI / 2);
@@ -137,7 +137,7 @@ export class Heatmap {
       ctx.strokeRect(X(mx) - 6 * r, Y(my) - 6 * r, 12 * r, 12 * r);
     }
     // Colour bar.
-    const bx = box.x + box.w + cw / 2 + 24 * r, by = box.y, bh = box.h, bw = 16 * r;
+    const bx = box.x + box.w + cw / 2 + 48 * r, by = box.y, bh = box.h, bw = 16 * r;
     for (let k = 0; k < bh; k++) {
       ctx.fillStyle = rgb(viridis(1 - k / bh));
       ctx.fillRect(bx, by + k, bw, 1.5);
@@ -151,7 +151,7 @@ export class Heatmap {
       ctx.fillText(fmt((lo + hi) / 2, 3), bx + bw + 4 * r, by + bh / 2 + 4 * r);
       ctx.fillText(fmt(lo, 3), bx + bw + 4 * r, by + bh);
     }
-    ctx.fillText('Ωs', bx, by - 4 * r + 0);
+    ctx.fillText('Ωs', bx, by - 6 * r);
     ctx.fillStyle = '#cbd5e1';
     ctx.fillRect(bx, by + bh + 12 * r, bw, 12 * r);
     ctx.fillStyle = '#334155';
@@ -175,6 +175,11 @@ export class Heatmap {
     this.tip.style.top = `${e.clientY - rect.top + 10}px`;
     this.tip.textContent = this.feasible[k] ? `x ${fmt(x, 4)}  y ${fmt(y, 4)}  Ωs ${fmt(this.omega[k], 5)}` : `x ${fmt(x, 4)}  y ${fmt(y, 4)}  infeasible`;
   }
+}
+
+function tickLabel(v) {
+  const rounded = Math.round(v * 1e6) / 1e6;
+  return Number.isInteger(rounded) ? String(rounded) : fmt(rounded, 3);
 }
 
 function ticks([a, b]) {
