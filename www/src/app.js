@@ -747,6 +747,13 @@ async function main() {
 
   view3d = new View3D($('#view3d'), $('#view3d-legend'));
   heatmap = new Heatmap($('#heatmap'), $('#heatmap-tip'));
+  heatmap.onpick = ({ x, y }) => {
+    // Open the clicked cell as a pose at rest at the map's height.
+    const z = state.workspace.height;
+    [x, y, z].forEach((v, k) => { $(`#pose-position-${'xyz'[k]}`).value = String(v); });
+    for (const key of ['velocity', 'acceleration', 'external_force']) ['x', 'y', 'z'].forEach((a) => { $(`#pose-${key}-${a}`).value = '0'; });
+    showView('pose');
+  };
 
   const robotChanged = debounce(() => { if (applyRobot(readRobotForm())) recomputeActive(); }, 120);
   $('#robot-form').addEventListener('input', () => {

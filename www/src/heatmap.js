@@ -12,6 +12,10 @@ export class Heatmap {
     this.grid = null;
     canvas.addEventListener('mousemove', (e) => this.hover(e));
     canvas.addEventListener('mouseleave', () => { this.tip.hidden = true; });
+    canvas.addEventListener('click', (e) => {
+      const cell = this.cellAt(e);
+      if (cell && this.onpick) this.onpick(cell);
+    });
     new ResizeObserver(() => this.resize()).observe(canvas);
   }
 
@@ -158,22 +162,30 @@ export class Heatmap {
     ctx.fillText('infeasible', bx - 10 * r, by + bh + 38 * r);
   }
 
-  hover(e) {
-    if (!this.grid) return;
+  /** The grid cell under a mouse event: {x, y, k} or null. */
+  cellAt(e) {
+    if (!this.grid) return null;
     const g = this.grid;
     const box = this.plotBox();
     const rect = this.canvas.getBoundingClientRect();
     const px = (e.clientX - rect.left) * box.ratio, py = (e.clientY - rect.top) * box.ratio;
     const i = Math.round(((px - box.x) / box.w) * (g.nx - 1));
     const j = Math.round(((box.y + box.h - py) / box.h) * (g.ny - 1));
-    if (i < 0 || j < 0 || i >= g.nx || j >= g.ny || !this.known[j]) { this.tip.hidden = true; return; }
-    const k = j * g.nx + i;
+    if (i < 0 || j < 0 || i >= g.nx || j >= g.ny || !this.known[j]) return null;
     const x = g.x_range[0] + (i * (g.x_range[1] - g.x_range[0])) / (g.nx - 1);
     const y = g.y_range[0] + (j * (g.y_range[1] - g.y_range[0])) / (g.ny - 1);
+    return { x, y, k: j * g.nx + i };
+  }
+
+  hover(e) {
+    const cell = this.cellAt(e);
+    if (!cell) { this.tip.hidden = true; return; }
+    const { x, y, k } = cell;
+    const rect = this.canvas.getBoundingClientRect();
     this.tip.hidden = false;
     this.tip.style.left = `${e.clientX - rect.left + 14}px`;
     this.tip.style.top = `${e.clientY - rect.top + 10}px`;
-    this.tip.textContent = this.feasible[k] ? `x ${fmt(x, 4)}  y ${fmt(y, 4)}  Ωs ${fmt(this.omega[k], 5)}` : `x ${fmt(x, 4)}  y ${fmt(y, 4)}  infeasible`;
+    this.tip.textContent = (this.feasible[k] ? `x ${fmt(x, 4)}  y ${fmt(y, 4)}  Ωs ${fmt(this.omega[k], 5)}` : `x ${fmt(x, 4)}  y ${fmt(y, 4)}  infeasible`) + '  · click: open as pose';
   }
 }
 

@@ -200,6 +200,10 @@ test("the study's GRA table matches `cablestab study paper --json`, recomputes f
   measured.study_compute_median_ms = median(t.study.slice(1));
   measured.study_render_median_ms = median(t.studyRender.slice(1));
   assert.ok(measured.study_compute_median_ms < 250, `study recompute ${measured.study_compute_median_ms} ms`);
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-export="study"][data-format="csv"]')]);
+  const series = fs.readFileSync(await download.path(), 'utf8').trim().split('\n');
+  assert.equal(series.length, 1002);
+  assert.match(series[0], /^times,x,y,z,speed,omega_d11,omega_d12,omega_d21,omega_d22,epsilon,straight_T1/);
   await shot('study');
   assert.deepEqual(problems, []);
 });
@@ -225,7 +229,17 @@ test('the workspace map finishes in the worker with the right cell count', async
   assert.ok(measured.frame_during_map_ms < 500, `a frame took ${measured.frame_during_map_ms} ms during the map`);
   const csvText = await exported(page, 'workspace', 'csv');
   assert.equal(csvText.trim().split('\n').length, cells + 1);
+  // The CSV button downloads the same text.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-export="workspace"][data-format="csv"]')]);
+  assert.equal(download.suggestedFilename(), 'cablestab-workspace.csv');
+  assert.equal(fs.readFileSync(await download.path(), 'utf8'), csvText);
   await shot('workspace');
+  // Clicking a cell opens it as a pose.
+  const box = await page.$eval('#heatmap', (c) => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; });
+  await page.mouse.click(box[0] + box[2] * 0.5, box[1] + box[3] * 0.5);
+  await page.waitForFunction(() => window.cablestab.state().view === 'pose');
+  const z = await page.$eval('#pose-position-z', (e) => Number(e.value));
+  assert.equal(z, state.height);
   assert.deepEqual(problems, []);
 });
 
