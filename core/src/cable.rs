@@ -209,6 +209,40 @@ impl<D: DualNum<Primitive = f64> + Copy> CatenaryEnds<D> {
     }
 }
 
+/// `T_P` and `V_P` of a catenary with their first and second derivatives in H, as
+/// `[value, d/dH, d^2/dH^2]`: the same functions as [`CatenaryEnds`] with the chain
+/// rule written out, about three times cheaper than dual numbers (the Newton
+/// solvers evaluate it four times per iteration). With `b = w l / (2H)`,
+/// `s = k b / sinh b` and `phi = asinh(s) - b`: `T_P = H cosh phi`, `V_P = H sinh phi`.
+pub(crate) fn catenary_end_derivatives(span: &CableSpan, weight: f64, h: f64) -> ([f64; 3], [f64; 3]) {
+    let k = span.chord_slope();
+    let b = 0.5 * weight * span.horizontal / h;
+    let (sinh_b, cosh_b) = (b.sinh(), b.cosh());
+    let s = k * b / sinh_b;
+    let root = (1.0 + s * s).sqrt();
+    let lag = sinh_b - b * cosh_b;
+    let s_b = k * lag / (sinh_b * sinh_b);
+    let s_bb = k * (-b * sinh_b * sinh_b - 2.0 * cosh_b * lag) / (sinh_b * sinh_b * sinh_b);
+    let phi = s.asinh() - b;
+    let phi_b = s_b / root - 1.0;
+    let phi_bb = s_bb / root - s * s_b * s_b / (root * root * root);
+    let (b_h, b_hh) = (-b / h, 2.0 * b / (h * h));
+    let phi_h = phi_b * b_h;
+    let phi_hh = phi_bb * b_h * b_h + phi_b * b_hh;
+    let (sinh_phi, cosh_phi) = (phi.sinh(), phi.cosh());
+    let tension = [
+        h * cosh_phi,
+        cosh_phi + h * sinh_phi * phi_h,
+        2.0 * sinh_phi * phi_h + h * cosh_phi * phi_h * phi_h + h * sinh_phi * phi_hh,
+    ];
+    let vertical = [
+        h * sinh_phi,
+        sinh_phi + h * cosh_phi * phi_h,
+        2.0 * cosh_phi * phi_h + h * sinh_phi * phi_h * phi_h + h * cosh_phi * phi_hh,
+    ];
+    (tension, vertical)
+}
+
 /// Catenary sag `d(H)` of SPEC section 2, generic so that its derivative in H is exact.
 ///
 /// The formula `d = (H/w)[cosh alpha - sqrt(1 + k^2) - k(alpha - asinh k)]` (k = c/l)
@@ -261,4 +295,40 @@ pub fn catenary_profile(span: &CableSpan, weight: f64, horizontal_force: f64, po
             [s, scale * ((s / scale + start).cosh() - start.cosh())]
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual2_64;
+
+    #[test]
+    fn hand_derivatives_equal_the_dual_numbers() {
+        for (l, c, w, h) in [
+            (100.0, 13.0, 1.8424, 800.0),
+            (20.0, -4.0, 1.8, 30.0),
+            (130.0, 23.0, 1.8424, 9000.0),
+            (5.0, 20.0, 0.5, 100.0),
+        ] {
+            let span = CableSpan {
+                horizontal: l,
+                vertical: c,
+                direction: [1.0, 0.0],
+            };
+            let (tension, vertical) = catenary_end_derivatives(&span, w, h);
+            let dual = CatenaryEnds::new(&span, w, Dual2_64::from_re(h).derivative());
+            let pairs = [
+                (tension, dual.tension_effector),
+                (vertical, dual.vertical_force_effector),
+            ];
+            for (hand, exact) in pairs {
+                for (a, b) in hand.iter().zip([exact.re, exact.v1, exact.v2]) {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * b.abs().max(1e-6),
+                        "{a} vs {b} at l={l} c={c} h={h}"
+                    );
+                }
+            }
+        }
+    }
 }

@@ -11,12 +11,11 @@
 //! (the variance is unimodal along the curve).
 
 use nalgebra::{Matrix3x4, Matrix4, SMatrix, SVector, Vector3, Vector4};
-use num_dual::Dual2_64;
 
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
-use crate::cable::{CableModel, CatenaryEnds};
+use crate::cable::{catenary_end_derivatives, CableModel};
 
 const MAX_ITERATIONS: u32 = 60;
 /// Relative step size at which Newton is considered converged.
@@ -24,22 +23,22 @@ const STEP_TOLERANCE: f64 = 1e-13;
 /// Relative constraint violation tolerated in a returned distribution.
 const FEASIBILITY_TOLERANCE: f64 = 1e-9;
 
-/// Per-cable values and H-derivatives at the current iterate.
+/// Per-cable values and H-derivatives at the current iterate, `[value, d/dH, d^2/dH^2]`.
 struct CurvePoint {
-    tension: [Dual2_64; 4],
-    vertical: [Dual2_64; 4],
+    tension: [[f64; 3]; 4],
+    vertical: [[f64; 3]; 4],
 }
 
 impl CurvePoint {
     fn new(problem: &Problem, h: &Vector4<f64>) -> Self {
-        let mut tension = [Dual2_64::from_re(0.0); 4];
-        let mut vertical = tension;
+        let mut point = CurvePoint {
+            tension: [[0.0; 3]; 4],
+            vertical: [[0.0; 3]; 4],
+        };
         for i in 0..4 {
-            let ends = CatenaryEnds::new(&problem.spans[i], problem.weight, Dual2_64::from_re(h[i]).derivative());
-            tension[i] = ends.tension_effector;
-            vertical[i] = ends.vertical_force_effector;
+            (point.tension[i], point.vertical[i]) = catenary_end_derivatives(&problem.spans[i], problem.weight, h[i]);
         }
-        CurvePoint { tension, vertical }
+        point
     }
 
     /// Equilibrium residual `g(H)`.
@@ -48,7 +47,7 @@ impl CurvePoint {
         for i in 0..4 {
             g[0] += problem.spans[i].direction[0] * h[i];
             g[1] += problem.spans[i].direction[1] * h[i];
-            g[2] += self.vertical[i].re;
+            g[2] += self.vertical[i][0];
         }
         g
     }
@@ -58,12 +57,12 @@ impl CurvePoint {
         Matrix3x4::from_fn(|row, i| match row {
             0 => problem.spans[i].direction[0],
             1 => problem.spans[i].direction[1],
-            _ => self.vertical[i].v1,
+            _ => self.vertical[i][1],
         })
     }
 
     fn variance(&self) -> f64 {
-        variance(&self.tension.map(|t| t.re))
+        variance(&self.tension.map(|t| t[0]))
     }
 }
 
@@ -95,8 +94,8 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
     for iteration in 1..=MAX_ITERATIONS {
         let point = CurvePoint::new(problem, &h);
         let jacobian = point.jacobian(problem);
-        let tension_mean = point.tension.iter().map(|t| t.re).sum::<f64>() / 4.0;
-        let gradient = Vector4::from_fn(|i, _| 0.5 * (point.tension[i].re - tension_mean) * point.tension[i].v1);
+        let tension_mean = point.tension.iter().map(|t| t[0]).sum::<f64>() / 4.0;
+        let gradient = Vector4::from_fn(|i, _| 0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][1]);
         // First iterate: least-squares multipliers from grad f = J^T nu.
         let nu = multipliers.unwrap_or_else(|| {
             (jacobian * jacobian.transpose())
@@ -109,10 +108,10 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
         for i in 0..4 {
             for k in 0..4 {
                 let mean_term = if i == k { 0.75 } else { -0.25 };
-                kkt[(i, k)] = 0.5 * mean_term * point.tension[i].v1 * point.tension[k].v1;
+                kkt[(i, k)] = 0.5 * mean_term * point.tension[i][1] * point.tension[k][1];
             }
             kkt[(i, i)] +=
-                0.5 * (point.tension[i].re - tension_mean) * point.tension[i].v2 - nu[2] * point.vertical[i].v2;
+                0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][2] - nu[2] * point.vertical[i][2];
             for row in 0..3 {
                 kkt[(i, 4 + row)] = -jacobian[(row, i)];
                 kkt[(4 + row, i)] = jacobian[(row, i)];
