@@ -109,6 +109,8 @@ pub fn unknown_field(given: &Value, known: &Value, path: &str) -> Option<String>
         (Value::Object(g), Value::Object(k)) => g.iter().find_map(|(key, value)| {
             let here = format!("{path}.{key}");
             match k.get(key) {
+                // An explicit null for a field that serialises to nothing is harmless.
+                None if value.is_null() => None,
                 None => Some(here),
                 Some(inner) => unknown_field(value, inner, &here),
             }
@@ -434,6 +436,7 @@ mod tests {
         let known = json!({"a": 1, "b": {"c": 2}, "d": [{"e": 1}]});
         assert_eq!(unknown_field(&json!({"a": 1}), &known, "x"), None);
         assert_eq!(unknown_field(&json!({"f": 1}), &known, "x").as_deref(), Some("x.f"));
+        assert_eq!(unknown_field(&json!({"f": null}), &known, "x"), None);
         assert_eq!(
             unknown_field(&json!({"b": {"g": 1}}), &known, "x").as_deref(),
             Some("x.b.g")

@@ -462,7 +462,9 @@ function computeStudy() {
     $('#study-info').textContent = `${params.samples} samples × 2 models solved in ${fmt(t1 - t0, 3)} ms (rendered in ${fmt(performance.now() - t0, 3)} ms); z_M = ${fmt(study.summary.midline_top[0], 6)} m straight, ${fmt(study.summary.midline_top[1], 6)} m catenary`;
     writeHash();
   } catch (e) {
-    showError('study', null, errorMessage(e));
+    let field = errorField(e);
+    if (field && !field.startsWith('study')) field = `study.${field}`.replace(/\.centre\.x$/, '.centre.0').replace(/\.centre\.y$/, '.centre.1');
+    showError('study', field, errorMessage(e));
   }
 }
 

@@ -188,6 +188,13 @@ test("the study's GRA table matches `cablestab study paper --json`, recomputes f
   assert.equal(gra.zeta, 0.6);
   gra.degrees.forEach((d, i) => closeRel(d, want.sensitivity[1].degrees[i], 1e-9, `slider ${gra.factors[i]}`));
   await page.$eval('#zeta', (e) => { e.value = '0.5'; e.dispatchEvent(new Event('input', { bubbles: true })); });
+  // A bad study value: the core's message, then recovery.
+  await fill('#study-spiral-radius', 'x');
+  await page.waitForFunction(() => document.querySelector('[data-error="study"]').textContent.length > 0);
+  assert.match(await page.$eval('[data-error="study"]', (e) => e.textContent), /^spiral\.radius: must be a finite number/);
+  assert.ok(await page.$eval('#study-spiral-radius', (e) => e.classList.contains('invalid')));
+  await fill('#study-spiral-radius', '10');
+  await page.waitForFunction(() => document.querySelector('[data-error="study"]').textContent === '');
   // Recompute after parameter changes.
   for (const a of [-0.21, -0.19, -0.2, -0.22, -0.2]) {
     const n = await page.evaluate(() => window.cablestab.timings.study.length);

@@ -13,10 +13,13 @@
 //! (`www/tests/*.test.mjs`), installing what is missing on a fresh machine.
 
 use std::fs;
-use std::net::SocketAddr;
+use std::io::{BufRead, BufReader, Write};
+use std::net::{TcpListener, TcpStream};
 use std::path::{Component, Path, PathBuf};
 use std::process::Command;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::time::Duration;
 
 use crate::shell::{cargo, root, run};
 
@@ -88,9 +91,9 @@ pub fn build() -> Result<(), String> {
 /// Builds the page and serves target/www on http://127.0.0.1:8000 until interrupted.
 pub fn serve() -> Result<(), String> {
     build()?;
-    let server = tiny_http::Server::http(ADDRESS).map_err(|e| format!("cannot listen on {ADDRESS}: {e}"))?;
+    let listener = TcpListener::bind(ADDRESS).map_err(|e| format!("cannot listen on {ADDRESS}: {e}"))?;
     eprintln!("xtask: serving the browser calculator on http://{ADDRESS}/ (Ctrl-C to stop)");
-    serve_forever(&server, &out_dir());
+    serve_forever(&listener, &out_dir(), &AtomicBool::new(false));
     Ok(())
 }
 
@@ -104,17 +107,14 @@ pub fn test() -> Result<(), String> {
         .arg("--test-reporter=spec")
         .arg(root().join("www/tests/api.test.mjs")))?;
     ensure_chromium()?;
-    let server =
-        Arc::new(tiny_http::Server::http("127.0.0.1:0").map_err(|e| format!("cannot start the test server: {e}"))?);
-    let port = match server.server_addr().to_ip() {
-        Some(SocketAddr::V4(a)) => a.port(),
-        Some(SocketAddr::V6(a)) => a.port(),
-        None => return Err("the test server has no IP address".into()),
-    };
+    let listener = TcpListener::bind("127.0.0.1:0").map_err(|e| format!("cannot start the test server: {e}"))?;
+    let address = listener.local_addr().map_err(|e| e.to_string())?;
+    let port = address.port();
+    let stop = Arc::new(AtomicBool::new(false));
     let handle = {
-        let server = Arc::clone(&server);
+        let stop = Arc::clone(&stop);
         let dir = out_dir();
-        std::thread::spawn(move || serve_forever(&server, &dir))
+        std::thread::spawn(move || serve_forever(&listener, &dir, &stop))
     };
     let screenshots = root().join("target/screenshots");
     fs::create_dir_all(&screenshots).map_err(|e| e.to_string())?;
@@ -127,7 +127,8 @@ pub fn test() -> Result<(), String> {
         .env("CABLESTAB_CLI", &cli)
         .env("CABLESTAB_SCREENSHOTS", &screenshots)
         .env("CABLESTAB_CHROMIUM", CHROMIUM));
-    server.unblock();
+    stop.store(true, Ordering::SeqCst);
+    let _ = TcpStream::connect(address); // wakes the accept loop
     let _ = handle.join();
     result
 }
@@ -285,27 +286,54 @@ fn resolve(dir: &Path, url: &str) -> Option<PathBuf> {
     Some(file)
 }
 
-/// Answers every request in its own thread (a slow client never holds up the others)
-/// until the server is unblocked.
-fn serve_forever(server: &tiny_http::Server, dir: &Path) {
-    for request in server.incoming_requests() {
-        let dir = dir.to_path_buf();
-        std::thread::spawn(move || respond(request, &dir));
+/// A minimal static file server: one thread per connection, one GET (or HEAD) per
+/// connection (`Connection: close`), until `stop` is set and a connection wakes it.
+fn serve_forever(listener: &TcpListener, dir: &Path, stop: &AtomicBool) {
+    for stream in listener.incoming() {
+        if stop.load(Ordering::SeqCst) {
+            break;
+        }
+        if let Ok(stream) = stream {
+            let dir = dir.to_path_buf();
+            std::thread::spawn(move || {
+                let _ = respond(stream, &dir);
+            });
+        }
     }
 }
 
-fn respond(request: tiny_http::Request, dir: &Path) {
-    let response = match resolve(dir, request.url()).and_then(|f| fs::read(&f).ok().map(|b| (f, b))) {
-        Some((file, bytes)) => {
-            let kind = tiny_http::Header::from_bytes("Content-Type", content_type(&file)).expect("valid header");
-            let cache = tiny_http::Header::from_bytes("Cache-Control", "no-cache").expect("valid header");
-            tiny_http::Response::from_data(bytes)
-                .with_header(kind)
-                .with_header(cache)
-        }
-        None => tiny_http::Response::from_string("not found").with_status_code(404),
+fn respond(mut stream: TcpStream, dir: &Path) -> std::io::Result<()> {
+    stream.set_read_timeout(Some(Duration::from_secs(30)))?;
+    let mut reader = BufReader::new(stream.try_clone()?);
+    let mut request_line = String::new();
+    reader.read_line(&mut request_line)?;
+    // Skip the headers up to the blank line.
+    let mut header = String::new();
+    while reader.read_line(&mut header)? > 0 && header.trim_end() != "" {
+        header.clear();
+    }
+    let mut parts = request_line.split_whitespace();
+    let method = parts.next().unwrap_or("");
+    let target = parts.next().unwrap_or("/");
+    let found = resolve(dir, target).and_then(|f| fs::read(&f).ok().map(|b| (f, b)));
+    let (status, kind, body) = match (method, found) {
+        ("GET" | "HEAD", Some((file, bytes))) => ("200 OK", content_type(&file), bytes),
+        ("GET" | "HEAD", None) => ("404 Not Found", "text/plain; charset=utf-8", b"not found".to_vec()),
+        _ => (
+            "405 Method Not Allowed",
+            "text/plain; charset=utf-8",
+            b"only GET".to_vec(),
+        ),
     };
-    let _ = request.respond(response);
+    let head = format!(
+        "HTTP/1.1 {status}\r\nContent-Type: {kind}\r\nContent-Length: {}\r\nCache-Control: no-cache\r\nConnection: close\r\n\r\n",
+        body.len()
+    );
+    stream.write_all(head.as_bytes())?;
+    if method != "HEAD" {
+        stream.write_all(&body)?;
+    }
+    stream.flush()
 }
 
 #[cfg(test)]
@@ -317,6 +345,37 @@ mod tests {
     #[ignore = "builds the page and runs Chromium; part of `cargo xtask test`"]
     fn browser_suite() {
         super::test().unwrap();
+    }
+
+    #[test]
+    fn the_server_serves_files_with_their_type() {
+        let dir = std::env::temp_dir().join(format!("cablestab-www-test-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        fs::write(dir.join("index.html"), "<p>hi</p>").unwrap();
+        let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+        let address = listener.local_addr().unwrap();
+        let stop = Arc::new(AtomicBool::new(false));
+        let handle = {
+            let (stop, dir) = (Arc::clone(&stop), dir.clone());
+            std::thread::spawn(move || serve_forever(&listener, &dir, &stop))
+        };
+        let get = |path: &str| {
+            let mut stream = TcpStream::connect(address).unwrap();
+            write!(stream, "GET {path} HTTP/1.1\r\nHost: x\r\n\r\n").unwrap();
+            let mut answer = String::new();
+            std::io::Read::read_to_string(&mut stream, &mut answer).unwrap();
+            answer
+        };
+        let page = get("/");
+        assert!(page.starts_with("HTTP/1.1 200 OK"), "{page}");
+        assert!(page.contains("Content-Type: text/html"), "{page}");
+        assert!(page.ends_with("<p>hi</p>"), "{page}");
+        assert!(get("/missing.js").starts_with("HTTP/1.1 404"));
+        assert!(get("/../etc/passwd").starts_with("HTTP/1.1 404"));
+        stop.store(true, Ordering::SeqCst);
+        let _ = TcpStream::connect(address);
+        handle.join().unwrap();
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
