@@ -31,6 +31,8 @@ enum Command {
     Cable(commands::cable::Args),
     /// Workspace map: feasibility and Omega_s over an x-y grid.
     Map(commands::map::Args),
+    /// The paper's spiral as a pose CSV, the input format of `batch`.
+    Spiral(commands::spiral::Args),
 }
 
 fn main() -> ExitCode {
@@ -61,6 +63,7 @@ fn main() -> ExitCode {
         Command::Gra(args) => commands::gra::run(args),
         Command::Cable(args) => commands::cable::run(args),
         Command::Map(args) => commands::map::run(args),
+        Command::Spiral(args) => commands::spiral::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! `cargo xtask <task>`: every build and test task of the project (the rust-analyzer
 //! pattern). `cargo xtask test` is the one command CI runs.
 
+mod bench;
 mod fmu;
 mod shell;
 mod www;
@@ -12,7 +13,8 @@ const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
   fmu    build target/fmu/CableRobot.fmu (FMI 2.0) and CableRobot-fmi3.fmu (FMI 3.0)
   www    build the browser calculator into target/www
   serve  build the FMUs and the page, serve the page on http://127.0.0.1:8000
-  bench  run the criterion benchmarks of the core
+  bench  criterion benchmarks of the core, then cablestab batch over 100 000 poses
+  bench-batch  only the cablestab batch harness
   study  run the paper study through the CLI into target/study";
 
 fn main() -> ExitCode {
@@ -22,7 +24,8 @@ fn main() -> ExitCode {
         Some("fmu") => fmu::build().map(|_| ()),
         Some("www") => www::build(),
         Some("serve") => serve(),
-        Some("bench") => shell::cargo(&["bench", "-p", "cablestab"]),
+        Some("bench") => bench::run_all(),
+        Some("bench-batch") => bench::batch(),
         Some("study") => study(),
         _ => {
             eprintln!("{USAGE}");

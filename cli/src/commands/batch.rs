@@ -7,6 +7,8 @@
 use std::path::PathBuf;
 
 use cablestab::stability::TrajectoryWarmStart;
+use std::io::Write;
+
 use cablestab::{PoseInput, PoseReport, StabilityContext};
 use rayon::prelude::*;
 
@@ -16,7 +18,7 @@ use crate::config::RobotArgs;
 const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
 const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
 /// Output columns after the input columns.
-pub const RESULT_COLUMNS: [&str; 30] = [
+const RESULT_COLUMNS: [&str; 30] = [
     "feasible",
     "T1",
     "T2",
@@ -137,7 +139,7 @@ fn read_rows(path: &PathBuf) -> Result<Vec<Row>, String> {
 }
 
 /// The result columns of one report: zeros where infeasible (`feasible` = 0 says so).
-pub fn result_fields(report: &PoseReport) -> Vec<String> {
+fn result_fields(report: &PoseReport) -> Vec<String> {
     let mut fields = Vec::with_capacity(RESULT_COLUMNS.len());
     let s = &report.stability;
     match &report.distribution {
@@ -150,7 +152,7 @@ pub fn result_fields(report: &PoseReport) -> Vec<String> {
                 |c: &cablestab::CableState| c.length,
                 |c: &cablestab::CableState| c.sag,
             ] {
-                fields.extend(d.cables.iter().map(|c| pick(c).to_string()));
+                fields.extend(d.cables.iter().map(|c| ryu::Buffer::new().format(pick(c)).to_string()));
             }
         }
         None => {
@@ -168,11 +170,11 @@ pub fn result_fields(report: &PoseReport) -> Vec<String> {
         f.tension_vertical,
         f.position_vertical,
     ] {
-        fields.push(value.to_string());
+        fields.push(ryu::Buffer::new().format(value).to_string());
     }
     match &report.distribution {
         Some(d) => {
-            fields.push(d.residual.to_string());
+            fields.push(ryu::Buffer::new().format(d.residual).to_string());
             fields.push(d.iterations.to_string());
         }
         None => fields.extend(["0".to_string(), "0".to_string()]),
@@ -180,56 +182,71 @@ pub fn result_fields(report: &PoseReport) -> Vec<String> {
     fields
 }
 
+/// One output line: the input columns, then [`RESULT_COLUMNS`]. Numbers are written
+/// in their shortest round-trip form (ryu), so reading them back loses nothing.
+fn output_line(row: &Row, report: &PoseReport, has_force: bool, line: &mut String) {
+    let mut number = ryu::Buffer::new();
+    let mut push = |value: f64, line: &mut String| {
+        if !line.is_empty() {
+            line.push(',');
+        }
+        line.push_str(number.format(value));
+    };
+    let p = &row.pose;
+    push(row.time, line);
+    for value in p.position.iter().chain(&p.velocity).chain(&p.acceleration) {
+        push(*value, line);
+    }
+    if has_force {
+        for value in p.external_force {
+            push(value, line);
+        }
+    }
+    for field in result_fields(report) {
+        line.push(',');
+        line.push_str(&field);
+    }
+    line.push('\n');
+}
+
 pub fn run(args: Args) -> Result<(), String> {
     let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
     let rows = read_rows(&args.input)?;
-    let reports: Vec<PoseReport> = rows
+    let has_force = rows[0].has_force;
+    // Solve and format in parallel chunks; each chunk is one string of CSV lines.
+    let chunks: Vec<(String, usize)> = rows
         .par_chunks(CHUNK)
         .enumerate()
         .map(|(chunk, rows)| {
             let mut warm = TrajectoryWarmStart::default();
-            rows.iter()
-                .enumerate()
-                .map(|(i, row)| {
-                    context
-                        .evaluate_along(&row.pose, &mut warm)
-                        .map_err(|e| format!("{}: line {}: {e}", args.input.display(), chunk * CHUNK + i + 2))
-                })
-                .collect::<Result<Vec<_>, _>>()
+            let mut text = String::with_capacity(rows.len() * 512);
+            let mut infeasible = 0;
+            for (i, row) in rows.iter().enumerate() {
+                let report = context
+                    .evaluate_along(&row.pose, &mut warm)
+                    .map_err(|e| format!("{}: line {}: {e}", args.input.display(), chunk * CHUNK + i + 2))?;
+                infeasible += usize::from(!report.feasible() || report.stability.flags.infeasible);
+                output_line(row, &report, has_force, &mut text);
+            }
+            Ok((text, infeasible))
         })
-        .collect::<Result<Vec<_>, _>>()?
-        .into_iter()
-        .flatten()
-        .collect();
+        .collect::<Result<Vec<_>, String>>()?;
 
-    let mut writer = csv::Writer::from_path(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
-    let has_force = rows[0].has_force;
     let mut header: Vec<&str> = REQUIRED.to_vec();
     if has_force {
         header.extend(OPTIONAL);
     }
     header.extend(RESULT_COLUMNS);
-    writer.write_record(&header).map_err(|e| e.to_string())?;
+    let failed = |e: std::io::Error| format!("{}: {e}", args.output.display());
+    let file = std::fs::File::create(&args.output).map_err(failed)?;
+    let mut out = std::io::BufWriter::new(file);
+    writeln!(out, "{}", header.join(",")).map_err(failed)?;
     let mut infeasible = 0;
-    for (row, report) in rows.iter().zip(&reports) {
-        let p = &row.pose;
-        let mut record: Vec<String> = std::iter::once(row.time)
-            .chain(p.position)
-            .chain(p.velocity)
-            .chain(p.acceleration)
-            .map(|v| v.to_string())
-            .collect();
-        if has_force {
-            record.extend(p.external_force.iter().map(|v| v.to_string()));
-        }
-        let results = result_fields(report);
-        if results[0] == "0" {
-            infeasible += 1;
-        }
-        record.extend(results);
-        writer.write_record(&record).map_err(|e| e.to_string())?;
+    for (text, count) in &chunks {
+        out.write_all(text.as_bytes()).map_err(failed)?;
+        infeasible += count;
     }
-    writer.flush().map_err(|e| e.to_string())?;
+    out.flush().map_err(failed)?;
     if args.json {
         println!(
             "{}",

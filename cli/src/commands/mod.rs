@@ -5,4 +5,5 @@ pub mod cable;
 pub mod gra;
 pub mod map;
 pub mod pose;
+pub mod spiral;
 pub mod study;

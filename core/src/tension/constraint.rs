@@ -3,7 +3,7 @@
 use num_dual::Dual2_64;
 use serde::{Deserialize, Serialize};
 
-use crate::cable::{catenary_sag, CableSpan, CableState, CatenaryEnds};
+use crate::cable::{catenary_end_derivatives, catenary_sag, CableSpan, CableState};
 
 /// A constraint that can close the feasible interval. Cable indices are 0-based;
 /// messages number cables from 1 as the paper does.
@@ -79,7 +79,12 @@ impl Limits {
     /// alone cannot satisfy them (for example the sag limit needs more than T_max).
     pub fn catenary_range(&self, cable: usize, span: &CableSpan) -> Result<ForceRange, [Constraint; 2]> {
         let k = span.chord_slope();
-        let ends = |h: f64| CatenaryEnds::new(span, self.weight, Dual2_64::from_re(h).derivative());
+        // T_P and its slope in H; T_B = T_P + w c (SPEC section 2) has the same slope.
+        let tension = |h: f64| {
+            let ([value, slope, _], _) = catenary_end_derivatives(span, self.weight, h);
+            (value, slope)
+        };
+        let rise_weight = self.weight * span.vertical;
         // Sag limit: d(H)/l = r_max; the parabolic estimate w l sqrt(1+k^2)/(8 r_max)
         // starts Newton within a few percent.
         let guess = self.weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
@@ -99,24 +104,24 @@ impl Limits {
             upper: f64::INFINITY,
             upper_constraint: Constraint::TensionMax { cable },
         };
-        if ends(range.lower).tension_effector.re < self.tension_min {
+        if tension(range.lower).0 < self.tension_min {
             range.lower = increasing_root(
                 |h| {
-                    let t = ends(h).tension_effector - self.tension_min;
-                    (t.re, t.v1)
+                    let (value, slope) = tension(h);
+                    (value - self.tension_min, slope)
                 },
                 self.tension_min,
                 sag_force,
             );
             range.lower_constraint = Constraint::TensionMin { cable };
         }
-        if ends(range.lower).tension_pulley.re > self.tension_max {
+        if tension(range.lower).0 + rise_weight > self.tension_max {
             return Err([range.lower_constraint, range.upper_constraint]);
         }
         range.upper = increasing_root(
             |h| {
-                let t = ends(h).tension_pulley - self.tension_max;
-                (t.re, t.v1)
+                let (value, slope) = tension(h);
+                (value + rise_weight - self.tension_max, slope)
             },
             self.tension_max / (1.0 + k * k).sqrt(),
             range.lower,
