@@ -184,16 +184,15 @@ fn result_fields(report: &PoseReport) -> Vec<String> {
 
 /// One output line: the input columns, then [`RESULT_COLUMNS`]. Numbers are written
 /// in their shortest round-trip form (ryu), so reading them back loses nothing.
-fn output_line(row: &Row, report: &PoseReport, has_force: bool, line: &mut String) {
+fn output_line(row: &Row, report: &PoseReport, has_force: bool, text: &mut String) {
+    let line = text;
     let mut number = ryu::Buffer::new();
     let mut push = |value: f64, line: &mut String| {
-        if !line.is_empty() {
-            line.push(',');
-        }
+        line.push(',');
         line.push_str(number.format(value));
     };
     let p = &row.pose;
-    push(row.time, line);
+    line.push_str(ryu::Buffer::new().format(row.time));
     for value in p.position.iter().chain(&p.velocity).chain(&p.acceleration) {
         push(*value, line);
     }
