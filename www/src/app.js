@@ -763,6 +763,20 @@ async function main() {
     try { validateRobot(readRobotForm()); clearErrors('robot'); robotChanged(); } catch (e) { showError('robot', errorField(e), errorMessage(e)); }
   });
   $('#robot-reset').addEventListener('click', () => { state.robot = clone(PAPER_ROBOT); buildRobotForm(); applyRobot(state.robot); recomputeActive(); });
+  $('#robot-open').addEventListener('click', () => $('#robot-file').click());
+  $('#robot-file').addEventListener('change', async (e) => {
+    const file = e.target.files[0];
+    if (!file) return;
+    try {
+      const spec = validateRobot(JSON.parse(await file.text()));
+      state.robot = spec;
+      buildRobotForm();
+      if (applyRobot(spec)) recomputeActive();
+    } catch (err) {
+      showError('robot', errorField(err), `${file.name}: ${errorMessage(err)}`);
+    }
+    e.target.value = '';
+  });
   $('#pose-form').addEventListener('input', (e) => { if (e.target.dataset.field !== 'spiral.t') computePose(); });
   $('#pose-form').addEventListener('submit', (e) => e.preventDefault());
   $('#pose-from-spiral').addEventListener('click', () => {

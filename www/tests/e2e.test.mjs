@@ -134,6 +134,16 @@ test('a pose typed into the form matches `cablestab pose --json`', async () => {
     const omega = await page.$eval(`[data-key="${model}.omega_d"]`, (td) => Number(td.dataset.value));
     closeRel(omega, want.stability.omega_d, 1e-9, `${model} Omega_d on screen`);
   }
+  // The 3D view orbits under the mouse.
+  const image = () => page.$eval('#view3d', (c) => c.toDataURL());
+  const before = await image();
+  const box = await page.$eval('#view3d', (c) => { const r = c.getBoundingClientRect(); return [r.left + r.width / 2, r.top + r.height / 2]; });
+  await page.mouse.move(box[0], box[1]);
+  await page.mouse.down();
+  await page.mouse.move(box[0] + 120, box[1] + 30, { steps: 5 });
+  await page.mouse.up();
+  assert.notEqual(await image(), before, 'dragging should orbit the 3D view');
+  await page.dblclick('#view3d');
   assert.deepEqual(problems, []);
 });
 
@@ -153,6 +163,15 @@ test('a bad value shows the core message beside the field and the page keeps wor
   assert.equal(await exported(page, 'pose'), before);
   await fill('[data-field="robot.tension_min"]', '10');
   await page.waitForFunction((s) => document.querySelector(s).textContent === '', slot);
+  // A robot file with a typo: the core's message names the file and the field.
+  const bad = path.join(os.tmpdir(), 'cablestab-typo-robot.json');
+  fs.writeFileSync(bad, JSON.stringify({ end_effector_mas: 60 }));
+  await page.setInputFiles('#robot-file', bad);
+  await page.waitForFunction(() => document.querySelector('[data-error="robot"]').textContent.includes('unknown field'));
+  const good = path.join(os.tmpdir(), 'cablestab-good-robot.json');
+  fs.writeFileSync(good, JSON.stringify({ end_effector_mass: 50 }));
+  await page.setInputFiles('#robot-file', good);
+  await page.waitForFunction(() => !document.body.classList.contains('robot-invalid'));
   // A junk pose value: the core's message at the pose, then recovery.
   await fill('#pose-position-x', 'abc');
   await page.waitForFunction(() => document.querySelector('[data-error="pose.position"]').textContent.length > 0);
