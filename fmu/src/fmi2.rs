@@ -275,14 +275,15 @@ unsafe fn get(
     })
 }
 
-unsafe fn set(
+unsafe fn set<T: Copy>(
     c: Component,
     function: &str,
     mask: u32,
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
-    values: Option<Vec<f64>>,
+    values: Option<&[T]>,
+    convert: fn(T) -> f64,
 ) -> Fmi2Status {
     status(unsafe {
         call(c, function, mask, |inst| {
@@ -290,7 +291,7 @@ unsafe fn set(
                 inst.error(&format!("{function}: vr or value is null"));
                 return Status::Error;
             };
-            inst.set(function, kind, vrs, &values)
+            inst.set(function, kind, vrs, &|i| convert(values[i]))
         })
     })
 }
@@ -373,8 +374,8 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    let values = unsafe { slice(value, nvr) }.map(|v| v.to_vec());
-    unsafe { set(c, "fmi2SetReal", MASK_SET_REAL, Kind::Real, vr, nvr, values) }
+    let values = unsafe { slice(value, nvr) };
+    unsafe { set(c, "fmi2SetReal", MASK_SET_REAL, Kind::Real, vr, nvr, values, |x| x) }
 }
 
 /// `fmi2SetInteger`.
@@ -385,8 +386,19 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const c_int,
 ) -> Fmi2Status {
-    let values = unsafe { slice(value, nvr) }.map(|v| v.iter().map(|&x| x as f64).collect());
-    unsafe { set(c, "fmi2SetInteger", MASK_SET_OTHER, Kind::Integer, vr, nvr, values) }
+    let values = unsafe { slice(value, nvr) };
+    unsafe {
+        set(
+            c,
+            "fmi2SetInteger",
+            MASK_SET_OTHER,
+            Kind::Integer,
+            vr,
+            nvr,
+            values,
+            |x| x as f64,
+        )
+    }
 }
 
 /// `fmi2SetBoolean`.
@@ -397,8 +409,19 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    let values = unsafe { slice(value, nvr) }.map(|v| v.iter().map(|&x| (x != 0) as u8 as f64).collect());
-    unsafe { set(c, "fmi2SetBoolean", MASK_SET_OTHER, Kind::Boolean, vr, nvr, values) }
+    let values = unsafe { slice(value, nvr) };
+    unsafe {
+        set(
+            c,
+            "fmi2SetBoolean",
+            MASK_SET_OTHER,
+            Kind::Boolean,
+            vr,
+            nvr,
+            values,
+            |x| (x != 0) as u8 as f64,
+        )
+    }
 }
 
 /// `fmi2SetString`: the unit has no String variables.

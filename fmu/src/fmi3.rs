@@ -336,7 +336,7 @@ unsafe fn get(
     })
 }
 
-unsafe fn set(
+unsafe fn set<T: Copy>(
     instance: Instance3,
     function: &str,
     mask: u32,
@@ -344,7 +344,8 @@ unsafe fn set(
     vr: *const ValueReference,
     nvr: usize,
     n_values: usize,
-    values: Option<Vec<f64>>,
+    values: Option<&[T]>,
+    convert: fn(T) -> f64,
 ) -> Fmi3Status {
     status(unsafe {
         call(instance, function, mask, |inst| {
@@ -355,7 +356,7 @@ unsafe fn set(
                 inst.error(&format!("{function}: valueReferences or values is null"));
                 return Status::Error;
             };
-            inst.set(function, kind, vrs, &values)
+            inst.set(function, kind, vrs, &|i| convert(values[i]))
         })
     })
 }
@@ -426,7 +427,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const f64,
     n_values: usize,
 ) -> Fmi3Status {
-    let v = unsafe { slice(values, n_values) }.map(|v| v.to_vec());
+    let v = unsafe { slice(values, n_values) };
     unsafe {
         set(
             instance,
@@ -437,6 +438,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
             nvr,
             n_values,
             v,
+            |x| x,
         )
     }
 }
@@ -450,7 +452,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const i32,
     n_values: usize,
 ) -> Fmi3Status {
-    let v = unsafe { slice(values, n_values) }.map(|v| v.iter().map(|&x| x as f64).collect());
+    let v = unsafe { slice(values, n_values) };
     unsafe {
         set(
             instance,
@@ -461,6 +463,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
             nvr,
             n_values,
             v,
+            |x| x as f64,
         )
     }
 }
@@ -474,7 +477,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     values: *const Fmi3Boolean,
     n_values: usize,
 ) -> Fmi3Status {
-    let v = unsafe { slice(values, n_values) }.map(|v| v.iter().map(|&x| (x != 0) as u8 as f64).collect());
+    let v = unsafe { slice(values, n_values) };
     unsafe {
         set(
             instance,
@@ -485,6 +488,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
             nvr,
             n_values,
             v,
+            |x| (x != 0) as u8 as f64,
         )
     }
 }

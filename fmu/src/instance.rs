@@ -11,7 +11,7 @@ use cablestab::stability::TrajectoryWarmStart;
 
 use crate::description::LOG_CATEGORIES;
 use crate::model::{compute, describe, zero_outputs, Outcome, Setup};
-use crate::variables::{by_vr, start_values, vr, Causality, Kind, Variable, COUNT, VARIABLES};
+use crate::variables::{by_vr, start_values, vr, Causality, Kind, COUNT, VARIABLES};
 
 /// Return status, with the numbering FMI 2.0 and FMI 3.0 share.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -285,36 +285,40 @@ impl Instance {
         }
     }
 
-    /// Checks that every value reference exists and has type `kind`.
-    fn variables(&self, function: &str, vrs: &[u32], kind: Kind) -> Result<Vec<&'static Variable>, Status> {
-        vrs.iter()
-            .map(|&r| match by_vr(r) {
-                Some(v) if v.kind == kind => Ok(v),
+    /// Checks that every value reference exists and has type `kind` (without
+    /// allocating: this runs on every get and set); tells whether any is an output.
+    fn check(&self, function: &str, vrs: &[u32], kind: Kind) -> Result<bool, Status> {
+        let mut any_output = false;
+        for &r in vrs {
+            match by_vr(r) {
+                Some(v) if v.kind == kind => any_output |= v.causality == Causality::Output,
                 Some(v) => {
                     self.error(&format!(
                         "{function}: variable {} (vr {r}) is of type {:?}, not {kind:?}",
                         v.name, v.kind
                     ));
-                    Err(Status::Error)
+                    return Err(Status::Error);
                 }
                 None => {
                     self.error(&format!("{function}: unknown value reference {r}"));
-                    Err(Status::Error)
+                    return Err(Status::Error);
                 }
-            })
-            .collect()
+            }
+        }
+        Ok(any_output)
     }
 
-    /// Sets values of type `kind`. Refuses outputs and time, parameters after
-    /// initialisation (they are fixed), and NaN or infinite reals, naming the
-    /// variable; nothing is changed then.
-    pub fn set(&mut self, function: &str, kind: Kind, vrs: &[u32], values: &[f64]) -> Status {
-        let variables = match self.variables(function, vrs, kind) {
-            Ok(v) => v,
-            Err(status) => return status,
-        };
+    /// Sets values of type `kind`, `value(i)` for `vrs[i]`. Refuses outputs and
+    /// time, parameters after initialisation (they are fixed), and NaN or infinite
+    /// reals, naming the variable; nothing is changed then.
+    pub fn set(&mut self, function: &str, kind: Kind, vrs: &[u32], value: &dyn Fn(usize) -> f64) -> Status {
+        if let Err(status) = self.check(function, vrs, kind) {
+            return status;
+        }
         let parameters_settable = matches!(self.state, State::Instantiated | State::InitializationMode);
-        for (v, &value) in variables.iter().zip(values) {
+        for (i, &r) in vrs.iter().enumerate() {
+            let v = &VARIABLES[r as usize];
+            let value = value(i);
             let problem = match v.causality {
                 Causality::Output | Causality::Independent => {
                     Some(format!("{} is an {} and cannot be set", v.name, v.causality.name()))
@@ -331,8 +335,8 @@ impl Instance {
                 return Status::Error;
             }
         }
-        for (v, &value) in variables.iter().zip(values) {
-            self.values[v.vr as usize] = value;
+        for (i, &r) in vrs.iter().enumerate() {
+            self.values[r as usize] = value(i);
         }
         self.dirty = true;
         Status::Ok
@@ -342,12 +346,11 @@ impl Instance {
     /// stale. A pose that cannot be evaluated gives `Discard` in Model Exchange (the
     /// importer may retry with other inputs) and zero outputs.
     pub fn get(&mut self, function: &str, kind: Kind, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Status {
-        let variables = match self.variables(function, vrs, kind) {
-            Ok(v) => v,
+        let wants_outputs = match self.check(function, vrs, kind) {
+            Ok(any) => any,
             Err(status) => return status,
         };
         let mut status = Status::Ok;
-        let wants_outputs = variables.iter().any(|v| v.causality == Causality::Output);
         let can_evaluate = !matches!(
             self.state,
             State::Error | State::Fatal | State::Terminated | State::StepFailed
@@ -355,13 +358,15 @@ impl Instance {
         if self.dirty && wants_outputs && can_evaluate {
             status = self.evaluate(function);
         }
-        for (i, v) in variables.iter().enumerate() {
-            let value = if v.vr == vr::TIME {
-                self.time
-            } else {
-                self.values[v.vr as usize]
-            };
-            out(i, value);
+        for (i, &r) in vrs.iter().enumerate() {
+            out(
+                i,
+                if r == vr::TIME {
+                    self.time
+                } else {
+                    self.values[r as usize]
+                },
+            );
         }
         status
     }
@@ -634,11 +639,6 @@ pub unsafe fn string(pointer: *const std::ffi::c_char) -> Option<String> {
                 .into_owned(),
         )
     }
-}
-
-/// All variables, for the FMI 3 dependency queries.
-pub fn variables() -> &'static [Variable] {
-    VARIABLES
 }
 
 #[cfg(test)]

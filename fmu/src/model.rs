@@ -69,8 +69,9 @@ pub fn describe(error: &InputError) -> String {
     format!("{}: {error}", fmu_name(error.field()))
 }
 
-fn parameter_values(values: &[f64; COUNT]) -> Vec<f64> {
-    values[vr::B1_X as usize..=vr::SPIRAL_A as usize].to_vec()
+/// The parameter values (every parameter lies in this value-reference range).
+fn parameter_values(values: &[f64; COUNT]) -> &[f64] {
+    &values[vr::B1_X as usize..=vr::SPIRAL_A as usize]
 }
 
 impl Setup {
@@ -135,18 +136,20 @@ impl Setup {
             context,
             velocity_influence: v(vr::VELOCITY_INFLUENCE) != 0.0,
             source,
-            parameters: parameter_values(values),
+            parameters: parameter_values(values).to_vec(),
         })
     }
 
     /// Whether this setup was built from the parameter values in `values`.
     pub fn matches(&self, values: &[f64; COUNT]) -> bool {
         // Bitwise comparison: a parameter set to the same value keeps the setup.
-        self.parameters.len() == (vr::SPIRAL_A - vr::B1_X + 1) as usize
+        // Runs on every evaluation, so it must not allocate.
+        let current = parameter_values(values);
+        self.parameters.len() == current.len()
             && self
                 .parameters
                 .iter()
-                .zip(parameter_values(values))
+                .zip(current)
                 .all(|(a, b)| a.to_bits() == b.to_bits())
     }
 
