@@ -1,6 +1,16 @@
 //! `cablestab`: the command-line door to the core. Every command prints a readable
 //! table, or JSON with `--json`; errors are one line on stderr and a non-zero exit.
 
+/// `println!` that ends the program quietly when stdout is closed (`cablestab ... | head`).
+macro_rules! out {
+    ($($arg:tt)*) => { $crate::emit(&format!("{}\n", format_args!($($arg)*))) };
+}
+
+/// `print!` with the same behaviour as [`out!`].
+macro_rules! out_raw {
+    ($($arg:tt)*) => { $crate::emit(&format!($($arg)*)) };
+}
+
 mod commands;
 mod config;
 mod plots;
@@ -33,6 +43,19 @@ enum Command {
     Map(commands::map::Args),
     /// The paper's spiral as a pose CSV, the input format of `batch`.
     Spiral(commands::spiral::Args),
+}
+
+/// Writes to stdout; a closed pipe is the reader's choice, not an error.
+pub(crate) fn emit(text: &str) {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout.write_all(text.as_bytes()).and_then(|_| stdout.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("cablestab: error: writing the output: {e}");
+        std::process::exit(1);
+    }
 }
 
 fn main() -> ExitCode {

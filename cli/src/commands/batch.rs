@@ -247,12 +247,12 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     out.flush().map_err(failed)?;
     if args.json {
-        println!(
+        out!(
             "{}",
             serde_json::json!({"rows": rows.len(), "infeasible": infeasible, "output": args.output, "model": context.model(), "midline_top": context.midline_top()})
         );
     } else {
-        println!(
+        out!(
             "{} poses ({} cables), {} infeasible, written to {}",
             rows.len(),
             context.model().name(),

@@ -35,21 +35,24 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     let cable = solve_cable(args.span, args.rise, args.weight, given).map_err(|e| e.to_string())?;
     if args.json {
-        println!("{}", to_json(&cable)?);
+        out!("{}", to_json(&cable)?);
     } else {
-        println!("horizontal force H   {:.6} N", cable.horizontal_force);
-        println!("length L             {:.6} m", cable.length);
-        println!(
+        out!("horizontal force H   {:.6} N", cable.horizontal_force);
+        out!("length L             {:.6} m", cable.length);
+        out!(
             "sag d                {:.6} m (sag/span {:.6})",
-            cable.sag, cable.sag_ratio
+            cable.sag,
+            cable.sag_ratio
         );
-        println!(
+        out!(
             "tension low end T_P  {:.6} N, slope {:.6}",
-            cable.tension_effector, cable.slope_effector
+            cable.tension_effector,
+            cable.slope_effector
         );
-        println!(
+        out!(
             "tension high end T_B {:.6} N, slope {:.6}",
-            cable.tension_pulley, cable.slope_pulley
+            cable.tension_pulley,
+            cable.slope_pulley
         );
     }
     Ok(())

@@ -151,11 +151,11 @@ pub fn run(args: Args) -> Result<(), String> {
             .zip(&result.ranks)
             .map(|((name, degree), rank)| serde_json::json!({"name": name, "degree": degree, "rank": rank}))
             .collect();
-        println!("{}", to_json(&serde_json::json!({"zeta": args.zeta, "items": items}))?);
+        out!("{}", to_json(&serde_json::json!({"zeta": args.zeta, "items": items}))?);
     } else {
-        println!("{:<20} {:>10} {:>5}", "item", "degree", "rank");
+        out!("{:<20} {:>10} {:>5}", "item", "degree", "rank");
         for ((name, degree), rank) in names.iter().zip(&result.degrees).zip(&result.ranks) {
-            println!("{name:<20} {degree:>10.6} {rank:>5}");
+            out!("{name:<20} {degree:>10.6} {rank:>5}");
         }
     }
     Ok(())

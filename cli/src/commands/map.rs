@@ -57,14 +57,14 @@ pub fn run(args: Args) -> Result<(), String> {
         )?;
     }
     if args.json {
-        println!("{}", to_json(&map)?);
+        out!("{}", to_json(&map)?);
     } else {
         let (lo, hi) = feasible
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
                 (lo.min(v), hi.max(v))
             });
-        println!(
+        out!(
             "{} x {} cells at z = {} m ({} cables): {} feasible ({:.1} %)",
             grid.nx,
             grid.ny,
@@ -74,10 +74,10 @@ pub fn run(args: Args) -> Result<(), String> {
             100.0 * feasible.len() as f64 / map.cells.len() as f64
         );
         if !feasible.is_empty() {
-            println!("Omega_s from {lo:.6} to {hi:.6}");
+            out!("Omega_s from {lo:.6} to {hi:.6}");
         }
         if let Some(dir) = &args.out {
-            println!("wrote {0}/map.csv and {0}/map.svg", dir.display());
+            out!("wrote {0}/map.csv and {0}/map.svg", dir.display());
         }
     }
     Ok(())

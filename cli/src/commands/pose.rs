@@ -80,9 +80,9 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     let report = context.evaluate(&pose, None).map_err(|e| e.to_string())?;
     if args.json {
-        println!("{}", to_json(&report)?);
+        out!("{}", to_json(&report)?);
     } else {
-        print!("{}", table(&report, context.midline_top()));
+        out_raw!("{}", table(&report, context.midline_top()));
     }
     Ok(())
 }

@@ -42,7 +42,7 @@ pub fn run(args: Args) -> Result<(), String> {
         writer.write_record(&row).map_err(|e| e.to_string())?;
     }
     writer.flush().map_err(|e| e.to_string())?;
-    println!(
+    out!(
         "{} poses of the paper's spiral written to {}",
         args.samples,
         args.output.display()

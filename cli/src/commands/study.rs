@@ -52,11 +52,11 @@ pub fn run(args: Args) -> Result<(), String> {
         write_outputs(&study, dir)?;
     }
     if args.json {
-        println!("{}", to_json(&study)?);
+        out!("{}", to_json(&study)?);
     } else {
-        print!("{}", tables(&study));
+        out_raw!("{}", tables(&study));
         if let Some(dir) = &args.out {
-            println!("wrote CSVs and SVG figures to {}", dir.display());
+            out!("wrote CSVs and SVG figures to {}", dir.display());
         }
     }
     Ok(())
