@@ -129,13 +129,13 @@ function numberInput(field, value, attrs = {}) {
 
 const ROBOT_SCALARS = [
   ['cable_density', 'cable density ρ', 'kg/m'],
-  ['end_effector_mass', 'end-effector mass m_p', 'kg'],
-  ['tension_min', 'minimum tension T_min', 'N'],
-  ['tension_max', 'maximum tension T_max', 'N'],
-  ['sag_ratio_max', 'sag-to-span limit r_max', ''],
+  ['end_effector_mass', 'effector mass m_p', 'kg'],
+  ['tension_min', 'min tension T_min', 'N'],
+  ['tension_max', 'max tension T_max', 'N'],
+  ['sag_ratio_max', 'sag/span limit r_max', ''],
   ['gravity', 'gravity g', 'm/s²'],
-  ['speed_max', 'maximum speed v_max', 'm/s'],
-  ['midline_top', 'top of midline z_M', 'm'],
+  ['speed_max', 'max speed v_max', 'm/s'],
+  ['midline_top', 'midline top z_M', 'm'],
 ];
 
 function buildRobotForm() {
@@ -344,20 +344,20 @@ function cell(value, key, digits = 6) {
 }
 
 function renderPose(both) {
-  let html = '<thead><tr><th rowspan="2">quantity</th><th rowspan="2">unit</th>';
+  let html = '<thead><tr><th rowspan="2">quantity</th>';
   for (const m of MODELS) html += `<th colspan="4" class="group ${m}">${m === 'straight' ? 'straight (s = 1)' : 'catenary (s = 2)'}</th>`;
   html += '</tr><tr>';
   for (const m of MODELS) for (let i = 0; i < 4; i++) html += `<th class="${m}"><span class="dot" style="background:${CABLE_COLOURS[i]}"></span>cable ${i + 1}</th>`;
   html += '</tr></thead><tbody>';
   for (const [key, label, unit] of CABLE_ROWS) {
-    html += `<tr><th>${label}</th><td class="unit">${unit}</td>`;
+    html += `<tr><th>${label}${unit ? ` <span class="unit">(${unit})</span>` : ''}</th>`;
     for (const m of MODELS) {
       const d = both[m].distribution;
       for (let i = 0; i < 4; i++) html += d ? cell(d.cables[i][key], `${m}.${key}.${i}`) : `<td class="na">—</td>`;
     }
     html += '</tr>';
   }
-  html += '<tr class="meta"><th>solver</th><td></td>';
+  html += '<tr class="meta"><th>solver</th>';
   for (const m of MODELS) {
     const d = both[m].distribution;
     const inf = both[m].infeasibility;
