@@ -10,13 +10,28 @@ use thiserror::Error;
 pub enum InputError {
     /// NaN or an infinity where a finite number is needed.
     #[error("{field}: must be a finite number, got {value}")]
-    NotFinite { field: String, value: f64 },
+    NotFinite {
+        /// Dotted path of the field.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
     /// Zero or negative where only a positive number makes sense.
     #[error("{field}: must be positive, got {value}")]
-    NotPositive { field: String, value: f64 },
+    NotPositive {
+        /// Dotted path of the field.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
     /// Any other violated condition, explained in `reason`.
     #[error("{field}: {reason}")]
-    Invalid { field: String, reason: String },
+    Invalid {
+        /// Dotted path of the field.
+        field: String,
+        /// What is wrong with it.
+        reason: String,
+    },
 }
 
 impl InputError {

@@ -88,23 +88,40 @@ pub struct GraResult {
 pub enum GraError {
     /// No samples, no comparison sequences or no alternatives.
     #[error("{what} is empty")]
-    Empty { what: String },
+    Empty {
+        /// What is empty.
+        what: String,
+    },
     /// A sequence whose length differs from the reference's.
     #[error("{sequence} has {got} values, expected {expected}")]
     LengthMismatch {
+        /// The sequence at fault.
         sequence: String,
+        /// The length needed.
         expected: usize,
+        /// The length given.
         got: usize,
     },
     /// NaN or infinity in the data.
     #[error("{sequence}: value {index} is not a finite number")]
-    NotFinite { sequence: String, index: usize },
+    NotFinite {
+        /// The sequence at fault.
+        sequence: String,
+        /// 1-based position of the value.
+        index: usize,
+    },
     /// A constant sequence cannot be min-max normalised.
     #[error("{sequence} is constant: it cannot be min-max normalised")]
-    Constant { sequence: String },
+    Constant {
+        /// The sequence at fault.
+        sequence: String,
+    },
     /// The divisor of an initial-value or mean normalisation is zero.
     #[error("{sequence}: the normalisation divisor is zero")]
-    ZeroDivisor { sequence: String },
+    ZeroDivisor {
+        /// The sequence at fault.
+        sequence: String,
+    },
     /// zeta outside (0, 1].
     #[error("zeta: must lie in (0, 1], got {0}")]
     Zeta(f64),

@@ -14,6 +14,8 @@
 //!
 //! The crate does no I/O; every door (CLI, FMU, browser) only translates.
 
+#![warn(missing_docs)]
+
 pub mod cable;
 pub mod error;
 pub mod pose;

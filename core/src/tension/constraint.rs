@@ -11,11 +11,20 @@ use crate::cable::{catenary_end_derivatives, catenary_sag, CableSpan, CableState
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Constraint {
     /// `T_P,i >= T_min`.
-    TensionMin { cable: usize },
+    TensionMin {
+        /// The cable (0-based).
+        cable: usize,
+    },
     /// `T_B,i <= T_max`.
-    TensionMax { cable: usize },
+    TensionMax {
+        /// The cable (0-based).
+        cable: usize,
+    },
     /// `d_i / l_i <= r_max` (catenary only).
-    SagRatio { cable: usize },
+    SagRatio {
+        /// The cable (0-based).
+        cable: usize,
+    },
     /// No distribution with positive horizontal forces balances the load at all.
     Equilibrium,
 }
