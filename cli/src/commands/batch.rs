@@ -56,7 +56,7 @@ const CHUNK: usize = 2048;
 pub struct Args {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Input CSV with columns t,x,y,z,vx,vy,vz,ax,ay,az[,fex,fey,fez].
+    /// Input CSV with columns t,x,y,z,vx,vy,vz,ax,ay,az and optionally fex,fey,fez.
     #[arg(long)]
     input: PathBuf,
     /// Output CSV.
