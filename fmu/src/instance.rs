@@ -81,12 +81,14 @@ pub struct Logger {
 }
 
 impl Logger {
-    /// A logger that forwards to `sink`; debug categories start as `logging_on` says.
+    /// A logger that forwards to `sink`; with `logging_on`, every category but the
+    /// verbose `logCalls` is enabled (that one only on request through
+    /// `fmiXSetDebugLogging`).
     pub fn new(sink: Option<LogSink>, logging_on: bool) -> Self {
         Logger {
             sink,
             logging_on,
-            enabled: [true; LOG_CATEGORIES.len()],
+            enabled: std::array::from_fn(|i| LOG_CATEGORIES[i].0 != "logCalls"),
         }
     }
 
