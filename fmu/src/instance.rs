@@ -440,8 +440,9 @@ impl Instance {
                 Status::Ok
             }
             Err(e) => {
+                // Outputs stay zero (feasible = 0) until an input, parameter or the time
+                // changes: a getter after a discarded step reads them without retrying.
                 zero_outputs(&mut self.values);
-                self.dirty = true;
                 let message = format!(
                     "{function}: t = {} s: cannot evaluate the pose: {}",
                     self.time,

@@ -252,3 +252,41 @@ fn fmi2_sequence_without_logger() {
         assert!(fmi2::fmi2Instantiate(name.as_ptr(), 1, wrong.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
     }
 }
+
+#[test]
+fn pose_under_a_pulley_discards_the_step_and_a_retry_works() {
+    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    unsafe {
+        assert_eq!(
+            fmi3::fmi3EnterInitializationMode(unit.instance, false, 0.0, 0.0, false, 0.0),
+            OK
+        );
+        assert_eq!(
+            fmi3::fmi3SetInt32(unit.instance, [vr::TRAJECTORY_SOURCE].as_ptr(), 1, [0].as_ptr(), 1),
+            OK
+        );
+        assert_eq!(fmi3::fmi3ExitInitializationMode(unit.instance), OK);
+        let position = [vr::X, vr::Y];
+        // Directly under pulley 1 at (0, 0): the cable has no horizontal direction.
+        assert_eq!(
+            fmi3::fmi3SetFloat64(unit.instance, position.as_ptr(), 2, [0.0, 0.0].as_ptr(), 2),
+            OK
+        );
+    }
+    const DISCARD: c_int = 2;
+    assert_eq!(unit.step(0.0, 0.1), DISCARD);
+    let (status, _, message) = unit.log.last().unwrap();
+    assert_eq!(*status, DISCARD);
+    assert!(message.contains("x, y") && message.contains("pulley 1"), "{message}");
+    assert_eq!(unit.get(&[vr::FEASIBLE, vr::T1]), vec![0.0, 0.0]);
+    // The time did not advance: the master retries the same step with other inputs.
+    unsafe {
+        let position = [vr::X, vr::Y];
+        assert_eq!(
+            fmi3::fmi3SetFloat64(unit.instance, position.as_ptr(), 2, [30.0, 20.0].as_ptr(), 2),
+            OK
+        );
+    }
+    assert_eq!(unit.step(0.0, 0.1), OK);
+    assert_eq!(unit.get(&[vr::FEASIBLE]), vec![1.0]);
+}
