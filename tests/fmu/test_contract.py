@@ -316,3 +316,12 @@ def pathlib_headers(fmpy):
 
     code = pathlib.Path(fmpy.__file__).parent / "c-code"
     return [code / "fmi2Functions.h", code / "fmi3Functions.h"]
+
+
+def test_value_references_of_the_native_bench_harness(unzipped):
+    # tests/c_abi/bench_step.c addresses variables by value reference.
+    _, md = unzipped[2]
+    assert vrs(md, "trajectory_source") == [27]
+    assert vrs(md, "x", "fez") == [35, 46]
+    outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
+    assert outputs == list(range(47, 84))

@@ -150,6 +150,12 @@ pub fn test() -> Result<(), String> {
         .arg(format!("-Wl,-rpath,{}", release.display()))
         .arg("-lcablestab_fmu")
         .arg("-lm"))?;
+    // The native benchmark harness: compiled so that it stays buildable, run by hand.
+    run(Command::new("gcc")
+        .args(["-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-o"])
+        .arg(c_dir.join("bench_step"))
+        .arg("tests/c_abi/bench_step.c")
+        .args(["-ldl", "-lm"]))?;
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/fmu"])
         .env("CABLESTAB_ROOT", root()))
