@@ -40,6 +40,30 @@ pub fn load_robot(path: &Path) -> Result<Robot, String> {
     }
 }
 
+/// The spiral's free parameters on the command line (the rest are the paper's).
+#[derive(Args, Debug, Clone)]
+pub struct SpiralArgs {
+    /// Vertical acceleration a of the spiral, m/s^2.
+    #[arg(long, default_value_t = -0.2, allow_negative_numbers = true)]
+    pub accel: f64,
+    /// Duration, s.
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    pub duration: f64,
+    /// Samples including both ends.
+    #[arg(long, default_value_t = 1001)]
+    pub samples: usize,
+}
+
+impl SpiralArgs {
+    /// The paper's spiral with this acceleration.
+    pub fn spiral(&self) -> cablestab::trajectory::Spiral {
+        cablestab::trajectory::Spiral {
+            acceleration: self.accel,
+            ..Default::default()
+        }
+    }
+}
+
 /// Writes `text` to `dir/name`, creating `dir`.
 pub fn write_file(dir: &Path, name: &str, text: &str) -> Result<PathBuf, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;

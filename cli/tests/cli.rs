@@ -183,38 +183,17 @@ fn bad_input_gives_one_line_naming_the_field() {
         "length",
     );
     let dir = scratch("bad");
-    let toml = dir.join("robot.toml");
-    std::fs::write(&toml, "tension_min = 20000.0\n").unwrap();
-    fails_with(
-        &[
-            "pose",
-            "--x",
-            "50",
-            "--y",
-            "45",
-            "--z",
-            "10",
-            "--config",
-            toml.to_str().unwrap(),
-        ],
-        "robot.tension_min",
-    );
-    let json = dir.join("robot.json");
-    std::fs::write(&json, "{\"cable_density\": 0.188,,}").unwrap();
-    fails_with(
-        &[
-            "pose",
-            "--x",
-            "50",
-            "--y",
-            "45",
-            "--z",
-            "10",
-            "--config",
-            json.to_str().unwrap(),
-        ],
-        "line 1",
-    );
+    let pose_with_config = |name: &str, text: &str, needle: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let path = path.to_str().unwrap();
+        fails_with(
+            &["pose", "--x", "50", "--y", "45", "--z", "10", "--config", path],
+            needle,
+        );
+    };
+    pose_with_config("robot.toml", "tension_min = 20000.0\n", "robot.tension_min");
+    pose_with_config("robot.json", "{\"cable_density\": 0.188,,}", "line 1");
     let csv = dir.join("poses.csv");
     std::fs::write(
         &csv,

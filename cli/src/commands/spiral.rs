@@ -2,31 +2,23 @@
 
 use std::path::PathBuf;
 
-use cablestab::trajectory::{sample_times, Spiral};
+use cablestab::trajectory::sample_times;
+
+use crate::config::SpiralArgs;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Vertical acceleration a, m/s^2.
-    #[arg(long, default_value_t = -0.2, allow_negative_numbers = true)]
-    accel: f64,
-    /// Duration, s.
-    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
-    duration: f64,
-    /// Samples including both ends.
-    #[arg(long, default_value_t = 1001)]
-    samples: usize,
+    #[command(flatten)]
+    spiral: SpiralArgs,
     /// Output CSV (columns t,x,y,z,vx,vy,vz,ax,ay,az).
     #[arg(long)]
     output: PathBuf,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let spiral = Spiral {
-        acceleration: args.accel,
-        ..Spiral::default()
-    };
+    let spiral = args.spiral.spiral();
     spiral.validate().map_err(|e| e.to_string())?;
-    let times = sample_times(args.duration, args.samples).map_err(|e| e.to_string())?;
+    let times = sample_times(args.spiral.duration, args.spiral.samples).map_err(|e| e.to_string())?;
     let mut writer = csv::Writer::from_path(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     writer
         .write_record(["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"])
@@ -44,7 +36,7 @@ pub fn run(args: Args) -> Result<(), String> {
     writer.flush().map_err(|e| e.to_string())?;
     out!(
         "{} poses of the paper's spiral written to {}",
-        args.samples,
+        args.spiral.samples,
         args.output.display()
     );
     Ok(())

@@ -3,9 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use cablestab::study::{paper_study, PaperStudy, StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4};
-use cablestab::trajectory::Spiral;
 
-use crate::config::{to_json, write_file, RobotArgs};
+use crate::config::{to_json, write_file, RobotArgs, SpiralArgs};
 use crate::plots::{self, Series};
 
 #[derive(clap::Args)]
@@ -16,15 +15,8 @@ pub struct Args {
     /// Robot file (the cable model is fixed by the study: both are run).
     #[arg(long, value_name = "robot.toml|json")]
     config: Option<PathBuf>,
-    /// Vertical acceleration a of the spiral, m/s^2.
-    #[arg(long, default_value_t = -0.2, allow_negative_numbers = true)]
-    accel: f64,
-    /// Duration, s.
-    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
-    duration: f64,
-    /// Samples including both ends.
-    #[arg(long, default_value_t = 1001)]
-    samples: usize,
+    #[command(flatten)]
+    spiral: SpiralArgs,
     /// Directory for CSVs and SVG figures.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -40,12 +32,9 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     .robot()?;
     let parameters = StudyParameters {
-        spiral: Spiral {
-            acceleration: args.accel,
-            ..Spiral::default()
-        },
-        duration: args.duration,
-        samples: args.samples,
+        spiral: args.spiral.spiral(),
+        duration: args.spiral.duration,
+        samples: args.spiral.samples,
     };
     let study = paper_study(&robot, &parameters).map_err(|e| e.to_string())?;
     if let Some(dir) = &args.out {
