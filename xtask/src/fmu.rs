@@ -67,17 +67,19 @@ fn build_fmus() -> Result<Vec<PathBuf>, String> {
         (FmiVersion::Fmi3, format!("{MODEL_IDENTIFIER}-fmi3.fmu"), "x86_64-linux"),
     ] {
         let path = out_dir.join(file);
-        let entries = [
+        let documentation = documentation(version).into_bytes();
+        let mut entries = vec![
             (
                 "modelDescription.xml".to_string(),
                 model_description(version).into_bytes(),
             ),
             (format!("binaries/{platform}/{MODEL_IDENTIFIER}.so"), binary.clone()),
-            (
-                "documentation/index.html".to_string(),
-                documentation(version).into_bytes(),
-            ),
+            ("documentation/index.html".to_string(), documentation.clone()),
         ];
+        if version == FmiVersion::Fmi2 {
+            // FMI 2.0 names the entry point of the documentation _main.html.
+            entries.push(("documentation/_main.html".to_string(), documentation));
+        }
         write_zip(&path, &entries)?;
         eprintln!("xtask: wrote {}", path.display());
         fmus.push(path);
