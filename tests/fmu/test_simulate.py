@@ -57,3 +57,17 @@ def test_start_values_give_meaningful_outputs():
     expected = [849.2521, 442.2346, 270.6154, 423.5681]
     for name, value in zip(["T1", "T2", "T3", "T4"], expected):
         assert close(result[name][0], value, relative=1e-6)
+
+
+@pytest.mark.parametrize("fmu", [FMU2, FMU3], ids=["fmi2", "fmi3"])
+def test_documentation_lists_every_variable(fmu):
+    import zipfile
+
+    from fmpy import read_model_description
+
+    with zipfile.ZipFile(fmu) as archive:
+        html = archive.read("documentation/index.html").decode()
+        if fmu == FMU2:
+            assert archive.read("documentation/_main.html").decode() == html
+    for variable in read_model_description(str(fmu)).modelVariables:
+        assert f"<code>{variable.name}</code>" in html
