@@ -75,7 +75,6 @@ const SC: u32 = State::StepMode as u32;
 const SF: u32 = State::StepFailed as u32;
 const T: u32 = State::Terminated as u32;
 const E: u32 = State::Error as u32;
-const F: u32 = State::Fatal as u32;
 const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SC | SF | T | E;
 const MASK_GET: u32 = IM | EM | CT | SC | SF | T | E;
 const MASK_SET_REAL: u32 = I | IM | EM | CT | SC;
@@ -832,6 +831,3 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: 
 pub unsafe extern "C" fn fmi2GetStringStatus(c: Component, _kind: c_int, _value: *mut *const c_char) -> Fmi2Status {
     status(unsafe { call(c, "fmi2GetStringStatus", MASK_STATUS, |_| Status::Discard) })
 }
-
-/// Used by tests and the benchmark: the allowed-state mask covering every state.
-pub const ALL_STATES: u32 = ANY_BUT_FATAL | F;
