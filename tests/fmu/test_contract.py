@@ -325,3 +325,30 @@ def test_value_references_of_the_native_bench_harness(unzipped):
     assert vrs(md, "x", "fez") == [35, 46]
     outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
     assert outputs == list(range(47, 84))
+
+
+def test_declared_dependencies_are_the_true_ones(unzipped):
+    """Perturbing an input changes exactly the outputs that declare it (in the
+    inputs mode; continuous outputs are checked both ways)."""
+    fmu, md, _ = slave(unzipped, 2)
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setInteger(vrs(md, "trajectory_source"), [0])
+    fmu.exitInitializationMode()
+    inputs = [v for v in md.modelVariables if v.causality == "input"]
+    outputs = [v for v in md.modelVariables if v.causality == "output"]
+    declared = {u.variable.name: {d.name for d in (u.dependencies or [])} for u in md.outputs}
+    out_refs = [v.valueReference for v in outputs]
+    base = fmu.getReal(out_refs)
+    for variable in inputs:
+        [value] = fmu.getReal([variable.valueReference])
+        fmu.setReal([variable.valueReference], [value + 0.5])
+        # Beyond round-off: warm starts move the last bits of the catenary solution.
+        changed = {o.name for o, a, b in zip(outputs, base, fmu.getReal(out_refs)) if abs(a - b) > 1e-10 * max(1, abs(a))}
+        fmu.setReal([variable.valueReference], [value])
+        assert fmu.getReal(out_refs) == pytest.approx(base, rel=1e-10)
+        undeclared = {name for name in changed if variable.name not in declared[name]}
+        assert not undeclared, f"{variable.name} changes {undeclared} without declaring it"
+        for name in ["T1", "T2", "T3", "T4", "omega_d"]:
+            assert (name in changed) == (variable.name in declared[name]), (variable.name, name)
+    fmu.freeInstance()
