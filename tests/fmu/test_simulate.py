@@ -71,3 +71,21 @@ def test_documentation_lists_every_variable(fmu):
             assert archive.read("documentation/_main.html").decode() == html
     for variable in read_model_description(str(fmu)).modelVariables:
         assert f"<code>{variable.name}</code>" in html
+
+
+@pytest.mark.parametrize("fmu,attribute", [(FMU2, "guid"), (FMU3, "instantiationToken")], ids=["fmi2", "fmi3"])
+def test_token_is_the_hash_of_the_description(fmu, attribute):
+    """GUID / instantiationToken = 128-bit FNV-1a of modelDescription.xml written
+    with an empty token (fmu/src/description.rs)."""
+    import re
+    import zipfile
+
+    with zipfile.ZipFile(fmu) as archive:
+        xml = archive.read("modelDescription.xml").decode()
+    token = re.search(f'{attribute}="([^"]*)"', xml).group(1)
+    blank = xml.replace(f'{attribute}="{token}"', f'{attribute}=""', 1)
+    h = 0x6C62272E07BB014262B821756295C58D
+    for byte in blank.encode():
+        h = ((h ^ byte) * 0x0000000001000000000000000000013B) % (1 << 128)
+    digits = f"{h:032x}"
+    assert token == "{%s-%s-%s-%s-%s}" % (digits[:8], digits[8:12], digits[12:16], digits[16:20], digits[20:])
