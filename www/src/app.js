@@ -551,7 +551,12 @@ function computeWorkspace() {
   worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
   const id = ++jobId;
   const robot = calculator.robot();
-  heatmap.start(grid, robot.pulleys, state.pose.position);
+  const sp = state.study.spiral;
+  const path = Array.from({ length: 121 }, (_, k) => {
+    const t = (state.study.duration * k) / 120;
+    return [sp.radius * Math.cos(sp.angular_speed * t) + sp.centre[0], sp.radius * Math.sin(sp.angular_speed * t) + sp.centre[1]];
+  });
+  heatmap.start(grid, robot.pulleys, state.pose.position, path);
   const canvas = $('#heatmap');
   canvas.dataset.state = 'running';
   const progress = $('#workspace-progress');

@@ -31,10 +31,11 @@ export class Heatmap {
   }
 
   /** Starts a new map: grid {nx, ny, x_range, y_range}, pulleys, marker [x, y]. */
-  start(grid, pulleys, marker) {
+  start(grid, pulleys, marker, path) {
     this.grid = grid;
     this.pulleys = pulleys;
     this.marker = marker;
+    this.path = path;
     this.omega = new Float64Array(grid.nx * grid.ny);
     this.feasible = new Uint8Array(grid.nx * grid.ny);
     this.known = new Uint8Array(grid.ny);
@@ -135,6 +136,27 @@ export class Heatmap {
       ctx.font = `600 ${11 * r}px system-ui, sans-serif`;
       ctx.fillText(`B${i + 1}`, X(b[0]) + 6 * r, Y(b[1]) - 6 * r);
     });
+    if (this.path && this.path.length > 1) {
+      // The study's trajectory in plan view.
+      ctx.strokeStyle = 'rgba(255, 255, 255, 0.9)'; ctx.lineWidth = 2 * r;
+      ctx.setLineDash([6 * r, 4 * r]);
+      ctx.beginPath();
+      this.path.forEach(([x, y], i) => (i ? ctx.lineTo(X(x), Y(y)) : ctx.moveTo(X(x), Y(y))));
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+    // The best cell.
+    let best = -1;
+    for (let k = 0; k < this.omega.length; k++) if (this.feasible[k] && (best < 0 || this.omega[k] > this.omega[best])) best = k;
+    if (best >= 0) {
+      const bx0 = g.x_range[0] + ((best % g.nx) * (g.x_range[1] - g.x_range[0])) / (g.nx - 1);
+      const by0 = g.y_range[0] + (Math.floor(best / g.nx) * (g.y_range[1] - g.y_range[0])) / (g.ny - 1);
+      ctx.fillStyle = '#ffffff'; ctx.strokeStyle = '#0f172a'; ctx.lineWidth = 1.2 * r;
+      star(ctx, X(bx0), Y(by0), 7 * r);
+      ctx.fillStyle = '#0f172a';
+      ctx.font = `600 ${11 * r}px system-ui, sans-serif`;
+      ctx.fillText(`max Ωs ${fmt(this.omega[best], 4)} at (${fmt(bx0, 4)}, ${fmt(by0, 4)})`, X(bx0) + 10 * r, Y(by0) - 8 * r);
+    }
     if (this.marker) {
       const [mx, my] = this.marker;
       ctx.strokeStyle = '#f59e0b'; ctx.lineWidth = 2.5 * r;
@@ -187,6 +209,18 @@ export class Heatmap {
     this.tip.style.top = `${e.clientY - rect.top + 10}px`;
     this.tip.textContent = (this.feasible[k] ? `x ${fmt(x, 4)}  y ${fmt(y, 4)}  Ωs ${fmt(this.omega[k], 5)}` : `x ${fmt(x, 4)}  y ${fmt(y, 4)}  infeasible`) + '  · click: open as pose';
   }
+}
+
+function star(ctx, x, y, size) {
+  ctx.beginPath();
+  for (let i = 0; i < 10; i++) {
+    const a = -Math.PI / 2 + (i * Math.PI) / 5;
+    const rr = i % 2 ? size * 0.45 : size;
+    ctx.lineTo(x + rr * Math.cos(a), y + rr * Math.sin(a));
+  }
+  ctx.closePath();
+  ctx.fill();
+  ctx.stroke();
 }
 
 function tickLabel(v) {
