@@ -154,19 +154,19 @@ impl CableState {
     /// `d = (H/w)[cosh alpha - sqrt(1 + c^2/l^2) - (c/l)(alpha - asinh(c/l))]`.
     pub fn catenary(span: &CableSpan, weight: f64, horizontal_force: f64) -> Self {
         let h = horizontal_force;
-        let ends = CatenaryEnds::new(span, weight, h);
-        let beta = ends.beta;
-        let length = span.vertical.hypot(2.0 * h / weight * beta.sinh());
+        let (beta, alpha, sinh_beta) = catenary_angles(span, weight, h);
+        let (sinh_alpha, cosh_alpha) = sinh_cosh(alpha);
+        let (sinh_phi, cosh_phi) = sinh_cosh(alpha - 2.0 * beta);
         let sag = catenary_sag(span, weight, h);
         CableState {
             horizontal_force: h,
-            tension_effector: ends.tension_effector,
-            tension_pulley: ends.tension_pulley,
-            vertical_force_effector: ends.vertical_force_effector,
-            slope_effector: ends.slope_effector,
-            slope_pulley: ends.alpha.sinh(),
+            tension_effector: h * cosh_phi,
+            tension_pulley: h * cosh_alpha,
+            vertical_force_effector: h * sinh_phi,
+            slope_effector: sinh_phi,
+            slope_pulley: sinh_alpha,
             chord_slope: span.chord_slope(),
-            length,
+            length: span.vertical.hypot(2.0 * h / weight * sinh_beta),
             sag,
             sag_ratio: sag / span.horizontal,
         }
@@ -181,55 +181,50 @@ impl CableState {
     }
 }
 
-/// The end quantities of a catenary that depend on H, generic over dual numbers.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct CatenaryEnds<D> {
-    pub beta: D,
-    pub alpha: D,
-    pub slope_effector: D,
-    pub vertical_force_effector: D,
-    pub tension_effector: D,
-    pub tension_pulley: D,
+/// `beta = w l / (2H)` and `alpha = beta + asinh(beta (c/l) / sinh beta)` of SPEC
+/// section 2, with `sinh beta`.
+fn catenary_angles(span: &CableSpan, weight: f64, h: f64) -> (f64, f64, f64) {
+    let beta = 0.5 * weight * span.horizontal / h;
+    let (sinh_beta, _) = sinh_cosh(beta);
+    (beta, beta + asinh(beta / sinh_beta * span.chord_slope()), sinh_beta)
 }
 
-impl<D: DualNum<Primitive = f64> + Copy> CatenaryEnds<D> {
-    pub fn new(span: &CableSpan, weight: f64, h: D) -> Self {
-        let k = span.chord_slope();
-        let beta = h.recip() * (0.5 * weight * span.horizontal);
-        let alpha = beta + (beta / beta.sinh() * k).asinh();
-        let phi = alpha - beta * 2.0;
-        CatenaryEnds {
-            beta,
-            alpha,
-            slope_effector: phi.sinh(),
-            vertical_force_effector: h * phi.sinh(),
-            tension_effector: h * phi.cosh(),
-            tension_pulley: h * alpha.cosh(),
-        }
-    }
+/// `(sinh x, cosh x)` from one `expm1`, accurate for small and large x alike:
+/// with `e = expm1(x)`, `sinh x = e (1 + 1/(1+e)) / 2`, `cosh x = 1 + e^2 / (2(1+e))`.
+fn sinh_cosh(x: f64) -> (f64, f64) {
+    let e = x.abs().exp_m1();
+    let sinh = 0.5 * e * (1.0 + 1.0 / (1.0 + e));
+    (sinh.copysign(x), 1.0 + 0.5 * e * e / (1.0 + e))
+}
+
+/// `asinh x = sign(x) log1p(|x| + x^2 / (1 + sqrt(1 + x^2)))`, without the `hypot`
+/// that the standard library's version spends most of its time in.
+fn asinh(x: f64) -> f64 {
+    let a = x.abs();
+    (a + a * a / (1.0 + (1.0 + a * a).sqrt())).ln_1p().copysign(x)
 }
 
 /// `T_P` and `V_P` of a catenary with their first and second derivatives in H, as
-/// `[value, d/dH, d^2/dH^2]`: the same functions as [`CatenaryEnds`] with the chain
+/// `[value, d/dH, d^2/dH^2]`: the formulas of [`CableState::catenary`] with the chain
 /// rule written out, about three times cheaper than dual numbers (the Newton
 /// solvers evaluate it four times per iteration). With `b = w l / (2H)`,
 /// `s = k b / sinh b` and `phi = asinh(s) - b`: `T_P = H cosh phi`, `V_P = H sinh phi`.
 pub(crate) fn catenary_end_derivatives(span: &CableSpan, weight: f64, h: f64) -> ([f64; 3], [f64; 3]) {
     let k = span.chord_slope();
     let b = 0.5 * weight * span.horizontal / h;
-    let (sinh_b, cosh_b) = (b.sinh(), b.cosh());
+    let (sinh_b, cosh_b) = sinh_cosh(b);
     let s = k * b / sinh_b;
     let root = (1.0 + s * s).sqrt();
     let lag = sinh_b - b * cosh_b;
     let s_b = k * lag / (sinh_b * sinh_b);
     let s_bb = k * (-b * sinh_b * sinh_b - 2.0 * cosh_b * lag) / (sinh_b * sinh_b * sinh_b);
-    let phi = s.asinh() - b;
+    let phi = asinh(s) - b;
     let phi_b = s_b / root - 1.0;
     let phi_bb = s_bb / root - s * s_b * s_b / (root * root * root);
     let (b_h, b_hh) = (-b / h, 2.0 * b / (h * h));
     let phi_h = phi_b * b_h;
     let phi_hh = phi_bb * b_h * b_h + phi_b * b_hh;
-    let (sinh_phi, cosh_phi) = (phi.sinh(), phi.cosh());
+    let (sinh_phi, cosh_phi) = sinh_cosh(phi);
     let tension = [
         h * cosh_phi,
         cosh_phi + h * sinh_phi * phi_h,
@@ -285,8 +280,8 @@ pub(crate) fn catenary_sag<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan,
 /// `(horizontal distance from P, height above P)`:
 /// `z(s) = (H/w)[cosh(w s / H + alpha - 2 beta) - cosh(alpha - 2 beta)]`.
 pub fn catenary_profile(span: &CableSpan, weight: f64, horizontal_force: f64, points: usize) -> Vec<[f64; 2]> {
-    let ends = CatenaryEnds::new(span, weight, horizontal_force);
-    let start = ends.alpha - 2.0 * ends.beta;
+    let (beta, alpha, _) = catenary_angles(span, weight, horizontal_force);
+    let start = alpha - 2.0 * beta;
     let scale = horizontal_force / weight;
     let last = points.max(2) - 1;
     (0..=last)
@@ -300,7 +295,28 @@ pub fn catenary_profile(span: &CableSpan, weight: f64, horizontal_force: f64, po
 #[cfg(test)]
 mod tests {
     use super::*;
-    use num_dual::Dual2_64;
+    use num_dual::{Dual2_64, DualNum};
+
+    #[test]
+    fn fast_hyperbolic_functions_match_the_standard_library() {
+        for x in [
+            -30.0, -2.5, -0.7, -1e-3, -1e-9, 0.0, 1e-12, 1e-6, 0.01, 0.3, 1.0, 4.0, 25.0,
+        ] {
+            let (sinh, cosh) = sinh_cosh(x);
+            assert!(
+                (sinh - f64::sinh(x)).abs() <= 4.0 * f64::EPSILON * f64::sinh(x).abs(),
+                "sinh {x}"
+            );
+            assert!(
+                (cosh - f64::cosh(x)).abs() <= 4.0 * f64::EPSILON * f64::cosh(x),
+                "cosh {x}"
+            );
+            assert!(
+                (asinh(x) - f64::asinh(x)).abs() <= 4.0 * f64::EPSILON * f64::asinh(x).abs(),
+                "asinh {x}"
+            );
+        }
+    }
 
     #[test]
     fn hand_derivatives_equal_the_dual_numbers() {
@@ -316,11 +332,11 @@ mod tests {
                 direction: [1.0, 0.0],
             };
             let (tension, vertical) = catenary_end_derivatives(&span, w, h);
-            let dual = CatenaryEnds::new(&span, w, Dual2_64::from_re(h).derivative());
-            let pairs = [
-                (tension, dual.tension_effector),
-                (vertical, dual.vertical_force_effector),
-            ];
+            // The same formulas in dual numbers give exact derivatives.
+            let hd = Dual2_64::from_re(h).derivative();
+            let beta = hd.recip() * (0.5 * w * l);
+            let phi = (beta / beta.sinh() * (c / l)).asinh() - beta;
+            let pairs = [(tension, hd * phi.cosh()), (vertical, hd * phi.sinh())];
             for (hand, exact) in pairs {
                 for (a, b) in hand.iter().zip([exact.re, exact.v1, exact.v2]) {
                     assert!(

@@ -82,6 +82,9 @@ pub struct PoseReport {
     pub distribution: Option<TensionDistribution>,
     /// Why P has no distribution, when infeasible.
     pub infeasibility: Option<Infeasibility>,
+    /// Why Q, the midline point at P's height, has no distribution, when infeasible
+    /// (the index is then 0 even if P is feasible).
+    pub midline_infeasibility: Option<Infeasibility>,
     /// The stability index.
     pub stability: Stability,
 }
@@ -197,37 +200,38 @@ impl StabilityContext {
     /// sample and updating `warm` for the next.
     pub fn evaluate_along(&self, pose: &PoseInput, warm: &mut TrajectoryWarmStart) -> Result<PoseReport, InputError> {
         pose.validate()?;
-        let (midline, midline_forces) = self.midline_at(pose.position[2], warm.midline.as_ref())?;
-        warm.midline = midline_forces.or(warm.midline);
-        let report = self.evaluate_given_midline(pose, warm.effector.as_ref(), midline)?;
+        let midline = self.midline_at(pose.position[2], warm.midline.as_ref())?;
+        if let Ok(q) = &midline {
+            warm.midline = Some(q.horizontal_forces());
+        }
+        let report = self.evaluate_given_midline(pose, warm.effector.as_ref(), &midline)?;
         if let Some(d) = &report.distribution {
             warm.effector = Some(d.horizontal_forces());
         }
         Ok(report)
     }
 
-    /// The weakest cable at Q = (x_c, y_c, z) solved statically, `None` when Q is
-    /// infeasible, with Q's horizontal forces for warm starts.
+    /// The static distribution at Q = (x_c, y_c, z), or why Q is infeasible.
     pub fn midline_at(
         &self,
         height: f64,
         warm_start: Option<&[f64; 4]>,
-    ) -> Result<(Option<WeakestCable>, Option<[f64; 4]>), InputError> {
+    ) -> Result<Result<TensionDistribution, Infeasibility>, InputError> {
         let [xc, yc] = self.robot.midline();
         let pose = PoseInput::static_at([xc, yc, height]);
         match solve_tensions(&self.robot, self.model, &pose, warm_start, TRAJECTORY) {
-            Ok(d) => Ok((Some(WeakestCable::of(&d)), Some(d.horizontal_forces()))),
-            Err(SolveError::Infeasible(_)) => Ok((None, None)),
+            Ok(d) => Ok(Ok(d)),
+            Err(SolveError::Infeasible(why)) => Ok(Err(why)),
             Err(SolveError::Input(e)) => Err(e),
         }
     }
 
-    /// Evaluates a pose whose midline point Q is already solved (`None`: infeasible).
+    /// Evaluates a pose whose midline point Q is already solved ([`Self::midline_at`]).
     pub fn evaluate_given_midline(
         &self,
         pose: &PoseInput,
         warm_start: Option<&[f64; 4]>,
-        midline: Option<WeakestCable>,
+        midline: &Result<TensionDistribution, Infeasibility>,
     ) -> Result<PoseReport, InputError> {
         // A single pose reports the lambda interval; trajectory samples skip it.
         let options = if warm_start.is_some() {
@@ -242,8 +246,8 @@ impl StabilityContext {
         };
         let (velocity_factor, speed_exceeded) = velocity_factor(pose.speed(), self.robot.spec().speed_max);
         let stability = match (&distribution, midline) {
-            (Some(d), Some(q)) => {
-                let p = WeakestCable::of(d);
+            (Some(d), Ok(q)) => {
+                let (p, q) = (WeakestCable::of(d), WeakestCable::of(q));
                 let m = self.top;
                 let factors = StabilityFactors {
                     tension_horizontal: p.tension / q.tension,
@@ -282,6 +286,7 @@ impl StabilityContext {
             model: self.model,
             distribution,
             infeasibility,
+            midline_infeasibility: midline.as_ref().err().cloned(),
             stability,
         })
     }

@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 use crate::error::{finite, positive, InputError};
 use crate::pose::PoseInput;
 use crate::robot::Robot;
-use crate::stability::{StabilityContext, WeakestCable};
+use crate::stability::StabilityContext;
+use crate::tension::{Infeasibility, TensionDistribution};
 
 /// A regular grid at height `height`, `nx` points over `x_range` and `ny` over
 /// `y_range`, both ends included.
@@ -95,7 +96,7 @@ fn row_with_midline(
     context: &StabilityContext,
     grid: &WorkspaceGrid,
     row: usize,
-    midline: Option<WeakestCable>,
+    midline: &Result<TensionDistribution, Infeasibility>,
 ) -> Vec<WorkspaceCell> {
     let y = grid.y(row);
     let mut warm: Option<[f64; 4]> = None;
@@ -140,25 +141,25 @@ pub fn workspace_row(
             format!("must be below ny = {}, got {row}", grid.ny),
         ));
     }
-    let (midline, _) = context.midline_at(grid.height, None)?;
-    Ok(row_with_midline(context, grid, row, midline))
+    let midline = context.midline_at(grid.height, None)?;
+    Ok(row_with_midline(context, grid, row, &midline))
 }
 
 /// The whole map.
 pub fn workspace_map(context: &StabilityContext, grid: &WorkspaceGrid) -> Result<WorkspaceMap, InputError> {
     grid.validate()?;
-    let (midline, _) = context.midline_at(grid.height, None)?;
+    let midline = context.midline_at(grid.height, None)?;
     #[cfg(feature = "parallel")]
     let rows: Vec<Vec<WorkspaceCell>> = {
         use rayon::prelude::*;
         (0..grid.ny)
             .into_par_iter()
-            .map(|j| row_with_midline(context, grid, j, midline))
+            .map(|j| row_with_midline(context, grid, j, &midline))
             .collect()
     };
     #[cfg(not(feature = "parallel"))]
     let rows: Vec<Vec<WorkspaceCell>> = (0..grid.ny)
-        .map(|j| row_with_midline(context, grid, j, midline))
+        .map(|j| row_with_midline(context, grid, j, &midline))
         .collect();
     Ok(WorkspaceMap {
         grid: *grid,

@@ -20,9 +20,17 @@ fn finite_report(report: &cablestab::PoseReport) -> bool {
     let cables_ok = report.distribution.as_ref().is_none_or(|d| {
         d.residual.is_finite()
             && d.cables.iter().all(|c| {
-                [c.horizontal_force, c.tension_effector, c.tension_pulley, c.length, c.sag, c.sag_ratio, c.slope_effector]
-                    .iter()
-                    .all(|x| x.is_finite())
+                [
+                    c.horizontal_force,
+                    c.tension_effector,
+                    c.tension_pulley,
+                    c.length,
+                    c.sag,
+                    c.sag_ratio,
+                    c.slope_effector,
+                ]
+                .iter()
+                .all(|x| x.is_finite())
             })
     });
     numbers.iter().all(|x| x.is_finite()) && cables_ok
