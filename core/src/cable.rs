@@ -71,7 +71,8 @@ impl CableSpan {
     ) -> Result<Self, InputError> {
         let dx = pulley[0] - position[0];
         let dy = pulley[1] - position[1];
-        let horizontal = dx.hypot(dy);
+        // Plain sqrt: metre-scale spans cannot overflow, and libm's hypot is slow.
+        let horizontal = (dx * dx + dy * dy).sqrt();
         if horizontal.is_nan() || horizontal <= min_horizontal {
             return Err(InputError::invalid(
                 "pose.position",
@@ -96,7 +97,7 @@ impl CableSpan {
 
     /// Chord length `sqrt(l^2 + c^2)`.
     pub fn chord_length(&self) -> f64 {
-        self.horizontal.hypot(self.vertical)
+        (self.horizontal * self.horizontal + self.vertical * self.vertical).sqrt()
     }
 }
 
@@ -166,7 +167,10 @@ impl CableState {
             slope_effector: sinh_phi,
             slope_pulley: sinh_alpha,
             chord_slope: span.chord_slope(),
-            length: span.vertical.hypot(2.0 * h / weight * sinh_beta),
+            length: {
+                let projected = 2.0 * h / weight * sinh_beta;
+                (span.vertical * span.vertical + projected * projected).sqrt()
+            },
             sag,
             sag_ratio: sag / span.horizontal,
         }

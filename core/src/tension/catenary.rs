@@ -18,8 +18,10 @@ use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistributio
 use crate::cable::{catenary_end_derivatives, CableModel};
 
 const MAX_ITERATIONS: u32 = 60;
-/// Relative step size at which Newton is considered converged.
-const STEP_TOLERANCE: f64 = 1e-13;
+/// Relative step size at which Newton stops, the step applied. Convergence is
+/// quadratic, so the error left after a step of 1e-9 |H| is of order 1e-18 |H|:
+/// waiting for a step at round-off level would cost one more iteration per solve.
+const STEP_TOLERANCE: f64 = 1e-9;
 /// Relative constraint violation tolerated in a returned distribution.
 const FEASIBILITY_TOLERANCE: f64 = 1e-9;
 
