@@ -113,6 +113,15 @@ fn malformed_files_name_the_field_or_line() {
     assert_eq!(robot.spec().tension_max, 10_000.0);
     let round_trip: Robot = serde_json::from_str(&serde_json::to_string(&robot).unwrap()).unwrap();
     assert_eq!(round_trip, robot);
+    let with_top = Robot::new(RobotSpec {
+        midline_top: Some(20.5),
+        ..robot.spec().clone()
+    })
+    .unwrap();
+    for r in [&robot, &with_top] {
+        let text = toml::to_string(r).unwrap();
+        assert_eq!(&toml::from_str::<Robot>(&text).unwrap(), r, "{text}");
+    }
 }
 
 fn input_error(pose: PoseInput) -> InputError {
