@@ -12,9 +12,7 @@
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 
 use crate::description::{token, FmiVersion};
-use crate::instance::{
-    call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, Snapshot, State, Status,
-};
+use crate::instance::{call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, State, Status};
 use crate::variables::Kind;
 
 type Component = *mut c_void;
@@ -109,6 +107,50 @@ fn log_sink(callbacks: &CallbackFunctions, name: &str) -> Option<LogSink> {
     }))
 }
 
+/// The FMI 2 spelling of "FMU state" in messages.
+const FMU_STATE: &str = "FMUstate";
+/// What [`fmi2GetString`] and [`fmi2SetString`] say the unit has none of.
+const NO_STRINGS: &str = "String variables";
+
+/// The export of a continuous-state or event-indicator function `name(c, pointer, n)`
+/// allowed in the states `mask`: the unit has none, so only `n = 0` is accepted.
+macro_rules! no_states {
+    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty, $n:ident) in $mask:expr;)*) => {$(
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: Component, $pointer: $t, $n: usize) -> Fmi2Status {
+            status(unsafe { call(c, stringify!($name), $mask, |inst| inst.no_states(stringify!($name), $n)) })
+        }
+    )*};
+}
+
+/// The export of `name(c, ..)`, allowed in the states `mask`, for a capability the
+/// description declares absent: Error, naming the attribute that says so.
+macro_rules! unsupported {
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*) in $mask:expr, $why:literal;)*) => {$(
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: Component, $($arg: $t),*) -> Fmi2Status {
+            status(unsafe { call(c, stringify!($name), $mask, |inst| inst.unsupported(stringify!($name), $why)) })
+        }
+    )*};
+}
+
+/// The answer of a status getter that knows only the status `known`: `answer` into
+/// `*value` when that one is asked for, Discard for any other (or a null `value`).
+///
+/// # Safety
+/// `value` must be null or valid.
+unsafe fn known_status<T>(kind: c_int, known: c_int, value: *mut T, answer: T) -> Status {
+    match (kind, unsafe { value.as_mut() }) {
+        (k, Some(value)) if k == known => {
+            *value = answer;
+            Status::Ok
+        }
+        _ => Status::Discard,
+    }
+}
+
 /// `fmi2GetTypesPlatform`.
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -182,18 +224,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2SetDebugLogging", ANY_BUT_FATAL, |inst| {
-            let Some(pointers) = slice(categories, n) else {
-                inst.error("fmi2SetDebugLogging: categories is null");
-                return Status::Error;
-            };
-            let names: Vec<String> = pointers.iter().map(|&p| string(p).unwrap_or_default()).collect();
-            match inst.logger.set_debug_logging(logging_on != 0, &names) {
-                Ok(()) => Status::Ok,
-                Err(e) => {
-                    inst.error(&format!("fmi2SetDebugLogging: {e}"));
-                    Status::Error
-                }
-            }
+            inst.set_debug_logging("fmi2SetDebugLogging", logging_on != 0, categories, n)
         })
     })
 }
@@ -216,8 +247,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2EnterInitializationMode", I, |inst| {
-            inst.state = State::InitializationMode;
-            Status::Ok
+            inst.enter(State::InitializationMode)
         })
     })
 }
@@ -235,12 +265,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Fmi2Status 
 /// `fmi2Terminate`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2Terminate", MASK_TERMINATE, |inst| {
-            inst.state = State::Terminated;
-            Status::Ok
-        })
-    })
+    status(unsafe { call(c, "fmi2Terminate", MASK_TERMINATE, |inst| inst.enter(State::Terminated)) })
 }
 
 /// `fmi2Reset`: start values, state Instantiated (also the way out of the error state).
@@ -254,26 +279,34 @@ pub unsafe extern "C" fn fmi2Reset(c: Component) -> Fmi2Status {
     })
 }
 
-unsafe fn get(
+/// A typed getter: the `nvr` values of type `kind` into `value`, each read with
+/// `convert`. A null `value` is refused before the instance is looked at, so with
+/// Error but without a message or a change of state.
+unsafe fn get<T>(
     c: Component,
     function: &str,
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
-    write: impl FnMut(usize, f64),
+    value: *mut T,
+    convert: fn(f64) -> T,
 ) -> Fmi2Status {
-    let mut write = write;
+    let Some(out) = (unsafe { slice_mut(value, nvr) }) else {
+        return status(Status::Error);
+    };
     status(unsafe {
         call(c, function, MASK_GET, |inst| {
             let Some(vrs) = slice(vr, nvr) else {
                 inst.error(&format!("{function}: vr is null"));
                 return Status::Error;
             };
-            inst.get(function, kind, vrs, &mut write)
+            inst.get(function, kind, vrs, &mut |i, v| out[i] = convert(v))
         })
     })
 }
 
+/// A typed setter in the states `mask`: the `nvr` values at `value`, each made a
+/// real with `convert`, into the variables of type `kind`.
 unsafe fn set<T: Copy>(
     c: Component,
     function: &str,
@@ -281,9 +314,10 @@ unsafe fn set<T: Copy>(
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
-    values: Option<&[T]>,
+    value: *const T,
     convert: fn(T) -> f64,
 ) -> Fmi2Status {
+    let values = unsafe { slice(value, nvr) };
     status(unsafe {
         call(c, function, mask, |inst| {
             let (Some(vrs), Some(values)) = (slice(vr, nvr), values) else {
@@ -303,10 +337,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    let Some(out) = (unsafe { slice_mut(value, nvr) }) else {
-        return status(Status::Error);
-    };
-    unsafe { get(c, "fmi2GetReal", Kind::Real, vr, nvr, |i, v| out[i] = v) }
+    unsafe { get(c, "fmi2GetReal", Kind::Real, vr, nvr, value, |v| v) }
 }
 
 /// `fmi2GetInteger`.
@@ -317,10 +348,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut c_int,
 ) -> Fmi2Status {
-    let Some(out) = (unsafe { slice_mut(value, nvr) }) else {
-        return status(Status::Error);
-    };
-    unsafe { get(c, "fmi2GetInteger", Kind::Integer, vr, nvr, |i, v| out[i] = v as c_int) }
+    unsafe { get(c, "fmi2GetInteger", Kind::Integer, vr, nvr, value, |v| v as c_int) }
 }
 
 /// `fmi2GetBoolean`.
@@ -331,12 +359,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     nvr: usize,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    let Some(out) = (unsafe { slice_mut(value, nvr) }) else {
-        return status(Status::Error);
-    };
     unsafe {
-        get(c, "fmi2GetBoolean", Kind::Boolean, vr, nvr, |i, v| {
-            out[i] = (v != 0.0) as Fmi2Boolean
+        get(c, "fmi2GetBoolean", Kind::Boolean, vr, nvr, value, |v| {
+            (v != 0.0) as Fmi2Boolean
         })
     }
 }
@@ -351,18 +376,9 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2GetString", MASK_GET, |inst| {
-            no_strings(inst, "fmi2GetString", nvr)
+            inst.no_variables("fmi2GetString", nvr, NO_STRINGS)
         })
     })
-}
-
-fn no_strings(inst: &Instance, function: &str, nvr: usize) -> Status {
-    if nvr == 0 {
-        Status::Ok
-    } else {
-        inst.error(&format!("{function}: the unit has no String variables"));
-        Status::Error
-    }
 }
 
 /// `fmi2SetReal`: NaN and infinities are refused with Error, naming the variable.
@@ -373,8 +389,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    let values = unsafe { slice(value, nvr) };
-    unsafe { set(c, "fmi2SetReal", MASK_SET_REAL, Kind::Real, vr, nvr, values, |x| x) }
+    unsafe { set(c, "fmi2SetReal", MASK_SET_REAL, Kind::Real, vr, nvr, value, |x| x) }
 }
 
 /// `fmi2SetInteger`.
@@ -385,7 +400,6 @@ pub unsafe extern "C" fn fmi2SetInteger(
     nvr: usize,
     value: *const c_int,
 ) -> Fmi2Status {
-    let values = unsafe { slice(value, nvr) };
     unsafe {
         set(
             c,
@@ -394,7 +408,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
             Kind::Integer,
             vr,
             nvr,
-            values,
+            value,
             |x| x as f64,
         )
     }
@@ -408,7 +422,6 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     nvr: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
-    let values = unsafe { slice(value, nvr) };
     unsafe {
         set(
             c,
@@ -417,7 +430,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
             Kind::Boolean,
             vr,
             nvr,
-            values,
+            value,
             |x| (x != 0) as u8 as f64,
         )
     }
@@ -433,7 +446,7 @@ pub unsafe extern "C" fn fmi2SetString(
 ) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2SetString", MASK_SET_OTHER, |inst| {
-            no_strings(inst, "fmi2SetString", nvr)
+            inst.no_variables("fmi2SetString", nvr, NO_STRINGS)
         })
     })
 }
@@ -443,17 +456,7 @@ pub unsafe extern "C" fn fmi2SetString(
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2GetFMUstate", ANY_BUT_FATAL, |inst| {
-            let Some(slot) = state.as_mut() else {
-                inst.error("fmi2GetFMUstate: FMUstate is null");
-                return Status::Error;
-            };
-            let snapshot = inst.snapshot();
-            if slot.is_null() {
-                *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
-            } else {
-                *(*slot as *mut Snapshot) = snapshot;
-            }
-            Status::Ok
+            inst.get_fmu_state("fmi2GetFMUstate", FMU_STATE, state)
         })
     })
 }
@@ -463,13 +466,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) 
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2SetFMUstate", ANY_BUT_FATAL, |inst| {
-            match (state as *const Snapshot).as_ref() {
-                Some(snapshot) => inst.restore("fmi2SetFMUstate", snapshot),
-                None => {
-                    inst.error("fmi2SetFMUstate: FMUstate is null");
-                    Status::Error
-                }
-            }
+            inst.set_fmu_state("fmi2SetFMUstate", FMU_STATE, state)
         })
     })
 }
@@ -479,13 +476,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fm
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2FreeFMUstate", ANY_BUT_FATAL, |_| {
-            if let Some(slot) = state.as_mut() {
-                if !slot.is_null() {
-                    drop(Box::from_raw(*slot as *mut Snapshot));
-                    *slot = std::ptr::null_mut();
-                }
-            }
-            Status::Ok
+            Instance::free_fmu_state(state)
         })
     })
 }
@@ -495,21 +486,12 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void)
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Component, _state: *mut c_void, size: *mut usize) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2SerializedFMUstateSize", ANY_BUT_FATAL, |inst| {
-            match size.as_mut() {
-                Some(size) => {
-                    *size = Snapshot::serialized_size();
-                    Status::Ok
-                }
-                None => {
-                    inst.error("fmi2SerializedFMUstateSize: size is null");
-                    Status::Error
-                }
-            }
+            inst.serialized_fmu_state_size("fmi2SerializedFMUstateSize", size)
         })
     })
 }
 
-/// `fmi2SerializeFMUstate`: the versioned byte form of [`Snapshot`].
+/// `fmi2SerializeFMUstate`: the versioned byte form of [`Snapshot`](crate::instance::Snapshot).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: Component,
@@ -519,21 +501,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2SerializeFMUstate", ANY_BUT_FATAL, |inst| {
-            let (Some(snapshot), Some(out)) = ((state as *const Snapshot).as_ref(), slice_mut(bytes as *mut u8, size))
-            else {
-                inst.error("fmi2SerializeFMUstate: FMUstate or serializedState is null");
-                return Status::Error;
-            };
-            let data = snapshot.serialize();
-            if data.len() != size {
-                inst.error(&format!(
-                    "fmi2SerializeFMUstate: size is {size}, must be {}",
-                    data.len()
-                ));
-                return Status::Error;
-            }
-            out.copy_from_slice(&data);
-            Status::Ok
+            inst.serialize_fmu_state("fmi2SerializeFMUstate", FMU_STATE, state, bytes as *mut u8, size)
         })
     })
 }
@@ -548,49 +516,21 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2DeSerializeFMUstate", ANY_BUT_FATAL, |inst| {
-            let (Some(data), Some(slot)) = (slice(bytes as *const u8, size), state.as_mut()) else {
-                inst.error("fmi2DeSerializeFMUstate: serializedState or FMUstate is null");
-                return Status::Error;
-            };
-            match Snapshot::deserialize(data) {
-                Ok(snapshot) => {
-                    *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
-                    Status::Ok
-                }
-                Err(e) => {
-                    inst.error(&format!("fmi2DeSerializeFMUstate: {e}"));
-                    Status::Error
-                }
-            }
+            inst.deserialize_fmu_state("fmi2DeSerializeFMUstate", FMU_STATE, bytes as *const u8, size, state)
         })
     })
 }
 
-fn unsupported(inst: &Instance, function: &str, why: &str) -> Status {
-    inst.error(&format!("{function}: not supported ({why})"));
-    Status::Error
-}
-
-/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative` is false).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-    c: Component,
-    _unknowns: *const ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const ValueReference,
-    _n_knowns: usize,
-    _dv_known: *const f64,
-    _dv_unknown: *mut f64,
-) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2GetDirectionalDerivative", MASK_GET, |inst| {
-            unsupported(
-                inst,
-                "fmi2GetDirectionalDerivative",
-                "providesDirectionalDerivative=false",
-            )
-        })
-    })
+unsupported! {
+    /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative` is false).
+    fmi2GetDirectionalDerivative(
+        _unknowns: *const ValueReference,
+        _n_unknowns: usize,
+        _knowns: *const ValueReference,
+        _n_knowns: usize,
+        _dv_known: *const f64,
+        _dv_unknown: *mut f64
+    ) in MASK_GET, "providesDirectionalDerivative=false";
 }
 
 // ---- Model Exchange ----
@@ -598,12 +538,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 /// `fmi2EnterEventMode`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2EnterEventMode", EM | CT, |inst| {
-            inst.state = State::EventMode;
-            Status::Ok
-        })
-    })
+    status(unsafe { call(c, "fmi2EnterEventMode", EM | CT, |inst| inst.enter(State::EventMode)) })
 }
 
 /// `fmi2NewDiscreteStates`: no discrete states, no time events.
@@ -633,8 +568,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Component, info: *mut EventInf
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2EnterContinuousTimeMode", EM, |inst| {
-            inst.state = State::ContinuousTimeMode;
-            Status::Ok
+            inst.enter(State::ContinuousTimeMode)
         })
     })
 }
@@ -666,99 +600,36 @@ pub unsafe extern "C" fn fmi2SetTime(c: Component, time: f64) -> Fmi2Status {
     status(unsafe { call(c, "fmi2SetTime", EM | CT, |inst| inst.set_time(time)) })
 }
 
-fn no_states(inst: &Instance, function: &str, n: usize) -> Status {
-    if n == 0 {
-        Status::Ok
-    } else {
-        inst.error(&format!(
-            "{function}: the unit has no continuous states or event indicators (n must be 0, got {n})"
-        ));
-        Status::Error
-    }
-}
-
-/// `fmi2SetContinuousStates`: the unit has no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetContinuousStates(c: Component, _x: *const f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2SetContinuousStates", CT, |inst| {
-            no_states(inst, "fmi2SetContinuousStates", nx)
-        })
-    })
-}
-
-/// `fmi2GetDerivatives`: the unit has no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDerivatives(c: Component, _dx: *mut f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2GetDerivatives", EM | CT | T | E, |inst| {
-            no_states(inst, "fmi2GetDerivatives", nx)
-        })
-    })
-}
-
-/// `fmi2GetEventIndicators`: the unit has none.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetEventIndicators(c: Component, _z: *mut f64, ni: usize) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2GetEventIndicators", IM | EM | CT | T | E, |inst| {
-            no_states(inst, "fmi2GetEventIndicators", ni)
-        })
-    })
-}
-
-/// `fmi2GetContinuousStates`: the unit has no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetContinuousStates(c: Component, _x: *mut f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2GetContinuousStates", IM | EM | CT | T | E, |inst| {
-            no_states(inst, "fmi2GetContinuousStates", nx)
-        })
-    })
-}
-
-/// `fmi2GetNominalsOfContinuousStates`: the unit has no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: Component, _x: *mut f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2GetNominalsOfContinuousStates", I | EM | CT | T | E, |inst| {
-            no_states(inst, "fmi2GetNominalsOfContinuousStates", nx)
-        })
-    })
+no_states! {
+    /// `fmi2SetContinuousStates`: the unit has no states.
+    fmi2SetContinuousStates(_x: *const f64, nx) in CT;
+    /// `fmi2GetDerivatives`: the unit has no states.
+    fmi2GetDerivatives(_dx: *mut f64, nx) in EM | CT | T | E;
+    /// `fmi2GetEventIndicators`: the unit has none.
+    fmi2GetEventIndicators(_z: *mut f64, ni) in IM | EM | CT | T | E;
+    /// `fmi2GetContinuousStates`: the unit has no states.
+    fmi2GetContinuousStates(_x: *mut f64, nx) in IM | EM | CT | T | E;
+    /// `fmi2GetNominalsOfContinuousStates`: the unit has no states.
+    fmi2GetNominalsOfContinuousStates(_x: *mut f64, nx) in I | EM | CT | T | E;
 }
 
 // ---- Co-Simulation ----
 
-/// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs` is false).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-    c: Component,
-    _vr: *const ValueReference,
-    _nvr: usize,
-    _order: *const c_int,
-    _value: *const f64,
-) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2SetRealInputDerivatives", I | IM | SC, |inst| {
-            unsupported(inst, "fmi2SetRealInputDerivatives", "canInterpolateInputs=false")
-        })
-    })
-}
-
-/// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder` is 0).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-    c: Component,
-    _vr: *const ValueReference,
-    _nvr: usize,
-    _order: *const c_int,
-    _value: *mut f64,
-) -> Fmi2Status {
-    status(unsafe {
-        call(c, "fmi2GetRealOutputDerivatives", SC | SF | T | E, |inst| {
-            unsupported(inst, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=0")
-        })
-    })
+unsupported! {
+    /// `fmi2SetRealInputDerivatives`: not supported (`canInterpolateInputs` is false).
+    fmi2SetRealInputDerivatives(
+        _vr: *const ValueReference,
+        _nvr: usize,
+        _order: *const c_int,
+        _value: *const f64
+    ) in I | IM | SC, "canInterpolateInputs=false";
+    /// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder` is 0).
+    fmi2GetRealOutputDerivatives(
+        _vr: *const ValueReference,
+        _nvr: usize,
+        _order: *const c_int,
+        _value: *mut f64
+    ) in SC | SF | T | E, "maxOutputDerivativeOrder=0";
 }
 
 /// `fmi2DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
@@ -793,13 +664,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: Component, _kind: c_int, _value: *mut 
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, value: *mut f64) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2GetRealStatus", MASK_STATUS, |inst| {
-            match (kind, value.as_mut()) {
-                (2, Some(value)) => {
-                    *value = inst.time;
-                    Status::Ok
-                }
-                _ => Status::Discard,
-            }
+            known_status(kind, 2, value, inst.time)
         })
     })
 }
@@ -815,13 +680,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Component, _kind: c_int, _value
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     status(unsafe {
         call(c, "fmi2GetBooleanStatus", MASK_STATUS, |_| {
-            match (kind, value.as_mut()) {
-                (3, Some(value)) => {
-                    *value = 0;
-                    Status::Ok
-                }
-                _ => Status::Discard,
-            }
+            known_status(kind, 3, value, 0)
         })
     })
 }

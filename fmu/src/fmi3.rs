@@ -13,9 +13,7 @@
 use std::ffi::{c_char, c_int, c_void, CString};
 
 use crate::description::{token, FmiVersion};
-use crate::instance::{
-    call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, Snapshot, State, Status,
-};
+use crate::instance::{call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, State, Status};
 use crate::variables::{by_vr, Causality, Kind, VARIABLES};
 
 type Instance3 = *mut c_void;
@@ -53,7 +51,8 @@ const CT: u32 = State::ContinuousTimeMode as u32;
 const SM: u32 = State::StepMode as u32;
 const T: u32 = State::Terminated as u32;
 const E: u32 = State::Error as u32;
-const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SM | T | E | State::StepFailed as u32;
+const SF: u32 = State::StepFailed as u32;
+const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SM | T | E | SF;
 const MASK_GET: u32 = IM | EM | CT | SM | T | E;
 const MASK_SET_FLOAT: u32 = I | IM | EM | CT | SM;
 const MASK_SET_OTHER: u32 = I | IM | EM | SM;
@@ -61,6 +60,50 @@ const MASK_ME_EVAL: u32 = IM | EM | CT | T | E;
 
 fn status(s: Status) -> Fmi3Status {
     s as Fmi3Status
+}
+
+/// The FMI 3 spelling of "FMU state" in messages.
+const FMU_STATE: &str = "FMUState";
+
+/// The export of a continuous-state or event-indicator function
+/// `name(instance, pointer, n)` allowed in the states `mask`: the unit has none, so
+/// only `n = 0` is accepted.
+macro_rules! no_states {
+    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty) in $mask:expr;)*) => {$(
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(instance: Instance3, $pointer: $t, n: usize) -> Fmi3Status {
+            status(unsafe { call(instance, stringify!($name), $mask, |inst| inst.no_states(stringify!($name), n)) })
+        }
+    )*};
+}
+
+/// The export of `name(instance, ..)`, allowed in the states `mask`, for a
+/// capability the description declares absent: Error, naming the attribute or the
+/// reason.
+macro_rules! unsupported {
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*) in $mask:expr, $why:literal;)*) => {$(
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(instance: Instance3, $($arg: $t),*) -> Fmi3Status {
+            status(unsafe {
+                call(instance, stringify!($name), $mask, |inst| inst.unsupported(stringify!($name), $why))
+            })
+        }
+    )*};
+}
+
+/// Sets the flags that are not null to false: the unit never asks for events, early
+/// return or termination.
+///
+/// # Safety
+/// Each flag must be null or valid.
+unsafe fn clear(flags: &[*mut bool]) {
+    for &flag in flags {
+        if let Some(flag) = unsafe { flag.as_mut() } {
+            *flag = false;
+        }
+    }
 }
 
 fn log_sink(callback: LogMessageCallback, env: *mut c_void) -> Option<LogSink> {
@@ -120,18 +163,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
 ) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3SetDebugLogging", ANY_BUT_FATAL, |inst| {
-            let Some(pointers) = slice(categories, n) else {
-                inst.error("fmi3SetDebugLogging: categories is null");
-                return Status::Error;
-            };
-            let names: Vec<String> = pointers.iter().map(|&p| string(p).unwrap_or_default()).collect();
-            match inst.logger.set_debug_logging(logging_on, &names) {
-                Ok(()) => Status::Ok,
-                Err(e) => {
-                    inst.error(&format!("fmi3SetDebugLogging: {e}"));
-                    Status::Error
-                }
-            }
+            inst.set_debug_logging("fmi3SetDebugLogging", logging_on, categories, n)
         })
     })
 }
@@ -266,27 +298,16 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: Instance3) -> Fmi3
 /// `fmi3EnterEventMode` (Model Exchange).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3EnterEventMode", CT, |inst| {
-            inst.state = State::EventMode;
-            Status::Ok
-        })
-    })
+    status(unsafe { call(instance, "fmi3EnterEventMode", CT, |inst| inst.enter(State::EventMode)) })
 }
 
 /// `fmi3Terminate`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Terminate(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(
-            instance,
-            "fmi3Terminate",
-            EM | CT | SM | State::StepFailed as u32,
-            |inst| {
-                inst.state = State::Terminated;
-                Status::Ok
-            },
-        )
+        call(instance, "fmi3Terminate", EM | CT | SM | SF, |inst| {
+            inst.enter(State::Terminated)
+        })
     })
 }
 
@@ -312,16 +333,22 @@ fn check_counts(inst: &Instance, function: &str, nvr: usize, n_values: usize) ->
     }
 }
 
-unsafe fn get(
+/// A typed getter: the `nvr` values of type `kind` into the `n_values` at `values`,
+/// each read with `convert`. A null `values` is refused before the instance is
+/// looked at, so with Error but without a message or a change of state.
+unsafe fn get<T>(
     instance: Instance3,
     function: &str,
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
+    values: *mut T,
     n_values: usize,
-    write: impl FnMut(usize, f64),
+    convert: fn(f64) -> T,
 ) -> Fmi3Status {
-    let mut write = write;
+    let Some(out) = (unsafe { slice_mut(values, n_values) }) else {
+        return status(Status::Error);
+    };
     status(unsafe {
         call(instance, function, MASK_GET, |inst| {
             if let Err(s) = check_counts(inst, function, nvr, n_values) {
@@ -331,11 +358,13 @@ unsafe fn get(
                 inst.error(&format!("{function}: valueReferences is null"));
                 return Status::Error;
             };
-            inst.get(function, kind, vrs, &mut write)
+            inst.get(function, kind, vrs, &mut |i, v| out[i] = convert(v))
         })
     })
 }
 
+/// A typed setter in the states `mask`: the `n_values` at `values`, each made a
+/// real with `convert`, into the `nvr` variables of type `kind`.
 unsafe fn set<T: Copy>(
     instance: Instance3,
     function: &str,
@@ -343,10 +372,11 @@ unsafe fn set<T: Copy>(
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
+    values: *const T,
     n_values: usize,
-    values: Option<&[T]>,
     convert: fn(T) -> f64,
 ) -> Fmi3Status {
+    let values = unsafe { slice(values, n_values) };
     status(unsafe {
         call(instance, function, mask, |inst| {
             if let Err(s) = check_counts(inst, function, nvr, n_values) {
@@ -370,14 +400,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut f64,
     n_values: usize,
 ) -> Fmi3Status {
-    let Some(out) = (unsafe { slice_mut(values, n_values) }) else {
-        return status(Status::Error);
-    };
-    unsafe {
-        get(instance, "fmi3GetFloat64", Kind::Real, vr, nvr, n_values, |i, v| {
-            out[i] = v
-        })
-    }
+    unsafe { get(instance, "fmi3GetFloat64", Kind::Real, vr, nvr, values, n_values, |v| v) }
 }
 
 /// `fmi3GetInt32`.
@@ -389,13 +412,17 @@ pub unsafe extern "C" fn fmi3GetInt32(
     values: *mut i32,
     n_values: usize,
 ) -> Fmi3Status {
-    let Some(out) = (unsafe { slice_mut(values, n_values) }) else {
-        return status(Status::Error);
-    };
     unsafe {
-        get(instance, "fmi3GetInt32", Kind::Integer, vr, nvr, n_values, |i, v| {
-            out[i] = v as i32
-        })
+        get(
+            instance,
+            "fmi3GetInt32",
+            Kind::Integer,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |v| v as i32,
+        )
     }
 }
 
@@ -408,13 +435,17 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     values: *mut Fmi3Boolean,
     n_values: usize,
 ) -> Fmi3Status {
-    let Some(out) = (unsafe { slice_mut(values, n_values) }) else {
-        return status(Status::Error);
-    };
     unsafe {
-        get(instance, "fmi3GetBoolean", Kind::Boolean, vr, nvr, n_values, |i, v| {
-            out[i] = (v != 0.0) as u8
-        })
+        get(
+            instance,
+            "fmi3GetBoolean",
+            Kind::Boolean,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |v| (v != 0.0) as u8,
+        )
     }
 }
 
@@ -427,7 +458,6 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const f64,
     n_values: usize,
 ) -> Fmi3Status {
-    let v = unsafe { slice(values, n_values) };
     unsafe {
         set(
             instance,
@@ -436,8 +466,8 @@ pub unsafe extern "C" fn fmi3SetFloat64(
             Kind::Real,
             vr,
             nvr,
+            values,
             n_values,
-            v,
             |x| x,
         )
     }
@@ -452,7 +482,6 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const i32,
     n_values: usize,
 ) -> Fmi3Status {
-    let v = unsafe { slice(values, n_values) };
     unsafe {
         set(
             instance,
@@ -461,8 +490,8 @@ pub unsafe extern "C" fn fmi3SetInt32(
             Kind::Integer,
             vr,
             nvr,
+            values,
             n_values,
-            v,
             |x| x as f64,
         )
     }
@@ -477,7 +506,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     values: *const Fmi3Boolean,
     n_values: usize,
 ) -> Fmi3Status {
-    let v = unsafe { slice(values, n_values) };
+    let convert = |x: Fmi3Boolean| (x != 0) as u8 as f64;
     unsafe {
         set(
             instance,
@@ -486,35 +515,47 @@ pub unsafe extern "C" fn fmi3SetBoolean(
             Kind::Boolean,
             vr,
             nvr,
+            values,
             n_values,
-            v,
-            |x| (x != 0) as u8 as f64,
+            convert,
         )
     }
 }
 
-fn no_variables_of_type(inst: &Instance, function: &str, nvr: usize) -> Status {
-    if nvr == 0 {
-        Status::Ok
-    } else {
-        inst.error(&format!("{function}: the unit has no variables of this type"));
-        Status::Error
-    }
-}
+/// What the getters and setters of the absent types say the unit has none of.
+const NO_VARIABLES: &str = "variables of this type";
 
-macro_rules! no_such_type {
-    ($($get:ident, $set:ident, $t:ty;)*) => {$(
-        #[doc = concat!("`", stringify!($get), "`: the unit has no variables of this type.")]
+/// The export of a getter or setter `name(instance, vr, nvr, rest..)` of a type the
+/// unit has no variables of, allowed in the states `mask`: only `nvr = 0` is
+/// accepted, whatever the rest.
+macro_rules! no_variables {
+    ($($name:ident($($arg:ident: $t:ty),*) in $mask:expr, $doc:literal;)*) => {$(
+        #[doc = concat!("`", stringify!($name), "`: ", $doc)]
         #[no_mangle]
-        pub unsafe extern "C" fn $get(instance: Instance3, _vr: *const ValueReference, nvr: usize, _values: *mut $t, _n: usize) -> Fmi3Status {
-            status(unsafe { call(instance, stringify!($get), MASK_GET, |inst| no_variables_of_type(inst, stringify!($get), nvr)) })
-        }
-        #[doc = concat!("`", stringify!($set), "`: the unit has no variables of this type.")]
-        #[no_mangle]
-        pub unsafe extern "C" fn $set(instance: Instance3, _vr: *const ValueReference, nvr: usize, _values: *const $t, _n: usize) -> Fmi3Status {
-            status(unsafe { call(instance, stringify!($set), MASK_SET_OTHER | CT, |inst| no_variables_of_type(inst, stringify!($set), nvr)) })
+        pub unsafe extern "C" fn $name(
+            instance: Instance3,
+            _vr: *const ValueReference,
+            nvr: usize,
+            $($arg: $t),*
+        ) -> Fmi3Status {
+            status(unsafe {
+                call(instance, stringify!($name), $mask, |inst| {
+                    inst.no_variables(stringify!($name), nvr, NO_VARIABLES)
+                })
+            })
         }
     )*};
+}
+
+/// `no_variables!` for each absent type's getter and setter, with the standard's
+/// masks (a setter of a non-float type is also allowed in continuous-time mode).
+macro_rules! no_such_type {
+    ($($get:ident, $set:ident, $t:ty;)*) => {
+        no_variables! {$(
+            $get(_values: *mut $t, _n: usize) in MASK_GET, "the unit has no variables of this type.";
+            $set(_values: *const $t, _n: usize) in MASK_SET_OTHER | CT, "the unit has no variables of this type.";
+        )*}
+    };
 }
 
 no_such_type! {
@@ -529,68 +570,21 @@ no_such_type! {
     fmi3GetString, fmi3SetString, *const c_char;
 }
 
-/// `fmi3GetBinary`: no Binary variables.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetBinary(
-    instance: Instance3,
-    _vr: *const ValueReference,
-    nvr: usize,
-    _sizes: *mut usize,
-    _values: *mut *const u8,
-    _n: usize,
-) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetBinary", MASK_GET, |inst| {
-            no_variables_of_type(inst, "fmi3GetBinary", nvr)
-        })
-    })
-}
-
-/// `fmi3SetBinary`: no Binary variables.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetBinary(
-    instance: Instance3,
-    _vr: *const ValueReference,
-    nvr: usize,
-    _sizes: *const usize,
-    _values: *const *const u8,
-    _n: usize,
-) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3SetBinary", MASK_SET_OTHER, |inst| {
-            no_variables_of_type(inst, "fmi3SetBinary", nvr)
-        })
-    })
-}
-
-/// `fmi3GetClock`: no clocks.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetClock(
-    instance: Instance3,
-    _vr: *const ValueReference,
-    nvr: usize,
-    _values: *mut Fmi3Boolean,
-) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetClock", ANY_BUT_FATAL, |inst| {
-            no_variables_of_type(inst, "fmi3GetClock", nvr)
-        })
-    })
-}
-
-/// `fmi3SetClock`: no clocks.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetClock(
-    instance: Instance3,
-    _vr: *const ValueReference,
-    nvr: usize,
-    _values: *const Fmi3Boolean,
-) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3SetClock", ANY_BUT_FATAL, |inst| {
-            no_variables_of_type(inst, "fmi3SetClock", nvr)
-        })
-    })
+no_variables! {
+    fmi3GetBinary(_sizes: *mut usize, _values: *mut *const u8, _n: usize) in MASK_GET, "no Binary variables.";
+    fmi3SetBinary(_sizes: *const usize, _values: *const *const u8, _n: usize) in MASK_SET_OTHER, "no Binary variables.";
+    fmi3GetClock(_values: *mut Fmi3Boolean) in ANY_BUT_FATAL, "no clocks.";
+    fmi3SetClock(_values: *const Fmi3Boolean) in ANY_BUT_FATAL, "no clocks.";
+    fmi3GetIntervalDecimal(_intervals: *mut f64, _qualifiers: *mut c_int) in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3GetIntervalFraction(_counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int)
+        in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3GetShiftDecimal(_shifts: *mut f64) in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3GetShiftFraction(_counters: *mut u64, _resolutions: *mut u64) in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3SetIntervalDecimal(_intervals: *const f64) in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3SetIntervalFraction(_counters: *const u64, _resolutions: *const u64)
+        in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3SetShiftDecimal(_shifts: *const f64) in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3SetShiftFraction(_counters: *const u64, _resolutions: *const u64) in ANY_BUT_FATAL, "the unit has no clocks.";
 }
 
 /// The inputs (and time) output `vr` depends on, as in the ModelStructure.
@@ -685,17 +679,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 pub unsafe extern "C" fn fmi3GetFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3GetFMUState", ANY_BUT_FATAL, |inst| {
-            let Some(slot) = state.as_mut() else {
-                inst.error("fmi3GetFMUState: FMUState is null");
-                return Status::Error;
-            };
-            let snapshot = inst.snapshot();
-            if slot.is_null() {
-                *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
-            } else {
-                *(*slot as *mut Snapshot) = snapshot;
-            }
-            Status::Ok
+            inst.get_fmu_state("fmi3GetFMUState", FMU_STATE, state)
         })
     })
 }
@@ -705,13 +689,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(instance: Instance3, state: *mut *mut c
 pub unsafe extern "C" fn fmi3SetFMUState(instance: Instance3, state: *mut c_void) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3SetFMUState", ANY_BUT_FATAL, |inst| {
-            match (state as *const Snapshot).as_ref() {
-                Some(snapshot) => inst.restore("fmi3SetFMUState", snapshot),
-                None => {
-                    inst.error("fmi3SetFMUState: FMUState is null");
-                    Status::Error
-                }
-            }
+            inst.set_fmu_state("fmi3SetFMUState", FMU_STATE, state)
         })
     })
 }
@@ -721,13 +699,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: Instance3, state: *mut c_void
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3FreeFMUState", ANY_BUT_FATAL, |_| {
-            if let Some(slot) = state.as_mut() {
-                if !slot.is_null() {
-                    drop(Box::from_raw(*slot as *mut Snapshot));
-                    *slot = std::ptr::null_mut();
-                }
-            }
-            Status::Ok
+            Instance::free_fmu_state(state)
         })
     })
 }
@@ -740,21 +712,9 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
-            instance,
-            "fmi3SerializedFMUStateSize",
-            ANY_BUT_FATAL,
-            |inst| match size.as_mut() {
-                Some(size) => {
-                    *size = Snapshot::serialized_size();
-                    Status::Ok
-                }
-                None => {
-                    inst.error("fmi3SerializedFMUStateSize: size is null");
-                    Status::Error
-                }
-            },
-        )
+        call(instance, "fmi3SerializedFMUStateSize", ANY_BUT_FATAL, |inst| {
+            inst.serialized_fmu_state_size("fmi3SerializedFMUStateSize", size)
+        })
     })
 }
 
@@ -768,20 +728,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
 ) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3SerializeFMUState", ANY_BUT_FATAL, |inst| {
-            let (Some(snapshot), Some(out)) = ((state as *const Snapshot).as_ref(), slice_mut(bytes, size)) else {
-                inst.error("fmi3SerializeFMUState: FMUState or serializedState is null");
-                return Status::Error;
-            };
-            let data = snapshot.serialize();
-            if data.len() != size {
-                inst.error(&format!(
-                    "fmi3SerializeFMUState: size is {size}, must be {}",
-                    data.len()
-                ));
-                return Status::Error;
-            }
-            out.copy_from_slice(&data);
-            Status::Ok
+            inst.serialize_fmu_state("fmi3SerializeFMUState", FMU_STATE, state, bytes, size)
         })
     })
 }
@@ -796,113 +743,42 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 ) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3DeserializeFMUState", ANY_BUT_FATAL, |inst| {
-            let (Some(data), Some(slot)) = (slice(bytes, size), state.as_mut()) else {
-                inst.error("fmi3DeserializeFMUState: serializedState or FMUState is null");
-                return Status::Error;
-            };
-            match Snapshot::deserialize(data) {
-                Ok(snapshot) => {
-                    *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
-                    Status::Ok
-                }
-                Err(e) => {
-                    inst.error(&format!("fmi3DeserializeFMUState: {e}"));
-                    Status::Error
-                }
-            }
+            inst.deserialize_fmu_state("fmi3DeserializeFMUState", FMU_STATE, bytes, size, state)
         })
     })
 }
 
-fn unsupported(inst: &Instance, function: &str, why: &str) -> Status {
-    inst.error(&format!("{function}: not supported ({why})"));
-    Status::Error
-}
-
-/// `fmi3GetDirectionalDerivative`: not provided.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-    instance: Instance3,
-    _unknowns: *const ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const ValueReference,
-    _n_knowns: usize,
-    _seed: *const f64,
-    _n_seed: usize,
-    _sensitivity: *mut f64,
-    _n_sensitivity: usize,
-) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetDirectionalDerivative", MASK_ME_EVAL | SM, |inst| {
-            unsupported(
-                inst,
-                "fmi3GetDirectionalDerivative",
-                "providesDirectionalDerivatives=false",
-            )
-        })
-    })
-}
-
-/// `fmi3GetAdjointDerivative`: not provided.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-    instance: Instance3,
-    _unknowns: *const ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const ValueReference,
-    _n_knowns: usize,
-    _seed: *const f64,
-    _n_seed: usize,
-    _sensitivity: *mut f64,
-    _n_sensitivity: usize,
-) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetAdjointDerivative", MASK_ME_EVAL | SM, |inst| {
-            unsupported(inst, "fmi3GetAdjointDerivative", "providesAdjointDerivatives=false")
-        })
-    })
-}
-
-/// `fmi3EnterConfigurationMode`: no structural parameters.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3EnterConfigurationMode", I | SM | EM, |inst| {
-            unsupported(
-                inst,
-                "fmi3EnterConfigurationMode",
-                "the unit has no structural parameters",
-            )
-        })
-    })
+unsupported! {
+    /// `fmi3GetDirectionalDerivative`: not provided.
+    fmi3GetDirectionalDerivative(
+        _unknowns: *const ValueReference,
+        _n_unknowns: usize,
+        _knowns: *const ValueReference,
+        _n_knowns: usize,
+        _seed: *const f64,
+        _n_seed: usize,
+        _sensitivity: *mut f64,
+        _n_sensitivity: usize
+    ) in MASK_ME_EVAL | SM, "providesDirectionalDerivatives=false";
+    /// `fmi3GetAdjointDerivative`: not provided.
+    fmi3GetAdjointDerivative(
+        _unknowns: *const ValueReference,
+        _n_unknowns: usize,
+        _knowns: *const ValueReference,
+        _n_knowns: usize,
+        _seed: *const f64,
+        _n_seed: usize,
+        _sensitivity: *mut f64,
+        _n_sensitivity: usize
+    ) in MASK_ME_EVAL | SM, "providesAdjointDerivatives=false";
+    /// `fmi3EnterConfigurationMode`: no structural parameters.
+    fmi3EnterConfigurationMode() in I | SM | EM, "the unit has no structural parameters";
 }
 
 /// `fmi3ExitConfigurationMode`: never in configuration mode.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: Instance3) -> Fmi3Status {
     status(unsafe { call(instance, "fmi3ExitConfigurationMode", 0, |_| Status::Error) })
-}
-
-macro_rules! no_clocks {
-    ($($name:ident($($arg:ident: $t:ty),*);)*) => {$(
-        #[doc = concat!("`", stringify!($name), "`: the unit has no clocks.")]
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(instance: Instance3, _vr: *const ValueReference, nvr: usize, $($arg: $t),*) -> Fmi3Status {
-            $(let _ = $arg;)*
-            status(unsafe { call(instance, stringify!($name), ANY_BUT_FATAL, |inst| no_variables_of_type(inst, stringify!($name), nvr)) })
-        }
-    )*};
-}
-
-no_clocks! {
-    fmi3GetIntervalDecimal(intervals: *mut f64, qualifiers: *mut c_int);
-    fmi3GetIntervalFraction(counters: *mut u64, resolutions: *mut u64, qualifiers: *mut c_int);
-    fmi3GetShiftDecimal(shifts: *mut f64);
-    fmi3GetShiftFraction(counters: *mut u64, resolutions: *mut u64);
-    fmi3SetIntervalDecimal(intervals: *const f64);
-    fmi3SetIntervalFraction(counters: *const u64, resolutions: *const u64);
-    fmi3SetShiftDecimal(shifts: *const f64);
-    fmi3SetShiftFraction(counters: *const u64, resolutions: *const u64);
 }
 
 /// `fmi3EvaluateDiscreteStates`: nothing discrete to evaluate.
@@ -924,17 +800,13 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 ) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3UpdateDiscreteStates", EM, |_| {
-            for flag in [
+            clear(&[
                 discrete_states_need_update,
                 terminate_simulation,
                 nominals_changed,
                 values_changed,
                 next_event_time_defined,
-            ] {
-                if let Some(flag) = flag.as_mut() {
-                    *flag = false;
-                }
-            }
+            ]);
             if let Some(t) = next_event_time.as_mut() {
                 *t = 0.0;
             }
@@ -948,8 +820,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: Instance3) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3EnterContinuousTimeMode", EM, |inst| {
-            inst.state = State::ContinuousTimeMode;
-            Status::Ok
+            inst.enter(State::ContinuousTimeMode)
         })
     })
 }
@@ -964,11 +835,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 ) -> Fmi3Status {
     status(unsafe {
         call(instance, "fmi3CompletedIntegratorStep", CT, |_| {
-            for flag in [enter_event_mode, terminate_simulation] {
-                if let Some(flag) = flag.as_mut() {
-                    *flag = false;
-                }
-            }
+            clear(&[enter_event_mode, terminate_simulation]);
             Status::Ok
         })
     })
@@ -980,65 +847,17 @@ pub unsafe extern "C" fn fmi3SetTime(instance: Instance3, time: f64) -> Fmi3Stat
     status(unsafe { call(instance, "fmi3SetTime", EM | CT, |inst| inst.set_time(time)) })
 }
 
-fn no_states(inst: &Instance, function: &str, n: usize) -> Status {
-    if n == 0 {
-        Status::Ok
-    } else {
-        inst.error(&format!(
-            "{function}: the unit has no continuous states or event indicators (n must be 0, got {n})"
-        ));
-        Status::Error
-    }
-}
-
-/// `fmi3SetContinuousStates`: no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetContinuousStates(instance: Instance3, _x: *const f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3SetContinuousStates", CT, |inst| {
-            no_states(inst, "fmi3SetContinuousStates", n)
-        })
-    })
-}
-
-/// `fmi3GetContinuousStateDerivatives`: no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(instance: Instance3, _dx: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetContinuousStateDerivatives", MASK_ME_EVAL, |inst| {
-            no_states(inst, "fmi3GetContinuousStateDerivatives", n)
-        })
-    })
-}
-
-/// `fmi3GetEventIndicators`: none.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetEventIndicators(instance: Instance3, _z: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetEventIndicators", MASK_ME_EVAL, |inst| {
-            no_states(inst, "fmi3GetEventIndicators", n)
-        })
-    })
-}
-
-/// `fmi3GetContinuousStates`: no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetContinuousStates(instance: Instance3, _x: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetContinuousStates", MASK_ME_EVAL, |inst| {
-            no_states(inst, "fmi3GetContinuousStates", n)
-        })
-    })
-}
-
-/// `fmi3GetNominalsOfContinuousStates`: no states.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(instance: Instance3, _x: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetNominalsOfContinuousStates", MASK_ME_EVAL, |inst| {
-            no_states(inst, "fmi3GetNominalsOfContinuousStates", n)
-        })
-    })
+no_states! {
+    /// `fmi3SetContinuousStates`: no states.
+    fmi3SetContinuousStates(_x: *const f64) in CT;
+    /// `fmi3GetContinuousStateDerivatives`: no states.
+    fmi3GetContinuousStateDerivatives(_dx: *mut f64) in MASK_ME_EVAL;
+    /// `fmi3GetEventIndicators`: none.
+    fmi3GetEventIndicators(_z: *mut f64) in MASK_ME_EVAL;
+    /// `fmi3GetContinuousStates`: no states.
+    fmi3GetContinuousStates(_x: *mut f64) in MASK_ME_EVAL;
+    /// `fmi3GetNominalsOfContinuousStates`: no states.
+    fmi3GetNominalsOfContinuousStates(_x: *mut f64) in MASK_ME_EVAL;
 }
 
 /// `fmi3GetNumberOfEventIndicators`: 0.
@@ -1084,27 +903,21 @@ pub unsafe extern "C" fn fmi3EnterStepMode(instance: Instance3) -> Fmi3Status {
                 inst.state = State::StepMode;
                 Status::Ok
             } else {
-                unsupported(inst, "fmi3EnterStepMode", "Model Exchange instance")
+                inst.unsupported("fmi3EnterStepMode", "Model Exchange instance")
             }
         })
     })
 }
 
-/// `fmi3GetOutputDerivatives`: not provided (`maxOutputDerivativeOrder` is 0).
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetOutputDerivatives(
-    instance: Instance3,
-    _vr: *const ValueReference,
-    _nvr: usize,
-    _orders: *const i32,
-    _values: *mut f64,
-    _n: usize,
-) -> Fmi3Status {
-    status(unsafe {
-        call(instance, "fmi3GetOutputDerivatives", SM | T | E, |inst| {
-            unsupported(inst, "fmi3GetOutputDerivatives", "maxOutputDerivativeOrder=0")
-        })
-    })
+unsupported! {
+    /// `fmi3GetOutputDerivatives`: not provided (`maxOutputDerivativeOrder` is 0).
+    fmi3GetOutputDerivatives(
+        _vr: *const ValueReference,
+        _nvr: usize,
+        _orders: *const i32,
+        _values: *mut f64,
+        _n: usize
+    ) in SM | T | E, "maxOutputDerivativeOrder=0";
 }
 
 /// `fmi3DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
@@ -1123,11 +936,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     status(unsafe {
         call(instance, "fmi3DoStep", SM, |inst| {
             let s = inst.do_step("fmi3DoStep", current, step);
-            for flag in [event_handling_needed, terminate_simulation, early_return] {
-                if let Some(flag) = flag.as_mut() {
-                    *flag = false;
-                }
-            }
+            clear(&[event_handling_needed, terminate_simulation, early_return]);
             if let Some(t) = last_successful_time.as_mut() {
                 *t = if s <= Status::Warning { inst.time } else { current };
             }

@@ -4,7 +4,7 @@
 //! Everything an instance needs lives in it (no global mutable state), so any number
 //! of instances can run, each in its own thread.
 
-use std::ffi::c_void;
+use std::ffi::{c_char, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use cablestab::stability::TrajectoryWarmStart;
@@ -530,6 +530,198 @@ impl Instance {
         self.warm = snapshot.warm;
         status
     }
+
+    /// Moves to `state` (the enter/terminate functions whose only work is the move).
+    pub fn enter(&mut self, state: State) -> Status {
+        self.state = state;
+        Status::Ok
+    }
+
+    /// Refuses a capability the description declares absent: Error, naming `why`.
+    pub fn unsupported(&self, function: &str, why: &str) -> Status {
+        self.error(&format!("{function}: not supported ({why})"));
+        Status::Error
+    }
+
+    /// For the functions of continuous states and event indicators, of which the unit
+    /// has none: an empty call is fine, any other is an Error.
+    pub fn no_states(&self, function: &str, n: usize) -> Status {
+        if n == 0 {
+            Status::Ok
+        } else {
+            self.error(&format!(
+                "{function}: the unit has no continuous states or event indicators (n must be 0, got {n})"
+            ));
+            Status::Error
+        }
+    }
+
+    /// For the getters and setters of a type the unit has no variables of: an empty
+    /// call is fine, any value reference is an Error saying the unit has no `what`.
+    pub fn no_variables(&self, function: &str, nvr: usize, what: &str) -> Status {
+        if nvr == 0 {
+            Status::Ok
+        } else {
+            self.error(&format!("{function}: the unit has no {what}"));
+            Status::Error
+        }
+    }
+
+    /// `fmiXSetDebugLogging` from its C arguments.
+    ///
+    /// # Safety
+    /// `categories` must point to `n` null or NUL-terminated strings when `n > 0`.
+    pub unsafe fn set_debug_logging(
+        &mut self,
+        function: &str,
+        on: bool,
+        categories: *const *const c_char,
+        n: usize,
+    ) -> Status {
+        let Some(pointers) = (unsafe { slice(categories, n) }) else {
+            self.error(&format!("{function}: categories is null"));
+            return Status::Error;
+        };
+        let names: Vec<String> = pointers
+            .iter()
+            .map(|&p| unsafe { string(p) }.unwrap_or_default())
+            .collect();
+        match self.logger.set_debug_logging(on, &names) {
+            Ok(()) => Status::Ok,
+            Err(e) => {
+                self.error(&format!("{function}: {e}"));
+                Status::Error
+            }
+        }
+    }
+
+    // The FMU state functions of both standards, from their C arguments. `term` is
+    // the standard's spelling in messages ("FMUstate" in FMI 2, "FMUState" in FMI 3);
+    // a state pointer is a `Box<Snapshot>` made here and freed by `free_fmu_state`.
+
+    /// `fmiXGetFMUstate`: a copy of the state into `*slot` (reusing the copy there
+    /// when it is one already).
+    ///
+    /// # Safety
+    /// `slot` must be null or valid, and `*slot` null or a state from this library.
+    pub unsafe fn get_fmu_state(&self, function: &str, term: &str, slot: *mut *mut c_void) -> Status {
+        let Some(slot) = (unsafe { slot.as_mut() }) else {
+            self.error(&format!("{function}: {term} is null"));
+            return Status::Error;
+        };
+        let snapshot = self.snapshot();
+        if slot.is_null() {
+            *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
+        } else {
+            // SAFETY: the caller guarantees a state from this library.
+            unsafe { *(*slot as *mut Snapshot) = snapshot };
+        }
+        Status::Ok
+    }
+
+    /// `fmiXSetFMUstate`: restores the state behind `state`.
+    ///
+    /// # Safety
+    /// `state` must be null or a state from this library.
+    pub unsafe fn set_fmu_state(&mut self, function: &str, term: &str, state: *mut c_void) -> Status {
+        match unsafe { (state as *const Snapshot).as_ref() } {
+            Some(snapshot) => self.restore(function, snapshot),
+            None => {
+                self.error(&format!("{function}: {term} is null"));
+                Status::Error
+            }
+        }
+    }
+
+    /// `fmiXFreeFMUstate`: frees `*slot` (if any) and nulls it.
+    ///
+    /// # Safety
+    /// `slot` must be null or valid, and `*slot` null or a state from this library
+    /// not yet freed.
+    pub unsafe fn free_fmu_state(slot: *mut *mut c_void) -> Status {
+        if let Some(slot) = unsafe { slot.as_mut() } {
+            if !slot.is_null() {
+                drop(unsafe { Box::from_raw(*slot as *mut Snapshot) });
+                *slot = std::ptr::null_mut();
+            }
+        }
+        Status::Ok
+    }
+
+    /// `fmiXSerializedFMUstateSize`: every state has the same size.
+    ///
+    /// # Safety
+    /// `size` must be null or valid.
+    pub unsafe fn serialized_fmu_state_size(&self, function: &str, size: *mut usize) -> Status {
+        match unsafe { size.as_mut() } {
+            Some(size) => {
+                *size = Snapshot::serialized_size();
+                Status::Ok
+            }
+            None => {
+                self.error(&format!("{function}: size is null"));
+                Status::Error
+            }
+        }
+    }
+
+    /// `fmiXSerializeFMUstate`: the versioned byte form of [`Snapshot`] into the
+    /// `size` bytes at `bytes`, which must be exactly its size.
+    ///
+    /// # Safety
+    /// `state` must be null or a state from this library; `bytes` null or `size`
+    /// writable bytes.
+    pub unsafe fn serialize_fmu_state(
+        &self,
+        function: &str,
+        term: &str,
+        state: *mut c_void,
+        bytes: *mut u8,
+        size: usize,
+    ) -> Status {
+        let (Some(snapshot), Some(out)) = (unsafe { (state as *const Snapshot).as_ref() }, unsafe {
+            slice_mut(bytes, size)
+        }) else {
+            self.error(&format!("{function}: {term} or serializedState is null"));
+            return Status::Error;
+        };
+        let data = snapshot.serialize();
+        if data.len() != size {
+            self.error(&format!("{function}: size is {size}, must be {}", data.len()));
+            return Status::Error;
+        }
+        out.copy_from_slice(&data);
+        Status::Ok
+    }
+
+    /// `fmiXDeSerializeFMUstate`: a new state in `*slot` from the `size` bytes at
+    /// `bytes`.
+    ///
+    /// # Safety
+    /// `bytes` must be null or `size` readable bytes; `slot` null or valid.
+    pub unsafe fn deserialize_fmu_state(
+        &self,
+        function: &str,
+        term: &str,
+        bytes: *const u8,
+        size: usize,
+        slot: *mut *mut c_void,
+    ) -> Status {
+        let (Some(data), Some(slot)) = (unsafe { slice(bytes, size) }, unsafe { slot.as_mut() }) else {
+            self.error(&format!("{function}: serializedState or {term} is null"));
+            return Status::Error;
+        };
+        match Snapshot::deserialize(data) {
+            Ok(snapshot) => {
+                *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
+                Status::Ok
+            }
+            Err(e) => {
+                self.error(&format!("{function}: {e}"));
+                Status::Error
+            }
+        }
+    }
 }
 
 /// Runs `body` on the instance behind `pointer` if the current state is in
@@ -631,7 +823,7 @@ pub unsafe fn slice_mut<'a, T>(pointer: *mut T, n: usize) -> Option<&'a mut [T]>
 ///
 /// # Safety
 /// `pointer` must be null or a NUL-terminated string.
-pub unsafe fn string(pointer: *const std::ffi::c_char) -> Option<String> {
+pub unsafe fn string(pointer: *const c_char) -> Option<String> {
     if pointer.is_null() {
         None
     } else {
