@@ -423,7 +423,7 @@ impl Instance {
             Ok(Outcome::Infeasible(why)) => {
                 if !self.infeasible {
                     let reason = match why {
-                        Some(why) => why.to_string(),
+                        Some(why) => why,
                         None => "the midline point Q at this height has no feasible static distribution".into(),
                     };
                     self.logger.log(

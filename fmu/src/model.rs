@@ -6,9 +6,7 @@
 
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
-use cablestab::{
-    CableModel, Infeasibility, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights,
-};
+use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights};
 
 use crate::variables::{cables, vr, COUNT};
 
@@ -175,8 +173,9 @@ impl Setup {
 pub enum Outcome {
     /// A feasible pose.
     Feasible,
-    /// No distribution within the bounds (the outputs are zero, `feasible` = 0).
-    Infeasible(Option<Infeasibility>),
+    /// No distribution within the bounds (the outputs are zero, `feasible` = 0), with
+    /// the reason naming the binding constraints at P or at its midline point Q.
+    Infeasible(Option<String>),
 }
 
 /// Sets every output to zero (an infeasible or failed pose: never NaN).
@@ -213,7 +212,12 @@ pub fn compute(
     };
     values[vr::F_V as usize] = f_v;
     let Some(distribution) = report.distribution.as_ref().filter(|_| !stability.flags.infeasible) else {
-        return Ok(Outcome::Infeasible(report.infeasibility.clone()));
+        let reason = match (&report.infeasibility, &report.midline_infeasibility) {
+            (Some(at_p), _) => Some(at_p.to_string()),
+            (None, Some(at_q)) => Some(format!("the midline point Q at this height: {at_q}")),
+            (None, None) => None,
+        };
+        return Ok(Outcome::Infeasible(reason));
     };
     let set = |values: &mut [f64; COUNT], first: u32, of: &dyn Fn(usize) -> f64| {
         for (i, r) in cables(first).into_iter().enumerate() {
