@@ -340,18 +340,18 @@ pub(crate) fn solve(
         tension_max: problem.tension_max,
         sag_ratio_max: problem.sag_ratio_max,
     };
+    // The KKT point from the warm start, computed once for both paths below.
+    let warm_kkt = warm_start
+        .map(|w| Vector4::from_column_slice(w))
+        .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0))
+        .and_then(|w| kkt_point(problem, w));
     // Fast path along trajectories: a warm-started KKT point that keeps every bound
     // is the optimum (the variance is unimodal on the curve); only the interval,
     // which nobody asked for, is left out.
-    if !options.lambda_interval {
-        let warm = warm_start
-            .map(|w| Vector4::from_column_slice(w))
-            .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0));
-        if let Some((h, iterations)) = warm.and_then(|w| kkt_point(problem, w)) {
-            let distribution = problem.distribution(CableModel::Catenary, &h, None, iterations);
-            if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
-                return Ok(distribution);
-            }
+    if let (false, Some((h, iterations))) = (options.lambda_interval, warm_kkt) {
+        let distribution = problem.distribution(CableModel::Catenary, &h, None, iterations);
+        if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
+            return Ok(distribution);
         }
     }
     let mut ranges = Vec::with_capacity(4);
@@ -382,13 +382,8 @@ pub(crate) fn solve(
             .horizontal_forces(problem, straight.lambda())
             .map(|x| if x.is_finite() { x } else { 0.0 });
     let straight_start = Vector4::from_fn(|i, _| straight_start[i].max(ranges[i].lower).min(ranges[i].upper));
-    let warm = warm_start
-        .map(|w| Vector4::from_column_slice(w))
-        .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0));
     let mut iterations = 0;
-    let kkt = warm
-        .and_then(|w| kkt_point(problem, w))
-        .or_else(|| kkt_point(problem, straight_start));
+    let kkt = warm_kkt.or_else(|| kkt_point(problem, straight_start));
     let origin = match kkt {
         Some((h, spent)) => {
             iterations += spent;
