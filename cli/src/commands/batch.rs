@@ -70,10 +70,10 @@ pub struct Args {
 struct Row {
     time: f64,
     pose: PoseInput,
-    has_force: bool,
 }
 
-fn read_rows(path: &PathBuf) -> Result<Vec<Row>, String> {
+/// The rows of the input file, and whether it has the external force columns.
+fn read_rows(path: &PathBuf) -> Result<(Vec<Row>, bool), String> {
     let name = path.display();
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -129,22 +129,37 @@ fn read_rows(path: &PathBuf) -> Result<Vec<Row>, String> {
                 acceleration: [v[7], v[8], v[9]],
                 external_force: force,
             },
-            has_force,
         });
     }
     if rows.is_empty() {
         return Err(format!("{name}: no data rows"));
     }
-    Ok(rows)
+    Ok((rows, has_force))
 }
 
-/// The result columns of one report: zeros where infeasible (`feasible` = 0 says so).
-fn result_fields(report: &PoseReport) -> Vec<String> {
-    let mut fields = Vec::with_capacity(RESULT_COLUMNS.len());
+/// Appends `,value` in the shortest round-trip form (ryu): reading it back loses nothing.
+fn push_number(line: &mut String, value: f64) {
+    line.push(',');
+    line.push_str(ryu::Buffer::new().format(value));
+}
+
+/// One output line: the input columns, then [`RESULT_COLUMNS`], zeros where the pose is
+/// infeasible (`feasible` = 0 says so).
+fn output_line(row: &Row, report: &PoseReport, has_force: bool, line: &mut String) {
+    let p = &row.pose;
+    line.push_str(ryu::Buffer::new().format(row.time));
+    for &value in p.position.iter().chain(&p.velocity).chain(&p.acceleration) {
+        push_number(line, value);
+    }
+    if has_force {
+        for value in p.external_force {
+            push_number(line, value);
+        }
+    }
     let s = &report.stability;
     match &report.distribution {
         Some(d) => {
-            fields.push(if s.flags.infeasible { "0" } else { "1" }.to_string());
+            line.push_str(if s.flags.infeasible { ",0" } else { ",1" });
             for pick in [
                 |c: &cablestab::CableState| c.tension_effector,
                 |c: &cablestab::CableState| c.tension_pulley,
@@ -152,13 +167,12 @@ fn result_fields(report: &PoseReport) -> Vec<String> {
                 |c: &cablestab::CableState| c.length,
                 |c: &cablestab::CableState| c.sag,
             ] {
-                fields.extend(d.cables.iter().map(|c| ryu::Buffer::new().format(pick(c)).to_string()));
+                for cable in &d.cables {
+                    push_number(line, pick(cable));
+                }
             }
         }
-        None => {
-            fields.push("0".into());
-            fields.extend(std::iter::repeat_n("0".to_string(), 20));
-        }
+        None => line.push_str(&",0".repeat(21)),
     }
     let f = &s.factors;
     for value in [
@@ -170,48 +184,21 @@ fn result_fields(report: &PoseReport) -> Vec<String> {
         f.tension_vertical,
         f.position_vertical,
     ] {
-        fields.push(ryu::Buffer::new().format(value).to_string());
+        push_number(line, value);
     }
     match &report.distribution {
         Some(d) => {
-            fields.push(ryu::Buffer::new().format(d.residual).to_string());
-            fields.push(d.iterations.to_string());
+            push_number(line, d.residual);
+            line.push_str(&format!(",{}", d.iterations));
         }
-        None => fields.extend(["0".to_string(), "0".to_string()]),
-    }
-    fields
-}
-
-/// One output line: the input columns, then [`RESULT_COLUMNS`]. Numbers are written
-/// in their shortest round-trip form (ryu), so reading them back loses nothing.
-fn output_line(row: &Row, report: &PoseReport, has_force: bool, text: &mut String) {
-    let line = text;
-    let mut number = ryu::Buffer::new();
-    let mut push = |value: f64, line: &mut String| {
-        line.push(',');
-        line.push_str(number.format(value));
-    };
-    let p = &row.pose;
-    line.push_str(ryu::Buffer::new().format(row.time));
-    for value in p.position.iter().chain(&p.velocity).chain(&p.acceleration) {
-        push(*value, line);
-    }
-    if has_force {
-        for value in p.external_force {
-            push(value, line);
-        }
-    }
-    for field in result_fields(report) {
-        line.push(',');
-        line.push_str(&field);
+        None => line.push_str(",0,0"),
     }
     line.push('\n');
 }
 
 pub fn run(args: Args) -> Result<(), String> {
     let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
-    let rows = read_rows(&args.input)?;
-    let has_force = rows[0].has_force;
+    let (rows, has_force) = read_rows(&args.input)?;
     // Solve and format in parallel chunks; each chunk is one string of CSV lines.
     let chunks: Vec<(String, usize)> = rows
         .par_chunks(CHUNK)
