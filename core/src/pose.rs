@@ -22,18 +22,13 @@ pub struct PoseInput {
 }
 
 impl PoseInput {
-    /// A pose at rest at `position`.
+    /// A pose at rest at `position`: no velocity, acceleration or external force
+    /// (how Q, M and workspace cells are solved, SPEC section 4).
     pub fn at_rest(position: [f64; 3]) -> Self {
         PoseInput {
             position,
             ..PoseInput::default()
         }
-    }
-
-    /// The same pose with no acceleration and no external force (how Q and M are
-    /// solved, SPEC section 4).
-    pub fn static_at(position: [f64; 3]) -> Self {
-        PoseInput::at_rest(position)
     }
 
     /// Checks that every number is finite, naming the first one that is not.

@@ -144,7 +144,7 @@ impl StabilityContext {
             None => highest_feasible_midline_point(&robot, model)?,
         };
         let [xc, yc] = robot.midline();
-        let top = match tension_distribution(&robot, model, &PoseInput::static_at([xc, yc, midline_top]), None) {
+        let top = match tension_distribution(&robot, model, &PoseInput::at_rest([xc, yc, midline_top]), None) {
             Ok(distribution) => WeakestCable::of(&distribution),
             Err(SolveError::Input(e)) => {
                 return Err(InputError::invalid(
@@ -218,7 +218,7 @@ impl StabilityContext {
         warm_start: Option<&[f64; 4]>,
     ) -> Result<Result<TensionDistribution, Infeasibility>, InputError> {
         let [xc, yc] = self.robot.midline();
-        let pose = PoseInput::static_at([xc, yc, height]);
+        let pose = PoseInput::at_rest([xc, yc, height]);
         match solve_tensions(&self.robot, self.model, &pose, warm_start, TRAJECTORY) {
             Ok(d) => Ok(Ok(d)),
             Err(SolveError::Infeasible(why)) => Ok(Err(why)),
@@ -315,7 +315,7 @@ pub fn velocity_factor(speed: f64, speed_max: f64) -> (f64, bool) {
 /// the end-effector up).
 pub fn highest_feasible_midline_point(robot: &Robot, model: CableModel) -> Result<f64, InputError> {
     let [xc, yc] = robot.midline();
-    let feasible = |z: f64| tension_distribution(robot, model, &PoseInput::static_at([xc, yc, z]), None).is_ok();
+    let feasible = |z: f64| tension_distribution(robot, model, &PoseInput::at_rest([xc, yc, z]), None).is_ok();
     let mut high = robot.lowest_pulley_height();
     let mut drop = 1.0;
     let mut low = high - drop;

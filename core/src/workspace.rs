@@ -103,7 +103,7 @@ fn row_with_midline(
     (0..grid.nx)
         .map(|i| {
             let x = grid.x(i);
-            let pose = PoseInput::static_at([x, y, grid.height]);
+            let pose = PoseInput::at_rest([x, y, grid.height]);
             // A cell directly under a pulley or otherwise degenerate is not usable:
             // it is shown as infeasible rather than failing the whole map.
             match context.evaluate_given_midline(&pose, warm.as_ref(), midline) {
