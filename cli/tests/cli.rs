@@ -75,15 +75,20 @@ fn batch_keeps_every_row_and_marks_infeasible_ones() {
     let text = std::fs::read_to_string(&output).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 4);
-    assert!(lines[0].starts_with("t,x,y,z,vx,vy,vz,ax,ay,az,feasible,T1,T2,T3,T4,TB1"));
-    assert!(lines[0].ends_with("R_Th,R_sh,R_Tv,R_sv,residual,iterations"));
+    let header = cablestab::record::COLUMNS
+        .iter()
+        .map(|c| c.name)
+        .collect::<Vec<_>>()
+        .join(",");
+    assert_eq!(lines[0], format!("t,x,y,z,vx,vy,vz,ax,ay,az,{header},reason"));
     let feasible_column = 10;
     let feasible: Vec<&str> = lines[1..]
         .iter()
         .map(|l| l.split(',').nth(feasible_column).unwrap())
         .collect();
     assert_eq!(feasible, ["1", "0", "1"]);
-    assert!(!text.contains("NaN") && !text.contains("inf"));
+    let numbers_are_finite = text.split([',', '\n']).all(|f| f != "NaN" && f != "inf" && f != "-inf");
+    assert!(numbers_are_finite, "{text}");
 }
 
 #[test]
@@ -208,9 +213,11 @@ fn bad_input_gives_one_line_naming_the_field() {
             csv.to_str().unwrap(),
             "--output",
             out_csv.to_str().unwrap(),
+            "--strict",
         ],
         "line 3, column y",
     );
+    assert!(!out_csv.exists(), "a strict run that fails leaves no output");
     let constant = dir.join("constant.csv");
     std::fs::write(&constant, "r,a\n1,5\n2,5\n3,5\n").unwrap();
     fails_with(

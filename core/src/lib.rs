@@ -10,7 +10,8 @@
 //! - [`stability`]: the stability index (SPEC 4);
 //! - [`gra`]: grey relational analysis (SPEC 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (SPEC 5);
-//! - [`workspace`]: feasibility and Omega_s over a grid.
+//! - [`workspace`]: feasibility and Omega_s over a grid;
+//! - [`record`]: the pose record, the one table of outputs every door derives from.
 //!
 //! The crate does no I/O; every door (CLI, FMU, browser) only translates.
 
@@ -19,6 +20,7 @@
 pub mod cable;
 pub mod error;
 pub mod pose;
+pub mod record;
 pub mod robot;
 pub mod single_cable;
 pub mod tension;

@@ -43,15 +43,17 @@ pub struct StabilityFactors {
     pub position_vertical: f64,
 }
 
-/// What the index says about itself beyond its value.
+/// What the index says about itself beyond its value (docs/SPEC.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct StabilityFlags {
-    /// P or its Q has no feasible distribution: the index is 0 by definition.
-    pub infeasible: bool,
+    /// The index is defined: P and its midline point Q both have a feasible
+    /// distribution (M is solved once per robot). When false, Omega_s = Omega_d = 0
+    /// and the four factors are 0 by definition.
+    pub stable: bool,
     /// `|v| > v_max`: f(v) was clamped at 0.
     pub speed_exceeded: bool,
     /// Omega_s or Omega_d lies outside [0, 1] (the paper's range holds only "generally").
-    pub outside_unit_interval: bool,
+    pub index_outside_unit: bool,
 }
 
 /// The stability of one pose.
@@ -90,9 +92,15 @@ pub struct PoseReport {
 }
 
 impl PoseReport {
-    /// True when P has a feasible distribution.
+    /// True when P has a feasible distribution (`feasible` of docs/SPEC.md section 4).
     pub fn feasible(&self) -> bool {
         self.distribution.is_some()
+    }
+
+    /// True when the stability index is defined (`stable` of docs/SPEC.md section 4):
+    /// P and its midline point Q are both feasible.
+    pub fn stable(&self) -> bool {
+        self.stability.flags.stable
     }
 }
 
@@ -265,18 +273,18 @@ impl StabilityContext {
                     omega_d,
                     weakest_cable: Some(d.weakest_cable()),
                     flags: StabilityFlags {
-                        infeasible: false,
+                        stable: true,
                         speed_exceeded,
-                        outside_unit_interval: !unit.contains(&omega_s) || !unit.contains(&omega_d),
+                        index_outside_unit: !unit.contains(&omega_s) || !unit.contains(&omega_d),
                     },
                 }
             }
             _ => Stability {
                 velocity_factor,
                 flags: StabilityFlags {
-                    infeasible: true,
+                    stable: false,
                     speed_exceeded,
-                    outside_unit_interval: false,
+                    index_outside_unit: false,
                 },
                 ..Stability::default()
             },

@@ -143,7 +143,7 @@ pub fn paper_study(robot: &Robot, parameters: &StudyParameters) -> Result<PaperS
         let mut series = Vec::with_capacity(reports.len());
         for (report, &time) in reports.iter().zip(&times) {
             match &report.distribution {
-                Some(d) if !report.stability.flags.infeasible => series.push(d.tensions()),
+                Some(d) if report.stable() => series.push(d.tensions()),
                 _ => return Err(infeasible_sample(model, time, report)),
             }
             omega[2 * m].push(report.stability.omega_s);

@@ -109,7 +109,7 @@ fn row_with_midline(
             match context.evaluate_given_midline(&pose, warm.as_ref(), midline) {
                 Ok(report) => {
                     warm = report.distribution.as_ref().map(|d| d.horizontal_forces());
-                    let feasible = !report.stability.flags.infeasible;
+                    let feasible = report.stable();
                     WorkspaceCell {
                         x,
                         y,

@@ -168,7 +168,7 @@ fn infeasible_pose_has_zero_stability_and_no_nan() {
         .evaluate(&PoseInput::at_rest([130.0, 45.0, 10.0]), None)
         .unwrap();
     assert!(!report.feasible());
-    assert!(report.stability.flags.infeasible);
+    assert!(!report.stability.flags.stable);
     assert_eq!((report.stability.omega_s, report.stability.omega_d), (0.0, 0.0));
     assert!(report.infeasibility.is_some());
 }

@@ -21,6 +21,17 @@
 #define CABLESTAB_CATENARY 2
 
 /**
+ * Number of columns of the pose record (docs/SPEC.md section 10); the names are
+ * given by [`cablestab_column_name`].
+ */
+#define CABLESTAB_RECORD_COLUMNS 38
+
+/**
+ * Capacity of [`CablestabRecord::reason`], bytes with the terminating NUL.
+ */
+#define CABLESTAB_REASON_CAPACITY 256
+
+/**
  * An opaque robot: the validated description, the cable model and z_M.
  */
 typedef struct CablestabRobot CablestabRobot;
@@ -49,78 +60,22 @@ typedef struct CablestabPose {
 } CablestabPose;
 
 /**
- * Everything one pose gives. When `feasible` is 0, every number is 0.
+ * Everything one pose gives: the core's pose record, the same columns in the same
+ * order as `cablestab batch` and the FMU outputs (`feasible`, `stable`,
+ * `speed_exceeded`, `index_outside_unit`, `T1`.., see [`cablestab_column_name`] and
+ * [`cablestab_column_index`]), and why numbers are zero or f(v) is clamped.
  */
-typedef struct CablestabResult {
+typedef struct CablestabRecord {
   /**
-   * 1 when a tension distribution within the bounds exists, else 0.
+   * The record's values; flags are 0 or 1, counts are whole numbers.
    */
-  int feasible;
+  double values[CABLESTAB_RECORD_COLUMNS];
   /**
-   * Cable with the smallest tension at P, 1..4 (0 when infeasible).
+   * NUL-terminated UTF-8 reason ("" when nothing is zeroed or clamped), cut at a
+   * character boundary to fit.
    */
-  int weakest_cable;
-  /**
-   * Newton iterations of the tension distribution at P.
-   */
-  uint32_t iterations;
-  /**
-   * Tensions at the end-effector T_P, N.
-   */
-  double tension[4];
-  /**
-   * Tensions at the pulleys T_B, N.
-   */
-  double tension_pulley[4];
-  /**
-   * Horizontal forces H, N.
-   */
-  double horizontal_force[4];
-  /**
-   * Cable lengths L, m.
-   */
-  double length[4];
-  /**
-   * Sags d, m.
-   */
-  double sag[4];
-  /**
-   * Sag-to-span ratios d / l.
-   */
-  double sag_ratio[4];
-  /**
-   * Static index Omega_s.
-   */
-  double omega_s;
-  /**
-   * Velocity function f(v).
-   */
-  double velocity_factor;
-  /**
-   * Dynamic index Omega_d = Omega_s f(v).
-   */
-  double omega_d;
-  /**
-   * Horizontal tension factor R_Th.
-   */
-  double r_th;
-  /**
-   * Horizontal position factor R_sh.
-   */
-  double r_sh;
-  /**
-   * Vertical tension factor R_Tv.
-   */
-  double r_tv;
-  /**
-   * Vertical position factor R_sv.
-   */
-  double r_sv;
-  /**
-   * Relative equilibrium residual.
-   */
-  double residual;
-} CablestabResult;
+  char reason[CABLESTAB_REASON_CAPACITY];
+} CablestabRecord;
 
 #ifdef __cplusplus
 extern "C" {
@@ -138,15 +93,35 @@ extern "C" {
 struct CablestabRobot *cablestab_robot_new(const char *robot_json, int model);
 
 /**
- * Solves one pose into `result`: 0 when solved (feasible or not: see
- * `result->feasible`), -1 on error (bad input; see [`cablestab_last_error`]).
+ * Solves one pose into `record`: 0 when solved (feasible or not: see its `feasible`
+ * and `stable` columns), -1 when the pose cannot be evaluated (bad input; see
+ * [`cablestab_last_error`]; `record` then holds zeros and the same message as reason).
  *
  * # Safety
- * `robot` must come from [`cablestab_robot_new`]; `pose` and `result` must be valid.
+ * `robot` must come from [`cablestab_robot_new`]; `pose` and `record` must be valid.
  */
 int cablestab_solve(const struct CablestabRobot *robot,
                     const struct CablestabPose *pose,
-                    struct CablestabResult *result);
+                    struct CablestabRecord *record);
+
+/**
+ * The name of record column `index` (`"feasible"`, `"T1"`, ...), NULL past the end.
+ */
+const char *cablestab_column_name(size_t index);
+
+/**
+ * The SI unit of record column `index` (`"N"`, `"m"`, `"1"` when dimensionless), NULL
+ * past the end.
+ */
+const char *cablestab_column_unit(size_t index);
+
+/**
+ * The index of the record column called `name`, or -1 when there is none.
+ *
+ * # Safety
+ * `name` must be NULL or a NUL-terminated string.
+ */
+int cablestab_column_index(const char *name);
 
 /**
  * Height z_M of the top of the vertical midline used by `robot`, m (NaN for NULL).

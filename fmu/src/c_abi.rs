@@ -3,8 +3,9 @@
 //! ```c
 //! CablestabRobot *robot = cablestab_robot_new(NULL, CABLESTAB_CATENARY);
 //! CablestabPose pose = {{28.5, 20, 10}, {0, 6.283185, 0}, {-3.947842, 0, -0.2}, {0, 0, 0}};
-//! CablestabResult result;
-//! if (cablestab_solve(robot, &pose, &result) != 0) puts(cablestab_last_error());
+//! CablestabRecord record;
+//! if (cablestab_solve(robot, &pose, &record) != 0) puts(cablestab_last_error());
+//! double t1 = record.values[cablestab_column_index("T1")];
 //! cablestab_robot_free(robot);
 //! ```
 //!
@@ -19,6 +20,7 @@ use std::cell::RefCell;
 use std::ffi::{c_char, c_int, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use cablestab::record::{self, COLUMN_COUNT};
 use cablestab::{CableModel, PoseInput, Robot, StabilityContext};
 
 use crate::model::describe;
@@ -48,44 +50,46 @@ pub struct CablestabPose {
     pub external_force: [f64; 3],
 }
 
-/// Everything one pose gives. When `feasible` is 0, every number is 0.
+/// Number of columns of the pose record (docs/SPEC.md section 10); the names are
+/// given by [`cablestab_column_name`].
+pub const CABLESTAB_RECORD_COLUMNS: usize = 38;
+/// Capacity of [`CablestabRecord::reason`], bytes with the terminating NUL.
+pub const CABLESTAB_REASON_CAPACITY: usize = 256;
+const _: () = assert!(
+    CABLESTAB_RECORD_COLUMNS == COLUMN_COUNT,
+    "the C record must hold the core's record"
+);
+
+/// Everything one pose gives: the core's pose record, the same columns in the same
+/// order as `cablestab batch` and the FMU outputs (`feasible`, `stable`,
+/// `speed_exceeded`, `index_outside_unit`, `T1`.., see [`cablestab_column_name`] and
+/// [`cablestab_column_index`]), and why numbers are zero or f(v) is clamped.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default)]
-pub struct CablestabResult {
-    /// 1 when a tension distribution within the bounds exists, else 0.
-    pub feasible: c_int,
-    /// Cable with the smallest tension at P, 1..4 (0 when infeasible).
-    pub weakest_cable: c_int,
-    /// Newton iterations of the tension distribution at P.
-    pub iterations: u32,
-    /// Tensions at the end-effector T_P, N.
-    pub tension: [f64; 4],
-    /// Tensions at the pulleys T_B, N.
-    pub tension_pulley: [f64; 4],
-    /// Horizontal forces H, N.
-    pub horizontal_force: [f64; 4],
-    /// Cable lengths L, m.
-    pub length: [f64; 4],
-    /// Sags d, m.
-    pub sag: [f64; 4],
-    /// Sag-to-span ratios d / l.
-    pub sag_ratio: [f64; 4],
-    /// Static index Omega_s.
-    pub omega_s: f64,
-    /// Velocity function f(v).
-    pub velocity_factor: f64,
-    /// Dynamic index Omega_d = Omega_s f(v).
-    pub omega_d: f64,
-    /// Horizontal tension factor R_Th.
-    pub r_th: f64,
-    /// Horizontal position factor R_sh.
-    pub r_sh: f64,
-    /// Vertical tension factor R_Tv.
-    pub r_tv: f64,
-    /// Vertical position factor R_sv.
-    pub r_sv: f64,
-    /// Relative equilibrium residual.
-    pub residual: f64,
+#[derive(Debug, Clone, Copy)]
+pub struct CablestabRecord {
+    /// The record's values; flags are 0 or 1, counts are whole numbers.
+    pub values: [f64; CABLESTAB_RECORD_COLUMNS],
+    /// NUL-terminated UTF-8 reason ("" when nothing is zeroed or clamped), cut at a
+    /// character boundary to fit.
+    pub reason: [c_char; CABLESTAB_REASON_CAPACITY],
+}
+
+impl CablestabRecord {
+    fn new(values: [f64; CABLESTAB_RECORD_COLUMNS], reason: Option<String>) -> Self {
+        let mut record = CablestabRecord {
+            values,
+            reason: [0; CABLESTAB_REASON_CAPACITY],
+        };
+        let reason = reason.unwrap_or_default();
+        let mut end = reason.len().min(CABLESTAB_REASON_CAPACITY - 1);
+        while !reason.is_char_boundary(end) {
+            end -= 1;
+        }
+        for (slot, &byte) in record.reason.iter_mut().zip(&reason.as_bytes()[..end]) {
+            *slot = byte as c_char;
+        }
+        record
+    }
 }
 
 thread_local! {
@@ -141,58 +145,81 @@ pub unsafe extern "C" fn cablestab_robot_new(robot_json: *const c_char, model: c
     })
 }
 
-/// Solves one pose into `result`: 0 when solved (feasible or not: see
-/// `result->feasible`), -1 on error (bad input; see [`cablestab_last_error`]).
+/// Solves one pose into `record`: 0 when solved (feasible or not: see its `feasible`
+/// and `stable` columns), -1 when the pose cannot be evaluated (bad input; see
+/// [`cablestab_last_error`]; `record` then holds zeros and the same message as reason).
 ///
 /// # Safety
-/// `robot` must come from [`cablestab_robot_new`]; `pose` and `result` must be valid.
+/// `robot` must come from [`cablestab_robot_new`]; `pose` and `record` must be valid.
 #[no_mangle]
 pub unsafe extern "C" fn cablestab_solve(
     robot: *const CablestabRobot,
     pose: *const CablestabPose,
-    result: *mut CablestabResult,
+    record: *mut CablestabRecord,
 ) -> c_int {
     guard(-1, || {
         // SAFETY: the caller passes valid pointers or null.
-        let (Some(robot), Some(pose), Some(result)) = (unsafe { robot.as_ref() }, unsafe { pose.as_ref() }, unsafe {
-            result.as_mut()
+        let (Some(robot), Some(pose), Some(record)) = (unsafe { robot.as_ref() }, unsafe { pose.as_ref() }, unsafe {
+            record.as_mut()
         }) else {
-            return Err("robot, pose and result must not be NULL".into());
+            return Err("robot, pose and record must not be NULL".into());
         };
-        *result = CablestabResult::default();
         let pose = PoseInput {
             position: pose.position,
             velocity: pose.velocity,
             acceleration: pose.acceleration,
             external_force: pose.external_force,
         };
-        let report = robot.context.evaluate(&pose, None).map_err(|e| describe(&e))?;
-        let s = &report.stability;
-        if let (Some(d), false) = (&report.distribution, s.flags.infeasible) {
-            let c = &d.cables;
-            *result = CablestabResult {
-                feasible: 1,
-                weakest_cable: s.weakest_cable.map_or(0, |i| i as c_int + 1),
-                iterations: d.iterations,
-                tension: c.map(|c| c.tension_effector),
-                tension_pulley: c.map(|c| c.tension_pulley),
-                horizontal_force: c.map(|c| c.horizontal_force),
-                length: c.map(|c| c.length),
-                sag: c.map(|c| c.sag),
-                sag_ratio: c.map(|c| c.sag_ratio),
-                omega_s: s.omega_s,
-                velocity_factor: s.velocity_factor,
-                omega_d: s.omega_d,
-                r_th: s.factors.tension_horizontal,
-                r_sh: s.factors.position_horizontal,
-                r_tv: s.factors.tension_vertical,
-                r_sv: s.factors.position_vertical,
-                residual: d.residual,
-            };
-        }
-        Ok(0)
+        let evaluation = robot.context.evaluate(&pose, None);
+        let speed_max = robot.context.robot().spec().speed_max;
+        let reason = record::reason(evaluation.as_ref(), speed_max).map(|r| r.to_string());
+        *record = CablestabRecord::new(record::values(evaluation.as_ref()), reason);
+        evaluation.map(|_| 0).map_err(|e| describe(&e))
     })
 }
+
+/// The name of record column `index` (`"feasible"`, `"T1"`, ...), NULL past the end.
+#[no_mangle]
+pub extern "C" fn cablestab_column_name(index: usize) -> *const c_char {
+    COLUMN_TEXTS.get(index).map_or(std::ptr::null(), |t| t.name.as_ptr())
+}
+
+/// The SI unit of record column `index` (`"N"`, `"m"`, `"1"` when dimensionless), NULL
+/// past the end.
+#[no_mangle]
+pub extern "C" fn cablestab_column_unit(index: usize) -> *const c_char {
+    COLUMN_TEXTS.get(index).map_or(std::ptr::null(), |t| t.unit.as_ptr())
+}
+
+/// The index of the record column called `name`, or -1 when there is none.
+///
+/// # Safety
+/// `name` must be NULL or a NUL-terminated string.
+#[no_mangle]
+pub unsafe extern "C" fn cablestab_column_index(name: *const c_char) -> c_int {
+    if name.is_null() {
+        return -1;
+    }
+    // SAFETY: the caller passes a NUL-terminated string.
+    let name = unsafe { CStr::from_ptr(name) };
+    name.to_str().ok().and_then(record::index_of).map_or(-1, |i| i as c_int)
+}
+
+/// NUL-terminated copies of the record's names and units, made once.
+struct ColumnText {
+    name: CString,
+    unit: CString,
+}
+
+static COLUMN_TEXTS: std::sync::LazyLock<Vec<ColumnText>> = std::sync::LazyLock::new(|| {
+    record::COLUMNS
+        .iter()
+        .map(|c| ColumnText {
+            name: CString::new(c.name).unwrap_or_default(),
+            unit: CString::new(c.unit).unwrap_or_default(),
+        })
+        .collect()
+});
 
 /// Height z_M of the top of the vertical midline used by `robot`, m (NaN for NULL).
 ///

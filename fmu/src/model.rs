@@ -8,7 +8,9 @@ use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights};
 
-use crate::variables::{cables, vr, COUNT};
+use cablestab::record::{self, COLUMN_COUNT};
+
+use crate::variables::{vr, COUNT, FIRST_OUTPUT};
 
 /// Where the pose comes from (parameter `trajectory_source`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -173,25 +175,24 @@ impl Setup {
 pub enum Outcome {
     /// A feasible pose.
     Feasible,
-    /// No distribution within the bounds (the outputs are zero, `feasible` = 0), with
-    /// the reason naming the binding constraints at P or at its midline point Q.
+    /// No stability index (`stable` = 0: P or its midline point Q has no distribution
+    /// within the bounds), with the reason naming the binding constraints.
     Infeasible(Option<String>),
 }
 
 /// Sets every output to zero (an infeasible or failed pose: never NaN).
 pub fn zero_outputs(values: &mut [f64; COUNT]) {
-    for value in &mut values[vr::T1 as usize..=vr::POSE_Z as usize] {
-        *value = 0.0;
-    }
+    values[FIRST_OUTPUT as usize..].fill(0.0);
 }
 
-/// Evaluates the pose at `time` and writes all outputs into `values`.
+/// Evaluates the pose at `time` and writes all outputs into `values`: the core's pose
+/// record (docs/SPEC.md section 10), then the pose used.
 ///
 /// `warm` carries the horizontal forces at P and Q from the previous evaluation (as
 /// the CLI's trajectory evaluation does), so consecutive steps need few Newton
-/// iterations. An infeasible pose is not an error: outputs are zero, `feasible` = 0.
-/// An `Err` is a pose the core cannot work with at all (for example directly under a
-/// pulley); the outputs are then zero too.
+/// iterations. A pose without a defined index is not an error: the record has its
+/// zeros and the outcome gives the reason. An `Err` is a pose the core cannot work
+/// with at all (for example directly under a pulley); the outputs are then zero too.
 pub fn compute(
     setup: &Setup,
     values: &mut [f64; COUNT],
@@ -204,48 +205,19 @@ pub fn compute(
     values[vr::POSE_Y as usize] = pose.position[1];
     values[vr::POSE_Z as usize] = pose.position[2];
     let report = setup.context.evaluate_along(&pose, warm)?;
-    let stability = &report.stability;
-    let f_v = if setup.velocity_influence {
-        stability.velocity_factor
-    } else {
-        1.0
-    };
-    values[vr::F_V as usize] = f_v;
-    let Some(distribution) = report.distribution.as_ref().filter(|_| !stability.flags.infeasible) else {
-        let reason = match (&report.infeasibility, &report.midline_infeasibility) {
-            (Some(at_p), _) => Some(at_p.to_string()),
-            (None, Some(at_q)) => Some(format!("the midline point Q at this height: {at_q}")),
-            (None, None) => None,
-        };
-        return Ok(Outcome::Infeasible(reason));
-    };
-    let set = |values: &mut [f64; COUNT], first: u32, of: &dyn Fn(usize) -> f64| {
-        for (i, r) in cables(first).into_iter().enumerate() {
-            values[r as usize] = of(i);
-        }
-    };
-    let c = &distribution.cables;
-    set(values, vr::T1, &|i| c[i].tension_effector);
-    set(values, vr::TB1, &|i| c[i].tension_pulley);
-    set(values, vr::H1, &|i| c[i].horizontal_force);
-    set(values, vr::L1, &|i| c[i].length);
-    set(values, vr::SAG1, &|i| c[i].sag);
-    set(values, vr::SAG_RATIO1, &|i| c[i].sag_ratio);
-    values[vr::OMEGA_S as usize] = stability.omega_s;
-    values[vr::OMEGA_D as usize] = if setup.velocity_influence {
-        stability.omega_d
-    } else {
-        stability.omega_s
-    };
-    let factors = &stability.factors;
-    values[vr::R_TH as usize] = factors.tension_horizontal;
-    values[vr::R_SH as usize] = factors.position_horizontal;
-    values[vr::R_TV as usize] = factors.tension_vertical;
-    values[vr::R_SV as usize] = factors.position_vertical;
-    values[vr::WEAKEST_CABLE as usize] = stability.weakest_cable.map_or(0.0, |i| (i + 1) as f64);
-    values[vr::FEASIBLE as usize] = 1.0;
-    values[vr::RESIDUAL as usize] = distribution.residual;
-    Ok(Outcome::Feasible)
+    let first = FIRST_OUTPUT as usize;
+    values[first..first + COLUMN_COUNT].copy_from_slice(&record::values(Ok(&report)));
+    if !setup.velocity_influence {
+        values[vr::F_V as usize] = 1.0;
+        values[vr::OMEGA_D as usize] = values[vr::OMEGA_S as usize];
+    }
+    if report.stable() {
+        return Ok(Outcome::Feasible);
+    }
+    let speed_max = setup.context.robot().spec().speed_max;
+    Ok(Outcome::Infeasible(
+        record::reason(Ok(&report), speed_max).map(|r| r.to_string()),
+    ))
 }
 
 #[cfg(test)]

@@ -2,13 +2,17 @@
 //!
 //! Every variable of the unit is declared once, in [`VARIABLES`]: its name, value
 //! reference, causality, variability, type, unit, start value, description and (for
-//! outputs) the inputs it depends on. The same table gives the value-reference
+//! outputs) the inputs it depends on. The parameters and inputs are written here; the
+//! outputs are the core's pose record ([`cablestab::record::COLUMNS`]), so the FMU
+//! emits exactly the columns of `cablestab batch`. The same table gives the value-reference
 //! constants in [`vr`] that the code uses, the `modelDescription.xml` of FMI 2.0 and
 //! FMI 3.0 ([`crate::description`]) and the variable list of
 //! `documentation/index.html`, so the description can never drift from the code.
 //!
 //! Value references are the table indices (checked by a unit test), which lets an
 //! instance keep all values in one flat array indexed by value reference.
+
+use cablestab::record::{Inputs, COLUMNS, COLUMN_COUNT};
 
 /// How a variable is set or computed (FMI `causality`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -157,12 +161,12 @@ pub struct Variable {
 macro_rules! variables {
     ($( $ident:ident = $vr:literal, $name:literal, $caus:ident, $var:ident, $kind:ident,
         $unit:expr, $start:expr, $deps:ident, $desc:literal; )*) => {
-        /// Value references, named as in the table.
-        pub mod vr {
+        /// Value references of the parameters and inputs, named as in the table.
+        pub mod vr_inputs {
             $( #[doc = $desc] pub const $ident: u32 = $vr; )*
         }
-        /// All variables, in value-reference order.
-        pub const VARIABLES: &[Variable] = &[
+        /// Time, parameters and inputs, in value-reference order.
+        const INPUTS: &[Variable] = &[
             $( Variable {
                 name: $name,
                 vr: $vr,
@@ -237,47 +241,158 @@ variables! {
     FY = 45, "fey", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, y";
     FZ = 46, "fez", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, z";
 
-    T1 = 47, "T1", Output, Continuous, Real, N, None, LOAD, "Tension of cable 1 at the end-effector";
-    T2 = 48, "T2", Output, Continuous, Real, N, None, LOAD, "Tension of cable 2 at the end-effector";
-    T3 = 49, "T3", Output, Continuous, Real, N, None, LOAD, "Tension of cable 3 at the end-effector";
-    T4 = 50, "T4", Output, Continuous, Real, N, None, LOAD, "Tension of cable 4 at the end-effector";
-    TB1 = 51, "TB1", Output, Continuous, Real, N, None, LOAD, "Tension of cable 1 at the pulley";
-    TB2 = 52, "TB2", Output, Continuous, Real, N, None, LOAD, "Tension of cable 2 at the pulley";
-    TB3 = 53, "TB3", Output, Continuous, Real, N, None, LOAD, "Tension of cable 3 at the pulley";
-    TB4 = 54, "TB4", Output, Continuous, Real, N, None, LOAD, "Tension of cable 4 at the pulley";
-    H1 = 55, "H1", Output, Continuous, Real, N, None, LOAD, "Horizontal force of cable 1";
-    H2 = 56, "H2", Output, Continuous, Real, N, None, LOAD, "Horizontal force of cable 2";
-    H3 = 57, "H3", Output, Continuous, Real, N, None, LOAD, "Horizontal force of cable 3";
-    H4 = 58, "H4", Output, Continuous, Real, N, None, LOAD, "Horizontal force of cable 4";
-    L1 = 59, "L1", Output, Continuous, Real, M, None, LOAD, "Length of cable 1";
-    L2 = 60, "L2", Output, Continuous, Real, M, None, LOAD, "Length of cable 2";
-    L3 = 61, "L3", Output, Continuous, Real, M, None, LOAD, "Length of cable 3";
-    L4 = 62, "L4", Output, Continuous, Real, M, None, LOAD, "Length of cable 4";
-    SAG1 = 63, "sag1", Output, Continuous, Real, M, None, LOAD, "Sag of cable 1 (largest vertical gap to the chord)";
-    SAG2 = 64, "sag2", Output, Continuous, Real, M, None, LOAD, "Sag of cable 2";
-    SAG3 = 65, "sag3", Output, Continuous, Real, M, None, LOAD, "Sag of cable 3";
-    SAG4 = 66, "sag4", Output, Continuous, Real, M, None, LOAD, "Sag of cable 4";
-    SAG_RATIO1 = 67, "sag_ratio1", Output, Continuous, Real, NONE, None, LOAD, "Sag-to-span ratio of cable 1";
-    SAG_RATIO2 = 68, "sag_ratio2", Output, Continuous, Real, NONE, None, LOAD, "Sag-to-span ratio of cable 2";
-    SAG_RATIO3 = 69, "sag_ratio3", Output, Continuous, Real, NONE, None, LOAD, "Sag-to-span ratio of cable 3";
-    SAG_RATIO4 = 70, "sag_ratio4", Output, Continuous, Real, NONE, None, LOAD, "Sag-to-span ratio of cable 4";
-    OMEGA_S = 71, "omega_s", Output, Continuous, Real, NONE, None, LOAD, "Static stability index Omega_s";
-    F_V = 72, "f_v", Output, Continuous, Real, NONE, None, VELOCITY, "Velocity function f(v) = 1 - |v|^2/v_max^2 (1 when the velocity influence is off)";
-    OMEGA_D = 73, "omega_d", Output, Continuous, Real, NONE, None, ALL, "Dynamic stability index Omega_d = Omega_s f(v)";
-    R_TH = 74, "R_Th", Output, Continuous, Real, NONE, None, LOAD, "Horizontal tension factor T_P,min / T_Q,min";
-    R_SH = 75, "R_sh", Output, Continuous, Real, NONE, None, LOAD, "Horizontal position factor tan(gamma_P) / tan(gamma_Q)";
-    R_TV = 76, "R_Tv", Output, Continuous, Real, NONE, None, LOAD, "Vertical tension factor T_Q,min / T_M,min";
-    R_SV = 77, "R_sv", Output, Continuous, Real, NONE, None, LOAD, "Vertical position factor tan(gamma_M) / tan(gamma_Q)";
-    WEAKEST_CABLE = 78, "weakest_cable", Output, Continuous, Real, NONE, None, LOAD, "Cable with the smallest tension at P, 1..4 (0 when infeasible)";
-    FEASIBLE = 79, "feasible", Output, Continuous, Real, NONE, None, LOAD, "1 when a tension distribution within the bounds exists, else 0";
-    RESIDUAL = 80, "residual", Output, Continuous, Real, NONE, None, LOAD, "Relative equilibrium residual of the distribution";
-    POSE_X = 81, "pose_x", Output, Continuous, Real, M, None, X, "Position used, x (the input or the built-in spiral)";
-    POSE_Y = 82, "pose_y", Output, Continuous, Real, M, None, Y, "Position used, y";
-    POSE_Z = 83, "pose_z", Output, Continuous, Real, M, None, Z, "Position used, z";
+}
+
+/// Value reference of the first output: the outputs are the core's pose record
+/// ([`cablestab::record::COLUMNS`], in its order), then `pose_x`, `pose_y`, `pose_z`.
+pub const FIRST_OUTPUT: u32 = vr_inputs::FZ + 1;
+/// Value reference of `pose_x` (after the record).
+const FIRST_POSE: u32 = FIRST_OUTPUT + COLUMN_COUNT as u32;
+/// The FMU's own outputs after the record: the pose actually used.
+const POSE_OUTPUTS: [Variable; 3] = [
+    pose_output(
+        "pose_x",
+        0,
+        Depends::X,
+        "Position used, x (the input or the built-in spiral)",
+    ),
+    pose_output("pose_y", 1, Depends::Y, "Position used, y"),
+    pose_output("pose_z", 2, Depends::Z, "Position used, z"),
+];
+
+const fn pose_output(name: &'static str, axis: u32, depends: Depends, description: &'static str) -> Variable {
+    Variable {
+        name,
+        vr: FIRST_POSE + axis,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        kind: Kind::Real,
+        unit: M,
+        start: None,
+        description,
+        depends,
+    }
+}
+
+/// The FMU dependency set of a record column.
+const fn depends_of(inputs: Inputs) -> Depends {
+    let mut bits = 0;
+    if inputs.contains(Inputs::POSITION) {
+        bits |= Depends::POSITION.0;
+    }
+    if inputs.contains(Inputs::VELOCITY) {
+        bits |= Depends::VELOCITY.0;
+    }
+    if inputs.contains(Inputs::ACCELERATION) {
+        bits |= Depends::ACCELERATION.0;
+    }
+    if inputs.contains(Inputs::EXTERNAL_FORCE) {
+        bits |= Depends::FORCE.0;
+    }
+    Depends(bits)
+}
+
+/// The output variable of record column `i`. Every output is a `Real`, flags and
+/// counts too: a Model Exchange discrete output may change only at events, and these
+/// change with the continuous inputs.
+const fn record_output(i: usize) -> Variable {
+    let column = &COLUMNS[i];
+    let unit = if column.unit.len() == 1 && column.unit.as_bytes()[0] == b'1' {
+        NONE
+    } else {
+        Some(column.unit)
+    };
+    Variable {
+        name: column.name,
+        vr: FIRST_OUTPUT + i as u32,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        kind: Kind::Real,
+        unit,
+        start: None,
+        description: column.description,
+        depends: depends_of(column.depends),
+    }
+}
+
+/// Parameters and inputs, then the record, then the pose outputs.
+const fn all_variables() -> [Variable; COUNT] {
+    let mut all = [INPUTS[0]; COUNT];
+    let mut i = 0;
+    while i < INPUTS.len() {
+        all[i] = INPUTS[i];
+        i += 1;
+    }
+    let mut k = 0;
+    while k < COLUMN_COUNT {
+        all[i + k] = record_output(k);
+        k += 1;
+    }
+    let mut p = 0;
+    while p < POSE_OUTPUTS.len() {
+        all[i + k + p] = POSE_OUTPUTS[p];
+        p += 1;
+    }
+    all
+}
+
+/// All variables, in value-reference order.
+pub const VARIABLES: &[Variable] = &all_variables();
+
+/// The value reference of record column `name` (a compile-time error when missing).
+const fn output(name: &str) -> u32 {
+    let mut i = 0;
+    while i < COLUMN_COUNT {
+        if same(COLUMNS[i].name, name) {
+            return FIRST_OUTPUT + i as u32;
+        }
+        i += 1;
+    }
+    panic!("no such record column")
+}
+
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// Value references, named as in the table.
+pub mod vr {
+    pub use super::vr_inputs::*;
+    use super::{output, FIRST_POSE};
+
+    /// First cable tension at the end-effector (T2..T4 follow).
+    pub const T1: u32 = output("T1");
+    /// Whether P is feasible.
+    pub const FEASIBLE: u32 = output("feasible");
+    /// Whether the index is defined.
+    pub const STABLE: u32 = output("stable");
+    /// Static stability index.
+    pub const OMEGA_S: u32 = output("omega_s");
+    /// Velocity function.
+    pub const F_V: u32 = output("f_v");
+    /// Dynamic stability index.
+    pub const OMEGA_D: u32 = output("omega_d");
+    /// Position used, x.
+    pub const POSE_X: u32 = FIRST_POSE;
+    /// Position used, y.
+    pub const POSE_Y: u32 = FIRST_POSE + 1;
+    /// Position used, z.
+    pub const POSE_Z: u32 = FIRST_POSE + 2;
 }
 
 /// Number of variables (and size of an instance's value array).
-pub const COUNT: usize = VARIABLES.len();
+pub const COUNT: usize = INPUTS.len() + COLUMN_COUNT + POSE_OUTPUTS.len();
 
 /// The variable with value reference `vr`, if any.
 pub fn by_vr(vr: u32) -> Option<&'static Variable> {

@@ -1,7 +1,9 @@
-/* Embedding test of the cablestab C API (issue 3): compiled with the system C
- * compiler against fmu/include/cablestab.h and linked to the shared library by
- * `cargo xtask test`. Checks the error paths itself and prints one solved pose as
- * "name value" lines, which tests/fmu/test_c_abi.py compares with the CLI. */
+/* Embedding test of the cablestab C API: compiled with the system C compiler against
+ * fmu/include/cablestab.h and linked to the shared library by `cargo xtask test`.
+ * Checks the error paths itself, then reads poses from stdin (12 numbers a line:
+ * x y z vx vy vz ax ay az fex fey fez) and prints the pose record of each as CSV: a
+ * header of the record's column names, then `status,values...,reason` per pose, which
+ * tests/fmu/test_doors.py compares with `cablestab batch`. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -17,52 +19,46 @@ static void check(int ok, const char *what) {
     }
 }
 
-static void print4(const char *name, const double v[4]) {
-    for (int i = 0; i < 4; i++) printf("%s%d %.17g\n", name, i + 1, v[i]);
-}
-
-int main(int argc, char **argv) {
-    int model = argc > 1 && strcmp(argv[1], "straight") == 0 ? CABLESTAB_STRAIGHT : CABLESTAB_CATENARY;
-
-    /* Error paths: a message, never a crash. */
+static void error_paths(int model) {
     check(cablestab_robot_new("{\"tension_min\": -1}", model) == NULL, "negative T_min refused");
     check(strstr(cablestab_last_error(), "tension_min") != NULL, "error names tension_min");
     check(cablestab_robot_new("{not json", model) == NULL, "bad JSON refused");
     check(cablestab_robot_new(NULL, 7) == NULL, "unknown model refused");
     check(strstr(cablestab_last_error(), "model") != NULL, "error names the model");
+    check(cablestab_column_index("T1") >= 0, "T1 is a column");
+    check(cablestab_column_index("no such column") == -1, "unknown column is -1");
+    check(cablestab_column_name(CABLESTAB_RECORD_COLUMNS) == NULL, "no name past the end");
+}
 
+int main(int argc, char **argv) {
+    int model = argc > 1 && strcmp(argv[1], "straight") == 0 ? CABLESTAB_STRAIGHT : CABLESTAB_CATENARY;
+    error_paths(model);
     CablestabRobot *robot = cablestab_robot_new(NULL, model);
     check(robot != NULL, "paper robot created");
     if (robot == NULL) {
         fprintf(stderr, "%s\n", cablestab_last_error());
         return 1;
     }
-
-    /* The paper's spiral at t = 0. */
-    const double w = 0.2 * 3.14159265358979323846;
-    CablestabPose pose = {{28.5, 20.0, 10.0}, {0.0, 10.0 * w, 0.0}, {-10.0 * w * w, 0.0, -0.2}, {0.0, 0.0, 0.0}};
-    CablestabResult result;
-    check(cablestab_solve(robot, &pose, &result) == 0, "pose solved");
-    check(result.feasible == 1, "pose feasible");
-
-    CablestabPose bad = pose;
-    bad.position[0] = NAN;
-    CablestabResult ignored;
-    check(cablestab_solve(robot, &bad, &ignored) == -1, "NaN position refused");
+    CablestabRecord record;
+    CablestabPose bad = {{NAN, 20.0, 10.0}, {0}, {0}, {0}};
+    check(cablestab_solve(robot, &bad, &record) == -1, "NaN position refused");
     check(strstr(cablestab_last_error(), "x") != NULL, "error names x");
-    check(cablestab_solve(robot, NULL, &ignored) == -1, "NULL pose refused");
+    check(record.values[cablestab_column_index("feasible")] == 0.0, "refused pose has zeros");
+    check(cablestab_solve(robot, NULL, &record) == -1, "NULL pose refused");
 
-    printf("feasible %d\n", result.feasible);
-    print4("T", result.tension);
-    print4("TB", result.tension_pulley);
-    print4("H", result.horizontal_force);
-    print4("L", result.length);
-    print4("sag", result.sag);
-    printf("omega_s %.17g\nf_v %.17g\nomega_d %.17g\n", result.omega_s, result.velocity_factor, result.omega_d);
-    printf("R_Th %.17g\nR_sh %.17g\nR_Tv %.17g\nR_sv %.17g\n", result.r_th, result.r_sh, result.r_tv, result.r_sv);
-    printf("residual %.17g\nz_M %.17g\n", result.residual, cablestab_robot_midline_top(robot));
-    printf("version %s\n", cablestab_version());
-
+    printf("status");
+    for (size_t i = 0; i < CABLESTAB_RECORD_COLUMNS; i++) printf(",%s", cablestab_column_name(i));
+    printf(",reason\n");
+    CablestabPose pose;
+    double *p = pose.position, *v = pose.velocity, *a = pose.acceleration, *f = pose.external_force;
+    while (scanf("%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &p[0], &p[1], &p[2], &v[0], &v[1], &v[2], &a[0],
+                 &a[1], &a[2], &f[0], &f[1], &f[2]) == 12) {
+        int status = cablestab_solve(robot, &pose, &record);
+        printf("%d", status);
+        for (size_t i = 0; i < CABLESTAB_RECORD_COLUMNS; i++) printf(",%.17g", record.values[i]);
+        printf(",\"%s\"\n", record.reason);
+    }
+    printf("# z_M %.17g version %s\n", cablestab_robot_midline_top(robot), cablestab_version());
     cablestab_robot_free(robot);
     cablestab_robot_free(NULL);
     if (failures) {

@@ -23,16 +23,25 @@ CLI = ROOT / "target/release/cablestab"
 LIBRARY = ROOT / "target/release/libcablestab_fmu.so"
 
 INPUTS = ["x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "fex", "fey", "fez"]
-# Columns the FMU and `cablestab batch` both report.
-SHARED = (
-    [f"T{i}" for i in range(1, 5)]
-    + [f"TB{i}" for i in range(1, 5)]
-    + [f"H{i}" for i in range(1, 5)]
-    + [f"L{i}" for i in range(1, 5)]
-    + [f"sag{i}" for i in range(1, 5)]
-    + ["omega_s", "f_v", "omega_d", "R_Th", "R_sh", "R_Tv", "R_sv", "feasible"]
-)
 RELATIVE = 1e-9
+
+
+def record_columns():
+    """The core's pose record (docs/SPEC.md section 10), as `cablestab batch` names it:
+    the output columns after the inputs, without the text column `reason`."""
+    with tempfile.TemporaryDirectory() as tmp:
+        source = pathlib.Path(tmp, "poses.csv")
+        target = pathlib.Path(tmp, "results.csv")
+        source.write_text("t," + ",".join(INPUTS[:9]) + "\n0,30,40,10,0,0,0,0,0,0\n")
+        subprocess.run([str(CLI), "batch", "--input", str(source), "--output", str(target)], check=True, capture_output=True)
+        header = target.read_text().splitlines()[0].split(",")
+    return header[header.index("az") + 1 : header.index("reason")]
+
+
+# The record: every column the FMU and `cablestab batch` both report.
+SHARED = record_columns()
+# Columns that depend on the solver's history (the warm start), not on the pose alone.
+HISTORY = {"iterations"}
 
 
 def spiral(t, radius=10.0, omega=0.2 * math.pi, centre=(18.5, 20.0), z0=10.0, v0=0.0, a=-0.2):
@@ -83,7 +92,7 @@ def cli_batch(rows, model="catenary"):
             capture_output=True,
         )
         with open(target) as f:
-            return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+            return [{k: v if k == "reason" else float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 def close(a, b, relative=RELATIVE, absolute=1e-12):
@@ -102,12 +111,9 @@ def assert_matches_cli(result, model="catenary", inputs_from=None):
     assert len(expected) == len(result)
     mismatches = []
     for k, (got, want) in enumerate(zip(result, expected)):
-        if want["feasible"] == 0:
-            # The FMU reports zeros for an infeasible pose (P or its Q).
-            assert got["feasible"] == 0 and got["T1"] == 0, f"row {k}"
-            continue
+        # The same record, zeros included (docs/SPEC.md section 10).
         for name in SHARED:
-            if not close(float(got[name]), want[name]):
+            if name not in HISTORY and not close(float(got[name]), want[name]):
                 mismatches.append(f"row {k} t={got['time']}: {name} FMU {got[name]!r} CLI {want[name]!r}")
         assert abs(got["residual"]) < 1e-9
     assert not mismatches, "\n".join(mismatches[:20]) + f"\n({len(mismatches)} mismatches)"

@@ -19,7 +19,7 @@ from fmpy.fmi2 import (
 )
 from fmpy.fmi3 import FMU3Model, FMU3Slave
 
-from conftest import LIBRARY, vrs
+from conftest import HISTORY, LIBRARY, vrs
 
 ERROR = 3
 
@@ -324,7 +324,7 @@ def test_value_references_of_the_native_bench_harness(unzipped):
     assert vrs(md, "trajectory_source") == [27]
     assert vrs(md, "x", "fez") == [35, 46]
     outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
-    assert outputs == list(range(47, 84))
+    assert outputs == list(range(47, 88))
 
 
 def test_declared_dependencies_are_the_true_ones(unzipped):
@@ -344,9 +344,15 @@ def test_declared_dependencies_are_the_true_ones(unzipped):
         [value] = fmu.getReal([variable.valueReference])
         fmu.setReal([variable.valueReference], [value + 0.5])
         # Beyond round-off: warm starts move the last bits of the catenary solution.
-        changed = {o.name for o, a, b in zip(outputs, base, fmu.getReal(out_refs)) if abs(a - b) > 1e-10 * max(1, abs(a))}
+        changed = {
+            o.name
+            for o, a, b in zip(outputs, base, fmu.getReal(out_refs))
+            if o.name not in HISTORY and abs(a - b) > 1e-10 * max(1, abs(a))
+        }
         fmu.setReal([variable.valueReference], [value])
-        assert fmu.getReal(out_refs) == pytest.approx(base, rel=1e-10)
+        pose_only = [k for k, o in enumerate(outputs) if o.name not in HISTORY]
+        restored = fmu.getReal(out_refs)
+        assert [restored[k] for k in pose_only] == pytest.approx([base[k] for k in pose_only], rel=1e-10)
         undeclared = {name for name in changed if variable.name not in declared[name]}
         assert not undeclared, f"{variable.name} changes {undeclared} without declaring it"
         for name in ["T1", "T2", "T3", "T4", "omega_d"]:

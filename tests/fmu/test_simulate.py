@@ -7,7 +7,7 @@ from fmpy.validation import validate_fmu
 
 from conftest import FMU2, FMU3, INPUTS, SHARED, assert_matches_cli, close, spiral, spiral_signals
 
-OUTPUTS = INPUTS + SHARED + ["residual", "weakest_cable", "pose_x", "pose_y", "pose_z"]
+OUTPUTS = INPUTS + SHARED + ["pose_x", "pose_y", "pose_z"]
 CASES = [(fmu, kind) for fmu in (FMU2, FMU3) for kind in ("CoSimulation", "ModelExchange")]
 
 

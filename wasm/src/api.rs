@@ -9,10 +9,10 @@ use std::collections::BTreeMap;
 use cablestab::cable::catenary_profile;
 use cablestab::gra::{self, Criterion, GraOptions};
 use cablestab::pose::cable_spans;
+use cablestab::record::{self, ColumnKind, COLUMNS, COLUMN_COUNT};
 use cablestab::single_cable::CableGiven;
-use cablestab::stability::{PoseReport, StabilityContext};
+use cablestab::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
 use cablestab::study::{paper_study, StudyParameters};
-use cablestab::trajectory::evaluate_trajectory;
 use cablestab::workspace::{workspace_row, WorkspaceGrid};
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec};
 use serde::{Deserialize, Serialize};
@@ -76,6 +76,29 @@ pub fn check_series(values: &[f64], name: &str) -> Result<(), ApiError> {
 
 fn model_of(name: &str) -> Result<CableModel, ApiError> {
     name.parse::<CableModel>().map_err(ApiError::from)
+}
+
+/// The pose record's columns: name, unit, description and kind.
+pub fn record_columns() -> Value {
+    let kind = |k: ColumnKind| match k {
+        ColumnKind::Flag => "flag",
+        ColumnKind::Count => "count",
+        ColumnKind::Real => "real",
+    };
+    COLUMNS
+        .iter()
+        .map(|c| json!({"name": c.name, "unit": c.unit, "description": c.description, "kind": kind(c.kind)}))
+        .collect()
+}
+
+/// The pose record of a report as `{name: value}` (docs/SPEC.md section 10).
+fn record_of(report: &PoseReport) -> Value {
+    COLUMNS
+        .iter()
+        .zip(record::values(Ok(report)))
+        .map(|(c, v)| (c.name.to_string(), finite_or_null(v)))
+        .collect::<serde_json::Map<_, _>>()
+        .into()
 }
 
 /// The paper's robot with every field filled in.
@@ -154,6 +177,14 @@ pub struct Row {
     pub x: Vec<f64>,
     pub omega_s: Vec<f64>,
     pub feasible: Vec<u8>,
+}
+
+/// A trajectory's pose records: one series per record column, and the reasons.
+pub struct Trajectory {
+    /// `(column name, values)` in the record's order.
+    pub series: Vec<(String, Vec<f64>)>,
+    /// Why each pose has zeros or a clamped f(v) ("" when nothing is).
+    pub reasons: Vec<String>,
 }
 
 /// The study: named series and a JSON summary (tables, extremes, z_M).
@@ -237,6 +268,9 @@ impl Calculator {
         let model = model_of(model)?;
         let report = self.report(pose, model)?;
         let mut value = json_of(&report)?;
+        value["record"] = record_of(&report);
+        value["reason"] = record::reason(Ok(&report), self.robot.spec().speed_max)
+            .map_or(Value::Null, |r| Value::String(r.to_string()));
         value["profiles"] = self.profiles(pose, &report, model)?;
         Ok(value)
     }
@@ -306,36 +340,37 @@ impl Calculator {
         })
     }
 
-    /// A pose sequence in order, each warm-started from the previous: series by name
-    /// (`T1`..`T4` at P and `H1`..`H4`, 0 where infeasible; `feasible` 1/0;
-    /// `omega_s`, `velocity_factor`, `omega_d`).
-    pub fn trajectory(&self, poses: &[PoseInput], model: &str) -> Result<Vec<(String, Vec<f64>)>, ApiError> {
+    /// A pose sequence in order, each warm-started from the previous: one series per
+    /// column of the core's pose record (docs/SPEC.md section 10, the columns of
+    /// `cablestab batch`), and the reason of each pose ("" when none). A pose that cannot
+    /// be evaluated (under a pulley) is a row of zeros with its reason, as in the batch.
+    pub fn trajectory(&self, poses: &[PoseInput], model: &str) -> Result<Trajectory, ApiError> {
         if poses.is_empty() || poses.len() > 100_000 {
             return Err(ApiError {
                 message: format!("poses: need between 1 and 100000 poses, got {}", poses.len()),
                 field: Some("poses".into()),
             });
         }
-        let reports = evaluate_trajectory(self.context(model_of(model)?), poses)?;
-        let mut series: Vec<(String, Vec<f64>)> = Vec::new();
-        let cable = |i: usize, f: fn(&cablestab::CableState) -> f64| -> Vec<f64> {
-            reports
-                .iter()
-                .map(|r| r.distribution.as_ref().map_or(0.0, |d| f(&d.cables[i])))
-                .collect()
-        };
-        for i in 0..4 {
-            series.push((format!("T{}", i + 1), cable(i, |c| c.tension_effector)));
+        for (i, pose) in poses.iter().enumerate() {
+            pose.validate().map_err(|e| ApiError {
+                message: format!("poses[{i}]: {e}"),
+                field: Some(format!("poses[{i}]")),
+            })?;
         }
-        for i in 0..4 {
-            series.push((format!("H{}", i + 1), cable(i, |c| c.horizontal_force)));
+        let context = self.context(model_of(model)?);
+        let speed_max = self.robot.spec().speed_max;
+        let mut warm = TrajectoryWarmStart::default();
+        let mut series: Vec<Vec<f64>> = (0..COLUMN_COUNT).map(|_| Vec::with_capacity(poses.len())).collect();
+        let mut reasons = Vec::with_capacity(poses.len());
+        for pose in poses {
+            let evaluation = context.evaluate_along(pose, &mut warm);
+            for (column, value) in series.iter_mut().zip(record::values(evaluation.as_ref())) {
+                column.push(value);
+            }
+            reasons.push(record::reason(evaluation.as_ref(), speed_max).map_or_else(String::new, |r| r.to_string()));
         }
-        let stability = |f: fn(&PoseReport) -> f64| -> Vec<f64> { reports.iter().map(f).collect() };
-        series.push(("feasible".into(), stability(|r| if r.feasible() { 1.0 } else { 0.0 })));
-        series.push(("omega_s".into(), stability(|r| r.stability.omega_s)));
-        series.push(("velocity_factor".into(), stability(|r| r.stability.velocity_factor)));
-        series.push(("omega_d".into(), stability(|r| r.stability.omega_d)));
-        Ok(series)
+        let series = COLUMNS.iter().map(|c| c.name.to_string()).zip(series).collect();
+        Ok(Trajectory { series, reasons })
     }
 
     /// The paper study: series by name, and a summary without the series.
@@ -557,14 +592,35 @@ mod tests {
         let calc = Calculator::new(RobotSpec::default()).unwrap();
         let spiral = cablestab::trajectory::Spiral::default();
         let poses: Vec<PoseInput> = (0..21).map(|k| spiral.pose(k as f64 * 0.5)).collect();
-        let series = calc.trajectory(&poses, "catenary").unwrap();
-        let map: BTreeMap<_, _> = series.iter().map(|(k, v)| (k.as_str(), v)).collect();
+        let trajectory = calc.trajectory(&poses, "catenary").unwrap();
+        let map: BTreeMap<_, _> = trajectory.series.iter().map(|(k, v)| (k.as_str(), v)).collect();
+        assert_eq!(map.len(), COLUMN_COUNT);
         assert_eq!(map["T1"].len(), 21);
         assert!(map["feasible"].iter().all(|&f| f == 1.0));
+        assert!(map["stable"].iter().all(|&f| f == 1.0));
+        assert!(trajectory.reasons.iter().all(String::is_empty));
         let single = calc.report(&poses[7], CableModel::Catenary).unwrap();
         let t = single.distribution.unwrap().cables[2].tension_effector;
         assert!((map["T3"][7] - t).abs() <= 1e-9 * t);
         assert!(calc.trajectory(&[], "catenary").is_err());
+    }
+
+    #[test]
+    fn trajectory_keeps_a_pose_under_a_pulley_as_a_row_with_its_reason() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let poses = [
+            PoseInput::at_rest([30.0, 40.0, 10.0]),
+            PoseInput::at_rest([0.0, 0.0, 10.0]),
+        ];
+        let trajectory = calc.trajectory(&poses, "catenary").unwrap();
+        let map: BTreeMap<_, _> = trajectory.series.iter().map(|(k, v)| (k.as_str(), v)).collect();
+        assert_eq!(map["feasible"].as_slice(), &[1.0, 0.0]);
+        assert_eq!(map["T1"][1], 0.0);
+        assert!(
+            trajectory.reasons[1].contains("directly under pulley 1"),
+            "{}",
+            trajectory.reasons[1]
+        );
     }
 
     #[test]

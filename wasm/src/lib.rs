@@ -69,6 +69,14 @@ fn set(target: &Object, key: &str, value: &JsValue) {
     let _ = Reflect::set(target, &JsValue::from_str(key), value);
 }
 
+/// The columns of the pose record (docs/SPEC.md section 10), in order: `{name, unit,
+/// description, kind}` with kind `"flag"`, `"count"` or `"real"`. Exports and tables take
+/// their names and units from here.
+#[wasm_bindgen(js_name = recordColumns)]
+pub fn record_columns() -> Result<JsValue, JsValue> {
+    to_js(&api::record_columns())
+}
+
 /// The paper's camera robot, every field filled in (SPEC section 1).
 #[wasm_bindgen(js_name = defaultRobot)]
 pub fn default_robot() -> Result<JsValue, JsValue> {
@@ -155,15 +163,17 @@ impl Calculator {
     }
 
     /// A trajectory: an array of poses, evaluated in order with warm starts. Returns
-    /// Float64Arrays `T1`..`T4` (tension at P), `H1`..`H4`, `feasible` (1/0; tensions
-    /// are 0 where infeasible), `omega_s`, `velocity_factor`, `omega_d`.
+    /// one Float64Array per column of the pose record (`feasible`, `stable`, `T1`..,
+    /// `omega_d`, ...: see `recordColumns()`), and `reason`, an array of strings.
     pub fn trajectory(&self, poses: JsValue, model: &str) -> Result<JsValue, JsValue> {
         let poses: Vec<cablestab::PoseInput> = from_js(poses, "poses")?;
-        let series = self.inner.trajectory(&poses, model).map_err(js_error)?;
+        let trajectory = self.inner.trajectory(&poses, model).map_err(js_error)?;
         let out = Object::new();
-        for (name, values) in &series {
+        for (name, values) in &trajectory.series {
             set(&out, name, &float64(values, name)?.into());
         }
+        let reasons: Array = trajectory.reasons.iter().map(|r| JsValue::from_str(r)).collect();
+        set(&out, "reason", &reasons.into());
         Ok(out.into())
     }
 

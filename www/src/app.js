@@ -390,7 +390,7 @@ function renderPose(both) {
 
   $('#big-numbers').innerHTML = MODELS.map((m) => {
     const s = S(m);
-    const ok = !s.flags.infeasible;
+    const ok = s.flags.stable;
     const pct = Math.max(0, Math.min(1, s.omega_d)) * 100;
     return `<div class="big ${ok ? '' : 'bad'}"><div class="label">Ω<sub>d</sub> ${m}</div>
       <div class="value" data-key="${m}.omega_d.big" data-value="${s.omega_d}">${ok ? fmt(s.omega_d, 4) : 'infeasible'}</div>
@@ -407,9 +407,9 @@ function bindingText(c) {
 
 function flagText(f) {
   const out = [];
-  if (f.infeasible) out.push('<span class="warn">infeasible</span>');
+  if (!f.stable) out.push('<span class="warn">no index (infeasible at P or Q)</span>');
   if (f.speed_exceeded) out.push('<span class="warn">|v| > v_max</span>');
-  if (f.outside_unit_interval) out.push('<span class="warn">outside [0, 1]</span>');
+  if (f.index_outside_unit) out.push('<span class="warn">outside [0, 1]</span>');
   return out.length ? out.join(' ') : '<span class="okay">none</span>';
 }
 

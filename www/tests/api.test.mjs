@@ -11,7 +11,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..')
 const pkg = path.join(root, 'target/www/pkg');
 const api = await import(path.join(pkg, 'cablestab_wasm.js'));
 api.initSync({ module: fs.readFileSync(path.join(pkg, 'cablestab_wasm_bg.wasm')) });
-const { Calculator, defaultRobot, validateRobot, solveCable, graSequences, graDecisionMatrix } = api;
+const { Calculator, defaultRobot, recordColumns, validateRobot, solveCable, graSequences, graDecisionMatrix } = api;
 
 const close = (got, want, rel = 1e-6) => assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${got} vs ${want}`);
 
@@ -88,7 +88,7 @@ test('an infeasible pose reports zero stability, not NaN', () => {
   assert.equal(report.distribution, null);
   assert.ok(report.infeasibility.binding.length > 0);
   assert.equal(report.stability.omega_d, 0);
-  assert.equal(report.stability.flags.infeasible, true);
+  assert.equal(report.stability.flags.stable, false);
   assert.equal(report.profiles, null);
   calc.free();
 });
@@ -224,5 +224,32 @@ test('random and extreme inputs give results or Errors, never a trap or NaN', ()
       assert.ok(!(e instanceof WebAssembly.RuntimeError), `trap in solveCable: ${e}`);
     }
   }
+  calc.free();
+});
+
+test('trajectory: the pose record of every case, zeros and reasons as in the batch', () => {
+  const calc = new Calculator(defaultRobot());
+  const columns = recordColumns();
+  const poses = [
+    { position: [28.5, 20, 10], velocity: [0, 2 * Math.PI, 0], acceleration: [-0.4 * Math.PI * Math.PI, 0, -0.2] },
+    { position: [50, 45, 22.2], acceleration: [0, 0, -9] },
+    { position: [28.5, 20, 10], velocity: [0, 12, 0] },
+    { position: [50, 45, 30] },
+    { position: [0, 0, 10] },
+  ];
+  const r = calc.trajectory(poses, 'catenary');
+  assert.deepEqual(Object.keys(r).filter((k) => k !== 'reason'), columns.map((c) => c.name));
+  assert.deepEqual(Array.from(r.feasible), [1, 1, 1, 0, 0]);
+  assert.deepEqual(Array.from(r.stable), [1, 0, 1, 0, 0]);
+  assert.deepEqual(Array.from(r.speed_exceeded), [0, 0, 1, 0, 0]);
+  assert.ok(r.T1[1] > 1000 && r.omega_d[1] === 0, 'unstable keeps its tensions, not its index');
+  assert.equal(r.reason[0], '');
+  assert.match(r.reason[1], /midline point Q/);
+  assert.match(r.reason[2], /v_max/);
+  assert.match(r.reason[4], /directly under pulley 1/);
+  assert.ok(columns.every((c) => Array.from(r[c.name]).every(Number.isFinite)));
+  const single = calc.pose(poses[1], 'catenary');
+  assert.equal(single.record.stable, 0);
+  close(single.record.T1, r.T1[1], 1e-9);
   calc.free();
 });

@@ -1,15 +1,25 @@
-//! `cablestab batch`: a CSV of poses in, a CSV of results out.
+//! `cablestab batch`: a CSV of poses in, a CSV of pose records out, streamed.
 //!
-//! Rows are warm-started from the previous row. The file is cut into chunks that run
-//! in parallel, each chunk warm-started within itself: the catenary optimum is unique,
-//! so chunking changes results only at round-off level.
+//! The input is read in blocks of [`BLOCK`] rows; each block is cut into chunks of
+//! [`CHUNK`] rows that run in parallel, each chunk warm-started within itself (the
+//! catenary optimum is unique, so chunking changes results only at round-off level),
+//! and the chunks are written in input order before the next block is read. Memory is
+//! bounded by the block, whatever the file's size.
+//!
+//! The output columns are the input columns, then the pose record of the core
+//! ([`cablestab::record::COLUMNS`]), then `reason`. A row that cannot be evaluated (a
+//! value that is not a number, a pose under a pulley) is kept as a row with zeros and
+//! its reason, unless `--strict` asks to stop at the first one. The output is written
+//! to a temporary file beside it and renamed at the end, so a failed run never leaves
+//! half a file.
 
-use std::path::PathBuf;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
 
+use cablestab::record::{self, ColumnKind, COLUMNS};
 use cablestab::stability::TrajectoryWarmStart;
-use std::io::Write;
-
-use cablestab::{PoseInput, PoseReport, StabilityContext};
+use cablestab::{InputError, PoseInput, StabilityContext};
 use rayon::prelude::*;
 
 use crate::config::RobotArgs;
@@ -17,40 +27,11 @@ use crate::config::RobotArgs;
 /// Input columns; the external force columns are optional.
 const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
 const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
-/// Output columns after the input columns.
-const RESULT_COLUMNS: [&str; 30] = [
-    "feasible",
-    "T1",
-    "T2",
-    "T3",
-    "T4",
-    "TB1",
-    "TB2",
-    "TB3",
-    "TB4",
-    "H1",
-    "H2",
-    "H3",
-    "H4",
-    "L1",
-    "L2",
-    "L3",
-    "L4",
-    "sag1",
-    "sag2",
-    "sag3",
-    "sag4",
-    "omega_s",
-    "f_v",
-    "omega_d",
-    "R_Th",
-    "R_sh",
-    "R_Tv",
-    "R_sv",
-    "residual",
-    "iterations",
-];
+/// Rows of one parallel chunk (one warm-started run).
 const CHUNK: usize = 2048;
+/// Rows read before they are solved and written: 16 chunks keep two cores busy and
+/// hold a few MB.
+const BLOCK: usize = 16 * CHUNK;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -59,193 +40,342 @@ pub struct Args {
     /// Input CSV with columns t,x,y,z,vx,vy,vz,ax,ay,az and optionally fex,fey,fez.
     #[arg(long)]
     input: PathBuf,
-    /// Output CSV.
-    #[arg(long)]
+    /// Output CSV (must differ from the input).
+    #[arg(long, alias = "out")]
     output: PathBuf,
+    /// Stop at the first row that cannot be evaluated instead of writing it with its reason.
+    #[arg(long)]
+    strict: bool,
     /// Print a JSON summary instead of a table.
     #[arg(long)]
     json: bool,
 }
 
+/// Where each input column is.
+struct Layout {
+    required: [usize; 10],
+    force: Option<[usize; 3]>,
+}
+
+impl Layout {
+    fn of(headers: &csv::StringRecord, name: &str) -> Result<Layout, String> {
+        let index = |column: &str| headers.iter().position(|h| h == column);
+        let mut required = [0usize; 10];
+        for (slot, column) in required.iter_mut().zip(REQUIRED) {
+            *slot = index(column)
+                .ok_or_else(|| format!("{name}: missing column {column:?} (need {})", REQUIRED.join(",")))?;
+        }
+        let optional = OPTIONAL.map(index);
+        let force = match optional {
+            [Some(x), Some(y), Some(z)] => Some([x, y, z]),
+            [None, None, None] => None,
+            _ => return Err(format!("{name}: give all of fex,fey,fez or none")),
+        };
+        Ok(Layout { required, force })
+    }
+
+    fn header(&self) -> String {
+        let mut names: Vec<&str> = REQUIRED.to_vec();
+        if self.force.is_some() {
+            names.extend(OPTIONAL);
+        }
+        names.extend(COLUMNS.iter().map(|c| c.name));
+        names.push("reason");
+        names.join(",")
+    }
+}
+
+/// One input row: its line number, and its pose or why it has none.
 struct Row {
-    time: f64,
-    pose: PoseInput,
+    line: usize,
+    parsed: Result<(f64, PoseInput), String>,
+    /// The input fields as written, echoed when they could not be read.
+    raw: Vec<String>,
 }
 
-/// The rows of the input file, and whether it has the external force columns.
-fn read_rows(path: &PathBuf) -> Result<(Vec<Row>, bool), String> {
-    let name = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| format!("{name}: {e}"))?;
-    let headers = reader.headers().map_err(|e| format!("{name}: {e}"))?.clone();
-    let index = |column: &str| headers.iter().position(|h| h == column);
-    let mut required = [0usize; 10];
-    for (slot, column) in required.iter_mut().zip(REQUIRED) {
-        *slot =
-            index(column).ok_or_else(|| format!("{name}: missing column {column:?} (need {})", REQUIRED.join(",")))?;
-    }
-    let optional: Vec<Option<usize>> = OPTIONAL.iter().map(|c| index(c)).collect();
-    let has_force = optional.iter().all(Option::is_some);
-    if !has_force && optional.iter().any(Option::is_some) {
-        return Err(format!("{name}: give all of fex,fey,fez or none"));
-    }
-    let mut rows = Vec::new();
-    for (number, record) in reader.records().enumerate() {
-        let line = number + 2;
-        let record = record.map_err(|e| format!("{name}: line {line}: {e}"))?;
-        let field = |column: usize, label: &str| -> Result<f64, String> {
-            let text = record.get(column).unwrap_or("");
-            let value: f64 = text
-                .parse()
-                .map_err(|_| format!("{name}: line {line}, column {label}: {text:?} is not a number"))?;
-            if value.is_finite() {
-                Ok(value)
-            } else {
-                Err(format!(
-                    "{name}: line {line}, column {label}: must be finite, got {text}"
-                ))
+fn parse_row(record: &csv::StringRecord, layout: &Layout, line: usize) -> Row {
+    let field = |column: usize, label: &str| -> Result<f64, String> {
+        let text = record.get(column).unwrap_or("");
+        match text.parse::<f64>() {
+            Ok(value) if value.is_finite() => Ok(value),
+            Ok(_) => Err(format!("line {line}, column {label}: must be finite, got {text}")),
+            Err(_) => Err(format!("line {line}, column {label}: {text:?} is not a number")),
+        }
+    };
+    let parsed = (|| {
+        let mut v = [0.0; 10];
+        for ((slot, &column), label) in v.iter_mut().zip(&layout.required).zip(REQUIRED) {
+            *slot = field(column, label)?;
+        }
+        let mut external_force = [0.0; 3];
+        if let Some(columns) = layout.force {
+            for ((slot, column), label) in external_force.iter_mut().zip(columns).zip(OPTIONAL) {
+                *slot = field(column, label)?;
             }
+        }
+        let pose = PoseInput {
+            position: [v[1], v[2], v[3]],
+            velocity: [v[4], v[5], v[6]],
+            acceleration: [v[7], v[8], v[9]],
+            external_force,
         };
-        let v: Vec<f64> = required
-            .iter()
-            .zip(REQUIRED)
-            .map(|(&c, l)| field(c, l))
-            .collect::<Result<_, _>>()?;
-        let force = match has_force {
-            true => [
-                field(optional[0].unwrap_or(0), "fex")?,
-                field(optional[1].unwrap_or(0), "fey")?,
-                field(optional[2].unwrap_or(0), "fez")?,
-            ],
-            false => [0.0; 3],
-        };
-        rows.push(Row {
-            time: v[0],
-            pose: PoseInput {
-                position: [v[1], v[2], v[3]],
-                velocity: [v[4], v[5], v[6]],
-                acceleration: [v[7], v[8], v[9]],
-                external_force: force,
-            },
-        });
-    }
-    if rows.is_empty() {
-        return Err(format!("{name}: no data rows"));
-    }
-    Ok((rows, has_force))
+        Ok((v[0], pose))
+    })();
+    let raw = match &parsed {
+        Ok(_) => Vec::new(),
+        Err(_) => {
+            let mut columns: Vec<usize> = layout.required.to_vec();
+            columns.extend(layout.force.into_iter().flatten());
+            columns
+                .iter()
+                .map(|&c| record.get(c).unwrap_or("").to_string())
+                .collect()
+        }
+    };
+    Row { line, parsed, raw }
 }
 
-/// Appends `,value` in the shortest round-trip form (ryu): reading it back loses nothing.
-fn push_number(line: &mut String, value: f64) {
+/// What a chunk found.
+#[derive(Default)]
+struct Tally {
+    rows: usize,
+    infeasible: usize,
+    unstable: usize,
+    unevaluated: usize,
+}
+
+impl Tally {
+    fn count(&mut self, outcome: &Outcome) {
+        self.rows += 1;
+        match outcome {
+            Outcome::Report(report) => {
+                self.infeasible += usize::from(!report.feasible());
+                self.unstable += usize::from(report.feasible() && !report.stable());
+            }
+            Outcome::Refused(_) | Outcome::Unread(_) => self.unevaluated += 1,
+        }
+    }
+
+    fn add(&mut self, other: &Tally) {
+        self.rows += other.rows;
+        self.infeasible += other.infeasible;
+        self.unstable += other.unstable;
+        self.unevaluated += other.unevaluated;
+    }
+}
+
+/// Appends `,value` in the shortest round-trip form (ryu) for reals, as an integer for
+/// flags and counts.
+fn push_value(line: &mut String, kind: ColumnKind, value: f64) {
     line.push(',');
-    line.push_str(ryu::Buffer::new().format(value));
+    match kind {
+        ColumnKind::Real => line.push_str(ryu::Buffer::new().format(value)),
+        ColumnKind::Flag | ColumnKind::Count => line.push_str(itoa::Buffer::new().format(value as u64)),
+    }
 }
 
-/// One output line: the input columns, then [`RESULT_COLUMNS`], zeros where the pose is
-/// infeasible (`feasible` = 0 says so).
-fn output_line(row: &Row, report: &PoseReport, has_force: bool, line: &mut String) {
-    let p = &row.pose;
-    line.push_str(ryu::Buffer::new().format(row.time));
-    for &value in p.position.iter().chain(&p.velocity).chain(&p.acceleration) {
-        push_number(line, value);
+/// Appends a text field, quoted as CSV wants when it holds a comma, quote or newline.
+fn push_text(line: &mut String, text: &str) {
+    if text.contains([',', '"', '\n', '\r']) {
+        line.push('"');
+        line.push_str(&text.replace('"', "\"\""));
+        line.push('"');
+    } else {
+        line.push_str(text);
     }
-    if has_force {
-        for value in p.external_force {
-            push_number(line, value);
+}
+
+/// One row's result: a report, a pose the core refused, or a row that could not be read.
+/// One lives on the stack per row and is never stored, so its size does not matter.
+#[allow(clippy::large_enum_variant)]
+enum Outcome<'a> {
+    Report(cablestab::PoseReport),
+    Refused(InputError),
+    Unread(&'a str),
+}
+
+/// Solves and formats one chunk, warm-started row to row.
+fn run_chunk(
+    context: &StabilityContext,
+    rows: &[Row],
+    has_force: bool,
+    strict: bool,
+    name: &str,
+) -> Result<(String, Tally), String> {
+    let mut warm = TrajectoryWarmStart::default();
+    let mut text = String::with_capacity(rows.len() * 640);
+    let mut tally = Tally::default();
+    let speed_max = context.robot().spec().speed_max;
+    for row in rows {
+        let outcome = match &row.parsed {
+            Ok((_, pose)) => match context.evaluate_along(pose, &mut warm) {
+                Ok(report) => Outcome::Report(report),
+                Err(error) => Outcome::Refused(error),
+            },
+            Err(message) => Outcome::Unread(message),
+        };
+        match (&outcome, strict) {
+            (Outcome::Refused(error), true) => return Err(format!("{name}: line {}: {error}", row.line)),
+            (Outcome::Unread(message), true) => return Err(format!("{name}: {message}")),
+            _ => {}
         }
+        push_inputs(&mut text, row, has_force);
+        let (values, why) = match &outcome {
+            Outcome::Report(report) => (
+                record::values(Ok(report)),
+                record::reason(Ok(report), speed_max).map(|r| r.to_string()),
+            ),
+            Outcome::Refused(error) => (
+                record::values(Err(error)),
+                record::reason(Err(error), speed_max).map(|r| r.to_string()),
+            ),
+            Outcome::Unread(message) => (record::UNEVALUATED, Some(format!("not read: {message}"))),
+        };
+        for (column, value) in COLUMNS.iter().zip(values) {
+            push_value(&mut text, column.kind, value);
+        }
+        text.push(',');
+        if let Some(why) = why {
+            push_text(&mut text, &why);
+        }
+        text.push('\n');
+        tally.count(&outcome);
     }
-    let s = &report.stability;
-    match &report.distribution {
-        Some(d) => {
-            line.push_str(if s.flags.infeasible { ",0" } else { ",1" });
-            for pick in [
-                |c: &cablestab::CableState| c.tension_effector,
-                |c: &cablestab::CableState| c.tension_pulley,
-                |c: &cablestab::CableState| c.horizontal_force,
-                |c: &cablestab::CableState| c.length,
-                |c: &cablestab::CableState| c.sag,
-            ] {
-                for cable in &d.cables {
-                    push_number(line, pick(cable));
-                }
+    Ok((text, tally))
+}
+
+/// The input columns of a row: its numbers, or its fields as written when unread.
+fn push_inputs(text: &mut String, row: &Row, has_force: bool) {
+    match &row.parsed {
+        Ok((time, p)) => {
+            text.push_str(ryu::Buffer::new().format(*time));
+            let force = if has_force { &p.external_force[..] } else { &[] };
+            for &value in p.position.iter().chain(&p.velocity).chain(&p.acceleration).chain(force) {
+                push_value(text, ColumnKind::Real, value);
             }
         }
-        None => line.push_str(&",0".repeat(21)),
-    }
-    let f = &s.factors;
-    for value in [
-        s.omega_s,
-        s.velocity_factor,
-        s.omega_d,
-        f.tension_horizontal,
-        f.position_horizontal,
-        f.tension_vertical,
-        f.position_vertical,
-    ] {
-        push_number(line, value);
-    }
-    match &report.distribution {
-        Some(d) => {
-            push_number(line, d.residual);
-            line.push_str(&format!(",{}", d.iterations));
+        Err(_) => {
+            for (i, field) in row.raw.iter().enumerate() {
+                if i > 0 {
+                    text.push(',');
+                }
+                push_text(text, field);
+            }
         }
-        None => line.push_str(",0,0"),
     }
-    line.push('\n');
+}
+
+/// Refuses an output that is the input file itself (it would be truncated first).
+fn check_distinct(input: &Path, output: &Path) -> Result<(), String> {
+    let same = match (input.canonicalize(), output.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if same {
+        return Err(format!(
+            "--output {}: is the input file; write the results to another file",
+            output.display()
+        ));
+    }
+    Ok(())
 }
 
 pub fn run(args: Args) -> Result<(), String> {
+    check_distinct(&args.input, &args.output)?;
     let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
-    let (rows, has_force) = read_rows(&args.input)?;
-    // Solve and format in parallel chunks; each chunk is one string of CSV lines.
-    let chunks: Vec<(String, usize)> = rows
-        .par_chunks(CHUNK)
-        .enumerate()
-        .map(|(chunk, rows)| {
-            let mut warm = TrajectoryWarmStart::default();
-            let mut text = String::with_capacity(rows.len() * 512);
-            let mut infeasible = 0;
-            for (i, row) in rows.iter().enumerate() {
-                let report = context
-                    .evaluate_along(&row.pose, &mut warm)
-                    .map_err(|e| format!("{}: line {}: {e}", args.input.display(), chunk * CHUNK + i + 2))?;
-                infeasible += usize::from(!report.feasible() || report.stability.flags.infeasible);
-                output_line(row, &report, has_force, &mut text);
-            }
-            Ok((text, infeasible))
-        })
-        .collect::<Result<Vec<_>, String>>()?;
+    let name = args.input.display().to_string();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_path(&args.input)
+        .map_err(|e| format!("{name}: {e}"))?;
+    let headers = reader.headers().map_err(|e| format!("{name}: {e}"))?.clone();
+    let layout = Layout::of(&headers, &name)?;
 
-    let mut header: Vec<&str> = REQUIRED.to_vec();
-    if has_force {
-        header.extend(OPTIONAL);
-    }
-    header.extend(RESULT_COLUMNS);
+    let temporary = temporary_path(&args.output);
     let failed = |e: std::io::Error| format!("{}: {e}", args.output.display());
-    let file = std::fs::File::create(&args.output).map_err(failed)?;
-    let mut out = std::io::BufWriter::new(file);
-    writeln!(out, "{}", header.join(",")).map_err(failed)?;
-    let mut infeasible = 0;
-    for (text, count) in &chunks {
-        out.write_all(text.as_bytes()).map_err(failed)?;
-        infeasible += count;
+    let mut out = BufWriter::new(File::create(&temporary).map_err(failed)?);
+    let result = stream(&context, &mut reader, &layout, &mut out, &args, &name);
+    let result = result.and_then(|tally| {
+        out.flush().map_err(failed)?;
+        drop(out);
+        std::fs::rename(&temporary, &args.output).map_err(failed)?;
+        Ok(tally)
+    });
+    let tally = match result {
+        Ok(tally) => tally,
+        Err(message) => {
+            let _ = std::fs::remove_file(&temporary);
+            return Err(message);
+        }
+    };
+    summarise(&args, &context, &tally);
+    Ok(())
+}
+
+/// Reads, solves and writes block after block; returns the totals.
+fn stream(
+    context: &StabilityContext,
+    reader: &mut csv::Reader<File>,
+    layout: &Layout,
+    out: &mut impl Write,
+    args: &Args,
+    name: &str,
+) -> Result<Tally, String> {
+    let failed = |e: std::io::Error| format!("{}: {e}", args.output.display());
+    writeln!(out, "{}", layout.header()).map_err(failed)?;
+    let mut total = Tally::default();
+    let mut records = reader.records();
+    let mut line = 1;
+    loop {
+        let mut block = Vec::with_capacity(BLOCK);
+        for record in records.by_ref().take(BLOCK) {
+            line += 1;
+            let record = record.map_err(|e| format!("{name}: line {line}: {e}"))?;
+            block.push(parse_row(&record, layout, line));
+        }
+        if block.is_empty() {
+            break;
+        }
+        let chunks: Vec<(String, Tally)> = block
+            .par_chunks(CHUNK)
+            .map(|rows| run_chunk(context, rows, layout.force.is_some(), args.strict, name))
+            .collect::<Result<_, String>>()?;
+        for (text, tally) in &chunks {
+            out.write_all(text.as_bytes()).map_err(failed)?;
+            total.add(tally);
+        }
     }
-    out.flush().map_err(failed)?;
+    if total.rows == 0 {
+        return Err(format!("{name}: no data rows"));
+    }
+    Ok(total)
+}
+
+/// `results.csv` -> `results.csv.partial` in the same directory (so the rename is atomic).
+fn temporary_path(output: &Path) -> PathBuf {
+    let mut name = output.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    name.push(".partial");
+    output.with_file_name(name)
+}
+
+fn summarise(args: &Args, context: &StabilityContext, tally: &Tally) {
     if args.json {
         out!(
             "{}",
-            serde_json::json!({"rows": rows.len(), "infeasible": infeasible, "output": args.output, "model": context.model(), "midline_top": context.midline_top()})
+            serde_json::json!({"rows": tally.rows, "infeasible": tally.infeasible, "unstable": tally.unstable,
+                "not_evaluated": tally.unevaluated, "output": args.output, "model": context.model(),
+                "midline_top": context.midline_top()})
         );
     } else {
         out!(
-            "{} poses ({} cables), {} infeasible, written to {}",
-            rows.len(),
+            "{} poses ({} cables), {} infeasible, {} unstable, {} not evaluated, written to {}",
+            tally.rows,
             context.model().name(),
-            infeasible,
+            tally.infeasible,
+            tally.unstable,
+            tally.unevaluated,
             args.output.display()
         );
     }
-    Ok(())
 }

@@ -125,7 +125,7 @@ fn table(report: &PoseReport, midline_top: f64) -> String {
         (None, None) => {}
     }
     let s = &report.stability;
-    if s.flags.infeasible {
+    if !s.flags.stable {
         out += "stability: none (infeasible at P or at its midline point Q): Omega_s = Omega_d = 0\n";
     } else {
         let f = &s.factors;
@@ -143,7 +143,7 @@ fn table(report: &PoseReport, midline_top: f64) -> String {
     if s.flags.speed_exceeded {
         out += "warning: |v| exceeds v_max, f(v) clamped at 0\n";
     }
-    if s.flags.outside_unit_interval {
+    if s.flags.index_outside_unit {
         out += "note: the index lies outside [0, 1]\n";
     }
     out

@@ -1,0 +1,98 @@
+"""Every door emits the same pose record (docs/SPEC.md section 10): `cablestab batch`,
+the C ABI (the program of tests/c_abi) and both FMUs, on poses that are ordinary,
+unstable (P feasible, its midline point Q not), over v_max, infeasible and under a
+pulley. The browser's door is compared in www/tests/api.test.mjs."""
+
+import csv
+import io
+import math
+import subprocess
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from conftest import HISTORY, INPUTS, ROOT, SHARED, cli_batch, close, vrs
+from test_contract import get_real, set_real, slave
+
+PROGRAM = ROOT / "target/c_abi/test_c_abi"
+W = 0.2 * math.pi
+
+# (what it shows, x y z vx vy vz ax ay az fex fey fez)
+POSES = [
+    ("spiral at t = 0", [28.5, 20, 10, 0, 10 * W, 0, -10 * W * W, 0, -0.2, 0, 0, 0]),
+    ("unstable: Q infeasible", [50, 45, 22.2, 0, 0, 0, 0, 0, -9, 0, 0, 0]),
+    ("over v_max", [28.5, 20, 10, 0, 12, 0, -3.9, 0, -0.2, 0, 0, 0]),
+    ("external force", [60, 50, 5, 1, 2, 0, 0.5, 0, 0, 100, -50, 200]),
+    ("infeasible: cables cannot push", [30, 40, 10, 0, 0, 0, 0, 0, 0, 0, 0, 1e6]),
+    ("infeasible: above the pulleys", [50, 45, 30, 0, 0, 0, 0, 0, 0, 0, 0, 0]),
+    ("under pulley 1", [0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0]),
+]
+UNDER_PULLEY = 6
+
+
+def reference(model):
+    rows = [{"t": 0.0, **dict(zip(INPUTS, values))} for _, values in POSES]
+    return cli_batch(rows, model)
+
+
+def c_records(model):
+    stdin = "".join(" ".join(repr(float(v)) for v in values) + "\n" for _, values in POSES)
+    run = subprocess.run([str(PROGRAM), model], input=stdin, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    lines = [line for line in run.stdout.splitlines() if not line.startswith("#")]
+    return list(csv.DictReader(io.StringIO("\n".join(lines))))
+
+
+def assert_same_record(got, want, door, what):
+    for name in SHARED:
+        if name in HISTORY:
+            continue
+        assert close(float(got[name]), want[name]), f"{door}, {what}: {name} = {got[name]}, CLI {want[name]}"
+
+
+@pytest.mark.parametrize("model", ["catenary", "straight"])
+def test_c_abi_emits_the_batch_record(model):
+    want = reference(model)
+    got = c_records(model)
+    assert [k for k in got[0] if k not in ("status", "reason")] == SHARED
+    for (what, _), g, w in zip(POSES, got, want):
+        assert_same_record(g, w, "C ABI", what)
+        # The kind of reason agrees; the binding constraints named after it may differ at
+        # ties (Q on the midline is symmetric, and which cables bind first then depends
+        # on the start point).
+        assert g["reason"].split(":")[0] == w["reason"].split(":")[0], what
+        assert g["status"] == ("-1" if what == POSES[UNDER_PULLEY][0] else "0"), what
+
+
+def test_the_poses_show_every_case():
+    want = reference("catenary")
+    flags = [(r["feasible"], r["stable"], r["speed_exceeded"]) for r in want]
+    assert flags == [(1, 1, 0), (1, 0, 0), (1, 1, 1), (1, 1, 0), (0, 0, 0), (0, 0, 0), (0, 0, 0)]
+    assert want[1]["T1"] > 0 and want[1]["omega_d"] == 0, "unstable keeps its tensions, not its index"
+    assert "midline point Q" in want[1]["reason"]
+    assert "v_max" in want[2]["reason"] and want[2]["f_v"] == 0
+    assert "directly under pulley 1" in want[UNDER_PULLEY]["reason"]
+
+
+@pytest.mark.parametrize("version", [2, 3])
+@pytest.mark.parametrize("model", ["catenary", "straight"])
+def test_fmu_emits_the_batch_record(unzipped, version, model):
+    want = reference(model)
+    for k, (what, values) in enumerate(POSES):
+        fmu, md, _ = slave(unzipped, version, name=f"door{k}")
+        if version == 2:
+            fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        integer = fmu.setInteger if version == 2 else fmu.setInt32
+        integer(vrs(md, "trajectory_source", "cable_model"), [0, 1 if model == "straight" else 2])
+        set_real(fmu, version, vrs(md, *INPUTS), values)
+        try:
+            fmu.exitInitializationMode()
+            fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+            refused = False
+        except FMICallException:
+            refused = True
+        assert refused == (k == UNDER_PULLEY), what
+        got = dict(zip(SHARED, get_real(fmu, version, vrs(md, *SHARED))))
+        assert_same_record(got, want[k], f"FMI {version}", what)
+        fmu.freeInstance()
