@@ -128,7 +128,7 @@ fn strict_stops_at_the_first_bad_row_and_the_input_is_never_the_output() {
 fn many_blocks_come_out_whole_and_in_order() {
     let dir = scratch("batch-blocks");
     let input = dir.join("poses.csv");
-    let n = 70_000; // more than two blocks of 32 768 rows
+    let n = 40_000; // more than two blocks of 16 384 rows
     let mut text = String::from("t,x,y,z,vx,vy,vz,ax,ay,az\n");
     for k in 0..n {
         let x = 20.0 + 60.0 * (k as f64 / n as f64);

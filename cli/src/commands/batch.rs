@@ -16,6 +16,7 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 
 use cablestab::record::{self, ColumnKind, COLUMNS};
 use cablestab::stability::TrajectoryWarmStart;
@@ -27,10 +28,12 @@ use crate::config::RobotArgs;
 /// Input columns; the external force columns are optional.
 const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
 const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
-/// Rows of one parallel chunk (one warm-started run).
-const CHUNK: usize = 2048;
-/// Rows read before they are solved and written: 16 chunks keep two cores busy and
-/// hold a few MB.
+/// Rows of one parallel chunk (one warm-started run; a cold start costs about two warm
+/// rows, so longer chunks gain nothing measurable).
+const CHUNK: usize = 1024;
+/// Rows of one block: 16 chunks keep the cores busy. About three blocks are alive at a
+/// time (being read, solved, written), each about 13 MB of output text, which keeps the
+/// whole run under 64 MB resident for any file size.
 const BLOCK: usize = 16 * CHUNK;
 
 #[derive(clap::Args)]
@@ -313,43 +316,78 @@ pub fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
-/// Reads, solves and writes block after block; returns the totals.
+/// Reads, solves and writes block after block, in three stages that overlap: a reader
+/// thread parses the next block while the chunks of this one are solved on all cores
+/// and a writer thread writes the previous one. Bounded channels keep at most a few
+/// blocks in memory. Returns the totals.
 fn stream(
     context: &StabilityContext,
     reader: &mut csv::Reader<File>,
     layout: &Layout,
-    out: &mut impl Write,
+    out: &mut (impl Write + Send),
     args: &Args,
     name: &str,
 ) -> Result<Tally, String> {
     let failed = |e: std::io::Error| format!("{}: {e}", args.output.display());
     writeln!(out, "{}", layout.header()).map_err(failed)?;
-    let mut total = Tally::default();
+    let (blocks, read) = mpsc::sync_channel::<Result<Vec<Row>, String>>(1);
+    let (texts, solved) = mpsc::sync_channel::<Vec<(String, Tally)>>(1);
+    std::thread::scope(|scope| {
+        scope.spawn(move || read_blocks(reader, layout, name, &blocks));
+        let writer = scope.spawn(move || -> Result<Tally, String> {
+            let mut total = Tally::default();
+            for chunks in solved {
+                for (text, tally) in &chunks {
+                    out.write_all(text.as_bytes()).map_err(failed)?;
+                    total.add(tally);
+                }
+            }
+            Ok(total)
+        });
+        for block in read {
+            let chunks = block?
+                .par_chunks(CHUNK)
+                .map(|rows| run_chunk(context, rows, layout.force.is_some(), args.strict, name))
+                .collect::<Result<Vec<_>, String>>()?;
+            if texts.send(chunks).is_err() {
+                break; // the writer failed: its error is returned below
+            }
+        }
+        drop(texts);
+        let total = writer.join().map_err(|_| "the writer thread failed".to_string())??;
+        if total.rows == 0 {
+            return Err(format!("{name}: no data rows"));
+        }
+        Ok(total)
+    })
+}
+
+/// Parses the input into blocks of [`BLOCK`] rows and sends them in order; stops at a
+/// malformed CSV record (sent as an error) or when the receiver is gone.
+fn read_blocks(
+    reader: &mut csv::Reader<File>,
+    layout: &Layout,
+    name: &str,
+    blocks: &mpsc::SyncSender<Result<Vec<Row>, String>>,
+) {
     let mut records = reader.records();
     let mut line = 1;
     loop {
         let mut block = Vec::with_capacity(BLOCK);
         for record in records.by_ref().take(BLOCK) {
             line += 1;
-            let record = record.map_err(|e| format!("{name}: line {line}: {e}"))?;
-            block.push(parse_row(&record, layout, line));
+            match record {
+                Ok(record) => block.push(parse_row(&record, layout, line)),
+                Err(e) => {
+                    let _ = blocks.send(Err(format!("{name}: line {line}: {e}")));
+                    return;
+                }
+            }
         }
-        if block.is_empty() {
-            break;
-        }
-        let chunks: Vec<(String, Tally)> = block
-            .par_chunks(CHUNK)
-            .map(|rows| run_chunk(context, rows, layout.force.is_some(), args.strict, name))
-            .collect::<Result<_, String>>()?;
-        for (text, tally) in &chunks {
-            out.write_all(text.as_bytes()).map_err(failed)?;
-            total.add(tally);
+        if block.is_empty() || blocks.send(Ok(block)).is_err() {
+            return;
         }
     }
-    if total.rows == 0 {
-        return Err(format!("{name}: no data rows"));
-    }
-    Ok(total)
 }
 
 /// `results.csv` -> `results.csv.partial` in the same directory (so the rename is atomic).
