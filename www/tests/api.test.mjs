@@ -4,6 +4,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import os from 'node:os';
+import { execFileSync } from 'node:child_process';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -251,5 +253,38 @@ test('trajectory: the pose record of every case, zeros and reasons as in the bat
   const single = calc.pose(poses[1], 'catenary');
   assert.equal(single.record.stable, 0);
   close(single.record.T1, r.T1[1], 1e-9);
+  calc.free();
+});
+
+test('trajectory: the same pose record as `cablestab batch`, column by column', () => {
+  const cli = process.env.CABLESTAB_CLI ?? path.join(root, 'target/release/cablestab');
+  const poses = [
+    [28.5, 20, 10, 0, 2 * Math.PI, 0, -0.4 * Math.PI * Math.PI, 0, -0.2, 0, 0, 0],
+    [50, 45, 22.2, 0, 0, 0, 0, 0, -9, 0, 0, 0],
+    [28.5, 20, 10, 0, 12, 0, -3.9, 0, -0.2, 0, 0, 0],
+    [60, 50, 5, 1, 2, 0, 0.5, 0, 0, 100, -50, 200],
+    [30, 40, 10, 0, 0, 0, 0, 0, 0, 0, 0, 1e6],
+    [0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+  ];
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-doors-'));
+  const input = path.join(dir, 'poses.csv');
+  const output = path.join(dir, 'results.csv');
+  const header = 't,x,y,z,vx,vy,vz,ax,ay,az,fex,fey,fez';
+  fs.writeFileSync(input, [header, ...poses.map((p) => [0, ...p].join(','))].join('\n') + '\n');
+  execFileSync(cli, ['batch', '--input', input, '--output', output]);
+  const lines = fs.readFileSync(output, 'utf8').trim().split('\n');
+  const names = lines[0].split(',');
+  const rows = lines.slice(1).map((line) => line.split(',').slice(0, names.length - 1).map(Number));
+  fs.rmSync(dir, { recursive: true });
+  const calc = new Calculator(defaultRobot());
+  const toPose = (p) => ({ position: p.slice(0, 3), velocity: p.slice(3, 6), acceleration: p.slice(6, 9), external_force: p.slice(9, 12) });
+  const r = calc.trajectory(poses.map(toPose), 'catenary');
+  const columns = recordColumns().map((c) => c.name).filter((name) => name !== 'iterations');
+  rows.forEach((row, k) => {
+    for (const name of columns) {
+      const want = row[names.indexOf(name)];
+      assert.ok(Math.abs(r[name][k] - want) <= 1e-9 * Math.abs(want) + 1e-12, `pose ${k}, ${name}: wasm ${r[name][k]}, CLI ${want}`);
+    }
+  });
   calc.free();
 });
