@@ -188,7 +188,7 @@ impl fmt::Display for Reason<'_> {
             Reason::Infeasible(why) => write!(f, "at P: {why}"),
             Reason::MidlineInfeasible(why) => write!(f, "at the midline point Q (index undefined): {why}"),
             Reason::SpeedExceeded { speed, speed_max } => {
-                write!(f, "speed {speed:.6} m/s above v_max = {speed_max} m/s: f(v) = 0")
+                write!(f, "speed {speed} m/s above v_max = {speed_max} m/s: f(v) = 0")
             }
         }
     }

@@ -91,14 +91,10 @@ pub fn record_columns() -> Value {
         .collect()
 }
 
-/// The pose record of a report as `{name: value}` (docs/SPEC.md section 10).
+/// The pose record of a report: its values in the order of [`record_columns`]
+/// (docs/SPEC.md section 10).
 fn record_of(report: &PoseReport) -> Value {
-    COLUMNS
-        .iter()
-        .zip(record::values(Ok(report)))
-        .map(|(c, v)| (c.name.to_string(), finite_or_null(v)))
-        .collect::<serde_json::Map<_, _>>()
-        .into()
+    record::values(Ok(report)).iter().map(|&v| finite_or_null(v)).collect()
 }
 
 /// The paper's robot with every field filled in.

@@ -129,7 +129,9 @@ impl Calculator {
     }
 
     /// One pose for one model (`"straight"` or `"catenary"`): the core's PoseReport,
-    /// plus `profiles` (3D points of each cable) for drawing.
+    /// plus `record` (the pose record's values in the order of `recordColumns()`),
+    /// `reason` (why numbers are zero or f(v) is clamped, or null) and `profiles` (3D
+    /// points of each cable) for drawing.
     pub fn pose(&self, pose: JsValue, model: &str) -> Result<JsValue, JsValue> {
         let pose: cablestab::PoseInput = from_js(pose, "pose")?;
         to_js(&self.inner.pose(&pose, model).map_err(js_error)?)

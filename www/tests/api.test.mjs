@@ -251,8 +251,10 @@ test('trajectory: the pose record of every case, zeros and reasons as in the bat
   assert.match(r.reason[4], /directly under pulley 1/);
   assert.ok(columns.every((c) => Array.from(r[c.name]).every(Number.isFinite)));
   const single = calc.pose(poses[1], 'catenary');
-  assert.equal(single.record.stable, 0);
-  close(single.record.T1, r.T1[1], 1e-9);
+  const at = (name) => columns.findIndex((c) => c.name === name);
+  assert.equal(single.record.length, columns.length);
+  assert.equal(single.record[at('stable')], 0);
+  close(single.record[at('T1')], r.T1[1], 1e-9);
   calc.free();
 });
 
