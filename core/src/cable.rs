@@ -176,6 +176,24 @@ impl CableState {
         }
     }
 
+    /// True when every number of the state is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.horizontal_force,
+            self.tension_effector,
+            self.tension_pulley,
+            self.vertical_force_effector,
+            self.slope_effector,
+            self.slope_pulley,
+            self.chord_slope,
+            self.length,
+            self.sag,
+            self.sag_ratio,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
+
     /// The state of a cable of either model.
     pub fn of_model(model: CableModel, span: &CableSpan, weight: f64, horizontal_force: f64) -> Self {
         match model {

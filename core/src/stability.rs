@@ -152,6 +152,12 @@ impl StabilityContext {
                     format!("cannot be solved: {e}"),
                 ))
             }
+            Err(e @ SolveError::NotConverged { .. }) => {
+                return Err(InputError::invalid(
+                    "robot.midline_top",
+                    format!("solver did not converge: {e}"),
+                ))
+            }
             Err(SolveError::Infeasible(why)) => {
                 return Err(InputError::invalid(
                     "robot.midline_top",
@@ -223,6 +229,7 @@ impl StabilityContext {
             Ok(d) => Ok(Ok(d)),
             Err(SolveError::Infeasible(why)) => Ok(Err(why)),
             Err(SolveError::Input(e)) => Err(e),
+            Err(e @ SolveError::NotConverged { .. }) => Err(not_converged(e)),
         }
     }
 
@@ -243,6 +250,7 @@ impl StabilityContext {
             Ok(d) => (Some(d), None),
             Err(SolveError::Infeasible(why)) => (None, Some(why)),
             Err(SolveError::Input(e)) => return Err(e),
+            Err(e @ SolveError::NotConverged { .. }) => return Err(not_converged(e)),
         };
         let (velocity_factor, speed_exceeded) = velocity_factor(pose.speed(), self.robot.spec().speed_max);
         let stability = match (&distribution, midline) {
@@ -290,6 +298,11 @@ impl StabilityContext {
             stability,
         })
     }
+}
+
+/// A pose the solver could not answer, until the pose record reports it as a reason.
+fn not_converged(error: SolveError) -> InputError {
+    InputError::invalid("pose", format!("solver did not converge: {error}"))
 }
 
 /// `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`.

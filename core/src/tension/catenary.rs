@@ -24,6 +24,16 @@ const MAX_ITERATIONS: u32 = 60;
 const STEP_TOLERANCE: f64 = 1e-9;
 /// Relative constraint violation tolerated in a returned distribution.
 const FEASIBILITY_TOLERANCE: f64 = 1e-9;
+/// A squared scaled residual at round-off level: the damped Newton accepts any step
+/// that lands below it.
+const ROUND_OFF_MERIT: f64 = 1e-26;
+/// Linearise-and-pin steps of one endpoint search.
+const MAX_WALK_STEPS: u32 = 60;
+/// Steps of a continuation (in a pinned force or in the cable weight).
+const MAX_CONTINUATION_STEPS: u32 = 200;
+const ENDPOINT_METHOD: &str = "end of the feasible lambda interval (catenary)";
+const OPTIMUM_METHOD: &str = "catenary minimum-variance point";
+const CURVE_METHOD: &str = "catenary equilibrium (a point of the solution curve)";
 
 /// Per-cable values and H-derivatives at the current iterate, `[value, d/dH, d^2/dH^2]`.
 struct CurvePoint {
@@ -142,27 +152,53 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
     None
 }
 
+/// Scaled squared residual of `[g(H); extra(H)]`, the merit of the damped Newton.
+fn merit(problem: &Problem, point: &CurvePoint, h: &Vector4<f64>, extra: f64) -> f64 {
+    let g = point.equilibrium(problem, h);
+    (g.norm_squared() + extra * extra) / problem.force_scale().powi(2)
+}
+
 /// Newton on `[g(H) = 0; extra(H) = 0]` where `extra` is one scalar equation given as
 /// `(value, gradient)`. Used for the curve point with a given lambda and for the
-/// points where one constraint is active.
+/// points where one constraint is active. Damped: a step is halved until the scaled
+/// residual falls (Armijo), so that a start far from the curve cannot throw the
+/// iterate away. Stops when the step is below 1e-9 |H| and the residual at round-off;
+/// `None` when it does not within the iteration cap.
 fn solve_on_curve<F>(problem: &Problem, start: Vector4<f64>, extra: F) -> Option<(Vector4<f64>, u32)>
 where
     F: Fn(&Vector4<f64>) -> (f64, Vector4<f64>),
 {
     let mut h = start;
+    let mut point = CurvePoint::new(problem, &h);
+    let (mut value, mut gradient) = extra(&h);
+    let mut current = merit(problem, &point, &h, value);
     for iteration in 1..=MAX_ITERATIONS {
-        let point = CurvePoint::new(problem, &h);
         let jacobian = point.jacobian(problem);
         let equilibrium = point.equilibrium(problem, &h);
-        let (value, gradient) = extra(&h);
         let matrix = Matrix4::from_fn(|row, i| if row < 3 { jacobian[(row, i)] } else { gradient[i] });
         let rhs = -Vector4::new(equilibrium[0], equilibrium[1], equilibrium[2], value);
         let step = matrix.lu().solve(&rhs)?;
         if !step.iter().all(|s| s.is_finite()) {
             return None;
         }
-        let fraction = fraction_to_boundary(&h, &step);
-        h += step * fraction;
+        let mut fraction = fraction_to_boundary(&h, &step);
+        loop {
+            let trial = h + step * fraction;
+            let trial_point = CurvePoint::new(problem, &trial);
+            let (trial_value, trial_gradient) = extra(&trial);
+            let trial_merit = merit(problem, &trial_point, &trial, trial_value);
+            // Near the solution the merit sits at round-off, where it cannot fall.
+            if trial_merit <= (1.0 - 1e-4 * fraction) * current || trial_merit <= ROUND_OFF_MERIT {
+                h = trial;
+                point = trial_point;
+                (value, gradient, current) = (trial_value, trial_gradient, trial_merit);
+                break;
+            }
+            fraction *= 0.5;
+            if fraction < 1e-6 {
+                return None;
+            }
+        }
         if fraction == 1.0 && converged(&h, &step) {
             return Some((h, iteration));
         }
@@ -188,18 +224,22 @@ struct Endpoint {
 /// Walks from `origin` along the curve in `direction` (+1 or -1 in lambda) to the
 /// first point where some H_i reaches an end of its range. At each step H(lambda) is
 /// linearised; the cable predicted to reach its bound first (possibly behind, when it
-/// is already out of range) is pinned there and the curve point found by Newton, until
-/// the pinned cable is itself the first. `None` when Newton fails.
+/// is already out of range) is pinned there and the curve point found by Newton
+/// (by continuation in the pinned force when a direct Newton fails), until the pinned
+/// cable is itself the first. Every H_i range is bounded, so the endpoint exists
+/// whenever the curve does: failing to reach it is non-convergence, not an
+/// unbounded interval.
 fn endpoint(
     problem: &Problem,
     ranges: &[ForceRange; 4],
     origin: &Vector4<f64>,
     direction: f64,
     iterations: &mut u32,
-) -> Option<Endpoint> {
+) -> Result<Endpoint, SolveError> {
+    let failed = |iterations: u32| SolveError::not_converged(ENDPOINT_METHOD, iterations, f64::INFINITY);
     let mut h = *origin;
-    for _ in 0..8 {
-        let t = tangent(problem, &h)?;
+    for _ in 0..MAX_WALK_STEPS {
+        let t = tangent(problem, &h).ok_or_else(|| failed(*iterations))?;
         let mut first: Option<(f64, usize, f64, Constraint)> = None;
         for (cable, range) in ranges.iter().enumerate() {
             let rate = t[cable] * direction;
@@ -216,9 +256,9 @@ fn endpoint(
                 first = Some((distance, cable, bound, constraint));
             }
         }
-        let (distance, cable, bound, constraint) = first?;
+        let (distance, cable, bound, constraint) = first.ok_or_else(|| failed(*iterations))?;
         if (h[cable] - bound).abs() <= FEASIBILITY_TOLERANCE * bound {
-            return Some(Endpoint {
+            return Ok(Endpoint {
                 lambda: problem.null.dot(&h),
                 h,
                 constraint,
@@ -227,13 +267,89 @@ fn endpoint(
         let predicted = h + t * (distance * direction);
         let mut start = Vector4::from_fn(|i, _| predicted[i].max(0.5 * h[i]));
         start[cable] = bound;
-        let (next, spent) = solve_on_curve(problem, start, |x: &Vector4<f64>| {
-            let mut gradient = Vector4::zeros();
-            gradient[cable] = 1.0;
-            (x[cable] - bound, gradient)
-        })?;
+        if let Some((next, spent)) = solve_on_curve(problem, start, pin(cable, bound)) {
+            *iterations += spent;
+            h = next;
+            continue;
+        }
+        // The linearisation is too far off: move part of the way along the curve
+        // (in lambda, each part half the last) and linearise again from there,
+        // where another cable may turn out to be the first.
+        let (next, spent) = part_way(problem, &h, &t, distance * direction).ok_or_else(|| failed(*iterations))?;
         *iterations += spent;
         h = next;
+    }
+    Err(failed(*iterations))
+}
+
+/// The equation `H_cable = value`.
+fn pin(cable: usize, value: f64) -> impl Fn(&Vector4<f64>) -> (f64, Vector4<f64>) {
+    move |x: &Vector4<f64>| {
+        let mut gradient = Vector4::zeros();
+        gradient[cable] = 1.0;
+        (x[cable] - value, gradient)
+    }
+}
+
+/// A curve point part of the way from the curve point `h` to `lambda(h) + change`:
+/// half of the change, else a quarter, and so on, each from the tangent prediction.
+fn part_way(problem: &Problem, h: &Vector4<f64>, t: &Vector4<f64>, change: f64) -> Option<(Vector4<f64>, u32)> {
+    let lambda = problem.null.dot(h);
+    let mut part = 0.5;
+    while part > 1e-6 {
+        let target = lambda + part * change;
+        let predicted = h + t * (part * change);
+        let start = Vector4::from_fn(|i, _| predicted[i].max(0.5 * h[i]));
+        let found = solve_on_curve(problem, start, |x: &Vector4<f64>| {
+            (problem.null.dot(x) - target, problem.null)
+        });
+        if found.is_some() {
+            return found;
+        }
+        part *= 0.5;
+    }
+    None
+}
+
+/// A first point of the solution curve at `lambda`: Newton from `start`, else
+/// continuation in the cable weight from the straight cable (exact at zero weight,
+/// `H = H_p + lambda n`) up to the real weight, each step started from the last.
+fn first_curve_point(
+    problem: &Problem,
+    straight: &StraightOptimum,
+    start: Vector4<f64>,
+    lambda: f64,
+) -> Option<(Vector4<f64>, u32)> {
+    let at_lambda = |h: &Vector4<f64>| (problem.null.dot(h) - lambda, problem.null);
+    if let Some(found) = solve_on_curve(problem, start, at_lambda) {
+        return Some(found);
+    }
+    let mut h = straight.horizontal_forces(problem, lambda);
+    if !h.iter().all(|x| x.is_finite() && *x > 0.0) {
+        return None;
+    }
+    let mut scaled = problem.clone();
+    let (mut fraction, mut step, mut spent) = (0.0_f64, 1e-3_f64, 0);
+    for _ in 0..MAX_CONTINUATION_STEPS {
+        let next_fraction = (fraction + step).min(1.0);
+        scaled.weight = problem.weight * next_fraction;
+        match solve_on_curve(&scaled, h, at_lambda) {
+            Some((next, iterations)) => {
+                spent += iterations;
+                h = next;
+                fraction = next_fraction;
+                if fraction >= 1.0 {
+                    return Some((h, spent));
+                }
+                step *= 2.0;
+            }
+            None => {
+                step *= 0.5;
+                if step < 1e-9 {
+                    return None;
+                }
+            }
+        }
     }
     None
 }
@@ -329,6 +445,34 @@ fn minimise_on_interval(
         .min_by(|x, y| variance_of(x).total_cmp(&variance_of(y)))
 }
 
+/// The straight optimum of the load with half of each cable's chord weight added,
+/// `F_z + (w/2) sum_i |B_i - P|`: a taut catenary pulls P like a straight cable that
+/// carries half its own weight (`V_P ~ H c/l - w L/2`), so this start lies close to
+/// the curve.
+fn half_weight_start(problem: &Problem, ranges: &[ForceRange; 4]) -> Vector4<f64> {
+    let mut loaded = problem.clone();
+    loaded.force[2] += 0.5 * problem.weight * problem.spans.iter().map(|s| s.chord_length()).sum::<f64>();
+    let straight = StraightOptimum::new(&loaded);
+    let h = straight.horizontal_forces(&loaded, straight.lambda());
+    Vector4::from_fn(|i, _| {
+        let x = if h[i].is_finite() { h[i] } else { 0.0 };
+        x.max(ranges[i].lower).min(ranges[i].upper)
+    })
+}
+
+/// The per-cable force ranges; a cable that cannot meet its own bounds makes the
+/// pose infeasible.
+fn force_ranges(problem: &Problem, limits: &Limits) -> Result<[ForceRange; 4], SolveError> {
+    let range = |cable: usize| match limits.catenary_range(cable, &problem.spans[cable])? {
+        Ok(range) => Ok(range),
+        Err(binding) => Err(SolveError::Infeasible(Infeasibility {
+            binding: binding.to_vec(),
+            lambda_interval: None,
+        })),
+    };
+    Ok([range(0)?, range(1)?, range(2)?, range(3)?])
+}
+
 pub(crate) fn solve(
     problem: &Problem,
     warm_start: Option<&[f64; 4]>,
@@ -349,54 +493,39 @@ pub(crate) fn solve(
     // is the optimum (the variance is unimodal on the curve); only the interval,
     // which nobody asked for, is left out.
     if let (false, Some((h, iterations))) = (options.lambda_interval, warm_kkt) {
-        let distribution = problem.distribution(CableModel::Catenary, &h, None, iterations);
-        if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
-            return Ok(distribution);
-        }
-    }
-    let mut ranges = Vec::with_capacity(4);
-    for cable in 0..4 {
-        match limits.catenary_range(cable, &problem.spans[cable]) {
-            Ok(range) => ranges.push(range),
-            Err(binding) => {
-                return Err(SolveError::Infeasible(Infeasibility {
-                    binding: binding.to_vec(),
-                    lambda_interval: None,
-                }))
+        if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
+            if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
+                return Ok(distribution);
             }
         }
     }
-    let ranges: [ForceRange; 4] = [ranges[0], ranges[1], ranges[2], ranges[3]];
-    let no_equilibrium = || {
-        SolveError::Infeasible(Infeasibility {
-            binding: vec![Constraint::Equilibrium],
-            lambda_interval: None,
-        })
-    };
+    let ranges = force_ranges(problem, &limits)?;
+    horizontal_balance(problem, &ranges)?;
 
-    // Start from the warm start, else from the straight optimum, each H kept inside
-    // its range so that the catenary formulas stay on the taut branch.
-    let straight = StraightOptimum::new(problem);
-    let straight_start =
-        straight
-            .horizontal_forces(problem, straight.lambda())
-            .map(|x| if x.is_finite() { x } else { 0.0 });
-    let straight_start = Vector4::from_fn(|i, _| straight_start[i].max(ranges[i].lower).min(ranges[i].upper));
+    let start = half_weight_start(problem, &ranges);
     let mut iterations = 0;
-    let kkt = warm_kkt.or_else(|| kkt_point(problem, straight_start));
+    let mut kkt = warm_kkt.or_else(|| kkt_point(problem, start));
     let origin = match kkt {
         Some((h, spent)) => {
             iterations += spent;
             h
         }
         None => {
-            let lambda = problem.null.dot(&straight_start);
-            let (h, spent) = solve_on_curve(problem, straight_start, |h: &Vector4<f64>| {
-                (problem.null.dot(h) - lambda, problem.null)
-            })
-            .ok_or_else(no_equilibrium)?;
+            // No KKT point from the start: find the curve first (by continuation if
+            // need be), then Newton on the KKT system from there.
+            let straight = StraightOptimum::new(problem);
+            let (h, spent) = first_curve_point(problem, &straight, start, problem.null.dot(&start))
+                .or_else(|| first_curve_point(problem, &straight, start, straight.lambda()))
+                .ok_or_else(|| SolveError::not_converged(CURVE_METHOD, MAX_CONTINUATION_STEPS, f64::INFINITY))?;
             iterations += spent;
-            h
+            kkt = kkt_point(problem, h);
+            match kkt {
+                Some((k, spent)) => {
+                    iterations += spent;
+                    k
+                }
+                None => h,
+            }
         }
     };
     // Without the interval wanted, a KKT point that breaks a bound needs only the
@@ -404,43 +533,68 @@ pub(crate) fn solve(
     // optimum. Anything else takes the full path below.
     if !options.lambda_interval && kkt.is_some() {
         if let Some(direction) = repair_direction(problem, &ranges, &origin) {
-            if let Some(end) = endpoint(problem, &ranges, &origin, direction, &mut iterations) {
+            if let Ok(end) = endpoint(problem, &ranges, &origin, direction, &mut iterations) {
                 if violated(&ranges, &end.h).is_empty() {
-                    return Ok(problem.distribution(CableModel::Catenary, &end.h, None, iterations));
+                    if let Ok(d) = problem.distribution(CableModel::Catenary, &end.h, None, iterations) {
+                        return Ok(d);
+                    }
                 }
             }
         }
     }
-    let lower = endpoint(problem, &ranges, &origin, -1.0, &mut iterations);
-    let upper = endpoint(problem, &ranges, &origin, 1.0, &mut iterations);
-    let interval = [
-        lower.map_or(f64::NEG_INFINITY, |e| e.lambda),
-        upper.map_or(f64::INFINITY, |e| e.lambda),
-    ];
-    let infeasible = |binding: Vec<Constraint>| {
-        SolveError::Infeasible(Infeasibility {
-            binding,
-            lambda_interval: Some(interval),
-        })
-    };
+    let lower = endpoint(problem, &ranges, &origin, -1.0, &mut iterations)?;
+    let upper = endpoint(problem, &ranges, &origin, 1.0, &mut iterations)?;
+    let interval = [lower.lambda, upper.lambda];
     if interval[0] > interval[1] {
-        return Err(infeasible(
-            lower.into_iter().chain(upper).map(|e| e.constraint).collect(),
-        ));
+        // Both ends converged and the ranges leave no lambda: proven infeasible.
+        return Err(SolveError::Infeasible(Infeasibility {
+            binding: vec![lower.constraint, upper.constraint],
+            lambda_interval: Some(interval),
+        }));
     }
     let origin_lambda = problem.null.dot(&origin);
-    let chosen = match (kkt.is_some(), lower, upper) {
-        (true, Some(lo), _) if origin_lambda < lo.lambda => lo.h,
-        (true, _, Some(hi)) if origin_lambda > hi.lambda => hi.h,
-        (true, _, _) => origin,
-        (false, Some(lo), Some(hi)) => {
-            minimise_on_interval(problem, &lo, &hi, &mut iterations).ok_or_else(no_equilibrium)?
-        }
-        (false, _, _) => return Err(no_equilibrium()),
+    let chosen = match kkt {
+        Some(_) if origin_lambda < lower.lambda => lower.h,
+        Some(_) if origin_lambda > upper.lambda => upper.h,
+        Some(_) => origin,
+        None => minimise_on_interval(problem, &lower, &upper, &mut iterations)
+            .ok_or_else(|| SolveError::not_converged(OPTIMUM_METHOD, iterations, f64::INFINITY))?,
     };
-    let broken = violated(&ranges, &chosen);
-    if !broken.is_empty() {
-        return Err(infeasible(broken));
+    // The ends keep every range by construction; a chosen point that breaks one means
+    // some iteration went wrong, not that the pose is infeasible.
+    if !violated(&ranges, &chosen).is_empty() {
+        return Err(SolveError::not_converged(OPTIMUM_METHOD, iterations, f64::INFINITY));
     }
-    Ok(problem.distribution(CableModel::Catenary, &chosen, Some(interval), iterations))
+    problem.distribution(CableModel::Catenary, &chosen, Some(interval), iterations)
+}
+
+/// Proven infeasibility of the horizontal equations alone: `sum_i H_i u_i = F_xy`
+/// with every H_i in its range asks F_xy to lie in the zonotope
+/// `sum_i [lower_i, upper_i] u_i`, a convex polygon whose edge normals are the
+/// perpendiculars of the u_i. A load outside any of them cannot be balanced.
+fn horizontal_balance(problem: &Problem, ranges: &[ForceRange; 4]) -> Result<(), SolveError> {
+    let force = [problem.force[0], problem.force[1]];
+    for span in &problem.spans {
+        for sign in [1.0, -1.0] {
+            let normal = [-span.direction[1] * sign, span.direction[0] * sign];
+            let along = |d: [f64; 2]| normal[0] * d[0] + normal[1] * d[1];
+            let support: f64 = problem
+                .spans
+                .iter()
+                .zip(ranges)
+                .map(|(s, r)| {
+                    let rate = along(s.direction);
+                    (r.lower * rate).max(r.upper * rate)
+                })
+                .sum();
+            let slack = FEASIBILITY_TOLERANCE * problem.force_scale().max(ranges.iter().map(|r| r.upper).sum());
+            if along(force) > support + slack {
+                return Err(SolveError::Infeasible(Infeasibility {
+                    binding: vec![Constraint::Equilibrium],
+                    lambda_interval: None,
+                }));
+            }
+        }
+    }
+    Ok(())
 }

@@ -3,6 +3,7 @@
 use num_dual::Dual2_64;
 use serde::{Deserialize, Serialize};
 
+use super::SolveError;
 use crate::cable::{catenary_end_derivatives, catenary_sag, CableSpan, CableState};
 
 /// A constraint that can close the feasible interval. Cable indices are 0-based;
@@ -84,9 +85,14 @@ impl Limits {
         })
     }
 
-    /// The admissible H of one catenary; `Err` with both constraints when the cable
-    /// alone cannot satisfy them (for example the sag limit needs more than T_max).
-    pub fn catenary_range(&self, cable: usize, span: &CableSpan) -> Result<ForceRange, [Constraint; 2]> {
+    /// The admissible H of one catenary; `Ok(Err)` with both constraints when the
+    /// cable alone cannot satisfy them (for example the sag limit needs more than
+    /// T_max); `Err` when a root search did not converge.
+    pub fn catenary_range(
+        &self,
+        cable: usize,
+        span: &CableSpan,
+    ) -> Result<Result<ForceRange, [Constraint; 2]>, SolveError> {
         let k = span.chord_slope();
         // T_P and its slope in H; T_B = T_P + w c (SPEC section 2) has the same slope.
         let tension = |h: f64| {
@@ -106,7 +112,7 @@ impl Limits {
             },
             guess,
             0.0,
-        );
+        )?;
         let mut range = ForceRange {
             lower: sag_force,
             lower_constraint: Constraint::SagRatio { cable },
@@ -121,11 +127,11 @@ impl Limits {
                 },
                 self.tension_min,
                 sag_force,
-            );
+            )?;
             range.lower_constraint = Constraint::TensionMin { cable };
         }
         if tension(range.lower).0 + rise_weight > self.tension_max {
-            return Err([range.lower_constraint, range.upper_constraint]);
+            return Ok(Err([range.lower_constraint, range.upper_constraint]));
         }
         range.upper = increasing_root(
             |h| {
@@ -134,27 +140,37 @@ impl Limits {
             },
             self.tension_max / (1.0 + k * k).sqrt(),
             range.lower,
-        );
-        Ok(range)
+        )?;
+        Ok(Ok(range))
     }
 }
 
 /// The root of an increasing function of H > 0 given as `(value, derivative)`, by
 /// Newton safeguarded with a bracket: bisection inside it, doubling above it while
 /// no positive value has been seen. `floor` is a point where the function is known
-/// to be negative (or 0 when none is known); the root lies above it.
-fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> f64 {
+/// to be negative (or 0 when none is known); the root lies above it. Stops when the
+/// Newton step or the bracket is below 1e-14 of H; past the iteration cap (which
+/// allows about 1000 doublings and 100 bisections, the whole range of double
+/// precision) it reports non-convergence.
+fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> Result<f64, SolveError> {
+    const ITERATIONS: u32 = 1200;
     let (mut lo, mut hi) = (floor, f64::INFINITY);
     let mut h = guess.max(floor);
-    for _ in 0..200 {
+    if !(h > 0.0 && h.is_finite()) {
+        h = f64::MIN_POSITIVE.max(floor);
+    }
+    for _ in 0..ITERATIONS {
         let (value, slope) = f(h);
         if value == 0.0 {
-            return h;
+            return Ok(h);
         }
         if value > 0.0 {
             hi = h;
-        } else {
+        } else if value < 0.0 {
             lo = h;
+        } else {
+            // NaN: H is past where the formulas can be evaluated.
+            break;
         }
         let mut next = h - value / slope;
         if !(next > lo && next < hi) {
@@ -164,10 +180,17 @@ fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> f64
                 2.0 * h.max(f64::MIN_POSITIVE)
             };
         }
+        if !next.is_finite() {
+            break;
+        }
         if (next - h).abs() <= 1e-14 * h || (hi.is_finite() && hi - lo <= 1e-15 * hi) {
-            return next;
+            return Ok(next);
         }
         h = next;
     }
-    h
+    Err(SolveError::not_converged(
+        "force range of one cable (sag or tension bound)",
+        ITERATIONS,
+        f64::INFINITY,
+    ))
 }

@@ -90,7 +90,32 @@ pub enum SolveError {
     /// The input is fine but no distribution satisfies the bounds.
     #[error("{0}")]
     Infeasible(Infeasibility),
+    /// An iterative method stopped without reaching its tolerance: the pose is
+    /// neither solved nor proven infeasible (docs/SPEC.md section 10.1).
+    #[error("{method} did not converge after {iterations} iterations (relative residual {residual:.1e})")]
+    NotConverged {
+        /// What was being solved, in the user's words.
+        method: &'static str,
+        /// Iterations spent.
+        iterations: u32,
+        /// The relative residual left (infinite when there was no iterate to measure).
+        residual: f64,
+    },
 }
+
+impl SolveError {
+    pub(crate) fn not_converged(method: &'static str, iterations: u32, residual: f64) -> Self {
+        SolveError::NotConverged {
+            method,
+            iterations,
+            residual,
+        }
+    }
+}
+
+/// Largest relative equilibrium residual of a returned distribution
+/// (docs/SPEC.md section 10.2).
+pub const RESIDUAL_TOLERANCE: f64 = 1e-9;
 
 /// The data of one pose that both solvers share.
 #[derive(Debug, Clone)]
@@ -142,14 +167,16 @@ impl Problem {
         self.force.norm().max(self.tension_min)
     }
 
-    /// Builds the reported distribution from horizontal forces.
+    /// Builds the reported distribution from horizontal forces, refusing one whose
+    /// relative equilibrium residual exceeds [`RESIDUAL_TOLERANCE`] or that holds a
+    /// number that is not finite: such an answer would be a lie.
     fn distribution(
         &self,
         model: CableModel,
         horizontal_forces: &Vector4<f64>,
         lambda_interval: Option<[f64; 2]>,
         iterations: u32,
-    ) -> TensionDistribution {
+    ) -> Result<TensionDistribution, SolveError> {
         let cables: [CableState; 4] =
             std::array::from_fn(|i| CableState::of_model(model, &self.spans[i], self.weight, horizontal_forces[i]));
         let mut net = Vector3::zeros();
@@ -160,14 +187,28 @@ impl Problem {
                 cable.vertical_force_effector,
             );
         }
-        TensionDistribution {
+        let residual = (net - self.force).norm() / self.force_scale();
+        let lambda = self.null.dot(horizontal_forces);
+        let finite = cables.iter().all(CableState::is_finite) && lambda.is_finite();
+        if !(finite && residual <= RESIDUAL_TOLERANCE) {
+            let method = match model {
+                CableModel::Straight => "straight-cable distribution",
+                CableModel::Catenary => "catenary tension distribution",
+            };
+            return Err(SolveError::not_converged(
+                method,
+                iterations,
+                if residual.is_nan() { f64::INFINITY } else { residual },
+            ));
+        }
+        Ok(TensionDistribution {
             model,
             cables,
-            residual: (net - self.force).norm() / self.force_scale(),
-            lambda: self.null.dot(horizontal_forces),
+            residual,
+            lambda,
             lambda_interval,
             iterations,
-        }
+        })
     }
 }
 

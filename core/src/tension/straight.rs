@@ -117,5 +117,5 @@ pub(crate) fn solve(problem: &Problem) -> Result<TensionDistribution, SolveError
         return Err(SolveError::Infeasible(optimum.infeasibility()));
     }
     let forces = optimum.horizontal_forces(problem, optimum.lambda());
-    Ok(problem.distribution(CableModel::Straight, &forces, Some(optimum.interval), 0))
+    problem.distribution(CableModel::Straight, &forces, Some(optimum.interval), 0)
 }
