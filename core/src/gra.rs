@@ -125,6 +125,13 @@ pub enum GraError {
     /// zeta outside (0, 1].
     #[error("zeta: must lie in (0, 1], got {0}")]
     Zeta(f64),
+    /// The normalised values or their differences overflow double precision (for
+    /// example an initial-value normalisation dividing by a value near zero).
+    #[error("{sequence}: the normalised values cannot be represented in double precision")]
+    Unrepresentable {
+        /// The sequence at fault.
+        sequence: String,
+    },
     /// Weights of the wrong length, negative or summing to zero.
     #[error("weights: {0}")]
     Weights(String),
@@ -166,20 +173,35 @@ fn normalise(
                     sequence: name.to_string(),
                 });
             }
+            // Halved where the range overflows (data spanning +-1e308); halving is
+            // exact there, far from the subnormals.
+            let half = if (max - min).is_finite() { 1.0 } else { 0.5 };
+            let range = half * max - half * min;
             Ok(sequence
                 .iter()
                 .map(|&x| {
                     if larger {
-                        (x - min) / (max - min)
+                        (half * x - half * min) / range
                     } else {
-                        (max - x) / (max - min)
+                        (half * max - half * x) / range
                     }
                 })
                 .collect())
         }
         Normalisation::Initial => divide(sequence[0]),
-        Normalisation::Mean => divide(sequence.iter().sum::<f64>() / sequence.len() as f64),
+        // Each term divided first, so that the sum cannot overflow.
+        Normalisation::Mean => divide(sequence.iter().map(|x| x / sequence.len() as f64).sum::<f64>()),
     }
+    .and_then(|normalised| {
+        // Differences of normalised values are formed next: keep them finite too.
+        if normalised.iter().all(|x| x.is_finite() && x.abs() <= 0.25 * f64::MAX) {
+            Ok(normalised)
+        } else {
+            Err(GraError::Unrepresentable {
+                sequence: name.to_string(),
+            })
+        }
+    })
 }
 
 fn check_weights(weights: Option<&[f64]>, expected: usize, of: &str) -> Result<Vec<f64>, GraError> {
@@ -195,10 +217,13 @@ fn check_weights(weights: Option<&[f64]>, expected: usize, of: &str) -> Result<V
     if weights.iter().any(|w| !w.is_finite() || *w < 0.0) {
         return Err(GraError::Weights("must be finite and non-negative".into()));
     }
-    if weights.iter().sum::<f64>() <= 0.0 {
+    // Scaled by the largest, so that neither huge weights overflow their sum nor
+    // subnormal ones lose digits: only their ratios matter.
+    let largest = weights.iter().copied().fold(0.0, f64::max);
+    if largest <= 0.0 {
         return Err(GraError::Weights("must not all be zero".into()));
     }
-    Ok(weights.to_vec())
+    Ok(weights.iter().map(|w| w / largest).collect())
 }
 
 /// Steps 2 to 4 on normalised data: each row of `differences` is `Delta_i(k)`.

@@ -4,7 +4,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::cable::CableSpan;
 use crate::error::{finite3, InputError};
-use crate::robot::Robot;
+use crate::robot::{at_most, within_coordinates, Robot, MAX_COORDINATE, MAX_FORCE};
+
+/// Largest accepted velocity component, m/s (docs/SPEC.md section 10.4).
+pub const MAX_SPEED: f64 = MAX_COORDINATE;
 
 /// Position, velocity, acceleration and external force on the end-effector, SI units,
 /// base frame z up. Missing fields in JSON default to zero.
@@ -31,12 +34,44 @@ impl PoseInput {
         }
     }
 
-    /// Checks that every number is finite, naming the first one that is not.
+    /// Checks that every number is finite and within the limits of docs/SPEC.md
+    /// section 10.4 (position within [`MAX_COORDINATE`], velocity within
+    /// [`MAX_SPEED`], external force within [`MAX_FORCE`]), naming the first one
+    /// that is not.
     pub fn validate(&self) -> Result<(), InputError> {
         finite3("pose.position", self.position)?;
         finite3("pose.velocity", self.velocity)?;
         finite3("pose.acceleration", self.acceleration)?;
         finite3("pose.external_force", self.external_force)?;
+        within_coordinates("pose.position", self.position)?;
+        for (axis, (v, f)) in ["x", "y", "z"]
+            .iter()
+            .zip(self.velocity.iter().zip(self.external_force))
+        {
+            at_most(&format!("pose.velocity.{axis}"), v.abs(), MAX_SPEED, "m/s in magnitude")?;
+            at_most(
+                &format!("pose.external_force.{axis}"),
+                f.abs(),
+                MAX_FORCE,
+                "N in magnitude",
+            )?;
+        }
+        Ok(())
+    }
+
+    /// [`Self::validate`], and the inertial load `m_p |a|` within [`MAX_FORCE`]
+    /// for `robot`, so that `F = m_p (a + g e_z) - f_e` cannot overflow.
+    pub fn validate_for(&self, robot: &Robot) -> Result<(), InputError> {
+        self.validate()?;
+        let mass = robot.spec().end_effector_mass;
+        for (axis, a) in ["x", "y", "z"].iter().zip(self.acceleration) {
+            at_most(
+                &format!("pose.acceleration.{axis}"),
+                mass * a.abs(),
+                MAX_FORCE,
+                "N of inertial load m_p |a|",
+            )?;
+        }
         Ok(())
     }
 

@@ -1,13 +1,33 @@
 //! The robot description (SPEC section 1).
 
-use serde::{Deserialize, Serialize};
+use serde::de::{self, value::MapAccessDeserializer, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::{Deserialize, Serialize, Serializer};
 
 use crate::error::{finite, finite3, positive, InputError};
+
+/// Largest accepted coordinate of a pulley or of the end-effector, m
+/// (docs/SPEC.md section 10.4): past it 1 mm is below a few ulps of the position
+/// and the bisection for z_M could not tell heights apart.
+pub const MAX_COORDINATE: f64 = 1e12;
+/// Largest accepted force, N: T_max, the end-effector weight m_p g, the load
+/// m_p |a| + |f_e| and the weight of a cable as long as the frame (section 10.4).
+/// Squares of forces (the variance) stay far from overflow.
+pub const MAX_FORCE: f64 = 1e15;
+/// Largest accepted sag-to-span limit r_max (section 10.4).
+pub const MAX_SAG_RATIO: f64 = 1e3;
+/// Smallest accepted cable weight per metre `rho g`, N/m (section 10.4): lighter
+/// cables overflow `H / w`; use the straight model for a massless cable.
+pub const MIN_CABLE_WEIGHT: f64 = 1e-100;
+/// Largest accepted weight of the stability index (p1, p2, q1, q2; section 10.4).
+pub const MAX_INDEX_WEIGHT: f64 = 1e6;
+/// Largest accepted `T_max / T_min` (section 10.4): the tension factors are ratios
+/// of tensions between these bounds.
+pub const MAX_TENSION_RATIO: f64 = 1e30;
 
 /// Weights of the stability index, SPEC section 4:
 /// `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(remote = "Self", deny_unknown_fields)]
 pub struct StabilityWeights {
     /// Weight of the horizontal tension factor R_Th.
     pub p1: f64,
@@ -17,6 +37,73 @@ pub struct StabilityWeights {
     pub q1: f64,
     /// Weight of the vertical position factor R_sv.
     pub q2: f64,
+}
+
+/// Serde for a struct derived with `remote = "Self"`: serialises as derived and
+/// deserialises only from a map, so that a sequence (`[]`, `[1, 2]`) is refused
+/// instead of filling fields by position.
+macro_rules! named_fields_only {
+    ($type:ident, $expecting:literal) => {
+        impl Serialize for $type {
+            fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                $type::serialize(self, serializer)
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $type {
+            fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                struct NamedFields;
+                impl<'de> Visitor<'de> for NamedFields {
+                    type Value = $type;
+                    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                        f.write_str($expecting)
+                    }
+                    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<$type, A::Error> {
+                        $type::deserialize(MapAccessDeserializer::new(map))
+                    }
+                }
+                deserializer.deserialize_map(NamedFields)
+            }
+        }
+    };
+}
+
+named_fields_only!(RobotSpec, "a robot: a table/object with named fields");
+named_fields_only!(StabilityWeights, "weights: a table/object with fields p1, p2, q1, q2");
+
+/// Exactly four pulleys of exactly three coordinates each.
+fn four_points<'de, D: Deserializer<'de>>(deserializer: D) -> Result<[[f64; 3]; 4], D::Error> {
+    struct Points;
+    impl<'de> Visitor<'de> for Points {
+        type Value = [[f64; 3]; 4];
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("robot.pulleys: exactly 4 points [x, y, z]")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+            let mut points = [[0.0; 3]; 4];
+            let mut count = 0;
+            while let Some(point) = seq.next_element::<Vec<f64>>()? {
+                if point.len() != 3 {
+                    return Err(de::Error::custom(format!(
+                        "robot.pulleys[{}]: must have exactly 3 coordinates [x, y, z], got {}",
+                        count + 1,
+                        point.len()
+                    )));
+                }
+                if count < 4 {
+                    points[count] = [point[0], point[1], point[2]];
+                }
+                count += 1;
+            }
+            if count != 4 {
+                return Err(de::Error::custom(format!(
+                    "robot.pulleys: must be exactly 4 points, got {count}"
+                )));
+            }
+            Ok(points)
+        }
+    }
+    deserializer.deserialize_seq(Points)
 }
 
 impl Default for StabilityWeights {
@@ -43,10 +130,15 @@ pub struct Robot {
 }
 
 /// The plain, unvalidated fields of a [`Robot`]; [`Robot::new`] checks them.
+///
+/// Deserialises only from a table/object with named fields (a JSON array is refused)
+/// and `pulleys` only from exactly four points of exactly three numbers (TOML would
+/// otherwise drop extras silently).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(remote = "Self", default, deny_unknown_fields)]
 pub struct RobotSpec {
     /// Pulley exit points B_1..B_4 in the base frame (z up), m.
+    #[serde(deserialize_with = "four_points")]
     pub pulleys: [[f64; 3]; 4],
     /// Cable linear density rho, kg/m.
     pub cable_density: f64,
@@ -119,12 +211,15 @@ impl Robot {
     /// everywhere).
     pub fn new(spec: RobotSpec) -> Result<Self, InputError> {
         for (i, pulley) in spec.pulleys.iter().enumerate() {
-            finite3(&format!("robot.pulleys[{}]", i + 1), *pulley)?;
+            let field = format!("robot.pulleys[{}]", i + 1);
+            finite3(&field, *pulley)?;
+            within_coordinates(&field, *pulley)?;
         }
         positive("robot.cable_density", spec.cable_density)?;
         positive("robot.end_effector_mass", spec.end_effector_mass)?;
         positive("robot.tension_min", spec.tension_min)?;
         positive("robot.tension_max", spec.tension_max)?;
+        at_most("robot.tension_max", spec.tension_max, MAX_FORCE, "N")?;
         if spec.tension_min >= spec.tension_max {
             return Err(InputError::invalid(
                 "robot.tension_min",
@@ -134,9 +229,32 @@ impl Robot {
                 ),
             ));
         }
+        at_most(
+            "robot.tension_min",
+            spec.tension_max / spec.tension_min,
+            MAX_TENSION_RATIO,
+            "as the ratio T_max / T_min",
+        )?;
         positive("robot.sag_ratio_max", spec.sag_ratio_max)?;
+        at_most("robot.sag_ratio_max", spec.sag_ratio_max, MAX_SAG_RATIO, "")?;
         positive("robot.gravity", spec.gravity)?;
         positive("robot.speed_max", spec.speed_max)?;
+        at_most(
+            "robot.end_effector_mass",
+            spec.end_effector_mass * spec.gravity,
+            MAX_FORCE,
+            "N of weight m_p g",
+        )?;
+        let cable_weight = spec.cable_density * spec.gravity;
+        if cable_weight < MIN_CABLE_WEIGHT {
+            return Err(InputError::invalid(
+                "robot.cable_density",
+                format!(
+                    "the cable weight rho g = {cable_weight:e} N/m is below {MIN_CABLE_WEIGHT:e} N/m; \
+                     use the straight model for a massless cable"
+                ),
+            ));
+        }
         let w = spec.weights;
         for (name, value) in [("p1", w.p1), ("p2", w.p2), ("q1", w.q1), ("q2", w.q2)] {
             let field = format!("robot.weights.{name}");
@@ -144,6 +262,7 @@ impl Robot {
             if value < 0.0 {
                 return Err(InputError::invalid(field, format!("must not be negative, got {value}")));
             }
+            at_most(&field, value, MAX_INDEX_WEIGHT, "")?;
         }
         if w.p1 + w.p2 <= 0.0 || w.q1 + w.q2 <= 0.0 {
             return Err(InputError::invalid(
@@ -153,8 +272,16 @@ impl Robot {
         }
         if let Some(z) = spec.midline_top {
             finite("robot.midline_top", z)?;
+            at_most("robot.midline_top", z.abs(), MAX_COORDINATE, "m in magnitude")?;
         }
         check_pulley_layout(&spec.pulleys)?;
+        let size = horizontal_size(&spec.pulleys);
+        at_most(
+            "robot.cable_density",
+            cable_weight * size,
+            MAX_FORCE,
+            "N of cable weight over the frame's size",
+        )?;
         Ok(Robot { spec })
     }
 
@@ -204,9 +331,41 @@ impl Robot {
     /// A length scale of the frame (largest horizontal pulley distance), m; used to
     /// make geometric tolerances relative.
     pub fn size(&self) -> f64 {
-        let (lo, hi) = self.horizontal_extent();
-        (hi[0] - lo[0]).max(hi[1] - lo[1])
+        horizontal_size(&self.spec.pulleys)
     }
+}
+
+fn horizontal_size(pulleys: &[[f64; 3]; 4]) -> f64 {
+    let extent = |axis: usize| {
+        let values = pulleys.iter().map(|b| b[axis]);
+        values.clone().fold(f64::NEG_INFINITY, f64::max) - values.fold(f64::INFINITY, f64::min)
+    };
+    extent(0).max(extent(1))
+}
+
+/// Refuses `value > limit`, saying the limit.
+pub(crate) fn at_most(field: &str, value: f64, limit: f64, unit: &str) -> Result<(), InputError> {
+    if value <= limit {
+        Ok(())
+    } else {
+        Err(InputError::invalid(
+            field,
+            format!("must be at most {limit:e} {unit}, got {value:e} (docs/SPEC.md section 10.4)").replace("  ", " "),
+        ))
+    }
+}
+
+/// Refuses a point with a coordinate beyond [`MAX_COORDINATE`].
+pub(crate) fn within_coordinates(field: &str, point: [f64; 3]) -> Result<(), InputError> {
+    for (axis, value) in ["x", "y", "z"].iter().zip(point) {
+        at_most(
+            &format!("{field}.{axis}"),
+            value.abs(),
+            MAX_COORDINATE,
+            "m in magnitude",
+        )?;
+    }
+    Ok(())
 }
 
 /// Rejects coincident pulleys and pulleys whose horizontal positions lie on one line.

@@ -324,18 +324,29 @@ pub fn velocity_factor(speed: f64, speed_max: f64) -> (f64, bool) {
 }
 
 /// The highest point of the vertical midline where a static distribution is
-/// feasible, by bisection to 1 mm below the lowest pulley (where no cable can hold
-/// the end-effector up).
+/// feasible, by bisection below the lowest pulley (where no cable can hold the
+/// end-effector up) to [`MIDLINE_TOLERANCE`], or a few ulps of the height where
+/// those are coarser (docs/SPEC.md sections 4 and 10.4). A height where the solver
+/// does not converge stops the search with an error rather than steering it.
 pub fn highest_feasible_midline_point(robot: &Robot, model: CableModel) -> Result<f64, InputError> {
     let [xc, yc] = robot.midline();
-    let feasible = |z: f64| tension_distribution(robot, model, &PoseInput::at_rest([xc, yc, z]), None).is_ok();
-    let mut high = robot.lowest_pulley_height();
+    let feasible = |z: f64| match tension_distribution(robot, model, &PoseInput::at_rest([xc, yc, z]), None) {
+        Ok(_) => Ok(true),
+        Err(SolveError::Infeasible(_)) => Ok(false),
+        Err(SolveError::Input(e)) => Err(e),
+        Err(e @ SolveError::NotConverged { .. }) => Err(InputError::invalid(
+            "robot.midline_top",
+            format!("cannot be computed: at z = {z} m the solver did not converge: {e}"),
+        )),
+    };
+    let top = robot.lowest_pulley_height();
+    let mut high = top;
     let mut drop = 1.0;
     let mut low = high - drop;
-    while !feasible(low) {
+    while !feasible(low)? {
         high = low;
         drop *= 2.0;
-        low = robot.lowest_pulley_height() - drop;
+        low = top - drop;
         if drop > 1e5 * robot.size().max(1.0) {
             return Err(InputError::invalid(
                 "robot",
@@ -343,13 +354,22 @@ pub fn highest_feasible_midline_point(robot: &Robot, model: CableModel) -> Resul
             ));
         }
     }
-    while high - low > MIDLINE_TOLERANCE {
+    let tolerance = MIDLINE_TOLERANCE.max(8.0 * f64::EPSILON * top.abs().max(low.abs()));
+    // Each step halves the bracket, which starts below 1e5 robot sizes: 200 steps
+    // reach any tolerance above the float spacing.
+    for _ in 0..200 {
+        if high - low <= tolerance {
+            return Ok(low);
+        }
         let middle = 0.5 * (low + high);
-        if feasible(middle) {
+        if feasible(middle)? {
             low = middle;
         } else {
             high = middle;
         }
     }
-    Ok(low)
+    Err(InputError::invalid(
+        "robot.midline_top",
+        format!("the bisection for z_M did not reach {tolerance:e} m in 200 steps"),
+    ))
 }

@@ -5,6 +5,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, positive, InputError};
 use crate::pose::PoseInput;
+use crate::robot::{at_most, MAX_COORDINATE};
+
+/// Most samples of a trajectory or study (docs/SPEC.md section 10.5): ten million
+/// poses of the study hold about 2 GB of results.
+pub const MAX_SAMPLES: usize = 10_000_000;
+/// Largest accepted duration, s, and magnitude of every spiral parameter: with
+/// these bounds every pose of the spiral is finite (section 10.5).
+pub const MAX_TRAJECTORY_PARAMETER: f64 = MAX_COORDINATE;
 use crate::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
 
 /// The paper's spatial spiral, Eq. 26:
@@ -41,15 +49,21 @@ impl Default for Spiral {
 }
 
 impl Spiral {
-    /// Checks that every parameter is finite.
+    /// Checks that every parameter is finite and at most
+    /// [`MAX_TRAJECTORY_PARAMETER`] in magnitude, so that no pose overflows.
     pub fn validate(&self) -> Result<(), InputError> {
-        finite("spiral.radius", self.radius)?;
-        finite("spiral.angular_speed", self.angular_speed)?;
-        finite("spiral.centre.x", self.centre[0])?;
-        finite("spiral.centre.y", self.centre[1])?;
-        finite("spiral.start_height", self.start_height)?;
-        finite("spiral.start_speed", self.start_speed)?;
-        finite("spiral.acceleration", self.acceleration)?;
+        for (field, value) in [
+            ("spiral.radius", self.radius),
+            ("spiral.angular_speed", self.angular_speed),
+            ("spiral.centre.x", self.centre[0]),
+            ("spiral.centre.y", self.centre[1]),
+            ("spiral.start_height", self.start_height),
+            ("spiral.start_speed", self.start_speed),
+            ("spiral.acceleration", self.acceleration),
+        ] {
+            finite(field, value)?;
+            at_most(field, value.abs(), MAX_TRAJECTORY_PARAMETER, "in magnitude")?;
+        }
         Ok(())
     }
 
@@ -70,13 +84,15 @@ impl Spiral {
     }
 }
 
-/// `samples` equally spaced times from 0 to `duration` inclusive.
+/// `samples` equally spaced times from 0 to `duration` inclusive; `2 <= samples <=`
+/// [`MAX_SAMPLES`], `0 < duration <=` [`MAX_TRAJECTORY_PARAMETER`].
 pub fn sample_times(duration: f64, samples: usize) -> Result<Vec<f64>, InputError> {
     positive("duration", duration)?;
-    if samples < 2 {
+    at_most("duration", duration, MAX_TRAJECTORY_PARAMETER, "s")?;
+    if !(2..=MAX_SAMPLES).contains(&samples) {
         return Err(InputError::invalid(
             "samples",
-            format!("need at least 2, got {samples}"),
+            format!("must be between 2 and {MAX_SAMPLES}, got {samples} (docs/SPEC.md section 10.5)"),
         ));
     }
     Ok((0..samples)

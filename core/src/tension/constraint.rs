@@ -55,9 +55,10 @@ impl Constraint {
 
 /// The range of horizontal force one catenary may carry: `lower <= H <= upper`.
 ///
-/// Every bound of SPEC section 3 depends on its own cable's H only, and on the taut
-/// branch (`d/l <= r_max`) the sag falls and both end tensions grow with H, so the
-/// three constraints of a cable reduce to this interval.
+/// Every bound of docs/SPEC.md section 3 depends on its own cable's H only, and on
+/// the taut branch (H at least where `dT/dH = 0`, section 10.3) the sag falls and both
+/// end tensions grow with H, so the three constraints of a cable reduce to this
+/// interval.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ForceRange {
     pub lower: f64,
@@ -113,8 +114,25 @@ impl Limits {
             guess,
             0.0,
         )?;
+        // Deep sags: below some H the cable's own weight makes both tensions grow
+        // again as H falls (the slack branch). The range keeps to the taut branch,
+        // H >= H*, where dT/dH >= 0 (docs/SPEC.md section 10.3), so that every bound
+        // stays monotone in H.
+        let slope_at_sag = catenary_end_derivatives(span, self.weight, sag_force).0[1];
+        let taut_from = if slope_at_sag < 0.0 {
+            increasing_root(
+                |h| {
+                    let ([_, slope, curvature], _) = catenary_end_derivatives(span, self.weight, h);
+                    (slope, curvature)
+                },
+                2.0 * sag_force,
+                sag_force,
+            )?
+        } else {
+            sag_force
+        };
         let mut range = ForceRange {
-            lower: sag_force,
+            lower: taut_from,
             lower_constraint: Constraint::SagRatio { cable },
             upper: f64::INFINITY,
             upper_constraint: Constraint::TensionMax { cable },
@@ -126,7 +144,7 @@ impl Limits {
                     (value - self.tension_min, slope)
                 },
                 self.tension_min,
-                sag_force,
+                taut_from,
             )?;
             range.lower_constraint = Constraint::TensionMin { cable };
         }

@@ -135,7 +135,7 @@ pub(crate) struct Problem {
 
 impl Problem {
     fn new(robot: &Robot, pose: &PoseInput) -> Result<Self, InputError> {
-        pose.validate()?;
+        pose.validate_for(robot)?;
         let spans = cable_spans(robot, pose.position)?;
         let chord_matrix = Matrix3x4::from_fn(|row, i| match row {
             0 => spans[i].direction[0],
