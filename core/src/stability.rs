@@ -330,7 +330,7 @@ pub fn velocity_factor(speed: f64, speed_max: f64) -> (f64, bool) {
 /// does not converge stops the search with an error rather than steering it.
 pub fn highest_feasible_midline_point(robot: &Robot, model: CableModel) -> Result<f64, InputError> {
     let [xc, yc] = robot.midline();
-    let feasible = |z: f64| match tension_distribution(robot, model, &PoseInput::at_rest([xc, yc, z]), None) {
+    let feasible = |z: f64| match solve_tensions(robot, model, &PoseInput::at_rest([xc, yc, z]), None, TRAJECTORY) {
         Ok(_) => Ok(true),
         Err(SolveError::Infeasible(_)) => Ok(false),
         Err(SolveError::Input(e)) => Err(e),

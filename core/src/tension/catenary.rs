@@ -13,6 +13,7 @@
 use nalgebra::{Matrix3x4, Matrix4, SMatrix, SVector, Vector3, Vector4};
 
 use super::constraint::{Constraint, ForceRange, Limits};
+use super::faces::face_points;
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
 use crate::cable::{catenary_end_derivatives, CableModel};
@@ -29,11 +30,8 @@ const FEASIBILITY_TOLERANCE: f64 = 1e-9;
 const ROUND_OFF_MERIT: f64 = 1e-26;
 /// Linearise-and-pin steps of one endpoint search.
 const MAX_WALK_STEPS: u32 = 60;
-/// Steps of a continuation (in a pinned force or in the cable weight).
-const MAX_CONTINUATION_STEPS: u32 = 200;
 const ENDPOINT_METHOD: &str = "end of the feasible lambda interval (catenary)";
 const OPTIMUM_METHOD: &str = "catenary minimum-variance point";
-const CURVE_METHOD: &str = "catenary equilibrium (a point of the solution curve)";
 
 /// Per-cable values and H-derivatives at the current iterate, `[value, d/dH, d^2/dH^2]`.
 struct CurvePoint {
@@ -213,14 +211,6 @@ fn tangent(problem: &Problem, h: &Vector4<f64>) -> Option<Vector4<f64>> {
     matrix.lu().solve(&Vector4::new(0.0, 0.0, 0.0, 1.0))
 }
 
-/// One end of the feasible interval.
-#[derive(Clone, Copy)]
-struct Endpoint {
-    lambda: f64,
-    h: Vector4<f64>,
-    constraint: Constraint,
-}
-
 /// Walks from `origin` along the curve in `direction` (+1 or -1 in lambda) to the
 /// first point where some H_i reaches an end of its range. At each step H(lambda) is
 /// linearised; the cable predicted to reach its bound first (possibly behind, when it
@@ -235,34 +225,26 @@ fn endpoint(
     origin: &Vector4<f64>,
     direction: f64,
     iterations: &mut u32,
-) -> Result<Endpoint, SolveError> {
+) -> Result<Vector4<f64>, SolveError> {
     let failed = |iterations: u32| SolveError::not_converged(ENDPOINT_METHOD, iterations, f64::INFINITY);
     let mut h = *origin;
     for _ in 0..MAX_WALK_STEPS {
         let t = tangent(problem, &h).ok_or_else(|| failed(*iterations))?;
-        let mut first: Option<(f64, usize, f64, Constraint)> = None;
+        let mut first: Option<(f64, usize, f64)> = None;
         for (cable, range) in ranges.iter().enumerate() {
             let rate = t[cable] * direction;
-            let (bound, constraint) = if rate > 0.0 {
-                (range.upper, range.upper_constraint)
-            } else {
-                (range.lower, range.lower_constraint)
-            };
+            let bound = if rate > 0.0 { range.upper } else { range.lower };
             if rate == 0.0 || !bound.is_finite() {
                 continue;
             }
             let distance = (bound - h[cable]) / rate;
             if first.is_none_or(|(d, ..)| distance < d) {
-                first = Some((distance, cable, bound, constraint));
+                first = Some((distance, cable, bound));
             }
         }
-        let (distance, cable, bound, constraint) = first.ok_or_else(|| failed(*iterations))?;
+        let (distance, cable, bound) = first.ok_or_else(|| failed(*iterations))?;
         if (h[cable] - bound).abs() <= FEASIBILITY_TOLERANCE * bound {
-            return Ok(Endpoint {
-                lambda: problem.null.dot(&h),
-                h,
-                constraint,
-            });
+            return Ok(h);
         }
         let predicted = h + t * (distance * direction);
         let mut start = Vector4::from_fn(|i, _| predicted[i].max(0.5 * h[i]));
@@ -311,49 +293,6 @@ fn part_way(problem: &Problem, h: &Vector4<f64>, t: &Vector4<f64>, change: f64) 
     None
 }
 
-/// A first point of the solution curve at `lambda`: Newton from `start`, else
-/// continuation in the cable weight from the straight cable (exact at zero weight,
-/// `H = H_p + lambda n`) up to the real weight, each step started from the last.
-fn first_curve_point(
-    problem: &Problem,
-    straight: &StraightOptimum,
-    start: Vector4<f64>,
-    lambda: f64,
-) -> Option<(Vector4<f64>, u32)> {
-    let at_lambda = |h: &Vector4<f64>| (problem.null.dot(h) - lambda, problem.null);
-    if let Some(found) = solve_on_curve(problem, start, at_lambda) {
-        return Some(found);
-    }
-    let mut h = straight.horizontal_forces(problem, lambda);
-    if !h.iter().all(|x| x.is_finite() && *x > 0.0) {
-        return None;
-    }
-    let mut scaled = problem.clone();
-    let (mut fraction, mut step, mut spent) = (0.0_f64, 1e-3_f64, 0);
-    for _ in 0..MAX_CONTINUATION_STEPS {
-        let next_fraction = (fraction + step).min(1.0);
-        scaled.weight = problem.weight * next_fraction;
-        match solve_on_curve(&scaled, h, at_lambda) {
-            Some((next, iterations)) => {
-                spent += iterations;
-                h = next;
-                fraction = next_fraction;
-                if fraction >= 1.0 {
-                    return Some((h, spent));
-                }
-                step *= 2.0;
-            }
-            None => {
-                step *= 0.5;
-                if step < 1e-9 {
-                    return None;
-                }
-            }
-        }
-    }
-    None
-}
-
 /// Which endpoint of the feasible interval is the optimum when the curve point `h`
 /// (the unconstrained optimum) breaks bounds: -1 for the lower endpoint (`h` lies
 /// below the interval), +1 for the upper; `None` when `h` breaks nothing or breaks
@@ -394,55 +333,6 @@ fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
         }
     }
     broken
-}
-
-/// Golden-section search of the variance over `[lower, upper]` in lambda, each point
-/// projected onto the curve: the slow, sure path when Newton on the KKT system fails.
-fn minimise_on_interval(
-    problem: &Problem,
-    lower: &Endpoint,
-    upper: &Endpoint,
-    iterations: &mut u32,
-) -> Option<Vector4<f64>> {
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let project = |lambda: f64, guess: Vector4<f64>, iterations: &mut u32| -> Option<(Vector4<f64>, f64)> {
-        let (h, spent) = solve_on_curve(problem, guess, |h: &Vector4<f64>| {
-            (problem.null.dot(h) - lambda, problem.null)
-        })?;
-        *iterations += spent;
-        Some((h, CurvePoint::new(problem, &h).variance()))
-    };
-    let (mut a, mut b) = (lower.lambda, upper.lambda);
-    let mut guess = 0.5 * (lower.h + upper.h);
-    let mut c = b - ratio * (b - a);
-    let mut d = a + ratio * (b - a);
-    let (mut hc, mut fc) = project(c, guess, iterations)?;
-    let (mut hd, mut fd) = project(d, hc, iterations)?;
-    while (b - a) > 1e-10 * (a.abs() + b.abs()).max(1.0) {
-        if fc < fd {
-            b = d;
-            d = c;
-            hd = hc;
-            fd = fc;
-            c = b - ratio * (b - a);
-            guess = hd;
-            (hc, fc) = project(c, guess, iterations)?;
-        } else {
-            a = c;
-            c = d;
-            hc = hd;
-            fc = fd;
-            d = a + ratio * (b - a);
-            guess = hc;
-            (hd, fd) = project(d, guess, iterations)?;
-        }
-    }
-    let best = if fc < fd { hc } else { hd };
-    let ends = [lower.h, upper.h];
-    let variance_of = |h: &Vector4<f64>| CurvePoint::new(problem, h).variance();
-    ends.into_iter()
-        .chain(std::iter::once(best))
-        .min_by(|x, y| variance_of(x).total_cmp(&variance_of(y)))
 }
 
 /// The straight optimum of the load with half of each cable's chord weight added,
@@ -489,11 +379,12 @@ pub(crate) fn solve(
         .map(|w| Vector4::from_column_slice(w))
         .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0))
         .and_then(|w| kkt_point(problem, w));
-    // Fast path along trajectories: a warm-started KKT point that keeps every bound
-    // is the optimum (the variance is unimodal on the curve); only the interval,
-    // which nobody asked for, is left out.
+    // Fast path along trajectories: a warm-started KKT point on the taut branch
+    // that keeps every bound is the optimum (the variance is unimodal on the
+    // curve); only the interval, which nobody asked for, is left out.
     if let (false, Some((h, iterations))) = (options.lambda_interval, warm_kkt) {
-        if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
+        let taut = CurvePoint::new(problem, &h).tension.iter().all(|t| t[1] >= 0.0);
+        if let (true, Ok(distribution)) = (taut, problem.distribution(CableModel::Catenary, &h, None, iterations)) {
             if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
                 return Ok(distribution);
             }
@@ -504,67 +395,75 @@ pub(crate) fn solve(
 
     let start = half_weight_start(problem, &ranges);
     let mut iterations = 0;
-    let mut kkt = warm_kkt.or_else(|| kkt_point(problem, start));
-    let origin = match kkt {
-        Some((h, spent)) => {
-            iterations += spent;
-            h
-        }
-        None => {
-            // No KKT point from the start: find the curve first (by continuation if
-            // need be), then Newton on the KKT system from there.
-            let straight = StraightOptimum::new(problem);
-            let (h, spent) = first_curve_point(problem, &straight, start, problem.null.dot(&start))
-                .or_else(|| first_curve_point(problem, &straight, start, straight.lambda()))
-                .ok_or_else(|| SolveError::not_converged(CURVE_METHOD, MAX_CONTINUATION_STEPS, f64::INFINITY))?;
-            iterations += spent;
-            kkt = kkt_point(problem, h);
-            match kkt {
-                Some((k, spent)) => {
-                    iterations += spent;
-                    k
-                }
-                None => h,
+    let kkt = warm_kkt.or_else(|| kkt_point(problem, start));
+    if let Some((h, spent)) = kkt {
+        iterations += spent;
+        // Fast path: a KKT point that keeps every bound is the optimum (the variance
+        // is unimodal on the curve); only the interval, when nobody asked for it, is
+        // left out.
+        if !options.lambda_interval && violated(&ranges, &h).is_empty() {
+            if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
+                return Ok(distribution);
             }
         }
-    };
+    }
     // Without the interval wanted, a KKT point that breaks a bound needs only the
     // endpoint on the side it breaks: when that endpoint keeps every bound it is the
     // optimum. Anything else takes the full path below.
-    if !options.lambda_interval && kkt.is_some() {
+    if let (false, Some((origin, _))) = (options.lambda_interval, kkt) {
         if let Some(direction) = repair_direction(problem, &ranges, &origin) {
             if let Ok(end) = endpoint(problem, &ranges, &origin, direction, &mut iterations) {
-                if violated(&ranges, &end.h).is_empty() {
-                    if let Ok(d) = problem.distribution(CableModel::Catenary, &end.h, None, iterations) {
+                if violated(&ranges, &end).is_empty() {
+                    if let Ok(d) = problem.distribution(CableModel::Catenary, &end, None, iterations) {
                         return Ok(d);
                     }
                 }
             }
         }
     }
-    let lower = endpoint(problem, &ranges, &origin, -1.0, &mut iterations)?;
-    let upper = endpoint(problem, &ranges, &origin, 1.0, &mut iterations)?;
-    let interval = [lower.lambda, upper.lambda];
-    if interval[0] > interval[1] {
-        // Both ends converged and the ranges leave no lambda: proven infeasible.
-        return Err(SolveError::Infeasible(Infeasibility {
-            binding: vec![lower.constraint, upper.constraint],
-            lambda_interval: Some(interval),
-        }));
+    // The full path: every end of every feasible arc by bracketing on the faces of
+    // the box, and the KKT points reached from them. The optimum is the candidate
+    // in the box with the least variance.
+    let faces = face_points(problem, &ranges);
+    let mut candidates: Vec<Vector4<f64>> = kkt.iter().map(|(h, _)| *h).collect();
+    for point in &faces.points {
+        candidates.push(*point);
+        if let Some((h, spent)) = kkt_point(problem, *point) {
+            iterations += spent;
+            candidates.push(h);
+        }
     }
-    let origin_lambda = problem.null.dot(&origin);
-    let chosen = match kkt {
-        Some(_) if origin_lambda < lower.lambda => lower.h,
-        Some(_) if origin_lambda > upper.lambda => upper.h,
-        Some(_) => origin,
-        None => minimise_on_interval(problem, &lower, &upper, &mut iterations)
-            .ok_or_else(|| SolveError::not_converged(OPTIMUM_METHOD, iterations, f64::INFINITY))?,
-    };
-    // The ends keep every range by construction; a chosen point that breaks one means
-    // some iteration went wrong, not that the pose is infeasible.
-    if !violated(&ranges, &chosen).is_empty() {
+    let variance_of = |h: &Vector4<f64>| CurvePoint::new(problem, h).variance();
+    let feasible: Vec<Vector4<f64>> = candidates
+        .into_iter()
+        .filter(|h| h.iter().all(|x| x.is_finite() && *x > 0.0) && violated(&ranges, h).is_empty())
+        .collect();
+    let Some(chosen) = feasible
+        .iter()
+        .copied()
+        .min_by(|a, b| variance_of(a).total_cmp(&variance_of(b)))
+    else {
+        if faces.points.is_empty() {
+            // The curve meets no face of the box: it does not enter it.
+            let binding = if faces.nearest.is_empty() {
+                vec![Constraint::Equilibrium]
+            } else {
+                faces.nearest
+            };
+            return Err(SolveError::Infeasible(Infeasibility {
+                binding,
+                lambda_interval: None,
+            }));
+        }
         return Err(SolveError::not_converged(OPTIMUM_METHOD, iterations, f64::INFINITY));
-    }
+    };
+    let lambdas = faces
+        .points
+        .iter()
+        .copied()
+        .chain(feasible.iter().copied())
+        .map(|h| problem.null.dot(&h));
+    let interval = lambdas.fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], l| [lo.min(l), hi.max(l)]);
     problem.distribution(CableModel::Catenary, &chosen, Some(interval), iterations)
 }
 

@@ -9,6 +9,7 @@
 
 mod catenary;
 mod constraint;
+mod faces;
 mod straight;
 
 use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};

@@ -1,0 +1,183 @@
+//! The ends of the feasible arcs of the catenary solution curve, found by bracketing
+//! (docs/SPEC.md sections 3 and 10.3).
+//!
+//! Each cable's bounds are a range of its own H (`ForceRange`), so the feasible set
+//! is the solution curve inside the box `lower_i <= H_i <= upper_i`. An arc of the
+//! curve inside the box ends on a face `H_i = bound`. On such a face the two
+//! horizontal equations are linear in the other three forces, which therefore lie on
+//! a line `H_J(s) = p + s m`, clipped to the box as an interval of s; the vertical
+//! equation is one scalar function `G(s)` on that interval. Its roots, bracketed by
+//! sampling and refined by bisection, are every end of every feasible arc that the
+//! sampling resolves. No root on any face (and no feasible KKT point) means the
+//! curve does not enter the box: the pose is infeasible. Looser bounds give a larger
+//! box whose faces the same arcs reach, so feasibility is monotone in every bound.
+
+use nalgebra::{Matrix2, Vector2, Vector3, Vector4};
+
+use super::constraint::{Constraint, ForceRange};
+use super::Problem;
+use crate::cable::catenary_end_derivatives;
+
+/// Samples of G per face: two roots closer than 1/64 of a face's interval are missed.
+const SAMPLES: usize = 64;
+/// Bisection steps: the interval shrinks by 2^-80, below the float spacing of s.
+const BISECTIONS: usize = 80;
+
+/// What the faces say about the curve and the box.
+pub(crate) struct Faces {
+    /// Every bracketed point (horizontal forces) where the curve meets a face
+    /// inside the box.
+    pub points: Vec<Vector4<f64>>,
+    /// The constraints of the faces where `|G|` came closest to zero, for the
+    /// message when there are no points; empty when no face meets the horizontal
+    /// equations inside the box at all.
+    pub nearest: Vec<Constraint>,
+}
+
+/// One face: cable `cable` pinned at `value`; the others on `p + s m`, `s` in `[lo, hi]`.
+struct Face {
+    cable: usize,
+    value: f64,
+    constraint: Constraint,
+    others: [usize; 3],
+    particular: Vector3<f64>,
+    direction: Vector3<f64>,
+    interval: [f64; 2],
+}
+
+impl Face {
+    fn new(problem: &Problem, ranges: &[ForceRange; 4], cable: usize, upper: bool) -> Option<Face> {
+        let range = &ranges[cable];
+        let (value, constraint) = if upper {
+            (range.upper, range.upper_constraint)
+        } else {
+            (range.lower, range.lower_constraint)
+        };
+        let others: [usize; 3] = match cable {
+            0 => [1, 2, 3],
+            1 => [0, 2, 3],
+            2 => [0, 1, 3],
+            _ => [0, 1, 2],
+        };
+        let u = |i: usize| problem.spans[i].direction;
+        let row_x = Vector3::from_fn(|k, _| u(others[k])[0]);
+        let row_y = Vector3::from_fn(|k, _| u(others[k])[1]);
+        let rhs = Vector2::new(
+            problem.force[0] - value * u(cable)[0],
+            problem.force[1] - value * u(cable)[1],
+        );
+        // Minimum-norm solution of the 2x3 system and its null direction.
+        let gram = Matrix2::new(
+            row_x.dot(&row_x),
+            row_x.dot(&row_y),
+            row_y.dot(&row_x),
+            row_y.dot(&row_y),
+        );
+        let coefficients = gram.lu().solve(&rhs)?;
+        let particular = row_x * coefficients[0] + row_y * coefficients[1];
+        let direction = row_x.cross(&row_y);
+        if direction.norm() <= 1e-12 || !particular.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let mut interval = [f64::NEG_INFINITY, f64::INFINITY];
+        for (k, &j) in others.iter().enumerate() {
+            let (p, m) = (particular[k], direction[k]);
+            let [a, b] = [ranges[j].lower, ranges[j].upper];
+            if m == 0.0 {
+                if p < a || p > b {
+                    return None;
+                }
+                continue;
+            }
+            let (s1, s2) = ((a - p) / m, (b - p) / m);
+            interval[0] = interval[0].max(s1.min(s2));
+            interval[1] = interval[1].min(s1.max(s2));
+        }
+        (interval[0] <= interval[1]).then_some(Face {
+            cable,
+            value,
+            constraint,
+            others,
+            particular,
+            direction,
+            interval,
+        })
+    }
+
+    fn forces(&self, s: f64) -> Vector4<f64> {
+        let mut h = Vector4::zeros();
+        h[self.cable] = self.value;
+        for (k, &j) in self.others.iter().enumerate() {
+            h[j] = self.particular[k] + s * self.direction[k];
+        }
+        h
+    }
+
+    /// The vertical equation on the face, `sum_i V_P,i(H_i) - F_z`.
+    fn vertical(&self, problem: &Problem, s: f64) -> f64 {
+        let h = self.forces(s);
+        (0..4)
+            .map(|i| catenary_end_derivatives(&problem.spans[i], problem.weight, h[i]).1[0])
+            .sum::<f64>()
+            - problem.force[2]
+    }
+}
+
+/// The curve's points on every face of the box.
+pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces {
+    let mut points = Vec::new();
+    let mut nearest: Vec<(f64, Constraint)> = Vec::new();
+    for cable in 0..4 {
+        for upper in [false, true] {
+            let Some(face) = Face::new(problem, ranges, cable, upper) else {
+                continue;
+            };
+            let [lo, hi] = face.interval;
+            let at = |k: usize| lo + (hi - lo) * k as f64 / SAMPLES as f64;
+            let mut previous = (at(0), face.vertical(problem, at(0)));
+            let mut closest = previous.1.abs();
+            for k in 0..=SAMPLES {
+                let s = at(k);
+                let g = if k == 0 { previous.1 } else { face.vertical(problem, s) };
+                closest = closest.min(g.abs());
+                if g == 0.0 {
+                    points.push(face.forces(s));
+                } else if k > 0 && previous.1 != 0.0 && (g > 0.0) != (previous.1 > 0.0) {
+                    let s = bisect(|s| face.vertical(problem, s), previous.0, s, previous.1);
+                    points.push(face.forces(s));
+                }
+                previous = (s, g);
+                if hi == lo {
+                    break;
+                }
+            }
+            nearest.push((closest, face.constraint));
+        }
+    }
+    nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Faces {
+        points,
+        nearest: nearest.into_iter().take(2).map(|(_, c)| c).collect(),
+    }
+}
+
+/// A root of `f` between `a` and `b`, where `f(a) = fa` and `f(b)` differ in sign.
+fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
+    for _ in 0..BISECTIONS {
+        let middle = 0.5 * (a + b);
+        if middle == a || middle == b {
+            break;
+        }
+        let fm = f(middle);
+        if fm == 0.0 {
+            return middle;
+        }
+        if (fm > 0.0) == (fa > 0.0) {
+            a = middle;
+            fa = fm;
+        } else {
+            b = middle;
+        }
+    }
+    0.5 * (a + b)
+}
