@@ -1,4 +1,4 @@
-//! The two cable models of SPEC section 2, one cable at a time.
+//! The two cable models of docs/SPEC.md section 2, one cable at a time.
 //!
 //! A cable runs from the end-effector P to its pulley exit point B. Its geometry is
 //! the horizontal span `l`, the vertical span `c = z_B - z_P` and the horizontal unit
@@ -48,7 +48,7 @@ impl std::str::FromStr for CableModel {
     }
 }
 
-/// Where a cable runs: from the end-effector P to the pulley B (SPEC section 2).
+/// Where a cable runs: from the end-effector P to the pulley B (docs/SPEC.md section 2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CableSpan {
     /// Horizontal span `l = |(B - P)_xy|`, m (positive).
@@ -101,7 +101,7 @@ impl CableSpan {
     }
 }
 
-/// Everything one cable reports (SPEC section 3): forces, slopes, length and sag.
+/// Everything one cable reports (docs/SPEC.md section 3): forces, slopes, length and sag.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CableState {
     /// Horizontal force H, N.
@@ -147,7 +147,7 @@ impl CableState {
     }
 
     /// The catenary with weight per metre `weight` and horizontal force `H > 0`
-    /// (SPEC section 2): with `beta = w l / (2H)`,
+    /// (docs/SPEC.md section 2): with `beta = w l / (2H)`,
     /// `alpha = beta + asinh(beta (c/l) / sinh beta)`:
     /// `tan(gamma_B) = sinh alpha`, `tan(gamma_P) = sinh(alpha - 2 beta)`,
     /// `T_P = H cosh(alpha - 2 beta)`, `T_B = H cosh alpha`,
@@ -203,7 +203,7 @@ impl CableState {
     }
 }
 
-/// `beta = w l / (2H)` and `alpha = beta + asinh(beta (c/l) / sinh beta)` of SPEC
+/// `beta = w l / (2H)` and `alpha = beta + asinh(beta (c/l) / sinh beta)` of docs/SPEC.md
 /// section 2, with `sinh beta`.
 fn catenary_angles(span: &CableSpan, weight: f64, h: f64) -> (f64, f64, f64) {
     let beta = 0.5 * weight * span.horizontal / h;
@@ -260,7 +260,7 @@ pub(crate) fn catenary_end_derivatives(span: &CableSpan, weight: f64, h: f64) ->
     (tension, vertical)
 }
 
-/// Catenary sag `d(H)` of SPEC section 2, generic so that its derivative in H is exact.
+/// Catenary sag `d(H)` of docs/SPEC.md section 2, generic so that its derivative in H is exact.
 ///
 /// The formula `d = (H/w)[cosh alpha - sqrt(1 + k^2) - k(alpha - asinh k)]` (k = c/l)
 /// loses every digit to cancellation for light or taut cables (H/w huge, bracket tiny).

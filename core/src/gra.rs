@@ -1,4 +1,4 @@
-//! Grey relational analysis after Deng (SPEC section 6).
+//! Grey relational analysis after Deng (docs/SPEC.md section 6).
 //!
 //! 1. Each sequence is normalised on its own (min-max by default).
 //! 2. `Delta_i(k) = |psi_0'(k) - psi_i'(k)|`, with `Delta_min`, `Delta_max` over all

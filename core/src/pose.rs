@@ -1,4 +1,4 @@
-//! The per-pose input (SPEC section 1) and the cable geometry it implies.
+//! The per-pose input (docs/SPEC.md section 1) and the cable geometry it implies.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +26,7 @@ pub struct PoseInput {
 
 impl PoseInput {
     /// A pose at rest at `position`: no velocity, acceleration or external force
-    /// (how Q, M and workspace cells are solved, SPEC section 4).
+    /// (how Q, M and workspace cells are solved, docs/SPEC.md section 4).
     pub fn at_rest(position: [f64; 3]) -> Self {
         PoseInput {
             position,
@@ -80,7 +80,7 @@ impl PoseInput {
         norm3(self.velocity)
     }
 
-    /// The force the cables must supply, `F = m_p (a + g e_z) - f_e` (SPEC section 3).
+    /// The force the cables must supply, `F = m_p (a + g e_z) - f_e` (docs/SPEC.md section 3).
     pub fn required_force(&self, robot: &Robot) -> [f64; 3] {
         let spec = robot.spec();
         let m = spec.end_effector_mass;

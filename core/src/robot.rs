@@ -1,4 +1,4 @@
-//! The robot description (SPEC section 1).
+//! The robot description (docs/SPEC.md section 1).
 
 use serde::de::{self, value::MapAccessDeserializer, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
@@ -24,7 +24,7 @@ pub const MAX_INDEX_WEIGHT: f64 = 1e6;
 /// of tensions between these bounds.
 pub const MAX_TENSION_RATIO: f64 = 1e30;
 
-/// Weights of the stability index, SPEC section 4:
+/// Weights of the stability index, docs/SPEC.md section 4:
 /// `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(remote = "Self", deny_unknown_fields)]
@@ -118,7 +118,7 @@ impl Default for StabilityWeights {
 }
 
 /// A 4-1 cable robot: four pulleys, cable and end-effector data, limits and the
-/// weights of the stability index (SPEC section 1). All SI units.
+/// weights of the stability index (docs/SPEC.md section 1). All SI units.
 ///
 /// Built only through [`Robot::new`] or deserialisation, both of which validate, so a
 /// `Robot` in hand is always usable. Missing fields in JSON/TOML take the paper's
@@ -157,12 +157,12 @@ pub struct RobotSpec {
     /// Weights p1, p2, q1, q2 of the stability index.
     pub weights: StabilityWeights,
     /// Height z_M of the top of the vertical midline, m; `None` means computed
-    /// (SPEC section 4: highest midline point with a feasible static distribution).
+    /// (docs/SPEC.md section 4: highest midline point with a feasible static distribution).
     pub midline_top: Option<f64>,
 }
 
 impl Default for RobotSpec {
-    /// The paper's camera robot (SPEC section 1, paper Table 1).
+    /// The paper's camera robot (docs/SPEC.md section 1, paper Table 1).
     fn default() -> Self {
         RobotSpec {
             pulleys: [
@@ -295,13 +295,13 @@ impl Robot {
         self.spec.pulleys[i]
     }
 
-    /// Weight per metre of cable, `w = rho g` (SPEC section 2), N/m.
+    /// Weight per metre of cable, `w = rho g` (docs/SPEC.md section 2), N/m.
     pub fn cable_weight_per_length(&self) -> f64 {
         self.spec.cable_density * self.spec.gravity
     }
 
     /// Centroid (x_c, y_c) of the pulleys' horizontal positions: the vertical midline
-    /// of SPEC section 4.
+    /// of docs/SPEC.md section 4.
     pub fn midline(&self) -> [f64; 2] {
         let p = &self.spec.pulleys;
         [

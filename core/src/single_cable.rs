@@ -1,4 +1,4 @@
-//! One cable on its own (SPEC section 7): the everyday sag-and-tension calculator.
+//! One cable on its own (docs/SPEC.md section 7): the everyday sag-and-tension calculator.
 
 use serde::{Deserialize, Serialize};
 

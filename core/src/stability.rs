@@ -27,8 +27,9 @@ use crate::tension::{
 /// Trajectory samples skip the lambda interval (see [`SolveOptions`]).
 const TRAJECTORY: SolveOptions = SolveOptions { lambda_interval: false };
 
-/// Bisection tolerance on z_M, m (SPEC section 4: 1 mm).
-const MIDLINE_TOLERANCE: f64 = 1e-3;
+/// Bisection tolerance on z_M, m (docs/SPEC.md section 4: 1 mm, or 8 ulps of the
+/// height where those are coarser, section 10.4).
+pub const MIDLINE_TOLERANCE: f64 = 1e-3;
 
 /// The four factors of SPEC section 4.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

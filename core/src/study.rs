@@ -1,4 +1,4 @@
-//! The paper's study (SPEC section 5): the spiral under both cable models, with and
+//! The paper's study (docs/SPEC.md section 5): the spiral under both cable models, with and
 //! without the velocity function, the difference index eps, the tension table and
 //! the grey relational sensitivity of Omega_d,22 to position, tensions and speed.
 
@@ -12,7 +12,7 @@ use crate::stability::{PoseReport, StabilityContext};
 use crate::trajectory::{evaluate_trajectory, sample_times, Spiral};
 
 /// The paper's Table 3: catenary and straight ranges, in the paper's (swapped)
-/// column order corrected (SPEC 8.7): `(model, min, max)`.
+/// column order corrected (docs/SPEC.md section 8.7): `(model, min, max)`.
 pub const PAPER_TABLE_3: [(CableModel, f64, f64); 2] = [
     (CableModel::Catenary, 565.0, 5100.0),
     (CableModel::Straight, 125.0, 1000.0),
@@ -36,7 +36,7 @@ pub const PAPER_EPSILON_MIN: f64 = 0.87;
 /// The distinguishing coefficients of the paper's Figure 7.
 pub const PAPER_ZETAS: [f64; 2] = [0.5, 0.6];
 
-/// Names of the eight influencing factors, in the order of SPEC section 5.
+/// Names of the eight influencing factors, in the order of docs/SPEC.md section 5.
 pub const FACTOR_NAMES: [&str; 8] = ["x", "y", "z", "T1", "T2", "T3", "T4", "v"];
 
 /// Parameters of the study.
@@ -127,7 +127,7 @@ fn infeasible_sample(model: CableModel, time: f64, report: &PoseReport) -> Input
     )
 }
 
-/// Runs the study of SPEC section 5 for `robot`.
+/// Runs the study of docs/SPEC.md section 5 for `robot`.
 pub fn paper_study(robot: &Robot, parameters: &StudyParameters) -> Result<PaperStudy, InputError> {
     parameters.spiral.validate()?;
     let times = sample_times(parameters.duration, parameters.samples)?;

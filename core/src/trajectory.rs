@@ -1,4 +1,4 @@
-//! Trajectories: the paper's spiral (SPEC section 5) and evaluation of a pose
+//! Trajectories: the paper's spiral (docs/SPEC.md section 5) and evaluation of a pose
 //! sequence with warm starts.
 
 use serde::{Deserialize, Serialize};

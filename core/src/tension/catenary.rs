@@ -1,14 +1,18 @@
-//! Catenary cables: the exact optimum by Newton on the KKT system (SPEC section 3).
+//! Catenary cables: the exact optimum by Newton on the KKT system (docs/SPEC.md section 3).
 //!
 //! With `f(H) = (1/4) sum (T_i - mean T)^2` and the equilibrium `g(H) = 0`
 //! (`g = [sum u_x,i H_i - F_x; sum u_y,i H_i - F_y; sum V_P,i(H_i) - F_z]`), the
 //! unconstrained optimum on the solution curve solves
 //! `grad f - J^T nu = 0, g = 0` (7 equations). Every cable quantity depends on its own
 //! H_i only, so exact first and second derivatives come from second-order dual numbers.
-//! Bounds are handled on the curve: each endpoint of the feasible lambda interval is a
-//! point where one constraint is active, found by Newton on `[g = 0; g_j(H_j) = 0]`.
-//! The optimum is the KKT point when it lies inside, otherwise the nearer endpoint
-//! (the variance is unimodal along the curve).
+//! Bounds are per-cable ranges of H on the taut branch (`ForceRange`,
+//! docs/SPEC.md section 10.3). Fast paths: the KKT point (from the warm start, else
+//! from the straight optimum with half the cable weights) when it keeps every range,
+//! and along trajectories the end of the feasible interval on the side it breaks.
+//! The full path brackets every end of every feasible arc on the faces of the box of
+//! ranges (`faces`), runs Newton on the KKT system from each, and takes the candidate
+//! in the box with the least variance: feasibility is then monotone in every bound,
+//! and "infeasible" means that the curve meets no face of the box.
 
 use nalgebra::{Matrix3x4, Matrix4, SMatrix, SVector, Vector3, Vector4};
 

@@ -1,4 +1,4 @@
-//! The inequality constraints of SPEC section 3, cable by cable.
+//! The inequality constraints of docs/SPEC.md section 3, cable by cable.
 
 use num_dual::Dual2_64;
 use serde::{Deserialize, Serialize};
@@ -95,7 +95,7 @@ impl Limits {
         span: &CableSpan,
     ) -> Result<Result<ForceRange, [Constraint; 2]>, SolveError> {
         let k = span.chord_slope();
-        // T_P and its slope in H; T_B = T_P + w c (SPEC section 2) has the same slope.
+        // T_P and its slope in H; T_B = T_P + w c (docs/SPEC.md section 2) has the same slope.
         let tension = |h: f64| {
             let ([value, slope, _], _) = catenary_end_derivatives(span, self.weight, h);
             (value, slope)

@@ -1,4 +1,4 @@
-//! Exact min-variance tension distribution (SPEC section 3).
+//! Exact min-variance tension distribution (docs/SPEC.md section 3).
 //!
 //! Equilibrium of the point mass, `sum_i H_i [u_i; tan(gamma_P,i)] = F` with
 //! `F = m_p (a + g e_z) - f_e`, leaves a one-parameter family of horizontal forces.
@@ -248,7 +248,7 @@ impl Default for SolveOptions {
     }
 }
 
-/// Solves the min-variance tension distribution of SPEC section 3 at `pose`,
+/// Solves the min-variance tension distribution of docs/SPEC.md section 3 at `pose`,
 /// reporting the feasible lambda interval.
 ///
 /// `warm_start` is the horizontal forces of a nearby solved pose (the previous sample

@@ -1,4 +1,4 @@
-//! Straight cables: the closed form (SPEC section 3).
+//! Straight cables: the closed form (docs/SPEC.md section 3).
 //!
 //! `H = H_p + lambda n` with `H_p = J^T (J J^T)^-1 F` the minimum-norm solution, so
 //! `T = a + lambda b` with `a_i = s_i H_p,i`, `b_i = s_i n_i`, `s_i = |B_i - P| / l_i`.
