@@ -68,6 +68,14 @@ proptest! {
         check_monotone(&tight, &loose, &pose)?;
     }
 
+    /// Deep sag limits, up to the largest accepted r_max.
+    #[test]
+    fn the_deepest_sag_limit_keeps_every_pose(pose in random_pose(), r in 0.3..50.0f64) {
+        let tight = RobotSpec { sag_ratio_max: r, ..RobotSpec::default() };
+        let loose = RobotSpec { sag_ratio_max: 1e3, ..RobotSpec::default() };
+        check_monotone(&tight, &loose, &pose)?;
+    }
+
     #[test]
     fn raising_t_max_never_loses_a_pose(pose in random_pose(), t in 300.0..3000.0f64, factor in 1.0..10.0f64) {
         let tight = RobotSpec { tension_max: t, sag_ratio_max: 0.3, ..RobotSpec::default() };
