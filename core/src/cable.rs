@@ -226,6 +226,15 @@ fn asinh(x: f64) -> f64 {
     (a + a * a / (1.0 + (1.0 + a * a).sqrt())).ln_1p().copysign(x)
 }
 
+/// `V_P = H sinh(phi)`, `phi = asinh(k b / sinh b) - b`, `b = w l / (2H)`: the
+/// vertical force of a catenary on P alone, for the face search of the solver.
+pub(crate) fn catenary_vertical_force(span: &CableSpan, weight: f64, h: f64) -> f64 {
+    let b = 0.5 * weight * span.horizontal / h;
+    let (sinh_b, _) = sinh_cosh(b);
+    let (sinh_phi, _) = sinh_cosh(asinh(span.chord_slope() * b / sinh_b) - b);
+    h * sinh_phi
+}
+
 /// `T_P` and `V_P` of a catenary with their first and second derivatives in H, as
 /// `[value, d/dH, d^2/dH^2]`: the formulas of [`CableState::catenary`] with the chain
 /// rule written out, about three times cheaper than dual numbers (the Newton

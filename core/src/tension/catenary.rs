@@ -429,15 +429,20 @@ pub(crate) fn solve(
     // the box, and the KKT points reached from them. The optimum is the candidate
     // in the box with the least variance.
     let faces = face_points(problem, &ranges);
+    let variance_of = |h: &Vector4<f64>| CurvePoint::new(problem, h).variance();
     let mut candidates: Vec<Vector4<f64>> = kkt.iter().map(|(h, _)| *h).collect();
-    for point in &faces.points {
-        candidates.push(*point);
-        if let Some((h, spent)) = kkt_point(problem, *point) {
-            iterations += spent;
-            candidates.push(h);
+    candidates.extend(faces.points.iter().copied());
+    // A KKT point in the box is the optimum (the variance is unimodal along the
+    // curve); without one, Newton on the KKT system from each arc end looks for an
+    // interior minimum of its arc.
+    if !kkt.is_some_and(|(h, _)| violated(&ranges, &h).is_empty()) {
+        for point in &faces.points {
+            if let Some((h, spent)) = kkt_point(problem, *point) {
+                iterations += spent;
+                candidates.push(h);
+            }
         }
     }
-    let variance_of = |h: &Vector4<f64>| CurvePoint::new(problem, h).variance();
     let feasible: Vec<Vector4<f64>> = candidates
         .into_iter()
         .filter(|h| h.iter().all(|x| x.is_finite() && *x > 0.0) && violated(&ranges, h).is_empty())

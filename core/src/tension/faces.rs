@@ -7,7 +7,7 @@
 //! horizontal equations are linear in the other three forces, which therefore lie on
 //! a line `H_J(s) = p + s m`, clipped to the box as an interval of s; the vertical
 //! equation is one scalar function `G(s)` on that interval. Its roots, bracketed by
-//! sampling and refined by bisection, are every end of every feasible arc that the
+//! sampling and refined by regula falsi, are every end of every feasible arc that the
 //! sampling resolves. No root on any face (and no feasible KKT point) means the
 //! curve does not enter the box: the pose is infeasible. Looser bounds give a larger
 //! box whose faces the same arcs reach, so feasibility is monotone in every bound.
@@ -16,12 +16,12 @@ use nalgebra::{Matrix2, Vector2, Vector3, Vector4};
 
 use super::constraint::{Constraint, ForceRange};
 use super::Problem;
-use crate::cable::catenary_end_derivatives;
+use crate::cable::catenary_vertical_force;
 
-/// Samples of G per face: two roots closer than 1/64 of a face's interval are missed.
-const SAMPLES: usize = 64;
-/// Bisection steps: the interval shrinks by 2^-80, below the float spacing of s.
-const BISECTIONS: usize = 80;
+/// Samples of G per face: two roots closer than 1/32 of a face's interval are missed.
+const SAMPLES: usize = 32;
+/// Steps of the bracketed root search on one face.
+const ROOT_STEPS: usize = 100;
 
 /// What the faces say about the curve and the box.
 pub(crate) struct Faces {
@@ -113,13 +113,18 @@ impl Face {
         h
     }
 
-    /// The vertical equation on the face, `sum_i V_P,i(H_i) - F_z`.
-    fn vertical(&self, problem: &Problem, s: f64) -> f64 {
-        let h = self.forces(s);
-        (0..4)
-            .map(|i| catenary_end_derivatives(&problem.spans[i], problem.weight, h[i]).1[0])
+    /// The vertical equation on the face, `sum_i V_P,i(H_i) - F_z`, with the pinned
+    /// cable's part `pinned = V_P(bound) - F_z` computed once.
+    fn vertical(&self, problem: &Problem, pinned: f64, s: f64) -> f64 {
+        self.others
+            .iter()
+            .enumerate()
+            .map(|(k, &j)| {
+                let h = self.particular[k] + s * self.direction[k];
+                catenary_vertical_force(&problem.spans[j], problem.weight, h)
+            })
             .sum::<f64>()
-            - problem.force[2]
+            + pinned
     }
 }
 
@@ -133,18 +138,31 @@ pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces 
                 continue;
             };
             let [lo, hi] = face.interval;
+            let pinned = catenary_vertical_force(&problem.spans[cable], problem.weight, face.value) - problem.force[2];
             let at = |k: usize| lo + (hi - lo) * k as f64 / SAMPLES as f64;
-            let mut previous = (at(0), face.vertical(problem, at(0)));
+            let mut previous = (at(0), face.vertical(problem, pinned, at(0)));
             let mut closest = previous.1.abs();
             for k in 0..=SAMPLES {
                 let s = at(k);
-                let g = if k == 0 { previous.1 } else { face.vertical(problem, s) };
+                let g = if k == 0 {
+                    previous.1
+                } else {
+                    face.vertical(problem, pinned, s)
+                };
                 closest = closest.min(g.abs());
                 if g == 0.0 {
                     points.push(face.forces(s));
                 } else if k > 0 && previous.1 != 0.0 && (g > 0.0) != (previous.1 > 0.0) {
-                    let s = bisect(|s| face.vertical(problem, s), previous.0, s, previous.1);
-                    points.push(face.forces(s));
+                    let tolerance = 1e-15 * (lo.abs() + hi.abs()) + f64::MIN_POSITIVE;
+                    let root = bracketed_root(
+                        |s| face.vertical(problem, pinned, s),
+                        previous.0,
+                        s,
+                        previous.1,
+                        g,
+                        tolerance,
+                    );
+                    points.push(face.forces(root));
                 }
                 previous = (s, g);
                 if hi == lo {
@@ -161,23 +179,36 @@ pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces 
     }
 }
 
-/// A root of `f` between `a` and `b`, where `f(a) = fa` and `f(b)` differ in sign.
-fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64) -> f64 {
-    for _ in 0..BISECTIONS {
-        let middle = 0.5 * (a + b);
-        if middle == a || middle == b {
-            break;
+/// A root of `f` between `a` and `b`, where `f(a) = fa` and `f(b) = fb` differ in
+/// sign, by regula falsi with the Illinois modification (the bracket always holds
+/// the root, and it shrinks superlinearly), to `tolerance` in s.
+fn bracketed_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, tolerance: f64) -> f64 {
+    let mut side = 0;
+    for _ in 0..ROOT_STEPS {
+        let x = b - fb * (b - a) / (fb - fa);
+        let x = if x > a.min(b) && x < a.max(b) { x } else { 0.5 * (a + b) };
+        let fx = f(x);
+        if fx == 0.0 || (b - a).abs() <= tolerance {
+            return x;
         }
-        let fm = f(middle);
-        if fm == 0.0 {
-            return middle;
-        }
-        if (fm > 0.0) == (fa > 0.0) {
-            a = middle;
-            fa = fm;
+        if (fx > 0.0) == (fb > 0.0) {
+            // x replaces b; a stays: halve its value after two stays in a row.
+            b = x;
+            fb = fx;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
         } else {
-            b = middle;
+            a = b;
+            fa = fb;
+            b = x;
+            fb = fx;
+            side = 1;
         }
     }
+    // Every step keeps the root bracketed; the cap is far beyond what the
+    // superlinear convergence needs, and the midpoint of a bracket narrower than
+    // any float step of H is exact to the residual check of section 10.2.
     0.5 * (a + b)
 }
