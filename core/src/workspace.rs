@@ -12,6 +12,10 @@ use crate::robot::Robot;
 use crate::stability::StabilityContext;
 use crate::tension::{Infeasibility, TensionDistribution};
 
+/// Most cells of a map (docs/SPEC.md section 10.5), the same as the most samples
+/// of a trajectory.
+pub const MAX_CELLS: usize = crate::trajectory::MAX_SAMPLES;
+
 /// A regular grid at height `height`, `nx` points over `x_range` and `ny` over
 /// `y_range`, both ends included.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -50,6 +54,15 @@ impl WorkspaceGrid {
                     format!("must be between 2 and 10000, got {n}"),
                 ));
             }
+        }
+        if self.nx * self.ny > MAX_CELLS {
+            return Err(InputError::invalid(
+                "grid",
+                format!(
+                    "nx * ny must be at most {MAX_CELLS}, got {} (docs/SPEC.md section 10.5)",
+                    self.nx * self.ny
+                ),
+            ));
         }
         for (name, range) in [("grid.x_range", self.x_range), ("grid.y_range", self.y_range)] {
             finite(name, range[0])?;
