@@ -219,8 +219,8 @@ fn tangent(problem: &Problem, h: &Vector4<f64>) -> Option<Vector4<f64>> {
 /// first point where some H_i reaches an end of its range. At each step H(lambda) is
 /// linearised; the cable predicted to reach its bound first (possibly behind, when it
 /// is already out of range) is pinned there and the curve point found by Newton
-/// (by continuation in the pinned force when a direct Newton fails), until the pinned
-/// cable is itself the first. Every H_i range is bounded, so the endpoint exists
+/// (when that fails, the walk moves part of the way in lambda and linearises again),
+/// until the pinned cable is itself the first. Every H_i range is bounded, so the endpoint exists
 /// whenever the curve does: failing to reach it is non-convergence, not an
 /// unbounded interval.
 fn endpoint(
@@ -411,31 +411,48 @@ pub(crate) fn solve(
             }
         }
     }
-    // Without the interval wanted, a KKT point that breaks a bound needs only the
-    // endpoint on the side it breaks: when that endpoint keeps every bound it is the
-    // optimum. Anything else takes the full path below.
     if let (false, Some((origin, _))) = (options.lambda_interval, kkt) {
-        if let Some(direction) = repair_direction(problem, &ranges, &origin) {
-            if let Ok(end) = endpoint(problem, &ranges, &origin, direction, &mut iterations) {
-                if violated(&ranges, &end).is_empty() {
-                    if let Ok(d) = problem.distribution(CableModel::Catenary, &end, None, iterations) {
-                        return Ok(d);
-                    }
-                }
-            }
+        if let Some(d) = repaired(problem, &ranges, &origin, &mut iterations) {
+            return Ok(d);
         }
     }
-    // The full path: every end of every feasible arc by bracketing on the faces of
-    // the box, and the KKT points reached from them. The optimum is the candidate
-    // in the box with the least variance.
-    let faces = face_points(problem, &ranges);
+    best_in_box(problem, &ranges, kkt.map(|(h, _)| h), iterations)
+}
+
+/// Without the interval wanted, a KKT point `origin` that breaks a bound needs only
+/// the endpoint on the side it breaks: when that endpoint keeps every bound it is
+/// the optimum. `None` sends the pose to the full path.
+fn repaired(
+    problem: &Problem,
+    ranges: &[ForceRange; 4],
+    origin: &Vector4<f64>,
+    iterations: &mut u32,
+) -> Option<TensionDistribution> {
+    let direction = repair_direction(problem, ranges, origin)?;
+    let end = endpoint(problem, ranges, origin, direction, iterations).ok()?;
+    if !violated(ranges, &end).is_empty() {
+        return None;
+    }
+    problem.distribution(CableModel::Catenary, &end, None, *iterations).ok()
+}
+
+/// The full path: every end of every feasible arc by bracketing on the faces of the
+/// box, and the KKT points reached from them; the optimum is the candidate in the
+/// box with the least variance (docs/SPEC.md section 10.3).
+fn best_in_box(
+    problem: &Problem,
+    ranges: &[ForceRange; 4],
+    kkt: Option<Vector4<f64>>,
+    mut iterations: u32,
+) -> Result<TensionDistribution, SolveError> {
+    let faces = face_points(problem, ranges);
     let variance_of = |h: &Vector4<f64>| CurvePoint::new(problem, h).variance();
-    let mut candidates: Vec<Vector4<f64>> = kkt.iter().map(|(h, _)| *h).collect();
+    let mut candidates: Vec<Vector4<f64>> = kkt.into_iter().collect();
     candidates.extend(faces.points.iter().copied());
     // A KKT point in the box is the optimum (the variance is unimodal along the
     // curve); without one, Newton on the KKT system from each arc end looks for an
     // interior minimum of its arc.
-    if !kkt.is_some_and(|(h, _)| violated(&ranges, &h).is_empty()) {
+    if !kkt.is_some_and(|h| violated(ranges, &h).is_empty()) {
         for point in &faces.points {
             if let Some((h, spent)) = kkt_point(problem, *point) {
                 iterations += spent;
@@ -445,7 +462,7 @@ pub(crate) fn solve(
     }
     let feasible: Vec<Vector4<f64>> = candidates
         .into_iter()
-        .filter(|h| h.iter().all(|x| x.is_finite() && *x > 0.0) && violated(&ranges, h).is_empty())
+        .filter(|h| h.iter().all(|x| x.is_finite() && *x > 0.0) && violated(ranges, h).is_empty())
         .collect();
     let Some(chosen) = feasible
         .iter()
