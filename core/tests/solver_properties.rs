@@ -90,6 +90,45 @@ proptest! {
         check_monotone(&tight, &loose, &pose)?;
     }
 
+    /// Random robots, loads and bounds: loosening any one bound by a factor keeps
+    /// every feasible pose, and the tight problem never fails to converge.
+    #[test]
+    fn random_robots_are_monotone_in_every_bound(
+        width in 5.0..300.0f64, depth in 5.0..300.0f64, height in 3.0..80.0f64, skew in -0.3..0.3f64,
+        density in 0.001..3.0f64, mass in 0.1..500.0f64,
+        tension_min in 0.1..200.0f64, tension_span in 10.0..50_000.0f64, sag in 0.01..0.5f64,
+        fx in -0.2..1.2f64, fy in -0.2..1.2f64, fz in -0.5..1.1f64,
+        ax in -20.0..20.0f64, az in -20.0..20.0f64, which in 0..3u8, factor in 1.0..10.0f64,
+    ) {
+        let tight = RobotSpec {
+            pulleys: [
+                [0.0, 0.0, height],
+                [width, skew * depth, height * (1.0 + skew)],
+                [width, depth, height],
+                [skew * width, depth, height * (1.0 - skew)],
+            ],
+            cable_density: density,
+            end_effector_mass: mass,
+            tension_min,
+            tension_max: tension_min + tension_span,
+            sag_ratio_max: sag,
+            ..RobotSpec::default()
+        };
+        if Robot::new(tight.clone()).is_err() {
+            return Ok(());
+        }
+        let mut loose = tight.clone();
+        match which {
+            0 => loose.sag_ratio_max *= factor,
+            1 => loose.tension_max *= factor,
+            _ => loose.tension_min /= factor,
+        }
+        let pose = accelerating([fx * width, fy * depth, fz * height], [ax, 0.0, az]);
+        let narrow = tension_distribution(&Robot::new(tight.clone()).unwrap(), CableModel::Catenary, &pose, None);
+        prop_assert!(!matches!(narrow, Err(SolveError::NotConverged { .. })), "{narrow:?}");
+        check_monotone(&tight, &loose, &pose)?;
+    }
+
     /// Robots and poses over many orders of magnitude: an error, or finite numbers
     /// with a residual below 1e-9.
     #[test]
