@@ -1,5 +1,5 @@
 //! The pose record: one flat row per pose, the same through every door
-//! (docs/SPEC.md section 10).
+//! (docs/SPEC.md section 11).
 //!
 //! [`COLUMNS`] is the one table of what a pose gives: name, unit, description, which
 //! inputs it depends on, and how to read it off a [`PoseReport`]. The CLI's batch
@@ -7,7 +7,7 @@
 //! and exports are all derived from it, so no door flattens a report by hand and no
 //! two doors can disagree on what "feasible" means.
 //!
-//! The rule of the zeros (docs/SPEC.md section 10): when `feasible` is 0 every cable
+//! The rule of the zeros (docs/SPEC.md section 11): when `feasible` is 0 every cable
 //! column, `residual` and `iterations` are 0; when `stable` is 0 `omega_s`, `omega_d`
 //! and the four factors are 0. `f_v` is defined by the speed alone and always given.
 //! A pose that cannot be evaluated at all (for example directly under a pulley) has
@@ -118,7 +118,7 @@ macro_rules! columns {
     };
 }
 
-/// The pose record, in its order (docs/SPEC.md section 10).
+/// The pose record, in its order (docs/SPEC.md section 11).
 pub const COLUMNS: &[Column] = &columns! { @rows []
     Flag "feasible", "1", LOAD, "1 when a tension distribution within the bounds exists at P", |r| flag(r.feasible());
     Flag "stable", "1", LOAD, "1 when the stability index is defined (P and its midline point Q feasible)", |r| flag(r.stable());
@@ -163,7 +163,7 @@ pub fn values(evaluation: Result<&PoseReport, &InputError>) -> [f64; COLUMN_COUN
 }
 
 /// Why a record has zeros or a clamped f(v): the first that applies of P infeasible,
-/// Q infeasible, speed above v_max (docs/SPEC.md section 10).
+/// Q infeasible, speed above v_max (docs/SPEC.md section 11).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Reason<'a> {
     /// The pose could not be evaluated at all.

@@ -50,7 +50,7 @@ pub struct CablestabPose {
     pub external_force: [f64; 3],
 }
 
-/// Number of columns of the pose record (docs/SPEC.md section 10); the names are
+/// Number of columns of the pose record (docs/SPEC.md section 11); the names are
 /// given by [`cablestab_column_name`].
 pub const CABLESTAB_RECORD_COLUMNS: usize = 38;
 /// Capacity of [`CablestabRecord::reason`], bytes with the terminating NUL.

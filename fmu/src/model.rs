@@ -186,7 +186,7 @@ pub fn zero_outputs(values: &mut [f64; COUNT]) {
 }
 
 /// Evaluates the pose at `time` and writes all outputs into `values`: the core's pose
-/// record (docs/SPEC.md section 10), then the pose used.
+/// record (docs/SPEC.md section 11), then the pose used.
 ///
 /// `warm` carries the horizontal forces at P and Q from the previous evaluation (as
 /// the CLI's trajectory evaluation does), so consecutive steps need few Newton

@@ -27,7 +27,7 @@ RELATIVE = 1e-9
 
 
 def record_columns():
-    """The core's pose record (docs/SPEC.md section 10), as `cablestab batch` names it:
+    """The core's pose record (docs/SPEC.md section 11), as `cablestab batch` names it:
     the output columns after the inputs, without the text column `reason`."""
     with tempfile.TemporaryDirectory() as tmp:
         source = pathlib.Path(tmp, "poses.csv")
@@ -111,7 +111,7 @@ def assert_matches_cli(result, model="catenary", inputs_from=None):
     assert len(expected) == len(result)
     mismatches = []
     for k, (got, want) in enumerate(zip(result, expected)):
-        # The same record, zeros included (docs/SPEC.md section 10).
+        # The same record, zeros included (docs/SPEC.md section 11).
         for name in SHARED:
             if name not in HISTORY and not close(float(got[name]), want[name]):
                 mismatches.append(f"row {k} t={got['time']}: {name} FMU {got[name]!r} CLI {want[name]!r}")

@@ -1,4 +1,4 @@
-"""Every door emits the same pose record (docs/SPEC.md section 10): `cablestab batch`,
+"""Every door emits the same pose record (docs/SPEC.md section 11): `cablestab batch`,
 the C ABI (the program of tests/c_abi) and both FMUs, on poses that are ordinary,
 unstable (P feasible, its midline point Q not), over v_max, infeasible and under a
 pulley. The browser's door is compared in www/tests/api.test.mjs."""

@@ -92,7 +92,7 @@ pub fn record_columns() -> Value {
 }
 
 /// The pose record of a report: its values in the order of [`record_columns`]
-/// (docs/SPEC.md section 10).
+/// (docs/SPEC.md section 11).
 fn record_of(report: &PoseReport) -> Value {
     record::values(Ok(report)).iter().map(|&v| finite_or_null(v)).collect()
 }
@@ -337,7 +337,7 @@ impl Calculator {
     }
 
     /// A pose sequence in order, each warm-started from the previous: one series per
-    /// column of the core's pose record (docs/SPEC.md section 10, the columns of
+    /// column of the core's pose record (docs/SPEC.md section 11, the columns of
     /// `cablestab batch`), and the reason of each pose ("" when none). A pose that cannot
     /// be evaluated (under a pulley) is a row of zeros with its reason, as in the batch.
     pub fn trajectory(&self, poses: &[PoseInput], model: &str) -> Result<Trajectory, ApiError> {

@@ -69,7 +69,7 @@ fn set(target: &Object, key: &str, value: &JsValue) {
     let _ = Reflect::set(target, &JsValue::from_str(key), value);
 }
 
-/// The columns of the pose record (docs/SPEC.md section 10), in order: `{name, unit,
+/// The columns of the pose record (docs/SPEC.md section 11), in order: `{name, unit,
 /// description, kind}` with kind `"flag"`, `"count"` or `"real"`. Exports and tables take
 /// their names and units from here.
 #[wasm_bindgen(js_name = recordColumns)]
