@@ -11,13 +11,15 @@ pub struct RobotArgs {
     /// Robot description, TOML or JSON by extension (default: the paper's camera robot).
     #[arg(long, value_name = "robot.toml|json")]
     pub config: Option<PathBuf>,
-    /// Cable model.
-    #[arg(long, default_value = "catenary", value_parser = parse_model)]
+    /// Cable model: straight (massless, no sag) or catenary (heavy cables that sag).
+    #[arg(long, default_value = "catenary", value_parser = model_parser())]
     pub model: CableModel,
 }
 
-fn parse_model(text: &str) -> Result<CableModel, String> {
-    text.parse().map_err(|e: cablestab::InputError| e.to_string())
+/// The cable models by name; clap lists them in `--help` and in its error.
+fn model_parser() -> impl clap::builder::TypedValueParser<Value = CableModel> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(["straight", "catenary"]).try_map(|text| text.parse::<CableModel>())
 }
 
 impl RobotArgs {
@@ -29,15 +31,66 @@ impl RobotArgs {
     }
 }
 
-/// Reads a robot from TOML or JSON; the message names the file and the line or field.
-pub fn load_robot(path: &Path) -> Result<Robot, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    if is_json {
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
-    } else {
-        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.to_string().trim().replace('\n', " ")))
+/// The formats of a robot file, by extension.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Format {
+    Toml,
+    Json,
+}
+
+fn format_of(path: &Path) -> Result<Format, String> {
+    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    match extension.to_ascii_lowercase().as_str() {
+        "toml" => Ok(Format::Toml),
+        "json" => Ok(Format::Json),
+        _ => Err(format!(
+            "{}: --config takes a .toml or .json file, got {}",
+            path.display(),
+            if extension.is_empty() {
+                "no extension".to_string()
+            } else {
+                format!(".{extension}")
+            }
+        )),
     }
+}
+
+/// Reads a robot from TOML or JSON (chosen by extension, a UTF-8 byte-order mark is
+/// skipped); the message is one line naming the file, the line and column, and the
+/// field in the file's words.
+pub fn load_robot(path: &Path) -> Result<Robot, String> {
+    let format = format_of(path)?;
+    let name = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    match format {
+        Format::Json => serde_json::from_str(text).map_err(|e| {
+            let message = e.to_string();
+            let suffix = format!(" at line {} column {}", e.line(), e.column());
+            let message = message.strip_suffix(&suffix).unwrap_or(&message);
+            format!("{name}: line {}, column {}: {message}", e.line(), e.column())
+        }),
+        Format::Toml => toml::from_str(text).map_err(|e| {
+            let message = e.message().trim().replace('\n', " ");
+            match e.span() {
+                Some(span) => {
+                    let (line, column) = line_and_column(text, span.start);
+                    format!("{name}: line {line}, column {column}: {message}")
+                }
+                None => format!("{name}: {message}"),
+            }
+        }),
+    }
+}
+
+/// The 1-based line and column (in characters) of byte `offset` of `text`.
+fn line_and_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (
+        before.matches('\n').count() + 1,
+        before[line_start..].chars().count() + 1,
+    )
 }
 
 /// The spiral's free parameters on the command line (the rest are the paper's).
@@ -75,4 +128,25 @@ pub fn write_file(dir: &Path, name: &str, text: &str) -> Result<PathBuf, String>
 /// Serialises for `--json`.
 pub fn to_json<T: serde::Serialize>(value: &T) -> Result<String, String> {
     serde_json::to_string_pretty(value).map_err(|e| format!("JSON output: {e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_and_column_count_from_one() {
+        assert_eq!(line_and_column("ab\ncd", 0), (1, 1));
+        assert_eq!(line_and_column("ab\ncd", 4), (2, 2));
+        assert_eq!(line_and_column("é\nx", 4), (2, 2));
+    }
+
+    #[test]
+    fn only_toml_and_json_are_robot_files() {
+        assert_eq!(format_of(Path::new("a/robot.TOML")), Ok(Format::Toml));
+        assert_eq!(format_of(Path::new("robot.json")), Ok(Format::Json));
+        let yaml = format_of(Path::new("robot.yaml")).unwrap_err();
+        assert!(yaml.contains(".toml or .json") && yaml.contains(".yaml"), "{yaml}");
+        assert!(format_of(Path::new("robot")).unwrap_err().contains("no extension"));
+    }
 }

@@ -1,5 +1,7 @@
 //! `cablestab`: the command-line door to the core. Every command prints a readable
-//! table, or JSON with `--json`; errors are one line on stderr and a non-zero exit.
+//! table, or JSON with `--json`. A bad value is one line on stderr and a non-zero exit;
+//! a usage mistake (unknown flag, missing argument) gets clap's block with its tip and
+//! usage line; `cablestab` alone prints the list of commands.
 
 /// `println!` that ends the program quietly when stdout is closed (`cablestab ... | head`).
 macro_rules! out {
@@ -21,7 +23,7 @@ use clap::{Parser, Subcommand};
 
 /// Tensions and stability of long-span 4-1 cable robots.
 #[derive(Parser)]
-#[command(name = "cablestab", version, about)]
+#[command(name = "cablestab", version, about, arg_required_else_help = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -45,6 +47,23 @@ enum Command {
     Spiral(commands::spiral::Args),
 }
 
+/// Errors about a value the user gave (not about how the command is put together).
+fn is_bad_value(kind: clap::error::ErrorKind) -> bool {
+    use clap::error::ErrorKind::{InvalidUtf8, InvalidValue, ValueValidation};
+    matches!(kind, InvalidValue | ValueValidation | InvalidUtf8)
+}
+
+/// clap's message on one line, without its usage block and tips.
+fn one_line(message: &str) -> String {
+    let text: Vec<&str> = message
+        .lines()
+        .take_while(|line| !line.starts_with("Usage:") && !line.starts_with("For more information"))
+        .map(str::trim)
+        .filter(|line| !line.is_empty() && !line.starts_with("tip:"))
+        .collect();
+    format!("error: {}", text.join(" ").trim_start_matches("error: "))
+}
+
 /// Writes to stdout; a closed pipe is the reader's choice, not an error.
 pub(crate) fn emit(text: &str) {
     use std::io::Write;
@@ -61,23 +80,13 @@ pub(crate) fn emit(text: &str) {
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(e) if e.use_stderr() => {
-            // One line: clap's message without its usage block.
-            let message = e.to_string();
-            let text: Vec<&str> = message
-                .lines()
-                .take_while(|line| !line.starts_with("Usage:"))
-                .map(str::trim)
-                .filter(|line| !line.is_empty() && !line.starts_with("tip:"))
-                .collect();
-            eprintln!("cablestab: {}", text.join(" ").trim_start_matches("error: "));
+        Err(e) if is_bad_value(e.kind()) => {
+            eprintln!("cablestab: {}", one_line(&e.to_string()));
             return ExitCode::from(2);
         }
-        Err(e) => {
-            // --help and --version.
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
+        // Usage mistakes keep clap's block (tip and usage line); --help, --version and
+        // `cablestab` alone print the help, the last on stderr with exit code 2.
+        Err(e) => e.exit(),
     };
     let result = match cli.command {
         Command::Pose(args) => commands::pose::run(args),

@@ -169,7 +169,6 @@ fn bad_input_gives_one_line_naming_the_field() {
         &["pose", "--x", "0", "--y", "0", "--z", "10"],
         "directly under pulley 1",
     );
-    fails_with(&["pose", "--x", "1", "--y", "0"], "--z");
     fails_with(
         &["pose", "--x", "1", "--y", "1", "--z", "1", "--model", "rope"],
         "straight",

@@ -17,29 +17,37 @@ enum Mode {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum NormaliseArg {
+    /// (x - min) / (max - min) of each sequence (SPEC 6).
     MinMax,
+    /// x / x(1): divided by the sequence's first value.
     Initial,
+    /// x / mean of the sequence.
     Mean,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
 enum ExtremesArg {
+    /// min and max of |x0 - xi| over all comparisons and samples (Deng's choice).
     Global,
+    /// min and max of |x0 - xi| over each comparison's own samples.
     PerSequence,
 }
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// CSV with a header row of names.
+    /// CSV with a header row of names, then one row per sample or alternative.
     #[arg(long)]
     input: PathBuf,
+    /// What the rows and columns are.
     #[arg(long, value_enum, default_value = "sequences")]
     mode: Mode,
-    #[arg(long, value_enum, default_value = "min-max")]
+    /// How each sequence is made dimensionless before it is compared.
+    #[arg(long, visible_alias = "normalize", value_enum, default_value = "min-max")]
     normalise: NormaliseArg,
     /// Distinguishing coefficient zeta in (0, 1].
     #[arg(long, default_value_t = 0.5)]
     zeta: f64,
+    /// Where the min and max distances of the grey relational coefficient are taken.
     #[arg(long, value_enum, default_value = "global")]
     extremes: ExtremesArg,
     /// Decision mode: one of max|min per criterion, comma separated.
@@ -66,6 +74,12 @@ fn read_columns(path: &PathBuf) -> Result<(Vec<String>, Vec<Vec<f64>>), String> 
         .iter()
         .map(String::from)
         .collect();
+    if !headers.is_empty() && headers.iter().all(|h| h.parse::<f64>().is_ok()) {
+        return Err(format!(
+            "{name}: line 1 ({}) holds numbers, not column names: add a first row that names the columns",
+            headers.join(",")
+        ));
+    }
     let mut columns = vec![Vec::new(); headers.len()];
     for (number, record) in reader.records().enumerate() {
         let line = number + 2;

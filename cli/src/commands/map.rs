@@ -22,7 +22,7 @@ pub struct Args {
     #[arg(long, default_value_t = 91)]
     ny: usize,
     /// Directory for map.csv and map.svg.
-    #[arg(long)]
+    #[arg(long = "output", alias = "out", value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print JSON (the whole map) instead of a summary.
     #[arg(long)]

@@ -18,7 +18,7 @@ pub struct Args {
     #[command(flatten)]
     spiral: SpiralArgs,
     /// Directory for CSVs and SVG figures.
-    #[arg(long)]
+    #[arg(long = "output", alias = "out", value_name = "DIR")]
     out: Option<PathBuf>,
     /// Print JSON (the whole study) instead of tables.
     #[arg(long)]
