@@ -1,7 +1,10 @@
 //! Running commands from xtask, always from the workspace root.
 
+use std::io::{BufRead, BufReader, Read};
 use std::path::PathBuf;
-use std::process::Command;
+use std::process::{Child, Command, Stdio};
+use std::thread::JoinHandle;
+use std::time::Instant;
 
 /// The workspace root (the parent of `xtask/`).
 pub fn root() -> PathBuf {
@@ -11,18 +14,22 @@ pub fn root() -> PathBuf {
         .to_path_buf()
 }
 
-/// Runs `command` in the workspace root and fails with its name if it fails.
+/// Runs `command` in the workspace root and fails with its name if it fails; says
+/// what it runs before and how long it took after.
 pub fn run(command: &mut Command) -> Result<(), String> {
     let shown = format!("{command:?}");
     eprintln!("xtask: running {shown}");
+    let start = Instant::now();
     let status = command
         .current_dir(root())
         .status()
         .map_err(|e| format!("{shown}: {e}"))?;
+    let seconds = start.elapsed().as_secs_f64();
     if status.success() {
+        eprintln!("xtask: ok in {seconds:.1} s: {shown}");
         Ok(())
     } else {
-        Err(format!("{shown} failed ({status})"))
+        Err(format!("{shown} failed ({status}) after {seconds:.1} s"))
     }
 }
 
@@ -38,4 +45,69 @@ pub fn cargo_env(args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
         command.env(key, value);
     }
     run(&mut command)
+}
+
+/// An xtask task running as a child process beside this one, its output shown line by
+/// line behind `[label]` so that two tasks running at once stay readable.
+pub struct Step {
+    label: &'static str,
+    child: Child,
+    readers: Vec<JoinHandle<()>>,
+    start: Instant,
+}
+
+impl Step {
+    /// Starts `cargo xtask <task>` (this very executable) as a child.
+    pub fn start(label: &'static str, task: &str) -> Result<Step, String> {
+        let exe = std::env::current_exe().map_err(|e| format!("the xtask executable: {e}"))?;
+        eprintln!("xtask: [{label}] starting `cargo xtask {task}` beside the other steps");
+        let mut child = Command::new(exe)
+            .arg(task)
+            .current_dir(root())
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .map_err(|e| format!("starting xtask {task}: {e}"))?;
+        let stdout = child.stdout.take().map(|s| Box::new(s) as Box<dyn Read + Send>);
+        let stderr = child.stderr.take().map(|s| Box::new(s) as Box<dyn Read + Send>);
+        let readers = [stdout, stderr]
+            .into_iter()
+            .flatten()
+            .map(|stream| std::thread::spawn(move || relay(label, stream)))
+            .collect();
+        Ok(Step {
+            label,
+            child,
+            readers,
+            start: Instant::now(),
+        })
+    }
+
+    /// Waits for the step; fails if it failed.
+    pub fn finish(mut self) -> Result<(), String> {
+        let status = self.child.wait().map_err(|e| format!("[{}]: {e}", self.label));
+        for reader in self.readers.drain(..) {
+            let _ = reader.join();
+        }
+        let seconds = self.start.elapsed().as_secs_f64();
+        match status? {
+            status if status.success() => {
+                eprintln!("xtask: [{}] passed in {seconds:.0} s", self.label);
+                Ok(())
+            }
+            status => Err(format!("[{}] failed ({status}) after {seconds:.0} s", self.label)),
+        }
+    }
+}
+
+/// Copies `stream` to stderr line by line behind `[label]`.
+fn relay(label: &str, stream: Box<dyn Read + Send>) {
+    let mut reader = BufReader::new(stream);
+    let mut line = Vec::new();
+    while matches!(reader.read_until(b'\n', &mut line), Ok(n) if n > 0) {
+        let text = String::from_utf8_lossy(&line);
+        eprintln!("[{label}] {}", text.trim_end_matches(['\n', '\r']));
+        line.clear();
+    }
 }

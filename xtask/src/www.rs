@@ -1,9 +1,9 @@
 //! Building, serving and testing the browser calculator (issue 4).
 //!
 //! `build` compiles `cablestab-wasm` for `wasm32-unknown-unknown` with the
-//! size-optimised `release-wasm` profile, runs the wasm-bindgen CLI (exactly the
-//! version in Cargo.lock, installed under `target/tools` when missing) with
-//! `--target web`, and lays out `target/www`: the page sources of `www/src`, the
+//! size-optimised `release-wasm` profile, generates the `--target web` bindings
+//! in-process with `wasm-bindgen-cli-support` (pinned by Cargo.lock to the version of
+//! `wasm-bindgen`, so no CLI to install), and lays out `target/www`: the page sources of `www/src`, the
 //! bindings in `pkg/`, and the npm libraries (uPlot) copied from `www/node_modules`
 //! into `vendor/` (installed by `npm ci` from the committed lock file). The result is
 //! static files that any HTTP server can serve.
@@ -33,6 +33,15 @@ fn out_dir() -> PathBuf {
     root().join("target/www")
 }
 
+/// Installs what the build and the tests need and no compiler makes: the wasm32
+/// target, the npm packages and Chromium (`cargo xtask test` runs this beside the
+/// Rust checks).
+pub fn prepare() -> Result<(), String> {
+    ensure_wasm_target()?;
+    ensure_npm_packages()?;
+    ensure_chromium()
+}
+
 /// Builds the page into target/www.
 pub fn build() -> Result<(), String> {
     ensure_wasm_target()?;
@@ -49,21 +58,12 @@ pub fn build() -> Result<(), String> {
         "--config",
         &format!("profile.{PROFILE}.package.cablestab.opt-level=\"{CORE_OPT_LEVEL}\""),
     ])?;
-    let bindgen = ensure_wasm_bindgen()?;
     let out = out_dir();
     if out.exists() {
         fs::remove_dir_all(&out).map_err(|e| format!("removing {}: {e}", out.display()))?;
     }
     let wasm = root().join(format!("target/{WASM_TARGET}/{PROFILE}/cablestab_wasm.wasm"));
-    run(Command::new(&bindgen)
-        .arg("--target")
-        .arg("web")
-        .arg("--no-typescript")
-        .arg("--remove-name-section")
-        .arg("--remove-producers-section")
-        .arg("--out-dir")
-        .arg(out.join("pkg"))
-        .arg(&wasm))?;
+    generate_bindings(&wasm, &out.join("pkg"))?;
     ensure_npm_packages()?;
     copy_tree(&root().join("www/src"), &out)?;
     let modules = root().join("www/node_modules");
@@ -149,57 +149,30 @@ fn ensure_wasm_target() -> Result<(), String> {
     run(Command::new("rustup").args(["target", "add", WASM_TARGET]))
 }
 
-/// The wasm-bindgen version pinned by Cargo.lock (the CLI must match it exactly).
-fn locked_wasm_bindgen_version() -> Result<String, String> {
-    let lock = fs::read_to_string(root().join("Cargo.lock")).map_err(|e| format!("Cargo.lock: {e}"))?;
-    let mut lines = lock.lines();
-    while let Some(line) = lines.next() {
-        if line.trim() == "name = \"wasm-bindgen\"" {
-            if let Some(version) = lines.next().and_then(|l| l.trim().strip_prefix("version = ")) {
-                return Ok(version.trim_matches('"').to_string());
-            }
-        }
-    }
-    Err("Cargo.lock has no wasm-bindgen package".into())
-}
-
-/// A wasm-bindgen CLI of the locked version: on PATH, in `~/.cargo/bin`, or in the
-/// versioned cache `$CARGO_HOME/cablestab-tools/wasm-bindgen-<version>` (kept across
-/// clones and `cargo clean`), else `cargo install`ed into that cache.
-fn ensure_wasm_bindgen() -> Result<PathBuf, String> {
-    let version = locked_wasm_bindgen_version()?;
-    let wanted = format!("wasm-bindgen {version}");
-    let cargo_home = std::env::var_os("CARGO_HOME")
-        .map(PathBuf::from)
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")))
-        .unwrap_or_else(|| root().join("target"));
-    let cache = cargo_home.join(format!("cablestab-tools/wasm-bindgen-{version}"));
-    let candidates = [
-        cache.join("bin/wasm-bindgen"),
-        root().join("target/tools/bin/wasm-bindgen"),
-        cargo_home.join("bin/wasm-bindgen"),
-        PathBuf::from("wasm-bindgen"),
-    ];
-    for candidate in &candidates {
-        if let Ok(output) = Command::new(candidate).arg("--version").output() {
-            if String::from_utf8_lossy(&output.stdout).trim() == wanted {
-                return Ok(candidate.clone());
-            }
-        }
-    }
+/// The JavaScript bindings of `wasm` into `out` (`--target web`), generated in-process
+/// by `wasm-bindgen-cli-support`, which xtask/Cargo.toml pins to the exact version of
+/// `wasm-bindgen` (the generator and the macro must agree). The options are those the
+/// CLI was run with: `--target web --no-typescript --remove-name-section
+/// --remove-producers-section`, with the CLI's default module path kept.
+fn generate_bindings(wasm: &Path, out: &Path) -> Result<(), String> {
     eprintln!(
-        "xtask: installing wasm-bindgen-cli {version} into {} (a few minutes, once)",
-        cache.display()
+        "xtask: generating the JavaScript bindings of {} into {}",
+        wasm.display(),
+        out.display()
     );
-    cargo(&[
-        "install",
-        "wasm-bindgen-cli",
-        "--version",
-        &version,
-        "--root",
-        &cache.to_string_lossy(),
-    ])?;
-    Ok(cache.join("bin/wasm-bindgen"))
+    let start = std::time::Instant::now();
+    wasm_bindgen_cli_support::Bindgen::new()
+        .input_path(wasm)
+        .web(true)
+        .map_err(|e| format!("wasm-bindgen: {e}"))?
+        .typescript(false)
+        .omit_default_module_path(false)
+        .remove_name_section(true)
+        .remove_producers_section(true)
+        .generate(out)
+        .map_err(|e| format!("wasm-bindgen on {}: {e:#}", wasm.display()))?;
+    eprintln!("xtask: ok in {:.1} s: the bindings", start.elapsed().as_secs_f64());
+    Ok(())
 }
 
 /// `npm ci` in www/ when node_modules is missing or older than the lock file.
@@ -227,9 +200,11 @@ fn ensure_chromium() -> Result<(), String> {
         return Ok(());
     }
     eprintln!("xtask: {CHROMIUM} is missing; installing Debian's chromium");
-    run(Command::new("apt-get").arg("update"))?;
+    // Other apt-get or dpkg runs on the machine hold its lock for a while: wait for it.
+    let wait_for_lock = "DPkg::Lock::Timeout=600";
+    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
     run(Command::new("apt-get")
-        .args(["install", "-y", "chromium", "fonts-dejavu-core"])
+        .args(["-o", wait_for_lock, "install", "-y", "chromium", "fonts-dejavu-core"])
         .env("DEBIAN_FRONTEND", "noninteractive"))
 }
 
@@ -376,6 +351,18 @@ mod tests {
         let _ = TcpStream::connect(address);
         handle.join().unwrap();
         fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The in-process generator must be the version of the macro that made the module.
+    #[test]
+    fn the_bindings_generator_is_the_version_of_wasm_bindgen() {
+        let lock = fs::read_to_string(root().join("Cargo.lock")).unwrap();
+        let version_of = |name: &str| {
+            let entry = format!("name = \"{name}\"\nversion = ");
+            let at = lock.find(&entry).unwrap_or_else(|| panic!("{name} not in Cargo.lock")) + entry.len();
+            lock[at..].lines().next().unwrap().trim_matches('"').to_string()
+        };
+        assert_eq!(version_of("wasm-bindgen-cli-support"), version_of("wasm-bindgen"));
     }
 
     #[test]
