@@ -18,7 +18,7 @@ const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
   bench  criterion benchmarks of the core, then cablestab batch over 100 000 poses
   bench-batch  only the cablestab batch harness
   study  run the paper study through the CLI into target/study
-The parts of `test` run on their own: test-prepare, test-fmu, test-www.";
+The parts of `test` that run beside the Rust checks, on their own: test-fmu, test-www.";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -26,9 +26,8 @@ fn main() -> ExitCode {
     let start = Instant::now();
     let result = match task {
         "test" => test(),
-        "test-prepare" => prepare(),
         "test-fmu" => test_fmu(),
-        "test-www" => www::test(),
+        "test-www" => test_www(),
         "fmu" => fmu::build().map(|_| ()),
         "www" => www::build(),
         "serve" => serve(),
@@ -53,40 +52,51 @@ fn main() -> ExitCode {
     }
 }
 
-/// The whole suite. The installs that need no compiler (npm packages, Chromium, the
-/// Python environment of the documented FMU commands) run beside the Rust checks; the
-/// FMU and browser suites then run side by side: their cargo builds take turns on
-/// target/'s lock, and each one's Python or browser tests run while the other builds.
+/// The whole suite. After the formatting check (the fastest to fail) three chains run
+/// side by side: the Rust checks here (dev profile), the FMU suite (release profile)
+/// and the browser suite (release-wasm, then release). Cargo locks each profile's
+/// directory on its own, so the chains build at the same time, each artefact once;
+/// where two chains need the same one (the release CLI) the second waits for the
+/// first and finds it built. Each chain's installs and test runs fill the time the
+/// others spend compiling.
 fn test() -> Result<(), String> {
-    let prepare = shell::Step::start("prepare", "test-prepare")?;
-    let rust = rust_checks();
-    let prepared = prepare.finish();
-    rust?;
-    prepared?;
+    shell::cargo(&["fmt", "--all", "--", "--check"])?;
     let fmu = shell::Step::start("fmu", "test-fmu")?;
     let www = shell::Step::start("www", "test-www")?;
+    let rust = rust_checks();
     let (fmu, www) = (fmu.finish(), www.finish());
-    fmu.and(www)
+    let failures: Vec<String> = [rust, fmu, www].into_iter().filter_map(Result::err).collect();
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(failures.join("; "))
+    }
 }
 
-/// fmt, clippy, rustdoc and every cargo test, in the order that fails fastest.
+/// clippy, rustdoc and every cargo test.
 fn rust_checks() -> Result<(), String> {
-    shell::cargo(&["fmt", "--all", "--", "--check"])?;
     shell::cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     shell::cargo_env(&["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])?;
     shell::cargo(&["test", "--workspace"])
 }
 
-/// What `test` installs without a compiler, so that it overlaps the builds.
-fn prepare() -> Result<(), String> {
-    www::prepare()?;
-    docs::prepare_fmu_first_steps()
+/// The FMU suite, then the README's FMU commands run as written; the README's pip
+/// install runs beside the FMU build.
+fn test_fmu() -> Result<(), String> {
+    let install = std::thread::spawn(docs::prepare_fmu_first_steps);
+    let suite = fmu::test();
+    let installed = install
+        .join()
+        .map_err(|_| "the README's install block panicked".to_string())?;
+    suite?;
+    installed?;
+    docs::fmu_first_steps()
 }
 
-/// The FMU suite, then the README's FMU commands run as written.
-fn test_fmu() -> Result<(), String> {
-    fmu::test()?;
-    docs::fmu_first_steps()
+/// What the page's tests need installed, then the page's tests.
+fn test_www() -> Result<(), String> {
+    www::prepare()?;
+    www::test()
 }
 
 /// The paper study through the CLI (what `serve` ran before the page existed).

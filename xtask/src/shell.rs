@@ -52,7 +52,9 @@ pub fn cargo_env(args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
 pub struct Step {
     label: &'static str,
     child: Child,
-    readers: Vec<JoinHandle<()>>,
+    /// The relays of stdout and stderr; each returns when its stream closes, that is
+    /// when the child has ended.
+    readers: Vec<JoinHandle<Instant>>,
     start: Instant,
 }
 
@@ -87,10 +89,14 @@ impl Step {
     /// Waits for the step; fails if it failed.
     pub fn finish(mut self) -> Result<(), String> {
         let status = self.child.wait().map_err(|e| format!("[{}]: {e}", self.label));
-        for reader in self.readers.drain(..) {
-            let _ = reader.join();
-        }
-        let seconds = self.start.elapsed().as_secs_f64();
+        let ended = self
+            .readers
+            .drain(..)
+            .filter_map(|reader| reader.join().ok())
+            .max()
+            .unwrap_or_else(Instant::now);
+        // When it ended, not when it was waited for (after the steps beside it).
+        let seconds = ended.duration_since(self.start).as_secs_f64();
         match status? {
             status if status.success() => {
                 eprintln!("xtask: [{}] passed in {seconds:.0} s", self.label);
@@ -101,8 +107,8 @@ impl Step {
     }
 }
 
-/// Copies `stream` to stderr line by line behind `[label]`.
-fn relay(label: &str, stream: Box<dyn Read + Send>) {
+/// Copies `stream` to stderr line by line behind `[label]`; returns when it closes.
+fn relay(label: &str, stream: Box<dyn Read + Send>) -> Instant {
     let mut reader = BufReader::new(stream);
     let mut line = Vec::new();
     while matches!(reader.read_until(b'\n', &mut line), Ok(n) if n > 0) {
@@ -110,4 +116,5 @@ fn relay(label: &str, stream: Box<dyn Read + Send>) {
         eprintln!("[{label}] {}", text.trim_end_matches(['\n', '\r']));
         line.clear();
     }
+    Instant::now()
 }
