@@ -159,7 +159,8 @@ pub struct GridInput {
 }
 
 impl GridInput {
-    fn grid(&self) -> WorkspaceGrid {
+    /// The core's grid.
+    pub fn grid(&self) -> WorkspaceGrid {
         WorkspaceGrid {
             height: self.height,
             nx: self.nx,
@@ -254,6 +255,7 @@ impl Calculator {
         json!({
             "straight": finite_or_null(self.straight.midline_top()),
             "catenary": finite_or_null(self.catenary.midline_top()),
+            "centre": self.robot.midline(),
         })
     }
 
@@ -421,7 +423,8 @@ impl Calculator {
     }
 }
 
-fn check_grid_size(nx: usize, ny: usize) -> Result<(), ApiError> {
+/// Grids of 2 to 1000 cells a side.
+pub fn check_grid_size(nx: usize, ny: usize) -> Result<(), ApiError> {
     if !(2..=1000).contains(&nx) || !(2..=1000).contains(&ny) {
         return Err(ApiError {
             message: format!("grid: nx and ny must be between 2 and 1000, got {nx} x {ny}"),

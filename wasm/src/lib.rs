@@ -11,6 +11,7 @@
 //! natively; this file only converts between `JsValue` and those values.
 
 pub mod api;
+pub mod page;
 
 use js_sys::{Array, Float64Array, Object, Reflect, Uint32Array};
 use serde::Serialize;
@@ -93,11 +94,19 @@ pub fn validate_robot(robot: JsValue) -> Result<JsValue, JsValue> {
 
 /// The single-cable calculator (SPEC section 7). `given` is `{horizontal_force: H}` or
 /// `{length: L}`. Returns the cable state plus its profile (`points` pairs of
-/// horizontal distance and height above the low end).
+/// horizontal distance and height above the low end). A cable whose numbers overflow
+/// (H far too small for its span) is an error naming the field at fault (`span`,
+/// `rise`, `horizontal_force` or `length`), never an object of nulls.
 #[wasm_bindgen(js_name = solveCable)]
 pub fn solve_cable(span: f64, rise: f64, weight: f64, given: JsValue, points: usize) -> Result<JsValue, JsValue> {
     let given: cablestab::single_cable::CableGiven = from_js(given, "given")?;
-    to_js(&api::solve_cable(span, rise, weight, given, points).map_err(js_error)?)
+    let field = match given {
+        cablestab::single_cable::CableGiven::HorizontalForce(_) => "horizontal_force",
+        cablestab::single_cable::CableGiven::Length(_) => "length",
+    };
+    let value = api::solve_cable(span, rise, weight, given, points).map_err(js_error)?;
+    page::check_cable_result(&value, field, span, rise).map_err(js_error)?;
+    to_js(&value)
 }
 
 /// A robot with the stability contexts of both cable models (z_M computed once).
@@ -122,7 +131,8 @@ impl Calculator {
         to_js(&self.inner.robot_json())
     }
 
-    /// `{straight, catenary}`: the height z_M of the top of the midline per model.
+    /// `{straight, catenary, centre}`: the height z_M of the top of the midline per model,
+    /// and the midline's centre `[x_c, y_c]` (centroid of the pulleys, SPEC section 4).
     #[wasm_bindgen(js_name = midlineTop)]
     pub fn midline_top(&self) -> Result<JsValue, JsValue> {
         to_js(&self.inner.midline_top())
@@ -238,4 +248,134 @@ fn gra_to_js(degrees: &[f64], ranks: &[usize]) -> Result<JsValue, JsValue> {
     let ranks: Vec<u32> = ranks.iter().map(|&r| r as u32).collect();
     set(&out, "ranks", &Uint32Array::from(&ranks[..]).into());
     Ok(out.into())
+}
+
+// ---------------------------------------------------------------- the page's views (issue 9)
+
+/// The pose at time `t` of the study's spiral (SPEC section 5, Eq. 26): `{position,
+/// velocity, acceleration, external_force}`; `study` as for `paperStudy`.
+#[wasm_bindgen(js_name = spiralPose)]
+pub fn spiral_pose(study: JsValue, t: f64) -> Result<JsValue, JsValue> {
+    let study: cablestab::study::StudyParameters = from_js(study, "study")?;
+    let pose = page::spiral_pose(&study.spiral, t).map_err(js_error)?;
+    to_js(&serde_json::to_value(pose).map_err(|e| js_error(ApiError::plain(e.to_string())))?)
+}
+
+/// `points` positions `[x, y, z]` of the study's spiral from 0 to its duration.
+#[wasm_bindgen(js_name = spiralPath)]
+pub fn spiral_path(params: JsValue, points: usize) -> Result<JsValue, JsValue> {
+    let params: cablestab::study::StudyParameters = from_js(params, "study")?;
+    let path = page::spiral_path(&params, points).map_err(js_error)?;
+    to_js(&serde_json::json!(path))
+}
+
+/// The paper's Table 3, Table 4 and minimum eps, as the core holds them (SPEC 8.7, 8.8).
+#[wasm_bindgen(js_name = paperTables)]
+pub fn paper_tables() -> Result<JsValue, JsValue> {
+    to_js(&page::paper_tables())
+}
+
+/// The categories of the binding-constraint map: `[{key, label}]`, indexed by code.
+#[wasm_bindgen(js_name = bindingCategories)]
+pub fn binding_categories() -> Result<JsValue, JsValue> {
+    let list: Vec<_> = page::BINDING_CATEGORIES
+        .iter()
+        .map(|(key, label)| serde_json::json!({"key": key, "label": label}))
+        .collect();
+    to_js(&serde_json::json!(list))
+}
+
+/// Parses a trajectory CSV in the CLI's `batch` input format (`t,x,y,z,vx,vy,vz,ax,ay,az`
+/// and optionally `fex,fey,fez`): `{t, speed: Float64Array, poses: [...]}`; bad input
+/// names its line and column.
+#[wasm_bindgen(js_name = parseTrajectoryCsv)]
+pub fn parse_trajectory_csv(name: &str, text: &str) -> Result<JsValue, JsValue> {
+    let number = |cell: &str| {
+        // Unary + of JavaScript, as Number(cell).
+        let value = JsValue::from_str(cell).unchecked_into_f64();
+        (!cell.is_empty() && !value.is_nan()).then_some(value)
+    };
+    let (times, poses) = page::parse_trajectory_csv(name, text, number).map_err(js_error)?;
+    let out = Object::new();
+    set(&out, "t", &float64(&times, "t")?.into());
+    let speeds: Vec<f64> = poses.iter().map(cablestab::PoseInput::speed).collect();
+    set(&out, "speed", &float64(&speeds, "speed")?.into());
+    set(
+        &out,
+        "poses",
+        &to_js(&serde_json::to_value(poses).map_err(|e| js_error(ApiError::plain(e.to_string())))?)?,
+    );
+    Ok(out.into())
+}
+
+/// The workspace map's quantities for one model, built once per worker.
+#[wasm_bindgen]
+pub struct MapCalculator {
+    context: cablestab::StabilityContext,
+}
+
+#[wasm_bindgen]
+impl MapCalculator {
+    /// `robot` as for [`Calculator`]; `model` `"straight"` or `"catenary"`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(robot: JsValue, model: &str) -> Result<MapCalculator, JsValue> {
+        let spec: cablestab::RobotSpec = from_js(robot, "robot")?;
+        let robot = cablestab::Robot::new(spec).map_err(|e| js_error(e.into()))?;
+        let model: cablestab::CableModel = model.parse().map_err(|e: cablestab::InputError| js_error(e.into()))?;
+        let context = cablestab::StabilityContext::new(robot, model).map_err(|e| js_error(e.into()))?;
+        Ok(MapCalculator { context })
+    }
+
+    /// Row `row` of `grid` for cells moving at `speed` m/s: Float64Arrays `x`,
+    /// `omega_s`, `omega_d`, `tension_max` (0 where infeasible) and Uint8Arrays
+    /// `binding` (codes of `bindingCategories()`) and `feasible`.
+    pub fn row(&self, grid: JsValue, row: usize, speed: f64) -> Result<JsValue, JsValue> {
+        let grid: api::GridInput = from_js(grid, "grid")?;
+        let r = page::map_row(&self.context, &grid.grid(), row, speed).map_err(js_error)?;
+        let out = Object::new();
+        set(&out, "y", &JsValue::from_f64(r.y));
+        for (name, values) in [
+            ("x", &r.x),
+            ("omega_s", &r.omega_s),
+            ("omega_d", &r.omega_d),
+            ("tension_max", &r.tension_max),
+        ] {
+            set(&out, name, &float64(values, name)?.into());
+        }
+        set(&out, "binding", &js_sys::Uint8Array::from(&r.binding[..]).into());
+        set(&out, "feasible", &js_sys::Uint8Array::from(&r.feasible[..]).into());
+        Ok(out.into())
+    }
+
+    /// The most stable feasible cell of an `nx` x `ny` grid over the frame at `height`:
+    /// `{omega_s, x, y}` or null (a reference for one pose's Omega_s).
+    #[wasm_bindgen(js_name = bestOmegaS)]
+    pub fn best_omega_s(&self, height: f64, nx: usize, ny: usize) -> Result<JsValue, JsValue> {
+        to_js(&page::best_omega_s(&self.context, height, nx, ny).map_err(js_error)?)
+    }
+
+    /// How close each cable is to its bounds, from the cables' `T_P`, `T_B` and `d/l`:
+    /// `[{tension_max: T_B/T_max, tension_min: T_min/T_P, sag_ratio: (d/l)/r_max, limit}]`.
+    #[wasm_bindgen(js_name = cableMargins)]
+    pub fn cable_margins(
+        &self,
+        tension_effector: Vec<f64>,
+        tension_pulley: Vec<f64>,
+        sag_ratio: Vec<f64>,
+    ) -> Result<JsValue, JsValue> {
+        to_js(&page::cable_margins(
+            self.context.robot().spec(),
+            &tension_effector,
+            &tension_pulley,
+            &sag_ratio,
+        ))
+    }
+
+    /// The binding-constraint code (`bindingCategories()`) of each pose of a
+    /// trajectory, evaluated in order with warm starts.
+    pub fn binding(&self, poses: JsValue) -> Result<js_sys::Uint8Array, JsValue> {
+        let poses: Vec<cablestab::PoseInput> = from_js(poses, "poses")?;
+        let codes = page::binding_codes(&self.context, &poses).map_err(js_error)?;
+        Ok(js_sys::Uint8Array::from(&codes[..]))
+    }
 }

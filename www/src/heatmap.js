@@ -1,5 +1,7 @@
-// Heat map of Omega_s over x-y with axes, a colour bar, pulley markers and a hover
-// read-out; infeasible cells are hatched grey. Rows arrive one at a time.
+// Heat map over x-y of one quantity of the workspace (Omega_s, Omega_d, the largest
+// tension: a colour bar; the binding constraint: categorical colours) with axes,
+// pulley markers and a hover read-out; infeasible cells are hatched grey. Rows arrive
+// one at a time, from several workers, in any order.
 
 import { fmt, rgb, viridis } from './util.js';
 
@@ -30,40 +32,68 @@ export class Heatmap {
     }
   }
 
-  /** Starts a new map: grid {nx, ny, x_range, y_range}, pulleys, marker [x, y]. */
-  start(grid, pulleys, marker, path) {
+  /**
+   * Starts a new map: grid {nx, ny, x_range, y_range}, pulleys, marker [x, y], the
+   * path in plan view, and the quantity shown: `{key, label, unit, categories?}`.
+   */
+  start(grid, pulleys, marker, path, quantity) {
     this.grid = grid;
     this.pulleys = pulleys;
     this.marker = marker;
     this.path = path;
-    this.omega = new Float64Array(grid.nx * grid.ny);
-    this.feasible = new Uint8Array(grid.nx * grid.ny);
+    const n = grid.nx * grid.ny;
+    this.values = { omega_s: new Float64Array(n), omega_d: new Float64Array(n), tension_max: new Float64Array(n), binding: new Uint8Array(n) };
+    this.feasible = new Uint8Array(n);
     this.known = new Uint8Array(grid.ny);
+    this.xs = null;
+    this.ys = new Float64Array(grid.ny);
     this.image = new ImageData(grid.nx, grid.ny);
+    this.quantity = quantity;
     this.range = [Infinity, -Infinity];
     this.draw();
   }
 
-  setRow(row, omega, feasible) {
+  /** One row of every quantity (typed arrays of length nx). */
+  setRow(row, data) {
     const { nx } = this.grid;
-    this.omega.set(omega, row * nx);
-    this.feasible.set(feasible, row * nx);
+    for (const key of Object.keys(this.values)) this.values[key].set(data[key], row * nx);
+    this.feasible.set(data.feasible, row * nx);
     this.known[row] = 1;
-    for (let i = 0; i < nx; i++) {
-      if (feasible[i]) {
-        this.range[0] = Math.min(this.range[0], omega[i]);
-        this.range[1] = Math.max(this.range[1], omega[i]);
-      }
-    }
+    // The core's cell coordinates, kept for exports.
+    this.xs = this.xs || Float64Array.from(data.x);
+    this.ys[row] = data.y;
   }
 
-  /** Re-colours every known row (the colour range grows as rows arrive). */
+  /** Shows another quantity; `fixed` is a colour range to keep, or null for this map's. */
+  setQuantity(quantity, fixed = this.fixed) {
+    this.quantity = quantity;
+    this.fixed = fixed;
+    this.paint();
+  }
+
+  /** The range of the shown quantity over the feasible known cells. */
+  dataRange() {
+    const v = this.values[this.quantity.key];
+    let lo = Infinity, hi = -Infinity;
+    for (let j = 0; j < this.grid.ny; j++) {
+      if (!this.known[j]) continue;
+      for (let k = j * this.grid.nx; k < (j + 1) * this.grid.nx; k++) {
+        if (this.feasible[k]) { lo = Math.min(lo, v[k]); hi = Math.max(hi, v[k]); }
+      }
+    }
+    return [lo, hi];
+  }
+
+  /** Re-colours every known row (the colour range follows the data unless fixed). */
   paint() {
     if (!this.grid) return;
     const { nx, ny } = this.grid;
     const data = this.image.data;
+    this.range = this.fixed || this.dataRange();
     const [lo, hi] = this.range;
     const span = hi > lo ? hi - lo : 1;
+    const q = this.quantity;
+    const v = this.values[q.key];
     for (let j = 0; j < ny; j++) {
       const imageRow = ny - 1 - j; // y up
       for (let i = 0; i < nx; i++) {
@@ -71,8 +101,9 @@ export class Heatmap {
         const o = 4 * (imageRow * nx + i);
         let c;
         if (!this.known[j]) c = [241, 245, 249];
+        else if (q.categories) c = q.categories[v[k]].rgb;
         else if (!this.feasible[k]) c = (i + j) % 2 ? [203, 213, 225] : [186, 196, 210];
-        else c = viridis((this.omega[k] - lo) / span);
+        else c = viridis((v[k] - lo) / span);
         data[o] = c[0]; data[o + 1] = c[1]; data[o + 2] = c[2]; data[o + 3] = 255;
       }
     }
@@ -123,7 +154,7 @@ export class Heatmap {
     ctx.textAlign = 'right';
     for (const y of ticks(g.y_range)) ctx.fillText(tickLabel(y), box.x - cw / 2 - 6 * r, Y(y) + 4 * r);
     ctx.save();
-    ctx.translate(14 * r, box.y + box.h / 2);
+    ctx.translate(box.x - cw / 2 - 38 * r, box.y + box.h / 2);
     ctx.rotate(-Math.PI / 2);
     ctx.textAlign = 'center';
     ctx.fillText('y (m)', 0, 0);
@@ -145,9 +176,11 @@ export class Heatmap {
       ctx.stroke();
       ctx.setLineDash([]);
     }
-    // The best cell.
+    // The best cell of an index.
+    const q = this.quantity;
+    const v = this.values[q.key];
     let best = -1;
-    for (let k = 0; k < this.omega.length; k++) if (this.feasible[k] && (best < 0 || this.omega[k] > this.omega[best])) best = k;
+    if (q.best) for (let k = 0; k < v.length; k++) if (this.feasible[k] && (best < 0 || v[k] > v[best])) best = k;
     if (best >= 0) {
       const bx0 = g.x_range[0] + ((best % g.nx) * (g.x_range[1] - g.x_range[0])) / (g.nx - 1);
       const by0 = g.y_range[0] + (Math.floor(best / g.nx) * (g.y_range[1] - g.y_range[0])) / (g.ny - 1);
@@ -155,13 +188,14 @@ export class Heatmap {
       star(ctx, X(bx0), Y(by0), 7 * r);
       ctx.fillStyle = '#0f172a';
       ctx.font = `600 ${11 * r}px system-ui, sans-serif`;
-      ctx.fillText(`max Ωs ${fmt(this.omega[best], 4)} at (${fmt(bx0, 4)}, ${fmt(by0, 4)})`, X(bx0) + 10 * r, Y(by0) - 8 * r);
+      ctx.fillText(`max ${q.short} ${fmt(v[best], 4)} at (${fmt(bx0, 4)}, ${fmt(by0, 4)})`, X(bx0) + 10 * r, Y(by0) - 8 * r);
     }
     if (this.marker) {
       const [mx, my] = this.marker;
       ctx.strokeStyle = '#f59e0b'; ctx.lineWidth = 2.5 * r;
       ctx.strokeRect(X(mx) - 6 * r, Y(my) - 6 * r, 12 * r, 12 * r);
     }
+    if (q.categories) return this.drawCategories(box.x + box.w + cw / 2 + 14 * r, box.y, r);
     // Colour bar.
     const bx = box.x + box.w + cw / 2 + 48 * r, by = box.y, bh = box.h, bw = 16 * r;
     for (let k = 0; k < bh; k++) {
@@ -172,16 +206,35 @@ export class Heatmap {
     const [lo, hi] = this.range;
     ctx.fillStyle = '#334155';
     ctx.font = `${11 * r}px system-ui, sans-serif`;
-    if (hi >= lo) {
+    if (hi >= lo && Number.isFinite(hi)) {
       ctx.fillText(fmt(hi, 3), bx + bw + 4 * r, by + 8 * r);
       ctx.fillText(fmt((lo + hi) / 2, 3), bx + bw + 4 * r, by + bh / 2 + 4 * r);
       ctx.fillText(fmt(lo, 3), bx + bw + 4 * r, by + bh);
     }
-    ctx.fillText('Ωs', bx, by - 6 * r);
+    ctx.fillText(q.unit ? `${q.short} (${q.unit})` : q.short, bx - 20 * r, by - 6 * r);
     ctx.fillStyle = '#cbd5e1';
     ctx.fillRect(bx, by + bh + 12 * r, bw, 12 * r);
     ctx.fillStyle = '#334155';
     ctx.fillText('infeasible', bx - 10 * r, by + bh + 38 * r);
+  }
+
+  /** The legend of a categorical map: a swatch and a short name per category present. */
+  drawCategories(x, y, r) {
+    const ctx = this.canvas.getContext('2d');
+    const present = new Set();
+    const v = this.values[this.quantity.key];
+    for (let j = 0; j < this.grid.ny; j++) if (this.known[j]) for (let k = j * this.grid.nx; k < (j + 1) * this.grid.nx; k++) present.add(v[k]);
+    ctx.font = `${11 * r}px system-ui, sans-serif`;
+    ctx.textAlign = 'left';
+    this.quantity.categories.forEach((c, code) => {
+      if (!present.has(code)) return;
+      ctx.fillStyle = rgb(c.rgb);
+      ctx.fillRect(x, y, 14 * r, 14 * r);
+      ctx.strokeStyle = '#334155'; ctx.lineWidth = r; ctx.strokeRect(x, y, 14 * r, 14 * r);
+      ctx.fillStyle = '#1e293b';
+      ctx.fillText(c.short, x + 20 * r, y + 11 * r);
+      y += 22 * r;
+    });
   }
 
   /** The grid cell under a mouse event: {x, y, k} or null. */
@@ -207,7 +260,10 @@ export class Heatmap {
     this.tip.hidden = false;
     this.tip.style.left = `${e.clientX - rect.left + 14}px`;
     this.tip.style.top = `${e.clientY - rect.top + 10}px`;
-    this.tip.textContent = (this.feasible[k] ? `x ${fmt(x, 4)}  y ${fmt(y, 4)}  Ωs ${fmt(this.omega[k], 5)}` : `x ${fmt(x, 4)}  y ${fmt(y, 4)}  infeasible`) + '  · click: open as pose';
+    const q = this.quantity;
+    const v = this.values[q.key][k];
+    const value = q.categories ? q.categories[v].label : this.feasible[k] ? `${q.short} ${fmt(v, 5)}${q.unit ? ` ${q.unit}` : ''}` : 'infeasible';
+    this.tip.textContent = `x ${fmt(x, 4)}  y ${fmt(y, 4)}  ${value}  · click: open as pose`;
   }
 }
 

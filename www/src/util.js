@@ -92,8 +92,27 @@ export function debounce(fn, ms) {
   };
 }
 
-/** Parses a number field: blank or junk gives NaN so that the core names it. */
-export function parseNumber(text) {
-  const t = String(text).trim();
-  return t === '' ? NaN : Number(t);
+/**
+ * Reads a number typed by a person: `{value}` or `{error}` in their words. A decimal
+ * comma is accepted when it cannot mean anything else ("2,5" = 2.5); "1,000.5" and
+ * "1.000,5" are refused, since their reading depends on the country.
+ */
+export function readNumber(text, { integer = false, optional = false } = {}) {
+  let t = String(text).trim().replace(/\u2212/g, '-');
+  if (t === '') return optional ? { value: null } : { error: 'enter a number' };
+  if (/^[+-]?\d*,\d+$/.test(t)) t = t.replace(',', '.');
+  else if (t.includes(',')) return { error: `"${text}" mixes commas and points: write a decimal point (2.5) and no thousands separator` };
+  if (!/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) return { error: `"${text}" is not a number` };
+  const value = Number(t);
+  if (!Number.isFinite(value)) return { error: `${text} is too large` };
+  if (integer && !Number.isInteger(value)) return { error: `must be a whole number, got ${text}` };
+  return { value };
+}
+
+/** A number for an input box: full precision up to 10 significant digits, and
+ * round-off noise next to zero (3.8e-16 from cos(pi/2)) shown as 0. */
+export function inputText(value, scale = 1) {
+  if (!Number.isFinite(value)) return '';
+  if (Math.abs(value) < 1e-12 * Math.max(1, Math.abs(scale))) return '0';
+  return String(Number(value.toPrecision(10)));
 }

@@ -1,5 +1,7 @@
 // A small orbitable 3D view on a 2D canvas: perspective projection of the frame,
-// the pulleys, the end-effector and the cable shapes coloured by local tension.
+// the pulleys, the end-effector and the cable shapes coloured by local tension, with
+// an axis triad; labels take the colour of their cable and are placed so that they
+// never overlap.
 // Drag to orbit, wheel (or pinch) to zoom, double-click to reset.
 
 import { CABLE_COLOURS, fmt, rgb, tensionColour } from './util.js';
@@ -46,6 +48,26 @@ export class View3D {
     c.addEventListener('dblclick', () => this.reset());
   }
 
+  /** The base frame's x, y, z axes, rotated like the scene, in the lower-left corner. */
+  triad(ctx, ratio, H, cy, sy, cp, sp) {
+    const origin = [34 * ratio, H - 44 * ratio];
+    const length = 22 * ratio;
+    const axes = [['x', [1, 0, 0], '#dc2626'], ['y', [0, 1, 0], '#16a34a'], ['z', [0, 0, 1], '#2563eb']];
+    ctx.setLineDash([]);
+    ctx.lineWidth = 2 * ratio;
+    ctx.font = `700 ${11 * ratio}px system-ui, sans-serif`;
+    for (const [name, [dx, dy, dz], colour] of axes) {
+      const rx = cy * dx - sy * dy;
+      const ry = sy * dx + cy * dy;
+      const up = cp * dz - sp * ry;
+      const end = [origin[0] + rx * length, origin[1] - up * length];
+      ctx.strokeStyle = colour;
+      ctx.beginPath(); ctx.moveTo(...origin); ctx.lineTo(...end); ctx.stroke();
+      ctx.fillStyle = colour;
+      ctx.fillText(name, end[0] + (rx >= 0 ? 3 : -9) * ratio, end[1] + (up >= 0 ? -3 : 10) * ratio);
+    }
+  }
+
   resize() {
     const ratio = window.devicePixelRatio || 1;
     const w = Math.max(200, this.canvas.clientWidth);
@@ -57,7 +79,7 @@ export class View3D {
     this.draw();
   }
 
-  /** scene: {pulleys: [[x,y,z]x4], position: [x,y,z], cables: [{points: [[x,y,z]...], H, T_P, T_B}] | null, tensionRange: [lo, hi]} */
+  /** scene: {pulleys: [[x,y,z]x4], midline: [x_c, y_c], position: [x,y,z], cables: [{points: [[x,y,z]...], H, T_P, T_B}] | null, tensionRange: [lo, hi]} */
   setScene(scene) {
     this.scene = scene;
     this.draw();
@@ -120,8 +142,8 @@ export class View3D {
       line([b[0], b[1], 0], b, '#475569', 3);
       line(b, s.pulleys[(i + 1) % 4], '#94a3b8', 1, [6, 5]);
     });
-    // Midline.
-    const mid = [xs.reduce((a, b) => a + b) / 4, ys.reduce((a, b) => a + b) / 4];
+    // Midline (its centre from the core).
+    const mid = s.midline;
     line([mid[0], mid[1], 0], [mid[0], mid[1], Math.max(...zs)], '#a3a3a3', 1, [2, 4]);
     // End-effector shadow and drop line.
     const P = s.position;
@@ -144,10 +166,11 @@ export class View3D {
         const t = cable.H * Math.sqrt(1 + slope * slope);
         line(a, b, rgb(tensionColour((t - lo) / span)), 3.2);
       }
-      const label = project(pts[Math.floor(pts.length * 0.55)]);
-      ctx.font = `${11 * ratio}px system-ui, sans-serif`;
-      ctx.fillStyle = CABLE_COLOURS[i];
-      ctx.fillText(`${i + 1}`, label[0] + 5 * ratio, label[1] - 5 * ratio);
+    });
+    const labels = new Labels(ctx, ratio, W, H);
+    (s.cables || []).forEach((cable, i) => {
+      const anchor = project(cable.points[Math.floor(cable.points.length * 0.55)]);
+      labels.place(`cable ${i + 1}`, anchor, CABLE_COLOURS[i], `600 ${12 * ratio}px system-ui, sans-serif`);
     });
     if (!s.cables) {
       s.pulleys.forEach((b) => line(P, b, '#9ca3af', 1.5, [4, 4]));
@@ -160,9 +183,7 @@ export class View3D {
       ctx.beginPath();
       ctx.arc(p[0], p[1], 5 * ratio, 0, 2 * Math.PI);
       ctx.fill();
-      ctx.fillStyle = '#0f172a';
-      ctx.font = `600 ${12 * ratio}px system-ui, sans-serif`;
-      ctx.fillText(`B${i + 1}`, p[0] + 7 * ratio, p[1] - 7 * ratio);
+      labels.place(`B${i + 1}`, p, CABLE_COLOURS[i], `700 ${12 * ratio}px system-ui, sans-serif`);
     });
     // End-effector.
     const e = project(P);
@@ -171,16 +192,47 @@ export class View3D {
     ctx.lineWidth = 1.5 * ratio;
     ctx.fillRect(e[0] - 6 * ratio, e[1] - 6 * ratio, 12 * ratio, 12 * ratio);
     ctx.strokeRect(e[0] - 6 * ratio, e[1] - 6 * ratio, 12 * ratio, 12 * ratio);
-    ctx.fillStyle = '#334155';
+    labels.place(`P (${fmt(P[0], 4)}, ${fmt(P[1], 4)}, ${fmt(P[2], 4)}) m`, e, '#1e293b', `${11 * ratio}px system-ui, sans-serif`);
+    this.triad(ctx, ratio, H, cy, sy, cp, sp);
+    this.placed = labels.boxes;
     ctx.font = `${11 * ratio}px system-ui, sans-serif`;
-    ctx.fillText(`P (${fmt(P[0], 4)}, ${fmt(P[1], 4)}, ${fmt(P[2], 4)}) m`, e[0] + 10 * ratio, e[1] + 16 * ratio);
-    ctx.fillStyle = '#64748b';
+    ctx.fillStyle = '#475569';
     ctx.fillText('drag to orbit · wheel to zoom · double-click to reset', 10 * ratio, H - 10 * ratio);
     if (this.legend) {
       this.legend.innerHTML = s.cables
         ? `<span>${fmt(lo, 4)} N</span><i class="ramp"></i><span>${fmt(hi, 4)} N</span><span class="sub">local tension along the cables</span>`
         : `<span class="warn">infeasible pose: no tension distribution</span>`;
     }
+  }
+}
+
+/** Labels placed beside their anchor, trying eight positions until one is free. */
+class Labels {
+  constructor(ctx, ratio, W, H) {
+    Object.assign(this, { ctx, ratio, W, H, boxes: [] });
+  }
+
+  place(text, [x, y], colour, font) {
+    const { ctx, ratio } = this;
+    ctx.font = font;
+    const w = ctx.measureText(text).width + 4 * ratio;
+    const h = 14 * ratio;
+    const gap = 8 * ratio;
+    const spots = [[gap, -gap - h], [gap, gap], [-gap - w, -gap - h], [-gap - w, gap], [-w / 2, -2 * gap - h], [-w / 2, 2 * gap], [2 * gap, -h / 2], [-2 * gap - w, -h / 2]];
+    const inside = (b) => b.x >= 0 && b.y >= 0 && b.x + b.w <= this.W && b.y + b.h <= this.H;
+    const free = (b) => inside(b) && this.boxes.every((o) => b.x + b.w <= o.x || o.x + o.w <= b.x || b.y + b.h <= o.y || o.y + o.h <= b.y);
+    let box = null;
+    for (let ring = 1; ring <= 4 && !box; ring++) {
+      box = spots.map(([dx, dy]) => ({ x: x + dx * ring, y: y + dy * ring, w, h })).find(free) || null;
+    }
+    box = box || { x: x + gap, y: y - gap - h, w, h };
+    this.boxes.push({ ...box, text });
+    ctx.fillStyle = 'rgba(248, 250, 252, 0.85)';
+    ctx.fillRect(box.x, box.y, box.w, box.h);
+    ctx.fillStyle = colour;
+    ctx.textBaseline = 'middle';
+    ctx.fillText(text, box.x + 2 * ratio, box.y + h / 2);
+    ctx.textBaseline = 'alphabetic';
   }
 }
 

@@ -253,3 +253,43 @@ test('trajectory: the pose record of every case, zeros and reasons as in the bat
   close(single.record.T1, r.T1[1], 1e-9);
   calc.free();
 });
+
+test('page functions: spiral pose and path, paper tables, checked single cable (issue 9)', () => {
+  const { spiralPose, spiralPath, paperTables, bindingCategories } = api;
+  const pose = spiralPose({}, 2.5);
+  close(pose.position[0], 10 * Math.cos(0.2 * Math.PI * 2.5) + 18.5, 1e-12);
+  assert.equal(thrown(() => spiralPose({}, Infinity)).field, 'spiral.t');
+  assert.equal(thrown(() => spiralPose({}, 1e200)).field, 'spiral.t');
+  const path = spiralPath({ duration: 10 }, 11);
+  assert.equal(path.length, 11);
+  assert.deepEqual(path[10], spiralPose({}, 10).position);
+  const tables = paperTables();
+  assert.deepEqual(tables.table4.map((r) => r.factor), ['x', 'y', 'z', 'T1', 'T2', 'T3', 'T4', 'v']);
+  assert.equal(tables.zeta, 0.5);
+  assert.equal(bindingCategories()[0].key, 'feasible');
+  assert.equal(thrown(() => solveCable(100, 13, 1.8424, { horizontal_force: 0.2 }, 11)).field, 'horizontal_force');
+  assert.equal(thrown(() => solveCable(1e308, 13, 1.8424, { horizontal_force: 800 }, 11)).field, 'span');
+  assert.equal(thrown(() => solveCable(100, 1e308, 1.8424, { horizontal_force: 800 }, 11)).field, 'rise');
+  assertNoNaN(solveCable(100, 13, 1.8424, { horizontal_force: 800 }, 11));
+});
+
+test('map rows: Omega_d at a speed, largest tension, binding codes; trajectory CSV', () => {
+  const { MapCalculator, parseTrajectoryCsv, Calculator: Calc } = api;
+  const calc = new Calc(defaultRobot());
+  const grid = calc.workspaceGrid(10, 21, 9);
+  const map = new MapCalculator(defaultRobot(), 'catenary');
+  const row = map.row(grid, 4, 5);
+  const plain = calc.workspaceRow(grid, 'catenary', 4);
+  assert.deepEqual(Array.from(row.omega_s), Array.from(plain.omega_s));
+  assert.ok(row.omega_d.every((v, i) => v <= row.omega_s[i]));
+  assert.ok(row.tension_max.some((v) => v > 0));
+  assert.ok(row.binding.every((code, i) => (code === 0) === (row.feasible[i] === 1)));
+  const csvText = 't,x,y,z,vx,vy,vz,ax,ay,az\n0,30,40,12,0,0,0,0,0,0\n0.1,31,40,12,3,4,0,0,0,0\n';
+  const parsed = parseTrajectoryCsv('p.csv', csvText);
+  assert.deepEqual(Array.from(parsed.speed), [0, 5]);
+  assert.equal(parsed.poses.length, 2);
+  assert.deepEqual(Array.from(map.binding(parsed.poses)), [0, 0]);
+  assert.match(thrown(() => parseTrajectoryCsv('p.csv', 't,x\n1,2\n')).message, /missing column "y"/);
+  map.free();
+  calc.free();
+});

@@ -1,7 +1,8 @@
 // End-to-end tests of the browser calculator in headless Chromium (Debian's package,
 // driven by playwright-core), against the page that `cargo xtask www` built and that
 // `cargo xtask test` serves on an ephemeral port. The numbers are compared with the
-// CLI (`cablestab pose --json`, `cablestab study paper --json`).
+// CLI (`cablestab pose --json`, `cablestab study paper --json`, `cablestab batch`).
+// Screenshots of every view at 390, 768, 1280 and 1920 px go to CABLESTAB_SCREENSHOTS.
 //
 // Environment: CABLESTAB_URL, CABLESTAB_CLI, CABLESTAB_SCREENSHOTS, CABLESTAB_CHROMIUM.
 
@@ -13,6 +14,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { AxeBuilder } from '@axe-core/playwright';
 
 const URL_BASE = process.env.CABLESTAB_URL || 'http://127.0.0.1:8000/';
 const CLI = process.env.CABLESTAB_CLI || 'target/release/cablestab';
@@ -150,45 +152,49 @@ test('a pose typed into the form matches `cablestab pose --json`', async () => {
 test('a bad value shows the core message beside the field and the page keeps working', async () => {
   const before = await exported(page, 'pose');
   await fill('[data-field="robot.tension_min"]', '-5');
-  const slot = '[data-error="robot.tension_min"]';
+  const slot = await page.$eval('[data-field="robot.tension_min"]', (e) => `#err-${e.id}`);
   await page.waitForFunction((s) => document.querySelector(s).textContent.length > 0, slot);
   const message = await page.$eval(slot, (e) => e.textContent);
   fs.writeFileSync(path.join(os.tmpdir(), 'cablestab-bad-robot.json'), JSON.stringify({ tension_min: -5 }));
   const core = cliError(['pose', '--config', path.join(os.tmpdir(), 'cablestab-bad-robot.json'), '--x', '50', '--y', '45', '--z', '10']);
-  assert.equal(message, 'robot.tension_min: must be positive, got -5');
-  assert.ok(core.includes(message), `CLI says ${core}`);
+  // The page names the field by its label and unit; the reason is the core's.
+  assert.equal(message, 'Minimum tension (N): must be positive, got -5');
+  assert.ok(core.includes('must be positive, got -5'), `CLI says ${core}`);
   assert.ok(await page.$eval('[data-field="robot.tension_min"]', (e) => e.classList.contains('invalid')));
   await shot('bad-value');
   // The last good numbers stay on screen; fixing the value clears the message.
   assert.equal(await exported(page, 'pose'), before);
   await fill('[data-field="robot.tension_min"]', '10');
   await page.waitForFunction((s) => document.querySelector(s).textContent === '', slot);
+  await page.waitForTimeout(300); // the robot is rebuilt 120 ms after the last keystroke
   // A robot file with a typo: the core's message names the file and the field.
   const bad = path.join(os.tmpdir(), 'cablestab-typo-robot.json');
   fs.writeFileSync(bad, JSON.stringify({ end_effector_mas: 60 }));
   await page.setInputFiles('#robot-file', bad);
   await page.waitForFunction(() => document.querySelector('[data-error="robot"]').textContent.includes('unknown field'));
+  assert.equal(await page.$eval('[data-error="robot"]', (e) => e.textContent), 'cablestab-typo-robot.json: unknown field "end_effector_mas" (a typo?)');
   const good = path.join(os.tmpdir(), 'cablestab-good-robot.json');
   fs.writeFileSync(good, JSON.stringify({ end_effector_mass: 50 }));
   await page.setInputFiles('#robot-file', good);
   await page.waitForFunction(() => !document.body.classList.contains('robot-invalid'));
-  // A junk pose value: the core's message at the pose, then recovery.
+  // A junk pose value: the field's label, then recovery.
+  const poseSlot = '#err-pose-position-x';
   await fill('#pose-position-x', 'abc');
-  await page.waitForFunction(() => document.querySelector('[data-error="pose.position"]').textContent.length > 0);
-  const poseMessage = await page.$eval('[data-error="pose.position"]', (e) => e.textContent);
-  assert.match(poseMessage, /^pose\.position\.x: must be a finite number/);
+  await page.waitForFunction((s) => document.querySelector(s).textContent.length > 0, poseSlot);
+  assert.equal(await page.$eval(poseSlot, (e) => e.textContent), 'Position x (m): "abc" is not a number');
   await fill('#pose-position-x', '0');
   await fill('#pose-position-y', '0');
-  await page.waitForFunction(() => document.querySelector('[data-error="pose.position"]').textContent.includes('directly under pulley 1'));
+  await page.waitForFunction((s) => document.querySelector(s).textContent.includes('directly under pulley 1'), poseSlot);
+  assert.match(await page.$eval(poseSlot, (e) => e.textContent), /^Position \(m\): /);
   await fill('#pose-position-y', '37.7');
   await fill('#pose-position-x', '61.3');
-  await page.waitForFunction(() => document.querySelector('[data-error="pose.position"]').textContent === '');
+  await page.waitForFunction((s) => document.querySelector(s).textContent === '', poseSlot);
   assert.equal(await exported(page, 'pose'), before);
   assert.deepEqual(problems, []);
 });
 
 test("the study's GRA table matches `cablestab study paper --json`, recomputes fast", async () => {
-  await page.click('#tabs button[data-view="study"]');
+  await page.click('#tabs [data-view="study"]');
   await page.waitForFunction(() => window.cablestab.results.study !== null, null, { timeout: 10000 });
   const want = JSON.parse(cli(['study', 'paper', '--json']));
   const table = JSON.parse(await exported(page, 'table4'));
@@ -209,11 +215,22 @@ test("the study's GRA table matches `cablestab study paper --json`, recomputes f
   await page.$eval('#zeta', (e) => { e.value = '0.5'; e.dispatchEvent(new Event('input', { bubbles: true })); });
   // A bad study value: the core's message, then recovery.
   await fill('#study-spiral-radius', 'x');
-  await page.waitForFunction(() => document.querySelector('[data-error="study"]').textContent.length > 0);
-  assert.match(await page.$eval('[data-error="study"]', (e) => e.textContent), /^spiral\.radius: must be a finite number/);
-  assert.ok(await page.$eval('#study-spiral-radius', (e) => e.classList.contains('invalid')));
+  await page.waitForFunction(() => document.querySelector('#err-study-spiral-radius').textContent.length > 0);
+  assert.equal(await page.$eval('#err-study-spiral-radius', (e) => e.textContent), 'Radius R (m): "x" is not a number');
+  // Only the offending field is outlined, and the results are dimmed meanwhile.
+  assert.deepEqual(await page.$$eval('#study-form .invalid', (es) => es.map((e) => e.id)), ['study-spiral-radius']);
+  assert.ok(await page.$eval('#view-study [data-results]', (e) => e.classList.contains('stale')));
   await fill('#study-spiral-radius', '10');
-  await page.waitForFunction(() => document.querySelector('[data-error="study"]').textContent === '');
+  await page.waitForFunction(() => document.querySelector('#err-study-spiral-radius').textContent === '');
+  // A decimal comma is a decimal point; a fractional sample count is refused in words.
+  await fill('#study-duration', '10,0');
+  await fill('#study-samples', '1000.5');
+  await page.waitForFunction(() => document.querySelector('#err-study-samples').textContent.length > 0);
+  assert.equal(await page.$eval('#err-study-samples', (e) => e.textContent), 'Samples: must be a whole number, got 1000.5');
+  assert.equal(await page.$eval('#err-study-duration', (e) => e.textContent), '');
+  await fill('#study-duration', '10');
+  await fill('#study-samples', '1001');
+  await page.waitForFunction(() => document.querySelector('#err-study-samples').textContent === '');
   // Recompute after parameter changes.
   for (const a of [-0.21, -0.19, -0.2, -0.22, -0.2]) {
     const n = await page.evaluate(() => window.cablestab.timings.study.length);
@@ -228,14 +245,16 @@ test("the study's GRA table matches `cablestab study paper --json`, recomputes f
   assert.ok(measured.study_compute_median_ms < 250, `study recompute ${measured.study_compute_median_ms} ms`);
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-export="study"][data-format="csv"]')]);
   const series = fs.readFileSync(await download.path(), 'utf8').trim().split('\n');
-  assert.equal(series.length, 1002);
-  assert.match(series[0], /^times,x,y,z,speed,omega_d11,omega_d12,omega_d21,omega_d22,epsilon,straight_T1/);
+  assert.match(series[0], /^# cablestab paper study/);
+  const seriesTable = series.filter((l) => !l.startsWith('#'));
+  assert.equal(seriesTable.length, 1002);
+  assert.match(seriesTable[0], /^times_s,x_m,y_m,z_m,speed_m_per_s,omega_d11,omega_d12,omega_d21,omega_d22,epsilon,straight_T1_N/);
   await shot('study');
   assert.deepEqual(problems, []);
 });
 
 test('the workspace map finishes in the worker with the right cell count', async () => {
-  await page.click('#tabs button[data-view="workspace"]');
+  await page.click('#tabs [data-view="workspace"]');
   await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'running', null, { timeout: 5000 });
   // The page answers while the worker computes.
   const started = Date.now();
@@ -251,14 +270,43 @@ test('the workspace map finishes in the worker with the right cell count', async
   const t = await page.evaluate(() => window.cablestab.timings.workspace);
   measured.workspace_201x181_worker_ms = t.worker;
   measured.workspace_201x181_wall_ms = t.wall;
-  assert.ok(t.worker < 6000, `the map took ${t.worker} ms in the worker`);
+  measured.workspace_workers = t.workers;
+  measured.hardware_concurrency = await page.evaluate(() => navigator.hardwareConcurrency);
+  assert.equal(t.workers, Math.min(8, measured.hardware_concurrency), 'one worker per core');
+  assert.ok(t.wall < 6000, `the map took ${t.wall} ms`);
   assert.ok(measured.frame_during_map_ms < 500, `a frame took ${measured.frame_during_map_ms} ms during the map`);
   const csvText = await exported(page, 'workspace', 'csv');
-  assert.equal(csvText.trim().split('\n').length, cells + 1);
+  const lines = csvText.trim().split('\n');
+  const head = lines.filter((l) => l.startsWith('#')).join('\n');
+  assert.match(head, /# height_m: 10/);
+  assert.match(head, /# model: catenary/);
+  assert.match(head, /# robot: \{.*"pulleys"/);
+  const rows = lines.filter((l) => !l.startsWith('#'));
+  assert.equal(rows.length, cells + 1);
+  assert.equal(rows[0], 'x_m,y_m,feasible,omega_s,omega_d,tension_max_N,binding');
+  // Other quantities of the same map: no recompute; the binding map is categorical.
+  await page.selectOption('#workspace-quantity', 'binding');
+  await page.waitForFunction(() => location.hash.includes('binding'));
+  const codes = new Set(rows.slice(1).map((r) => r.split(',')[6]));
+  assert.ok(codes.has('0') && codes.size > 1, `binding codes ${[...codes]}`);
+  await shot('workspace-binding');
+  // A kept colour scale survives a change of height.
+  await page.selectOption('#workspace-quantity', 'omega_s');
+  await page.check('#workspace-keep');
+  const kept = await page.evaluate(() => window.cablestab.heatmapRange());
+  await fill('#workspace-height', '12');
+  await page.$eval('#workspace-height', (e) => e.dispatchEvent(new Event('change', { bubbles: true })));
+  await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'done' && window.cablestab.state().workspace.height === 12, null, { timeout: 60000 });
+  assert.deepEqual(await page.evaluate(() => window.cablestab.heatmapRange()), kept);
+  await page.uncheck('#workspace-keep');
+  await fill('#workspace-height', '10');
+  await page.$eval('#workspace-height', (e) => e.dispatchEvent(new Event('change', { bubbles: true })));
+  await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'done' && window.cablestab.state().workspace.height === 10, null, { timeout: 60000 });
+  const again = await exported(page, 'workspace', 'csv');
   // The CSV button downloads the same text.
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('[data-export="workspace"][data-format="csv"]')]);
   assert.equal(download.suggestedFilename(), 'cablestab-workspace.csv');
-  assert.equal(fs.readFileSync(await download.path(), 'utf8'), csvText);
+  assert.equal(fs.readFileSync(await download.path(), 'utf8'), again);
   await shot('workspace');
   // Clicking a cell opens it as a pose.
   const box = await page.$eval('#heatmap', (c) => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; });
@@ -270,7 +318,7 @@ test('the workspace map finishes in the worker with the right cell count', async
 });
 
 test('the single-cable calculator gives the worked numbers', async () => {
-  await page.click('#tabs button[data-view="cable"]');
+  await page.click('#tabs [data-view="cable"]');
   await page.waitForSelector('[data-key="cable.sag"]');
   const value = async (k) => page.$eval(`[data-key="cable.${k}"]`, (td) => Number(td.dataset.value));
   closeRel(await value('tension_pulley'), 824.031882, 1e-8, 'T_B');
@@ -280,11 +328,35 @@ test('the single-cable calculator gives the worked numbers', async () => {
   await page.waitForFunction(() => window.cablestab.state().cable.given === 'length');
   closeRel(await value('horizontal_force'), 800, 1e-9, 'H from L');
   await shot('cable');
+  // A cable that cannot be computed: an error at its field, dimmed results, no check passes.
+  await page.selectOption('#cable-given', 'horizontal_force');
+  await page.waitForFunction(() => window.cablestab.state().cable.given === 'horizontal_force');
+  for (const [id, value, label] of [['#cable-value', '0.2', 'Horizontal force H (N)'], ['#cable-span', '1e308', 'Horizontal span l (m)'], ['#cable-rise', '1e308', 'Rise c (high end above low end) (m)']]) {
+    const before = await page.$eval(id, (e) => e.value);
+    await fill(id, value);
+    await page.waitForFunction((s) => document.querySelector(`#err-${s.slice(1)}`).textContent.length > 0, id);
+    const text = await page.$eval(`#err-${id.slice(1)}`, (e) => e.textContent);
+    assert.ok(text.startsWith(`${label}: `), text);
+    assert.ok(!/NaN|null|undefined|Infinity/.test(text), text);
+    assert.equal(await page.$eval(id, (e) => e.getAttribute('aria-invalid')), 'true');
+    assert.equal(await page.$eval(id, (e) => e.getAttribute('aria-describedby')), `err-${id.slice(1)}`);
+    assert.deepEqual(await page.$$eval('#cable-form .invalid', (es) => es.map((e) => e.id)), [id.slice(1)]);
+    assert.ok(await page.$eval('#cable-result', (e) => e.closest('[data-results]').classList.contains('stale')));
+    await page.waitForFunction((t) => document.querySelector('#announcer').textContent === t, text);
+    await fill(id, before);
+    await page.waitForFunction((s) => document.querySelector(`#err-${s.slice(1)}`).textContent === '', id);
+  }
+  // H = 1 N is a real but absurd cable: the sag check fails, with its value.
+  await fill('#cable-value', '1');
+  await page.waitForFunction(() => window.cablestab.state().cable.value === 1);
+  assert.match(await page.$eval('#cable-checks', (e) => e.textContent), /✗ sag ratio/);
+  await fill('#cable-value', '800');
+  await page.waitForFunction(() => window.cablestab.state().cable.value === 800);
   assert.deepEqual(problems, []);
 });
 
 test('a link with state restores the same numbers', async () => {
-  await page.click('#tabs button[data-view="pose"]');
+  await page.click('#tabs [data-view="pose"]');
   await fill('[data-field="robot.end_effector_mass"]', '62.5');
   await fill('#pose-position-z', '6.5');
   await page.selectOption('#view3d-model', 'straight');
@@ -302,7 +374,7 @@ test('a link with state restores the same numbers', async () => {
   assert.equal(await other.$eval('#view3d-model', (s) => s.value), 'straight');
   await other.screenshot({ path: path.join(SHOTS, 'linked-pose.png'), fullPage: true });
   // A study link keeps its parameters and slider.
-  await other.click('#tabs button[data-view="study"]');
+  await other.click('#tabs [data-view="study"]');
   await other.waitForFunction(() => window.cablestab.results.study !== null);
   await other.$eval('#zeta', (e) => { e.value = '0.7'; e.dispatchEvent(new Event('input', { bubbles: true })); });
   await other.fill('#study-duration', '8');
@@ -317,5 +389,167 @@ test('a link with state restores the same numbers', async () => {
   await third.waitForFunction(() => window.cablestab.results.gra !== null);
   assert.equal(await exported(third, 'gra'), gra);
   await third.close();
+  assert.deepEqual(problems, []);
+});
+
+test('"Set pose" takes the spiral from the core, rounded, and refuses what is out of range', async () => {
+  await page.click('#tabs [data-view="pose"]');
+  await fill('#spiral-t', '2.5');
+  await page.click('#pose-from-spiral');
+  await page.waitForFunction(() => window.cablestab.state().pose.position[0] !== 61.3);
+  const values = await page.$$eval('#pose-form input[data-scope="pose"]', (es) => es.map((e) => e.value));
+  for (const v of values) assert.match(v, /^-?\d+(\.\d{1,10})?$/, `input shows ${v}`);
+  // cos(pi/2) is 6e-17: shown as 0.
+  assert.equal(await page.$eval('#pose-position-x', (e) => e.value), '18.5');
+  for (const [t, pattern] of [['-1', /between 0 and 10 s/], ['1e308', /between 0 and 10 s/], ['-Infinity', /not a number/]]) {
+    await fill('#spiral-t', t);
+    await page.click('#pose-from-spiral');
+    await page.waitForFunction(() => document.querySelector('#err-spiral-t').textContent.length > 0);
+    const text = await page.$eval('#err-spiral-t', (e) => e.textContent);
+    assert.match(text, /^Time on the study spiral \(s\): /);
+    assert.match(text, pattern);
+  }
+  assert.ok(!(await page.$$eval('#pose-form input[data-scope="pose"]', (es) => es.some((e) => /Infinity|e-1\d/.test(e.value)))));
+  await fill('#spiral-t', '0');
+  await page.click('#pose-from-spiral');
+  await page.waitForFunction(() => document.querySelector('#err-spiral-t').textContent === '');
+  assert.deepEqual(problems, []);
+});
+
+test('tabs follow the ARIA tabs pattern; plots label their axes; 3D labels never overlap', async () => {
+  await page.focus('#tab-pose');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction(() => window.cablestab.state().view === 'study');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-study');
+  assert.equal(await page.$eval('#tab-study', (e) => e.getAttribute('aria-selected')), 'true');
+  assert.equal(await page.$eval('#tab-pose', (e) => e.tabIndex), -1);
+  assert.equal(await page.$eval('#view-study', (e) => e.getAttribute('aria-labelledby')), 'tab-study');
+  await page.waitForFunction(() => window.cablestab.results.study !== null);
+  const axes = await page.evaluate(() => window.cablestab.axisLabels('tensions'));
+  assert.ok(axes.includes('time t (s)') && axes.includes('tension at P, T_P (N)'), axes.join(' | '));
+  // Straight and catenary differ by colour and dash, in the legend too.
+  const markers = await page.$$eval('#plot-tensions .u-legend .u-series .u-marker', (es) => es.map((e) => [e.style.borderStyle, e.style.borderColor]));
+  const straight = markers.slice(1, 5), catenary = markers.slice(5, 9);
+  assert.ok(straight.every(([style]) => style === 'dashed') && catenary.every(([style]) => style === 'solid'), JSON.stringify(markers));
+  assert.notEqual(straight[0][1], catenary[0][1]);
+  assert.deepEqual(await page.evaluate(() => window.cablestab.axisLabels('cable')), ['horizontal distance from the low end (m)', 'height above the low end (m)']);
+  assert.ok(!(await page.evaluate(() => document.body.innerText.includes('(M)'))));
+  await page.keyboard.press('End');
+  await page.waitForFunction(() => window.cablestab.state().view === 'cable');
+  await page.keyboard.press('Home');
+  await page.waitForFunction(() => window.cablestab.state().view === 'pose');
+  const boxes = await page.evaluate(() => window.cablestab.view3dLabels());
+  assert.ok(boxes.length >= 9, `${boxes.length} labels`);
+  for (let a = 0; a < boxes.length; a++) {
+    for (let b = a + 1; b < boxes.length; b++) {
+      const [p, q] = [boxes[a], boxes[b]];
+      const apart = p.x + p.w <= q.x || q.x + q.w <= p.x || p.y + p.h <= q.y || q.y + q.h <= p.y;
+      assert.ok(apart, `labels "${p.text}" and "${q.text}" overlap`);
+    }
+  }
+  assert.deepEqual(problems, []);
+});
+
+test('a trajectory CSV evaluates in the worker and matches `cablestab batch`', async () => {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-traj-'));
+  const poses = path.join(dir, 'poses.csv');
+  const results = path.join(dir, 'results.csv');
+  cli(['spiral', '--samples', '201', '--output', poses]);
+  cli(['batch', '--input', poses, '--output', results]);
+  await page.click('#robot-reset');
+  await page.click('#tabs [data-view="trajectory"]');
+  await page.setInputFiles('#trajectory-file', poses);
+  await page.waitForFunction(() => window.cablestab.results.trajectory !== null, null, { timeout: 20000 });
+  const [header, ...lines] = fs.readFileSync(results, 'utf8').trim().split('\n');
+  const columns = header.split(',');
+  const want = lines.map((l) => l.split(',').map(Number));
+  const got = await page.evaluate(() => { const r = window.cablestab.results.trajectory; return { T1: Array.from(r.series.T1), T4: Array.from(r.series.T4), omega_d: Array.from(r.series.omega_d), binding: Array.from(r.binding) }; });
+  assert.equal(got.T1.length, want.length);
+  for (const k of [0, 57, 200]) {
+    closeRel(got.T1[k], want[k][columns.indexOf('T1')], 1e-9, `T1 at row ${k}`);
+    closeRel(got.T4[k], want[k][columns.indexOf('T4')], 1e-9, `T4 at row ${k}`);
+    closeRel(got.omega_d[k], want[k][columns.indexOf('omega_d')], 1e-9, `Omega_d at row ${k}`);
+  }
+  assert.ok(got.binding.every((c) => c === 0), 'the paper spiral is feasible throughout');
+  assert.equal(await page.$$eval('#traj-gra [data-key^="traj-gra."]', (es) => es.length), 8);
+  const exportedCsv = await exported(page, 'trajectory', 'csv');
+  const table = exportedCsv.trim().split('\n').filter((l) => !l.startsWith('#'));
+  assert.equal(table.length, 202);
+  assert.match(table[0], /^t_s,x_m,y_m,z_m,speed_m_per_s,feasible,stable,speed_exceeded,index_outside_unit,T1_N,/);
+  assert.match(table[0], /,omega_d,.*,binding,reason$/);
+  assert.match(exportedCsv, /^# cablestab trajectory\n# file: poses.csv\n# model: catenary\n/);
+  await shot('trajectory');
+  // A bad file: its line and column, and the last good results stay (dimmed).
+  const bad = path.join(dir, 'bad.csv');
+  fs.writeFileSync(bad, 't,x,y,z,vx,vy,vz,ax,ay,az\n0,30,40,12,0,0,0,0,0,0\n0.1,abc,40,12,0,0,0,0,0,0\n');
+  await page.setInputFiles('#trajectory-file', bad);
+  await page.waitForFunction(() => document.querySelector('[data-error="trajectory"]').textContent.length > 0);
+  assert.equal(await page.$eval('[data-error="trajectory"]', (e) => e.textContent), 'bad.csv: line 3, column x: "abc" is not a number');
+  assert.ok(await page.$eval('#view-trajectory [data-results]', (e) => e.classList.contains('stale')));
+  fs.rmSync(dir, { recursive: true, force: true });
+  assert.deepEqual(problems, []);
+});
+
+test('every tab passes axe-core with no serious or critical violation', async () => {
+  await page.setViewportSize({ width: 1280, height: 900 });
+  const found = [];
+  for (const view of ['pose', 'study', 'workspace', 'trajectory', 'cable']) {
+    await page.click(`#tab-${view}`);
+    await page.waitForFunction((v) => window.cablestab.state().view === v, view);
+    await page.waitForTimeout(200);
+    const result = await new AxeBuilder({ page }).analyze();
+    for (const v of result.violations) {
+      if (v.impact === 'serious' || v.impact === 'critical') found.push(`${view}: ${v.id} (${v.impact}) ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`);
+    }
+    measured[`axe_${view}_violations`] = result.violations.map((v) => `${v.id}:${v.impact}`);
+  }
+  assert.deepEqual(found, []);
+  // Every input and select has a label that names its unit where it has one.
+  const unlabelled = await page.$$eval('input:not([type=hidden]), select', (es) => es.filter((e) => !e.labels?.length && !e.getAttribute('aria-label')).map((e) => e.id));
+  assert.deepEqual(unlabelled, []);
+});
+
+test('no horizontal scroll at 390, 768, 1280 and 1920 px; screenshots of every view', async () => {
+  for (const width of [390, 768, 1280, 1920]) {
+    await page.setViewportSize({ width, height: width < 800 ? 844 : 1000 });
+    for (const view of ['pose', 'study', 'workspace', 'trajectory', 'cable']) {
+      await page.click(`#tab-${view}`);
+      await page.waitForFunction((v) => window.cablestab.state().view === v, view);
+      await page.waitForTimeout(250);
+      const [scroll, client] = await page.evaluate(() => [document.documentElement.scrollWidth, document.documentElement.clientWidth]);
+      assert.ok(scroll <= client, `${view} at ${width} px scrolls sideways: ${scroll} > ${client}`);
+      // The content column is usable: at least 300 px on a phone.
+      const content = await page.$eval('.content', (e) => e.getBoundingClientRect().width);
+      assert.ok(content >= Math.min(300, width - 40), `${view} at ${width} px: content ${content} px wide`);
+      await page.screenshot({ path: path.join(SHOTS, `${view}-${width}.png`), fullPage: true });
+    }
+    if (width === 1280) {
+      // The pose inputs show a full double, Table 4 fits its card, "Compute map" stays on one line.
+      await page.click('#tab-pose');
+      await fill('#pose-velocity-y', '6.283185307179586');
+      const fits = await page.$eval('#pose-velocity-y', (e) => e.scrollWidth <= e.clientWidth);
+      assert.ok(fits, 'the velocity input cuts off 6.283185307179586');
+      await page.click('#tab-study');
+      const t4 = await page.$eval('#table4', (t) => t.getBoundingClientRect().right <= t.closest('.card').getBoundingClientRect().right);
+      assert.ok(t4, 'Table 4 overflows its card');
+      await page.click('#tab-workspace');
+      const button = await page.$eval('#workspace-run', (b) => b.getBoundingClientRect().height);
+      assert.ok(button < 40, `"Compute map" wraps (${button} px high)`);
+      for (const id of ['#workspace-quantity', '#workspace-model']) {
+        const [need, have] = await page.$eval(id, (s) => {
+          const probe = document.createElement('span');
+          probe.style.font = getComputedStyle(s).font;
+          probe.style.position = 'absolute';
+          probe.textContent = [...s.options].reduce((a, o) => (o.text.length > a.length ? o.text : a), '');
+          document.body.appendChild(probe);
+          const width = probe.getBoundingClientRect().width;
+          probe.remove();
+          return [width + 28, s.getBoundingClientRect().width];
+        });
+        assert.ok(have >= need, `${id} is truncated: ${have} px for ${need} px`);
+      }
+    }
+  }
+  await page.setViewportSize({ width: 1500, height: 1000 });
   assert.deepEqual(problems, []);
 });

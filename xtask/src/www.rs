@@ -65,6 +65,7 @@ pub fn build() -> Result<(), String> {
         .arg(out.join("pkg"))
         .arg(&wasm))?;
     ensure_npm_packages()?;
+    optimise_wasm(&out.join("pkg/cablestab_wasm_bg.wasm"))?; // issue 9
     copy_tree(&root().join("www/src"), &out)?;
     let modules = root().join("www/node_modules");
     let vendor = out.join("vendor");
@@ -220,6 +221,32 @@ fn ensure_npm_packages() -> Result<(), String> {
     }
     Ok(())
 }
+
+/// Issue 9: `wasm-opt -Oz` of npm `binaryen` (pinned by www/package-lock.json; version
+/// 132 keeps wasm-bindgen's externref table, Debian's 108 breaks it), in place.
+/// `--low-memory-unused`: Rust's stack-first layout leaves the first KiB unused unless
+/// the 1 MiB stack is exhausted; `--zero-filled-memory`: the module's own memory starts
+/// zeroed. Together about 2 KB smaller.
+fn optimise_wasm(wasm: &Path) -> Result<(), String> {
+    let tool = root().join("www/node_modules/binaryen/bin/wasm-opt");
+    run(Command::new("node")
+        .arg(tool)
+        .args(["-Oz", "--low-memory-unused", "--zero-filled-memory"])
+        .args(WASM_FEATURES)
+        .arg(wasm)
+        .arg("-o")
+        .arg(wasm))
+}
+
+/// The WebAssembly features rustc's wasm32 target emits (wasm-opt must not assume others).
+const WASM_FEATURES: [&str; 6] = [
+    "--enable-reference-types",
+    "--enable-bulk-memory",
+    "--enable-mutable-globals",
+    "--enable-sign-ext",
+    "--enable-nontrapping-float-to-int",
+    "--enable-multivalue",
+];
 
 /// Debian's chromium for the end-to-end tests (Playwright cannot download a browser here).
 fn ensure_chromium() -> Result<(), String> {

@@ -1,0 +1,487 @@
+//! What the page's views need beyond the pose and study reports (issue 9): the
+//! spiral's poses, the paper's reference tables, the workspace map's quantities, a
+//! trajectory CSV in the CLI's `batch` input format, and the single-cable calculator
+//! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,
+//! tested natively like [`crate::api`].
+
+use cablestab::stability::{PoseReport, StabilityContext};
+use cablestab::study::{StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4, PAPER_ZETAS};
+use cablestab::tension::Constraint;
+use cablestab::trajectory::{sample_times, Spiral};
+use cablestab::workspace::WorkspaceGrid;
+use cablestab::{PoseInput, RobotSpec};
+use serde_json::{json, Value};
+
+use crate::api::ApiError;
+
+/// The spiral's pose at time `t` (SPEC section 5, Eq. 26).
+pub fn spiral_pose(spiral: &Spiral, t: f64) -> Result<PoseInput, ApiError> {
+    spiral.validate()?;
+    if !t.is_finite() {
+        return Err(ApiError {
+            message: format!("spiral.t: must be a finite number, got {t}"),
+            field: Some("spiral.t".into()),
+        });
+    }
+    let pose = spiral.pose(t);
+    pose.validate().map_err(|_| ApiError {
+        message: format!("spiral.t: the spiral's pose at t = {t} s is not finite (too far from the start)"),
+        field: Some("spiral.t".into()),
+    })?;
+    Ok(pose)
+}
+
+/// `points` positions of the study's spiral from 0 to its duration (for plan views).
+pub fn spiral_path(params: &StudyParameters, points: usize) -> Result<Vec<[f64; 3]>, ApiError> {
+    params.spiral.validate()?;
+    let times = sample_times(params.duration, points.clamp(2, 10_000))?;
+    Ok(times.iter().map(|&t| params.spiral.pose(t).position).collect())
+}
+
+/// The paper's published values the page shows beside ours (SPEC 8.7, 8.8).
+pub fn paper_tables() -> Value {
+    json!({
+        "table3": PAPER_TABLE_3.iter().map(|(model, min, max)| json!({"model": model.name(), "min": min, "max": max})).collect::<Vec<_>>(),
+        "table4": PAPER_TABLE_4.iter().map(|(factor, degree, rank)| json!({"factor": factor, "degree": degree, "rank": rank})).collect::<Vec<_>>(),
+        "zeta": PAPER_ZETAS[0],
+        "zetas": PAPER_ZETAS,
+        "epsilon_min": PAPER_EPSILON_MIN,
+    })
+}
+
+/// Categories of the binding-constraint map, by code: `(key, label)`.
+pub const BINDING_CATEGORIES: [(&str, &str); 7] = [
+    ("feasible", "feasible"),
+    ("tension_min", "T_min binds (a cable would go slack)"),
+    ("tension_max", "T_max binds (a cable would be overloaded)"),
+    ("sag_ratio", "sag ratio r_max binds (a cable sags too much)"),
+    ("equilibrium", "no positive cable forces hold the load"),
+    ("midline", "the midline point Q at this height is infeasible"),
+    ("unusable", "not a usable pose (under a pulley)"),
+];
+
+fn constraint_code(constraint: &Constraint) -> u8 {
+    match constraint {
+        Constraint::TensionMin { .. } => 1,
+        Constraint::TensionMax { .. } => 2,
+        Constraint::SagRatio { .. } => 3,
+        Constraint::Equilibrium => 4,
+    }
+}
+
+/// The code in [`BINDING_CATEGORIES`] of a report: why it has no index, or 0.
+pub fn binding_code(report: &PoseReport) -> u8 {
+    if let Some(why) = &report.infeasibility {
+        return why.binding.first().map_or(4, constraint_code);
+    }
+    if report.midline_infeasibility.is_some() {
+        return 5;
+    }
+    0
+}
+
+/// The [`binding_code`] of each pose of a trajectory (warm-started in order).
+pub fn binding_codes(context: &StabilityContext, poses: &[PoseInput]) -> Result<Vec<u8>, ApiError> {
+    let reports = cablestab::trajectory::evaluate_trajectory(context, poses)?;
+    Ok(reports.iter().map(binding_code).collect())
+}
+
+/// One row of the workspace map with every quantity the page can show.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRow {
+    pub y: f64,
+    pub x: Vec<f64>,
+    pub omega_s: Vec<f64>,
+    /// Omega_d at the map's speed (the velocity's direction does not enter the index).
+    pub omega_d: Vec<f64>,
+    /// Largest tension of the four cables (at either end), N; 0 where infeasible.
+    pub tension_max: Vec<f64>,
+    pub binding: Vec<u8>,
+    pub feasible: Vec<u8>,
+}
+
+/// Row `row` of the map over `grid` for cells moving at `speed` (m/s), each cell
+/// warm-started from its left neighbour as the core's own map does.
+pub fn map_row(context: &StabilityContext, grid: &WorkspaceGrid, row: usize, speed: f64) -> Result<MapRow, ApiError> {
+    crate::api::check_grid_size(grid.nx, grid.ny)?;
+    let ranges = [grid.x_range, grid.y_range].concat();
+    if !grid.height.is_finite() || ranges.iter().any(|v| !v.is_finite()) {
+        return Err(ApiError {
+            message: format!("grid.height: must be a finite number, got {}", grid.height),
+            field: Some("grid.height".into()),
+        });
+    }
+    if !(speed.is_finite() && speed >= 0.0) {
+        return Err(ApiError {
+            message: format!("speed: must be a finite number, zero or more, got {speed}"),
+            field: Some("speed".into()),
+        });
+    }
+    if row >= grid.ny {
+        return Err(ApiError::plain(format!(
+            "row: must be below ny = {}, got {row}",
+            grid.ny
+        )));
+    }
+    let midline = context.midline_at(grid.height, None)?;
+    let y = grid.y(row);
+    let mut out = MapRow {
+        y,
+        x: Vec::with_capacity(grid.nx),
+        omega_s: Vec::with_capacity(grid.nx),
+        omega_d: Vec::with_capacity(grid.nx),
+        tension_max: Vec::with_capacity(grid.nx),
+        binding: Vec::with_capacity(grid.nx),
+        feasible: Vec::with_capacity(grid.nx),
+    };
+    let mut warm: Option<[f64; 4]> = None;
+    for i in 0..grid.nx {
+        let x = grid.x(i);
+        let pose = PoseInput {
+            velocity: [speed, 0.0, 0.0],
+            ..PoseInput::at_rest([x, y, grid.height])
+        };
+        out.x.push(x);
+        match context.evaluate_given_midline(&pose, warm.as_ref(), &midline) {
+            Ok(report) => {
+                warm = report.distribution.as_ref().map(|d| d.horizontal_forces());
+                let usable = report.stable();
+                let finite = |v: f64| if usable && v.is_finite() { v } else { 0.0 };
+                out.omega_s.push(finite(report.stability.omega_s));
+                out.omega_d.push(finite(report.stability.omega_d));
+                out.tension_max.push(report.distribution.as_ref().map_or(0.0, |d| {
+                    d.cables
+                        .iter()
+                        .map(|c| c.tension_effector.max(c.tension_pulley))
+                        .fold(0.0, f64::max)
+                }));
+                out.binding.push(binding_code(&report));
+                out.feasible.push(u8::from(usable));
+            }
+            Err(_) => {
+                warm = None;
+                out.omega_s.push(0.0);
+                out.omega_d.push(0.0);
+                out.tension_max.push(0.0);
+                out.binding.push(6);
+                out.feasible.push(0);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// How close each cable of a feasible pose is to its bounds (SPEC section 3): the
+/// pulley-end tension over T_max, T_min over the effector-end tension, and the sag
+/// ratio over r_max; 1 means at the bound. `limit` names the closest one.
+///
+/// Takes the cables' `T_P`, `T_B` and `d/l` (plain numbers: no deserialiser of a whole
+/// cable state in the module).
+pub fn cable_margins(spec: &RobotSpec, tension_effector: &[f64], tension_pulley: &[f64], sag_ratio: &[f64]) -> Value {
+    let rows: Vec<Value> = (0..tension_effector.len().min(tension_pulley.len()).min(sag_ratio.len()))
+        .map(|i| {
+            let margins = [
+                ("tension_max", tension_pulley[i] / spec.tension_max),
+                ("tension_min", spec.tension_min / tension_effector[i]),
+                ("sag_ratio", sag_ratio[i] / spec.sag_ratio_max),
+            ];
+            let closest = margins
+                .iter()
+                .copied()
+                .fold(("", f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+            json!({
+                "tension_max": margins[0].1,
+                "tension_min": margins[1].1,
+                "sag_ratio": margins[2].1,
+                "limit": closest.0,
+            })
+        })
+        .collect();
+    Value::Array(rows)
+}
+
+/// The most stable feasible cell of an `nx` x `ny` grid over the frame at `height`:
+/// `{omega_s, x, y}`, or null when no cell is feasible (a reference for one pose's
+/// Omega_s).
+pub fn best_omega_s(context: &StabilityContext, height: f64, nx: usize, ny: usize) -> Result<Value, ApiError> {
+    crate::api::check_grid_size(nx, ny)?;
+    let grid = WorkspaceGrid::over_frame(context.robot(), height, nx, ny);
+    let mut best: Option<(f64, f64, f64)> = None;
+    for row in 0..ny {
+        let r = map_row(context, &grid, row, 0.0)?;
+        for i in 0..nx {
+            if r.feasible[i] == 1 && best.is_none_or(|b| r.omega_s[i] > b.0) {
+                best = Some((r.omega_s[i], r.x[i], r.y));
+            }
+        }
+    }
+    Ok(best.map_or(
+        Value::Null,
+        |(omega_s, x, y)| json!({"omega_s": omega_s, "x": x, "y": y}),
+    ))
+}
+
+/// Columns of the CLI's `batch` input (`cablestab batch --input`).
+const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
+const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
+/// The most rows a page trajectory may have (as `Calculator::trajectory`).
+pub const MAX_ROWS: usize = 100_000;
+
+fn csv_error(message: String) -> ApiError {
+    ApiError {
+        message,
+        field: Some("trajectory".into()),
+    }
+}
+
+/// Parses a trajectory CSV in the `batch` input format: times and poses. Bad input
+/// names its line and column as the CLI does. `number` reads one cell (`None` when it
+/// is not a number): `str::parse` natively, JavaScript's `Number` in the browser, which
+/// keeps Rust's float parser out of the module (about 10 KB).
+pub fn parse_trajectory_csv(
+    name: &str,
+    text: &str,
+    number: impl Fn(&str) -> Option<f64>,
+) -> Result<(Vec<f64>, Vec<PoseInput>), ApiError> {
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| csv_error(format!("{name}: the file is empty")))?;
+    let headers: Vec<&str> = header.split(',').map(|h| h.trim().trim_matches('"')).collect();
+    let index = |column: &str| headers.iter().position(|h| *h == column);
+    let mut required = [0usize; 10];
+    for (slot, column) in required.iter_mut().zip(REQUIRED) {
+        *slot = index(column).ok_or_else(|| {
+            csv_error(format!(
+                "{name}: missing column {column:?} (need {})",
+                REQUIRED.join(",")
+            ))
+        })?;
+    }
+    let optional = OPTIONAL.map(index);
+    let has_force = optional.iter().all(Option::is_some);
+    if !has_force && optional.iter().any(Option::is_some) {
+        return Err(csv_error(format!("{name}: give all of fex,fey,fez or none")));
+    }
+    let mut times = Vec::new();
+    let mut poses = Vec::new();
+    for (index, line) in lines {
+        if poses.len() == MAX_ROWS {
+            return Err(csv_error(format!("{name}: more than {MAX_ROWS} poses")));
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let line = index + 1;
+        let field = |column: usize, label: &str| -> Result<f64, ApiError> {
+            let text = cells.get(column).copied().unwrap_or("");
+            let value = number(text).ok_or_else(|| {
+                csv_error(format!(
+                    "{name}: line {line}, column {label}: \"{text}\" is not a number"
+                ))
+            })?;
+            if value.is_finite() {
+                Ok(value)
+            } else {
+                Err(csv_error(format!(
+                    "{name}: line {line}, column {label}: must be finite, got {text}"
+                )))
+            }
+        };
+        let v: Vec<f64> = required
+            .iter()
+            .zip(REQUIRED)
+            .map(|(&c, label)| field(c, label))
+            .collect::<Result<_, _>>()?;
+        let force = if has_force {
+            [
+                field(optional[0].unwrap_or(0), "fex")?,
+                field(optional[1].unwrap_or(0), "fey")?,
+                field(optional[2].unwrap_or(0), "fez")?,
+            ]
+        } else {
+            [0.0; 3]
+        };
+        times.push(v[0]);
+        poses.push(PoseInput {
+            position: [v[1], v[2], v[3]],
+            velocity: [v[4], v[5], v[6]],
+            acceleration: [v[7], v[8], v[9]],
+            external_force: force,
+        });
+    }
+    if poses.is_empty() {
+        return Err(csv_error(format!("{name}: no poses after the header")));
+    }
+    Ok((times, poses))
+}
+
+/// Checks that every number of a single-cable result is finite: a cable whose length
+/// or tensions overflow is reported at the value that makes it so, never shown as "-".
+pub fn check_cable_result(value: &Value, given_field: &str, span: f64, rise: f64) -> Result<(), ApiError> {
+    let Value::Object(map) = value else {
+        return Ok(());
+    };
+    let null_inside = |v: &Value| match v {
+        Value::Array(points) => points
+            .iter()
+            .flat_map(|p| p.as_array().into_iter().flatten())
+            .any(Value::is_null),
+        other => other.is_null(),
+    };
+    let bad: Vec<&str> = map
+        .iter()
+        .filter(|(_, v)| null_inside(v))
+        .map(|(k, _)| k.as_str())
+        .collect();
+    if bad.is_empty() {
+        return Ok(());
+    }
+    // The catenary overflows when w l / H is too large: blame the value that is
+    // out of the ordinary scale of a cable (a span or rise beyond 1e9 m), else H or L.
+    let field = if span > 1e9 {
+        "span"
+    } else if rise.abs() > 1e9 {
+        "rise"
+    } else {
+        given_field
+    };
+    let why = match field {
+        "span" | "rise" => "too large: the cable's length and tensions overflow".to_string(),
+        "length" => "too long for this span: the cable's tensions overflow".to_string(),
+        _ => "too small for this span and weight: the cable's length and tensions overflow".to_string(),
+    };
+    Err(ApiError {
+        message: format!("{field}: {why} ({} cannot be computed)", bad.join(", ")),
+        field: Some(field.into()),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::Calculator;
+    use cablestab::{CableState, RobotSpec};
+
+    #[test]
+    fn spiral_pose_is_the_cores_and_refuses_infinite_time() {
+        let spiral = Spiral::default();
+        assert_eq!(spiral_pose(&spiral, 2.5).unwrap(), spiral.pose(2.5));
+        let error = spiral_pose(&spiral, f64::NEG_INFINITY).unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("spiral.t"));
+        assert_eq!(
+            spiral_pose(&spiral, 1e200).unwrap_err().field.as_deref(),
+            Some("spiral.t")
+        );
+        let bad = Spiral {
+            radius: f64::NAN,
+            ..Spiral::default()
+        };
+        assert_eq!(
+            spiral_pose(&bad, 1.0).unwrap_err().field.as_deref(),
+            Some("spiral.radius")
+        );
+    }
+
+    #[test]
+    fn spiral_path_starts_and_ends_on_the_spiral() {
+        let params = StudyParameters::default();
+        let path = spiral_path(&params, 121).unwrap();
+        assert_eq!(path.len(), 121);
+        assert_eq!(path[0], params.spiral.pose(0.0).position);
+        assert_eq!(path[120], params.spiral.pose(params.duration).position);
+    }
+
+    #[test]
+    fn paper_tables_come_from_the_core() {
+        let tables = paper_tables();
+        assert_eq!(tables["table4"].as_array().unwrap().len(), 8);
+        assert_eq!(tables["table4"][1]["factor"], json!("y"));
+        assert_eq!(tables["table3"][0]["max"], json!(5100.0));
+    }
+
+    #[test]
+    fn map_rows_at_rest_agree_with_the_cores_map() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let grid = WorkspaceGrid::over_frame(calc.robot(), 10.0, 21, 9);
+        let context = StabilityContext::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
+        for row in [0, 4, 8] {
+            let ours = map_row(&context, &grid, row, 0.0).unwrap();
+            let core = cablestab::workspace::workspace_row(&context, &grid, row).unwrap();
+            for (i, cell) in core.iter().enumerate() {
+                assert_eq!(ours.feasible[i] == 1, cell.feasible, "row {row} cell {i}");
+                assert_eq!(ours.omega_s[i], cell.omega_s, "row {row} cell {i}");
+                assert_eq!(ours.omega_d[i], cell.omega_s);
+                assert_eq!(ours.binding[i] == 0, cell.feasible);
+            }
+        }
+        // Above v_max, f(v) = 0 and so is Omega_d, while Omega_s stays.
+        let fast = map_row(&context, &grid, 4, 11.0).unwrap();
+        assert!(fast.omega_s.iter().any(|&v| v > 0.0));
+        assert!(fast.omega_d.iter().all(|&v| v == 0.0));
+        assert!(map_row(&context, &grid, 4, -1.0).is_err());
+    }
+
+    fn parse_trajectory_csv_natively(name: &str, text: &str) -> Result<(Vec<f64>, Vec<PoseInput>), ApiError> {
+        parse_trajectory_csv(name, text, |t| t.parse().ok())
+    }
+
+    #[test]
+    fn trajectory_csv_reads_the_batch_format() {
+        let text = "t,x,y,z,vx,vy,vz,ax,ay,az\n0,30,40,12,0,0,0,0,0,0\n0.1,31,40,12,1,0,0,0,0,0\n";
+        let (times, poses) = parse_trajectory_csv_natively("p.csv", text).unwrap();
+        assert_eq!(times, vec![0.0, 0.1]);
+        assert_eq!(poses[1].position, [31.0, 40.0, 12.0]);
+        assert_eq!(poses[1].velocity, [1.0, 0.0, 0.0]);
+        let missing = parse_trajectory_csv_natively("p.csv", "t,x,y\n0,1,2\n").unwrap_err();
+        assert!(missing.message.contains("missing column \"z\""), "{}", missing.message);
+        let junk = parse_trajectory_csv_natively("p.csv", &text.replace("31", "abc")).unwrap_err();
+        assert_eq!(junk.message, "p.csv: line 3, column x: \"abc\" is not a number");
+        let forces = "t,x,y,z,vx,vy,vz,ax,ay,az,fex\n0,30,40,12,0,0,0,0,0,0,1\n";
+        assert!(parse_trajectory_csv_natively("p.csv", forces)
+            .unwrap_err()
+            .message
+            .contains("fex,fey,fez"));
+    }
+
+    #[test]
+    fn margins_name_the_closest_bound_and_the_best_cell_is_a_reference() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let pose = PoseInput::at_rest([50.0, 45.0, 10.0]);
+        let report = calc.report(&pose, cablestab::CableModel::Catenary).unwrap();
+        let cables = report.distribution.unwrap().cables;
+        let column = |f: fn(&CableState) -> f64| cables.iter().map(f).collect::<Vec<_>>();
+        let margins = cable_margins(
+            calc.robot().spec(),
+            &column(|c| c.tension_effector),
+            &column(|c| c.tension_pulley),
+            &column(|c| c.sag_ratio),
+        );
+        let spec = calc.robot().spec();
+        assert_eq!(
+            margins[0]["tension_max"],
+            json!(cables[0].tension_pulley / spec.tension_max)
+        );
+        assert!(margins.as_array().unwrap().iter().all(|m| m["limit"].is_string()));
+        let context = StabilityContext::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
+        let best = best_omega_s(&context, 10.0, 21, 19).unwrap();
+        assert!(best["omega_s"].as_f64().unwrap() > 0.0);
+    }
+
+    #[test]
+    fn an_overflowing_cable_is_an_error_at_its_field() {
+        let given = cablestab::single_cable::CableGiven::HorizontalForce(0.2);
+        let state = crate::api::solve_cable(100.0, 13.0, 0.188 * 9.8, given, 11).unwrap();
+        let error = check_cable_result(&state, "horizontal_force", 100.0, 13.0).unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("horizontal_force"));
+        let given = cablestab::single_cable::CableGiven::HorizontalForce(800.0);
+        let state = crate::api::solve_cable(1e308, 13.0, 0.188 * 9.8, given, 11).unwrap();
+        assert_eq!(
+            check_cable_result(&state, "horizontal_force", 1e308, 13.0)
+                .unwrap_err()
+                .field
+                .as_deref(),
+            Some("span")
+        );
+        let state = crate::api::solve_cable(100.0, 13.0, 0.188 * 9.8, given, 11).unwrap();
+        check_cable_result(&state, "horizontal_force", 100.0, 13.0).unwrap();
+    }
+}

@@ -1,0 +1,85 @@
+// The single-cable calculator: span, rise, weight per metre and H or L in; the
+// cable's state, its profile against the chord, and checks against the robot's limits.
+// A result the core cannot compute is an error beside its field, never a dash.
+
+import { solveCable } from './pkg/cablestab_wasm.js';
+import { $, clearErrors, fieldRow, showError, valueOf } from './fields.js';
+import { app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
+import { fmt } from './util.js';
+import { makePlot } from './plots.js';
+import { cell } from './pose.js';
+
+const FIELDS = [
+  ['span', 'span', 'Horizontal span l', 'm'],
+  ['rise', 'rise', 'Rise c (high end above low end)', 'm'],
+  ['weight', 'weight', 'Weight per metre w = ρg', 'N/m'],
+  ['value', 'horizontal_force', 'Horizontal force H', 'N'],
+];
+
+const GIVEN = {
+  horizontal_force: { label: 'Horizontal force H', unit: 'N' },
+  length: { label: 'Cable length L', unit: 'm' },
+};
+
+export function buildCableForm() {
+  const form = $('#cable-form');
+  form.innerHTML = `<div class="field wide"><label for="cable-given">Known besides span and weight</label><select id="cable-given"><option value="horizontal_force">horizontal force H</option><option value="length">cable length L</option></select></div>`;
+  for (const [key, field, label, unit] of FIELDS) form.appendChild(fieldRow({ scope: 'cable', field, label, unit, value: app.state.cable[key], id: `cable-${key}` }));
+  $('#cable-given').value = app.state.cable.given;
+  cableLabel();
+}
+
+function cableLabel() {
+  const given = GIVEN[$('#cable-given').value];
+  const input = $('#cable-value');
+  input.dataset.field = $('#cable-given').value;
+  input.dataset.label = `${given.label} (${given.unit})`;
+  input.closest('.field').querySelector('label').innerHTML = `${given.label} <span class="unit">(${given.unit})</span>`;
+}
+
+const ROWS = [
+  ['horizontal_force', 'H horizontal force', 'N'], ['tension_effector', 'T at the low end', 'N'], ['tension_pulley', 'T at the high end', 'N'],
+  ['slope_effector', 'tan γ at the low end', ''], ['slope_pulley', 'tan γ at the high end', ''], ['length', 'L length', 'm'], ['sag', 'd sag', 'm'], ['sag_ratio', 'd / l sag ratio', ''],
+];
+
+/** A check that passes only with a finite value on the right side of its limit. */
+function check(value, ok, text) {
+  const pass = Number.isFinite(value) && ok(value);
+  return `<div class="${pass ? 'okay' : 'warn'}">${pass ? '✓' : '✗'} ${text}</div>`;
+}
+
+export function computeCable() {
+  const given = $('#cable-given').value;
+  try {
+    const values = { ...app.state.cable };
+    for (const [key] of FIELDS) values[key] = valueOf($(`#cable-${key}`));
+    if (given !== app.state.cable.given && app.results.cable) {
+      // Switching between H and L: carry the current cable over, so it stays the same.
+      values.value = given === 'length' ? app.results.cable.length : app.results.cable.horizontal_force;
+      $('#cable-value').value = String(values.value);
+    }
+    values.given = given;
+    cableLabel();
+    const r = solveCable(values.span, values.rise, values.weight, { [given]: values.value }, 101);
+    clearErrors('cable');
+    app.state.cable = values;
+    app.results.cable = r;
+    $('#cable-result').innerHTML = `<thead><tr><th scope="col">quantity</th><th scope="col">value</th><th scope="col">unit</th></tr></thead><tbody>${ROWS.map(([k, label, unit]) => `<tr><th scope="row">${label}</th>${cell(r[k], `cable.${k}`, 7)}<td class="unit">${unit}</td></tr>`).join('')}</tbody>`;
+    const robot = app.state.robot;
+    const high = Math.max(r.tension_effector, r.tension_pulley);
+    const low = Math.min(r.tension_effector, r.tension_pulley);
+    $('#cable-checks').innerHTML = `<div class="sub">against the robot's limits</div>` +
+      check(r.sag_ratio, (v) => v <= robot.sag_ratio_max, `sag ratio ${fmt(r.sag_ratio, 4)} ${r.sag_ratio <= robot.sag_ratio_max ? '≤' : '>'} r_max = ${robot.sag_ratio_max}`) +
+      check(high, (v) => v <= robot.tension_max, `largest tension ${fmt(high, 5)} N ${high <= robot.tension_max ? '≤' : '>'} T_max = ${robot.tension_max} N`) +
+      check(low, (v) => v >= robot.tension_min, `smallest tension ${fmt(low, 5)} N ${low >= robot.tension_min ? '≥' : '<'} T_min = ${robot.tension_min} N`);
+    const xs = r.profile.map((p) => p[0]);
+    const zs = r.profile.map((p) => p[1]);
+    const chord = xs.map((x) => (values.rise * x) / values.span);
+    numbersShown();
+    makePlot('cable', $('#plot-cable'), { x: ['horizontal distance from the low end', 'm'], y: ['height above the low end', 'm'], series: [{ label: 'catenary cable', stroke: '#c2410c', width: 2.5 }, { label: 'straight chord', stroke: '#1d4ed8', dash: [6, 4], width: 1.6 }] }, [xs, zs, chord]);
+    writeHash();
+  } catch (e) {
+    cableLabel();
+    showError('cable', errorField(e), errorMessage(e));
+  }
+}

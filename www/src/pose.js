@@ -1,0 +1,266 @@
+// The pose view: position, velocity, acceleration and external force in; both cable
+// models side by side out (tensions, factors, Omega_d), with the 3D view.
+
+import { spiralPose } from './pkg/cablestab_wasm.js';
+import { $, clearErrors, fieldError, numberInput, showError, valueOf } from './fields.js';
+import { MODELS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
+import { CABLE_COLOURS, clone, fmt, inputText, readNumber } from './util.js';
+
+export const VECTORS = [
+  ['position', 'Position', 'P', 'm'],
+  ['velocity', 'Velocity', 'v', 'm/s'],
+  ['acceleration', 'Acceleration', 'a', 'm/s²'],
+  ['external_force', 'External force', 'f<sub>e</sub>', 'N'],
+];
+
+export const CABLE_ROWS = [
+  ['tension_effector', 'T<sub>P</sub> tension at P', 'N'],
+  ['tension_pulley', 'T<sub>B</sub> tension at pulley', 'N'],
+  ['horizontal_force', 'H horizontal force', 'N'],
+  ['vertical_force_effector', 'V<sub>P</sub> vertical force on P', 'N'],
+  ['slope_effector', 'tan γ<sub>P</sub> slope at P', ''],
+  ['slope_pulley', 'tan γ<sub>B</sub> slope at pulley', ''],
+  ['length', 'L cable length', 'm'],
+  ['sag', 'd sag', 'm'],
+  ['sag_ratio', 'd / l sag ratio', ''],
+];
+
+export function buildPoseForm() {
+  const { state } = app;
+  const form = $('#pose-form');
+  form.innerHTML = '<div class="vhead" aria-hidden="true"><span></span><span>x</span><span>y</span><span>z</span></div>';
+  for (const [key, label, symbol, unit] of VECTORS) {
+    const row = document.createElement('div');
+    row.className = 'vrow';
+    row.dataset.groupLabel = `${label} (${unit})`;
+    row.innerHTML = `<span class="vlabel">${label} ${symbol} <span class="unit">(${unit})</span></span>`;
+    let first = null;
+    ['x', 'y', 'z'].forEach((axis, k) => {
+      const input = numberInput({ scope: 'pose', field: `pose.${key}.${axis}`, label: `${label} ${axis}`, unit, value: state.pose[key][k], id: `pose-${key}-${axis}` });
+      input.setAttribute('aria-label', input.dataset.label);
+      first = first || input;
+      row.appendChild(input);
+    });
+    form.appendChild(row);
+    form.insertAdjacentHTML('beforeend', `<div class="error" id="err-${first.id}"></div>`);
+  }
+  const t = document.createElement('div');
+  t.className = 'vrow spiral-pick';
+  const ti = numberInput({ scope: 'spiral-pick', field: 'spiral.t', label: 'Time on the study spiral', unit: 's', value: '', id: 'spiral-t' });
+  t.innerHTML = `<label for="${ti.id}">on the study spiral at t <span class="unit">(s)</span></label>`;
+  t.appendChild(ti);
+  t.insertAdjacentHTML('beforeend', '<button type="button" class="ghost" id="pose-from-spiral">Set pose</button>');
+  form.appendChild(t);
+  form.insertAdjacentHTML('beforeend', `<div class="error" id="err-${ti.id}"></div>`);
+}
+
+function readPoseForm() {
+  const pose = clone(app.state.pose);
+  for (const [key] of VECTORS) ['x', 'y', 'z'].forEach((axis, k) => { pose[key][k] = valueOf($(`#pose-${key}-${axis}`)); });
+  return pose;
+}
+
+export function setPoseInputs(pose) {
+  for (const [key] of VECTORS) {
+    const scale = Math.max(...pose[key].map(Math.abs));
+    ['x', 'y', 'z'].forEach((axis, k) => { $(`#pose-${key}-${axis}`).value = inputText(pose[key][k], scale); });
+  }
+}
+
+/** "Set pose": the study spiral's pose at t, refused outside the study's duration. */
+export function poseFromSpiral() {
+  clearErrors('spiral-pick');
+  const input = $('#spiral-t');
+  try {
+    const t = valueOf(input);
+    const { duration } = app.state.study;
+    if (t < 0 || t > duration) throw fieldError('spiral.t', `${input.dataset.label}: must be between 0 and ${duration} s (the study's duration), got ${readNumber(input.value).value}`);
+    setPoseInputs(spiralPose(app.state.study, t));
+    computePose();
+  } catch (e) {
+    showError('spiral-pick', errorField(e) || 'spiral.t', errorMessage(e));
+  }
+}
+
+export function computePose() {
+  const { calculator } = app;
+  if (!calculator) return;
+  try {
+    const pose = readPoseForm();
+    const both = calculator.poseBoth(pose);
+    clearErrors('pose');
+    app.state.pose = pose;
+    app.results.pose = both;
+    renderPose(both);
+    writeHash();
+    numbersShown();
+  } catch (e) {
+    showError('pose', errorField(e), errorMessage(e));
+  }
+}
+
+export function cell(value, key, digits = 6) {
+  const v = value === null || value === undefined ? '' : ` data-value="${value}"`;
+  return `<td data-key="${key}"${v}>${fmt(value, digits)}</td>`;
+}
+
+function bindingText(c) {
+  const n = c.cable === undefined ? '' : ` on cable ${c.cable + 1}`;
+  return { tension_min: `T_min${n}`, tension_max: `T_max${n}`, sag_ratio: `sag ratio r_max${n}`, equilibrium: 'equilibrium' }[c.kind] || c.kind;
+}
+
+function flagText(f) {
+  const out = [];
+  if (!f.stable) out.push('<span class="warn">no index (infeasible at P or Q)</span>');
+  if (f.speed_exceeded) out.push('<span class="warn">|v| > v_max</span>');
+  if (f.index_outside_unit) out.push('<span class="warn">outside [0, 1]</span>');
+  return out.length ? out.join(' ') : '<span class="okay">none</span>';
+}
+
+function renderCables(both) {
+  let html = '<thead><tr><th rowspan="2" scope="col">quantity</th>';
+  for (const m of MODELS) html += `<th colspan="4" scope="colgroup" class="group ${m}">${m === 'straight' ? 'straight (s = 1)' : 'catenary (s = 2)'}</th>`;
+  html += '</tr><tr>';
+  for (const m of MODELS) for (let i = 0; i < 4; i++) html += `<th scope="col" class="${m}"><span class="dot" style="background:${CABLE_COLOURS[i]}"></span>cable ${i + 1}</th>`;
+  html += '</tr></thead><tbody>';
+  for (const [key, label, unit] of CABLE_ROWS) {
+    html += `<tr><th scope="row">${label}${unit ? ` <span class="unit">(${unit})</span>` : ''}</th>`;
+    for (const m of MODELS) {
+      const d = both[m].distribution;
+      for (let i = 0; i < 4; i++) html += d ? cell(d.cables[i][key], `${m}.${key}.${i}`) : '<td class="na">—</td>';
+    }
+    html += '</tr>';
+  }
+  html += '<tr class="meta"><th scope="row">solver</th>';
+  for (const m of MODELS) {
+    const d = both[m].distribution;
+    const inf = both[m].infeasibility;
+    html += d
+      ? `<td colspan="4">residual ${fmt(d.residual, 2)} · λ = ${fmt(d.lambda, 6)} N${d.lambda_interval ? ` in [${fmt(d.lambda_interval[0], 5)}, ${fmt(d.lambda_interval[1], 5)}]` : ''} · ${d.iterations} Newton steps</td>`
+      : `<td colspan="4" class="warn">infeasible: ${inf ? inf.binding.map(bindingText).join(', ') : 'no distribution'}</td>`;
+  }
+  $('#cable-table').innerHTML = `${html}</tr></tbody>`;
+}
+
+const STABILITY_ROWS = [
+  ['R<sub>Th</sub> horizontal tension factor', (s) => s.factors.tension_horizontal, 'tension_horizontal', 'R<sub>Th</sub>'],
+  ['R<sub>sh</sub> horizontal position factor', (s) => s.factors.position_horizontal, 'position_horizontal', 'R<sub>sh</sub>'],
+  ['R<sub>Tv</sub> vertical tension factor', (s) => s.factors.tension_vertical, 'tension_vertical', 'R<sub>Tv</sub>'],
+  ['R<sub>sv</sub> vertical position factor', (s) => s.factors.position_vertical, 'position_vertical', 'R<sub>sv</sub>'],
+  ['Ω<sub>s</sub> static index', (s) => s.omega_s, 'omega_s', 'Ω<sub>s</sub>'],
+  ['f(v) velocity factor', (s) => s.velocity_factor, 'velocity_factor', 'f(v)'],
+  ['Ω<sub>d</sub> dynamic index', (s) => s.omega_d, 'omega_d', 'Ω<sub>d</sub>'],
+];
+
+function renderStability(both) {
+  const S = (m) => both[m].stability;
+  let st = '<thead><tr><th scope="col">index</th><th scope="col" class="straight">straight</th><th scope="col" class="catenary">catenary</th></tr></thead><tbody>';
+  for (const [label, get, key] of STABILITY_ROWS) st += `<tr><th scope="row">${label}</th>${MODELS.map((m) => cell(get(S(m)), `${m}.${key}`)).join('')}</tr>`;
+  st += `<tr><th scope="row">weakest cable</th>${MODELS.map((m) => `<td>${S(m).weakest_cable === null ? '—' : S(m).weakest_cable + 1}</td>`).join('')}</tr>`;
+  st += `<tr><th scope="row">flags</th>${MODELS.map((m) => `<td>${flagText(S(m).flags)}</td>`).join('')}</tr></tbody>`;
+  $('#stability-table').innerHTML = st;
+  const scale = Math.max(1, ...STABILITY_ROWS.flatMap(([, get]) => MODELS.map((m) => get(S(m)) || 0)));
+  $('#factor-bars').innerHTML = `<div class="key"><span><b style="background:var(--straight)"></b>straight</span><span><b style="background:var(--catenary)"></b>catenary</span><span>scale 0 – ${fmt(scale, 3)}</span></div>` +
+    STABILITY_ROWS.map(([, get, , short]) => `<div class="frow"><span>${short}</span><div class="pair">${MODELS.map((m) => `<i class="${m}" style="width:${(Math.max(0, get(S(m)) || 0) / scale) * 100}%"></i>`).join('')}</div></div>`).join('');
+}
+
+/** The most stable cell of a coarse map at this height, per model (cached): what Omega_s could be here. */
+function bestAt(model, height) {
+  const key = `${model}|${height}`;
+  if (!app.bestCache.has(key)) {
+    // Computed after the first numbers are on screen (1517 cells), then shown.
+    app.bestCache.set(key, undefined);
+    const cache = app.bestCache;
+    setTimeout(() => {
+      let best = null;
+      try { best = app.mappers[model].bestOmegaS(height, 41, 37); } catch { best = null; }
+      cache.set(key, best);
+      if (cache === app.bestCache && app.results.pose) renderBig(app.results.pose);
+    }, 0);
+  }
+  return app.bestCache.get(key);
+}
+
+const LIMIT_TEXT = { tension_max: 'T_B / T_max', tension_min: 'T_min / T_P', sag_ratio: '(d/l) / r_max' };
+
+/** Why Omega_d is what it is, in the card: the core's reason, else the closest bound and a reference. */
+function explain(report, m, margins) {
+  const s = report.stability;
+  const lines = [];
+  if (report.reason) lines.push(`<b>Why:</b> ${escapeHtml(report.reason)}`);
+  const P = report.pose.position;
+  const lowest = Math.min(...app.calculator.robot().pulleys.map((b) => b[2]));
+  if (!report.distribution && P[2] >= lowest) lines.push(`P is at or above the lowest pulley (z = ${fmt(P[2], 4)} m ≥ ${fmt(lowest, 4)} m): the cables cannot hold it up.`);
+  if (margins) {
+    let worst = { value: -Infinity };
+    margins.forEach((c, i) => { const v = c[c.limit]; if (v > worst.value) worst = { value: v, cable: i + 1, limit: c.limit }; });
+    lines.push(`Closest bound: cable ${worst.cable}, ${LIMIT_TEXT[worst.limit]} = ${fmt(worst.value, 3)}${s.weakest_cable === null ? '' : `; weakest cable ${s.weakest_cable + 1}`}.`);
+  }
+  if (s.flags.speed_exceeded) lines.push(`|v| is above v<sub>max</sub> = ${app.calculator.robot().speed_max} m/s, so f(v) = 0 and Ω<sub>d</sub> = 0.`);
+  const best = bestAt(m, P[2]);
+  if (best === undefined) lines.push('Reference: finding the best Ω<sub>s</sub> at this height…');
+  else if (best) lines.push(`Reference: the best Ω<sub>s</sub> at this height is <span data-key="${m}.best_omega_s" data-value="${best.omega_s}">${fmt(best.omega_s, 4)}</span> at (${fmt(best.x, 4)}, ${fmt(best.y, 4)}) m${s.flags.stable ? `; here Ω<sub>s</sub> is ${fmt((100 * s.omega_s) / best.omega_s, 3)} % of it` : ''}.`);
+  else lines.push('Reference: no feasible cell at this height.');
+  return lines.map((l) => `<div>${l}</div>`).join('');
+}
+
+const escapeHtml = (t) => t.replace(/[&<>]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;' }[c]));
+
+function renderBig(both) {
+  const margins = {};
+  for (const m of MODELS) {
+    const d = both[m].distribution;
+    margins[m] = d ? app.mappers[m].cableMargins(d.cables.map((c) => c.tension_effector), d.cables.map((c) => c.tension_pulley), d.cables.map((c) => c.sag_ratio)) : null;
+  }
+  app.results.margins = margins;
+  $('#big-numbers').innerHTML = MODELS.map((m) => {
+    const s = both[m].stability;
+    const ok = s.flags.stable;
+    const pct = Math.max(0, Math.min(1, s.omega_d)) * 100;
+    return `<div class="big ${ok ? '' : 'bad'}"><div class="label">Ω<sub>d</sub> ${m}</div>
+      <div class="value" data-key="${m}.omega_d.big" data-value="${s.omega_d}">${ok ? fmt(s.omega_d, 4) : 'no index'}</div>
+      <div class="gauge" aria-hidden="true"><i style="width:${pct}%"></i></div>
+      <div class="label small">Ω<sub>s</sub> ${fmt(s.omega_s, 4)} · f(v) ${fmt(s.velocity_factor, 4)}</div>
+      <div class="why" data-why="${m}">${explain(both[m], m, margins[m])}</div></div>`;
+  }).join('');
+  renderMargins(both, margins);
+}
+
+function renderMargins(both, margins) {
+  let html = '<thead><tr><th scope="col">bound (1 = at the bound)</th>';
+  for (const m of MODELS) for (let i = 0; i < 4; i++) html += `<th scope="col" class="${m}">${m === 'straight' ? 's' : 'c'} cable ${i + 1}</th>`;
+  html += '</tr></thead><tbody>';
+  for (const key of ['tension_max', 'tension_min', 'sag_ratio']) {
+    html += `<tr><th scope="row">${LIMIT_TEXT[key]}</th>`;
+    for (const m of MODELS) {
+      for (let i = 0; i < 4; i++) {
+        const v = margins[m] ? margins[m][i][key] : null;
+        html += v === null ? '<td class="na">—</td>' : `<td data-key="${m}.margin.${key}.${i}" data-value="${v}" class="${v > 0.9 ? 'warn' : ''}">${fmt(v, 3)}</td>`;
+      }
+    }
+    html += '</tr>';
+  }
+  $('#margins-table').innerHTML = `${html}</tbody>`;
+}
+
+export function renderPose(both) {
+  renderCables(both);
+  renderStability(both);
+  renderBig(both);
+  render3d();
+}
+
+export function render3d() {
+  const { results, state, calculator, view3d } = app;
+  if (!results.pose || !view3d || !calculator) return;
+  const report = results.pose[state.model3d];
+  const robot = calculator.robot();
+  let cables = null;
+  let range = [0, 1];
+  if (report.distribution && report.profiles) {
+    cables = report.profiles.map((points, i) => ({ points, H: report.distribution.cables[i].horizontal_force }));
+    const all = report.distribution.cables.flatMap((c) => [c.tension_effector, c.tension_pulley]);
+    range = [Math.min(...all), Math.max(...all)];
+  }
+  view3d.setScene({ pulleys: robot.pulleys, midline: app.midline.centre, position: report.pose.position, cables, tensionRange: range });
+}

@@ -1,0 +1,160 @@
+// The workspace view: maps over x-y at one height of Omega_s, Omega_d at a speed,
+// the largest tension and the binding constraint, computed by a pool of workers
+// (as many as the machine's cores), with a colour scale that can be kept.
+
+import { bindingCategories, spiralPath } from './pkg/cablestab_wasm.js';
+import { $, clearErrors, fieldRow, showError, valueOf } from './fields.js';
+import { app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
+import { fmt } from './util.js';
+
+export const WORKSPACE_FIELDS = [
+  ['height', 'grid.height', 'Height z', 'm'],
+  ['nx', 'grid.nx', 'Cells in x', '', true],
+  ['ny', 'grid.ny', 'Cells in y', '', true],
+  ['speed', 'speed', 'Speed for Ωd', 'm/s'],
+];
+
+/** Colours of the binding-constraint categories (codes of the core's list). */
+const CATEGORY_RGB = [[26, 152, 80], [69, 117, 180], [215, 48, 39], [253, 174, 97], [84, 39, 143], [191, 129, 45], [203, 213, 225]];
+const CATEGORY_SHORT = ['feasible', 'T_min binds', 'T_max binds', 'sag ratio binds', 'no equilibrium', 'Q infeasible', 'unusable'];
+
+export function quantities() {
+  const categories = bindingCategories().map((c, code) => ({ ...c, rgb: CATEGORY_RGB[code], short: CATEGORY_SHORT[code] }));
+  return {
+    omega_s: { key: 'omega_s', label: 'Ωs, static index', short: 'Ωs', unit: '', best: true },
+    omega_d: { key: 'omega_d', label: 'Ωd at the speed given', short: 'Ωd', unit: '', best: true },
+    tension_max: { key: 'tension_max', label: 'largest cable tension', short: 'T max', unit: 'N' },
+    binding: { key: 'binding', label: 'binding constraint', short: 'binding', unit: '', categories },
+  };
+}
+
+export function buildWorkspaceForm() {
+  const form = $('#workspace-form');
+  form.innerHTML = '';
+  for (const [key, field, label, unit, integer] of WORKSPACE_FIELDS) {
+    form.appendChild(fieldRow({ scope: 'grid', field, label, unit, value: app.state.workspace[key], id: `workspace-${key}`, integer }));
+  }
+  const q = quantities();
+  form.insertAdjacentHTML('beforeend', `<div class="field"><label for="workspace-model">Cable model</label><select id="workspace-model"><option value="catenary">catenary</option><option value="straight">straight</option></select></div>
+    <div class="field"><label for="workspace-quantity">Map of</label><select id="workspace-quantity">${Object.values(q).map((v) => `<option value="${v.key}">${v.label}</option>`).join('')}</select></div>
+    <div class="field check"><input type="checkbox" id="workspace-keep"><label for="workspace-keep">Keep this colour scale (compare heights)</label></div>`);
+  $('#workspace-model').value = app.state.workspace.model;
+  $('#workspace-quantity').value = app.state.workspace.quantity;
+}
+
+// ---------------------------------------------------------------- worker pool
+
+const pool = [];
+let jobId = 0;
+
+function workers(n) {
+  while (pool.length < n) pool.push(new Worker(new URL('./worker.js', import.meta.url), { type: 'module' }));
+  return pool.slice(0, n);
+}
+
+/** How many workers a map gets: the machine's cores (at least 1, at most 8). */
+export const workerCount = () => Math.max(1, Math.min(8, navigator.hardwareConcurrency || 2));
+
+export function readWorkspaceForm() {
+  const params = { ...app.state.workspace };
+  for (const [key] of WORKSPACE_FIELDS) params[key] = valueOf($(`#workspace-${key}`));
+  params.model = $('#workspace-model').value;
+  params.quantity = $('#workspace-quantity').value;
+  return params;
+}
+
+export function computeWorkspace() {
+  const { calculator, heatmap, state } = app;
+  if (!calculator) return;
+  let params;
+  let grid;
+  try {
+    params = readWorkspaceForm();
+    grid = calculator.workspaceGrid(params.height, params.nx, params.ny);
+    if (params.speed < 0) throw Object.assign(new Error(`speed: must be zero or more, got ${params.speed}`), { field: 'speed' });
+    clearErrors('grid');
+  } catch (e) {
+    showError('grid', errorField(e) || 'grid', errorMessage(e));
+    return;
+  }
+  state.workspace = params;
+  writeHash();
+  const id = ++jobId;
+  const robot = calculator.robot();
+  const q = quantities();
+  let path = null;
+  try { path = spiralPath(state.study, 121); } catch { path = null; }
+  if (!$('#workspace-keep').checked || heatmap.fixedKey !== params.quantity) heatmap.fixed = null;
+  heatmap.start(grid, robot.pulleys, state.pose.position, path, q[params.quantity]);
+  const canvas = $('#heatmap');
+  canvas.dataset.state = 'running';
+  const progress = $('#workspace-progress');
+  progress.value = 0;
+  const started = performance.now();
+  const team = workers(Math.min(workerCount(), grid.ny));
+  let rows = 0;
+  let finished = 0;
+  let lastPaint = 0;
+  let workerMs = 0;
+  team.forEach((worker, k) => {
+    worker.onmessage = (event) => {
+      const msg = event.data;
+      if (msg.id !== id) return;
+      if (msg.kind === 'row') {
+        heatmap.setRow(msg.row, msg);
+        rows += 1;
+        progress.value = rows / grid.ny;
+        $('#workspace-status').textContent = `row ${rows} / ${grid.ny}`;
+        const now = performance.now();
+        if (now - lastPaint > 80) { heatmap.paint(); lastPaint = now; numbersShown(); }
+      } else if (msg.kind === 'done') {
+        workerMs = Math.max(workerMs, msg.elapsed);
+        finished += 1;
+        if (finished === team.length) done(params, grid, started, workerMs, team.length);
+      } else if (msg.kind === 'error') {
+        canvas.dataset.state = 'error';
+        showError('grid', msg.field || 'grid', msg.message);
+      }
+    };
+    worker.postMessage({ kind: 'map', id, robot, grid, model: params.model, speed: params.speed, first: k, step: team.length });
+  });
+}
+
+function done(params, grid, started, workerMs, count) {
+  const { heatmap } = app;
+  const wall = performance.now() - started;
+  const cells = grid.nx * grid.ny;
+  let feasible = 0;
+  for (let k = 0; k < cells; k++) feasible += heatmap.feasible[k];
+  if ($('#workspace-keep').checked && !heatmap.fixed) { heatmap.fixed = heatmap.dataRange(); heatmap.fixedKey = params.quantity; }
+  heatmap.paint();
+  app.timings.workspace = { worker: workerMs, wall, cells, workers: count };
+  app.results.workspace = { grid, params: { ...params }, robot: app.calculator.robot(), values: heatmap.values, feasible: heatmap.feasible, xs: heatmap.xs, ys: heatmap.ys };
+  const canvas = $('#heatmap');
+  canvas.dataset.state = 'done';
+  canvas.dataset.cells = String(cells);
+  canvas.dataset.feasible = String(feasible);
+  $('#workspace-status').textContent = `${params.nx} × ${params.ny} = ${cells} cells (${feasible} feasible) in ${fmt(wall / 1000, 3)} s on ${count} worker${count > 1 ? 's' : ''}`;
+}
+
+/** Another quantity of the same map: no recompute. */
+export function showQuantity() {
+  const { heatmap, state } = app;
+  state.workspace.quantity = $('#workspace-quantity').value;
+  writeHash();
+  if (!heatmap.grid) return;
+  heatmap.fixed = $('#workspace-keep').checked && heatmap.fixedKey === state.workspace.quantity ? heatmap.fixed : null;
+  heatmap.setQuantity(quantities()[state.workspace.quantity], heatmap.fixed);
+  if ($('#workspace-keep').checked) keepScale();
+}
+
+export function keepScale() {
+  const { heatmap } = app;
+  if ($('#workspace-keep').checked && heatmap.grid) {
+    heatmap.fixed = heatmap.fixed || heatmap.dataRange();
+    heatmap.fixedKey = heatmap.quantity.key;
+  } else {
+    heatmap.fixed = null;
+  }
+  heatmap.paint();
+}
