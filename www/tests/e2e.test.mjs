@@ -416,6 +416,47 @@ test('"Set pose" takes the spiral from the core, rounded, and refuses what is ou
   assert.deepEqual(problems, []);
 });
 
+test('a low or zero Omega_d says why in its card, with margins and a reference; the pose CSV is the core record', async () => {
+  await page.click('#tab-pose');
+  const setPose = async (p, v) => {
+    for (const [k, axis] of ['x', 'y', 'z'].entries()) await fill(`#pose-position-${axis}`, p[k]);
+    for (const [k, axis] of ['x', 'y', 'z'].entries()) await fill(`#pose-velocity-${axis}`, v[k]);
+    await page.waitForFunction((z) => JSON.parse(window.cablestab.export('pose', 'json')).catenary.pose.position[2] === z, p[2]);
+  };
+  // Faster than v_max: f(v) = 0.
+  await setPose([50, 45, 10], [12, 0, 0]);
+  await page.waitForFunction(() => document.querySelector('[data-why="catenary"]').textContent.includes('v_max'));
+  // Above the pulleys: infeasible, and said so.
+  await setPose([50, 45, 25], [0, 0, 0]);
+  await page.waitForFunction(() => /above the lowest pulley/.test(document.querySelector('[data-why="catenary"]').textContent));
+  assert.match(await page.$eval('[data-why="catenary"]', (e) => e.textContent), /Why: at P: /);
+  // A feasible pose: margins from the core, and the best Omega_s at its height as a reference.
+  await setPose([30, 25, 10], [0, 2, 0]);
+  await page.waitForFunction(() => document.querySelector('[data-key="catenary.best_omega_s"]') !== null, null, { timeout: 10000 });
+  const report = JSON.parse(await exported(page, 'pose')).catenary;
+  const robot = JSON.parse(await exported(page, 'robot'));
+  for (let i = 0; i < 4; i++) {
+    const shown = await page.$eval(`[data-key="catenary.margin.tension_max.${i}"]`, (td) => Number(td.dataset.value));
+    closeRel(shown, report.distribution.cables[i].tension_pulley / robot.tension_max, 1e-12, `T_B/T_max of cable ${i + 1}`);
+  }
+  const best = await page.$eval('[data-key="catenary.best_omega_s"]', (e) => Number(e.dataset.value));
+  assert.ok(best >= report.stability.omega_s * 0.999, `reference ${best} below this pose's ${report.stability.omega_s}`);
+  assert.match(await page.$eval('[data-why="catenary"]', (e) => e.textContent), /Closest bound: cable \d/);
+  // The pose CSV: one table, the core's record columns with their units, inputs in the header.
+  const text = await exported(page, 'pose-record', 'csv');
+  assert.match(text, /^# cablestab pose record/);
+  assert.match(text, /\n# pose: \{"position":\[30,25,10\]/);
+  const table = text.trim().split('\n').filter((l) => !l.startsWith('#'));
+  assert.equal(table.length, 3);
+  const columns = table[0].split(',');
+  assert.deepEqual(columns.slice(0, 6), ['model', 'feasible', 'stable', 'speed_exceeded', 'index_outside_unit', 'T1_N']);
+  const catenary = table[2].split(',');
+  closeRel(Number(catenary[columns.indexOf('omega_d')]), report.stability.omega_d, 1e-15, 'omega_d in the CSV');
+  await shot('pose-why');
+  await fill('#pose-velocity-y', '6.283185307179586');
+  assert.deepEqual(problems, []);
+});
+
 test('tabs follow the ARIA tabs pattern; plots label their axes; 3D labels never overlap', async () => {
   await page.focus('#tab-pose');
   await page.keyboard.press('ArrowRight');
