@@ -527,6 +527,16 @@ test('a trajectory CSV evaluates in the worker and matches `cablestab batch`', a
   await page.waitForFunction(() => document.querySelector('[data-error="trajectory"]').textContent.length > 0);
   assert.equal(await page.$eval('[data-error="trajectory"]', (e) => e.textContent), 'bad.csv: line 3, column x: "abc" is not a number');
   assert.ok(await page.$eval('#view-trajectory [data-results]', (e) => e.classList.contains('stale')));
+  // Dropped on the page, a good file replaces the error.
+  const dataTransfer = await page.evaluateHandle((text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], 'dropped.csv', { type: 'text/csv' }));
+    return dt;
+  }, fs.readFileSync(poses, 'utf8'));
+  await page.dispatchEvent('#trajectory-drop', 'drop', { dataTransfer });
+  await page.waitForFunction(() => window.cablestab.results.trajectory.name === 'dropped.csv', null, { timeout: 20000 });
+  assert.equal(await page.$eval('[data-error="trajectory"]', (e) => e.textContent), '');
+  assert.ok(!(await page.$eval('#view-trajectory [data-results]', (e) => e.classList.contains('stale'))));
   fs.rmSync(dir, { recursive: true, force: true });
   assert.deepEqual(problems, []);
 });
