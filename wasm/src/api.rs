@@ -111,7 +111,8 @@ pub fn validate_robot(spec: RobotSpec) -> Result<Value, ApiError> {
     json_of(&Robot::new(spec)?)
 }
 
-/// The single-cable calculator plus its profile.
+/// The single-cable calculator plus its profile; a cable whose numbers overflow is an
+/// error at the field at fault ([`crate::page::check_cable`]).
 pub fn solve_cable(span: f64, rise: f64, weight: f64, given: CableGiven, points: usize) -> Result<Value, ApiError> {
     let state = cablestab::single_cable::solve_cable(span, rise, weight, given)?;
     let geometry = cablestab::CableSpan {
@@ -120,6 +121,7 @@ pub fn solve_cable(span: f64, rise: f64, weight: f64, given: CableGiven, points:
         direction: [1.0, 0.0],
     };
     let profile = catenary_profile(&geometry, weight, state.horizontal_force, points.clamp(2, 2000));
+    crate::page::check_cable(&state, &profile, &given, span, rise)?;
     let mut value = json_of(&state)?;
     value["profile"] = json_of(&profile)?;
     Ok(value)

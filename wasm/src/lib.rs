@@ -100,13 +100,7 @@ pub fn validate_robot(robot: JsValue) -> Result<JsValue, JsValue> {
 #[wasm_bindgen(js_name = solveCable)]
 pub fn solve_cable(span: f64, rise: f64, weight: f64, given: JsValue, points: usize) -> Result<JsValue, JsValue> {
     let given: cablestab::single_cable::CableGiven = from_js(given, "given")?;
-    let field = match given {
-        cablestab::single_cable::CableGiven::HorizontalForce(_) => "horizontal_force",
-        cablestab::single_cable::CableGiven::Length(_) => "length",
-    };
-    let value = api::solve_cable(span, rise, weight, given, points).map_err(js_error)?;
-    page::check_cable_result(&value, field, span, rise).map_err(js_error)?;
-    to_js(&value)
+    to_js(&api::solve_cable(span, rise, weight, given, points).map_err(js_error)?)
 }
 
 /// A robot with the stability contexts of both cable models (z_M computed once).
@@ -275,16 +269,6 @@ pub fn paper_tables() -> Result<JsValue, JsValue> {
     to_js(&page::paper_tables())
 }
 
-/// The categories of the binding-constraint map: `[{key, label}]`, indexed by code.
-#[wasm_bindgen(js_name = bindingCategories)]
-pub fn binding_categories() -> Result<JsValue, JsValue> {
-    let list: Vec<_> = page::BINDING_CATEGORIES
-        .iter()
-        .map(|(key, label)| serde_json::json!({"key": key, "label": label}))
-        .collect();
-    to_js(&serde_json::json!(list))
-}
-
 /// Parses a trajectory CSV in the CLI's `batch` input format (`t,x,y,z,vx,vy,vz,ax,ay,az`
 /// and optionally `fex,fey,fez`): `{t, speed: Float64Array, poses: [...]}`; bad input
 /// names its line and column.
@@ -328,7 +312,8 @@ impl MapCalculator {
 
     /// Row `row` of `grid` for cells moving at `speed` m/s: Float64Arrays `x`,
     /// `omega_s`, `omega_d`, `tension_max` (0 where infeasible) and Uint8Arrays
-    /// `binding` (codes of `bindingCategories()`) and `feasible`.
+    /// `binding` (codes of `page::binding_code`: 0 feasible, 1 T_min, 2 T_max, 3 sag ratio, 4 no
+    /// equilibrium, 5 Q infeasible, 6 not evaluable) and `feasible`.
     pub fn row(&self, grid: JsValue, row: usize, speed: f64) -> Result<JsValue, JsValue> {
         let grid: api::GridInput = from_js(grid, "grid")?;
         let r = page::map_row(&self.context, &grid.grid(), row, speed).map_err(js_error)?;
@@ -355,23 +340,24 @@ impl MapCalculator {
     }
 
     /// How close each cable is to its bounds, from the cables' `T_P`, `T_B` and `d/l`:
-    /// `[{tension_max: T_B/T_max, tension_min: T_min/T_P, sag_ratio: (d/l)/r_max, limit}]`.
+    /// a Float64Array of `T_B/T_max, T_min/T_P, (d/l)/r_max` per cable (1 = at the bound).
     #[wasm_bindgen(js_name = cableMargins)]
     pub fn cable_margins(
         &self,
         tension_effector: Vec<f64>,
         tension_pulley: Vec<f64>,
         sag_ratio: Vec<f64>,
-    ) -> Result<JsValue, JsValue> {
-        to_js(&page::cable_margins(
+    ) -> Result<Float64Array, JsValue> {
+        let margins = page::cable_margins(
             self.context.robot().spec(),
             &tension_effector,
             &tension_pulley,
             &sag_ratio,
-        ))
+        );
+        float64(&margins, "margins")
     }
 
-    /// The binding-constraint code (`bindingCategories()`) of each pose of a
+    /// The binding-constraint code (as in `row`) of each pose of a
     /// trajectory, evaluated in order with warm starts.
     pub fn binding(&self, poses: JsValue) -> Result<js_sys::Uint8Array, JsValue> {
         let poses: Vec<cablestab::PoseInput> = from_js(poses, "poses")?;

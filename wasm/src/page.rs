@@ -4,12 +4,13 @@
 //! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,
 //! tested natively like [`crate::api`].
 
+use cablestab::single_cable::CableGiven;
 use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4, PAPER_ZETAS};
 use cablestab::tension::Constraint;
 use cablestab::trajectory::{sample_times, Spiral};
 use cablestab::workspace::WorkspaceGrid;
-use cablestab::{PoseInput, RobotSpec};
+use cablestab::{CableState, PoseInput, RobotSpec};
 use serde_json::{json, Value};
 
 use crate::api::ApiError;
@@ -49,17 +50,6 @@ pub fn paper_tables() -> Value {
     })
 }
 
-/// Categories of the binding-constraint map, by code: `(key, label)`.
-pub const BINDING_CATEGORIES: [(&str, &str); 7] = [
-    ("feasible", "feasible"),
-    ("tension_min", "T_min binds (a cable would go slack)"),
-    ("tension_max", "T_max binds (a cable would be overloaded)"),
-    ("sag_ratio", "sag ratio r_max binds (a cable sags too much)"),
-    ("equilibrium", "no positive cable forces hold the load"),
-    ("midline", "the midline point Q at this height is infeasible"),
-    ("unusable", "not a usable pose (under a pulley)"),
-];
-
 fn constraint_code(constraint: &Constraint) -> u8 {
     match constraint {
         Constraint::TensionMin { .. } => 1,
@@ -69,7 +59,10 @@ fn constraint_code(constraint: &Constraint) -> u8 {
     }
 }
 
-/// The code in [`BINDING_CATEGORIES`] of a report: why it has no index, or 0.
+/// Why a report has no index, as a code of the binding-constraint map: 0 feasible
+/// (index defined), 1 T_min, 2 T_max, 3 sag ratio (the first binding constraint at P),
+/// 4 no equilibrium, 5 the midline point Q infeasible; [`map_row`] uses 6 for a cell
+/// that cannot be evaluated (under a pulley). The page words the codes.
 pub fn binding_code(report: &PoseReport) -> u8 {
     if let Some(why) = &report.infeasibility {
         return why.binding.first().map_or(4, constraint_code);
@@ -171,33 +164,23 @@ pub fn map_row(context: &StabilityContext, grid: &WorkspaceGrid, row: usize, spe
     Ok(out)
 }
 
-/// How close each cable of a feasible pose is to its bounds (SPEC section 3): the
-/// pulley-end tension over T_max, T_min over the effector-end tension, and the sag
-/// ratio over r_max; 1 means at the bound. `limit` names the closest one.
-///
+/// How close each cable of a feasible pose is to its bounds (SPEC section 3): per
+/// cable the pulley-end tension over T_max, T_min over the effector-end tension, and
+/// the sag ratio over r_max (1 = at the bound), as 3 numbers per cable in that order.
 /// Takes the cables' `T_P`, `T_B` and `d/l` (plain numbers: no deserialiser of a whole
 /// cable state in the module).
-pub fn cable_margins(spec: &RobotSpec, tension_effector: &[f64], tension_pulley: &[f64], sag_ratio: &[f64]) -> Value {
-    let rows: Vec<Value> = (0..tension_effector.len().min(tension_pulley.len()).min(sag_ratio.len()))
-        .map(|i| {
-            let margins = [
-                ("tension_max", tension_pulley[i] / spec.tension_max),
-                ("tension_min", spec.tension_min / tension_effector[i]),
-                ("sag_ratio", sag_ratio[i] / spec.sag_ratio_max),
-            ];
-            let closest = margins
-                .iter()
-                .copied()
-                .fold(("", f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-            json!({
-                "tension_max": margins[0].1,
-                "tension_min": margins[1].1,
-                "sag_ratio": margins[2].1,
-                "limit": closest.0,
-            })
-        })
-        .collect();
-    Value::Array(rows)
+pub fn cable_margins(
+    spec: &RobotSpec,
+    tension_effector: &[f64],
+    tension_pulley: &[f64],
+    sag_ratio: &[f64],
+) -> Vec<f64> {
+    tension_effector
+        .iter()
+        .zip(tension_pulley)
+        .zip(sag_ratio)
+        .flat_map(|((t_p, t_b), r)| [t_b / spec.tension_max, spec.tension_min / t_p, r / spec.sag_ratio_max])
+        .collect()
 }
 
 /// The most stable feasible cell of an `nx` x `ny` grid over the frame at `height`:
@@ -316,22 +299,29 @@ pub fn parse_trajectory_csv(
 
 /// Checks that every number of a single-cable result is finite: a cable whose length
 /// or tensions overflow is reported at the value that makes it so, never shown as "-".
-pub fn check_cable_result(value: &Value, given_field: &str, span: f64, rise: f64) -> Result<(), ApiError> {
-    let Value::Object(map) = value else {
-        return Ok(());
-    };
-    let null_inside = |v: &Value| match v {
-        Value::Array(points) => points
-            .iter()
-            .flat_map(|p| p.as_array().into_iter().flatten())
-            .any(Value::is_null),
-        other => other.is_null(),
-    };
-    let bad: Vec<&str> = map
-        .iter()
-        .filter(|(_, v)| null_inside(v))
-        .map(|(k, _)| k.as_str())
-        .collect();
+pub fn check_cable(
+    state: &CableState,
+    profile: &[[f64; 2]],
+    given: &CableGiven,
+    span: f64,
+    rise: f64,
+) -> Result<(), ApiError> {
+    let c = state;
+    let named = [
+        ("horizontal_force", c.horizontal_force),
+        ("tension_effector", c.tension_effector),
+        ("tension_pulley", c.tension_pulley),
+        ("vertical_force_effector", c.vertical_force_effector),
+        ("slope_effector", c.slope_effector),
+        ("slope_pulley", c.slope_pulley),
+        ("length", c.length),
+        ("sag", c.sag),
+        ("sag_ratio", c.sag_ratio),
+    ];
+    let mut bad: Vec<&str> = named.iter().filter(|(_, v)| !v.is_finite()).map(|(k, _)| *k).collect();
+    if profile.iter().flatten().any(|v| !v.is_finite()) {
+        bad.push("profile");
+    }
     if bad.is_empty() {
         return Ok(());
     }
@@ -342,12 +332,15 @@ pub fn check_cable_result(value: &Value, given_field: &str, span: f64, rise: f64
     } else if rise.abs() > 1e9 {
         "rise"
     } else {
-        given_field
+        match given {
+            CableGiven::HorizontalForce(_) => "horizontal_force",
+            CableGiven::Length(_) => "length",
+        }
     };
     let why = match field {
-        "span" | "rise" => "too large: the cable's length and tensions overflow".to_string(),
-        "length" => "too long for this span: the cable's tensions overflow".to_string(),
-        _ => "too small for this span and weight: the cable's length and tensions overflow".to_string(),
+        "span" | "rise" => "too large: the cable's length and tensions overflow",
+        "length" => "too long for this span: the cable's tensions overflow",
+        _ => "too small for this span and weight: the cable's length and tensions overflow",
     };
     Err(ApiError {
         message: format!("{field}: {why} ({} cannot be computed)", bad.join(", ")),
@@ -359,7 +352,7 @@ pub fn check_cable_result(value: &Value, given_field: &str, span: f64, rise: f64
 mod tests {
     use super::*;
     use crate::api::Calculator;
-    use cablestab::{CableState, RobotSpec};
+    use cablestab::RobotSpec;
 
     #[test]
     fn spiral_pose_is_the_cores_and_refuses_infinite_time() {
@@ -443,7 +436,7 @@ mod tests {
     }
 
     #[test]
-    fn margins_name_the_closest_bound_and_the_best_cell_is_a_reference() {
+    fn margins_are_ratios_to_the_bounds_and_the_best_cell_is_a_reference() {
         let calc = Calculator::new(RobotSpec::default()).unwrap();
         let pose = PoseInput::at_rest([50.0, 45.0, 10.0]);
         let report = calc.report(&pose, cablestab::CableModel::Catenary).unwrap();
@@ -456,11 +449,10 @@ mod tests {
             &column(|c| c.sag_ratio),
         );
         let spec = calc.robot().spec();
-        assert_eq!(
-            margins[0]["tension_max"],
-            json!(cables[0].tension_pulley / spec.tension_max)
-        );
-        assert!(margins.as_array().unwrap().iter().all(|m| m["limit"].is_string()));
+        assert_eq!(margins.len(), 12);
+        assert_eq!(margins[0], cables[0].tension_pulley / spec.tension_max);
+        assert_eq!(margins[4], spec.tension_min / cables[1].tension_effector);
+        assert_eq!(margins[11], cables[3].sag_ratio / spec.sag_ratio_max);
         let context = StabilityContext::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
         let best = best_omega_s(&context, 10.0, 21, 19).unwrap();
         assert!(best["omega_s"].as_f64().unwrap() > 0.0);
@@ -468,20 +460,16 @@ mod tests {
 
     #[test]
     fn an_overflowing_cable_is_an_error_at_its_field() {
-        let given = cablestab::single_cable::CableGiven::HorizontalForce(0.2);
-        let state = crate::api::solve_cable(100.0, 13.0, 0.188 * 9.8, given, 11).unwrap();
-        let error = check_cable_result(&state, "horizontal_force", 100.0, 13.0).unwrap_err();
-        assert_eq!(error.field.as_deref(), Some("horizontal_force"));
-        let given = cablestab::single_cable::CableGiven::HorizontalForce(800.0);
-        let state = crate::api::solve_cable(1e308, 13.0, 0.188 * 9.8, given, 11).unwrap();
-        assert_eq!(
-            check_cable_result(&state, "horizontal_force", 1e308, 13.0)
+        let weight = 0.188 * 9.8;
+        let h = |h| CableGiven::HorizontalForce(h);
+        let field = |span, rise, given| {
+            crate::api::solve_cable(span, rise, weight, given, 11)
                 .unwrap_err()
                 .field
-                .as_deref(),
-            Some("span")
-        );
-        let state = crate::api::solve_cable(100.0, 13.0, 0.188 * 9.8, given, 11).unwrap();
-        check_cable_result(&state, "horizontal_force", 100.0, 13.0).unwrap();
+        };
+        assert_eq!(field(100.0, 13.0, h(0.2)).as_deref(), Some("horizontal_force"));
+        assert_eq!(field(1e308, 13.0, h(800.0)).as_deref(), Some("span"));
+        assert_eq!(field(100.0, 1e308, h(800.0)).as_deref(), Some("rise"));
+        crate::api::solve_cable(100.0, 13.0, weight, h(800.0), 11).unwrap();
     }
 }

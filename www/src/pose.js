@@ -210,7 +210,13 @@ function renderBig(both) {
   const margins = {};
   for (const m of MODELS) {
     const d = both[m].distribution;
-    margins[m] = d ? app.mappers[m].cableMargins(d.cables.map((c) => c.tension_effector), d.cables.map((c) => c.tension_pulley), d.cables.map((c) => c.sag_ratio)) : null;
+    if (!d) { margins[m] = null; continue; }
+    const flat = app.mappers[m].cableMargins(d.cables.map((c) => c.tension_effector), d.cables.map((c) => c.tension_pulley), d.cables.map((c) => c.sag_ratio));
+    margins[m] = [0, 1, 2, 3].map((i) => {
+      const row = { tension_max: flat[3 * i], tension_min: flat[3 * i + 1], sag_ratio: flat[3 * i + 2] };
+      row.limit = Object.keys(row).reduce((a, b) => (row[b] > row[a] ? b : a));
+      return row;
+    });
   }
   app.results.margins = margins;
   $('#big-numbers').innerHTML = MODELS.map((m) => {

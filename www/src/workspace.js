@@ -2,7 +2,7 @@
 // the largest tension and the binding constraint, computed by a pool of workers
 // (as many as the machine's cores), with a colour scale that can be kept.
 
-import { bindingCategories, spiralPath } from './pkg/cablestab_wasm.js';
+import { spiralPath } from './pkg/cablestab_wasm.js';
 import { $, clearErrors, fieldRow, showError, valueOf } from './fields.js';
 import { app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { fmt } from './util.js';
@@ -14,12 +14,19 @@ export const WORKSPACE_FIELDS = [
   ['speed', 'speed', 'Speed for Ωd', 'm/s'],
 ];
 
-/** Colours of the binding-constraint categories (codes of the core's list). */
-const CATEGORY_RGB = [[26, 152, 80], [69, 117, 180], [215, 48, 39], [253, 174, 97], [84, 39, 143], [191, 129, 45], [203, 213, 225]];
-const CATEGORY_SHORT = ['feasible', 'T_min binds', 'T_max binds', 'sag ratio binds', 'no equilibrium', 'Q infeasible', 'unusable'];
+/** The binding-constraint categories, by the code the module gives each cell. */
+const CATEGORIES = [
+  ['feasible', 'feasible', 'feasible (the index is defined)', [26, 152, 80]],
+  ['tension_min', 'T_min binds', 'T_min binds (a cable would go slack)', [69, 117, 180]],
+  ['tension_max', 'T_max binds', 'T_max binds (a cable would be overloaded)', [215, 48, 39]],
+  ['sag_ratio', 'sag ratio binds', 'sag ratio r_max binds (a cable sags too much)', [253, 174, 97]],
+  ['equilibrium', 'no equilibrium', 'no positive cable forces hold the load', [84, 39, 143]],
+  ['midline', 'Q infeasible', 'the midline point Q at this height is infeasible', [191, 129, 45]],
+  ['unusable', 'unusable', 'not a usable pose (under a pulley)', [203, 213, 225]],
+];
 
 export function quantities() {
-  const categories = bindingCategories().map((c, code) => ({ ...c, rgb: CATEGORY_RGB[code], short: CATEGORY_SHORT[code] }));
+  const categories = CATEGORIES.map(([key, short, label, rgb]) => ({ key, short, label, rgb }));
   return {
     omega_s: { key: 'omega_s', label: 'Ωs, static index', short: 'Ωs', unit: '', best: true },
     omega_d: { key: 'omega_d', label: 'Ωd at the speed given', short: 'Ωd', unit: '', best: true },

@@ -255,7 +255,7 @@ test('trajectory: the pose record of every case, zeros and reasons as in the bat
 });
 
 test('page functions: spiral pose and path, paper tables, checked single cable (issue 9)', () => {
-  const { spiralPose, spiralPath, paperTables, bindingCategories } = api;
+  const { spiralPose, spiralPath, paperTables } = api;
   const pose = spiralPose({}, 2.5);
   close(pose.position[0], 10 * Math.cos(0.2 * Math.PI * 2.5) + 18.5, 1e-12);
   assert.equal(thrown(() => spiralPose({}, Infinity)).field, 'spiral.t');
@@ -266,7 +266,6 @@ test('page functions: spiral pose and path, paper tables, checked single cable (
   const tables = paperTables();
   assert.deepEqual(tables.table4.map((r) => r.factor), ['x', 'y', 'z', 'T1', 'T2', 'T3', 'T4', 'v']);
   assert.equal(tables.zeta, 0.5);
-  assert.equal(bindingCategories()[0].key, 'feasible');
   assert.equal(thrown(() => solveCable(100, 13, 1.8424, { horizontal_force: 0.2 }, 11)).field, 'horizontal_force');
   assert.equal(thrown(() => solveCable(1e308, 13, 1.8424, { horizontal_force: 800 }, 11)).field, 'span');
   assert.equal(thrown(() => solveCable(100, 1e308, 1.8424, { horizontal_force: 800 }, 11)).field, 'rise');

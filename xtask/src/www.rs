@@ -25,7 +25,8 @@ use crate::shell::{cargo, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
-const CORE_OPT_LEVEL: &str = "s";
+/// The core's opt-level as a TOML value (issue 9: 3, since wasm-opt -Oz keeps the module within 300 KB).
+const CORE_OPT_LEVEL: &str = "3";
 const ADDRESS: &str = "127.0.0.1:8000";
 const CHROMIUM: &str = "/usr/bin/chromium";
 
@@ -36,8 +37,8 @@ fn out_dir() -> PathBuf {
 /// Builds the page into target/www.
 pub fn build() -> Result<(), String> {
     ensure_wasm_target()?;
-    // The profile's opt-level "z" everywhere but in the core, which gets "s": measured in
-    // Chromium the study then takes ~55 ms instead of ~150 ms, for ~14 KB more.
+    // The profile's opt-level "z" everywhere but in the core, which gets CORE_OPT_LEVEL:
+    // "s" made the study ~55 ms instead of ~150 ms at "z", for ~14 KB more.
     cargo(&[
         "build",
         "-p",
@@ -47,7 +48,7 @@ pub fn build() -> Result<(), String> {
         "--profile",
         PROFILE,
         "--config",
-        &format!("profile.{PROFILE}.package.cablestab.opt-level=\"{CORE_OPT_LEVEL}\""),
+        &format!("profile.{PROFILE}.package.cablestab.opt-level={CORE_OPT_LEVEL}"),
     ])?;
     let bindgen = ensure_wasm_bindgen()?;
     let out = out_dir();
