@@ -188,7 +188,11 @@ export class Heatmap {
       star(ctx, X(bx0), Y(by0), 7 * r);
       ctx.fillStyle = '#0f172a';
       ctx.font = `600 ${11 * r}px system-ui, sans-serif`;
-      ctx.fillText(`max ${q.short} ${fmt(v[best], 4)} at (${fmt(bx0, 4)}, ${fmt(by0, 4)})`, X(bx0) + 10 * r, Y(by0) - 8 * r);
+      const text = `max ${q.short} ${fmt(v[best], 4)} at (${fmt(bx0, 4)}, ${fmt(by0, 4)})`;
+      const width = ctx.measureText(text).width;
+      // Beside the star, on whichever side keeps it inside the map.
+      const left = X(bx0) + 10 * r + width > box.x + box.w ? X(bx0) - 10 * r - width : X(bx0) + 10 * r;
+      ctx.fillText(text, Math.max(0, left), Y(by0) - 8 * r);
     }
     if (this.marker) {
       const [mx, my] = this.marker;

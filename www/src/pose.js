@@ -5,6 +5,7 @@ import { spiralPose } from './pkg/cablestab_wasm.js';
 import { $, clearErrors, fieldError, numberInput, showError, valueOf } from './fields.js';
 import { MODELS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { CABLE_COLOURS, clone, fmt, inputText, readNumber } from './util.js';
+import { mappers } from './robot.js';
 
 export const VECTORS = [
   ['position', 'Position', 'P', 'm'],
@@ -173,7 +174,7 @@ function bestAt(model, height) {
     const cache = app.bestCache;
     setTimeout(() => {
       let best = null;
-      try { best = app.mappers[model].bestOmegaS(height, 41, 37); } catch { best = null; }
+      try { best = mappers()[model].bestOmegaS(height, 41, 37); } catch { best = null; }
       cache.set(key, best);
       if (cache === app.bestCache && app.results.pose) renderBig(app.results.pose);
     }, 0);
@@ -207,10 +208,14 @@ function explain(report, m, margins) {
 const escapeHtml = (t) => t.replace(/[&<>]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;' }[c]));
 
 function renderBig(both) {
+  if (!app.mappers) {
+    // The first numbers first; margins and reference a moment later.
+    setTimeout(() => { mappers(); if (app.results.pose) renderBig(app.results.pose); }, 0);
+  }
   const margins = {};
   for (const m of MODELS) {
     const d = both[m].distribution;
-    if (!d) { margins[m] = null; continue; }
+    if (!d || !app.mappers) { margins[m] = null; continue; }
     const flat = app.mappers[m].cableMargins(d.cables.map((c) => c.tension_effector), d.cables.map((c) => c.tension_pulley), d.cables.map((c) => c.sag_ratio));
     margins[m] = [0, 1, 2, 3].map((i) => {
       const row = { tension_max: flat[3 * i], tension_min: flat[3 * i + 1], sag_ratio: flat[3 * i + 2] };

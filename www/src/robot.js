@@ -96,9 +96,11 @@ export function applyRobot(spec) {
     const next = new Calculator(robot);
     if (app.calculator) app.calculator.free();
     app.calculator = next;
-    // One map calculator per model for the pose card's margins and reference.
+    // One map calculator per model for the pose card's margins and reference, built
+    // on first use (after the first numbers are on screen).
     for (const m of Object.values(app.mappers || {})) m.free();
-    app.mappers = { straight: new MapCalculator(robot, 'straight'), catenary: new MapCalculator(robot, 'catenary') };
+    app.mappers = null;
+    app.mapperRobot = robot;
     app.bestCache = new Map();
     clearErrors('robot');
     document.body.classList.remove('robot-invalid');
@@ -114,6 +116,12 @@ export function applyRobot(spec) {
     robotError(e);
     return false;
   }
+}
+
+/** The map calculators of the current robot, built now if they are not yet. */
+export function mappers() {
+  if (!app.mappers) app.mappers = { straight: new MapCalculator(app.mapperRobot, 'straight'), catenary: new MapCalculator(app.mapperRobot, 'catenary') };
+  return app.mappers;
 }
 
 /** Reads the form and applies it; a field that is not a number is reported. */

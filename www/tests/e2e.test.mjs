@@ -550,7 +550,7 @@ test('every tab passes axe-core with no serious or critical violation', async ()
     await page.waitForTimeout(200);
     const result = await new AxeBuilder({ page }).analyze();
     for (const v of result.violations) {
-      if (v.impact === 'serious' || v.impact === 'critical') found.push(`${view}: ${v.id} (${v.impact}) ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`);
+      if (v.impact === 'serious' || v.impact === 'critical' || v.id === 'page-has-heading-one') found.push(`${view}: ${v.id} (${v.impact}) ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`);
     }
     measured[`axe_${view}_violations`] = result.violations.map((v) => `${v.id}:${v.impact}`);
   }
