@@ -107,7 +107,8 @@ pub fn validate_robot(spec: RobotSpec) -> Result<Value, ApiError> {
     json_of(&Robot::new(spec)?)
 }
 
-/// The single-cable calculator plus its profile.
+/// The single-cable calculator plus its profile; a cable whose numbers overflow is an
+/// error at the field at fault ([`crate::page::check_cable`]).
 pub fn solve_cable(span: f64, rise: f64, weight: f64, given: CableGiven, points: usize) -> Result<Value, ApiError> {
     let state = cablestab::single_cable::solve_cable(span, rise, weight, given)?;
     let geometry = cablestab::CableSpan {
@@ -116,6 +117,7 @@ pub fn solve_cable(span: f64, rise: f64, weight: f64, given: CableGiven, points:
         direction: [1.0, 0.0],
     };
     let profile = catenary_profile(&geometry, weight, state.horizontal_force, points.clamp(2, 2000));
+    crate::page::check_cable(&state, &profile, &given, span, rise)?;
     let mut value = json_of(&state)?;
     value["profile"] = json_of(&profile)?;
     Ok(value)
@@ -155,7 +157,8 @@ pub struct GridInput {
 }
 
 impl GridInput {
-    fn grid(&self) -> WorkspaceGrid {
+    /// The core's grid.
+    pub fn grid(&self) -> WorkspaceGrid {
         WorkspaceGrid {
             height: self.height,
             nx: self.nx,
@@ -250,6 +253,7 @@ impl Calculator {
         json!({
             "straight": finite_or_null(self.straight.midline_top()),
             "catenary": finite_or_null(self.catenary.midline_top()),
+            "centre": self.robot.midline(),
         })
     }
 
@@ -417,7 +421,8 @@ impl Calculator {
     }
 }
 
-fn check_grid_size(nx: usize, ny: usize) -> Result<(), ApiError> {
+/// Grids of 2 to 1000 cells a side.
+pub fn check_grid_size(nx: usize, ny: usize) -> Result<(), ApiError> {
     if !(2..=1000).contains(&nx) || !(2..=1000).contains(&ny) {
         return Err(ApiError {
             message: format!("grid: nx and ny must be between 2 and 1000, got {nx} x {ny}"),

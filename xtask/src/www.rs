@@ -25,7 +25,8 @@ use crate::shell::{cargo, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
-const CORE_OPT_LEVEL: &str = "s";
+/// The core's opt-level as a TOML value (issue 9: 3, since wasm-opt -Oz keeps the module within 300 KB).
+const CORE_OPT_LEVEL: &str = "3";
 const ADDRESS: &str = "127.0.0.1:8000";
 const CHROMIUM: &str = "/usr/bin/chromium";
 
@@ -45,8 +46,8 @@ pub fn prepare() -> Result<(), String> {
 /// Builds the page into target/www.
 pub fn build() -> Result<(), String> {
     ensure_wasm_target()?;
-    // The profile's opt-level "z" everywhere but in the core, which gets "s": measured in
-    // Chromium the study then takes ~55 ms instead of ~150 ms, for ~14 KB more.
+    // The profile's opt-level "z" everywhere but in the core, which gets CORE_OPT_LEVEL:
+    // "s" made the study ~55 ms instead of ~150 ms at "z", for ~14 KB more.
     cargo(&[
         "build",
         "-p",
@@ -56,7 +57,7 @@ pub fn build() -> Result<(), String> {
         "--profile",
         PROFILE,
         "--config",
-        &format!("profile.{PROFILE}.package.cablestab.opt-level=\"{CORE_OPT_LEVEL}\""),
+        &format!("profile.{PROFILE}.package.cablestab.opt-level={CORE_OPT_LEVEL}"),
     ])?;
     let out = out_dir();
     if out.exists() {
@@ -65,6 +66,7 @@ pub fn build() -> Result<(), String> {
     let wasm = root().join(format!("target/{WASM_TARGET}/{PROFILE}/cablestab_wasm.wasm"));
     generate_bindings(&wasm, &out.join("pkg"))?;
     ensure_npm_packages()?;
+    optimise_wasm(&out.join("pkg/cablestab_wasm_bg.wasm"))?; // issue 9
     copy_tree(&root().join("www/src"), &out)?;
     let modules = root().join("www/node_modules");
     let vendor = out.join("vendor");
@@ -193,6 +195,32 @@ fn ensure_npm_packages() -> Result<(), String> {
     }
     Ok(())
 }
+
+/// Issue 9: `wasm-opt -Oz` of npm `binaryen` (pinned by www/package-lock.json; version
+/// 132 keeps wasm-bindgen's externref table, Debian's 108 breaks it), in place.
+/// `--low-memory-unused`: Rust's stack-first layout leaves the first KiB unused unless
+/// the 1 MiB stack is exhausted; `--zero-filled-memory`: the module's own memory starts
+/// zeroed. Together about 2 KB smaller.
+fn optimise_wasm(wasm: &Path) -> Result<(), String> {
+    let tool = root().join("www/node_modules/binaryen/bin/wasm-opt");
+    run(Command::new("node")
+        .arg(tool)
+        .args(["-Oz", "--low-memory-unused", "--zero-filled-memory"])
+        .args(WASM_FEATURES)
+        .arg(wasm)
+        .arg("-o")
+        .arg(wasm))
+}
+
+/// The WebAssembly features rustc's wasm32 target emits (wasm-opt must not assume others).
+const WASM_FEATURES: [&str; 6] = [
+    "--enable-reference-types",
+    "--enable-bulk-memory",
+    "--enable-mutable-globals",
+    "--enable-sign-ext",
+    "--enable-nontrapping-float-to-int",
+    "--enable-multivalue",
+];
 
 /// Debian's chromium for the end-to-end tests (Playwright cannot download a browser here).
 fn ensure_chromium() -> Result<(), String> {
