@@ -34,31 +34,50 @@ fn to_js(value: &serde_json::Value) -> Result<JsValue, JsValue> {
 }
 
 fn from_js<T: serde::de::DeserializeOwned + Serialize>(value: JsValue, what: &str) -> Result<T, JsValue> {
-    // A missing argument means "all defaults": an empty object.
-    let value = if value.is_undefined() || value.is_null() {
+    let value = defaulted(value);
+    // Only shape errors come from here (the core validates after): name the argument.
+    let typed: T = serde_wasm_bindgen::from_value(value.clone()).map_err(|e| shape_error(what, &e))?;
+    let known = serde_json::to_value(&typed).map_err(|e| shape_error(what, &e))?;
+    refuse_unknown_fields(value, &known, what)?;
+    Ok(typed)
+}
+
+// The non-generic parts of `from_js` stay out of its copies (one per argument type),
+// which keeps the browser module within its size budget.
+
+/// A missing argument means "all defaults": an empty object.
+#[inline(never)]
+fn defaulted(value: JsValue) -> JsValue {
+    if value.is_undefined() || value.is_null() {
         Object::new().into()
     } else {
         value
-    };
-    // Only shape errors come from here (the core validates after): name the argument.
-    let shape = |message: String, field: String| {
-        js_error(ApiError {
-            message,
-            field: Some(field),
-        })
-    };
-    let typed: T =
-        serde_wasm_bindgen::from_value(value.clone()).map_err(|e| shape(format!("{what}: {e}"), what.into()))?;
-    // serde-wasm-bindgen looks up known fields only, so a typo would pass silently:
-    // compare the keys given with the fields of the result.
-    let given: serde_json::Value =
-        serde_wasm_bindgen::from_value(value).map_err(|e| shape(format!("{what}: {e}"), what.into()))?;
-    let known = serde_json::to_value(&typed).map_err(|e| shape(format!("{what}: {e}"), what.into()))?;
-    if let Some(path) = api::unknown_field(&given, &known, what) {
-        let (parent, name) = path.rsplit_once('.').unwrap_or((what, &path));
-        return Err(shape(format!("{parent}: unknown field `{name}`"), path.clone()));
     }
-    Ok(typed)
+}
+
+#[inline(never)]
+fn shape_error(what: &str, error: &dyn std::fmt::Display) -> JsValue {
+    js_error(ApiError {
+        message: format!("{what}: {error}"),
+        field: Some(what.into()),
+    })
+}
+
+/// serde-wasm-bindgen looks up known fields only, so a typo would pass silently:
+/// compare the keys given with the fields of the parsed value serialised back.
+#[inline(never)]
+fn refuse_unknown_fields(value: JsValue, known: &serde_json::Value, what: &str) -> Result<(), JsValue> {
+    let given: serde_json::Value = serde_wasm_bindgen::from_value(value).map_err(|e| shape_error(what, &e))?;
+    match api::unknown_field(&given, known, what) {
+        Some(path) => {
+            let (parent, name) = path.rsplit_once('.').unwrap_or((what, &path));
+            Err(js_error(ApiError {
+                message: format!("{parent}: unknown field `{name}`"),
+                field: Some(path.clone()),
+            }))
+        }
+        None => Ok(()),
+    }
 }
 
 fn float64(values: &[f64], name: &str) -> Result<Float64Array, JsValue> {
@@ -154,20 +173,6 @@ impl Calculator {
         to_js(&self.inner.workspace_grid(height, nx, ny).map_err(js_error)?)
     }
 
-    /// One row (fixed y) of the workspace map: `{x, y, feasible: Uint8Array, omega_s}`
-    /// with `omega_s` 0 where infeasible.
-    #[wasm_bindgen(js_name = workspaceRow)]
-    pub fn workspace_row(&self, grid: JsValue, model: &str, row: usize) -> Result<JsValue, JsValue> {
-        let grid: api::GridInput = from_js(grid, "grid")?;
-        let row = self.inner.workspace_row(&grid, model, row).map_err(js_error)?;
-        let out = Object::new();
-        set(&out, "y", &JsValue::from_f64(row.y));
-        set(&out, "x", &float64(&row.x, "x")?.into());
-        set(&out, "omega_s", &float64(&row.omega_s, "omega_s")?.into());
-        set(&out, "feasible", &js_sys::Uint8Array::from(&row.feasible[..]).into());
-        Ok(out.into())
-    }
-
     /// A trajectory: an array of poses, evaluated in order with warm starts. Returns
     /// one Float64Array per column of the pose record (`feasible`, `stable`, `T1`..,
     /// `omega_d`, ...: see `recordColumns()`), and `reason`, an array of strings.
@@ -208,18 +213,6 @@ pub fn gra_sequences(reference: Vec<f64>, comparisons: Array, options: JsValue) 
     let comparisons = arrays(&comparisons)?;
     let options: cablestab::gra::GraOptions = from_js(options, "gra")?;
     let result = api::gra_sequences(&reference, &comparisons, &options).map_err(js_error)?;
-    gra_to_js(&result.0, &result.1)
-}
-
-/// Grey relational analysis of a decision matrix: `alternatives` an array of
-/// Float64Arrays (one per alternative, one value per criterion), `criteria` an array of
-/// `"larger-better"` / `"smaller-better"`.
-#[wasm_bindgen(js_name = graDecisionMatrix)]
-pub fn gra_decision_matrix(alternatives: Array, criteria: JsValue, options: JsValue) -> Result<JsValue, JsValue> {
-    let alternatives = arrays(&alternatives)?;
-    let criteria: Vec<cablestab::gra::Criterion> = from_js(criteria, "criteria")?;
-    let options: cablestab::gra::GraOptions = from_js(options, "gra")?;
-    let result = api::gra_decision_matrix(&alternatives, &criteria, &options).map_err(js_error)?;
     gra_to_js(&result.0, &result.1)
 }
 

@@ -13,7 +13,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..')
 const pkg = path.join(root, 'target/www/pkg');
 const api = await import(path.join(pkg, 'cablestab_wasm.js'));
 api.initSync({ module: fs.readFileSync(path.join(pkg, 'cablestab_wasm_bg.wasm')) });
-const { Calculator, defaultRobot, recordColumns, validateRobot, solveCable, graSequences, graDecisionMatrix } = api;
+const { Calculator, defaultRobot, recordColumns, validateRobot, solveCable, graSequences } = api;
 
 const close = (got, want, rel = 1e-6) => assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${got} vs ${want}`);
 
@@ -137,12 +137,8 @@ test('GRA in both modes, errors as Errors', () => {
   assert.ok(r.degrees instanceof Float64Array);
   assert.ok(r.ranks instanceof Uint32Array);
   assert.deepEqual(Array.from(r.ranks), [1, 2]);
-  const m = graDecisionMatrix([[1, 10], [2, 5], [3, 1]], ['larger-better', 'smaller-better'], { zeta: 0.5 });
-  assert.equal(m.degrees.length, 3);
-  assert.equal(m.ranks[2], 1);
   thrown(() => graSequences([1, 2, 3], [[1, 1, 1]], {}));
   thrown(() => graSequences([1, 2, 3], [[1, 2, 3]], { zeta: 2 }));
-  thrown(() => graDecisionMatrix([[1, 2]], ['bigger'], {}));
 });
 
 test('single cable: worked numbers, inverse, errors', () => {
@@ -161,19 +157,11 @@ test('single cable: worked numbers, inverse, errors', () => {
   assert.equal(span.field, 'span');
 });
 
-test('workspace rows: typed arrays of nx cells, omega 0 where infeasible', () => {
+test('workspace grid: nx by ny cells over the frame, bad sizes refused', () => {
   const calc = new Calculator(defaultRobot());
   const grid = calc.workspaceGrid(10, 21, 19);
   assert.equal(grid.nx, 21);
-  let cells = 0;
-  for (let row = 0; row < grid.ny; row++) {
-    const r = calc.workspaceRow(grid, 'straight', row);
-    assert.ok(r.omega_s instanceof Float64Array && r.feasible instanceof Uint8Array);
-    r.feasible.forEach((f, i) => { if (!f) assert.equal(r.omega_s[i], 0); });
-    cells += r.x.length;
-  }
-  assert.equal(cells, 21 * 19);
-  thrown(() => calc.workspaceRow(grid, 'straight', 19));
+  assert.equal(grid.ny, 19);
   thrown(() => calc.workspaceGrid(10, 1, 5));
   calc.free();
 });
@@ -315,8 +303,12 @@ test('map rows: Omega_d at a speed, largest tension, binding codes; trajectory C
   const grid = calc.workspaceGrid(10, 21, 9);
   const map = new MapCalculator(defaultRobot(), 'catenary');
   const row = map.row(grid, 4, 5);
-  const plain = calc.workspaceRow(grid, 'catenary', 4);
-  assert.deepEqual(Array.from(row.omega_s), Array.from(plain.omega_s));
+  // The map's cells are the static poses of the pose door.
+  row.x.forEach((x, i) => {
+    if (i % 5) return;
+    const single = calc.poseBoth({ position: [x, row.y, 10] }).catenary;
+    close(row.omega_s[i], single.stability.omega_s, 1e-9);
+  });
   assert.ok(row.omega_d.every((v, i) => v <= row.omega_s[i]));
   assert.ok(row.tension_max.some((v) => v > 0));
   assert.ok(row.binding.every((code, i) => (code === 0) === (row.feasible[i] === 1)));

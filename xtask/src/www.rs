@@ -26,7 +26,7 @@ use crate::shell::{cargo, root, run};
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
 /// The core's opt-level as a TOML value (issue 9: 3, since wasm-opt -Oz keeps the module within 300 KB).
-const CORE_OPT_LEVEL: &str = "3";
+const CORE_OPT_LEVEL: &str = "\"s\"";
 const ADDRESS: &str = "127.0.0.1:8000";
 const CHROMIUM: &str = "/usr/bin/chromium";
 
