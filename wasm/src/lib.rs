@@ -55,6 +55,8 @@ fn defaulted(value: JsValue) -> JsValue {
     }
 }
 
+/// serde's message about the argument `what` (serde-wasm-bindgen's errors are
+/// JavaScript errors and print "Error: " first; the page drops it).
 #[inline(never)]
 fn shape_error(what: &str, error: &dyn std::fmt::Display) -> JsValue {
     js_error(ApiError {

@@ -36,7 +36,7 @@ const EXPORTS = {
   },
   'pose-record': {
     csv: (r) => header('pose record of both models (the columns of cablestab batch)', { units: 'SI, in the column names', pose: app.state.pose, robot: robot() }) +
-      csv(['model', ...columns().map((c) => withUnit(c.name, c.unit)), 'reason'], MODELS.map((m) => [m, ...columns().map((c) => r.pose[m].record[c.name]), r.pose[m].reason || ''])),
+      csv(['model', ...columns().map((c) => withUnit(c.name, c.unit)), 'reason'], MODELS.map((m) => [m, ...r.pose[m].record, r.pose[m].reason || ''])),
   },
   study: {
     keys: () => ['times', 'x', 'y', 'z', 'speed', 'omega_d11', 'omega_d12', 'omega_d21', 'omega_d22', 'epsilon', ...MODELS.flatMap((m) => [1, 2, 3, 4].map((i) => `${m}_T${i}`))],
