@@ -343,16 +343,16 @@ fn horizontal_size(pulleys: &[[f64; 3]; 4]) -> f64 {
     extent(0).max(extent(1))
 }
 
-/// Refuses `value > limit`, saying the limit.
+/// Refuses `value > limit`, saying the limit (`unit` may be empty).
 pub(crate) fn at_most(field: &str, value: f64, limit: f64, unit: &str) -> Result<(), InputError> {
     if value <= limit {
-        Ok(())
-    } else {
-        Err(InputError::invalid(
-            field,
-            format!("must be at most {limit:e} {unit}, got {value:e} (docs/SPEC.md section 10.4)").replace("  ", " "),
-        ))
+        return Ok(());
     }
+    let space = if unit.is_empty() { "" } else { " " };
+    Err(InputError::invalid(
+        field,
+        format!("must be at most {limit:e}{space}{unit}, got {value:e} (docs/SPEC.md section 10.4)"),
+    ))
 }
 
 /// Refuses a point with a coordinate beyond [`MAX_COORDINATE`].

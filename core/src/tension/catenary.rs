@@ -6,15 +6,15 @@
 //! `grad f - J^T nu = 0, g = 0` (7 equations). Every cable quantity depends on its own
 //! H_i only, so exact first and second derivatives come from second-order dual numbers.
 //! Bounds are per-cable ranges of H on the taut branch (`ForceRange`,
-//! docs/SPEC.md section 10.3). Fast paths: the KKT point (from the warm start, else
-//! from the straight optimum with half the cable weights) when it keeps every range,
-//! and along trajectories the end of the feasible interval on the side it breaks.
-//! The full path brackets every end of every feasible arc on the faces of the box of
-//! ranges (`faces`), runs Newton on the KKT system from each, and takes the candidate
-//! in the box with the least variance: feasibility is then monotone in every bound,
-//! and "infeasible" means that the curve meets no face of the box.
+//! docs/SPEC.md section 10.3). Fast path, when the interval is not wanted: the KKT
+//! point (from the warm start, else from the straight optimum with half the cable
+//! weights) when it keeps every range. The full path brackets every end of every
+//! feasible arc on the faces of the box of ranges (`faces`), runs Newton on the KKT
+//! system from them when no KKT point is in the box, and takes the candidate in the
+//! box with the least variance: feasibility is then monotone in every bound, and
+//! "infeasible" means that the curve meets no face of the box.
 
-use nalgebra::{Matrix3x4, Matrix4, SMatrix, SVector, Vector3, Vector4};
+use nalgebra::{Matrix3x4, SMatrix, SVector, Vector3, Vector4};
 
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
@@ -29,12 +29,6 @@ const MAX_ITERATIONS: u32 = 60;
 const STEP_TOLERANCE: f64 = 1e-9;
 /// Relative constraint violation tolerated in a returned distribution.
 const FEASIBILITY_TOLERANCE: f64 = 1e-9;
-/// A squared scaled residual at round-off level: the damped Newton accepts any step
-/// that lands below it.
-const ROUND_OFF_MERIT: f64 = 1e-26;
-/// Linearise-and-pin steps of one endpoint search.
-const MAX_WALK_STEPS: u32 = 60;
-const ENDPOINT_METHOD: &str = "end of the feasible lambda interval (catenary)";
 const OPTIMUM_METHOD: &str = "catenary minimum-variance point";
 
 /// Per-cable values and H-derivatives at the current iterate, `[value, d/dH, d^2/dH^2]`.
@@ -154,177 +148,6 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
     None
 }
 
-/// Scaled squared residual of `[g(H); extra(H)]`, the merit of the damped Newton.
-fn merit(problem: &Problem, point: &CurvePoint, h: &Vector4<f64>, extra: f64) -> f64 {
-    let g = point.equilibrium(problem, h);
-    (g.norm_squared() + extra * extra) / problem.force_scale().powi(2)
-}
-
-/// Newton on `[g(H) = 0; extra(H) = 0]` where `extra` is one scalar equation given as
-/// `(value, gradient)`. Used for the curve point with a given lambda and for the
-/// points where one constraint is active. Damped: a step is halved until the scaled
-/// residual falls (Armijo), so that a start far from the curve cannot throw the
-/// iterate away. Stops when the step is below 1e-9 |H| and the residual at round-off;
-/// `None` when it does not within the iteration cap.
-fn solve_on_curve<F>(problem: &Problem, start: Vector4<f64>, extra: F) -> Option<(Vector4<f64>, u32)>
-where
-    F: Fn(&Vector4<f64>) -> (f64, Vector4<f64>),
-{
-    let mut h = start;
-    let mut point = CurvePoint::new(problem, &h);
-    let (mut value, mut gradient) = extra(&h);
-    let mut current = merit(problem, &point, &h, value);
-    for iteration in 1..=MAX_ITERATIONS {
-        let jacobian = point.jacobian(problem);
-        let equilibrium = point.equilibrium(problem, &h);
-        let matrix = Matrix4::from_fn(|row, i| if row < 3 { jacobian[(row, i)] } else { gradient[i] });
-        let rhs = -Vector4::new(equilibrium[0], equilibrium[1], equilibrium[2], value);
-        let step = matrix.lu().solve(&rhs)?;
-        if !step.iter().all(|s| s.is_finite()) {
-            return None;
-        }
-        let mut fraction = fraction_to_boundary(&h, &step);
-        loop {
-            let trial = h + step * fraction;
-            let trial_point = CurvePoint::new(problem, &trial);
-            let (trial_value, trial_gradient) = extra(&trial);
-            let trial_merit = merit(problem, &trial_point, &trial, trial_value);
-            // Near the solution the merit sits at round-off, where it cannot fall.
-            if trial_merit <= (1.0 - 1e-4 * fraction) * current || trial_merit <= ROUND_OFF_MERIT {
-                h = trial;
-                point = trial_point;
-                (value, gradient, current) = (trial_value, trial_gradient, trial_merit);
-                break;
-            }
-            fraction *= 0.5;
-            if fraction < 1e-6 {
-                return None;
-            }
-        }
-        if fraction == 1.0 && converged(&h, &step) {
-            return Some((h, iteration));
-        }
-    }
-    None
-}
-
-/// `dH/dlambda` along the curve: `[J; n^T] t = e_4`.
-fn tangent(problem: &Problem, h: &Vector4<f64>) -> Option<Vector4<f64>> {
-    let jacobian = CurvePoint::new(problem, h).jacobian(problem);
-    let matrix = Matrix4::from_fn(|row, i| if row < 3 { jacobian[(row, i)] } else { problem.null[i] });
-    matrix.lu().solve(&Vector4::new(0.0, 0.0, 0.0, 1.0))
-}
-
-/// Walks from `origin` along the curve in `direction` (+1 or -1 in lambda) to the
-/// first point where some H_i reaches an end of its range. At each step H(lambda) is
-/// linearised; the cable predicted to reach its bound first (possibly behind, when it
-/// is already out of range) is pinned there and the curve point found by Newton
-/// (when that fails, the walk moves part of the way in lambda and linearises again),
-/// until the pinned cable is itself the first. Every H_i range is bounded, so the endpoint exists
-/// whenever the curve does: failing to reach it is non-convergence, not an
-/// unbounded interval.
-fn endpoint(
-    problem: &Problem,
-    ranges: &[ForceRange; 4],
-    origin: &Vector4<f64>,
-    direction: f64,
-    iterations: &mut u32,
-) -> Result<Vector4<f64>, SolveError> {
-    let failed = |iterations: u32| SolveError::not_converged(ENDPOINT_METHOD, iterations, f64::INFINITY);
-    let mut h = *origin;
-    for _ in 0..MAX_WALK_STEPS {
-        let t = tangent(problem, &h).ok_or_else(|| failed(*iterations))?;
-        let mut first: Option<(f64, usize, f64)> = None;
-        for (cable, range) in ranges.iter().enumerate() {
-            let rate = t[cable] * direction;
-            let bound = if rate > 0.0 { range.upper } else { range.lower };
-            if rate == 0.0 || !bound.is_finite() {
-                continue;
-            }
-            let distance = (bound - h[cable]) / rate;
-            if first.is_none_or(|(d, ..)| distance < d) {
-                first = Some((distance, cable, bound));
-            }
-        }
-        let (distance, cable, bound) = first.ok_or_else(|| failed(*iterations))?;
-        if (h[cable] - bound).abs() <= FEASIBILITY_TOLERANCE * bound {
-            return Ok(h);
-        }
-        let predicted = h + t * (distance * direction);
-        let mut start = Vector4::from_fn(|i, _| predicted[i].max(0.5 * h[i]));
-        start[cable] = bound;
-        if let Some((next, spent)) = solve_on_curve(problem, start, pin(cable, bound)) {
-            *iterations += spent;
-            h = next;
-            continue;
-        }
-        // The linearisation is too far off: move part of the way along the curve
-        // (in lambda, each part half the last) and linearise again from there,
-        // where another cable may turn out to be the first.
-        let (next, spent) = part_way(problem, &h, &t, distance * direction).ok_or_else(|| failed(*iterations))?;
-        *iterations += spent;
-        h = next;
-    }
-    Err(failed(*iterations))
-}
-
-/// The equation `H_cable = value`.
-fn pin(cable: usize, value: f64) -> impl Fn(&Vector4<f64>) -> (f64, Vector4<f64>) {
-    move |x: &Vector4<f64>| {
-        let mut gradient = Vector4::zeros();
-        gradient[cable] = 1.0;
-        (x[cable] - value, gradient)
-    }
-}
-
-/// A curve point part of the way from the curve point `h` to `lambda(h) + change`:
-/// half of the change, else a quarter, and so on, each from the tangent prediction.
-fn part_way(problem: &Problem, h: &Vector4<f64>, t: &Vector4<f64>, change: f64) -> Option<(Vector4<f64>, u32)> {
-    let lambda = problem.null.dot(h);
-    let mut part = 0.5;
-    while part > 1e-6 {
-        let target = lambda + part * change;
-        let predicted = h + t * (part * change);
-        let start = Vector4::from_fn(|i, _| predicted[i].max(0.5 * h[i]));
-        let found = solve_on_curve(problem, start, |x: &Vector4<f64>| {
-            (problem.null.dot(x) - target, problem.null)
-        });
-        if found.is_some() {
-            return found;
-        }
-        part *= 0.5;
-    }
-    None
-}
-
-/// Which endpoint of the feasible interval is the optimum when the curve point `h`
-/// (the unconstrained optimum) breaks bounds: -1 for the lower endpoint (`h` lies
-/// below the interval), +1 for the upper; `None` when `h` breaks nothing or breaks
-/// bounds that point to both sides.
-fn repair_direction(problem: &Problem, ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Option<f64> {
-    let t = tangent(problem, h)?;
-    let mut direction = None;
-    for (i, range) in ranges.iter().enumerate() {
-        // Moving lambda by +1 changes H_i by t_i: a low H_i is restored by moving
-        // with sign(t_i), a high one against it.
-        let needed = if h[i] < range.lower * (1.0 - FEASIBILITY_TOLERANCE) {
-            t[i].signum()
-        } else if h[i] > range.upper * (1.0 + FEASIBILITY_TOLERANCE) {
-            -t[i].signum()
-        } else {
-            continue;
-        };
-        // Restoring by increasing lambda means the interval lies above: its lower end.
-        let side = -needed;
-        match direction {
-            None => direction = Some(side),
-            Some(d) if d != side => return None,
-            Some(_) => {}
-        }
-    }
-    direction
-}
-
 /// The constraints that `h` breaks.
 fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
     let mut broken = Vec::new();
@@ -395,7 +218,6 @@ pub(crate) fn solve(
         }
     }
     let ranges = force_ranges(problem, &limits)?;
-    horizontal_balance(problem, &ranges)?;
 
     let start = half_weight_start(problem, &ranges);
     let mut iterations = 0;
@@ -411,29 +233,7 @@ pub(crate) fn solve(
             }
         }
     }
-    if let (false, Some((origin, _))) = (options.lambda_interval, kkt) {
-        if let Some(d) = repaired(problem, &ranges, &origin, &mut iterations) {
-            return Ok(d);
-        }
-    }
     best_in_box(problem, &ranges, kkt.map(|(h, _)| h), iterations)
-}
-
-/// Without the interval wanted, a KKT point `origin` that breaks a bound needs only
-/// the endpoint on the side it breaks: when that endpoint keeps every bound it is
-/// the optimum. `None` sends the pose to the full path.
-fn repaired(
-    problem: &Problem,
-    ranges: &[ForceRange; 4],
-    origin: &Vector4<f64>,
-    iterations: &mut u32,
-) -> Option<TensionDistribution> {
-    let direction = repair_direction(problem, ranges, origin)?;
-    let end = endpoint(problem, ranges, origin, direction, iterations).ok()?;
-    if !violated(ranges, &end).is_empty() {
-        return None;
-    }
-    problem.distribution(CableModel::Catenary, &end, None, *iterations).ok()
 }
 
 /// The full path: every end of every feasible arc by bracketing on the faces of the
@@ -491,35 +291,4 @@ fn best_in_box(
         .map(|h| problem.null.dot(&h));
     let interval = lambdas.fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], l| [lo.min(l), hi.max(l)]);
     problem.distribution(CableModel::Catenary, &chosen, Some(interval), iterations)
-}
-
-/// Proven infeasibility of the horizontal equations alone: `sum_i H_i u_i = F_xy`
-/// with every H_i in its range asks F_xy to lie in the zonotope
-/// `sum_i [lower_i, upper_i] u_i`, a convex polygon whose edge normals are the
-/// perpendiculars of the u_i. A load outside any of them cannot be balanced.
-fn horizontal_balance(problem: &Problem, ranges: &[ForceRange; 4]) -> Result<(), SolveError> {
-    let force = [problem.force[0], problem.force[1]];
-    for span in &problem.spans {
-        for sign in [1.0, -1.0] {
-            let normal = [-span.direction[1] * sign, span.direction[0] * sign];
-            let along = |d: [f64; 2]| normal[0] * d[0] + normal[1] * d[1];
-            let support: f64 = problem
-                .spans
-                .iter()
-                .zip(ranges)
-                .map(|(s, r)| {
-                    let rate = along(s.direction);
-                    (r.lower * rate).max(r.upper * rate)
-                })
-                .sum();
-            let slack = FEASIBILITY_TOLERANCE * problem.force_scale().max(ranges.iter().map(|r| r.upper).sum());
-            if along(force) > support + slack {
-                return Err(SolveError::Infeasible(Infeasibility {
-                    binding: vec![Constraint::Equilibrium],
-                    lambda_interval: None,
-                }));
-            }
-        }
-    }
-    Ok(())
 }

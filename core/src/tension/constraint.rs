@@ -105,7 +105,7 @@ impl Limits {
         // starts Newton within a few percent.
         let guess = self.weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
         let sag_force = increasing_root(
-            |h| {
+            &|h| {
                 let excess = -(catenary_sag(span, self.weight, Dual2_64::from_re(h).derivative())
                     * (1.0 / span.horizontal)
                     - self.sag_ratio_max);
@@ -121,7 +121,7 @@ impl Limits {
         let slope_at_sag = catenary_end_derivatives(span, self.weight, sag_force).0[1];
         let taut_from = if slope_at_sag < 0.0 {
             increasing_root(
-                |h| {
+                &|h| {
                     let ([_, slope, curvature], _) = catenary_end_derivatives(span, self.weight, h);
                     (slope, curvature)
                 },
@@ -139,7 +139,7 @@ impl Limits {
         };
         if tension(range.lower).0 < self.tension_min {
             range.lower = increasing_root(
-                |h| {
+                &|h| {
                     let (value, slope) = tension(h);
                     (value - self.tension_min, slope)
                 },
@@ -152,7 +152,7 @@ impl Limits {
             return Ok(Err([range.lower_constraint, range.upper_constraint]));
         }
         range.upper = increasing_root(
-            |h| {
+            &|h| {
                 let (value, slope) = tension(h);
                 (value + rise_weight - self.tension_max, slope)
             },
@@ -170,7 +170,7 @@ impl Limits {
 /// Newton step or the bracket is below 1e-14 of H; past the iteration cap (which
 /// allows about 1000 doublings and 100 bisections, the whole range of double
 /// precision) it reports non-convergence.
-fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> Result<f64, SolveError> {
+fn increasing_root(f: &dyn Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> Result<f64, SolveError> {
     const ITERATIONS: u32 = 1200;
     let (mut lo, mut hi) = (floor, f64::INFINITY);
     let mut h = guess.max(floor);

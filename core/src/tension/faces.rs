@@ -172,10 +172,18 @@ pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces 
             nearest.push((closest, face.constraint));
         }
     }
-    nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // The two nearest faces, by two passes rather than a sort (the browser module
+    // is size-limited and a sort is large code).
+    let mut binding = Vec::with_capacity(2);
+    for _ in 0..2 {
+        let Some(k) = (0..nearest.len()).min_by(|&a, &b| nearest[a].0.total_cmp(&nearest[b].0)) else {
+            break;
+        };
+        binding.push(nearest.swap_remove(k).1);
+    }
     Faces {
         points,
-        nearest: nearest.into_iter().take(2).map(|(_, c)| c).collect(),
+        nearest: binding,
     }
 }
 
