@@ -6,10 +6,9 @@
 //! `grad f - J^T nu = 0, g = 0` (7 equations). Every cable quantity depends on its own
 //! H_i only, so exact first and second derivatives come from second-order dual numbers.
 //! Bounds are per-cable ranges of H on the taut branch (`ForceRange`,
-//! docs/SPEC.md section 10.3). Fast paths, when the interval is not wanted: the KKT
+//! docs/SPEC.md section 10.3). Fast path, when the interval is not wanted: the KKT
 //! point (from the warm start, else from the straight optimum with half the cable
-//! weights) when it keeps every range, and along trajectories the arc end on the one
-//! bound it breaks. The full path brackets every end of every
+//! weights) when it keeps every range. The full path brackets every end of every
 //! feasible arc on the faces of the box of ranges (`faces`), runs Newton on the KKT
 //! system from them when no KKT point is in the box, and takes the candidate in the
 //! box with the least variance: feasibility is then monotone in every bound, and
@@ -18,7 +17,7 @@
 use nalgebra::{Matrix3x4, SMatrix, SVector, Vector3, Vector4};
 
 use super::constraint::{Constraint, ForceRange, Limits};
-use super::faces::{face_point_near, face_points};
+use super::faces::face_points;
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
 use crate::cable::{catenary_end_derivatives, CableModel};
@@ -231,23 +230,6 @@ pub(crate) fn solve(
         if !options.lambda_interval && violated(&ranges, &h).is_empty() {
             if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
                 return Ok(distribution);
-            }
-        }
-        // Along a trajectory whose optimum sits on a bound: a KKT point that breaks
-        // exactly one bound lies beyond the arc end where that bound is active, and
-        // the variance is unimodal, so that end (found on its face near the previous
-        // sample) is the optimum when it keeps every bound.
-        let broken = violated(&ranges, &h);
-        if let (false, Some(previous), [broken]) = (options.lambda_interval, warm_start, broken.as_slice()) {
-            let cable = broken.cable().unwrap_or(0);
-            let upper = matches!(broken, Constraint::TensionMax { .. });
-            let near = Vector4::from_column_slice(previous);
-            if let Some(end) = face_point_near(problem, &ranges, cable, upper, &near) {
-                if violated(&ranges, &end).is_empty() {
-                    if let Ok(distribution) = problem.distribution(CableModel::Catenary, &end, None, iterations) {
-                        return Ok(distribution);
-                    }
-                }
             }
         }
     }

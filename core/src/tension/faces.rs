@@ -155,7 +155,7 @@ pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces 
                 } else if k > 0 && previous.1 != 0.0 && (g > 0.0) != (previous.1 > 0.0) {
                     let tolerance = 1e-15 * (lo.abs() + hi.abs()) + f64::MIN_POSITIVE;
                     let root = bracketed_root(
-                        &|s| face.vertical(problem, pinned, s),
+                        |s| face.vertical(problem, pinned, s),
                         previous.0,
                         s,
                         previous.1,
@@ -187,45 +187,10 @@ pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces 
     }
 }
 
-/// The curve point on the face where `cable` sits at its upper (or lower) bound
-/// nearest to `near` (the previous sample of a trajectory): a bracket grows around
-/// the projection of `near` onto the face until G changes sign, then regula falsi.
-/// `None` when no sign change is found on the face.
-pub(crate) fn face_point_near(
-    problem: &Problem,
-    ranges: &[ForceRange; 4],
-    cable: usize,
-    upper: bool,
-    near: &Vector4<f64>,
-) -> Option<Vector4<f64>> {
-    let face = Face::new(problem, ranges, cable, upper)?;
-    let pinned = catenary_vertical_force(&problem.spans[cable], problem.weight, face.value) - problem.force[2];
-    let g = |s: f64| face.vertical(problem, pinned, s);
-    let [lo, hi] = face.interval;
-    let offset = Vector3::from_fn(|k, _| near[face.others[k]]) - face.particular;
-    let centre = (offset.dot(&face.direction) / face.direction.norm_squared()).clamp(lo, hi);
-    let g_centre = g(centre);
-    if g_centre == 0.0 {
-        return Some(face.forces(centre));
-    }
-    let tolerance = 1e-15 * (lo.abs() + hi.abs()) + f64::MIN_POSITIVE;
-    let mut width = 1e-3 * (hi - lo);
-    for _ in 0..12 {
-        for end in [(centre - width).max(lo), (centre + width).min(hi)] {
-            let g_end = g(end);
-            if g_end == 0.0 || (g_end > 0.0) != (g_centre > 0.0) {
-                return Some(face.forces(bracketed_root(&g, centre, end, g_centre, g_end, tolerance)));
-            }
-        }
-        width *= 4.0;
-    }
-    None
-}
-
 /// A root of `f` between `a` and `b`, where `f(a) = fa` and `f(b) = fb` differ in
 /// sign, by regula falsi with the Illinois modification (the bracket always holds
 /// the root, and it shrinks superlinearly), to `tolerance` in s.
-fn bracketed_root(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, tolerance: f64) -> f64 {
+fn bracketed_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, mut fb: f64, tolerance: f64) -> f64 {
     let mut side = 0;
     for _ in 0..ROOT_STEPS {
         let x = b - fb * (b - a) / (fb - fa);
