@@ -18,7 +18,8 @@ const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
   bench  criterion benchmarks of the core, then cablestab batch over 100 000 poses
   bench-batch  only the cablestab batch harness
   study  run the paper study through the CLI into target/study
-The parts of `test` that run beside the Rust checks, on their own: test-fmu, test-www.";
+The parts of `test` that run beside the Rust checks, on their own: test-fmu, build-www
+(test-www builds the page and runs its tests).";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -28,6 +29,7 @@ fn main() -> ExitCode {
         "test" => test(),
         "test-fmu" => test_fmu(),
         "test-www" => test_www(),
+        "build-www" => www::prepare().and_then(|()| www::build_for_tests()),
         "fmu" => fmu::build().map(|_| ()),
         "www" => www::build(),
         "serve" => serve(),
@@ -54,17 +56,20 @@ fn main() -> ExitCode {
 
 /// The whole suite. After the formatting check (the fastest to fail) three chains run
 /// side by side: the Rust checks here (dev profile), the FMU suite (release profile)
-/// and the browser suite (release-wasm, then release). Cargo locks each profile's
-/// directory on its own, so the chains build at the same time, each artefact once;
-/// where two chains need the same one (the release CLI) the second waits for the
-/// first and finds it built. Each chain's installs and test runs fill the time the
-/// others spend compiling.
+/// and the browser build (release-wasm, then the release CLI). Cargo locks each
+/// profile's directory on its own, so the chains build at the same time, each
+/// artefact once; where two chains need the same one (the release CLI) the second
+/// waits for the first and finds it built. Each chain's installs and test runs fill
+/// the time the others spend compiling. The browser tests, some of which time the
+/// page, run last, when nothing of this suite compiles any more.
 fn test() -> Result<(), String> {
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
     let fmu = shell::Step::start("fmu", "test-fmu")?;
-    let www = shell::Step::start("www", "test-www")?;
+    let page = shell::Step::start("www", "build-www")?;
     let rust = rust_checks();
-    let (fmu, www) = (fmu.finish(), www.finish());
+    let page = page.finish();
+    let fmu = fmu.finish();
+    let www = page.and_then(|()| www::run_tests());
     let failures: Vec<String> = [rust, fmu, www].into_iter().filter_map(Result::err).collect();
     if failures.is_empty() {
         Ok(())

@@ -99,8 +99,19 @@ pub fn serve() -> Result<(), String> {
 
 /// Node unit tests of the wasm API, then end-to-end tests in headless Chromium.
 pub fn test() -> Result<(), String> {
+    build_for_tests()?;
+    run_tests()
+}
+
+/// The page and the release CLI that the end-to-end tests compare it with.
+pub fn build_for_tests() -> Result<(), String> {
     build()?;
-    cargo(&["build", "--release", "-p", "cablestab-cli"])?;
+    cargo(&["build", "--release", "-p", "cablestab-cli"])
+}
+
+/// The tests of a page built by [`build_for_tests`]. Some of them time the page
+/// (first numbers within 1 s), so `cargo xtask test` runs them when its builds are done.
+pub fn run_tests() -> Result<(), String> {
     let cli = root().join("target/release/cablestab");
     run(Command::new("node")
         .arg("--test")
