@@ -55,13 +55,25 @@ fn defaulted(value: JsValue) -> JsValue {
     }
 }
 
-/// serde's message about the argument `what` (serde-wasm-bindgen's errors are
-/// JavaScript errors and print "Error: " first; the page drops it).
+/// serde's message about the argument `what`, without the "Error: " that
+/// serde-wasm-bindgen's errors (JavaScript errors) print first. An unknown field is
+/// named as the typo check below names it (`robot.mas`), so the page can point at it.
 #[inline(never)]
 fn shape_error(what: &str, error: &dyn std::fmt::Display) -> JsValue {
-    js_error(ApiError {
-        message: format!("{what}: {error}"),
-        field: Some(what.into()),
+    let text = error.to_string();
+    let text = text.strip_prefix("Error: ").unwrap_or(&text);
+    let unknown = text
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split('`').next());
+    js_error(match unknown {
+        Some(name) => ApiError {
+            message: format!("{what}: unknown field `{name}`"),
+            field: Some(format!("{what}.{name}")),
+        },
+        None => ApiError {
+            message: format!("{what}: {text}"),
+            field: Some(what.into()),
+        },
     })
 }
 

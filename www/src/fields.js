@@ -72,11 +72,10 @@ function labelFor(inputs, field) {
 /** Serde's and the core's words that a person should not have to read. */
 function plainWords(text) {
   return text
-    .replace(/^([\w.[\]]+): Error: /, '$1: ')
     .replace(/invalid type: unit value, expected f64/g, 'enter a number')
     .replace(/invalid type: floating point `([^`]*)`, expected usize/g, 'must be a whole number, got $1')
     .replace(/invalid type: [^,]*, expected [a-z0-9]+/g, 'enter a number')
-    .replace(/unknown field `([^`]*)`(, expected one of [^;]*)?/g, 'unknown field "$1" (a typo?)')
+    .replace(/unknown field `([^`]*)`/g, 'unknown field "$1" (a typo?)')
     .replace(/\bgot NaN\b/g, 'got no number');
 }
 
