@@ -39,17 +39,95 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logCalls", "Every FMI call (verbose)"),
 ];
 
-/// Units used by the variables and their SI base-unit exponents (kg, m, s, rad).
-const UNITS: &[(&str, [i32; 4])] = &[
-    ("N", [1, 1, -2, 0]),
-    ("kg", [1, 0, 0, 0]),
-    ("kg/m", [1, -1, 0, 0]),
-    ("m", [0, 1, 0, 0]),
-    ("m/s", [0, 1, -1, 0]),
-    ("m/s2", [0, 1, -2, 0]),
-    ("rad/s", [0, 0, -1, 1]),
-    ("s", [0, 0, 1, 0]),
+/// A unit of the variables: its name, SI base-unit exponents (kg, m, s, rad), and the
+/// type that carries it (`TypeDefinitions`: name and quantity). Variables name the
+/// type (`declaredType`), not the unit, as the Modelica Reference-FMUs do.
+struct UnitType {
+    unit: &'static str,
+    base: [i32; 4],
+    type_name: &'static str,
+    quantity: Option<&'static str>,
+}
+
+/// The unit of dimensionless Real variables: "1" (FMI 2.0 section 2.2.2).
+const DIMENSIONLESS: &str = "1";
+
+const UNIT_TYPES: &[UnitType] = &[
+    UnitType {
+        unit: "N",
+        base: [1, 1, -2, 0],
+        type_name: "Force",
+        quantity: Some("Force"),
+    },
+    UnitType {
+        unit: "kg",
+        base: [1, 0, 0, 0],
+        type_name: "Mass",
+        quantity: Some("Mass"),
+    },
+    UnitType {
+        unit: "kg/m",
+        base: [1, -1, 0, 0],
+        type_name: "LinearDensity",
+        quantity: Some("LinearDensity"),
+    },
+    UnitType {
+        unit: "m",
+        base: [0, 1, 0, 0],
+        type_name: "Length",
+        quantity: Some("Length"),
+    },
+    UnitType {
+        unit: "m/s",
+        base: [0, 1, -1, 0],
+        type_name: "Velocity",
+        quantity: Some("Velocity"),
+    },
+    UnitType {
+        unit: "m/s2",
+        base: [0, 1, -2, 0],
+        type_name: "Acceleration",
+        quantity: Some("Acceleration"),
+    },
+    UnitType {
+        unit: "rad/s",
+        base: [0, 0, -1, 1],
+        type_name: "AngularVelocity",
+        quantity: Some("AngularVelocity"),
+    },
+    UnitType {
+        unit: "s",
+        base: [0, 0, 1, 0],
+        type_name: "Time",
+        quantity: Some("Time"),
+    },
+    UnitType {
+        unit: DIMENSIONLESS,
+        base: [0, 0, 0, 0],
+        type_name: "Dimensionless",
+        quantity: None,
+    },
 ];
+
+/// The unit of a variable in the description: its own, "1" for a dimensionless
+/// Real, none for Integer and Boolean variables.
+pub fn unit_of(v: &Variable) -> Option<&'static str> {
+    match (v.kind, v.unit) {
+        (Kind::Real, None) => Some(DIMENSIONLESS),
+        (Kind::Real, unit) => unit,
+        _ => None,
+    }
+}
+
+/// The ` declaredType="..."` attribute of a variable (empty for a unitless one).
+fn declared_type(v: &Variable) -> String {
+    let Some(unit) = unit_of(v) else { return String::new() };
+    let t = UNIT_TYPES
+        .iter()
+        .find(|t| t.unit == unit)
+        .unwrap_or_else(|| panic!("unit {unit} of {} has no type definition", v.name));
+    format!(" declaredType=\"{}\"", t.type_name)
+}
 
 const DESCRIPTION: &str = "Cable tensions and dynamic stability index of a 4-1 cable robot \
 (point-mass end-effector on four catenary or straight cables)";
@@ -144,12 +222,14 @@ fn render(version: FmiVersion, token: &str) -> String {
             let _ = writeln!(
                 x,
                 "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"true\" \
-                 canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\"/>"
+                 canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
+                 canSerializeFMUstate=\"true\"/>"
             );
             let _ = writeln!(
                 x,
                 "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" \
-                 canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\"/>"
+                 canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
+                 canSerializeFMUstate=\"true\"/>"
             );
         }
         FmiVersion::Fmi3 => {
@@ -171,16 +251,33 @@ fn render(version: FmiVersion, token: &str) -> String {
         }
     }
     x.push_str("  <UnitDefinitions>\n");
-    for (name, [kg, m, s, rad]) in UNITS {
+    for t in UNIT_TYPES {
         let mut base = String::new();
-        for (symbol, exponent) in [("kg", kg), ("m", m), ("s", s), ("rad", rad)] {
-            if *exponent != 0 {
+        for (symbol, exponent) in ["kg", "m", "s", "rad"].into_iter().zip(t.base) {
+            if exponent != 0 {
                 let _ = write!(base, " {symbol}=\"{exponent}\"");
             }
         }
-        let _ = writeln!(x, "    <Unit name=\"{name}\">\n      <BaseUnit{base}/>\n    </Unit>");
+        let _ = writeln!(
+            x,
+            "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>",
+            t.unit
+        );
     }
     x.push_str("  </UnitDefinitions>\n");
+    x.push_str("  <TypeDefinitions>\n");
+    for t in UNIT_TYPES {
+        let quantity = t.quantity.map(|q| format!(" quantity=\"{q}\"")).unwrap_or_default();
+        let (name, unit) = (t.type_name, t.unit);
+        let _ = match version {
+            FmiVersion::Fmi2 => writeln!(
+                x,
+                "    <SimpleType name=\"{name}\">\n      <Real{quantity} unit=\"{unit}\"/>\n    </SimpleType>"
+            ),
+            FmiVersion::Fmi3 => writeln!(x, "    <Float64Type name=\"{name}\"{quantity} unit=\"{unit}\"/>"),
+        };
+    }
+    x.push_str("  </TypeDefinitions>\n");
     x.push_str("  <LogCategories>\n");
     for (name, description) in LOG_CATEGORIES {
         let _ = writeln!(
@@ -201,7 +298,7 @@ fn render(version: FmiVersion, token: &str) -> String {
             v.causality.name(),
             v.variability.name()
         );
-        let unit = v.unit.map(|u| format!(" unit=\"{u}\"")).unwrap_or_default();
+        let unit = declared_type(v);
         let start = start_attribute(v);
         match version {
             FmiVersion::Fmi2 => {
@@ -302,7 +399,7 @@ pub fn documentation(version: FmiVersion) -> String {
             v.vr,
             v.name,
             v.causality.name(),
-            v.unit.unwrap_or(""),
+            unit_of(v).unwrap_or(""),
             xml_escape(v.description)
         );
     }
@@ -319,6 +416,29 @@ mod tests {
         assert_ne!(token(FmiVersion::Fmi2), token(FmiVersion::Fmi3));
         assert_eq!(token(FmiVersion::Fmi2), token(FmiVersion::Fmi2));
         assert!(model_description(FmiVersion::Fmi2).contains(&token(FmiVersion::Fmi2)));
+    }
+
+    #[test]
+    fn units_through_declared_types_and_one_for_dimensionless() {
+        for version in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+            let xml = model_description(version);
+            // No unit attribute on a variable: only type definitions carry units.
+            let variables = &xml[xml.find("<ModelVariables>").unwrap()..];
+            assert!(!variables.contains(" unit="), "{version:?}");
+            assert!(xml.contains("<Unit name=\"1\">"));
+            let omega = variables
+                .lines()
+                .skip_while(|l| !l.contains("\"omega_s\""))
+                .take(3)
+                .collect::<String>();
+            assert!(omega.contains("declaredType=\"Dimensionless\""), "{omega}");
+        }
+        assert_eq!(
+            model_description(FmiVersion::Fmi2)
+                .matches("canNotUseMemoryManagementFunctions=\"true\"")
+                .count(),
+            2
+        );
     }
 
     #[test]

@@ -64,21 +64,69 @@ pub struct EventInfo {
     pub next_event_time: f64,
 }
 
-// Allowed states (FMI 2.0 state machine; StepMode = stepComplete).
-const I: u32 = State::Instantiated as u32;
-const IM: u32 = State::InitializationMode as u32;
-const EM: u32 = State::EventMode as u32;
-const CT: u32 = State::ContinuousTimeMode as u32;
-const SC: u32 = State::StepMode as u32;
-const SF: u32 = State::StepFailed as u32;
-const T: u32 = State::Terminated as u32;
-const E: u32 = State::Error as u32;
-const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SC | SF | T | E;
-const MASK_GET: u32 = IM | EM | CT | SC | SF | T | E;
-const MASK_SET_REAL: u32 = I | IM | EM | CT | SC;
-const MASK_SET_OTHER: u32 = I | IM | EM | SC;
-const MASK_TERMINATE: u32 = EM | CT | SC | SF;
-const MASK_STATUS: u32 = SC | SF | T;
+/// The allowed states of every function that takes an instance: one named mask per
+/// function, from the state machines of FMI 2.0 (sections 3.2.3 and 4.2.4; the union
+/// of Model Exchange and Co-Simulation, since a state belongs to one interface only).
+/// `StepMode` is the standard's stepComplete. One departure, on purpose: after a
+/// Discarded step (stepFailed) the master may set new inputs and retry the step, as
+/// FMI 3.0 allows; the step did not happen, so the time is still its start.
+#[allow(non_upper_case_globals)]
+pub mod mask {
+    use crate::instance::State;
+
+    const I: u32 = State::Instantiated as u32;
+    const IM: u32 = State::InitializationMode as u32;
+    const EM: u32 = State::EventMode as u32;
+    const CT: u32 = State::ContinuousTimeMode as u32;
+    const SC: u32 = State::StepMode as u32;
+    const SF: u32 = State::StepFailed as u32;
+    const T: u32 = State::Terminated as u32;
+    const E: u32 = State::Error as u32;
+    const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SC | SF | T | E;
+    const GET: u32 = IM | EM | CT | SC | SF | T | E;
+
+    pub const fmi2SetDebugLogging: u32 = ANY_BUT_FATAL;
+    pub const fmi2SetupExperiment: u32 = I;
+    pub const fmi2EnterInitializationMode: u32 = I;
+    pub const fmi2ExitInitializationMode: u32 = IM;
+    pub const fmi2Terminate: u32 = EM | CT | SC | SF;
+    pub const fmi2Reset: u32 = ANY_BUT_FATAL;
+    pub const fmi2GetReal: u32 = GET;
+    pub const fmi2GetInteger: u32 = GET;
+    pub const fmi2GetBoolean: u32 = GET;
+    pub const fmi2GetString: u32 = GET;
+    pub const fmi2SetReal: u32 = I | IM | EM | CT | SC | SF;
+    pub const fmi2SetInteger: u32 = I | IM | EM | SC | SF;
+    pub const fmi2SetBoolean: u32 = I | IM | EM | SC | SF;
+    pub const fmi2SetString: u32 = I | IM | EM | SC | SF;
+    pub const fmi2GetFMUstate: u32 = ANY_BUT_FATAL;
+    pub const fmi2SetFMUstate: u32 = ANY_BUT_FATAL;
+    pub const fmi2FreeFMUstate: u32 = ANY_BUT_FATAL;
+    pub const fmi2SerializedFMUstateSize: u32 = ANY_BUT_FATAL;
+    pub const fmi2SerializeFMUstate: u32 = ANY_BUT_FATAL;
+    pub const fmi2DeSerializeFMUstate: u32 = ANY_BUT_FATAL;
+    pub const fmi2GetDirectionalDerivative: u32 = GET;
+    pub const fmi2EnterEventMode: u32 = EM | CT;
+    pub const fmi2NewDiscreteStates: u32 = EM;
+    pub const fmi2EnterContinuousTimeMode: u32 = EM;
+    pub const fmi2CompletedIntegratorStep: u32 = CT;
+    pub const fmi2SetTime: u32 = EM | CT;
+    pub const fmi2SetContinuousStates: u32 = CT;
+    pub const fmi2GetDerivatives: u32 = EM | CT | T | E;
+    pub const fmi2GetEventIndicators: u32 = IM | EM | CT | T | E;
+    pub const fmi2GetContinuousStates: u32 = IM | EM | CT | T | E;
+    pub const fmi2GetNominalsOfContinuousStates: u32 = I | EM | CT | T | E;
+    pub const fmi2SetRealInputDerivatives: u32 = I | IM | SC;
+    pub const fmi2GetRealOutputDerivatives: u32 = SC | SF | T | E;
+    pub const fmi2DoStep: u32 = SC | SF;
+    /// Only while an asynchronous step is pending, which never happens.
+    pub const fmi2CancelStep: u32 = 0;
+    pub const fmi2GetStatus: u32 = SC | SF | T;
+    pub const fmi2GetRealStatus: u32 = SC | SF | T;
+    pub const fmi2GetIntegerStatus: u32 = SC | SF | T;
+    pub const fmi2GetBooleanStatus: u32 = SC | SF | T;
+    pub const fmi2GetStringStatus: u32 = SC | SF | T;
+}
 
 fn status(s: Status) -> Fmi2Status {
     s as Fmi2Status
@@ -113,25 +161,25 @@ const FMU_STATE: &str = "FMUstate";
 const NO_STRINGS: &str = "String variables";
 
 /// The export of a continuous-state or event-indicator function `name(c, pointer, n)`
-/// allowed in the states `mask`: the unit has none, so only `n = 0` is accepted.
+/// (allowed in the states `mask::name`): the unit has none, so only `n = 0` is accepted.
 macro_rules! no_states {
-    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty, $n:ident) in $mask:expr;)*) => {$(
+    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty, $n:ident);)*) => {$(
         $(#[$doc])*
         #[no_mangle]
         pub unsafe extern "C" fn $name(c: Component, $pointer: $t, $n: usize) -> Fmi2Status {
-            status(unsafe { call(c, stringify!($name), $mask, |inst| inst.no_states(stringify!($name), $n)) })
+            status(unsafe { call(c, stringify!($name), mask::$name, |inst| inst.no_states(stringify!($name), $n)) })
         }
     )*};
 }
 
-/// The export of `name(c, ..)`, allowed in the states `mask`, for a capability the
+/// The export of `name(c, ..)`, allowed in the states `mask::name`, for a capability the
 /// description declares absent: Error, naming the attribute that says so.
 macro_rules! unsupported {
-    ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*) in $mask:expr, $why:literal;)*) => {$(
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*), $why:literal;)*) => {$(
         $(#[$doc])*
         #[no_mangle]
         pub unsafe extern "C" fn $name(c: Component, $($arg: $t),*) -> Fmi2Status {
-            status(unsafe { call(c, stringify!($name), $mask, |inst| inst.unsupported(stringify!($name), $why)) })
+            status(unsafe { call(c, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why)) })
         }
     )*};
 }
@@ -223,7 +271,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const *const c_char,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SetDebugLogging", ANY_BUT_FATAL, |inst| {
+        call(c, "fmi2SetDebugLogging", mask::fmi2SetDebugLogging, |inst| {
             inst.set_debug_logging("fmi2SetDebugLogging", logging_on != 0, categories, n)
         })
     })
@@ -239,16 +287,23 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _stop_time_defined: Fmi2Boolean,
     _stop_time: f64,
 ) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2SetupExperiment", I, |inst| inst.set_time(start_time)) })
+    status(unsafe {
+        call(c, "fmi2SetupExperiment", mask::fmi2SetupExperiment, |inst| {
+            inst.set_time(start_time)
+        })
+    })
 }
 
 /// `fmi2EnterInitializationMode`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2EnterInitializationMode", I, |inst| {
-            inst.enter(State::InitializationMode)
-        })
+        call(
+            c,
+            "fmi2EnterInitializationMode",
+            mask::fmi2EnterInitializationMode,
+            |inst| inst.enter(State::InitializationMode),
+        )
     })
 }
 
@@ -256,23 +311,30 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Fmi2Status
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2ExitInitializationMode", IM, |inst| {
-            inst.exit_initialization("fmi2ExitInitializationMode")
-        })
+        call(
+            c,
+            "fmi2ExitInitializationMode",
+            mask::fmi2ExitInitializationMode,
+            |inst| inst.exit_initialization("fmi2ExitInitializationMode"),
+        )
     })
 }
 
 /// `fmi2Terminate`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2Terminate", MASK_TERMINATE, |inst| inst.enter(State::Terminated)) })
+    status(unsafe {
+        call(c, "fmi2Terminate", mask::fmi2Terminate, |inst| {
+            inst.enter(State::Terminated)
+        })
+    })
 }
 
 /// `fmi2Reset`: start values, state Instantiated (also the way out of the error state).
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2Reset", ANY_BUT_FATAL, |inst| {
+        call(c, "fmi2Reset", mask::fmi2Reset, |inst| {
             inst.reset();
             Status::Ok
         })
@@ -285,6 +347,7 @@ pub unsafe extern "C" fn fmi2Reset(c: Component) -> Fmi2Status {
 unsafe fn get<T>(
     c: Component,
     function: &str,
+    mask: u32,
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
@@ -295,7 +358,7 @@ unsafe fn get<T>(
         return status(Status::Error);
     };
     status(unsafe {
-        call(c, function, MASK_GET, |inst| {
+        call(c, function, mask, |inst| {
             let Some(vrs) = slice(vr, nvr) else {
                 inst.error(&format!("{function}: vr is null"));
                 return Status::Error;
@@ -337,7 +400,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    unsafe { get(c, "fmi2GetReal", Kind::Real, vr, nvr, value, |v| v) }
+    unsafe { get(c, "fmi2GetReal", mask::fmi2GetReal, Kind::Real, vr, nvr, value, |v| v) }
 }
 
 /// `fmi2GetInteger`.
@@ -348,7 +411,18 @@ pub unsafe extern "C" fn fmi2GetInteger(
     nvr: usize,
     value: *mut c_int,
 ) -> Fmi2Status {
-    unsafe { get(c, "fmi2GetInteger", Kind::Integer, vr, nvr, value, |v| v as c_int) }
+    unsafe {
+        get(
+            c,
+            "fmi2GetInteger",
+            mask::fmi2GetInteger,
+            Kind::Integer,
+            vr,
+            nvr,
+            value,
+            |v| v as c_int,
+        )
+    }
 }
 
 /// `fmi2GetBoolean`.
@@ -360,9 +434,16 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        get(c, "fmi2GetBoolean", Kind::Boolean, vr, nvr, value, |v| {
-            (v != 0.0) as Fmi2Boolean
-        })
+        get(
+            c,
+            "fmi2GetBoolean",
+            mask::fmi2GetBoolean,
+            Kind::Boolean,
+            vr,
+            nvr,
+            value,
+            |v| (v != 0.0) as Fmi2Boolean,
+        )
     }
 }
 
@@ -375,7 +456,7 @@ pub unsafe extern "C" fn fmi2GetString(
     _value: *mut *const c_char,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetString", MASK_GET, |inst| {
+        call(c, "fmi2GetString", mask::fmi2GetString, |inst| {
             inst.no_variables("fmi2GetString", nvr, NO_STRINGS)
         })
     })
@@ -389,7 +470,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    unsafe { set(c, "fmi2SetReal", MASK_SET_REAL, Kind::Real, vr, nvr, value, |x| x) }
+    unsafe { set(c, "fmi2SetReal", mask::fmi2SetReal, Kind::Real, vr, nvr, value, |x| x) }
 }
 
 /// `fmi2SetInteger`.
@@ -404,7 +485,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
         set(
             c,
             "fmi2SetInteger",
-            MASK_SET_OTHER,
+            mask::fmi2SetInteger,
             Kind::Integer,
             vr,
             nvr,
@@ -426,7 +507,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
         set(
             c,
             "fmi2SetBoolean",
-            MASK_SET_OTHER,
+            mask::fmi2SetBoolean,
             Kind::Boolean,
             vr,
             nvr,
@@ -445,7 +526,7 @@ pub unsafe extern "C" fn fmi2SetString(
     _value: *const *const c_char,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SetString", MASK_SET_OTHER, |inst| {
+        call(c, "fmi2SetString", mask::fmi2SetString, |inst| {
             inst.no_variables("fmi2SetString", nvr, NO_STRINGS)
         })
     })
@@ -455,7 +536,7 @@ pub unsafe extern "C" fn fmi2SetString(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetFMUstate", ANY_BUT_FATAL, |inst| {
+        call(c, "fmi2GetFMUstate", mask::fmi2GetFMUstate, |inst| {
             inst.get_fmu_state("fmi2GetFMUstate", FMU_STATE, state)
         })
     })
@@ -465,7 +546,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SetFMUstate", ANY_BUT_FATAL, |inst| {
+        call(c, "fmi2SetFMUstate", mask::fmi2SetFMUstate, |inst| {
             inst.set_fmu_state("fmi2SetFMUstate", FMU_STATE, state)
         })
     })
@@ -475,7 +556,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fm
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2FreeFMUstate", ANY_BUT_FATAL, |_| {
+        call(c, "fmi2FreeFMUstate", mask::fmi2FreeFMUstate, |_| {
             Instance::free_fmu_state(state)
         })
     })
@@ -485,9 +566,12 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void)
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Component, _state: *mut c_void, size: *mut usize) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SerializedFMUstateSize", ANY_BUT_FATAL, |inst| {
-            inst.serialized_fmu_state_size("fmi2SerializedFMUstateSize", size)
-        })
+        call(
+            c,
+            "fmi2SerializedFMUstateSize",
+            mask::fmi2SerializedFMUstateSize,
+            |inst| inst.serialized_fmu_state_size("fmi2SerializedFMUstateSize", size),
+        )
     })
 }
 
@@ -500,7 +584,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SerializeFMUstate", ANY_BUT_FATAL, |inst| {
+        call(c, "fmi2SerializeFMUstate", mask::fmi2SerializeFMUstate, |inst| {
             inst.serialize_fmu_state("fmi2SerializeFMUstate", FMU_STATE, state, bytes as *mut u8, size)
         })
     })
@@ -515,7 +599,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut *mut c_void,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2DeSerializeFMUstate", ANY_BUT_FATAL, |inst| {
+        call(c, "fmi2DeSerializeFMUstate", mask::fmi2DeSerializeFMUstate, |inst| {
             inst.deserialize_fmu_state("fmi2DeSerializeFMUstate", FMU_STATE, bytes as *const u8, size, state)
         })
     })
@@ -530,7 +614,7 @@ unsupported! {
         _n_knowns: usize,
         _dv_known: *const f64,
         _dv_unknown: *mut f64
-    ) in MASK_GET, "providesDirectionalDerivative=false";
+    ), "providesDirectionalDerivative=false";
 }
 
 // ---- Model Exchange ----
@@ -538,14 +622,18 @@ unsupported! {
 /// `fmi2EnterEventMode`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2EnterEventMode", EM | CT, |inst| inst.enter(State::EventMode)) })
+    status(unsafe {
+        call(c, "fmi2EnterEventMode", mask::fmi2EnterEventMode, |inst| {
+            inst.enter(State::EventMode)
+        })
+    })
 }
 
 /// `fmi2NewDiscreteStates`: no discrete states, no time events.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Component, info: *mut EventInfo) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2NewDiscreteStates", EM, |inst| {
+        call(c, "fmi2NewDiscreteStates", mask::fmi2NewDiscreteStates, |inst| {
             let Some(info) = info.as_mut() else {
                 inst.error("fmi2NewDiscreteStates: eventInfo is null");
                 return Status::Error;
@@ -567,9 +655,12 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Component, info: *mut EventInf
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2EnterContinuousTimeMode", EM, |inst| {
-            inst.enter(State::ContinuousTimeMode)
-        })
+        call(
+            c,
+            "fmi2EnterContinuousTimeMode",
+            mask::fmi2EnterContinuousTimeMode,
+            |inst| inst.enter(State::ContinuousTimeMode),
+        )
     })
 }
 
@@ -582,35 +673,40 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2CompletedIntegratorStep", CT, |inst| {
-            let (Some(enter), Some(terminate)) = (enter_event_mode.as_mut(), terminate_simulation.as_mut()) else {
-                inst.error("fmi2CompletedIntegratorStep: null argument");
-                return Status::Error;
-            };
-            *enter = 0;
-            *terminate = 0;
-            Status::Ok
-        })
+        call(
+            c,
+            "fmi2CompletedIntegratorStep",
+            mask::fmi2CompletedIntegratorStep,
+            |inst| {
+                let (Some(enter), Some(terminate)) = (enter_event_mode.as_mut(), terminate_simulation.as_mut()) else {
+                    inst.error("fmi2CompletedIntegratorStep: null argument");
+                    return Status::Error;
+                };
+                *enter = 0;
+                *terminate = 0;
+                Status::Ok
+            },
+        )
     })
 }
 
 /// `fmi2SetTime`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetTime(c: Component, time: f64) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2SetTime", EM | CT, |inst| inst.set_time(time)) })
+    status(unsafe { call(c, "fmi2SetTime", mask::fmi2SetTime, |inst| inst.set_time(time)) })
 }
 
 no_states! {
     /// `fmi2SetContinuousStates`: the unit has no states.
-    fmi2SetContinuousStates(_x: *const f64, nx) in CT;
+    fmi2SetContinuousStates(_x: *const f64, nx);
     /// `fmi2GetDerivatives`: the unit has no states.
-    fmi2GetDerivatives(_dx: *mut f64, nx) in EM | CT | T | E;
+    fmi2GetDerivatives(_dx: *mut f64, nx);
     /// `fmi2GetEventIndicators`: the unit has none.
-    fmi2GetEventIndicators(_z: *mut f64, ni) in IM | EM | CT | T | E;
+    fmi2GetEventIndicators(_z: *mut f64, ni);
     /// `fmi2GetContinuousStates`: the unit has no states.
-    fmi2GetContinuousStates(_x: *mut f64, nx) in IM | EM | CT | T | E;
+    fmi2GetContinuousStates(_x: *mut f64, nx);
     /// `fmi2GetNominalsOfContinuousStates`: the unit has no states.
-    fmi2GetNominalsOfContinuousStates(_x: *mut f64, nx) in I | EM | CT | T | E;
+    fmi2GetNominalsOfContinuousStates(_x: *mut f64, nx);
 }
 
 // ---- Co-Simulation ----
@@ -622,25 +718,29 @@ unsupported! {
         _nvr: usize,
         _order: *const c_int,
         _value: *const f64
-    ) in I | IM | SC, "canInterpolateInputs=false";
+    ), "canInterpolateInputs=false";
     /// `fmi2GetRealOutputDerivatives`: not supported (`maxOutputDerivativeOrder` is 0).
     fmi2GetRealOutputDerivatives(
         _vr: *const ValueReference,
         _nvr: usize,
         _order: *const c_int,
         _value: *mut f64
-    ) in SC | SF | T | E, "maxOutputDerivativeOrder=0";
+    ), "maxOutputDerivativeOrder=0";
 }
 
 /// `fmi2DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
-/// core cannot evaluate gives Discard (state stepFailed; the master may retry).
+/// core cannot evaluate gives Discard (state stepFailed, the time stays at `t`): the
+/// master may set new inputs and retry, or restore an FMU state.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DoStep(c: Component, current: f64, step: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2DoStep", SC, |inst| {
+        call(c, "fmi2DoStep", mask::fmi2DoStep, |inst| {
             let s = inst.do_step("fmi2DoStep", current, step);
-            if s == Status::Discard {
-                inst.state = State::StepFailed;
+            match s {
+                Status::Discard => inst.state = State::StepFailed,
+                // A retry after a Discard that succeeds is a completed step.
+                Status::Ok | Status::Warning => inst.state = State::StepMode,
+                _ => {}
             }
             s
         })
@@ -650,20 +750,20 @@ pub unsafe extern "C" fn fmi2DoStep(c: Component, current: f64, step: f64, _no_s
 /// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2CancelStep", 0, |_| Status::Error) })
+    status(unsafe { call(c, "fmi2CancelStep", mask::fmi2CancelStep, |_| Status::Error) })
 }
 
 /// `fmi2GetStatus`: only meaningful for asynchronous steps, which the unit does not do.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2GetStatus", MASK_STATUS, |_| Status::Discard) })
+    status(unsafe { call(c, "fmi2GetStatus", mask::fmi2GetStatus, |_| Status::Discard) })
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (kind 2) is the unit's time.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, value: *mut f64) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetRealStatus", MASK_STATUS, |inst| {
+        call(c, "fmi2GetRealStatus", mask::fmi2GetRealStatus, |inst| {
             known_status(kind, 2, value, inst.time)
         })
     })
@@ -672,14 +772,18 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, value: *mu
 /// `fmi2GetIntegerStatus`: no integer status is defined.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2GetIntegerStatus", MASK_STATUS, |_| Status::Discard) })
+    status(unsafe {
+        call(c, "fmi2GetIntegerStatus", mask::fmi2GetIntegerStatus, |_| {
+            Status::Discard
+        })
+    })
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (kind 3) is always false.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetBooleanStatus", MASK_STATUS, |_| {
+        call(c, "fmi2GetBooleanStatus", mask::fmi2GetBooleanStatus, |_| {
             known_status(kind, 3, value, 0)
         })
     })
@@ -688,5 +792,5 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: 
 /// `fmi2GetStringStatus`: `fmi2PendingStatus` never applies.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: Component, _kind: c_int, _value: *mut *const c_char) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2GetStringStatus", MASK_STATUS, |_| Status::Discard) })
+    status(unsafe { call(c, "fmi2GetStringStatus", mask::fmi2GetStringStatus, |_| Status::Discard) })
 }

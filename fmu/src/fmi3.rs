@@ -44,19 +44,103 @@ pub type ClockUpdateCallback = Option<unsafe extern "C" fn(env: *mut c_void)>;
 /// `fmi3LockPreemptionCallback` / `fmi3UnlockPreemptionCallback`.
 pub type PreemptionCallback = Option<unsafe extern "C" fn()>;
 
-const I: u32 = State::Instantiated as u32;
-const IM: u32 = State::InitializationMode as u32;
-const EM: u32 = State::EventMode as u32;
-const CT: u32 = State::ContinuousTimeMode as u32;
-const SM: u32 = State::StepMode as u32;
-const T: u32 = State::Terminated as u32;
-const E: u32 = State::Error as u32;
-const SF: u32 = State::StepFailed as u32;
-const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SM | T | E | SF;
-const MASK_GET: u32 = IM | EM | CT | SM | T | E;
-const MASK_SET_FLOAT: u32 = I | IM | EM | CT | SM;
-const MASK_SET_OTHER: u32 = I | IM | EM | SM;
-const MASK_ME_EVAL: u32 = IM | EM | CT | T | E;
+/// The allowed states of every function that takes an instance: one named mask per
+/// function, from the state machine of FMI 3.0 (section 4.2.1 and 2.3.1 of the
+/// standard; Model Exchange and Co-Simulation, which share no state but
+/// Instantiated, InitializationMode, Terminated and the error states). A
+/// Co-Simulation step that is Discarded stays in Step Mode, so the master may set new
+/// inputs and retry it; `StepFailed` is FMI 2 only and never reached here.
+#[allow(non_upper_case_globals)]
+pub mod mask {
+    use crate::instance::State;
+
+    const I: u32 = State::Instantiated as u32;
+    const IM: u32 = State::InitializationMode as u32;
+    const EM: u32 = State::EventMode as u32;
+    const CT: u32 = State::ContinuousTimeMode as u32;
+    const SM: u32 = State::StepMode as u32;
+    const T: u32 = State::Terminated as u32;
+    const E: u32 = State::Error as u32;
+    const SF: u32 = State::StepFailed as u32;
+    const ANY_BUT_FATAL: u32 = I | IM | EM | CT | SM | T | E | SF;
+    const GET: u32 = IM | EM | CT | SM | T | E;
+    const SET_OTHER: u32 = I | IM | EM | SM;
+    const ME_EVALUATION: u32 = IM | EM | CT | T | E;
+    const CLOCKS: u32 = ANY_BUT_FATAL;
+
+    pub const fmi3SetDebugLogging: u32 = ANY_BUT_FATAL;
+    pub const fmi3EnterInitializationMode: u32 = I;
+    pub const fmi3ExitInitializationMode: u32 = IM;
+    pub const fmi3EnterEventMode: u32 = CT;
+    pub const fmi3Terminate: u32 = EM | CT | SM | SF;
+    pub const fmi3Reset: u32 = ANY_BUT_FATAL;
+    pub const fmi3GetFloat64: u32 = GET;
+    pub const fmi3GetInt32: u32 = GET;
+    pub const fmi3GetBoolean: u32 = GET;
+    pub const fmi3SetFloat64: u32 = I | IM | EM | CT | SM;
+    pub const fmi3SetInt32: u32 = SET_OTHER;
+    pub const fmi3SetBoolean: u32 = SET_OTHER;
+    pub const fmi3GetFloat32: u32 = GET;
+    pub const fmi3SetFloat32: u32 = SET_OTHER | CT;
+    pub const fmi3GetInt8: u32 = GET;
+    pub const fmi3SetInt8: u32 = SET_OTHER | CT;
+    pub const fmi3GetUInt8: u32 = GET;
+    pub const fmi3SetUInt8: u32 = SET_OTHER | CT;
+    pub const fmi3GetInt16: u32 = GET;
+    pub const fmi3SetInt16: u32 = SET_OTHER | CT;
+    pub const fmi3GetUInt16: u32 = GET;
+    pub const fmi3SetUInt16: u32 = SET_OTHER | CT;
+    pub const fmi3GetUInt32: u32 = GET;
+    pub const fmi3SetUInt32: u32 = SET_OTHER | CT;
+    pub const fmi3GetInt64: u32 = GET;
+    pub const fmi3SetInt64: u32 = SET_OTHER | CT;
+    pub const fmi3GetUInt64: u32 = GET;
+    pub const fmi3SetUInt64: u32 = SET_OTHER | CT;
+    pub const fmi3GetString: u32 = GET;
+    pub const fmi3SetString: u32 = SET_OTHER | CT;
+    pub const fmi3GetBinary: u32 = GET;
+    pub const fmi3SetBinary: u32 = SET_OTHER;
+    pub const fmi3GetClock: u32 = CLOCKS;
+    pub const fmi3SetClock: u32 = CLOCKS;
+    pub const fmi3GetIntervalDecimal: u32 = CLOCKS;
+    pub const fmi3GetIntervalFraction: u32 = CLOCKS;
+    pub const fmi3GetShiftDecimal: u32 = CLOCKS;
+    pub const fmi3GetShiftFraction: u32 = CLOCKS;
+    pub const fmi3SetIntervalDecimal: u32 = CLOCKS;
+    pub const fmi3SetIntervalFraction: u32 = CLOCKS;
+    pub const fmi3SetShiftDecimal: u32 = CLOCKS;
+    pub const fmi3SetShiftFraction: u32 = CLOCKS;
+    pub const fmi3GetNumberOfVariableDependencies: u32 = ANY_BUT_FATAL;
+    pub const fmi3GetVariableDependencies: u32 = ANY_BUT_FATAL;
+    pub const fmi3GetFMUState: u32 = ANY_BUT_FATAL;
+    pub const fmi3SetFMUState: u32 = ANY_BUT_FATAL;
+    pub const fmi3FreeFMUState: u32 = ANY_BUT_FATAL;
+    pub const fmi3SerializedFMUStateSize: u32 = ANY_BUT_FATAL;
+    pub const fmi3SerializeFMUState: u32 = ANY_BUT_FATAL;
+    pub const fmi3DeserializeFMUState: u32 = ANY_BUT_FATAL;
+    pub const fmi3GetDirectionalDerivative: u32 = ME_EVALUATION | SM;
+    pub const fmi3GetAdjointDerivative: u32 = ME_EVALUATION | SM;
+    pub const fmi3EnterConfigurationMode: u32 = I | SM | EM;
+    /// Never in configuration mode (no structural parameters).
+    pub const fmi3ExitConfigurationMode: u32 = 0;
+    pub const fmi3EvaluateDiscreteStates: u32 = EM;
+    pub const fmi3UpdateDiscreteStates: u32 = EM;
+    pub const fmi3EnterContinuousTimeMode: u32 = EM;
+    pub const fmi3CompletedIntegratorStep: u32 = CT;
+    pub const fmi3SetTime: u32 = EM | CT;
+    pub const fmi3SetContinuousStates: u32 = CT;
+    pub const fmi3GetContinuousStateDerivatives: u32 = ME_EVALUATION;
+    pub const fmi3GetEventIndicators: u32 = ME_EVALUATION;
+    pub const fmi3GetContinuousStates: u32 = ME_EVALUATION;
+    pub const fmi3GetNominalsOfContinuousStates: u32 = ME_EVALUATION;
+    pub const fmi3GetNumberOfEventIndicators: u32 = ANY_BUT_FATAL;
+    pub const fmi3GetNumberOfContinuousStates: u32 = ANY_BUT_FATAL;
+    pub const fmi3EnterStepMode: u32 = EM;
+    pub const fmi3GetOutputDerivatives: u32 = SM | T | E;
+    pub const fmi3DoStep: u32 = SM;
+    /// Scheduled Execution is not provided.
+    pub const fmi3ActivateModelPartition: u32 = 0;
+}
 
 fn status(s: Status) -> Fmi3Status {
     s as Fmi3Status
@@ -69,11 +153,11 @@ const FMU_STATE: &str = "FMUState";
 /// `name(instance, pointer, n)` allowed in the states `mask`: the unit has none, so
 /// only `n = 0` is accepted.
 macro_rules! no_states {
-    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty) in $mask:expr;)*) => {$(
+    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty);)*) => {$(
         $(#[$doc])*
         #[no_mangle]
         pub unsafe extern "C" fn $name(instance: Instance3, $pointer: $t, n: usize) -> Fmi3Status {
-            status(unsafe { call(instance, stringify!($name), $mask, |inst| inst.no_states(stringify!($name), n)) })
+            status(unsafe { call(instance, stringify!($name), mask::$name, |inst| inst.no_states(stringify!($name), n)) })
         }
     )*};
 }
@@ -82,12 +166,12 @@ macro_rules! no_states {
 /// capability the description declares absent: Error, naming the attribute or the
 /// reason.
 macro_rules! unsupported {
-    ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*) in $mask:expr, $why:literal;)*) => {$(
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*), $why:literal;)*) => {$(
         $(#[$doc])*
         #[no_mangle]
         pub unsafe extern "C" fn $name(instance: Instance3, $($arg: $t),*) -> Fmi3Status {
             status(unsafe {
-                call(instance, stringify!($name), $mask, |inst| inst.unsupported(stringify!($name), $why))
+                call(instance, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why))
             })
         }
     )*};
@@ -162,7 +246,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     categories: *const *const c_char,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3SetDebugLogging", ANY_BUT_FATAL, |inst| {
+        call(instance, "fmi3SetDebugLogging", mask::fmi3SetDebugLogging, |inst| {
             inst.set_debug_logging("fmi3SetDebugLogging", logging_on, categories, n)
         })
     })
@@ -275,13 +359,18 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     _stop_time: f64,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3EnterInitializationMode", I, |inst| {
-            let s = inst.set_time(start_time);
-            if s == Status::Ok {
-                inst.state = State::InitializationMode;
-            }
-            s
-        })
+        call(
+            instance,
+            "fmi3EnterInitializationMode",
+            mask::fmi3EnterInitializationMode,
+            |inst| {
+                let s = inst.set_time(start_time);
+                if s == Status::Ok {
+                    inst.state = State::InitializationMode;
+                }
+                s
+            },
+        )
     })
 }
 
@@ -289,23 +378,30 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3ExitInitializationMode", IM, |inst| {
-            inst.exit_initialization("fmi3ExitInitializationMode")
-        })
+        call(
+            instance,
+            "fmi3ExitInitializationMode",
+            mask::fmi3ExitInitializationMode,
+            |inst| inst.exit_initialization("fmi3ExitInitializationMode"),
+        )
     })
 }
 
 /// `fmi3EnterEventMode` (Model Exchange).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: Instance3) -> Fmi3Status {
-    status(unsafe { call(instance, "fmi3EnterEventMode", CT, |inst| inst.enter(State::EventMode)) })
+    status(unsafe {
+        call(instance, "fmi3EnterEventMode", mask::fmi3EnterEventMode, |inst| {
+            inst.enter(State::EventMode)
+        })
+    })
 }
 
 /// `fmi3Terminate`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Terminate(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3Terminate", EM | CT | SM | SF, |inst| {
+        call(instance, "fmi3Terminate", mask::fmi3Terminate, |inst| {
             inst.enter(State::Terminated)
         })
     })
@@ -315,7 +411,7 @@ pub unsafe extern "C" fn fmi3Terminate(instance: Instance3) -> Fmi3Status {
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Reset(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3Reset", ANY_BUT_FATAL, |inst| {
+        call(instance, "fmi3Reset", mask::fmi3Reset, |inst| {
             inst.reset();
             Status::Ok
         })
@@ -339,6 +435,7 @@ fn check_counts(inst: &Instance, function: &str, nvr: usize, n_values: usize) ->
 unsafe fn get<T>(
     instance: Instance3,
     function: &str,
+    mask: u32,
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
@@ -350,7 +447,7 @@ unsafe fn get<T>(
         return status(Status::Error);
     };
     status(unsafe {
-        call(instance, function, MASK_GET, |inst| {
+        call(instance, function, mask, |inst| {
             if let Err(s) = check_counts(inst, function, nvr, n_values) {
                 return s;
             }
@@ -400,7 +497,19 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut f64,
     n_values: usize,
 ) -> Fmi3Status {
-    unsafe { get(instance, "fmi3GetFloat64", Kind::Real, vr, nvr, values, n_values, |v| v) }
+    unsafe {
+        get(
+            instance,
+            "fmi3GetFloat64",
+            mask::fmi3GetFloat64,
+            Kind::Real,
+            vr,
+            nvr,
+            values,
+            n_values,
+            |v| v,
+        )
+    }
 }
 
 /// `fmi3GetInt32`.
@@ -416,6 +525,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
         get(
             instance,
             "fmi3GetInt32",
+            mask::fmi3GetInt32,
             Kind::Integer,
             vr,
             nvr,
@@ -439,6 +549,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
         get(
             instance,
             "fmi3GetBoolean",
+            mask::fmi3GetBoolean,
             Kind::Boolean,
             vr,
             nvr,
@@ -462,7 +573,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
         set(
             instance,
             "fmi3SetFloat64",
-            MASK_SET_FLOAT,
+            mask::fmi3SetFloat64,
             Kind::Real,
             vr,
             nvr,
@@ -486,7 +597,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
         set(
             instance,
             "fmi3SetInt32",
-            MASK_SET_OTHER,
+            mask::fmi3SetInt32,
             Kind::Integer,
             vr,
             nvr,
@@ -511,7 +622,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
         set(
             instance,
             "fmi3SetBoolean",
-            MASK_SET_OTHER,
+            mask::fmi3SetBoolean,
             Kind::Boolean,
             vr,
             nvr,
@@ -529,7 +640,7 @@ const NO_VARIABLES: &str = "variables of this type";
 /// unit has no variables of, allowed in the states `mask`: only `nvr = 0` is
 /// accepted, whatever the rest.
 macro_rules! no_variables {
-    ($($name:ident($($arg:ident: $t:ty),*) in $mask:expr, $doc:literal;)*) => {$(
+    ($($name:ident($($arg:ident: $t:ty),*), $doc:literal;)*) => {$(
         #[doc = concat!("`", stringify!($name), "`: ", $doc)]
         #[no_mangle]
         pub unsafe extern "C" fn $name(
@@ -539,7 +650,7 @@ macro_rules! no_variables {
             $($arg: $t),*
         ) -> Fmi3Status {
             status(unsafe {
-                call(instance, stringify!($name), $mask, |inst| {
+                call(instance, stringify!($name), mask::$name, |inst| {
                     inst.no_variables(stringify!($name), nvr, NO_VARIABLES)
                 })
             })
@@ -552,8 +663,8 @@ macro_rules! no_variables {
 macro_rules! no_such_type {
     ($($get:ident, $set:ident, $t:ty;)*) => {
         no_variables! {$(
-            $get(_values: *mut $t, _n: usize) in MASK_GET, "the unit has no variables of this type.";
-            $set(_values: *const $t, _n: usize) in MASK_SET_OTHER | CT, "the unit has no variables of this type.";
+            $get(_values: *mut $t, _n: usize), "the unit has no variables of this type.";
+            $set(_values: *const $t, _n: usize), "the unit has no variables of this type.";
         )*}
     };
 }
@@ -571,20 +682,18 @@ no_such_type! {
 }
 
 no_variables! {
-    fmi3GetBinary(_sizes: *mut usize, _values: *mut *const u8, _n: usize) in MASK_GET, "no Binary variables.";
-    fmi3SetBinary(_sizes: *const usize, _values: *const *const u8, _n: usize) in MASK_SET_OTHER, "no Binary variables.";
-    fmi3GetClock(_values: *mut Fmi3Boolean) in ANY_BUT_FATAL, "no clocks.";
-    fmi3SetClock(_values: *const Fmi3Boolean) in ANY_BUT_FATAL, "no clocks.";
-    fmi3GetIntervalDecimal(_intervals: *mut f64, _qualifiers: *mut c_int) in ANY_BUT_FATAL, "the unit has no clocks.";
-    fmi3GetIntervalFraction(_counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int)
-        in ANY_BUT_FATAL, "the unit has no clocks.";
-    fmi3GetShiftDecimal(_shifts: *mut f64) in ANY_BUT_FATAL, "the unit has no clocks.";
-    fmi3GetShiftFraction(_counters: *mut u64, _resolutions: *mut u64) in ANY_BUT_FATAL, "the unit has no clocks.";
-    fmi3SetIntervalDecimal(_intervals: *const f64) in ANY_BUT_FATAL, "the unit has no clocks.";
-    fmi3SetIntervalFraction(_counters: *const u64, _resolutions: *const u64)
-        in ANY_BUT_FATAL, "the unit has no clocks.";
-    fmi3SetShiftDecimal(_shifts: *const f64) in ANY_BUT_FATAL, "the unit has no clocks.";
-    fmi3SetShiftFraction(_counters: *const u64, _resolutions: *const u64) in ANY_BUT_FATAL, "the unit has no clocks.";
+    fmi3GetBinary(_sizes: *mut usize, _values: *mut *const u8, _n: usize), "no Binary variables.";
+    fmi3SetBinary(_sizes: *const usize, _values: *const *const u8, _n: usize), "no Binary variables.";
+    fmi3GetClock(_values: *mut Fmi3Boolean), "no clocks.";
+    fmi3SetClock(_values: *const Fmi3Boolean), "no clocks.";
+    fmi3GetIntervalDecimal(_intervals: *mut f64, _qualifiers: *mut c_int), "the unit has no clocks.";
+    fmi3GetIntervalFraction(_counters: *mut u64, _resolutions: *mut u64, _qualifiers: *mut c_int), "the unit has no clocks.";
+    fmi3GetShiftDecimal(_shifts: *mut f64), "the unit has no clocks.";
+    fmi3GetShiftFraction(_counters: *mut u64, _resolutions: *mut u64), "the unit has no clocks.";
+    fmi3SetIntervalDecimal(_intervals: *const f64), "the unit has no clocks.";
+    fmi3SetIntervalFraction(_counters: *const u64, _resolutions: *const u64), "the unit has no clocks.";
+    fmi3SetShiftDecimal(_shifts: *const f64), "the unit has no clocks.";
+    fmi3SetShiftFraction(_counters: *const u64, _resolutions: *const u64), "the unit has no clocks.";
 }
 
 /// The inputs (and time) output `vr` depends on, as in the ModelStructure.
@@ -612,7 +721,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
         call(
             instance,
             "fmi3GetNumberOfVariableDependencies",
-            ANY_BUT_FATAL,
+            mask::fmi3GetNumberOfVariableDependencies,
             |inst| match (dependencies_of(vr), n.as_mut()) {
                 (Some(deps), Some(n)) => {
                     *n = deps.len();
@@ -641,36 +750,41 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     n: usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3GetVariableDependencies", ANY_BUT_FATAL, |inst| {
-            let Some(deps) = dependencies_of(dependent) else {
-                inst.error(&format!("fmi3GetVariableDependencies: vr {dependent} is not an output"));
-                return Status::Error;
-            };
-            let outs = (
-                slice_mut(element_indices_of_dependent, n),
-                slice_mut(independents, n),
-                slice_mut(element_indices_of_independents, n),
-                slice_mut(dependency_kinds, n),
-            );
-            let (Some(a), Some(b), Some(c), Some(d)) = outs else {
-                inst.error("fmi3GetVariableDependencies: null argument");
-                return Status::Error;
-            };
-            if n != deps.len() {
-                inst.error(&format!(
-                    "fmi3GetVariableDependencies: nDependencies must be {}",
-                    deps.len()
-                ));
-                return Status::Error;
-            }
-            for (i, vr) in deps.into_iter().enumerate() {
-                a[i] = 0;
-                b[i] = vr;
-                c[i] = 0;
-                d[i] = 5; // fmi3Dependent
-            }
-            Status::Ok
-        })
+        call(
+            instance,
+            "fmi3GetVariableDependencies",
+            mask::fmi3GetVariableDependencies,
+            |inst| {
+                let Some(deps) = dependencies_of(dependent) else {
+                    inst.error(&format!("fmi3GetVariableDependencies: vr {dependent} is not an output"));
+                    return Status::Error;
+                };
+                let outs = (
+                    slice_mut(element_indices_of_dependent, n),
+                    slice_mut(independents, n),
+                    slice_mut(element_indices_of_independents, n),
+                    slice_mut(dependency_kinds, n),
+                );
+                let (Some(a), Some(b), Some(c), Some(d)) = outs else {
+                    inst.error("fmi3GetVariableDependencies: null argument");
+                    return Status::Error;
+                };
+                if n != deps.len() {
+                    inst.error(&format!(
+                        "fmi3GetVariableDependencies: nDependencies must be {}",
+                        deps.len()
+                    ));
+                    return Status::Error;
+                }
+                for (i, vr) in deps.into_iter().enumerate() {
+                    a[i] = 0;
+                    b[i] = vr;
+                    c[i] = 0;
+                    d[i] = 5; // fmi3Dependent
+                }
+                Status::Ok
+            },
+        )
     })
 }
 
@@ -678,7 +792,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3GetFMUState", ANY_BUT_FATAL, |inst| {
+        call(instance, "fmi3GetFMUState", mask::fmi3GetFMUState, |inst| {
             inst.get_fmu_state("fmi3GetFMUState", FMU_STATE, state)
         })
     })
@@ -688,7 +802,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(instance: Instance3, state: *mut *mut c
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: Instance3, state: *mut c_void) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3SetFMUState", ANY_BUT_FATAL, |inst| {
+        call(instance, "fmi3SetFMUState", mask::fmi3SetFMUState, |inst| {
             inst.set_fmu_state("fmi3SetFMUState", FMU_STATE, state)
         })
     })
@@ -698,7 +812,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: Instance3, state: *mut c_void
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3FreeFMUState", ANY_BUT_FATAL, |_| {
+        call(instance, "fmi3FreeFMUState", mask::fmi3FreeFMUState, |_| {
             Instance::free_fmu_state(state)
         })
     })
@@ -712,9 +826,12 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3SerializedFMUStateSize", ANY_BUT_FATAL, |inst| {
-            inst.serialized_fmu_state_size("fmi3SerializedFMUStateSize", size)
-        })
+        call(
+            instance,
+            "fmi3SerializedFMUStateSize",
+            mask::fmi3SerializedFMUStateSize,
+            |inst| inst.serialized_fmu_state_size("fmi3SerializedFMUStateSize", size),
+        )
     })
 }
 
@@ -727,7 +844,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3SerializeFMUState", ANY_BUT_FATAL, |inst| {
+        call(instance, "fmi3SerializeFMUState", mask::fmi3SerializeFMUState, |inst| {
             inst.serialize_fmu_state("fmi3SerializeFMUState", FMU_STATE, state, bytes, size)
         })
     })
@@ -742,9 +859,12 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     state: *mut *mut c_void,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3DeserializeFMUState", ANY_BUT_FATAL, |inst| {
-            inst.deserialize_fmu_state("fmi3DeserializeFMUState", FMU_STATE, bytes, size, state)
-        })
+        call(
+            instance,
+            "fmi3DeserializeFMUState",
+            mask::fmi3DeserializeFMUState,
+            |inst| inst.deserialize_fmu_state("fmi3DeserializeFMUState", FMU_STATE, bytes, size, state),
+        )
     })
 }
 
@@ -759,7 +879,7 @@ unsupported! {
         _n_seed: usize,
         _sensitivity: *mut f64,
         _n_sensitivity: usize
-    ) in MASK_ME_EVAL | SM, "providesDirectionalDerivatives=false";
+    ), "providesDirectionalDerivatives=false";
     /// `fmi3GetAdjointDerivative`: not provided.
     fmi3GetAdjointDerivative(
         _unknowns: *const ValueReference,
@@ -770,21 +890,35 @@ unsupported! {
         _n_seed: usize,
         _sensitivity: *mut f64,
         _n_sensitivity: usize
-    ) in MASK_ME_EVAL | SM, "providesAdjointDerivatives=false";
+    ), "providesAdjointDerivatives=false";
     /// `fmi3EnterConfigurationMode`: no structural parameters.
-    fmi3EnterConfigurationMode() in I | SM | EM, "the unit has no structural parameters";
+    fmi3EnterConfigurationMode(), "the unit has no structural parameters";
 }
 
 /// `fmi3ExitConfigurationMode`: never in configuration mode.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: Instance3) -> Fmi3Status {
-    status(unsafe { call(instance, "fmi3ExitConfigurationMode", 0, |_| Status::Error) })
+    status(unsafe {
+        call(
+            instance,
+            "fmi3ExitConfigurationMode",
+            mask::fmi3ExitConfigurationMode,
+            |_| Status::Error,
+        )
+    })
 }
 
 /// `fmi3EvaluateDiscreteStates`: nothing discrete to evaluate.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: Instance3) -> Fmi3Status {
-    status(unsafe { call(instance, "fmi3EvaluateDiscreteStates", EM, |_| Status::Ok) })
+    status(unsafe {
+        call(
+            instance,
+            "fmi3EvaluateDiscreteStates",
+            mask::fmi3EvaluateDiscreteStates,
+            |_| Status::Ok,
+        )
+    })
 }
 
 /// `fmi3UpdateDiscreteStates`: no discrete states, no time events.
@@ -799,19 +933,24 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     next_event_time: *mut f64,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3UpdateDiscreteStates", EM, |_| {
-            clear(&[
-                discrete_states_need_update,
-                terminate_simulation,
-                nominals_changed,
-                values_changed,
-                next_event_time_defined,
-            ]);
-            if let Some(t) = next_event_time.as_mut() {
-                *t = 0.0;
-            }
-            Status::Ok
-        })
+        call(
+            instance,
+            "fmi3UpdateDiscreteStates",
+            mask::fmi3UpdateDiscreteStates,
+            |_| {
+                clear(&[
+                    discrete_states_need_update,
+                    terminate_simulation,
+                    nominals_changed,
+                    values_changed,
+                    next_event_time_defined,
+                ]);
+                if let Some(t) = next_event_time.as_mut() {
+                    *t = 0.0;
+                }
+                Status::Ok
+            },
+        )
     })
 }
 
@@ -819,9 +958,12 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3EnterContinuousTimeMode", EM, |inst| {
-            inst.enter(State::ContinuousTimeMode)
-        })
+        call(
+            instance,
+            "fmi3EnterContinuousTimeMode",
+            mask::fmi3EnterContinuousTimeMode,
+            |inst| inst.enter(State::ContinuousTimeMode),
+        )
     })
 }
 
@@ -834,39 +976,47 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     terminate_simulation: *mut bool,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3CompletedIntegratorStep", CT, |_| {
-            clear(&[enter_event_mode, terminate_simulation]);
-            Status::Ok
-        })
+        call(
+            instance,
+            "fmi3CompletedIntegratorStep",
+            mask::fmi3CompletedIntegratorStep,
+            |_| {
+                clear(&[enter_event_mode, terminate_simulation]);
+                Status::Ok
+            },
+        )
     })
 }
 
 /// `fmi3SetTime`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetTime(instance: Instance3, time: f64) -> Fmi3Status {
-    status(unsafe { call(instance, "fmi3SetTime", EM | CT, |inst| inst.set_time(time)) })
+    status(unsafe { call(instance, "fmi3SetTime", mask::fmi3SetTime, |inst| inst.set_time(time)) })
 }
 
 no_states! {
     /// `fmi3SetContinuousStates`: no states.
-    fmi3SetContinuousStates(_x: *const f64) in CT;
+    fmi3SetContinuousStates(_x: *const f64);
     /// `fmi3GetContinuousStateDerivatives`: no states.
-    fmi3GetContinuousStateDerivatives(_dx: *mut f64) in MASK_ME_EVAL;
+    fmi3GetContinuousStateDerivatives(_dx: *mut f64);
     /// `fmi3GetEventIndicators`: none.
-    fmi3GetEventIndicators(_z: *mut f64) in MASK_ME_EVAL;
+    fmi3GetEventIndicators(_z: *mut f64);
     /// `fmi3GetContinuousStates`: no states.
-    fmi3GetContinuousStates(_x: *mut f64) in MASK_ME_EVAL;
+    fmi3GetContinuousStates(_x: *mut f64);
     /// `fmi3GetNominalsOfContinuousStates`: no states.
-    fmi3GetNominalsOfContinuousStates(_x: *mut f64) in MASK_ME_EVAL;
+    fmi3GetNominalsOfContinuousStates(_x: *mut f64);
 }
 
 /// `fmi3GetNumberOfEventIndicators`: 0.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: Instance3, n: *mut usize) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3GetNumberOfEventIndicators", ANY_BUT_FATAL, |inst| {
-            write_zero(inst, n)
-        })
+        call(
+            instance,
+            "fmi3GetNumberOfEventIndicators",
+            mask::fmi3GetNumberOfEventIndicators,
+            |inst| write_zero(inst, n),
+        )
     })
 }
 
@@ -874,9 +1024,12 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: Instance3, n: 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: Instance3, n: *mut usize) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3GetNumberOfContinuousStates", ANY_BUT_FATAL, |inst| {
-            write_zero(inst, n)
-        })
+        call(
+            instance,
+            "fmi3GetNumberOfContinuousStates",
+            mask::fmi3GetNumberOfContinuousStates,
+            |inst| write_zero(inst, n),
+        )
     })
 }
 
@@ -898,7 +1051,7 @@ unsafe fn write_zero(inst: &Instance, n: *mut usize) -> Status {
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterStepMode(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3EnterStepMode", EM, |inst| {
+        call(instance, "fmi3EnterStepMode", mask::fmi3EnterStepMode, |inst| {
             if inst.interface == Interface::CoSimulation {
                 inst.state = State::StepMode;
                 Status::Ok
@@ -917,7 +1070,7 @@ unsupported! {
         _orders: *const i32,
         _values: *mut f64,
         _n: usize
-    ) in SM | T | E, "maxOutputDerivativeOrder=0";
+    ), "maxOutputDerivativeOrder=0";
 }
 
 /// `fmi3DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
@@ -934,7 +1087,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     last_successful_time: *mut f64,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3DoStep", SM, |inst| {
+        call(instance, "fmi3DoStep", mask::fmi3DoStep, |inst| {
             let s = inst.do_step("fmi3DoStep", current, step);
             clear(&[event_handling_needed, terminate_simulation, early_return]);
             if let Some(t) = last_successful_time.as_mut() {
@@ -952,5 +1105,12 @@ pub unsafe extern "C" fn fmi3ActivateModelPartition(
     _clock: ValueReference,
     _time: f64,
 ) -> Fmi3Status {
-    status(unsafe { call(instance, "fmi3ActivateModelPartition", 0, |_| Status::Error) })
+    status(unsafe {
+        call(
+            instance,
+            "fmi3ActivateModelPartition",
+            mask::fmi3ActivateModelPartition,
+            |_| Status::Error,
+        )
+    })
 }

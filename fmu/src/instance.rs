@@ -55,9 +55,42 @@ pub enum State {
 }
 
 impl State {
+    /// Every state, in bit order.
+    pub const ALL: [State; 9] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::EventMode,
+        State::ContinuousTimeMode,
+        State::StepMode,
+        State::StepFailed,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+
     /// The bit of this state in an allowed-state mask.
     pub fn bit(self) -> u32 {
         self as u32
+    }
+
+    /// The state whose bit is `bit` (reading a serialised FMU state).
+    pub fn from_bit(bit: u32) -> Option<State> {
+        State::ALL.into_iter().find(|s| s.bit() == bit)
+    }
+
+    /// Whether the parameters are still settable (before `ExitInitializationMode`).
+    pub fn before_initialization_end(self) -> bool {
+        matches!(self, State::Instantiated | State::InitializationMode)
+    }
+
+    /// Whether an instance of `interface` can be in this state (a Model Exchange
+    /// instance never steps; a Co-Simulation one has no event or continuous-time mode).
+    fn belongs_to(self, interface: Interface) -> bool {
+        match self {
+            State::EventMode | State::ContinuousTimeMode => interface == Interface::ModelExchange,
+            State::StepMode | State::StepFailed => interface == Interface::CoSimulation,
+            _ => true,
+        }
     }
 }
 
@@ -99,12 +132,13 @@ impl Logger {
             .is_some_and(|i| self.enabled[i])
     }
 
-    /// Sends a message. Warnings, errors and fatal messages always go to the
-    /// callback (an importer needs them to tell the user why a call failed); other
-    /// categories only when logging is on and the category enabled.
+    /// Sends a message. Errors and fatal messages always go to the callback (an
+    /// importer needs them to tell the user why a call failed); every other message,
+    /// Warning and Discard included, only when logging is on and its category
+    /// enabled (FMI 2.0 section 2.1.5, FMI 3.0 section 2.3.5).
     pub fn log(&self, status: Status, category: &str, message: &str) {
         let Some(sink) = &self.sink else { return };
-        let always = status >= Status::Warning;
+        let always = status >= Status::Error;
         if always || (self.logging_on && self.category_enabled(category)) {
             sink(status, category, message);
         }
@@ -136,9 +170,11 @@ impl Logger {
     }
 }
 
-/// A copy of everything that determines the future of an instance.
+/// A copy of everything that determines the future of an instance, the state of the
+/// call sequence included (restoring a copy restores the state machine too).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
+    state: State,
     values: [f64; COUNT],
     time: f64,
     warm: TrajectoryWarmStart,
@@ -146,16 +182,17 @@ pub struct Snapshot {
     dirty: bool,
 }
 
-/// Magic and version of the serialised FMU state. Version 1: magic, version (u32),
-/// variable count (u32), values, time, flags (u8: dirty, infeasible, warm P, warm Q),
-/// warm starts (2 x 4 f64), all little-endian.
+/// Magic and version of the serialised FMU state. Version 2: magic, version (u32),
+/// variable count (u32), call state (u32, its [`State`] bit), values, time, flags
+/// (u8: dirty, infeasible, warm P, warm Q), warm starts (2 x 4 f64), all
+/// little-endian. (Version 1 had no call state.)
 const STATE_MAGIC: &[u8; 8] = b"CBLSTAB\0";
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 impl Snapshot {
     /// Serialised size in bytes.
     pub fn serialized_size() -> usize {
-        8 + 4 + 4 + 8 * COUNT + 8 + 1 + 8 * 8
+        8 + 4 + 4 + 4 + 8 * COUNT + 8 + 1 + 8 * 8
     }
 
     /// The versioned byte form.
@@ -164,6 +201,7 @@ impl Snapshot {
         out.extend_from_slice(STATE_MAGIC);
         out.extend_from_slice(&STATE_VERSION.to_le_bytes());
         out.extend_from_slice(&(COUNT as u32).to_le_bytes());
+        out.extend_from_slice(&self.state.bit().to_le_bytes());
         for v in self.values {
             out.extend_from_slice(&v.to_le_bytes());
         }
@@ -207,7 +245,9 @@ impl Snapshot {
                 u32_at(12)
             ));
         }
-        let mut at = 16;
+        let state = State::from_bit(u32_at(16))
+            .ok_or_else(|| format!("serialized state has an unknown call state {}", u32_at(16)))?;
+        let mut at = 20;
         let values = std::array::from_fn(|i| f64_at(at + 8 * i));
         at += 8 * COUNT;
         let time = f64_at(at);
@@ -220,6 +260,7 @@ impl Snapshot {
             midline: (flags & 8 != 0).then(|| forces(at + 32)),
         };
         Ok(Snapshot {
+            state,
             values,
             time,
             warm,
@@ -317,7 +358,7 @@ impl Instance {
         if let Err(status) = self.check(function, vrs, kind) {
             return status;
         }
-        let parameters_settable = matches!(self.state, State::Instantiated | State::InitializationMode);
+        let parameters_settable = self.state.before_initialization_end();
         for (i, &r) in vrs.iter().enumerate() {
             let v = &VARIABLES[r as usize];
             let value = value(i);
@@ -421,7 +462,11 @@ impl Instance {
                 Status::Ok
             }
             Ok(Outcome::Infeasible(why)) => {
-                if !self.infeasible {
+                // The pose is the world's, not an error: Warning on entering
+                // infeasibility (the call that logs the warning returns it), OK while
+                // the robot stays infeasible.
+                let entering = !self.infeasible;
+                if entering {
                     let reason = match why {
                         Some(why) => why,
                         None => "the midline point Q at this height has no feasible static distribution".into(),
@@ -436,8 +481,11 @@ impl Instance {
                     );
                 }
                 self.infeasible = true;
-                // The pose is the world's, not an error: report the warning only in the log.
-                Status::Ok
+                if entering {
+                    Status::Warning
+                } else {
+                    Status::Ok
+                }
             }
             Err(e) => {
                 // Outputs stay zero (feasible = 0) until an input, parameter or the time
@@ -508,6 +556,7 @@ impl Instance {
     /// A copy of the state.
     pub fn snapshot(&self) -> Snapshot {
         Snapshot {
+            state: self.state,
             values: self.values,
             time: self.time,
             warm: self.warm,
@@ -516,19 +565,35 @@ impl Instance {
         }
     }
 
-    /// Restores a copy. The robot is rebuilt (before the warm starts are restored, so
-    /// that the continuation is bit-identical) only when its parameters differ.
+    /// Restores a copy, the call state with the values (FMI 2.0 section 2.1.8: the
+    /// master may go back to a stored state after an Error or a Discard). The
+    /// parameters change only together with the state: a copy taken before the end
+    /// of initialisation brings the instance back before it, where they are settable
+    /// anyway, so no fixed parameter ever changes in an initialised instance. The
+    /// robot is rebuilt (before the warm starts are restored, so that the
+    /// continuation is bit-identical) only for an initialised copy whose parameters
+    /// differ; an uninitialised one builds it at `ExitInitializationMode`.
     pub fn restore(&mut self, function: &str, snapshot: &Snapshot) -> Status {
+        if !snapshot.state.belongs_to(self.interface) {
+            self.error(&format!(
+                "{function}: the state was saved in {:?}, which a {:?} instance has not",
+                snapshot.state, self.interface
+            ));
+            return Status::Error;
+        }
         self.values = snapshot.values;
         self.time = snapshot.time;
         self.infeasible = snapshot.infeasible;
         self.dirty = snapshot.dirty;
-        let status = match self.ensure_setup(function) {
-            Ok(_) => Status::Ok,
-            Err(status) => status,
-        };
+        self.state = snapshot.state;
+        let initialized = !snapshot.state.before_initialization_end();
+        if initialized {
+            if let Err(status) = self.ensure_setup(function) {
+                return status;
+            }
+        }
         self.warm = snapshot.warm;
-        status
+        Status::Ok
     }
 
     /// Moves to `state` (the enter/terminate functions whose only work is the move).

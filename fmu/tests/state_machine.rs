@@ -10,6 +10,8 @@ use cablestab_fmu::fmi3;
 use cablestab_fmu::variables::vr;
 
 const OK: c_int = 0;
+const WARNING: c_int = 1;
+const DISCARD: c_int = 2;
 const ERROR: c_int = 3;
 
 /// Collects messages; the environment pointer is a `*mut Vec<(i32, String)>`.
@@ -28,6 +30,10 @@ struct Unit {
 
 impl Unit {
     fn co_simulation(token_text: &str) -> Option<Unit> {
+        Unit::co_simulation_logging(token_text, false)
+    }
+
+    fn co_simulation_logging(token_text: &str, logging_on: bool) -> Option<Unit> {
         let mut log: Box<Vec<(c_int, String, String)>> = Box::default();
         let name = CString::new("test").unwrap();
         let instantiation_token = CString::new(token_text).unwrap();
@@ -38,7 +44,7 @@ impl Unit {
                 instantiation_token.as_ptr(),
                 std::ptr::null(),
                 false,
-                false,
+                logging_on,
                 false,
                 false,
                 std::ptr::null(),
@@ -255,7 +261,7 @@ fn fmi2_sequence_without_logger() {
 
 #[test]
 fn pose_under_a_pulley_discards_the_step_and_a_retry_works() {
-    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    let unit = Unit::co_simulation_logging(&token(FmiVersion::Fmi3), true).unwrap();
     unsafe {
         assert_eq!(
             fmi3::fmi3EnterInitializationMode(unit.instance, false, 0.0, 0.0, false, 0.0),
@@ -273,7 +279,6 @@ fn pose_under_a_pulley_discards_the_step_and_a_retry_works() {
             OK
         );
     }
-    const DISCARD: c_int = 2;
     assert_eq!(unit.step(0.0, 0.1), DISCARD);
     let (status, _, message) = unit.log.last().unwrap();
     assert_eq!(*status, DISCARD);
@@ -289,4 +294,185 @@ fn pose_under_a_pulley_discards_the_step_and_a_retry_works() {
     }
     assert_eq!(unit.step(0.0, 0.1), OK);
     assert_eq!(unit.get(&[vr::FEASIBLE]), vec![1.0]);
+}
+
+impl Unit {
+    fn set(&self, refs: &[u32], values: &[f64]) -> c_int {
+        unsafe { fmi3::fmi3SetFloat64(self.instance, refs.as_ptr(), refs.len(), values.as_ptr(), values.len()) }
+    }
+
+    fn get_state(&self) -> *mut c_void {
+        let mut state = std::ptr::null_mut();
+        assert_eq!(unsafe { fmi3::fmi3GetFMUState(self.instance, &mut state) }, OK);
+        state
+    }
+
+    fn restore(&self, mut state: *mut c_void) -> c_int {
+        let s = unsafe { fmi3::fmi3SetFMUState(self.instance, state) };
+        assert_eq!(unsafe { fmi3::fmi3FreeFMUState(self.instance, &mut state) }, OK);
+        s
+    }
+
+    /// Initialises with the pose taken from the inputs.
+    fn initialize_with_inputs(&self, inputs: &[(u32, f64)]) -> c_int {
+        unsafe {
+            assert_eq!(
+                fmi3::fmi3EnterInitializationMode(self.instance, false, 0.0, 0.0, false, 0.0),
+                OK
+            );
+            let source = [vr::TRAJECTORY_SOURCE];
+            assert_eq!(
+                fmi3::fmi3SetInt32(self.instance, source.as_ptr(), 1, [0].as_ptr(), 1),
+                OK
+            );
+            for &(r, v) in inputs {
+                assert_eq!(self.set(&[r], &[v]), OK);
+            }
+            fmi3::fmi3ExitInitializationMode(self.instance)
+        }
+    }
+}
+
+#[test]
+fn discard_and_warning_follow_logging_on_and_the_status_matches_the_log() {
+    for logging_on in [false, true] {
+        let unit = Unit::co_simulation_logging(&token(FmiVersion::Fmi3), logging_on).unwrap();
+        // An infeasible start pose (the cables cannot push the end-effector up).
+        assert_eq!(unit.initialize_with_inputs(&[(vr::FZ, 1e6)]), WARNING);
+        let warnings = unit
+            .log
+            .iter()
+            .filter(|(s, c, _)| *s == WARNING && c == "logStatusWarning")
+            .count();
+        assert_eq!(warnings, logging_on as usize, "{:?}", unit.log);
+        // Still infeasible: no new warning, status OK.
+        assert_eq!(unit.step(0.0, 0.1), OK);
+        assert_eq!(unit.set(&[vr::FZ, vr::X, vr::Y], &[0.0, 0.0, 0.0]), OK);
+        assert_eq!(unit.step(0.1, 0.1), DISCARD);
+        let discards = unit
+            .log
+            .iter()
+            .filter(|(s, c, _)| *s == DISCARD && c == "logStatusDiscard")
+            .count();
+        assert_eq!(discards, logging_on as usize, "{:?}", unit.log);
+    }
+}
+
+#[test]
+fn restoring_a_state_after_an_error_restores_the_state_machine() {
+    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    assert_eq!(unit.initialize(), OK);
+    assert_eq!(unit.step(0.0, 0.5), OK);
+    let saved = unit.get_state();
+    let expected = unit.get(&[vr::T1, vr::OMEGA_D]);
+    assert_eq!(unit.step(7.0, 0.5), ERROR); // wrong time: the instance is in Error
+    assert_eq!(unit.step(0.5, 0.5), ERROR);
+    assert_eq!(unit.restore(saved), OK);
+    assert_eq!(unit.get(&[vr::T1, vr::OMEGA_D]), expected);
+    assert_eq!(unit.step(0.5, 0.5), OK);
+    // Restored in Step Mode, so the parameters are fixed again.
+    assert_eq!(unit.set(&[vr::MASS], &[70.0]), ERROR);
+}
+
+#[test]
+fn a_state_saved_before_initialisation_brings_the_instance_back_before_it() {
+    let unit = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    let before = unit.get_state(); // Instantiated, m_p = 50
+    assert_eq!(unit.set(&[vr::MASS], &[60.0]), OK);
+    assert_eq!(unit.initialize(), OK);
+    assert_eq!(unit.step(0.0, 0.5), OK);
+    let initialised = unit.get_state(); // Step Mode, m_p = 60
+    assert_eq!(unit.restore(before), OK);
+    // Back in Instantiated: no step, but the parameters may be set, and they are the
+    // saved ones.
+    assert_eq!(unit.set(&[vr::MASS], &[70.0]), OK);
+    assert_eq!(unit.initialize(), OK);
+    assert_eq!(unit.get(&[vr::MASS]), vec![70.0]);
+    // An initialised state keeps its fixed parameter, whatever the instance held.
+    assert_eq!(unit.restore(initialised), OK);
+    assert_eq!(unit.get(&[vr::MASS]), vec![60.0]);
+    assert_eq!(unit.set(&[vr::MASS], &[80.0]), ERROR);
+}
+
+/// An FMI 2.0 instance without a logger (its callback is variadic).
+unsafe fn fmi2_instance(fmu_type: c_int) -> *mut c_void {
+    let callbacks = Box::leak(Box::new(CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    }));
+    let name = CString::new("fmi2").unwrap();
+    let guid = CString::new(token(FmiVersion::Fmi2)).unwrap();
+    let c = unsafe {
+        fmi2::fmi2Instantiate(
+            name.as_ptr(),
+            fmu_type,
+            guid.as_ptr(),
+            std::ptr::null(),
+            callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+#[test]
+fn fmi2_discarded_step_is_retried_with_new_inputs_and_errors_are_left_by_restoring() {
+    unsafe {
+        let c = fmi2_instance(1);
+        assert_eq!(fmi2::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2::fmi2EnterInitializationMode(c), OK);
+        assert_eq!(
+            fmi2::fmi2SetInteger(c, [vr::TRAJECTORY_SOURCE].as_ptr(), 1, [0].as_ptr()),
+            OK
+        );
+        assert_eq!(fmi2::fmi2ExitInitializationMode(c), OK);
+        let mut saved = std::ptr::null_mut();
+        assert_eq!(fmi2::fmi2GetFMUstate(c, &mut saved), OK);
+        let position = [vr::X, vr::Y];
+        assert_eq!(fmi2::fmi2SetReal(c, position.as_ptr(), 2, [0.0, 0.0].as_ptr()), OK);
+        assert_eq!(fmi2::fmi2DoStep(c, 0.0, 0.1, 1), DISCARD);
+        let mut last = f64::NAN;
+        assert_eq!(fmi2::fmi2GetRealStatus(c, 2, &mut last), OK);
+        assert_eq!(last, 0.0);
+        // stepFailed: new inputs and the same step again.
+        assert_eq!(fmi2::fmi2SetReal(c, position.as_ptr(), 2, [30.0, 20.0].as_ptr()), OK);
+        assert_eq!(fmi2::fmi2DoStep(c, 0.0, 0.1, 1), OK);
+        let mut feasible = [0.0];
+        assert_eq!(
+            fmi2::fmi2GetReal(c, [vr::FEASIBLE].as_ptr(), 1, feasible.as_mut_ptr()),
+            OK
+        );
+        assert_eq!(feasible, [1.0]);
+        // An Error, then back to the stored state: the instance works again.
+        assert_eq!(fmi2::fmi2DoStep(c, 9.0, 0.1, 1), ERROR);
+        assert_eq!(fmi2::fmi2DoStep(c, 0.1, 0.1, 1), ERROR);
+        assert_eq!(fmi2::fmi2SetFMUstate(c, saved), OK);
+        assert_eq!(fmi2::fmi2DoStep(c, 0.0, 0.1, 1), OK);
+        assert_eq!(fmi2::fmi2FreeFMUstate(c, &mut saved), OK);
+        fmi2::fmi2FreeInstance(c);
+    }
+}
+
+#[test]
+fn a_co_simulation_state_is_refused_by_a_model_exchange_instance() {
+    unsafe {
+        let cs = fmi2_instance(1);
+        let me = fmi2_instance(0);
+        for c in [cs, me] {
+            assert_eq!(fmi2::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(fmi2::fmi2EnterInitializationMode(c), OK);
+            assert_eq!(fmi2::fmi2ExitInitializationMode(c), OK);
+        }
+        let mut state = std::ptr::null_mut();
+        assert_eq!(fmi2::fmi2GetFMUstate(cs, &mut state), OK);
+        assert_eq!(fmi2::fmi2SetFMUstate(me, state), ERROR);
+        assert_eq!(fmi2::fmi2FreeFMUstate(cs, &mut state), OK);
+        fmi2::fmi2FreeInstance(cs);
+        fmi2::fmi2FreeInstance(me);
+    }
 }

@@ -60,7 +60,7 @@ class Log:
         return [m for s, _, m in self.lines if s == 1]
 
 
-def slave(unzipped, version, name="a", log=None, model_exchange=False):
+def slave(unzipped, version, name="a", log=None, model_exchange=False, logging_on=False):
     directory, md = unzipped[version]
     cls = {(2, False): FMU2Slave, (2, True): FMU2Model, (3, False): FMU3Slave, (3, True): FMU3Model}[
         (version, model_exchange)
@@ -71,9 +71,9 @@ def slave(unzipped, version, name="a", log=None, model_exchange=False):
     )
     log = log or Log()
     if version == 2:
-        fmu.instantiate(callbacks=log.fmi2_callbacks())
+        fmu.instantiate(callbacks=log.fmi2_callbacks(), loggingOn=logging_on)
     else:
-        fmu.instantiate(logMessage=log.fmi3_callback)
+        fmu.instantiate(logMessage=log.fmi3_callback, loggingOn=logging_on)
     return fmu, md, log
 
 
@@ -186,8 +186,9 @@ def test_wrong_guid_is_refused(unzipped, version):
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_infeasible_pose_zero_outputs_one_warning_per_entry(unzipped, version):
-    fmu, md, log = slave(unzipped, version)
+@pytest.mark.parametrize("logging_on", [True, False])
+def test_infeasible_pose_zero_outputs_one_warning_per_entry(unzipped, version, logging_on):
+    fmu, md, log = slave(unzipped, version, logging_on=logging_on)
     if version == 2:
         fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -209,8 +210,12 @@ def test_infeasible_pose_zero_outputs_one_warning_per_entry(unzipped, version):
         if row[0] == 0.0:
             assert row[1:] == [0.0, 0.0, 0.0, 0.0]
     warnings = [m for m in log.warnings() if "infeasib" in m]
-    assert len(warnings) == 2, log.lines
-    assert "binding" in warnings[0]
+    # Warnings follow loggingOn and the categories, like every message but errors.
+    if logging_on:
+        assert len(warnings) == 2, log.lines
+        assert "binding" in warnings[0]
+    else:
+        assert warnings == [], log.lines
     fmu.freeInstance()
 
 
