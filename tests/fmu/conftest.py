@@ -20,7 +20,8 @@ ROOT = pathlib.Path(os.environ.get("CABLESTAB_ROOT", pathlib.Path(__file__).reso
 FMU2 = ROOT / "target/fmu/CableRobot.fmu"
 FMU3 = ROOT / "target/fmu/CableRobot-fmi3.fmu"
 CLI = ROOT / "target/release/cablestab"
-LIBRARY = ROOT / "target/release/libcablestab_fmu.so"
+# The Linux x86-64 library the FMUs hold (cargo xtask test passes its path).
+LIBRARY = pathlib.Path(os.environ.get("CABLESTAB_LIBRARY", ROOT / "target/release/libcablestab_fmu.so"))
 
 INPUTS = ["x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "fex", "fey", "fez"]
 # Columns the FMU and `cablestab batch` both report.

@@ -15,6 +15,12 @@ use std::process::Command;
 
 use cablestab_fmu::description::{documentation, model_description, FmiVersion, MODEL_IDENTIFIER};
 
+mod binaries;
+mod cross;
+mod platforms;
+
+use cross::{Builds, Built};
+
 use crate::shell::{cargo, root, run};
 
 /// The fmpy release the tests are written against.
@@ -23,7 +29,7 @@ const HEADER: &str = "fmu/include/cablestab.h";
 
 /// Builds the FMUs and the header; returns the FMU paths.
 pub fn build() -> Result<Vec<PathBuf>, String> {
-    let fmus = build_fmus()?;
+    let (fmus, _) = build_fmus()?;
     let header = root().join(HEADER);
     std::fs::write(&header, generate_header()?).map_err(|e| format!("{}: {e}", header.display()))?;
     eprintln!("xtask: wrote {}", header.display());
@@ -55,16 +61,28 @@ fn generate_header() -> Result<String, String> {
     String::from_utf8(out).map_err(|e| format!("cbindgen output: {e}"))
 }
 
-fn build_fmus() -> Result<Vec<PathBuf>, String> {
-    cargo(&["build", "--release", "-p", "cablestab-fmu"])?;
-    let library = root().join("target/release/libcablestab_fmu.so");
-    let binary = std::fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
+/// Builds the library for every platform the machine can build (Linux natively
+/// when zig is missing) and packs both FMUs with the binaries built.
+fn build_fmus() -> Result<(Vec<PathBuf>, Builds), String> {
+    let mut builds = cross::build_all();
+    if builds.get(cross::LINUX_X86_64).is_none() {
+        // Without zig: this machine's glibc, so the FMU may not load on older ones.
+        cargo(&["build", "--release", "-p", "cablestab-fmu", "--lib"])?;
+        eprintln!("xtask: Linux x86-64 built natively instead (it needs this machine's glibc)");
+        builds.built.insert(
+            0,
+            Built {
+                platform: cross::LINUX_X86_64,
+                path: root().join("target/release/libcablestab_fmu.so"),
+            },
+        );
+    }
     let out_dir = root().join("target/fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let mut fmus = Vec::new();
-    for (version, file, platform) in [
-        (FmiVersion::Fmi2, format!("{MODEL_IDENTIFIER}.fmu"), "linux64"),
-        (FmiVersion::Fmi3, format!("{MODEL_IDENTIFIER}-fmi3.fmu"), "x86_64-linux"),
+    for (version, file) in [
+        (FmiVersion::Fmi2, format!("{MODEL_IDENTIFIER}.fmu")),
+        (FmiVersion::Fmi3, format!("{MODEL_IDENTIFIER}-fmi3.fmu")),
     ] {
         let path = out_dir.join(file);
         let documentation = documentation(version).into_bytes();
@@ -73,18 +91,56 @@ fn build_fmus() -> Result<Vec<PathBuf>, String> {
                 "modelDescription.xml".to_string(),
                 model_description(version).into_bytes(),
             ),
-            (format!("binaries/{platform}/{MODEL_IDENTIFIER}.so"), binary.clone()),
             ("documentation/index.html".to_string(), documentation.clone()),
         ];
+        entries.extend(binary_entries(version, &builds)?);
         if version == FmiVersion::Fmi2 {
             // FMI 2.0 names the entry point of the documentation _main.html.
             entries.push(("documentation/_main.html".to_string(), documentation));
         }
         write_zip(&path, &entries)?;
-        eprintln!("xtask: wrote {}", path.display());
+        let held: Vec<&str> = entries
+            .iter()
+            .filter_map(|(name, _)| name.strip_prefix("binaries/"))
+            .collect();
+        eprintln!("xtask: wrote {} ({})", path.display(), held.join(", "));
         fmus.push(path);
     }
-    Ok(fmus)
+    Ok((fmus, builds))
+}
+
+/// The `binaries/<platform>/CableRobot.<ext>` entries of one standard. FMI 2.0's
+/// `darwin64` gets one universal binary of both macOS architectures.
+fn binary_entries(version: FmiVersion, builds: &Builds) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let read = |b: &Built| std::fs::read(&b.path).map_err(|e| format!("{}: {e}", b.path.display()));
+    let mut entries = Vec::new();
+    let mut darwin = Vec::new();
+    for built in &builds.built {
+        let p = built.platform;
+        let folder = match version {
+            FmiVersion::Fmi3 => p.fmi3,
+            FmiVersion::Fmi2 => match p.fmi2 {
+                Some("darwin64") => {
+                    darwin.push(read(built)?);
+                    continue;
+                }
+                Some(folder) => folder,
+                None => continue,
+            },
+        };
+        entries.push((
+            format!("binaries/{folder}/{MODEL_IDENTIFIER}.{}", p.extension),
+            read(built)?,
+        ));
+    }
+    if !darwin.is_empty() {
+        let slices: Vec<&[u8]> = darwin.iter().map(Vec::as_slice).collect();
+        entries.push((
+            format!("binaries/darwin64/{MODEL_IDENTIFIER}.dylib"),
+            binaries::fat_macho(&slices)?,
+        ));
+    }
+    Ok(entries)
 }
 
 fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
@@ -126,9 +182,26 @@ fn venv() -> Result<PathBuf, String> {
     Ok(python)
 }
 
+/// The folder of the FMI headers fmpy ships (`fmpy/c-code`).
+fn fmpy_c_code(python: &Path) -> Result<PathBuf, String> {
+    let out = Command::new(python)
+        .args([
+            "-c",
+            "import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), 'c-code'))",
+        ])
+        .output()
+        .map_err(|e| format!("{}: {e}", python.display()))?;
+    Ok(PathBuf::from(String::from_utf8_lossy(&out.stdout).trim()))
+}
+
 /// FMU tests (header, fmpy validate, simulation against the CLI, the C program).
 pub fn test() -> Result<(), String> {
-    let fmus = build_fmus()?;
+    let (fmus, builds) = build_fmus()?;
+    for required in [cross::LINUX_X86_64, cross::WINDOWS_X86_64] {
+        if let Some((_, why)) = builds.skipped.iter().find(|(p, _)| *p == required) {
+            return Err(format!("the tests need the {} binary: {why}", required.name));
+        }
+    }
     let checked_in = std::fs::read_to_string(root().join(HEADER)).unwrap_or_default();
     if checked_in != generate_header()? {
         return Err(format!("{HEADER} is stale: run `cargo xtask fmu` and commit it"));
@@ -138,10 +211,14 @@ pub fn test() -> Result<(), String> {
         // `fmpy validate` exits with the number of problems.
         run(Command::new(&python).args(["-m", "fmpy.cli", "validate"]).arg(fmu))?;
     }
+    platforms::check_binaries(&fmus, &fmpy_c_code(&python)?)?;
+    platforms::run_harnesses(&fmus[0], &fmus[1], builds.zig_bin.as_deref())?;
     cargo(&["build", "--release", "-p", "cablestab-cli"])?;
     let c_dir = root().join("target/c_abi");
     std::fs::create_dir_all(&c_dir).map_err(|e| format!("{}: {e}", c_dir.display()))?;
-    let release = root().join("target/release");
+    // The C program links the library the FMUs hold for Linux x86-64.
+    let linux = builds.get(cross::LINUX_X86_64).expect("checked above");
+    let release = linux.path.parent().expect("a file in a folder").to_path_buf();
     run(Command::new("gcc")
         .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o"])
         .arg(c_dir.join("test_c_abi"))
@@ -160,5 +237,6 @@ pub fn test() -> Result<(), String> {
         .args(["-ldl", "-lm"]))?;
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/fmu"])
-        .env("CABLESTAB_ROOT", root()))
+        .env("CABLESTAB_ROOT", root())
+        .env("CABLESTAB_LIBRARY", &linux.path))
 }

@@ -1,0 +1,207 @@
+//! Cross builds of the FMU library for every platform the FMUs carry (issue 8),
+//! with cargo-zigbuild and the zig toolchain from a pinned virtual environment under
+//! `target/zig-venv`.
+//!
+//! Each platform is built when the machine can (the Rust target installs with
+//! `rustup target add`, zig links it); otherwise it is skipped with the reason, and
+//! the FMUs hold only what was built.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use crate::shell::{root, run};
+
+/// The pinned releases of the cross-linking tools (Python packages on PyPI).
+const CARGO_ZIGBUILD: &str = "cargo-zigbuild==0.24.1";
+const ZIGLANG: &str = "ziglang==0.17.1";
+
+/// One platform of the FMUs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Platform {
+    /// Name in messages.
+    pub name: &'static str,
+    /// The Rust target triple.
+    pub rust_target: &'static str,
+    /// The cargo-zigbuild target (a glibc version suffix for Linux).
+    pub zig_target: &'static str,
+    /// The FMI 2.0 `binaries/` folder, if FMI 2.0 names this platform (it has one
+    /// folder for macOS, `darwin64`, which gets a universal binary of both).
+    pub fmi2: Option<&'static str>,
+    /// The FMI 3.0 platform tuple.
+    pub fmi3: &'static str,
+    /// The file cargo writes.
+    pub library: &'static str,
+    /// The extension of the binary inside the FMU.
+    pub extension: &'static str,
+}
+
+/// Linux x86-64 against glibc 2.17.
+pub const LINUX_X86_64: Platform = Platform {
+    name: "Linux x86-64 (glibc 2.17)",
+    rust_target: "x86_64-unknown-linux-gnu",
+    zig_target: "x86_64-unknown-linux-gnu.2.17",
+    fmi2: Some("linux64"),
+    fmi3: "x86_64-linux",
+    library: "libcablestab_fmu.so",
+    extension: "so",
+};
+
+/// Windows x86-64 (MinGW ABI; the DLL imports only system DLLs).
+pub const WINDOWS_X86_64: Platform = Platform {
+    name: "Windows x86-64",
+    rust_target: "x86_64-pc-windows-gnu",
+    zig_target: "x86_64-pc-windows-gnu",
+    fmi2: Some("win64"),
+    fmi3: "x86_64-windows",
+    library: "cablestab_fmu.dll",
+    extension: "dll",
+};
+
+/// Linux aarch64 against glibc 2.17 (FMI 2.0 has no name for it).
+pub const LINUX_AARCH64: Platform = Platform {
+    name: "Linux aarch64 (glibc 2.17)",
+    rust_target: "aarch64-unknown-linux-gnu",
+    zig_target: "aarch64-unknown-linux-gnu.2.17",
+    fmi2: None,
+    fmi3: "aarch64-linux",
+    library: "libcablestab_fmu.so",
+    extension: "so",
+};
+
+/// macOS x86-64.
+pub const MACOS_X86_64: Platform = Platform {
+    name: "macOS x86-64",
+    rust_target: "x86_64-apple-darwin",
+    zig_target: "x86_64-apple-darwin",
+    fmi2: Some("darwin64"),
+    fmi3: "x86_64-darwin",
+    library: "libcablestab_fmu.dylib",
+    extension: "dylib",
+};
+
+/// macOS aarch64 (Apple silicon).
+pub const MACOS_AARCH64: Platform = Platform {
+    name: "macOS aarch64",
+    rust_target: "aarch64-apple-darwin",
+    zig_target: "aarch64-apple-darwin",
+    fmi2: Some("darwin64"),
+    fmi3: "aarch64-darwin",
+    library: "libcablestab_fmu.dylib",
+    extension: "dylib",
+};
+
+/// Every platform, in build order (the one the tests run natively first).
+pub const PLATFORMS: [Platform; 5] = [LINUX_X86_64, WINDOWS_X86_64, LINUX_AARCH64, MACOS_X86_64, MACOS_AARCH64];
+
+/// A built binary.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// Its platform.
+    pub platform: Platform,
+    /// The library file.
+    pub path: PathBuf,
+}
+
+/// The outcome of building every platform: what was built, and what was skipped
+/// with the reason.
+#[derive(Debug, Default)]
+pub struct Builds {
+    /// The built binaries.
+    pub built: Vec<Built>,
+    /// `(platform, reason)` for each one skipped.
+    pub skipped: Vec<(Platform, String)>,
+    /// The `bin` folder of the zig virtual environment, when there is one.
+    pub zig_bin: Option<PathBuf>,
+}
+
+impl Builds {
+    /// The binary of `platform`, if built.
+    pub fn get(&self, platform: Platform) -> Option<&Built> {
+        self.built.iter().find(|b| b.platform == platform)
+    }
+}
+
+/// The virtual environment with cargo-zigbuild and zig; its `bin` goes first on
+/// the PATH of the builds (cargo-zigbuild finds zig through `python -m ziglang`).
+fn zig_venv() -> Result<PathBuf, String> {
+    let venv = root().join("target/zig-venv");
+    let python = venv.join("bin/python");
+    if !python.exists() {
+        run(Command::new("python3").args(["-m", "venv"]).arg(&venv))
+            .map_err(|e| format!("{e} (creating a venv needs python3-venv)"))?;
+    }
+    let wanted = [CARGO_ZIGBUILD, ZIGLANG];
+    let installed = Command::new(&python)
+        .args(["-m", "pip", "freeze"])
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).to_lowercase())
+        .unwrap_or_default();
+    if !wanted.iter().all(|w| installed.lines().any(|l| l == *w)) {
+        run(Command::new(&python)
+            .args(["-m", "pip", "install", "--quiet"])
+            .args(wanted))?;
+    }
+    Ok(venv.join("bin"))
+}
+
+/// Installs the Rust standard library of `target` when missing.
+fn ensure_rust_target(target: &str) -> Result<(), String> {
+    let installed = Command::new("rustup")
+        .args(["target", "list", "--installed"])
+        .output()
+        .map_err(|e| format!("rustup: {e}"))?;
+    if String::from_utf8_lossy(&installed.stdout)
+        .lines()
+        .any(|l| l.trim() == target)
+    {
+        return Ok(());
+    }
+    run(Command::new("rustup").args(["target", "add", target]))
+}
+
+/// Builds the library in release mode for every platform the machine can build.
+pub fn build_all() -> Builds {
+    let mut builds = Builds::default();
+    let bin = match zig_venv() {
+        Ok(bin) => bin,
+        Err(e) => {
+            builds.skipped = PLATFORMS
+                .iter()
+                .map(|&p| (p, format!("no zig toolchain: {e}")))
+                .collect();
+            return builds;
+        }
+    };
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    builds.zig_bin = Some(bin.clone());
+    for platform in PLATFORMS {
+        let result = ensure_rust_target(platform.rust_target).and_then(|()| {
+            run(Command::new(bin.join("cargo-zigbuild"))
+                .args(["zigbuild", "--release", "-p", "cablestab-fmu", "--lib", "--target"])
+                .arg(platform.zig_target)
+                .env("PATH", &path))
+        });
+        let library = root()
+            .join("target")
+            .join(platform.rust_target)
+            .join("release")
+            .join(platform.library);
+        match result {
+            Ok(()) if library.exists() => builds.built.push(Built {
+                platform,
+                path: library,
+            }),
+            Ok(()) => builds
+                .skipped
+                .push((platform, format!("{} was not written", library.display()))),
+            Err(e) => builds.skipped.push((platform, e)),
+        }
+    }
+    for built in &builds.built {
+        eprintln!("xtask: built {}: {}", built.platform.name, built.path.display());
+    }
+    for (platform, why) in &builds.skipped {
+        eprintln!("xtask: skipped {}: {why}", platform.name);
+    }
+    builds
+}
