@@ -17,6 +17,7 @@ use cablestab_fmu::description::{documentation, model_description, FmiVersion, M
 
 mod binaries;
 mod cross;
+mod importer;
 mod platforms;
 
 use cross::{Builds, Built};
@@ -214,6 +215,7 @@ pub fn test() -> Result<(), String> {
     platforms::check_binaries(&fmus, &fmpy_c_code(&python)?)?;
     platforms::run_harnesses(&fmus[0], &fmus[1], builds.zig_bin.as_deref())?;
     cargo(&["build", "--release", "-p", "cablestab-cli"])?;
+    importer::test(&fmus, &root().join("target/release/cablestab"))?;
     let c_dir = root().join("target/c_abi");
     std::fs::create_dir_all(&c_dir).map_err(|e| format!("{}: {e}", c_dir.display()))?;
     // The C program links the library the FMUs hold for Linux x86-64.
