@@ -20,6 +20,7 @@ pub mod cable;
 pub mod error;
 pub mod pose;
 pub mod robot;
+pub mod sensitivity;
 pub mod single_cable;
 pub mod tension;
 
