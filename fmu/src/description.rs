@@ -223,13 +223,13 @@ fn render(version: FmiVersion, token: &str) -> String {
                 x,
                 "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"true\" \
                  canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
-                 canSerializeFMUstate=\"true\"/>"
+                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
             );
             let _ = writeln!(
                 x,
                 "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" \
                  canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
-                 canSerializeFMUstate=\"true\"/>"
+                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
             );
         }
         FmiVersion::Fmi3 => {
@@ -241,12 +241,14 @@ fn render(version: FmiVersion, token: &str) -> String {
             let _ = writeln!(
                 x,
                 "  <ModelExchange modelIdentifier=\"{id}\" needsCompletedIntegratorStep=\"false\" \
-                 canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\"/>"
+                 canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" \
+                 providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"true\"/>"
             );
             let _ = writeln!(
                 x,
                 "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" \
-                 canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" hasEventMode=\"false\"/>"
+                 canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" hasEventMode=\"false\" \
+                 providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"true\"/>"
             );
         }
     }

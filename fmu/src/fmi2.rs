@@ -605,16 +605,34 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     })
 }
 
-unsupported! {
-    /// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative` is false).
-    fmi2GetDirectionalDerivative(
-        _unknowns: *const ValueReference,
-        _n_unknowns: usize,
-        _knowns: *const ValueReference,
-        _n_knowns: usize,
-        _dv_known: *const f64,
-        _dv_unknown: *mut f64
-    ), "providesDirectionalDerivative=false";
+/// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown`, `J` the derivatives of
+/// the outputs `vUnknown_ref` by the inputs `vKnown_ref` ([`crate::derivatives`]).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: Component,
+    unknowns: *const ValueReference,
+    n_unknowns: usize,
+    knowns: *const ValueReference,
+    n_knowns: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> Fmi2Status {
+    const NAME: &str = "fmi2GetDirectionalDerivative";
+    status(unsafe {
+        call(c, NAME, mask::fmi2GetDirectionalDerivative, |inst| {
+            let arrays = (
+                slice(unknowns, n_unknowns),
+                slice(knowns, n_knowns),
+                slice(dv_known, n_knowns),
+                slice_mut(dv_unknown, n_unknowns),
+            );
+            let (Some(unknowns), Some(knowns), Some(seed), Some(out)) = arrays else {
+                inst.error(&format!("{NAME}: null argument"));
+                return Status::Error;
+            };
+            inst.derivative(NAME, unknowns, knowns, seed, out, false)
+        })
+    })
 }
 
 // ---- Model Exchange ----

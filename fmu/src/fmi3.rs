@@ -868,29 +868,91 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     })
 }
 
+/// The FMI 3 derivative functions: `sensitivity = J seed` (directional) or
+/// `J^T seed` (adjoint), `J` the derivatives of the outputs `unknowns` by the inputs
+/// `knowns` ([`crate::derivatives`]).
+unsafe fn derivative(
+    instance: Instance3,
+    function: &str,
+    mask: u32,
+    (unknowns, n_unknowns): (*const ValueReference, usize),
+    (knowns, n_knowns): (*const ValueReference, usize),
+    (seed, n_seed): (*const f64, usize),
+    (sensitivity, n_sensitivity): (*mut f64, usize),
+    adjoint: bool,
+) -> Fmi3Status {
+    status(unsafe {
+        call(instance, function, mask, |inst| {
+            let arrays = (
+                slice(unknowns, n_unknowns),
+                slice(knowns, n_knowns),
+                slice(seed, n_seed),
+                slice_mut(sensitivity, n_sensitivity),
+            );
+            let (Some(unknowns), Some(knowns), Some(seed), Some(out)) = arrays else {
+                inst.error(&format!("{function}: null argument"));
+                return Status::Error;
+            };
+            inst.derivative(function, unknowns, knowns, seed, out, adjoint)
+        })
+    })
+}
+
+/// `fmi3GetDirectionalDerivative`: `sensitivity = J seed`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+    instance: Instance3,
+    unknowns: *const ValueReference,
+    n_unknowns: usize,
+    knowns: *const ValueReference,
+    n_knowns: usize,
+    seed: *const f64,
+    n_seed: usize,
+    sensitivity: *mut f64,
+    n_sensitivity: usize,
+) -> Fmi3Status {
+    unsafe {
+        derivative(
+            instance,
+            "fmi3GetDirectionalDerivative",
+            mask::fmi3GetDirectionalDerivative,
+            (unknowns, n_unknowns),
+            (knowns, n_knowns),
+            (seed, n_seed),
+            (sensitivity, n_sensitivity),
+            false,
+        )
+    }
+}
+
+/// `fmi3GetAdjointDerivative`: `sensitivity = J^T seed`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetAdjointDerivative(
+    instance: Instance3,
+    unknowns: *const ValueReference,
+    n_unknowns: usize,
+    knowns: *const ValueReference,
+    n_knowns: usize,
+    seed: *const f64,
+    n_seed: usize,
+    sensitivity: *mut f64,
+    n_sensitivity: usize,
+) -> Fmi3Status {
+    unsafe {
+        derivative(
+            instance,
+            "fmi3GetAdjointDerivative",
+            mask::fmi3GetAdjointDerivative,
+            (unknowns, n_unknowns),
+            (knowns, n_knowns),
+            (seed, n_seed),
+            (sensitivity, n_sensitivity),
+            true,
+        )
+    }
+}
+
 unsupported! {
-    /// `fmi3GetDirectionalDerivative`: not provided.
-    fmi3GetDirectionalDerivative(
-        _unknowns: *const ValueReference,
-        _n_unknowns: usize,
-        _knowns: *const ValueReference,
-        _n_knowns: usize,
-        _seed: *const f64,
-        _n_seed: usize,
-        _sensitivity: *mut f64,
-        _n_sensitivity: usize
-    ), "providesDirectionalDerivatives=false";
-    /// `fmi3GetAdjointDerivative`: not provided.
-    fmi3GetAdjointDerivative(
-        _unknowns: *const ValueReference,
-        _n_unknowns: usize,
-        _knowns: *const ValueReference,
-        _n_knowns: usize,
-        _seed: *const f64,
-        _n_seed: usize,
-        _sensitivity: *mut f64,
-        _n_sensitivity: usize
-    ), "providesAdjointDerivatives=false";
     /// `fmi3EnterConfigurationMode`: no structural parameters.
     fmi3EnterConfigurationMode(), "the unit has no structural parameters";
 }

@@ -9,6 +9,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use cablestab::stability::TrajectoryWarmStart;
 
+use crate::derivatives::{self, Point};
 use crate::description::LOG_CATEGORIES;
 use crate::model::{compute, describe, zero_outputs, Outcome, Setup};
 use crate::variables::{by_vr, start_values, vr, Causality, Kind, COUNT, VARIABLES};
@@ -593,6 +594,79 @@ impl Instance {
             }
         }
         self.warm = snapshot.warm;
+        Status::Ok
+    }
+
+    /// `J[u][k] = d unknowns[u] / d knowns[k]` at the current point (outputs by
+    /// inputs; [`crate::derivatives`] says which are exact), evaluating first when
+    /// stale.
+    fn jacobian(&mut self, function: &str, unknowns: &[u32], knowns: &[u32]) -> Result<Vec<f64>, Status> {
+        if let Err(e) = derivatives::check(function, unknowns, knowns) {
+            self.error(&e);
+            return Err(Status::Error);
+        }
+        if self.dirty {
+            let status = self.evaluate(function);
+            if status >= Status::Discard {
+                return Err(status);
+            }
+        }
+        let Some(setup) = self.setup.as_ref() else {
+            self.error(&format!("{function}: the unit is not initialised"));
+            return Err(Status::Error);
+        };
+        let point = Point {
+            setup,
+            values: &self.values,
+            time: self.time,
+            warm: self.warm,
+        };
+        derivatives::jacobian(&point, unknowns, knowns).map_err(|e| {
+            self.logger
+                .log(Status::Discard, "logStatusDiscard", &format!("{function}: {e}"));
+            Status::Discard
+        })
+    }
+
+    /// The directional derivative `out = J seed` (`seed` over the knowns, `out` over
+    /// the unknowns), or the adjoint `out = J^T seed` (`seed` over the unknowns, `out`
+    /// over the knowns).
+    pub fn derivative(
+        &mut self,
+        function: &str,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+        adjoint: bool,
+    ) -> Status {
+        let (seeds, outs) = if adjoint {
+            (unknowns.len(), knowns.len())
+        } else {
+            (knowns.len(), unknowns.len())
+        };
+        if seed.len() != seeds || out.len() != outs {
+            self.error(&format!(
+                "{function}: {} seeds and {} results for {} unknowns and {} knowns",
+                seed.len(),
+                out.len(),
+                unknowns.len(),
+                knowns.len()
+            ));
+            return Status::Error;
+        }
+        let j = match self.jacobian(function, unknowns, knowns) {
+            Ok(j) => j,
+            Err(status) => return status,
+        };
+        let n = knowns.len();
+        for (i, slot) in out.iter_mut().enumerate() {
+            *slot = if adjoint {
+                (0..unknowns.len()).map(|u| j[u * n + i] * seed[u]).sum()
+            } else {
+                (0..n).map(|k| j[i * n + k] * seed[k]).sum()
+            };
+        }
         Status::Ok
     }
 

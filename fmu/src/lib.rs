@@ -12,6 +12,7 @@
 //! - [`model`]: the only code that calls the core, computing every output;
 //! - [`instance`]: the state shared by both standards (values, call state, logging,
 //!   FMU state snapshots, panic guard);
+//! - [`derivatives`]: directional and adjoint derivatives of the outputs;
 //! - [`fmi2`], [`fmi3`]: every function of the standard headers, exported
 //!   unprefixed, with the allowed states of each;
 //! - [`c_abi`]: `cablestab_*` functions for embedding (header by cbindgen).
@@ -20,6 +21,7 @@
 //! run, each in its own thread.
 
 pub mod c_abi;
+pub mod derivatives;
 pub mod description;
 pub mod fmi2;
 pub mod fmi3;
