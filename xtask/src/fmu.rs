@@ -1,13 +1,18 @@
-//! Building and testing the FMUs (issue 3).
+//! Building and testing the FMUs (issues 3 and 8).
 //!
-//! `build` compiles the shared library in release mode and packs it with the
-//! generated `modelDescription.xml` and `documentation/index.html` into
-//! `target/fmu/CableRobot.fmu` (FMI 2.0) and `target/fmu/CableRobot-fmi3.fmu`
-//! (FMI 3.0), and regenerates the C header `fmu/include/cablestab.h`.
+//! `build` cross-compiles the shared library in release mode for every platform the
+//! machine can build ([`cross`]: Linux x86-64 and aarch64 against glibc 2.17,
+//! Windows x86-64, macOS x86-64 and aarch64, with cargo-zigbuild) and packs the
+//! binaries with the generated `modelDescription.xml` and `documentation/index.html`
+//! into `target/fmu/CableRobot.fmu` (FMI 2.0) and `target/fmu/CableRobot-fmi3.fmu`
+//! (FMI 3.0); it regenerates the C header `fmu/include/cablestab.h`.
 //!
 //! `test` builds the same, checks that the checked-in header is current, installs
-//! fmpy into a virtual environment under `target/venv`, validates both FMUs, compiles
-//! the C program of `tests/c_abi` and runs the Python tests of `tests/fmu`.
+//! fmpy into a virtual environment under `target/venv`, validates both FMUs, checks
+//! every binary's export and import tables ([`platforms`]), steps the spiral with the
+//! Windows DLL under wine and the aarch64 library under qemu-user against Linux, runs
+//! the second importer, rust-fmi ([`importer`]), compiles the C program of
+//! `tests/c_abi` and runs the Python tests of `tests/fmu`.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
