@@ -23,7 +23,7 @@ use cablestab::stability::TrajectoryWarmStart;
 use cablestab::{solve_tensions, SolveOptions};
 
 use crate::model::{compute, PoseSource, Setup};
-use crate::variables::{by_vr, cables, vr, Causality, COUNT};
+use crate::variables::{by_name, by_vr, vr, Causality, COUNT};
 
 /// Relative step of the central differences.
 const STEP: f64 = 1e-6;
@@ -40,21 +40,45 @@ enum Source {
     Differences,
 }
 
+/// Outputs that are piecewise constant (flags, counts) or rounding (the residual).
+const PIECEWISE_CONSTANT: [&str; 7] = [
+    "feasible",
+    "stable",
+    "speed_exceeded",
+    "index_outside_unit",
+    "weakest_cable",
+    "iterations",
+    "residual",
+];
+
+/// The cable of `name` when it is `prefix` followed by 1..4.
+fn cable_of(name: &str, prefix: &str) -> Option<usize> {
+    let digit = name.strip_prefix(prefix)?.parse::<usize>().ok()?;
+    (1..=4).contains(&digit).then(|| digit - 1)
+}
+
+/// Where the derivative of `output` comes from, by the output's name (the names of
+/// the CLI's batch columns).
 fn source(output: u32) -> Source {
-    let cable = |first: u32| cables(first).iter().position(|&r| r == output);
-    if let Some(i) = cable(vr::T1) {
-        Source::Exact(|s| &s.tension_effector, i)
-    } else if let Some(i) = cable(vr::TB1) {
+    let name = by_vr(output).map_or("", |v| v.name);
+    if let Some(i) = cable_of(name, "TB") {
         Source::Exact(|s| &s.tension_pulley, i)
-    } else if let Some(i) = cable(vr::H1) {
+    } else if let Some(i) = cable_of(name, "T") {
+        Source::Exact(|s| &s.tension_effector, i)
+    } else if let Some(i) = cable_of(name, "H") {
         Source::Exact(|s| &s.horizontal_force, i)
     } else if (vr::POSE_X..=vr::POSE_Z).contains(&output) {
         Source::Position(output - vr::POSE_X)
-    } else if matches!(output, vr::FEASIBLE | vr::WEAKEST_CABLE | vr::RESIDUAL) {
+    } else if PIECEWISE_CONSTANT.contains(&name) {
         Source::Zero
     } else {
         Source::Differences
     }
+}
+
+/// The value reference of output `name`.
+fn output(name: &str) -> usize {
+    by_name(name).map_or(0, |v| v.vr as usize)
 }
 
 /// The column of the core's Jacobian for input `input`, `None` for the velocity.
@@ -105,7 +129,7 @@ pub fn jacobian(point: &Point, unknowns: &[u32], knowns: &[u32]) -> Result<Vec<f
     let sensitivity = if needs_exact {
         let context = &point.setup.context;
         let pose = point.setup.pose(point.values, point.time);
-        let h: [f64; 4] = std::array::from_fn(|i| point.values[(vr::H1 as usize) + i]);
+        let h = ["H1", "H2", "H3", "H4"].map(|name| point.values[output(name)]);
         let options = SolveOptions { lambda_interval: false };
         let distribution = solve_tensions(context.robot(), context.model(), &pose, Some(&h), options)
             .map_err(|e| format!("the pose no longer solves: {e}"))?;
@@ -175,7 +199,7 @@ mod tests {
             time: 0.0,
             warm,
         };
-        let unknowns = [vr::T1, vr::T3, vr::TB2, vr::H4, vr::POSE_Y, vr::FEASIBLE];
+        let unknowns = ["T1", "T3", "TB2", "H4", "pose_y", "feasible"].map(|n| output(n) as u32);
         let knowns = [vr::X, vr::Z, vr::VY, vr::AZ, vr::FX];
         let j = jacobian(&point, &unknowns, &knowns).unwrap();
         for (k, &known) in knowns.iter().enumerate() {
