@@ -4,6 +4,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import os from 'node:os';
+import { execFileSync } from 'node:child_process';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -11,7 +13,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..')
 const pkg = path.join(root, 'target/www/pkg');
 const api = await import(path.join(pkg, 'cablestab_wasm.js'));
 api.initSync({ module: fs.readFileSync(path.join(pkg, 'cablestab_wasm_bg.wasm')) });
-const { Calculator, defaultRobot, validateRobot, solveCable, graSequences, graDecisionMatrix } = api;
+const { Calculator, defaultRobot, recordColumns, validateRobot, solveCable, graSequences, graDecisionMatrix } = api;
 
 const close = (got, want, rel = 1e-6) => assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${got} vs ${want}`);
 
@@ -88,7 +90,7 @@ test('an infeasible pose reports zero stability, not NaN', () => {
   assert.equal(report.distribution, null);
   assert.ok(report.infeasibility.binding.length > 0);
   assert.equal(report.stability.omega_d, 0);
-  assert.equal(report.stability.flags.infeasible, true);
+  assert.equal(report.stability.flags.stable, false);
   assert.equal(report.profiles, null);
   calc.free();
 });
@@ -224,5 +226,67 @@ test('random and extreme inputs give results or Errors, never a trap or NaN', ()
       assert.ok(!(e instanceof WebAssembly.RuntimeError), `trap in solveCable: ${e}`);
     }
   }
+  calc.free();
+});
+
+test('trajectory: the pose record of every case, zeros and reasons as in the batch', () => {
+  const calc = new Calculator(defaultRobot());
+  const columns = recordColumns();
+  const poses = [
+    { position: [28.5, 20, 10], velocity: [0, 2 * Math.PI, 0], acceleration: [-0.4 * Math.PI * Math.PI, 0, -0.2] },
+    { position: [50, 45, 22.2], acceleration: [0, 0, -9] },
+    { position: [28.5, 20, 10], velocity: [0, 12, 0] },
+    { position: [50, 45, 30] },
+    { position: [0, 0, 10] },
+  ];
+  const r = calc.trajectory(poses, 'catenary');
+  assert.deepEqual(Object.keys(r).filter((k) => k !== 'reason'), columns.map((c) => c.name));
+  assert.deepEqual(Array.from(r.feasible), [1, 1, 1, 0, 0]);
+  assert.deepEqual(Array.from(r.stable), [1, 0, 1, 0, 0]);
+  assert.deepEqual(Array.from(r.speed_exceeded), [0, 0, 1, 0, 0]);
+  assert.ok(r.T1[1] > 1000 && r.omega_d[1] === 0, 'unstable keeps its tensions, not its index');
+  assert.equal(r.reason[0], '');
+  assert.match(r.reason[1], /midline point Q/);
+  assert.match(r.reason[2], /v_max/);
+  assert.match(r.reason[4], /directly under pulley 1/);
+  assert.ok(columns.every((c) => Array.from(r[c.name]).every(Number.isFinite)));
+  const single = calc.pose(poses[1], 'catenary');
+  const at = (name) => columns.findIndex((c) => c.name === name);
+  assert.equal(single.record.length, columns.length);
+  assert.equal(single.record[at('stable')], 0);
+  close(single.record[at('T1')], r.T1[1], 1e-9);
+  calc.free();
+});
+
+test('trajectory: the same pose record as `cablestab batch`, column by column', () => {
+  const cli = process.env.CABLESTAB_CLI ?? path.join(root, 'target/release/cablestab');
+  const poses = [
+    [28.5, 20, 10, 0, 2 * Math.PI, 0, -0.4 * Math.PI * Math.PI, 0, -0.2, 0, 0, 0],
+    [50, 45, 22.2, 0, 0, 0, 0, 0, -9, 0, 0, 0],
+    [28.5, 20, 10, 0, 12, 0, -3.9, 0, -0.2, 0, 0, 0],
+    [60, 50, 5, 1, 2, 0, 0.5, 0, 0, 100, -50, 200],
+    [30, 40, 10, 0, 0, 0, 0, 0, 0, 0, 0, 1e6],
+    [0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+  ];
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-doors-'));
+  const input = path.join(dir, 'poses.csv');
+  const output = path.join(dir, 'results.csv');
+  const header = 't,x,y,z,vx,vy,vz,ax,ay,az,fex,fey,fez';
+  fs.writeFileSync(input, [header, ...poses.map((p) => [0, ...p].join(','))].join('\n') + '\n');
+  execFileSync(cli, ['batch', '--input', input, '--output', output]);
+  const lines = fs.readFileSync(output, 'utf8').trim().split('\n');
+  const names = lines[0].split(',');
+  const rows = lines.slice(1).map((line) => line.split(',').slice(0, names.length - 1).map(Number));
+  fs.rmSync(dir, { recursive: true });
+  const calc = new Calculator(defaultRobot());
+  const toPose = (p) => ({ position: p.slice(0, 3), velocity: p.slice(3, 6), acceleration: p.slice(6, 9), external_force: p.slice(9, 12) });
+  const r = calc.trajectory(poses.map(toPose), 'catenary');
+  const columns = recordColumns().map((c) => c.name).filter((name) => name !== 'iterations');
+  rows.forEach((row, k) => {
+    for (const name of columns) {
+      const want = row[names.indexOf(name)];
+      assert.ok(Math.abs(r[name][k] - want) <= 1e-9 * Math.abs(want) + 1e-12, `pose ${k}, ${name}: wasm ${r[name][k]}, CLI ${want}`);
+    }
+  });
   calc.free();
 });

@@ -99,8 +99,23 @@ fn cli_spiral(cli: &Path) -> Result<Vec<Vec<f64>>, String> {
                 .ok_or_else(|| format!("cablestab batch has no column {name}"))
         })
         .collect::<Result<_, _>>()?;
-    let rows = table(&text, ',', 1)?;
-    Ok(rows.iter().map(|r| columns.iter().map(|&c| r[c]).collect()).collect())
+    // Only the compared columns: others may be text (the reason) or empty.
+    text.lines()
+        .skip(1)
+        .map(|line| {
+            let fields: Vec<&str> = line.split(',').collect();
+            columns
+                .iter()
+                .map(|&c| {
+                    let field = fields.get(c).copied().unwrap_or_default();
+                    field
+                        .trim()
+                        .parse::<f64>()
+                        .map_err(|e| format!("cablestab batch: {field:?}: {e}"))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// Loads each FMU with rust-fmi, steps the spiral and compares with the CLI.
