@@ -2,54 +2,101 @@
 //! pattern). `cargo xtask test` is the one command CI runs.
 
 mod bench;
+mod docs;
 mod fmu;
 mod shell;
 mod www;
 
 use std::process::ExitCode;
+use std::time::Instant;
 
 const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
-  test   formatting, clippy, rustdoc, every test (core, CLI, FMU with fmpy, browser)
+  test   formatting, clippy, rustdoc, every test (core, CLI, documented commands, FMU with fmpy, browser)
   fmu    build target/fmu/CableRobot.fmu (FMI 2.0) and CableRobot-fmi3.fmu (FMI 3.0)
   www    build the browser calculator into target/www
   serve  build the FMUs and the page, serve the page on http://127.0.0.1:8000
   bench  criterion benchmarks of the core, then cablestab batch over 100 000 poses
   bench-batch  only the cablestab batch harness
-  study  run the paper study through the CLI into target/study";
+  study  run the paper study through the CLI into target/study
+The parts of `test` that run beside the Rust checks, on their own: test-fmu, test-www.";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
-        Some("test") => test(),
-        Some("fmu") => fmu::build().map(|_| ()),
-        Some("www") => www::build(),
-        Some("serve") => serve(),
-        Some("bench") => bench::run_all(),
-        Some("bench-batch") => bench::batch(),
-        Some("study") => study(),
+    let task = args.first().map(String::as_str).unwrap_or("");
+    let start = Instant::now();
+    let result = match task {
+        "test" => test(),
+        "test-fmu" => test_fmu(),
+        "test-www" => test_www(),
+        "fmu" => fmu::build().map(|_| ()),
+        "www" => www::build(),
+        "serve" => serve(),
+        "bench" => bench::run_all(),
+        "bench-batch" => bench::batch(),
+        "study" => study(),
         _ => {
             eprintln!("{USAGE}");
             return ExitCode::from(2);
         }
     };
+    let seconds = start.elapsed().as_secs_f64();
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            eprintln!("xtask: {task} done in {seconds:.0} s");
+            ExitCode::SUCCESS
+        }
         Err(message) => {
-            eprintln!("xtask: {message}");
+            eprintln!("xtask: {task} failed after {seconds:.0} s: {message}");
             ExitCode::FAILURE
         }
     }
 }
 
-/// The whole suite, in the order that fails fastest.
+/// The whole suite. After the formatting check (the fastest to fail) three chains run
+/// side by side: the Rust checks here (dev profile), the FMU suite (release profile)
+/// and the browser suite (release-wasm, then release). Cargo locks each profile's
+/// directory on its own, so the chains build at the same time, each artefact once;
+/// where two chains need the same one (the release CLI) the second waits for the
+/// first and finds it built. Each chain's installs and test runs fill the time the
+/// others spend compiling.
 fn test() -> Result<(), String> {
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
+    let fmu = shell::Step::start("fmu", "test-fmu")?;
+    let www = shell::Step::start("www", "test-www")?;
+    let rust = rust_checks();
+    let (fmu, www) = (fmu.finish(), www.finish());
+    let failures: Vec<String> = [rust, fmu, www].into_iter().filter_map(Result::err).collect();
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(failures.join("; "))
+    }
+}
+
+/// clippy, rustdoc and every cargo test.
+fn rust_checks() -> Result<(), String> {
     shell::cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     shell::cargo_env(&["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])?;
-    shell::cargo(&["test", "--workspace"])?;
-    fmu::test()?;
-    www::test()?;
-    Ok(())
+    shell::cargo(&["test", "--workspace"])
+}
+
+/// The FMU suite, then the README's FMU commands run as written; the README's pip
+/// install runs beside the FMU build.
+fn test_fmu() -> Result<(), String> {
+    let install = std::thread::spawn(docs::prepare_fmu_first_steps);
+    let suite = fmu::test();
+    let installed = install
+        .join()
+        .map_err(|_| "the README's install block panicked".to_string())?;
+    suite?;
+    installed?;
+    docs::fmu_first_steps()
+}
+
+/// What the page's tests need installed, then the page's tests.
+fn test_www() -> Result<(), String> {
+    www::prepare()?;
+    www::test()
 }
 
 /// The paper study through the CLI (what `serve` ran before the page existed).
@@ -62,7 +109,7 @@ fn study() -> Result<(), String> {
         "--",
         "study",
         "paper",
-        "--out",
+        "--output",
         "target/study",
     ])
 }

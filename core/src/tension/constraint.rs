@@ -1,8 +1,9 @@
-//! The inequality constraints of SPEC section 3, cable by cable.
+//! The inequality constraints of docs/SPEC.md section 3, cable by cable.
 
 use num_dual::Dual2_64;
 use serde::{Deserialize, Serialize};
 
+use super::SolveError;
 use crate::cable::{catenary_end_derivatives, catenary_sag, CableSpan, CableState};
 
 /// A constraint that can close the feasible interval. Cable indices are 0-based;
@@ -54,9 +55,10 @@ impl Constraint {
 
 /// The range of horizontal force one catenary may carry: `lower <= H <= upper`.
 ///
-/// Every bound of SPEC section 3 depends on its own cable's H only, and on the taut
-/// branch (`d/l <= r_max`) the sag falls and both end tensions grow with H, so the
-/// three constraints of a cable reduce to this interval.
+/// Every bound of docs/SPEC.md section 3 depends on its own cable's H only, and on
+/// the taut branch (H at least where `dT/dH = 0`, section 10.3) the sag falls and both
+/// end tensions grow with H, so the three constraints of a cable reduce to this
+/// interval.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ForceRange {
     pub lower: f64,
@@ -84,11 +86,16 @@ impl Limits {
         })
     }
 
-    /// The admissible H of one catenary; `Err` with both constraints when the cable
-    /// alone cannot satisfy them (for example the sag limit needs more than T_max).
-    pub fn catenary_range(&self, cable: usize, span: &CableSpan) -> Result<ForceRange, [Constraint; 2]> {
+    /// The admissible H of one catenary; `Ok(Err)` with both constraints when the
+    /// cable alone cannot satisfy them (for example the sag limit needs more than
+    /// T_max); `Err` when a root search did not converge.
+    pub fn catenary_range(
+        &self,
+        cable: usize,
+        span: &CableSpan,
+    ) -> Result<Result<ForceRange, [Constraint; 2]>, SolveError> {
         let k = span.chord_slope();
-        // T_P and its slope in H; T_B = T_P + w c (SPEC section 2) has the same slope.
+        // T_P and its slope in H; T_B = T_P + w c (docs/SPEC.md section 2) has the same slope.
         let tension = |h: f64| {
             let ([value, slope, _], _) = catenary_end_derivatives(span, self.weight, h);
             (value, slope)
@@ -106,9 +113,26 @@ impl Limits {
             },
             guess,
             0.0,
-        );
+        )?;
+        // Deep sags: below some H the cable's own weight makes both tensions grow
+        // again as H falls (the slack branch). The range keeps to the taut branch,
+        // H >= H*, where dT/dH >= 0 (docs/SPEC.md section 10.3), so that every bound
+        // stays monotone in H.
+        let slope_at_sag = catenary_end_derivatives(span, self.weight, sag_force).0[1];
+        let taut_from = if slope_at_sag < 0.0 {
+            increasing_root(
+                |h| {
+                    let ([_, slope, curvature], _) = catenary_end_derivatives(span, self.weight, h);
+                    (slope, curvature)
+                },
+                2.0 * sag_force,
+                sag_force,
+            )?
+        } else {
+            sag_force
+        };
         let mut range = ForceRange {
-            lower: sag_force,
+            lower: taut_from,
             lower_constraint: Constraint::SagRatio { cable },
             upper: f64::INFINITY,
             upper_constraint: Constraint::TensionMax { cable },
@@ -120,12 +144,12 @@ impl Limits {
                     (value - self.tension_min, slope)
                 },
                 self.tension_min,
-                sag_force,
-            );
+                taut_from,
+            )?;
             range.lower_constraint = Constraint::TensionMin { cable };
         }
         if tension(range.lower).0 + rise_weight > self.tension_max {
-            return Err([range.lower_constraint, range.upper_constraint]);
+            return Ok(Err([range.lower_constraint, range.upper_constraint]));
         }
         range.upper = increasing_root(
             |h| {
@@ -134,27 +158,37 @@ impl Limits {
             },
             self.tension_max / (1.0 + k * k).sqrt(),
             range.lower,
-        );
-        Ok(range)
+        )?;
+        Ok(Ok(range))
     }
 }
 
 /// The root of an increasing function of H > 0 given as `(value, derivative)`, by
 /// Newton safeguarded with a bracket: bisection inside it, doubling above it while
 /// no positive value has been seen. `floor` is a point where the function is known
-/// to be negative (or 0 when none is known); the root lies above it.
-fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> f64 {
+/// to be negative (or 0 when none is known); the root lies above it. Stops when the
+/// Newton step or the bracket is below 1e-14 of H; past the iteration cap (which
+/// allows about 1000 doublings and 100 bisections, the whole range of double
+/// precision) it reports non-convergence.
+fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> Result<f64, SolveError> {
+    const ITERATIONS: u32 = 1200;
     let (mut lo, mut hi) = (floor, f64::INFINITY);
     let mut h = guess.max(floor);
-    for _ in 0..200 {
+    if !(h > 0.0 && h.is_finite()) {
+        h = f64::MIN_POSITIVE.max(floor);
+    }
+    for _ in 0..ITERATIONS {
         let (value, slope) = f(h);
         if value == 0.0 {
-            return h;
+            return Ok(h);
         }
         if value > 0.0 {
             hi = h;
-        } else {
+        } else if value < 0.0 {
             lo = h;
+        } else {
+            // NaN: H is past where the formulas can be evaluated.
+            break;
         }
         let mut next = h - value / slope;
         if !(next > lo && next < hi) {
@@ -164,10 +198,17 @@ fn increasing_root(f: impl Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> f64
                 2.0 * h.max(f64::MIN_POSITIVE)
             };
         }
+        if !next.is_finite() {
+            break;
+        }
         if (next - h).abs() <= 1e-14 * h || (hi.is_finite() && hi - lo <= 1e-15 * hi) {
-            return next;
+            return Ok(next);
         }
         h = next;
     }
-    h
+    Err(SolveError::not_converged(
+        "force range of one cable (sag or tension bound)",
+        ITERATIONS,
+        f64::INFINITY,
+    ))
 }

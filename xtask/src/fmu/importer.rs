@@ -34,9 +34,18 @@ fn ensure_libclang() -> Result<(), String> {
         return Ok(());
     }
     eprintln!("xtask: libclang is missing (the fmi crate's bindgen needs it); installing Debian's libclang-dev");
-    run(Command::new("apt-get").arg("update"))?;
+    // Other apt-get runs (the browser suite's, beside this one) hold dpkg's lock: wait.
+    let wait_for_lock = "DPkg::Lock::Timeout=600";
+    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
     run(Command::new("apt-get")
-        .args(["install", "-y", "--no-install-recommends", "libclang-dev"])
+        .args([
+            "-o",
+            wait_for_lock,
+            "install",
+            "-y",
+            "--no-install-recommends",
+            "libclang-dev",
+        ])
         .env("DEBIAN_FRONTEND", "noninteractive"))
 }
 

@@ -107,9 +107,11 @@ fn apt_install(program: &str, packages: &[&str]) -> Result<(), String> {
         return Ok(());
     }
     eprintln!("xtask: {program} is missing; installing {}", packages.join(" "));
-    run(Command::new("apt-get").arg("update"))?;
+    // Other apt-get runs (the browser suite's, beside this one) hold dpkg's lock: wait.
+    let wait_for_lock = "DPkg::Lock::Timeout=600";
+    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
     run(Command::new("apt-get")
-        .args(["install", "-y", "--no-install-recommends"])
+        .args(["-o", wait_for_lock, "install", "-y", "--no-install-recommends"])
         .args(packages)
         .env("DEBIAN_FRONTEND", "noninteractive"))
 }
