@@ -21,7 +21,7 @@
 #define CABLESTAB_CATENARY 2
 
 /**
- * Number of columns of the pose record (docs/SPEC.md section 10); the names are
+ * Number of columns of the pose record (docs/SPEC.md section 11); the names are
  * given by [`cablestab_column_name`].
  */
 #define CABLESTAB_RECORD_COLUMNS 38
