@@ -22,6 +22,7 @@ pub mod error;
 pub mod pose;
 pub mod record;
 pub mod robot;
+pub mod sensitivity;
 pub mod single_cable;
 pub mod tension;
 
