@@ -11,12 +11,14 @@
 //! - [`gra`]: grey relational analysis (SPEC 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (SPEC 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
-//! - [`record`]: the pose record, the one table of outputs every door derives from.
+//! - [`record`]: the pose record, the one table of outputs every door derives from;
+//!   [`batch`] the records of many poses in parallel warm-started chunks.
 //!
 //! The crate does no I/O; every door (CLI, FMU, browser) only translates.
 
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod cable;
 pub mod error;
 pub mod pose;

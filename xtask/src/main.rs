@@ -3,6 +3,7 @@
 
 mod bench;
 mod fmu;
+mod python;
 mod shell;
 mod www;
 
@@ -12,6 +13,7 @@ const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
   test   formatting, clippy, rustdoc, every test (core, CLI, FMU with fmpy, browser)
   fmu    build target/fmu/CableRobot.fmu (FMI 2.0) and CableRobot-fmi3.fmu (FMI 3.0)
   www    build the browser calculator into target/www
+  python build the Python wheel (manylinux2014, abi3) into target/wheels
   serve  build the FMUs and the page, serve the page on http://127.0.0.1:8000
   bench  criterion benchmarks of the core, then cablestab batch over 100 000 poses
   bench-batch  only the cablestab batch harness
@@ -23,6 +25,7 @@ fn main() -> ExitCode {
         Some("test") => test(),
         Some("fmu") => fmu::build().map(|_| ()),
         Some("www") => www::build(),
+        Some("python") => python::build(),
         Some("serve") => serve(),
         Some("bench") => bench::run_all(),
         Some("bench-batch") => bench::batch(),
@@ -49,6 +52,7 @@ fn test() -> Result<(), String> {
     shell::cargo(&["test", "--workspace"])?;
     fmu::test()?;
     www::test()?;
+    python::test()?;
     Ok(())
 }
 

@@ -1,0 +1,251 @@
+"""cablestab: tensions and stability of long-span 4-1 cable robots.
+
+A point-mass end-effector hangs from four cables (straight or catenary). For each pose
+the core solves the exact min-variance tension distribution within the bounds, and the
+stability index Omega_s and Omega_d of the paper (docs/SPEC.md). This package is the
+Rust core with numpy arrays in and out; every result column has the name of the pose
+record (``cablestab.COLUMNS``), the same as ``cablestab batch`` writes.
+
+Functions (all SI units: m, m/s, m/s^2, N, kg):
+
+- ``Robot(**fields)``, ``Robot.from_file("robot.toml")``: the robot (paper's by default);
+- ``evaluate(robot, poses)``: the record of many poses, (N, 9) or (N, 12) arrays or a
+  DataFrame, on all cores;
+- ``pose(robot, x, y, z, ...)``: one pose;
+- ``workspace(robot, z)``: feasibility and Omega_s over the frame at height z;
+- ``paper_study()``, ``gra(data)``, ``cable(span, rise, weight, ...)``.
+
+Bad input raises ``InputError`` (a ``ValueError``) whose ``field`` names the value at fault.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from ._core import CHUNK, COLUMNS, POSE_COLUMNS, InputError, Robot
+
+__all__ = [
+    "CHUNK",
+    "COLUMNS",
+    "POSE_COLUMNS",
+    "InputError",
+    "Robot",
+    "cable",
+    "evaluate",
+    "gra",
+    "paper_study",
+    "pose",
+    "workspace",
+]
+
+RobotLike = Union[Robot, Mapping[str, Any], None]
+
+#: Positions, velocities and accelerations: the columns of an (N, 9) pose array.
+MOTION_COLUMNS: List[str] = POSE_COLUMNS[:9]
+#: The external force: the three more columns of an (N, 12) pose array.
+FORCE_COLUMNS: List[str] = POSE_COLUMNS[9:]
+
+
+def _input_error(field: str, message: str) -> InputError:
+    error = InputError(f"{field}: {message}")
+    error.field = field
+    return error
+
+
+def _is_frame(value: Any) -> bool:
+    return type(value).__name__ == "DataFrame" and hasattr(value, "columns")
+
+
+def _pose_array(poses: Any) -> np.ndarray:
+    """The poses as a float64 (N, 9|12) array; a DataFrame is read by column name."""
+    if _is_frame(poses):
+        missing = [c for c in MOTION_COLUMNS if c not in poses.columns]
+        if missing:
+            raise _input_error("poses", f"missing column(s) {', '.join(missing)} (need {', '.join(MOTION_COLUMNS)})")
+        forces = [c in poses.columns for c in FORCE_COLUMNS]
+        if any(forces) and not all(forces):
+            raise _input_error("poses", "give all of fex, fey, fez or none")
+        names = MOTION_COLUMNS + (FORCE_COLUMNS if all(forces) else [])
+        poses = poses[names]
+    try:
+        array = np.asarray(poses, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise _input_error("poses", f"not an array of numbers ({error})") from None
+    if array.ndim != 2:
+        raise _input_error("poses", f"expected a 2-D (N, 9) or (N, 12) array, got {array.ndim} dimension(s)")
+    return array
+
+
+def evaluate(
+    robot: RobotLike,
+    poses: Any,
+    model: str = "catenary",
+    *,
+    frame: bool = False,
+    threads: Optional[int] = None,
+) -> Any:
+    """The pose record of every pose (docs/SPEC.md section 10), on all cores.
+
+    Parameters
+    ----------
+    robot : Robot, dict of Robot fields, or None (the paper's camera robot)
+    poses : (N, 9) or (N, 12) array, or a pandas DataFrame
+        Columns x, y, z [m], vx, vy, vz [m/s], ax, ay, az [m/s^2], and optionally the
+        external force fex, fey, fez [N] (``POSE_COLUMNS``). A DataFrame is read by
+        these column names (other columns, such as ``t``, are ignored).
+    model : "catenary" or "straight"
+    frame : return a pandas DataFrame (with the index of a DataFrame input)
+    threads : number of threads (default: all cores)
+
+    Returns
+    -------
+    dict of numpy arrays, one per column of ``COLUMNS`` (``feasible``, ``stable``,
+    ``T1``..``T4`` [N], ``omega_s``, ``omega_d``, ...: float64 for reals, bool for flags,
+    int64 for counts), and ``reason`` (str, "" where nothing is zeroed or clamped).
+    An infeasible pose has zeros and its reason, as ``cablestab batch`` writes it.
+
+    Poses run in chunks of ``CHUNK`` (2048), each warm-started along itself, so
+    consecutive poses of a trajectory are fastest. Raises ``InputError`` for NaN or
+    infinity (``field`` like ``poses[3].vx``), a bad shape, robot or model.
+    The GIL is released while the core computes.
+    """
+    index = poses.index if _is_frame(poses) else None
+    result = _core.evaluate(robot, _pose_array(poses), model, threads)
+    if frame:
+        import pandas as pd
+
+        return pd.DataFrame(result, index=index)
+    return result
+
+
+def pose(
+    robot: RobotLike,
+    x: float,
+    y: float,
+    z: float,
+    vx: float = 0.0,
+    vy: float = 0.0,
+    vz: float = 0.0,
+    ax: float = 0.0,
+    ay: float = 0.0,
+    az: float = 0.0,
+    fex: float = 0.0,
+    fey: float = 0.0,
+    fez: float = 0.0,
+    model: str = "catenary",
+    detail: bool = False,
+) -> Dict[str, Any]:
+    """One pose: position x, y, z [m], velocity vx, vy, vz [m/s], acceleration
+    ax, ay, az [m/s^2], external force fex, fey, fez [N].
+
+    Returns the pose record as a dict of Python numbers (the columns of ``evaluate``
+    and ``reason``), or with ``detail=True`` the whole report: the distribution at P
+    (per cable ``tension_effector``, ``tension_pulley``, ``horizontal_force``,
+    ``length``, ``sag``, ...), the stability factors and indices, the flags; the same
+    as ``cablestab pose --json``. Raises ``InputError`` (e.g. a pose under a pulley).
+    """
+    return _core.pose(robot, x, y, z, vx, vy, vz, ax, ay, az, fex, fey, fez, model, detail)
+
+
+def _arrays(value: Any) -> Any:
+    """Lists of numbers (or of rows of numbers) become numpy arrays, recursively."""
+    if isinstance(value, dict):
+        return {k: _arrays(v) for k, v in value.items()}
+    if isinstance(value, list):
+        if value and all(isinstance(v, (int, float, list)) and not isinstance(v, bool) for v in value):
+            try:
+                array = np.array(value)
+            except ValueError:
+                array = None
+            if array is not None and array.dtype.kind in "fi":
+                return array
+        return [_arrays(v) for v in value]
+    return value
+
+
+def paper_study(
+    robot: RobotLike = None, accel: float = -0.2, duration: float = 10.0, samples: int = 1001
+) -> Dict[str, Any]:
+    """The paper's study (docs/SPEC.md section 5).
+
+    Both cable models along the spiral with vertical acceleration ``accel`` [m/s^2],
+    over ``duration`` [s] in ``samples`` samples. Returns the data of ``cablestab study
+    paper --json`` with series as arrays: ``times`` [s], ``positions`` (N, 3) [m],
+    ``speeds`` [m/s], ``omega`` (4, N) = Omega_d,11, Omega_d,12, Omega_d,21, Omega_d,22,
+    ``epsilon`` and ``epsilon_min``, ``tensions`` (per model ``series`` (N, 4) [N],
+    ``min``, ``max``), ``sensitivity`` (Table 4 for zeta 0.5 and 0.6), ``midline_top``
+    [m] for straight and catenary.
+    """
+    return _arrays(_core.paper_study(robot, accel, duration, samples))
+
+
+def gra(
+    data: Any,
+    mode: str = "sequences",
+    *,
+    criteria: Optional[Sequence[str]] = None,
+    normalise: str = "min-max",
+    zeta: float = 0.5,
+    extremes: str = "global",
+    weights: Optional[Sequence[float]] = None,
+) -> Dict[str, Any]:
+    """Grey relational analysis (docs/SPEC.md section 6), as ``cablestab gra``.
+
+    ``data`` is a 2-D array or a DataFrame (rows are samples or alternatives).
+    ``mode="sequences"``: column 0 is the reference, the others are compared with it.
+    ``mode="decision"``: rows are alternatives, columns criteria, each ``"max"``
+    (larger is better) or ``"min"`` in ``criteria`` (default all ``"max"``).
+    ``normalise``: "min-max", "initial" or "mean"; ``zeta`` in (0, 1];
+    ``extremes``: "global" or "per-sequence"; ``weights``: per sample (sequences) or
+    per criterion (decision).
+
+    Returns ``degrees`` (float64) and ``ranks`` (int64, 1 = strongest), one per
+    comparison or alternative, and ``names`` when ``data`` is a DataFrame.
+    """
+    names = None
+    if _is_frame(data):
+        names = list(data.columns[1:]) if mode == "sequences" else list(data.index)
+    try:
+        array = np.asarray(data, dtype=np.float64)
+    except (TypeError, ValueError) as error:
+        raise _input_error("data", f"not an array of numbers ({error})") from None
+    if array.ndim != 2:
+        raise _input_error("data", f"expected a 2-D array, got {array.ndim} dimension(s)")
+    result = _core.gra(array, mode, None if criteria is None else list(criteria), normalise, zeta, extremes,
+                       None if weights is None else [float(w) for w in weights])
+    if names is not None:
+        result["names"] = names
+    return result
+
+
+def cable(
+    span: float,
+    rise: float,
+    weight: float,
+    *,
+    horizontal_force: Optional[float] = None,
+    length: Optional[float] = None,
+) -> Dict[str, float]:
+    """One catenary on its own (docs/SPEC.md section 7), as ``cablestab cable``.
+
+    ``span`` l [m], ``rise`` c of the pulley end over the low end [m], ``weight`` per
+    metre w [N/m], and either ``horizontal_force`` H [N] (forward) or ``length`` L [m]
+    (H is solved for). Returns ``horizontal_force`` [N], ``tension_effector`` and
+    ``tension_pulley`` [N], ``vertical_force_effector`` [N], ``slope_effector``,
+    ``slope_pulley``, ``chord_slope``, ``length`` [m], ``sag`` [m], ``sag_ratio``.
+    """
+    return _core.cable(span, rise, weight, horizontal_force, length)
+
+
+def workspace(robot: RobotLike, z: float, nx: int = 101, ny: int = 91, model: str = "catenary") -> Dict[str, np.ndarray]:
+    """Feasibility and Omega_s of static poses over the frame at height ``z`` [m].
+
+    An ``nx`` by ``ny`` grid over the pulleys' bounding box, as ``cablestab map``:
+    returns ``x`` (nx,) and ``y`` (ny,) [m], ``feasible`` (ny, nx) bool (P and its
+    midline point Q feasible) and ``omega_s`` (ny, nx), 0 where infeasible. Rows run
+    on all cores.
+    """
+    return _core.workspace(robot, z, nx, ny, model)

@@ -1,0 +1,76 @@
+"""Type stubs of the native module `cablestab._core` (see `cablestab` for the documented API)."""
+
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+class InputError(ValueError):
+    """A value the core cannot work with; `field` names it (e.g. `robot.tension_min`, `poses[3].vx`)."""
+
+    field: str
+
+COLUMNS: List[Tuple[str, str, str, str]]
+"""The pose record: (name, unit, kind, description), kind one of "flag", "count", "real"."""
+POSE_COLUMNS: List[str]
+"""Input columns of a pose: x, y, z, vx, vy, vz, ax, ay, az, fex, fey, fez."""
+CHUNK: int
+"""Poses of one warm-started run in `evaluate`."""
+
+RobotLike = Union["Robot", Mapping[str, Any], None]
+
+class Robot:
+    def __init__(self, spec: Optional[Mapping[str, Any]] = None, **fields: Any) -> None: ...
+    @staticmethod
+    def from_file(path: Union[str, "os.PathLike[str]"]) -> "Robot": ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __reduce__(self) -> Tuple[Any, Tuple[Dict[str, Any]]]: ...
+
+def evaluate(
+    robot: RobotLike,
+    poses: npt.NDArray[np.float64],
+    model: str = "catenary",
+    threads: Optional[int] = None,
+) -> Dict[str, np.ndarray]: ...
+def pose(
+    robot: RobotLike,
+    x: float,
+    y: float,
+    z: float,
+    vx: float = 0.0,
+    vy: float = 0.0,
+    vz: float = 0.0,
+    ax: float = 0.0,
+    ay: float = 0.0,
+    az: float = 0.0,
+    fex: float = 0.0,
+    fey: float = 0.0,
+    fez: float = 0.0,
+    model: str = "catenary",
+    detail: bool = False,
+) -> Dict[str, Any]: ...
+def paper_study(
+    robot: RobotLike = None, accel: float = -0.2, duration: float = 10.0, samples: int = 1001
+) -> Dict[str, Any]: ...
+def gra(
+    data: npt.NDArray[np.float64],
+    mode: str = "sequences",
+    criteria: Optional[Sequence[str]] = None,
+    normalise: str = "min-max",
+    zeta: float = 0.5,
+    extremes: str = "global",
+    weights: Optional[Sequence[float]] = None,
+) -> Dict[str, np.ndarray]: ...
+def cable(
+    span: float,
+    rise: float,
+    weight: float,
+    horizontal_force: Optional[float] = None,
+    length: Optional[float] = None,
+) -> Dict[str, float]: ...
+def workspace(
+    robot: RobotLike, z: float, nx: int = 101, ny: int = 91, model: str = "catenary"
+) -> Dict[str, np.ndarray]: ...
+
+import os

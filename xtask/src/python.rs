@@ -1,0 +1,92 @@
+//! The Python package (issue 12).
+//!
+//! `build` makes the manylinux2014 abi3 wheel into `target/wheels` (maturin with
+//! `--zig`, so the wheel runs on any glibc >= 2.17 and every Python >= 3.9).
+//!
+//! `test` installs the pinned tools into a virtual environment under
+//! `target/python-venv`, installs the package from `python/` as a user would
+//! (`pip install ./python`), and runs the pytest suite of `tests/python` against the
+//! release CLI.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use crate::shell::{cargo, root, run};
+
+/// Exact versions the tests and the sweep example are written against.
+const PINNED: [&str; 9] = [
+    "maturin==1.16.0",
+    "numpy==2.4.6",
+    "pandas==3.1.2",
+    "pyarrow==26.0.1",
+    "dask[distributed]==2026.11.0",
+    "distributed==2026.11.0",
+    "matplotlib==3.11.2",
+    "pytest==9.2.0",
+    "ziglang==0.17.1",
+];
+
+/// The virtual environment with [`PINNED`], created or brought up to date on use.
+fn venv() -> Result<PathBuf, String> {
+    let venv = root().join("target/python-venv");
+    let python = venv.join("bin/python");
+    if !python.exists() {
+        run(Command::new("python3").args(["-m", "venv"]).arg(&venv)).map_err(|e| {
+            format!(
+                "{e}: creating a virtual environment needs Python's venv module (Debian: apt-get install python3-venv)"
+            )
+        })?;
+    }
+    // A marker of what was installed: pip runs only when the pins change.
+    let marker = venv.join("cablestab-pins.txt");
+    let wanted = PINNED.join("\n");
+    if std::fs::read_to_string(&marker).ok().as_deref() != Some(wanted.as_str()) {
+        run(Command::new(&python)
+            .args(["-m", "pip", "install", "--quiet"])
+            .args(PINNED))?;
+        std::fs::write(&marker, &wanted).map_err(|e| format!("{}: {e}", marker.display()))?;
+    }
+    Ok(python)
+}
+
+/// `PATH` with the environment's `bin` first (maturin finds zig and pip there).
+fn path_with(python: &std::path::Path) -> String {
+    let bin = python.parent().expect("bin/python").display().to_string();
+    match std::env::var("PATH") {
+        Ok(path) => format!("{bin}:{path}"),
+        Err(_) => bin,
+    }
+}
+
+/// `cargo xtask python`: the manylinux2014 wheel into `target/wheels`.
+pub fn build() -> Result<(), String> {
+    let python = venv()?;
+    run(Command::new(&python)
+        .args(["-m", "maturin", "build", "--release", "--zig"])
+        .args(["--compatibility", "manylinux2014"])
+        .args(["--manifest-path", "python/Cargo.toml", "--out", "target/wheels"])
+        .env("PATH", path_with(&python)))
+}
+
+/// Installs `./python` into the environment and runs `tests/python`.
+pub fn test() -> Result<(), String> {
+    let python = venv()?;
+    // As a user installs it; maturin comes from the pinned environment (no download).
+    run(Command::new(&python)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--no-build-isolation",
+            "--force-reinstall",
+            "--no-deps",
+        ])
+        .arg("./python")
+        .env("PATH", path_with(&python)))?;
+    cargo(&["build", "--release", "-p", "cablestab-cli"])?;
+    run(Command::new(&python)
+        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
+        .env("CABLESTAB_CLI", root().join("target/release/cablestab"))
+        .env("CABLESTAB_ROOT", root()))
+}
