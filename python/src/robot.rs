@@ -11,6 +11,20 @@ use pythonize::depythonize;
 use crate::error::{from_core, input_error, to_python};
 
 /// A 4-1 cable robot, validated on construction (docs/SPEC.md section 1).
+///
+/// `Robot(spec=None, **fields)`: from a dict `spec` and/or keyword fields (keywords
+/// win); every field not given takes the paper's value (the camera robot of its
+/// Table 1). `Robot.from_file("robot.toml")` reads the CLI's `--config` file (TOML or
+/// JSON). Fields, SI units:
+///
+/// - `pulleys`: 4x3 pulley exit points B_1..B_4, m (base frame, z up);
+/// - `cable_density`: kg/m; `end_effector_mass`: kg;
+/// - `tension_min`, `tension_max`: tension bounds, N;
+/// - `sag_ratio_max`: sag-to-span limit (catenary model); `gravity`: m/s^2;
+/// - `speed_max`: v_max of f(v), m/s; `weights`: dict p1, p2, q1, q2 of Omega_s;
+/// - `midline_top`: z_M, m, or None to compute it.
+///
+/// Raises `InputError` naming the field (`robot.tension_min`, `robot.pulleys[2].z`).
 #[pyclass(name = "Robot", module = "cablestab", frozen)]
 #[derive(Clone)]
 pub struct PyRobot {
