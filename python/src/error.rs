@@ -43,8 +43,13 @@ pub fn from_gra(error: cablestab::gra::GraError) -> PyErr {
         GraError::Zeta(_) => "zeta".into(),
         GraError::Weights(_) => "weights".into(),
     };
+    // The messages start with the culprit ("comparison 2 is constant: ..."): said once.
     let text = error.to_string();
-    let message = text.strip_prefix(&format!("{field}: ")).unwrap_or(&text).to_string();
+    let message = text
+        .strip_prefix(&format!("{field}: "))
+        .or_else(|| text.strip_prefix(&format!("{field} ")))
+        .unwrap_or(&text)
+        .to_string();
     input_error(&field, message)
 }
 

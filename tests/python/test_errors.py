@@ -53,6 +53,9 @@ def test_nan_in_every_other_function():
     data[2, 1] = NAN
     message = raises_field("comparison 1", cablestab.gra, data)
     assert "not a finite number" in message
+    assert raises_field("reference", cablestab.gra, np.zeros((0, 3))) == "reference: is empty"
+    constant = np.column_stack([np.arange(4.0), np.ones(4)])
+    assert raises_field("comparison 1", cablestab.gra, constant).count("comparison 1") == 1
 
 
 def test_bad_shapes_models_and_options():
