@@ -4,6 +4,7 @@
 mod bench;
 mod docs;
 mod fmu;
+mod python;
 mod shell;
 mod www;
 
@@ -14,6 +15,7 @@ const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
   test   formatting, clippy, rustdoc, every test (core, CLI, documented commands, FMU with fmpy, browser)
   fmu    build target/fmu/CableRobot.fmu (FMI 2.0) and CableRobot-fmi3.fmu (FMI 3.0)
   www    build the browser calculator into target/www
+  python build the Python wheel (manylinux2014, abi3) into target/wheels
   serve  build the FMUs and the page, serve the page on http://127.0.0.1:8000
   bench  criterion benchmarks of the core, then cablestab batch over 100 000 poses
   bench-batch  only the cablestab batch harness
@@ -32,6 +34,7 @@ fn main() -> ExitCode {
         "build-www" => www::prepare().and_then(|()| www::build_for_tests()),
         "fmu" => fmu::build().map(|_| ()),
         "www" => www::build(),
+        "python" => python::build(),
         "serve" => serve(),
         "bench" => bench::run_all(),
         "bench-batch" => bench::batch(),
@@ -55,7 +58,8 @@ fn main() -> ExitCode {
 }
 
 /// The whole suite. After the formatting check (the fastest to fail) three chains run
-/// side by side: the Rust checks here (dev profile), the FMU suite (release profile)
+/// side by side: the Rust checks and the Python package here (dev profile, then the
+/// wheel's), the FMU suite (release profile)
 /// and the browser build (release-wasm, then the release CLI). Cargo locks each
 /// profile's directory on its own, so the chains build at the same time, each
 /// artefact once; where two chains need the same one (the release CLI) the second
@@ -66,7 +70,9 @@ fn test() -> Result<(), String> {
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
     let fmu = shell::Step::start("fmu", "test-fmu")?;
     let page = shell::Step::start("www", "build-www")?;
-    let rust = rust_checks();
+    // The Python package builds the core once more (its own profile and features):
+    // it runs after the Rust checks, beside the other chains.
+    let rust = rust_checks().and_then(|()| python::test());
     let page = page.finish();
     let fmu = fmu.finish();
     let www = page.and_then(|()| www::run_tests());
