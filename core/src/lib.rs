@@ -6,11 +6,13 @@
 //!
 //! - [`robot`]: the robot description (SPEC 1);
 //! - [`cable`]: straight and catenary cables (SPEC 2), [`single_cable`] the calculator (SPEC 7);
+//! - [`elastic`]: Irvine's elastic catenary of one cable (SPEC 11);
 //! - [`tension`]: the exact min-variance tension distribution (SPEC 3);
 //! - [`stability`]: the stability index (SPEC 4);
 //! - [`gra`]: grey relational analysis (SPEC 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (SPEC 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
+//! - [`winch`]: the unstrained lengths the winches pay out (SPEC 11);
 //! - [`record`]: the pose record, the one table of outputs every door derives from.
 //!
 //! The crate does no I/O; every door (CLI, FMU, browser) only translates.
@@ -18,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod cable;
+pub mod elastic;
 pub mod error;
 pub mod pose;
 pub mod record;
@@ -36,6 +39,7 @@ pub mod gra;
 pub mod stability;
 pub mod study;
 pub mod trajectory;
+pub mod winch;
 pub mod workspace;
 
 pub use stability::{PoseReport, Stability, StabilityContext, StabilityFactors, StabilityFlags};

@@ -67,6 +67,8 @@ pub struct RobotSpec {
     /// Height z_M of the top of the vertical midline, m; `None` means computed
     /// (SPEC section 4: highest midline point with a feasible static distribution).
     pub midline_top: Option<f64>,
+    /// Axial stiffness EA of each cable, N; `None` means inextensible (docs/SPEC.md section 11).
+    pub cable_stiffness: Option<f64>,
 }
 
 impl Default for RobotSpec {
@@ -88,6 +90,7 @@ impl Default for RobotSpec {
             speed_max: 10.0,
             weights: StabilityWeights::default(),
             midline_top: None,
+            cable_stiffness: None,
         }
     }
 }
@@ -153,6 +156,9 @@ impl Robot {
         }
         if let Some(z) = spec.midline_top {
             finite("robot.midline_top", z)?;
+        }
+        if let Some(ea) = spec.cable_stiffness {
+            positive("robot.cable_stiffness", ea)?;
         }
         check_pulley_layout(&spec.pulleys)?;
         Ok(Robot { spec })

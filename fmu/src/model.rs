@@ -100,6 +100,7 @@ impl Setup {
                 q2: v(vr::Q2),
             },
             midline_top: if z_m == 0.0 { None } else { Some(z_m) },
+            cable_stiffness: None,
         };
         let model = match v(vr::CABLE_MODEL) as i32 {
             1 => CableModel::Straight,

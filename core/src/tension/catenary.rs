@@ -15,7 +15,8 @@ use nalgebra::{Matrix3x4, Matrix4, SMatrix, SVector, Vector3, Vector4};
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
-use crate::cable::{catenary_end_derivatives, CableModel};
+use crate::cable::CableModel;
+use crate::elastic::catenary_end_forces;
 
 const MAX_ITERATIONS: u32 = 60;
 /// Relative step size at which Newton stops, the step applied. Convergence is
@@ -38,7 +39,7 @@ impl CurvePoint {
             vertical: [[0.0; 3]; 4],
         };
         for i in 0..4 {
-            (point.tension[i], point.vertical[i]) = catenary_end_derivatives(&problem.spans[i], problem.weight, h[i]);
+            (point.tension[i], point.vertical[i]) = catenary_end_forces(&problem.material, &problem.spans[i], h[i]);
         }
         point
     }
@@ -335,7 +336,7 @@ pub(crate) fn solve(
     options: SolveOptions,
 ) -> Result<TensionDistribution, SolveError> {
     let limits = Limits {
-        weight: problem.weight,
+        material: problem.material,
         tension_min: problem.tension_min,
         tension_max: problem.tension_max,
         sag_ratio_max: problem.sag_ratio_max,

@@ -4,6 +4,7 @@ use num_dual::Dual2_64;
 use serde::{Deserialize, Serialize};
 
 use crate::cable::{catenary_end_derivatives, catenary_sag, CableSpan, CableState};
+use crate::elastic::{force_curve, CableMaterial};
 
 /// A constraint that can close the feasible interval. Cable indices are 0-based;
 /// messages number cables from 1 as the paper does.
@@ -67,7 +68,7 @@ pub(crate) struct ForceRange {
 
 /// The cable data the bounds need.
 pub(crate) struct Limits {
-    pub weight: f64,
+    pub material: CableMaterial,
     pub tension_min: f64,
     pub tension_max: f64,
     pub sag_ratio_max: f64,
@@ -88,25 +89,46 @@ impl Limits {
     /// alone cannot satisfy them (for example the sag limit needs more than T_max).
     pub fn catenary_range(&self, cable: usize, span: &CableSpan) -> Result<ForceRange, [Constraint; 2]> {
         let k = span.chord_slope();
-        // T_P and its slope in H; T_B = T_P + w c (SPEC section 2) has the same slope.
+        let weight = self.material.weight;
+        // T_P, T_B and the sag ratio excess, each with its slope in H. For the
+        // inextensible catenary T_B = T_P + w c (SPEC section 2) has the slope of T_P.
+        let rise_weight = weight * span.vertical;
+        let elastic = self.material.stiffness.is_some();
+        let curve = |h: f64| force_curve(&self.material, span, h).ok();
         let tension = |h: f64| {
-            let ([value, slope, _], _) = catenary_end_derivatives(span, self.weight, h);
-            (value, slope)
+            if elastic {
+                curve(h).map_or((f64::NAN, f64::NAN), |c| (c.tension_effector[0], c.tension_effector[1]))
+            } else {
+                let ([value, slope, _], _) = catenary_end_derivatives(span, weight, h);
+                (value, slope)
+            }
         };
-        let rise_weight = self.weight * span.vertical;
-        // Sag limit: d(H)/l = r_max; the parabolic estimate w l sqrt(1+k^2)/(8 r_max)
-        // starts Newton within a few percent.
-        let guess = self.weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
-        let sag_force = increasing_root(
-            |h| {
-                let excess = -(catenary_sag(span, self.weight, Dual2_64::from_re(h).derivative())
-                    * (1.0 / span.horizontal)
+        let pulley_tension = |h: f64| {
+            if elastic {
+                curve(h).map_or((f64::NAN, f64::NAN), |c| (c.tension_pulley[0], c.tension_pulley[1]))
+            } else {
+                let (value, slope) = tension(h);
+                (value + rise_weight, slope)
+            }
+        };
+        let sag_excess = |h: f64| {
+            if elastic {
+                curve(h).map_or((f64::NAN, f64::NAN), |c| {
+                    (
+                        self.sag_ratio_max - c.sag[0] / span.horizontal,
+                        -c.sag[1] / span.horizontal,
+                    )
+                })
+            } else {
+                let excess = -(catenary_sag(span, weight, Dual2_64::from_re(h).derivative()) * (1.0 / span.horizontal)
                     - self.sag_ratio_max);
                 (excess.re, excess.v1)
-            },
-            guess,
-            0.0,
-        );
+            }
+        };
+        // Sag limit: d(H)/l = r_max; the parabolic estimate w l sqrt(1+k^2)/(8 r_max)
+        // starts Newton within a few percent.
+        let guess = weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
+        let sag_force = increasing_root(sag_excess, guess, 0.0);
         let mut range = ForceRange {
             lower: sag_force,
             lower_constraint: Constraint::SagRatio { cable },
@@ -124,13 +146,13 @@ impl Limits {
             );
             range.lower_constraint = Constraint::TensionMin { cable };
         }
-        if tension(range.lower).0 + rise_weight > self.tension_max {
+        if pulley_tension(range.lower).0 > self.tension_max {
             return Err([range.lower_constraint, range.upper_constraint]);
         }
         range.upper = increasing_root(
             |h| {
-                let (value, slope) = tension(h);
-                (value + rise_weight - self.tension_max, slope)
+                let (value, slope) = pulley_tension(h);
+                (value - self.tension_max, slope)
             },
             self.tension_max / (1.0 + k * k).sqrt(),
             range.lower,

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::cable::{CableModel, CableSpan, CableState};
+use crate::elastic::{catenary_state, CableMaterial};
 use crate::error::InputError;
 use crate::pose::{cable_spans, PoseInput};
 use crate::robot::Robot;
@@ -102,7 +103,8 @@ pub(crate) struct Problem {
     pub null: Vector4<f64>,
     /// Chord structure matrix, columns `[u_i; c_i / l_i]`.
     pub chord_matrix: Matrix3x4<f64>,
-    pub weight: f64,
+    /// Weight and axial stiffness of the cables (docs/SPEC.md section 11).
+    pub material: CableMaterial,
     pub tension_min: f64,
     pub tension_max: f64,
     pub sag_ratio_max: f64,
@@ -130,7 +132,10 @@ impl Problem {
             force: Vector3::from(pose.required_force(robot)),
             null,
             chord_matrix,
-            weight: robot.cable_weight_per_length(),
+            material: CableMaterial {
+                weight: robot.cable_weight_per_length(),
+                stiffness: spec.cable_stiffness,
+            },
             tension_min: spec.tension_min,
             tension_max: spec.tension_max,
             sag_ratio_max: spec.sag_ratio_max,
@@ -150,8 +155,10 @@ impl Problem {
         lambda_interval: Option<[f64; 2]>,
         iterations: u32,
     ) -> TensionDistribution {
-        let cables: [CableState; 4] =
-            std::array::from_fn(|i| CableState::of_model(model, &self.spans[i], self.weight, horizontal_forces[i]));
+        let cables: [CableState; 4] = std::array::from_fn(|i| match model {
+            CableModel::Catenary => catenary_state(&self.material, &self.spans[i], horizontal_forces[i]),
+            CableModel::Straight => CableState::straight(&self.spans[i], horizontal_forces[i]),
+        });
         let mut net = Vector3::zeros();
         for (i, cable) in cables.iter().enumerate() {
             net += Vector3::new(

@@ -1,0 +1,590 @@
+//! Irvine's elastic catenary, one cable at a time (docs/SPEC.md section 11).
+//!
+//! A cable of unstrained length `L0`, weight `w` per unstrained metre and axial
+//! stiffness `EA` runs from the end-effector P to its pulley B. `H` is its horizontal
+//! force (constant along it) and `V_P` the vertical force it exerts on P, so the
+//! vertical force at unstrained arc length `s` from P is `V(s) = V_P + w s` and
+//! `V_B = V_P + w L0`. With `a = V_P / H`, `b = V_B / H` Irvine's closed forms are
+//!
+//! - `l = H L0 / EA + (H / w) (asinh b - asinh a)`,
+//! - `c = L0 (V_P + V_B) / (2 EA) + (T_B - T_P) / w`,
+//! - `L = L0 + (H^2 / (2 w EA)) [b sqrt(1+b^2) - a sqrt(1+a^2) + asinh b - asinh a]`,
+//!
+//! `T_P = sqrt(H^2 + V_P^2)`, `T_B = sqrt(H^2 + V_B^2)`. An inextensible cable is
+//! `1 / EA = 0` (the *compliance* below). The `1 / w` terms are written as divided
+//! differences over `[a, b]` (`b - a = w L0 / H`), so light cables and the straight
+//! limit `w -> 0`, `L = L0 (1 + T / EA)`, lose no digits. Every formula is generic over
+//! [`num_dual::DualNum`], so Newton and the stiffness get exact derivatives.
+
+use nalgebra::{Matrix2, Vector2};
+use num_dual::{Dual, Dual2_64, Dual64, DualNum};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::cable::{catenary_end_derivatives, CableSpan, CableState};
+use crate::error::InputError;
+
+/// Newton iterations allowed for one cable.
+const MAX_ITERATIONS: u32 = 60;
+/// Relative step at which the per-cable Newton stops (the step applied; convergence is
+/// quadratic, so what is left is far below it).
+const STEP_TOLERANCE: f64 = 1e-12;
+/// Relative span residual at which the per-cable Newton stops (a few ulps).
+const RESIDUAL_ROUND_OFF: f64 = 4.0 * f64::EPSILON;
+
+/// The material of a cable: weight per unstrained metre and axial compliance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CableMaterial {
+    /// Weight per unstrained metre `w = rho g`, N/m (0 for the massless cable).
+    pub weight: f64,
+    /// Axial stiffness EA, N; `None` for an inextensible cable.
+    pub stiffness: Option<f64>,
+}
+
+impl CableMaterial {
+    /// `1 / EA`, 0 for an inextensible cable.
+    pub fn compliance(&self) -> f64 {
+        self.stiffness.map_or(0.0, f64::recip)
+    }
+}
+
+/// Failure of a per-cable solve.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ElasticError {
+    /// The geometry itself is unusable (for example P directly under a pulley).
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// An inextensible cable shorter than the chord cannot reach its pulley.
+    #[error(
+        "cable {cable}: unstrained length {length} m is shorter than the chord {chord} m and the cable cannot stretch"
+    )]
+    TooShort {
+        /// The cable, numbered from 1.
+        cable: usize,
+        /// Its unstrained length, m.
+        length: f64,
+        /// The chord |B - P|, m.
+        chord: f64,
+    },
+    /// Newton did not converge.
+    #[error("cable {cable}: the elastic catenary did not converge in {iterations} Newton iterations")]
+    NotConverged {
+        /// The cable, numbered from 1.
+        cable: usize,
+        /// Iterations spent.
+        iterations: u32,
+    },
+}
+
+/// The spans and stretched length of Irvine's elastic catenary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IrvineSpans<D> {
+    /// Horizontal span `l`, m.
+    pub horizontal: D,
+    /// Vertical span `c = z_B - z_P`, m.
+    pub vertical: D,
+    /// Stretch `L - L0`, m (computed directly, not as a difference).
+    pub stretch: D,
+}
+
+/// Irvine's closed forms (module documentation): the spans and stretched length of a
+/// cable with horizontal force `h > 0`, vertical force on P `v` and unstrained length
+/// `l0`.
+pub fn irvine_spans<D: DualNum<Primitive = f64> + Copy>(material: &CableMaterial, h: D, v: D, l0: D) -> IrvineSpans<D> {
+    let compliance = material.compliance();
+    let a = v / h;
+    let delta = l0 * material.weight / h;
+    let d = divided_differences(a, delta);
+    let sum = a * 2.0 + delta;
+    IrvineSpans {
+        horizontal: l0 * (h * compliance + d.asinh),
+        vertical: l0 * (h * sum * (0.5 * compliance) + d.root),
+        stretch: l0 * h * (d.area + d.asinh) * (0.5 * compliance),
+    }
+}
+
+/// Divided differences over `[a, a + delta]` of `asinh t`, `sqrt(1 + t^2)` and
+/// `t sqrt(1 + t^2)`, each written without cancellation for small `delta`.
+struct DividedDifferences<D> {
+    asinh: D,
+    root: D,
+    area: D,
+}
+
+fn divided_differences<D: DualNum<Primitive = f64> + Copy>(a: D, delta: D) -> DividedDifferences<D> {
+    let root_a = (a * a + 1.0).sqrt();
+    if delta.re() == 0.0 {
+        // The derivatives at a: the straight cable.
+        return DividedDifferences {
+            asinh: root_a.recip(),
+            root: a / root_a,
+            area: (a * a * 2.0 + 1.0) / root_a,
+        };
+    }
+    let b = a + delta;
+    let root_b = (b * b + 1.0).sqrt();
+    let sum = a + b;
+    // asinh b - asinh a = asinh(x), x = b sqrt(1+a^2) - a sqrt(1+b^2); for a, b of one
+    // sign x = delta (a + b) / (b sqrt(1+a^2) + a sqrt(1+b^2)), otherwise no cancellation.
+    let (slope, area) = if a.re() * b.re() > 0.0 {
+        (
+            sum / (b * root_a + a * root_b),
+            sum * (a * a + b * b + 1.0) / (b * root_b + a * root_a),
+        )
+    } else {
+        ((b * root_a - a * root_b) / delta, (b * root_b - a * root_a) / delta)
+    };
+    DividedDifferences {
+        asinh: slope * asinh_over_x(slope * delta),
+        root: sum / (root_a + root_b),
+        area,
+    }
+}
+
+/// `asinh(x) / x`, by its series near 0.
+fn asinh_over_x<D: DualNum<Primitive = f64> + Copy>(x: D) -> D {
+    if x.re().abs() < 1e-4 {
+        let x2 = x * x;
+        x2 * x2 * (3.0 / 40.0) - x2 * (1.0 / 6.0) + 1.0
+    } else {
+        x.asinh() / x
+    }
+}
+
+/// Sag of the elastic catenary: the largest vertical gap between cable and chord,
+/// reached where the slope `V / H` equals the chord slope `k = c / l`. With
+/// `Delta = asinh k - asinh a`:
+/// `d = (H / w)[sqrt(1+k^2) 2 sinh^2(Delta/2) - k (sinh Delta - Delta)] + H^2 (k - a)^2 / (2 w EA)`
+/// (the first term is the inextensible sag of SPEC section 2 written from P).
+pub fn elastic_sag<D: DualNum<Primitive = f64> + Copy>(material: &CableMaterial, chord_slope: f64, h: D, v: D) -> D {
+    if material.weight == 0.0 {
+        return D::from(0.0);
+    }
+    let k = chord_slope;
+    let a = v / h;
+    let root_k = (1.0 + k * k).sqrt();
+    let root_a = (a * a + 1.0).sqrt();
+    let x = if a.re() * k > 0.0 {
+        (a * (-1.0) + k) * (a + k) / (a * root_k + root_a * k)
+    } else {
+        root_a * k - a * root_k
+    };
+    let angle = x.asinh();
+    let sinh_excess = if angle.re().abs() < 1e-2 {
+        let d2 = angle * angle;
+        angle * d2 * (1.0 / 6.0) + angle * d2 * d2 * (1.0 / 120.0) + angle * d2 * d2 * d2 * (1.0 / 5040.0)
+    } else {
+        angle.sinh() - angle
+    };
+    let half = (angle * 0.5).sinh();
+    let rise = a * (-1.0) + k;
+    (h * (half * half * (2.0 * root_k) - sinh_excess * k) + h * h * rise * rise * (0.5 * material.compliance()))
+        * (1.0 / material.weight)
+}
+
+/// One cable in equilibrium between P and B: its forces, lengths and sag.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ElasticState {
+    /// Horizontal force H, N.
+    pub horizontal_force: f64,
+    /// Vertical force on P, `V_P`, N.
+    pub vertical_force_effector: f64,
+    /// Unstrained length L0, m: what the winch pays out.
+    pub unstrained_length: f64,
+    /// Stretch `L - L0`, m.
+    pub stretch: f64,
+}
+
+impl ElasticState {
+    /// `V_B = V_P + w L0`, N.
+    pub fn vertical_force_pulley(&self, material: &CableMaterial) -> f64 {
+        self.vertical_force_effector + material.weight * self.unstrained_length
+    }
+
+    /// Stretched length `L = L0 + (L - L0)`, m.
+    pub fn stretched_length(&self) -> f64 {
+        self.unstrained_length + self.stretch
+    }
+
+    /// The full cable state of SPEC section 3 (tensions, slopes, stretched length, sag).
+    pub fn cable_state(&self, material: &CableMaterial, span: &CableSpan) -> CableState {
+        let h = self.horizontal_force;
+        let v = self.vertical_force_effector;
+        let vb = self.vertical_force_pulley(material);
+        let sag = elastic_sag(material, span.chord_slope(), h, v);
+        CableState {
+            horizontal_force: h,
+            tension_effector: (h * h + v * v).sqrt(),
+            tension_pulley: (h * h + vb * vb).sqrt(),
+            vertical_force_effector: v,
+            slope_effector: v / h,
+            slope_pulley: vb / h,
+            chord_slope: span.chord_slope(),
+            length: self.stretched_length(),
+            sag,
+            sag_ratio: sag / span.horizontal,
+        }
+    }
+}
+
+/// Irvine's spans `(l, c)` at `x = (H, V_P, L0)` with their Jacobian in the two
+/// variables picked by `unknowns` (0 = H, 1 = V_P, 2 = L0).
+fn spans_and_jacobian(material: &CableMaterial, x: [f64; 3], unknowns: [usize; 2]) -> (Vector2<f64>, Matrix2<f64>) {
+    // One forward-mode pass per unknown (two cheap passes beat one vector dual).
+    let pass = |unknown: usize| {
+        let seed = |k: usize| {
+            let d = Dual64::from_re(x[k]);
+            if k == unknown {
+                d.derivative()
+            } else {
+                d
+            }
+        };
+        irvine_spans(material, seed(0), seed(1), seed(2))
+    };
+    let (first, second) = (pass(unknowns[0]), pass(unknowns[1]));
+    (
+        Vector2::new(first.horizontal.re, first.vertical.re),
+        Matrix2::new(
+            first.horizontal.eps,
+            second.horizontal.eps,
+            first.vertical.eps,
+            second.vertical.eps,
+        ),
+    )
+}
+
+/// Newton on the two unknowns of `x` picked by `unknowns`, keeping `x[positive] > 0`
+/// (step fraction to the boundary) and halving steps that do not reduce the residual.
+/// Returns the solution and iterations, or `None` when it does not converge.
+fn newton(
+    material: &CableMaterial,
+    span: &CableSpan,
+    mut x: [f64; 3],
+    unknowns: [usize; 2],
+    positive: usize,
+) -> Option<([f64; 3], u32)> {
+    let target = Vector2::new(span.horizontal, span.vertical);
+    let misfit = |x: &[f64; 3]| {
+        let s = irvine_spans(material, x[0], x[1], x[2]);
+        (Vector2::new(s.horizontal, s.vertical) - target).norm()
+    };
+    for iteration in 1..=MAX_ITERATIONS {
+        let (spans, jacobian) = spans_and_jacobian(material, x, unknowns);
+        let r = spans - target;
+        let step = jacobian.lu().solve(&(-r))?;
+        if !step.iter().all(|s| s.is_finite()) {
+            return None;
+        }
+        let p = unknowns.iter().position(|&u| u == positive);
+        let mut fraction = match p {
+            Some(j) if step[j] < -0.9 * x[positive] => -0.9 * x[positive] / step[j],
+            _ => 1.0,
+        };
+        let scale = [x[0].abs() + x[1].abs(), x[0].abs() + x[1].abs(), x[2].abs()];
+        // A residual at round-off level cannot be reduced further; a stiff cable's
+        // forces are then known only as well as EA times that residual.
+        let round_off = r.norm() <= RESIDUAL_ROUND_OFF * (span.horizontal + span.vertical.abs());
+        if fraction == 1.0 && (round_off || (0..2).all(|j| step[j].abs() <= STEP_TOLERANCE * scale[unknowns[j]])) {
+            // Converged: the last step is far below round-off of the residual's decrease.
+            for j in 0..2 {
+                x[unknowns[j]] += step[j];
+            }
+            return Some((x, iteration));
+        }
+        let before = r.norm();
+        let mut trial = x;
+        for _ in 0..40 {
+            trial = x;
+            for j in 0..2 {
+                trial[unknowns[j]] += fraction * step[j];
+            }
+            // Accept any decrease; near the root the full step always decreases.
+            if misfit(&trial) < before || before == 0.0 {
+                break;
+            }
+            fraction *= 0.5;
+        }
+        x = trial;
+    }
+    None
+}
+
+/// The inverse direction (winch lengths, docs/SPEC.md section 11.2): for the horizontal
+/// force `h` of the tension distribution and the span, the unstrained length `L0` and
+/// `V_P` from Irvine's two equations, by Newton from the inextensible catenary.
+/// `cable` (0-based) names the cable in errors.
+pub fn solve_for_force(
+    material: &CableMaterial,
+    span: &CableSpan,
+    h: f64,
+    cable: usize,
+) -> Result<ElasticState, ElasticError> {
+    if material.weight == 0.0 {
+        // Straight elastic cable: T = H |B - P| / l, L = L0 (1 + T / EA).
+        let tension = h * span.chord_length() / span.horizontal;
+        let stretched = span.chord_length();
+        return Ok(ElasticState {
+            horizontal_force: h,
+            vertical_force_effector: h * span.chord_slope(),
+            unstrained_length: stretched / (1.0 + tension * material.compliance()),
+            stretch: stretched * tension * material.compliance() / (1.0 + tension * material.compliance()),
+        });
+    }
+    let rigid = CableState::catenary(span, material.weight, h);
+    if material.stiffness.is_none() {
+        // Inextensible: L0 is the arc length, already in closed form.
+        return Ok(ElasticState {
+            horizontal_force: h,
+            vertical_force_effector: rigid.vertical_force_effector,
+            unstrained_length: rigid.length,
+            stretch: 0.0,
+        });
+    }
+    let mean_tension = 0.5 * (rigid.tension_effector + rigid.tension_pulley);
+    let start = [
+        h,
+        rigid.vertical_force_effector,
+        rigid.length / (1.0 + mean_tension * material.compliance()),
+    ];
+    let (x, _) = newton(material, span, start, [1, 2], 2).ok_or(ElasticError::NotConverged {
+        cable: cable + 1,
+        iterations: MAX_ITERATIONS,
+    })?;
+    Ok(state_of(material, x))
+}
+
+fn state_of(material: &CableMaterial, x: [f64; 3]) -> ElasticState {
+    let spans = irvine_spans(material, x[0], x[1], x[2]);
+    ElasticState {
+        horizontal_force: x[0],
+        vertical_force_effector: x[1],
+        unstrained_length: x[2],
+        stretch: spans.stretch,
+    }
+}
+
+/// The forward direction (docs/SPEC.md section 11.3): for an unstrained length `l0`
+/// and the span, `H` and `V_P` from Irvine's two equations, by Newton from `guess`
+/// (`(H, V_P)` of a nearby solve) or from the Peyrot-Goulois estimate
+/// `lambda = sqrt(3 ((L0^2 - c^2) / l^2 - 1))`, `H = w l / (2 lambda)`,
+/// `V_P = (w / 2)(c coth(lambda) - L0)`. The cable must have weight.
+pub fn solve_for_length(
+    material: &CableMaterial,
+    span: &CableSpan,
+    l0: f64,
+    guess: Option<[f64; 2]>,
+    cable: usize,
+) -> Result<(ElasticState, u32), ElasticError> {
+    let chord = span.chord_length();
+    if material.stiffness.is_none() && l0 <= chord {
+        return Err(ElasticError::TooShort {
+            cable: cable + 1,
+            length: l0,
+            chord,
+        });
+    }
+    let start = match guess {
+        Some([h, v]) if h > 0.0 && h.is_finite() && v.is_finite() => [h, v, l0],
+        _ => length_guess(material, span, l0),
+    };
+    let (x, iterations) = newton(material, span, start, [0, 1], 0).ok_or(ElasticError::NotConverged {
+        cable: cable + 1,
+        iterations: MAX_ITERATIONS,
+    })?;
+    Ok((state_of(material, x), iterations))
+}
+
+/// A start for [`solve_for_length`]: the Peyrot-Goulois estimate for a sagging cable,
+/// the straight elastic cable `T = EA (|B - P| - L0) / L0` when that one is stretched,
+/// whichever fits Irvine's equations better.
+fn length_guess(material: &CableMaterial, span: &CableSpan, l0: f64) -> [f64; 3] {
+    let (l, c, w) = (span.horizontal, span.vertical, material.weight);
+    let ratio = (l0 * l0 - c * c) / (l * l) - 1.0;
+    let lambda = if ratio > 1e-4 { (3.0 * ratio).sqrt() } else { 0.02 };
+    let sagging = [0.5 * w * l / lambda, 0.5 * w * (c / lambda.tanh() - l0), l0];
+    let chord = span.chord_length();
+    let Some(ea) = material.stiffness.filter(|_| chord > l0) else {
+        return sagging;
+    };
+    let tension = ea * (chord - l0) / l0;
+    let straight = [tension * l / chord, tension * c / chord - 0.5 * w * l0, l0];
+    let misfit = |x: &[f64; 3]| {
+        let s = irvine_spans(material, x[0], x[1], x[2]);
+        (s.horizontal - l).hypot(s.vertical - c)
+    };
+    if misfit(&straight) < misfit(&sagging) {
+        straight
+    } else {
+        sagging
+    }
+}
+
+/// The in-plane flexibility of a cable with its unstrained length fixed, the symmetric
+/// `F = d(l, c) / d(H, V_P)` (Irvine's flexibility matrix), exact by dual numbers.
+pub fn flexibility(material: &CableMaterial, state: &ElasticState) -> Matrix2<f64> {
+    let x = [
+        state.horizontal_force,
+        state.vertical_force_effector,
+        state.unstrained_length,
+    ];
+    spans_and_jacobian(material, x, [0, 1]).1
+}
+
+/// An elastic catenary over a fixed span as a function of its horizontal force H, each
+/// quantity as `[value, d/dH, d^2/dH^2]` (the sag to first order): what the tension
+/// distribution's Newton and its bounds need (docs/SPEC.md section 11.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ForceCurve {
+    /// `T_P(H)`.
+    pub tension_effector: [f64; 3],
+    /// `V_P(H)`.
+    pub vertical: [f64; 3],
+    /// `T_B(H)`.
+    pub tension_pulley: [f64; 3],
+    /// `d(H)` and `d'(H)`.
+    pub sag: [f64; 2],
+}
+
+/// [`ForceCurve`] of an elastic cable. `V_P(H)` and `L0(H)` are defined implicitly by
+/// Irvine's two equations; after the real solve, two Newton steps in second-order
+/// dual numbers of H make their first and second derivatives exact (each Newton step
+/// from a solved point doubles the number of exact orders).
+pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) -> Result<ForceCurve, ElasticError> {
+    let state = solve_for_force(material, span, h, 0)?;
+    let hd = Dual2_64::from_re(h).derivative();
+    let mut v = Dual2_64::from_re(state.vertical_force_effector);
+    let mut l0 = Dual2_64::from_re(state.unstrained_length);
+    for _ in 0..2 {
+        // Irvine's spans in nested duals: outer for the Jacobian in (V, L0), inner in H.
+        let pass = |unknown: usize| {
+            let seed = |x: Dual2_64, k: usize| {
+                let d = Dual::from_re(x);
+                if k == unknown {
+                    d.derivative()
+                } else {
+                    d
+                }
+            };
+            irvine_spans(material, Dual::from_re(hd), seed(v, 0), seed(l0, 1))
+        };
+        let (by_v, by_l0) = (pass(0), pass(1));
+        let rl = by_v.horizontal.re - span.horizontal;
+        let rc = by_v.vertical.re - span.vertical;
+        let (lv, ll, cv, cl) = (
+            by_v.horizontal.eps,
+            by_l0.horizontal.eps,
+            by_v.vertical.eps,
+            by_l0.vertical.eps,
+        );
+        // Cramer's rule for the 2x2 step in dual arithmetic.
+        let det = lv * cl - ll * cv;
+        v -= (cl * rl - ll * rc) / det;
+        l0 -= (lv * rc - cv * rl) / det;
+    }
+    let tension = (hd * hd + v * v).sqrt();
+    let vb = v + l0 * material.weight;
+    let pulley = (hd * hd + vb * vb).sqrt();
+    let sag = elastic_sag(
+        material,
+        span.chord_slope(),
+        Dual64::from_re(h).derivative(),
+        Dual64::new(v.re, v.v1),
+    );
+    let triple = |d: Dual2_64| [d.re, d.v1, d.v2];
+    Ok(ForceCurve {
+        tension_effector: triple(tension),
+        vertical: triple(v),
+        tension_pulley: triple(pulley),
+        sag: [sag.re, sag.eps],
+    })
+}
+
+/// `T_P(H)`, `V_P(H)` with H-derivatives for either kind of catenary: Irvine's when
+/// the material has EA, else the inextensible closed forms of SPEC section 2 (the very
+/// same call as before EA existed). A failed elastic solve gives NaN, which every
+/// Newton of the tension distribution rejects as a failed step.
+pub(crate) fn catenary_end_forces(material: &CableMaterial, span: &CableSpan, h: f64) -> ([f64; 3], [f64; 3]) {
+    match material.stiffness {
+        None => catenary_end_derivatives(span, material.weight, h),
+        Some(_) => match force_curve(material, span, h) {
+            Ok(curve) => (curve.tension_effector, curve.vertical),
+            Err(_) => ([f64::NAN; 3], [f64::NAN; 3]),
+        },
+    }
+}
+
+/// The cable state of either kind of catenary at horizontal force `h`.
+pub(crate) fn catenary_state(material: &CableMaterial, span: &CableSpan, h: f64) -> CableState {
+    match material.stiffness {
+        None => CableState::catenary(span, material.weight, h),
+        Some(_) => match solve_for_force(material, span, h, 0) {
+            Ok(state) => state.cable_state(material, span),
+            Err(_) => CableState {
+                tension_effector: f64::NAN,
+                ..CableState::catenary(span, material.weight, h)
+            },
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn divided_differences_match_the_plain_formulas() {
+        for (a, delta) in [(-0.7, 0.3), (0.2, 0.5), (-0.1, 0.4), (-2.0, 0.1), (1.5, 2.0)] {
+            let b: f64 = a + delta;
+            let d = divided_differences(a, delta);
+            let exact_asinh = (b.asinh() - a.asinh()) / delta;
+            let root = |t: f64| (1.0 + t * t).sqrt();
+            let exact_root = (root(b) - root(a)) / delta;
+            let exact_area = (b * root(b) - a * root(a)) / delta;
+            assert!((d.asinh - exact_asinh).abs() < 1e-13, "asinh {a} {delta}");
+            assert!((d.root - exact_root).abs() < 1e-13, "root {a} {delta}");
+            assert!((d.area - exact_area).abs() < 1e-12, "area {a} {delta}");
+        }
+    }
+
+    #[test]
+    fn force_curve_derivatives_match_finite_differences() {
+        let material = CableMaterial {
+            weight: 1.8424,
+            stiffness: Some(2e5),
+        };
+        for (l, c, h) in [(100.0, 13.0, 800.0), (20.0, -4.0, 60.0), (5.0, 20.0, 300.0)] {
+            let span = CableSpan {
+                horizontal: l,
+                vertical: c,
+                direction: [1.0, 0.0],
+            };
+            let at = |h: f64| force_curve(&material, &span, h).unwrap();
+            let (centre, step) = (at(h), 1e-4 * h);
+            let (up, down) = (at(h + step), at(h - step));
+            for (name, get) in [
+                (
+                    "T_P",
+                    (|f: &ForceCurve| f.tension_effector) as fn(&ForceCurve) -> [f64; 3],
+                ),
+                ("V_P", |f: &ForceCurve| f.vertical),
+                ("T_B", |f: &ForceCurve| f.tension_pulley),
+            ] {
+                let first = (get(&up)[0] - get(&down)[0]) / (2.0 * step);
+                let second = (get(&up)[1] - get(&down)[1]) / (2.0 * step);
+                let scale = get(&centre)[1].abs().max(1.0);
+                assert!((get(&centre)[1] - first).abs() < 1e-6 * scale, "{name}' at l={l}");
+                let scale = get(&centre)[2].abs().max(1e-3 / h);
+                assert!((get(&centre)[2] - second).abs() < 1e-5 * scale, "{name}'' at l={l}");
+            }
+            let sag_slope = (up.sag[0] - down.sag[0]) / (2.0 * step);
+            assert!((centre.sag[1] - sag_slope).abs() < 1e-6 * sag_slope.abs());
+            let state = solve_for_force(&material, &span, h, 0).unwrap();
+            let f = flexibility(&material, &state);
+            assert!(
+                (f[(0, 1)] - f[(1, 0)]).abs() < 1e-12 * f.norm(),
+                "flexibility not symmetric"
+            );
+        }
+    }
+}
