@@ -229,7 +229,11 @@ impl ElasticState {
 
 /// Irvine's spans `(l, c)` at `x = (H, V_P, L0)` with their Jacobian in the two
 /// variables picked by `unknowns` (0 = H, 1 = V_P, 2 = L0).
-fn spans_and_jacobian(material: &CableMaterial, x: [f64; 3], unknowns: [usize; 2]) -> (Vector2<f64>, Matrix2<f64>) {
+pub(crate) fn spans_and_jacobian(
+    material: &CableMaterial,
+    x: [f64; 3],
+    unknowns: [usize; 2],
+) -> (Vector2<f64>, Matrix2<f64>) {
     // One forward-mode pass per unknown (two cheap passes beat one vector dual).
     let pass = |unknown: usize| {
         let seed = |k: usize| {
@@ -398,7 +402,7 @@ pub fn solve_for_length(
 /// A start for [`solve_for_length`]: the Peyrot-Goulois estimate for a sagging cable,
 /// the straight elastic cable `T = EA (|B - P| - L0) / L0` when that one is stretched,
 /// whichever fits Irvine's equations better.
-fn length_guess(material: &CableMaterial, span: &CableSpan, l0: f64) -> [f64; 3] {
+pub(crate) fn length_guess(material: &CableMaterial, span: &CableSpan, l0: f64) -> [f64; 3] {
     let (l, c, w) = (span.horizontal, span.vertical, material.weight);
     let ratio = (l0 * l0 - c * c) / (l * l) - 1.0;
     let lambda = if ratio > 1e-4 { (3.0 * ratio).sqrt() } else { 0.02 };

@@ -12,6 +12,8 @@
 //! - [`gra`]: grey relational analysis (SPEC 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (SPEC 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
+//! - [`forward`]: forward statics, the pose for given winch lengths (SPEC 11);
+//! - [`stiffness`]: stiffness and natural frequencies with the winches locked (SPEC 11);
 //! - [`winch`]: the unstrained lengths the winches pay out (SPEC 11);
 //! - [`record`]: the pose record, the one table of outputs every door derives from.
 //!
@@ -22,6 +24,7 @@
 pub mod cable;
 pub mod elastic;
 pub mod error;
+pub mod forward;
 pub mod pose;
 pub mod record;
 pub mod robot;
@@ -37,6 +40,7 @@ pub use tension::{
 };
 pub mod gra;
 pub mod stability;
+pub mod stiffness;
 pub mod study;
 pub mod trajectory;
 pub mod winch;

@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cable::CableModel;
-use crate::elastic::{solve_for_force, CableMaterial, ElasticError};
+use crate::cable::{CableModel, CableSpan};
+use crate::elastic::{solve_for_force, CableMaterial, ElasticError, ElasticState};
 use crate::pose::cable_spans;
 use crate::robot::Robot;
 use crate::stability::PoseReport;
@@ -30,26 +30,31 @@ pub fn material(robot: &Robot, model: CableModel) -> CableMaterial {
     }
 }
 
-/// The winch lengths of a distribution solved at `position`: for each cable its `H_i`
-/// and end points give `L0_i` from Irvine's equations (straight elastic:
+/// The four cables of a distribution as elastic states: for each cable its `H_i` and
+/// span give `V_P,i` and `L0_i` from Irvine's equations (straight elastic:
 /// `L0 = |B - P| / (1 + T / EA)`; inextensible: `L0` = arc length, stretch 0).
+pub fn cable_states(
+    robot: &Robot,
+    spans: &[CableSpan; 4],
+    distribution: &TensionDistribution,
+) -> Result<[ElasticState; 4], ElasticError> {
+    let material = material(robot, distribution.model);
+    let state = |i: usize| solve_for_force(&material, &spans[i], distribution.cables[i].horizontal_force, i);
+    Ok([state(0)?, state(1)?, state(2)?, state(3)?])
+}
+
+/// The winch lengths of a distribution solved at `position` (see [`cable_states`]).
 pub fn winch_lengths_of(
     robot: &Robot,
     position: [f64; 3],
     distribution: &TensionDistribution,
 ) -> Result<WinchLengths, ElasticError> {
     let spans = cable_spans(robot, position)?;
-    let material = material(robot, distribution.model);
-    let mut lengths = WinchLengths {
-        unstrained: [0.0; 4],
-        stretch: [0.0; 4],
-    };
-    for (i, span) in spans.iter().enumerate() {
-        let state = solve_for_force(&material, span, distribution.cables[i].horizontal_force, i)?;
-        lengths.unstrained[i] = state.unstrained_length;
-        lengths.stretch[i] = state.stretch;
-    }
-    Ok(lengths)
+    let states = cable_states(robot, &spans, distribution)?;
+    Ok(WinchLengths {
+        unstrained: states.map(|s| s.unstrained_length),
+        stretch: states.map(|s| s.stretch),
+    })
 }
 
 /// The winch lengths of a pose report, `None` when P is infeasible (the rule of the
