@@ -17,7 +17,7 @@
 //! [`num_dual::DualNum`], so Newton and the stiffness get exact derivatives.
 
 use nalgebra::{Matrix2, Vector2};
-use num_dual::{Dual, Dual2_64, Dual64, DualNum};
+use num_dual::{Dual2_64, Dual64, DualNum};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -26,9 +26,11 @@ use crate::error::InputError;
 
 /// Newton iterations allowed for one cable.
 const MAX_ITERATIONS: u32 = 60;
-/// Relative step at which the per-cable Newton stops (the step applied; convergence is
-/// quadratic, so what is left is far below it).
-const STEP_TOLERANCE: f64 = 1e-12;
+/// Relative step at which the per-cable Newton stops, the step applied: convergence is
+/// quadratic, so the error left after a step of 1e-9 is of order 1e-18.
+const STEP_TOLERANCE: f64 = 1e-9;
+/// Relative step below which the per-cable Newton takes full steps without a line search.
+const LOCAL_STEP: f64 = 1e-3;
 /// Relative span residual at which the per-cable Newton stops (a few ulps).
 const RESIDUAL_ROUND_OFF: f64 = 4.0 * f64::EPSILON;
 
@@ -260,14 +262,15 @@ pub(crate) fn spans_and_jacobian(
 
 /// Newton on the two unknowns of `x` picked by `unknowns`, keeping `x[positive] > 0`
 /// (step fraction to the boundary) and halving steps that do not reduce the residual.
-/// Returns the solution and iterations, or `None` when it does not converge.
+/// Returns the solution, iterations and the last Jacobian, or `None` when it does not
+/// converge.
 fn newton(
     material: &CableMaterial,
     span: &CableSpan,
     mut x: [f64; 3],
     unknowns: [usize; 2],
     positive: usize,
-) -> Option<([f64; 3], u32)> {
+) -> Option<([f64; 3], u32, Matrix2<f64>)> {
     let target = Vector2::new(span.horizontal, span.vertical);
     let misfit = |x: &[f64; 3]| {
         let s = irvine_spans(material, x[0], x[1], x[2]);
@@ -294,7 +297,14 @@ fn newton(
             for j in 0..2 {
                 x[unknowns[j]] += step[j];
             }
-            return Some((x, iteration));
+            return Some((x, iteration, jacobian));
+        }
+        // Small steps are in Newton's quadratic regime: no line search needed.
+        if fraction == 1.0 && (0..2).all(|j| step[j].abs() <= LOCAL_STEP * scale[unknowns[j]]) {
+            for j in 0..2 {
+                x[unknowns[j]] += step[j];
+            }
+            continue;
         }
         let before = r.norm();
         let mut trial = x;
@@ -345,17 +355,30 @@ pub fn solve_for_force(
             stretch: 0.0,
         });
     }
+    let (x, _) = solve_elastic_for_force(material, span, h, cable)?;
+    Ok(state_of(material, x))
+}
+
+/// [`solve_for_force`] for a cable with weight and EA: `(H, V_P, L0)` and the Jacobian
+/// `d(l, c)/d(V_P, L0)` there.
+fn solve_elastic_for_force(
+    material: &CableMaterial,
+    span: &CableSpan,
+    h: f64,
+    cable: usize,
+) -> Result<([f64; 3], Matrix2<f64>), ElasticError> {
+    let rigid = CableState::catenary(span, material.weight, h);
     let mean_tension = 0.5 * (rigid.tension_effector + rigid.tension_pulley);
     let start = [
         h,
         rigid.vertical_force_effector,
         rigid.length / (1.0 + mean_tension * material.compliance()),
     ];
-    let (x, _) = newton(material, span, start, [1, 2], 2).ok_or(ElasticError::NotConverged {
+    let (x, _, jacobian) = newton(material, span, start, [1, 2], 2).ok_or(ElasticError::NotConverged {
         cable: cable + 1,
         iterations: MAX_ITERATIONS,
     })?;
-    Ok(state_of(material, x))
+    Ok((x, jacobian))
 }
 
 fn state_of(material: &CableMaterial, x: [f64; 3]) -> ElasticState {
@@ -392,7 +415,7 @@ pub fn solve_for_length(
         Some([h, v]) if h > 0.0 && h.is_finite() && v.is_finite() => [h, v, l0],
         _ => length_guess(material, span, l0),
     };
-    let (x, iterations) = newton(material, span, start, [0, 1], 0).ok_or(ElasticError::NotConverged {
+    let (x, iterations, _) = newton(material, span, start, [0, 1], 0).ok_or(ElasticError::NotConverged {
         cable: cable + 1,
         iterations: MAX_ITERATIONS,
     })?;
@@ -451,41 +474,30 @@ pub(crate) struct ForceCurve {
 }
 
 /// [`ForceCurve`] of an elastic cable. `V_P(H)` and `L0(H)` are defined implicitly by
-/// Irvine's two equations; after the real solve, two Newton steps in second-order
-/// dual numbers of H make their first and second derivatives exact (each Newton step
-/// from a solved point doubles the number of exact orders).
+/// Irvine's two equations; after the real solve their first and second derivatives
+/// follow exactly from the implicit function theorem, with one first-order dual pass
+/// in H and one second-order pass along the curve's tangent.
 pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) -> Result<ForceCurve, ElasticError> {
-    let state = solve_for_force(material, span, h, 0)?;
+    let ([_, v, l0], jacobian) = solve_elastic_for_force(material, span, h, 0)?;
+    let inverse = jacobian.try_inverse().ok_or(ElasticError::NotConverged {
+        cable: 1,
+        iterations: 0,
+    })?;
+    // Implicit function theorem for x = (V_P, L0) on G(H, x) = spans - span = 0:
+    // x' = -J^-1 G_H, then x'' = -J^-1 g''(0) with g(t) = G(H + t, x + t x').
+    let by_h = irvine_spans(
+        material,
+        Dual64::from_re(h).derivative(),
+        Dual64::from_re(v),
+        Dual64::from_re(l0),
+    );
+    let slope = -inverse * Vector2::new(by_h.horizontal.eps, by_h.vertical.eps);
+    let line = |base: f64, rate: f64| Dual2_64::new(base, rate, 0.0);
+    let along = irvine_spans(material, line(h, 1.0), line(v, slope[0]), line(l0, slope[1]));
+    let curvature = -inverse * Vector2::new(along.horizontal.v2, along.vertical.v2);
     let hd = Dual2_64::from_re(h).derivative();
-    let mut v = Dual2_64::from_re(state.vertical_force_effector);
-    let mut l0 = Dual2_64::from_re(state.unstrained_length);
-    for _ in 0..2 {
-        // Irvine's spans in nested duals: outer for the Jacobian in (V, L0), inner in H.
-        let pass = |unknown: usize| {
-            let seed = |x: Dual2_64, k: usize| {
-                let d = Dual::from_re(x);
-                if k == unknown {
-                    d.derivative()
-                } else {
-                    d
-                }
-            };
-            irvine_spans(material, Dual::from_re(hd), seed(v, 0), seed(l0, 1))
-        };
-        let (by_v, by_l0) = (pass(0), pass(1));
-        let rl = by_v.horizontal.re - span.horizontal;
-        let rc = by_v.vertical.re - span.vertical;
-        let (lv, ll, cv, cl) = (
-            by_v.horizontal.eps,
-            by_l0.horizontal.eps,
-            by_v.vertical.eps,
-            by_l0.vertical.eps,
-        );
-        // Cramer's rule for the 2x2 step in dual arithmetic.
-        let det = lv * cl - ll * cv;
-        v -= (cl * rl - ll * rc) / det;
-        l0 -= (lv * rc - cv * rl) / det;
-    }
+    let v = Dual2_64::new(v, slope[0], curvature[0]);
+    let l0 = Dual2_64::new(l0, slope[1], curvature[1]);
     let tension = (hd * hd + v * v).sqrt();
     let vb = v + l0 * material.weight;
     let pulley = (hd * hd + vb * vb).sqrt();
