@@ -43,6 +43,8 @@ enum Command {
     Map(commands::map::Args),
     /// The paper's spiral as a pose CSV, the input format of `batch`.
     Spiral(commands::spiral::Args),
+    /// Forward statics: where the end-effector rests for given winch lengths.
+    Forward(commands::forward::Args),
 }
 
 /// Writes to stdout; a closed pipe is the reader's choice, not an error.
@@ -87,6 +89,7 @@ fn main() -> ExitCode {
         Command::Cable(args) => commands::cable::run(args),
         Command::Map(args) => commands::map::run(args),
         Command::Spiral(args) => commands::spiral::run(args),
+        Command::Forward(args) => commands::forward::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,6 +2,7 @@
 
 pub mod batch;
 pub mod cable;
+pub mod forward;
 pub mod gra;
 pub mod map;
 pub mod pose;

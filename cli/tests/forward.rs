@@ -1,0 +1,90 @@
+//! `cablestab forward` as a user runs it: the table, JSON, slack cables, one-line errors.
+
+use std::process::{Command, Output};
+
+fn cablestab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cablestab"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = cablestab(args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Winch lengths of pose (30, 40, 15) with EA = 1e6 N, from the core's inverse.
+const LENGTHS: &str = "50.546875336409116,80.97187496565661,86.36839549876419,58.76790648022787";
+
+#[test]
+fn elastic_lengths_give_their_pose_back() {
+    let solution = json(&["forward", "--lengths", LENGTHS, "--cable-stiffness", "1e6", "--json"]);
+    let p = solution["position"].as_array().unwrap();
+    for (got, want) in p.iter().zip([30.0, 40.0, 15.0]) {
+        assert!((got.as_f64().unwrap() - want).abs() < 1e-8, "{p:?}");
+    }
+    assert_eq!(solution["stable"], true);
+    let f = solution["stiffness"]["frequencies"].as_array().unwrap();
+    assert!(f[0].as_f64().unwrap() > 0.0 && f[0].as_f64().unwrap() < f[2].as_f64().unwrap());
+    for cable in solution["cables"].as_array().unwrap() {
+        assert_eq!(cable["taut"], true);
+        assert!(cable["stretch"].as_f64().unwrap() > 0.05);
+    }
+}
+
+#[test]
+fn the_table_names_slack_cables_and_the_frequency() {
+    let out = cablestab(&[
+        "forward",
+        "--lengths",
+        "50.641,81.070,86.466,58.866",
+        "--model",
+        "straight",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.matches("slack").count(), 1, "{text}");
+    assert!(text.contains("rigid"), "{text}");
+    let out = cablestab(&["forward", "--lengths", LENGTHS, "--cable-stiffness", "1e6"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("f_min = 0.59"), "{text}");
+}
+
+#[test]
+fn a_load_moves_the_pose() {
+    let rest = json(&["forward", "--lengths", LENGTHS, "--cable-stiffness", "1e6", "--json"]);
+    let pushed = json(&[
+        "forward",
+        "--lengths",
+        LENGTHS,
+        "--cable-stiffness",
+        "1e6",
+        "--fex",
+        "50",
+        "--json",
+    ]);
+    let x = |v: &serde_json::Value| v["position"][0].as_f64().unwrap();
+    assert!(x(&pushed) > x(&rest) + 1e-3);
+}
+
+#[test]
+fn bad_input_is_one_line() {
+    for (args, needle) in [
+        (vec!["forward", "--lengths", "50,1"], "expected 4"),
+        (vec!["forward", "--lengths", "50,-1,3,4"], "forward.lengths[2]"),
+        (vec!["forward", "--lengths", "10,10,10,10"], "no static equilibrium"),
+        (vec!["forward", "--lengths", LENGTHS, "--guess", "1,2"], "--guess"),
+        (
+            vec!["forward", "--lengths", LENGTHS, "--cable-stiffness", "-5"],
+            "robot.cable_stiffness",
+        ),
+    ] {
+        let out = cablestab(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+}
