@@ -30,7 +30,7 @@ const MAX_ITERATIONS: u32 = 60;
 /// quadratic, so the error left after a step of 1e-9 is of order 1e-18.
 const STEP_TOLERANCE: f64 = 1e-9;
 /// Relative step below which the per-cable Newton takes full steps without a line search.
-const LOCAL_STEP: f64 = 1e-3;
+const LOCAL_STEP: f64 = 0.05;
 /// Relative span residual at which the per-cable Newton stops (a few ulps).
 const RESIDUAL_ROUND_OFF: f64 = 4.0 * f64::EPSILON;
 
@@ -367,13 +367,21 @@ fn solve_elastic_for_force(
     h: f64,
     cable: usize,
 ) -> Result<([f64; 3], Matrix2<f64>), ElasticError> {
-    let rigid = CableState::catenary(span, material.weight, h);
-    let mean_tension = 0.5 * (rigid.tension_effector + rigid.tension_pulley);
-    let start = [
-        h,
-        rigid.vertical_force_effector,
-        rigid.length / (1.0 + mean_tension * material.compliance()),
-    ];
+    let ([tension, _, _], [vertical, _, _]) = catenary_end_derivatives(span, material.weight, h);
+    // The inextensible catenary: T_B = T_P + w c and L = (V_B - V_P) / w (SPEC 2), the
+    // length from the full formula when the difference would lose the digits.
+    let tension_pulley = tension + material.weight * span.vertical;
+    let length = if material.weight * span.chord_length() > 1e-6 * h {
+        ((tension_pulley * tension_pulley - h * h)
+            .sqrt()
+            .copysign(tension_pulley)
+            - vertical)
+            / material.weight
+    } else {
+        CableState::catenary(span, material.weight, h).length
+    };
+    let mean_tension = 0.5 * (tension + tension_pulley);
+    let start = [h, vertical, length / (1.0 + mean_tension * material.compliance())];
     let (x, _, jacobian) = newton(material, span, start, [1, 2], 2).ok_or(ElasticError::NotConverged {
         cable: cable + 1,
         iterations: MAX_ITERATIONS,
@@ -459,8 +467,9 @@ pub fn flexibility(material: &CableMaterial, state: &ElasticState) -> Matrix2<f6
 }
 
 /// An elastic catenary over a fixed span as a function of its horizontal force H, each
-/// quantity as `[value, d/dH, d^2/dH^2]` (the sag to first order): what the tension
-/// distribution's Newton and its bounds need (docs/SPEC.md section 11.1).
+/// quantity as `[value, d/dH, d^2/dH^2]`: what the tension
+/// distribution's Newton and its bounds need (docs/SPEC.md section 11.1); the sag on
+/// demand ([`ForceCurve::sag`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ForceCurve {
     /// `T_P(H)`.
@@ -469,8 +478,19 @@ pub(crate) struct ForceCurve {
     pub vertical: [f64; 3],
     /// `T_B(H)`.
     pub tension_pulley: [f64; 3],
-    /// `d(H)` and `d'(H)`.
-    pub sag: [f64; 2],
+}
+
+impl ForceCurve {
+    /// The sag `d(H)` and `d'(H)` of the cable at `h` (docs/SPEC.md section 11.1).
+    pub fn sag(&self, material: &CableMaterial, span: &CableSpan, h: f64) -> [f64; 2] {
+        let sag = elastic_sag(
+            material,
+            span.chord_slope(),
+            Dual64::from_re(h).derivative(),
+            Dual64::new(self.vertical[0], self.vertical[1]),
+        );
+        [sag.re, sag.eps]
+    }
 }
 
 /// [`ForceCurve`] of an elastic cable. `V_P(H)` and `L0(H)` are defined implicitly by
@@ -501,18 +521,11 @@ pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) ->
     let tension = (hd * hd + v * v).sqrt();
     let vb = v + l0 * material.weight;
     let pulley = (hd * hd + vb * vb).sqrt();
-    let sag = elastic_sag(
-        material,
-        span.chord_slope(),
-        Dual64::from_re(h).derivative(),
-        Dual64::new(v.re, v.v1),
-    );
     let triple = |d: Dual2_64| [d.re, d.v1, d.v2];
     Ok(ForceCurve {
         tension_effector: triple(tension),
         vertical: triple(v),
         tension_pulley: triple(pulley),
-        sag: [sag.re, sag.eps],
     })
 }
 
@@ -593,8 +606,9 @@ mod tests {
                 let scale = get(&centre)[2].abs().max(1e-3 / h);
                 assert!((get(&centre)[2] - second).abs() < 1e-5 * scale, "{name}'' at l={l}");
             }
-            let sag_slope = (up.sag[0] - down.sag[0]) / (2.0 * step);
-            assert!((centre.sag[1] - sag_slope).abs() < 1e-6 * sag_slope.abs());
+            let sag = |f: &ForceCurve, h: f64| f.sag(&material, &span, h);
+            let sag_slope = (sag(&up, h + step)[0] - sag(&down, h - step)[0]) / (2.0 * step);
+            assert!((sag(&centre, h)[1] - sag_slope).abs() < 1e-6 * sag_slope.abs());
             let state = solve_for_force(&material, &span, h, 0).unwrap();
             let f = flexibility(&material, &state);
             assert!(

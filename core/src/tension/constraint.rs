@@ -114,10 +114,8 @@ impl Limits {
         let sag_excess = |h: f64| {
             if elastic {
                 curve(h).map_or((f64::NAN, f64::NAN), |c| {
-                    (
-                        self.sag_ratio_max - c.sag[0] / span.horizontal,
-                        -c.sag[1] / span.horizontal,
-                    )
+                    let [sag, slope] = c.sag(&self.material, span, h);
+                    (self.sag_ratio_max - sag / span.horizontal, -slope / span.horizontal)
                 })
             } else {
                 let excess = -(catenary_sag(span, weight, Dual2_64::from_re(h).derivative()) * (1.0 / span.horizontal)
