@@ -7,6 +7,7 @@ use std::hint::black_box;
 
 use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::pose::cable_spans;
+use cablestab::real_cables::real_cables;
 use cablestab::stiffness::{stiffness_matrix, Stiffness};
 use cablestab::trajectory::Spiral;
 use cablestab::winch::{cable_states, winch_lengths_of};
@@ -69,6 +70,15 @@ fn inverse(c: &mut Criterion) {
                 winch_lengths_of(&robot, poses[k].position, black_box(&distributions[k]))
             })
         });
+        c.bench_function(
+            &format!("{name} real-cable record (L0, stretch, f_min) of a solved pose"),
+            |b| {
+                b.iter(|| {
+                    k = (k + 1) % poses.len();
+                    real_cables(&robot, poses[k].position, black_box(&distributions[k]))
+                })
+            },
+        );
     }
 }
 

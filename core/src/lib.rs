@@ -15,6 +15,7 @@
 //! - [`forward`]: forward statics, the pose for given winch lengths (SPEC 11);
 //! - [`stiffness`]: stiffness and natural frequencies with the winches locked (SPEC 11);
 //! - [`winch`]: the unstrained lengths the winches pay out (SPEC 11);
+//! - [`real_cables`]: winch lengths, stretches and f_min of a solved pose (SPEC 11);
 //! - [`record`]: the pose record, the one table of outputs every door derives from.
 //!
 //! The crate does no I/O; every door (CLI, FMU, browser) only translates.
@@ -26,6 +27,7 @@ pub mod elastic;
 pub mod error;
 pub mod forward;
 pub mod pose;
+pub mod real_cables;
 pub mod record;
 pub mod robot;
 pub mod single_cable;

@@ -188,3 +188,22 @@ fn straight_inextensible_cables_are_rigid_and_the_others_are_not() {
     let d = tension_distribution(&robot, CableModel::Straight, &pose, None).unwrap();
     assert!(winch_lengths_of(&robot, pose.position, &d).is_ok());
 }
+
+#[test]
+fn the_real_cable_outputs_of_a_report_agree_with_their_parts() {
+    let robot = robot(Some(1e6), 0.188);
+    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+    let report = context.evaluate(&PoseInput::at_rest([30.0, 60.0, 14.0]), None).unwrap();
+    let real = cablestab::real_cables::of_report(&robot, &report).unwrap();
+    let lengths = cablestab::winch::winch_lengths(&robot, &report).unwrap();
+    assert_eq!(real.unstrained_lengths, lengths.unstrained);
+    assert_eq!(real.stretches, lengths.stretch);
+    let frequencies = cablestab::stiffness::natural_frequencies(&robot, &report).unwrap();
+    assert_eq!(real.lowest_frequency, Some(frequencies[0]));
+    // An infeasible pose has none (the rule of the zeros).
+    let outside = context
+        .evaluate(&PoseInput::at_rest([50.0, 45.0, 22.99]), None)
+        .unwrap();
+    assert!(!outside.feasible());
+    assert!(cablestab::real_cables::of_report(&robot, &outside).is_none());
+}
