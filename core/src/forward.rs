@@ -23,7 +23,7 @@ use crate::elastic::{irvine_spans, length_guess, solve_for_length, spans_and_jac
 use crate::error::{finite3, positive, InputError};
 use crate::pose::{cable_spans, PoseInput};
 use crate::robot::Robot;
-use crate::stiffness::{straight_cable_stiffness, Stiffness};
+use crate::stiffness::{straight_chord_stiffness, Stiffness};
 use crate::tension::tension_distribution;
 use crate::winch::{cable_states, material};
 
@@ -144,9 +144,10 @@ pub fn forward_statics(
         load,
     };
     let Some(start) = input.guess.or_else(|| problem.start()) else {
-        return Err(ForwardError::NoEquilibrium(
-            "no point is within reach of all four cables".into(),
-        ));
+        return Err(ForwardError::NoEquilibrium(match problem.material.stiffness {
+            None => "no point is within reach of all four cables".into(),
+            Some(_) => "no point is within reach of all four cables stretched by up to 128 T_max / EA".into(),
+        }));
     };
     match problem.newton(start, None) {
         Ok((state, iterations)) => Ok(problem.solution(state, iterations, false)),
@@ -231,7 +232,6 @@ impl Elastic<'_> {
         lengths: &[f64; 4],
         forces: &CableForces,
     ) -> Result<Iterate, ForwardError> {
-        let spans = cable_spans(self.robot, position.into())?;
         let mut it = Iterate {
             position,
             forces: [None; 4],
@@ -240,41 +240,55 @@ impl Elastic<'_> {
             gaps: [Vector2::zeros(); 4],
             inverse_flexibility: [Matrix2::zeros(); 4],
             correction: Vector3::zeros(),
-            directions: spans.map(|s| s.direction),
+            directions: [[1.0, 0.0]; 4],
         };
-        for (i, span) in spans.iter().enumerate() {
-            let e = plane(span.direction);
-            match self.model {
-                CableModel::Catenary => {
-                    let hv = forces[i].ok_or_else(|| ForwardError::NotConverged("a cable has no force".into()))?;
-                    let (irvine, flexibility) = spans_and_jacobian(&self.material, [hv[0], hv[1], lengths[i]], [0, 1]);
-                    let inverse = flexibility
-                        .try_inverse()
-                        .ok_or_else(|| ForwardError::NotConverged(format!("cable {}: singular flexibility", i + 1)))?;
-                    let gap = irvine - Vector2::new(span.horizontal, span.vertical);
-                    it.stiffness += e.transpose() * inverse * e;
-                    it.stiffness += lateral(span, hv[0]);
-                    it.correction += e.transpose() * (inverse * gap);
-                    it.misfit += e.transpose() * hv;
-                    it.gaps[i] = gap;
-                    it.inverse_flexibility[i] = inverse;
-                    it.forces[i] = Some(hv);
-                }
-                CableModel::Straight => {
-                    let ea = self.material.stiffness.unwrap_or(f64::INFINITY);
-                    let chord = span.chord_length();
-                    if chord <= lengths[i] {
-                        continue;
-                    }
-                    let tension = ea * (chord - lengths[i]) / lengths[i];
-                    let hv = Vector2::new(tension * span.horizontal / chord, tension * span.vertical / chord);
-                    it.misfit += e.transpose() * hv;
-                    it.stiffness += straight_cable_stiffness(span, tension, lengths[i], ea);
-                    it.forces[i] = Some(hv);
-                }
-            }
+        match self.model {
+            CableModel::Catenary => self.add_catenaries(&mut it, lengths, forces)?,
+            CableModel::Straight => self.add_straight_cables(&mut it, lengths),
         }
         Ok(it)
+    }
+
+    /// Adds the catenaries at `it.position` with forces `forces`: misfit, stiffness,
+    /// span gaps and the Newton correction.
+    fn add_catenaries(&self, it: &mut Iterate, lengths: &[f64; 4], forces: &CableForces) -> Result<(), ForwardError> {
+        let spans = cable_spans(self.robot, it.position.into())?;
+        for (i, span) in spans.iter().enumerate() {
+            let e = plane(span.direction);
+            let hv = forces[i].ok_or_else(|| ForwardError::NotConverged("a cable has no force".into()))?;
+            let (irvine, flexibility) = spans_and_jacobian(&self.material, [hv[0], hv[1], lengths[i]], [0, 1]);
+            let inverse = flexibility
+                .try_inverse()
+                .ok_or_else(|| ForwardError::NotConverged(format!("cable {}: singular flexibility", i + 1)))?;
+            let gap = irvine - Vector2::new(span.horizontal, span.vertical);
+            it.stiffness += e.transpose() * inverse * e + lateral(span, hv[0]);
+            it.correction += e.transpose() * (inverse * gap);
+            it.misfit += e.transpose() * hv;
+            it.gaps[i] = gap;
+            it.inverse_flexibility[i] = inverse;
+            it.forces[i] = Some(hv);
+            it.directions[i] = span.direction;
+        }
+        Ok(())
+    }
+
+    /// Adds the straight elastic cables at `it.position`: `T = EA (|B - P| - L0) / L0`
+    /// when stretched, slack otherwise. From the 3D chords, so that P may be right
+    /// below a pulley (hanging from it).
+    fn add_straight_cables(&self, it: &mut Iterate, lengths: &[f64; 4]) {
+        let ea = self.material.stiffness.unwrap_or(f64::INFINITY);
+        for (i, &length) in lengths.iter().enumerate() {
+            let chord = Vector3::from(self.robot.pulley(i)) - it.position;
+            let distance = chord.norm();
+            if distance <= length {
+                continue;
+            }
+            let tension = ea * (distance - length) / length;
+            let unit = chord / distance;
+            it.misfit += unit * tension;
+            it.stiffness += straight_chord_stiffness(&chord, tension, length, ea);
+            it.forces[i] = Some(Vector2::new(tension * unit.xy().norm(), tension * unit[2]));
+        }
     }
 
     /// Starting cable forces at `position`: each catenary solved for its length there,

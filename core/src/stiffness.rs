@@ -39,14 +39,21 @@ pub fn catenary_cable_stiffness(material: &CableMaterial, span: &CableSpan, stat
 /// unstrained length `unstrained_length`: `EA / L0` along the cable, `T / |B - P|`
 /// across it.
 pub fn straight_cable_stiffness(span: &CableSpan, tension: f64, unstrained_length: f64, ea: f64) -> Matrix3<f64> {
-    let chord = span.chord_length();
-    let e = Vector3::new(
-        span.direction[0] * span.horizontal / chord,
-        span.direction[1] * span.horizontal / chord,
-        span.vertical / chord,
+    let chord = Vector3::new(
+        span.direction[0] * span.horizontal,
+        span.direction[1] * span.horizontal,
+        span.vertical,
     );
+    straight_chord_stiffness(&chord, tension, unstrained_length, ea)
+}
+
+/// [`straight_cable_stiffness`] for the chord vector `B - P` (defined also when the
+/// cable hangs vertically).
+pub fn straight_chord_stiffness(chord: &Vector3<f64>, tension: f64, unstrained_length: f64, ea: f64) -> Matrix3<f64> {
+    let distance = chord.norm();
+    let e = chord / distance;
     let along = e * e.transpose();
-    along * (ea / unstrained_length) + (Matrix3::identity() - along) * (tension / chord)
+    along * (ea / unstrained_length) + (Matrix3::identity() - along) * (tension / distance)
 }
 
 /// The stiffness of P and what follows from it.

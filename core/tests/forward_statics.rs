@@ -170,3 +170,32 @@ fn lengths_that_cannot_reach_give_an_error_not_a_pose() {
         assert!(forward_statics(&Robot::default(), model, &input).is_err(), "{model:?}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Any lengths and load: a finite, balanced, reachable answer or a typed error,
+    /// never a NaN, a panic or an unbalanced pose.
+    #[test]
+    fn any_lengths_give_a_balanced_pose_or_an_error(
+        lengths in proptest::array::uniform4(1.0..200.0f64),
+        fe in proptest::array::uniform3(-300.0..300.0f64),
+        elastic in any::<bool>(),
+    ) {
+        for model in CableModel::ALL {
+            let robot = robot(elastic.then_some(3e5));
+            let input = ForwardInput { lengths, external_force: fe, guess: None };
+            let Ok(solution) = forward_statics(&robot, model, &input) else { continue };
+            prop_assert!(solution.position.iter().all(|x| x.is_finite()));
+            prop_assert!(solution.residual < 1e-8, "{model:?}: residual {:e}", solution.residual);
+            for (i, cable) in solution.cables.iter().enumerate() {
+                prop_assert!(cable.tension_effector.is_finite() && cable.tension_effector >= 0.0);
+                if !elastic {
+                    // An inextensible cable is never longer than its length.
+                    let chord = distance(solution.position, robot.pulley(i));
+                    prop_assert!(chord <= lengths[i] * (1.0 + 1e-9), "cable {i}: {chord} > {}", lengths[i]);
+                }
+            }
+        }
+    }
+}

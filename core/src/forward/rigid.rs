@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::{ForwardCable, ForwardError, ForwardSolution, TAUT};
 use crate::cable::CableModel;
-use crate::pose::{cable_spans, PoseInput};
+use crate::pose::PoseInput;
 use crate::robot::Robot;
 use crate::tension::tension_distribution;
 
@@ -21,17 +21,17 @@ pub(super) fn solve(robot: &Robot, lengths: &[f64; 4], load: Vector3<f64>) -> Re
         .ok_or_else(|| ForwardError::NoEquilibrium("the four length spheres have no common point".into()))?;
     let taut: [bool; 4] = std::array::from_fn(|n| (position - pulleys[n]).norm() >= lengths[n] * (1.0 - TAUT));
     let tensions = tensions(robot, &pulleys, &position, &taut, &load)?;
-    let spans = cable_spans(robot, position.into())?;
     let mut net = Vector3::zeros();
+    // From the 3D chords, not the spans: hanging from one pulley, P is right below it.
     let cables = std::array::from_fn(|n| {
-        let span = &spans[n];
+        let chord = pulleys[n] - position;
         let t = tensions[n];
-        let chord = span.chord_length();
-        net += (pulleys[n] - position) / chord * t;
+        let unit = chord / chord.norm();
+        net += unit * t;
         ForwardCable {
             taut: taut[n],
-            horizontal_force: t * span.horizontal / chord,
-            vertical_force_effector: t * span.vertical / chord,
+            horizontal_force: t * unit.xy().norm(),
+            vertical_force_effector: t * unit[2],
             tension_effector: t,
             tension_pulley: t,
             stretch: 0.0,
