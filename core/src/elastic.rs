@@ -17,7 +17,7 @@
 //! [`num_dual::DualNum`], so Newton and the stiffness get exact derivatives.
 
 use nalgebra::{Matrix2, Vector2};
-use num_dual::{Dual2_64, Dual64, DualNum};
+use num_dual::{Dual2_64, DualNum};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -43,7 +43,29 @@ pub struct CableMaterial {
     pub stiffness: Option<f64>,
 }
 
+/// Whether this build has elastic cables in the tension distribution (the `elastic`
+/// feature); a robot with EA is refused without it.
+pub const AVAILABLE: bool = cfg!(feature = "elastic");
+
+/// Refuses `robot.cable_stiffness` in a build without the `elastic` feature.
+pub(crate) fn check_available() -> Result<(), InputError> {
+    if AVAILABLE {
+        Ok(())
+    } else {
+        Err(InputError::invalid(
+            "robot.cable_stiffness",
+            "elastic cables are not in this build of cablestab (feature \"elastic\")",
+        ))
+    }
+}
+
 impl CableMaterial {
+    /// Axial stiffness as the tension distribution sees it: `None` (inextensible) in
+    /// a build without elastic cables, whose robots cannot have EA.
+    pub(crate) fn elastic_stiffness(&self) -> Option<f64> {
+        self.stiffness.filter(|_| AVAILABLE)
+    }
+
     /// `1 / EA`, 0 for an inextensible cable.
     pub fn compliance(&self) -> f64 {
         self.stiffness.map_or(0.0, f64::recip)
@@ -239,7 +261,7 @@ pub(crate) fn spans_and_jacobian(
     // One forward-mode pass per unknown (two cheap passes beat one vector dual).
     let pass = |unknown: usize| {
         let seed = |k: usize| {
-            let d = Dual64::from_re(x[k]);
+            let d = Dual2_64::from_re(x[k]);
             if k == unknown {
                 d.derivative()
             } else {
@@ -252,10 +274,10 @@ pub(crate) fn spans_and_jacobian(
     (
         Vector2::new(first.horizontal.re, first.vertical.re),
         Matrix2::new(
-            first.horizontal.eps,
-            second.horizontal.eps,
-            first.vertical.eps,
-            second.vertical.eps,
+            first.horizontal.v1,
+            second.horizontal.v1,
+            first.vertical.v1,
+            second.vertical.v1,
         ),
     )
 }
@@ -486,10 +508,10 @@ impl ForceCurve {
         let sag = elastic_sag(
             material,
             span.chord_slope(),
-            Dual64::from_re(h).derivative(),
-            Dual64::new(self.vertical[0], self.vertical[1]),
+            Dual2_64::from_re(h).derivative(),
+            Dual2_64::new(self.vertical[0], self.vertical[1], 0.0),
         );
-        [sag.re, sag.eps]
+        [sag.re, sag.v1]
     }
 }
 
@@ -507,11 +529,11 @@ pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) ->
     // x' = -J^-1 G_H, then x'' = -J^-1 g''(0) with g(t) = G(H + t, x + t x').
     let by_h = irvine_spans(
         material,
-        Dual64::from_re(h).derivative(),
-        Dual64::from_re(v),
-        Dual64::from_re(l0),
+        Dual2_64::from_re(h).derivative(),
+        Dual2_64::from_re(v),
+        Dual2_64::from_re(l0),
     );
-    let slope = -inverse * Vector2::new(by_h.horizontal.eps, by_h.vertical.eps);
+    let slope = -inverse * Vector2::new(by_h.horizontal.v1, by_h.vertical.v1);
     let line = |base: f64, rate: f64| Dual2_64::new(base, rate, 0.0);
     let along = irvine_spans(material, line(h, 1.0), line(v, slope[0]), line(l0, slope[1]));
     let curvature = -inverse * Vector2::new(along.horizontal.v2, along.vertical.v2);
@@ -534,7 +556,7 @@ pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) ->
 /// same call as before EA existed). A failed elastic solve gives NaN, which every
 /// Newton of the tension distribution rejects as a failed step.
 pub(crate) fn catenary_end_forces(material: &CableMaterial, span: &CableSpan, h: f64) -> ([f64; 3], [f64; 3]) {
-    match material.stiffness {
+    match material.elastic_stiffness() {
         None => catenary_end_derivatives(span, material.weight, h),
         Some(_) => match force_curve(material, span, h) {
             Ok(curve) => (curve.tension_effector, curve.vertical),
@@ -545,7 +567,7 @@ pub(crate) fn catenary_end_forces(material: &CableMaterial, span: &CableSpan, h:
 
 /// The cable state of either kind of catenary at horizontal force `h`.
 pub(crate) fn catenary_state(material: &CableMaterial, span: &CableSpan, h: f64) -> CableState {
-    match material.stiffness {
+    match material.elastic_stiffness() {
         None => CableState::catenary(span, material.weight, h),
         Some(_) => match solve_for_force(material, span, h, 0) {
             Ok(state) => state.cable_state(material, span),
@@ -616,5 +638,17 @@ mod tests {
                 "flexibility not symmetric"
             );
         }
+    }
+
+    #[cfg(not(feature = "elastic"))]
+    #[test]
+    fn without_the_feature_a_robot_with_ea_is_refused() {
+        let spec = crate::robot::RobotSpec {
+            cable_stiffness: Some(1e6),
+            ..crate::robot::RobotSpec::default()
+        };
+        let error = crate::robot::Robot::new(spec).unwrap_err();
+        assert_eq!(error.field(), "robot.cable_stiffness");
+        assert!(error.to_string().contains("not in this build"), "{error}");
     }
 }

@@ -159,6 +159,7 @@ impl Robot {
         }
         if let Some(ea) = spec.cable_stiffness {
             positive("robot.cable_stiffness", ea)?;
+            crate::elastic::check_available()?;
         }
         check_pulley_layout(&spec.pulleys)?;
         Ok(Robot { spec })

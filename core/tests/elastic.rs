@@ -247,3 +247,17 @@ fn a_straight_elastic_winch_pays_out_the_chord_less_its_stretch() {
         assert!(relative(lengths.unstrained[i] * (1.0 + c.tension_effector / ea), c.length) < 1e-14);
     }
 }
+
+#[test]
+fn cable_stiffness_must_be_positive() {
+    for ea in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let err = Robot::new(RobotSpec {
+            cable_stiffness: Some(ea),
+            ..RobotSpec::default()
+        })
+        .unwrap_err();
+        assert_eq!(err.field(), "robot.cable_stiffness", "{ea}");
+    }
+    let toml: Robot = toml::from_str("cable_stiffness = 2.5e6\n").unwrap();
+    assert_eq!(toml.spec().cable_stiffness, Some(2.5e6));
+}

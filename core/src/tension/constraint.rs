@@ -93,7 +93,7 @@ impl Limits {
         // T_P, T_B and the sag ratio excess, each with its slope in H. For the
         // inextensible catenary T_B = T_P + w c (SPEC section 2) has the slope of T_P.
         let rise_weight = weight * span.vertical;
-        let elastic = self.material.stiffness.is_some();
+        let elastic = self.material.elastic_stiffness().is_some();
         let curve = |h: f64| force_curve(&self.material, span, h).ok();
         let tension = |h: f64| {
             if elastic {
