@@ -17,7 +17,7 @@
 //! [`num_dual::DualNum`], so Newton and the stiffness get exact derivatives.
 
 use nalgebra::{Matrix2, Vector2};
-use num_dual::{Dual2_64, DualNum};
+use num_dual::{Dual2_64, Dual64, DualNum};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -261,7 +261,7 @@ pub(crate) fn spans_and_jacobian(
     // One forward-mode pass per unknown (two cheap passes beat one vector dual).
     let pass = |unknown: usize| {
         let seed = |k: usize| {
-            let d = Dual2_64::from_re(x[k]);
+            let d = Dual64::from_re(x[k]);
             if k == unknown {
                 d.derivative()
             } else {
@@ -274,10 +274,10 @@ pub(crate) fn spans_and_jacobian(
     (
         Vector2::new(first.horizontal.re, first.vertical.re),
         Matrix2::new(
-            first.horizontal.v1,
-            second.horizontal.v1,
-            first.vertical.v1,
-            second.vertical.v1,
+            first.horizontal.eps,
+            second.horizontal.eps,
+            first.vertical.eps,
+            second.vertical.eps,
         ),
     )
 }
@@ -529,11 +529,11 @@ pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) ->
     // x' = -J^-1 G_H, then x'' = -J^-1 g''(0) with g(t) = G(H + t, x + t x').
     let by_h = irvine_spans(
         material,
-        Dual2_64::from_re(h).derivative(),
-        Dual2_64::from_re(v),
-        Dual2_64::from_re(l0),
+        Dual64::from_re(h).derivative(),
+        Dual64::from_re(v),
+        Dual64::from_re(l0),
     );
-    let slope = -inverse * Vector2::new(by_h.horizontal.v1, by_h.vertical.v1);
+    let slope = -inverse * Vector2::new(by_h.horizontal.eps, by_h.vertical.eps);
     let line = |base: f64, rate: f64| Dual2_64::new(base, rate, 0.0);
     let along = irvine_spans(material, line(h, 1.0), line(v, slope[0]), line(l0, slope[1]));
     let curvature = -inverse * Vector2::new(along.horizontal.v2, along.vertical.v2);
