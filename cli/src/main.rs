@@ -45,6 +45,8 @@ enum Command {
     Map(commands::map::Args),
     /// The paper's spiral as a pose CSV, the input format of `batch`.
     Spiral(commands::spiral::Args),
+    /// Forward statics: where the end-effector rests for given winch lengths.
+    Forward(commands::forward::Args),
 }
 
 /// Errors about a value the user gave (not about how the command is put together).
@@ -96,6 +98,7 @@ fn main() -> ExitCode {
         Command::Cable(args) => commands::cable::run(args),
         Command::Map(args) => commands::map::run(args),
         Command::Spiral(args) => commands::spiral::run(args),
+        Command::Forward(args) => commands::forward::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,11 +6,16 @@
 //!
 //! - [`robot`]: the robot description (SPEC 1);
 //! - [`cable`]: straight and catenary cables (SPEC 2), [`single_cable`] the calculator (SPEC 7);
+//! - [`elastic`]: Irvine's elastic catenary of one cable (SPEC 11);
 //! - [`tension`]: the exact min-variance tension distribution (SPEC 3);
 //! - [`stability`]: the stability index (SPEC 4);
 //! - [`gra`]: grey relational analysis (SPEC 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (SPEC 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
+//! - [`forward`]: forward statics, the pose for given winch lengths (docs/SPEC.md 12);
+//! - [`stiffness`]: stiffness and natural frequencies with the winches locked (docs/SPEC.md 12);
+//! - [`winch`]: the unstrained lengths the winches pay out (docs/SPEC.md 12);
+//! - [`real_cables`]: winch lengths, stretches and f_min of a solved pose (docs/SPEC.md 12);
 //! - [`record`]: the pose record, the one table of outputs every door derives from;
 //!   [`batch`] the records of many poses in parallel warm-started chunks.
 //!
@@ -20,8 +25,11 @@
 
 pub mod batch;
 pub mod cable;
+pub mod elastic;
 pub mod error;
+pub mod forward;
 pub mod pose;
+pub mod real_cables;
 pub mod record;
 pub mod robot;
 pub mod sensitivity;
@@ -37,8 +45,10 @@ pub use tension::{
 };
 pub mod gra;
 pub mod stability;
+pub mod stiffness;
 pub mod study;
 pub mod trajectory;
+pub mod winch;
 pub mod workspace;
 
 pub use stability::{PoseReport, Stability, StabilityContext, StabilityFactors, StabilityFlags};

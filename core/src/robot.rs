@@ -159,6 +159,8 @@ pub struct RobotSpec {
     /// Height z_M of the top of the vertical midline, m; `None` means computed
     /// (docs/SPEC.md section 4: highest midline point with a feasible static distribution).
     pub midline_top: Option<f64>,
+    /// Axial stiffness EA of each cable, N; `None` means inextensible (docs/SPEC.md section 11).
+    pub cable_stiffness: Option<f64>,
 }
 
 impl Default for RobotSpec {
@@ -180,6 +182,7 @@ impl Default for RobotSpec {
             speed_max: 10.0,
             weights: StabilityWeights::default(),
             midline_top: None,
+            cable_stiffness: None,
         }
     }
 }
@@ -273,6 +276,10 @@ impl Robot {
         if let Some(z) = spec.midline_top {
             finite("robot.midline_top", z)?;
             at_most("robot.midline_top", z.abs(), MAX_COORDINATE, "m in magnitude")?;
+        }
+        if let Some(ea) = spec.cable_stiffness {
+            positive("robot.cable_stiffness", ea)?;
+            crate::elastic::check_available()?;
         }
         check_pulley_layout(&spec.pulleys)?;
         let size = horizontal_size(&spec.pulleys);

@@ -20,7 +20,8 @@ use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
-use crate::cable::{catenary_end_derivatives, CableModel};
+use crate::cable::CableModel;
+use crate::elastic::catenary_end_forces;
 
 const MAX_ITERATIONS: u32 = 60;
 /// Relative step size at which Newton stops, the step applied. Convergence is
@@ -44,7 +45,7 @@ impl CurvePoint {
             vertical: [[0.0; 3]; 4],
         };
         for i in 0..4 {
-            (point.tension[i], point.vertical[i]) = catenary_end_derivatives(&problem.spans[i], problem.weight, h[i]);
+            (point.tension[i], point.vertical[i]) = catenary_end_forces(&problem.material, &problem.spans[i], h[i]);
         }
         point
     }
@@ -168,7 +169,7 @@ fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
 /// the curve.
 fn half_weight_start(problem: &Problem, ranges: &[ForceRange; 4]) -> Vector4<f64> {
     let mut loaded = problem.clone();
-    loaded.force[2] += 0.5 * problem.weight * problem.spans.iter().map(|s| s.chord_length()).sum::<f64>();
+    loaded.force[2] += 0.5 * problem.material.weight * problem.spans.iter().map(|s| s.chord_length()).sum::<f64>();
     let straight = StraightOptimum::new(&loaded);
     let h = straight.horizontal_forces(&loaded, straight.lambda());
     Vector4::from_fn(|i, _| {
@@ -196,7 +197,7 @@ pub(crate) fn solve(
     options: SolveOptions,
 ) -> Result<TensionDistribution, SolveError> {
     let limits = Limits {
-        weight: problem.weight,
+        material: problem.material,
         tension_min: problem.tension_min,
         tension_max: problem.tension_max,
         sag_ratio_max: problem.sag_ratio_max,

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::SolveError;
 use crate::cable::{catenary_end_derivatives, catenary_sag, CableSpan, CableState};
+use crate::elastic::{force_curve, CableMaterial};
 
 /// A constraint that can close the feasible interval. Cable indices are 0-based;
 /// messages number cables from 1 as the paper does.
@@ -69,7 +70,7 @@ pub(crate) struct ForceRange {
 
 /// The cable data the bounds need.
 pub(crate) struct Limits {
-    pub weight: f64,
+    pub material: CableMaterial,
     pub tension_min: f64,
     pub tension_max: f64,
     pub sag_ratio_max: f64,
@@ -95,34 +96,55 @@ impl Limits {
         span: &CableSpan,
     ) -> Result<Result<ForceRange, [Constraint; 2]>, SolveError> {
         let k = span.chord_slope();
-        // T_P and its slope in H; T_B = T_P + w c (docs/SPEC.md section 2) has the same slope.
+        let weight = self.material.weight;
+        // T_P, T_B and the sag ratio excess, each with its slope in H. For the
+        // inextensible catenary T_B = T_P + w c (SPEC section 2) has the slope of T_P.
+        let rise_weight = weight * span.vertical;
+        let elastic = self.material.elastic_stiffness().is_some();
+        let curve = |h: f64| force_curve(&self.material, span, h).ok();
         let tension = |h: f64| {
-            let ([value, slope, _], _) = catenary_end_derivatives(span, self.weight, h);
-            (value, slope)
+            if elastic {
+                curve(h).map_or((f64::NAN, f64::NAN), |c| (c.tension_effector[0], c.tension_effector[1]))
+            } else {
+                let ([value, slope, _], _) = catenary_end_derivatives(span, weight, h);
+                (value, slope)
+            }
         };
-        let rise_weight = self.weight * span.vertical;
-        // Sag limit: d(H)/l = r_max; the parabolic estimate w l sqrt(1+k^2)/(8 r_max)
-        // starts Newton within a few percent.
-        let guess = self.weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
-        let sag_force = increasing_root(
-            &|h| {
-                let excess = -(catenary_sag(span, self.weight, Dual2_64::from_re(h).derivative())
-                    * (1.0 / span.horizontal)
+        let pulley_tension = |h: f64| {
+            if elastic {
+                curve(h).map_or((f64::NAN, f64::NAN), |c| (c.tension_pulley[0], c.tension_pulley[1]))
+            } else {
+                let (value, slope) = tension(h);
+                (value + rise_weight, slope)
+            }
+        };
+        let sag_excess = |h: f64| {
+            if elastic {
+                curve(h).map_or((f64::NAN, f64::NAN), |c| {
+                    let [sag, slope] = c.sag(&self.material, span, h);
+                    (self.sag_ratio_max - sag / span.horizontal, -slope / span.horizontal)
+                })
+            } else {
+                let excess = -(catenary_sag(span, weight, Dual2_64::from_re(h).derivative()) * (1.0 / span.horizontal)
                     - self.sag_ratio_max);
                 (excess.re, excess.v1)
-            },
-            guess,
-            0.0,
-        )?;
+            }
+        };
+        // Sag limit: d(H)/l = r_max; the parabolic estimate w l sqrt(1+k^2)/(8 r_max)
+        // starts Newton within a few percent.
+        let guess = weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
+        let sag_force = increasing_root(&sag_excess, guess, 0.0)?;
         // Deep sags: below some H the cable's own weight makes both tensions grow
         // again as H falls (the slack branch). The range keeps to the taut branch,
         // H >= H*, where dT/dH >= 0 (docs/SPEC.md section 10.3), so that every bound
-        // stays monotone in H.
-        let slope_at_sag = catenary_end_derivatives(span, self.weight, sag_force).0[1];
+        // stays monotone in H. H* is that of the inextensible catenary: stretch moves it
+        // little for a cable stiff enough to be taut (an approximation for elastic
+        // cables, docs/SPEC.md section 12).
+        let slope_at_sag = catenary_end_derivatives(span, weight, sag_force).0[1];
         let taut_from = if slope_at_sag < 0.0 {
             increasing_root(
                 &|h| {
-                    let ([_, slope, curvature], _) = catenary_end_derivatives(span, self.weight, h);
+                    let ([_, slope, curvature], _) = catenary_end_derivatives(span, weight, h);
                     (slope, curvature)
                 },
                 2.0 * sag_force,
@@ -148,13 +170,13 @@ impl Limits {
             )?;
             range.lower_constraint = Constraint::TensionMin { cable };
         }
-        if tension(range.lower).0 + rise_weight > self.tension_max {
+        if pulley_tension(range.lower).0 > self.tension_max {
             return Ok(Err([range.lower_constraint, range.upper_constraint]));
         }
         range.upper = increasing_root(
             &|h| {
-                let (value, slope) = tension(h);
-                (value + rise_weight - self.tension_max, slope)
+                let (value, slope) = pulley_tension(h);
+                (value - self.tension_max, slope)
             },
             self.tension_max / (1.0 + k * k).sqrt(),
             range.lower,

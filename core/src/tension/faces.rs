@@ -17,6 +17,7 @@ use nalgebra::{Matrix2, Vector2, Vector3, Vector4};
 use super::constraint::{Constraint, ForceRange};
 use super::Problem;
 use crate::cable::catenary_vertical_force;
+use crate::elastic::catenary_end_forces;
 
 /// Samples of G per face: two roots closer than 1/32 of a face's interval are missed.
 const SAMPLES: usize = 32;
@@ -121,7 +122,7 @@ impl Face {
             .enumerate()
             .map(|(k, &j)| {
                 let h = self.particular[k] + s * self.direction[k];
-                catenary_vertical_force(&problem.spans[j], problem.weight, h)
+                vertical_force(problem, j, h)
             })
             .sum::<f64>()
             + pinned
@@ -138,7 +139,7 @@ pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces 
                 continue;
             };
             let [lo, hi] = face.interval;
-            let pinned = catenary_vertical_force(&problem.spans[cable], problem.weight, face.value) - problem.force[2];
+            let pinned = vertical_force(problem, cable, face.value) - problem.force[2];
             let at = |k: usize| lo + (hi - lo) * k as f64 / SAMPLES as f64;
             let mut previous = (at(0), face.vertical(problem, pinned, at(0)));
             let mut closest = previous.1.abs();
@@ -219,4 +220,13 @@ fn bracketed_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, m
     // superlinear convergence needs, and the midpoint of a bracket narrower than
     // any float step of H is exact to the residual check of section 10.2.
     0.5 * (a + b)
+}
+
+/// The vertical force of cable `j` at P for horizontal force `h`: the inextensible
+/// closed form, or Irvine's elastic catenary when the robot gives EA.
+fn vertical_force(problem: &Problem, j: usize, h: f64) -> f64 {
+    match problem.material.elastic_stiffness() {
+        None => catenary_vertical_force(&problem.spans[j], problem.material.weight, h),
+        Some(_) => catenary_end_forces(&problem.material, &problem.spans[j], h).1[0],
+    }
 }
