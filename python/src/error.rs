@@ -39,7 +39,8 @@ pub fn from_gra(error: cablestab::gra::GraError) -> PyErr {
         GraError::LengthMismatch { sequence, .. }
         | GraError::NotFinite { sequence, .. }
         | GraError::Constant { sequence }
-        | GraError::ZeroDivisor { sequence } => sequence.clone(),
+        | GraError::ZeroDivisor { sequence }
+        | GraError::Unrepresentable { sequence } => sequence.clone(),
         GraError::Zeta(_) => "zeta".into(),
         GraError::Weights(_) => "weights".into(),
     };
