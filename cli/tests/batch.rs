@@ -1,7 +1,10 @@
 //! `cablestab batch` streams: every row comes out, in order, with its record or its
 //! reason; `--strict` stops at the first bad row; the input is never overwritten.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::scratch;
+
+use std::path::Path;
 use std::process::{Command, Output};
 
 use cablestab::record::index_of;
@@ -18,13 +21,6 @@ fn batch(input: &Path, output: &Path, extra: &[&str]) -> Output {
         .args(extra)
         .output()
         .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 /// The output rows as fields, parsed by a real CSV reader (the reason is quoted).

@@ -1,35 +1,7 @@
 //! The CLI as a new user would run it: outputs, files and one-line errors.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn cablestab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cablestab"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// Fails unless the command failed with exactly one stderr line containing `needle`.
-fn fails_with(args: &[&str], needle: &str) {
-    let out = cablestab(args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} should fail");
-    assert_eq!(
-        stderr.trim_end().lines().count(),
-        1,
-        "{args:?}: stderr not one line:\n{stderr}"
-    );
-    assert!(stderr.contains(needle), "{args:?}: {stderr:?} lacks {needle:?}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-}
+mod common;
+use common::{cablestab, fails_with, scratch};
 
 #[test]
 fn pose_json_matches_the_spec_worked_numbers() {

@@ -1,13 +1,7 @@
 //! `cablestab forward` as a user runs it: the table, JSON, slack cables, one-line errors.
 
-use std::process::{Command, Output};
-
-fn cablestab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cablestab"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+mod common;
+use common::cablestab;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = cablestab(args);

@@ -2,15 +2,11 @@
 //! clap's help, tips and usage lines for usage mistakes, one line for a bad value, and
 //! readable one-line errors for robot and CSV files.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::cablestab;
 
-fn cablestab(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cablestab"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn stderr_of(args: &[&str]) -> String {
     let out = cablestab(args);
