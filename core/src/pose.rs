@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::cable::CableSpan;
 use crate::error::{finite3, InputError};
-use crate::robot::{at_most, within_coordinates, Robot, MAX_COORDINATE, MAX_FORCE};
+use crate::robot::{at_most_axis, within_coordinates, Robot, MAX_COORDINATE, MAX_FORCE};
 
 /// Largest accepted velocity component, m/s (docs/SPEC.md section 10.4).
 pub const MAX_SPEED: f64 = MAX_COORDINATE;
@@ -48,13 +48,8 @@ impl PoseInput {
             .iter()
             .zip(self.velocity.iter().zip(self.external_force))
         {
-            at_most(&format!("pose.velocity.{axis}"), v.abs(), MAX_SPEED, "m/s in magnitude")?;
-            at_most(
-                &format!("pose.external_force.{axis}"),
-                f.abs(),
-                MAX_FORCE,
-                "N in magnitude",
-            )?;
+            at_most_axis("pose.velocity", axis, v.abs(), MAX_SPEED, "m/s in magnitude")?;
+            at_most_axis("pose.external_force", axis, f.abs(), MAX_FORCE, "N in magnitude")?;
         }
         Ok(())
     }
@@ -65,8 +60,9 @@ impl PoseInput {
         self.validate()?;
         let mass = robot.spec().end_effector_mass;
         for (axis, a) in ["x", "y", "z"].iter().zip(self.acceleration) {
-            at_most(
-                &format!("pose.acceleration.{axis}"),
+            at_most_axis(
+                "pose.acceleration",
+                axis,
                 mass * a.abs(),
                 MAX_FORCE,
                 "N of inertial load m_p |a|",

@@ -355,15 +355,19 @@ pub(crate) fn at_most(field: &str, value: f64, limit: f64, unit: &str) -> Result
     ))
 }
 
+/// [`at_most`] for the component `axis` of the vector `field`; the name
+/// `field.axis` is only built for the error (this runs for every pose).
+pub(crate) fn at_most_axis(field: &str, axis: &str, value: f64, limit: f64, unit: &str) -> Result<(), InputError> {
+    if value <= limit {
+        return Ok(());
+    }
+    at_most(&format!("{field}.{axis}"), value, limit, unit)
+}
+
 /// Refuses a point with a coordinate beyond [`MAX_COORDINATE`].
 pub(crate) fn within_coordinates(field: &str, point: [f64; 3]) -> Result<(), InputError> {
     for (axis, value) in ["x", "y", "z"].iter().zip(point) {
-        at_most(
-            &format!("{field}.{axis}"),
-            value.abs(),
-            MAX_COORDINATE,
-            "m in magnitude",
-        )?;
+        at_most_axis(field, axis, value.abs(), MAX_COORDINATE, "m in magnitude")?;
     }
     Ok(())
 }
