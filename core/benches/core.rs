@@ -1,13 +1,18 @@
-//! Speed targets of the core issue, measured with criterion:
-//! straight pose <= 0.2 us; catenary pose <= 10 us cold, <= 2 us warm along a
-//! trajectory; one trajectory sample with stability (P, Q, M) <= 5 us; the paper
-//! study (4 cases x 1001 samples + GRA) <= 20 ms.
+//! Speed of the core, measured with criterion (targets in BENCHMARKS.md, issue 13).
+//!
+//! "catenary floor" is the unit: the four catenaries of one pose evaluated once
+//! (slope at P, both end tensions, length; `cable::catenary_ends`) over the same
+//! spiral samples, the transcendental work of one Newton step. Absolute times on a
+//! shared machine vary from run to run; ratios to the floor from one run hold.
 
 use std::hint::black_box;
 
+use cablestab::cable::catenary_ends;
+use cablestab::pose::cable_spans;
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::study::{paper_study, StudyParameters};
 use cablestab::trajectory::Spiral;
+use cablestab::workspace::{workspace_map, WorkspaceGrid};
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -67,6 +72,35 @@ fn single_pose(c: &mut Criterion) {
     });
 }
 
+/// The floor: the four catenaries of each spiral pose at its solved H, in a tight loop.
+fn floor(c: &mut Criterion) {
+    let robot = Robot::default();
+    let weight = robot.cable_weight_per_length();
+    let samples: Vec<_> = poses()
+        .iter()
+        .map(|p| {
+            let spans = cable_spans(&robot, p.position).unwrap();
+            let h = tension_distribution(&robot, CableModel::Catenary, p, None)
+                .unwrap()
+                .horizontal_forces();
+            (spans, h)
+        })
+        .collect();
+    let mut k = 0;
+    c.bench_function("catenary floor (four catenaries of a pose)", |b| {
+        b.iter(|| {
+            k = (k + 1) % samples.len();
+            let (spans, h) = black_box(&samples[k]);
+            let mut total = 0.0;
+            for i in 0..4 {
+                let ends = catenary_ends(&spans[i], weight, h[i]);
+                total += ends.slope_effector + ends.tension_effector + ends.tension_pulley + ends.length;
+            }
+            total
+        })
+    });
+}
+
 fn stability_sample(c: &mut Criterion) {
     let poses = poses();
     let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
@@ -95,5 +129,18 @@ fn study(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, single_pose, stability_sample, study);
+/// The browser's default map: 201 x 181 cells at z = 10 m, catenary, all cores.
+fn map(c: &mut Criterion) {
+    let robot = Robot::default();
+    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+    let grid = WorkspaceGrid::over_frame(&robot, 10.0, 201, 181);
+    let mut group = c.benchmark_group("workspace map");
+    group.sample_size(10);
+    group.bench_function("201 x 181, catenary, all cores", |b| {
+        b.iter(|| workspace_map(&context, black_box(&grid)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, floor, single_pose, stability_sample, study, map);
 criterion_main!(benches);

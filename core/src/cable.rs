@@ -226,6 +226,39 @@ fn asinh(x: f64) -> f64 {
     (a + a * a / (1.0 + (1.0 + a * a).sqrt())).ln_1p().copysign(x)
 }
 
+/// The ends of one catenary: what a Newton step of the solver evaluates per cable,
+/// and the unit of the speed benchmarks ("the floor", BENCHMARKS.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CatenaryEnds {
+    /// Slope at P, `tan(gamma_P) = sinh(phi)`.
+    pub slope_effector: f64,
+    /// Tension at P, `T_P = H cosh(phi)`, N.
+    pub tension_effector: f64,
+    /// Tension at the pulley, `T_B = T_P + w c`, N.
+    pub tension_pulley: f64,
+    /// Cable length `L = sqrt(c^2 + (2H/w)^2 sinh^2 b)`, m.
+    pub length: f64,
+}
+
+/// [`CatenaryEnds`] of the catenary with weight per metre `weight` and horizontal
+/// force `h > 0` (docs/SPEC.md section 2): with `b = w l / (2H)` and
+/// `phi = asinh(k b / sinh b) - b` (`k = c/l`, `phi = alpha - 2 beta`), one `expm1`
+/// for `sinh b`, one `log1p` for the asinh and one `expm1` for `sinh phi, cosh phi`;
+/// `T_B - T_P = w c` holds for every catenary.
+pub fn catenary_ends(span: &CableSpan, weight: f64, h: f64) -> CatenaryEnds {
+    let b = 0.5 * weight * span.horizontal / h;
+    let (sinh_b, _) = sinh_cosh(b);
+    let (sinh_phi, cosh_phi) = sinh_cosh(asinh(span.chord_slope() * b / sinh_b) - b);
+    let tension_effector = h * cosh_phi;
+    let projected = 2.0 * h / weight * sinh_b;
+    CatenaryEnds {
+        slope_effector: sinh_phi,
+        tension_effector,
+        tension_pulley: tension_effector + weight * span.vertical,
+        length: (span.vertical * span.vertical + projected * projected).sqrt(),
+    }
+}
+
 /// `V_P = H sinh(phi)`, `phi = asinh(k b / sinh b) - b`, `b = w l / (2H)`: the
 /// vertical force of a catenary on P alone, for the face search of the solver.
 pub(crate) fn catenary_vertical_force(span: &CableSpan, weight: f64, h: f64) -> f64 {
@@ -346,6 +379,35 @@ mod tests {
                 (asinh(x) - f64::asinh(x)).abs() <= 4.0 * f64::EPSILON * f64::asinh(x).abs(),
                 "asinh {x}"
             );
+        }
+    }
+
+    #[test]
+    fn catenary_ends_equal_the_cable_state() {
+        for (l, c, w, h) in [
+            (100.0, 13.0, 1.8424, 800.0),
+            (20.0, -4.0, 1.8, 30.0),
+            (5.0, 20.0, 0.5, 100.0),
+        ] {
+            let span = CableSpan {
+                horizontal: l,
+                vertical: c,
+                direction: [1.0, 0.0],
+            };
+            let ends = catenary_ends(&span, w, h);
+            let state = CableState::catenary(&span, w, h);
+            let pairs = [
+                (ends.slope_effector, state.slope_effector),
+                (ends.tension_effector, state.tension_effector),
+                (ends.tension_pulley, state.tension_pulley),
+                (ends.length, state.length),
+            ];
+            for (a, b) in pairs {
+                assert!(
+                    (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                    "{a} vs {b} at l={l} c={c} h={h}"
+                );
+            }
         }
     }
 
