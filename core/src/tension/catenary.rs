@@ -3,7 +3,8 @@
 //! With `f(H) = (1/4) sum (T_i - mean T)^2` and the equilibrium `g(H) = 0`
 //! (`g = [sum u_x,i H_i - F_x; sum u_y,i H_i - F_y; sum V_P,i(H_i) - F_z]`), the
 //! unconstrained optimum on the solution curve solves
-//! `grad f - J^T nu = 0, g = 0` (7 equations). Every cable quantity depends on its own
+//! `grad f - J^T nu = 0, g = 0` (7 equations, solved as 3 with the two linear
+//! horizontal equations eliminated: `kkt`). Every cable quantity depends on its own
 //! H_i only, so exact first and second derivatives come from second-order dual numbers.
 //! Bounds are per-cable ranges of H on the taut branch (`ForceRange`,
 //! docs/SPEC.md section 10.3). Fast path, when the interval is not wanted: the KKT
@@ -14,10 +15,11 @@
 //! box with the least variance: feasibility is then monotone in every bound, and
 //! "infeasible" means that the curve meets no face of the box.
 
-use nalgebra::{Matrix3x4, SMatrix, SVector, Vector3, Vector4};
+use nalgebra::{Matrix4, Vector3, Vector4};
 
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
+use super::kkt::HorizontalSplit;
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
 use crate::cable::{catenary_end_derivatives, CableModel};
@@ -60,15 +62,6 @@ impl CurvePoint {
         g
     }
 
-    /// Jacobian of `g`: rows `u_x`, `u_y`, `dV_P/dH`.
-    fn jacobian(&self, problem: &Problem) -> Matrix3x4<f64> {
-        Matrix3x4::from_fn(|row, i| match row {
-            0 => problem.spans[i].direction[0],
-            1 => problem.spans[i].direction[1],
-            _ => self.vertical[i][1],
-        })
-    }
-
     fn variance(&self) -> f64 {
         variance(&self.tension.map(|t| t[0]))
     }
@@ -94,53 +87,38 @@ fn converged(h: &Vector4<f64>, step: &Vector4<f64>) -> bool {
     step.amax() <= STEP_TOLERANCE * h.amax()
 }
 
-/// Newton on the KKT system from `start`. Returns H and the iteration count, or
-/// `None` when Newton leaves the region H > 0 or does not converge.
+/// Newton on the KKT system from `start`, each step solved with the horizontal
+/// equations eliminated (`kkt`, a 3x3 system with the solution of the 7x7 one).
+/// Returns H and the iteration count, or `None` when Newton leaves the region
+/// H > 0 or does not converge.
 fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u32)> {
+    let split = HorizontalSplit::new(problem)?;
     let mut h = start;
-    let mut multipliers: Option<Vector3<f64>> = None;
+    let mut multiplier: Option<f64> = None;
     for iteration in 1..=MAX_ITERATIONS {
         let point = CurvePoint::new(problem, &h);
-        let jacobian = point.jacobian(problem);
         let tension_mean = point.tension.iter().map(|t| t[0]).sum::<f64>() / 4.0;
         let gradient = Vector4::from_fn(|i, _| 0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][1]);
-        // First iterate: least-squares multipliers from grad f = J^T nu.
-        let nu = multipliers.unwrap_or_else(|| {
-            (jacobian * jacobian.transpose())
-                .lu()
-                .solve(&(jacobian * gradient))
-                .unwrap_or_default()
+        let vertical_slope = Vector4::from_fn(|i, _| point.vertical[i][1]);
+        // First iterate: the least-squares multiplier of grad f = J^T nu.
+        let nu = multiplier.unwrap_or_else(|| split.least_squares_multiplier(&gradient, &vertical_slope));
+        // Hessian of the Lagrangian: f's (mean removed) and the vertical equation's.
+        let hessian = Matrix4::from_fn(|i, k| {
+            let mean_term = if i == k { 0.75 } else { -0.25 };
+            let mut value = 0.5 * mean_term * point.tension[i][1] * point.tension[k][1];
+            if i == k {
+                value += 0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][2] - nu * point.vertical[i][2];
+            }
+            value
         });
-        let mut kkt = SMatrix::<f64, 7, 7>::zeros();
-        let mut rhs = SVector::<f64, 7>::zeros();
-        for i in 0..4 {
-            for k in 0..4 {
-                let mean_term = if i == k { 0.75 } else { -0.25 };
-                kkt[(i, k)] = 0.5 * mean_term * point.tension[i][1] * point.tension[k][1];
-            }
-            kkt[(i, i)] +=
-                0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][2] - nu[2] * point.vertical[i][2];
-            for row in 0..3 {
-                kkt[(i, 4 + row)] = -jacobian[(row, i)];
-                kkt[(4 + row, i)] = jacobian[(row, i)];
-            }
-        }
-        let stationarity = gradient - jacobian.transpose() * nu;
         let equilibrium = point.equilibrium(problem, &h);
-        for i in 0..4 {
-            rhs[i] = -stationarity[i];
-        }
-        for row in 0..3 {
-            rhs[4 + row] = -equilibrium[row];
-        }
-        let delta = kkt.lu().solve(&rhs)?;
-        let step = Vector4::new(delta[0], delta[1], delta[2], delta[3]);
-        if !step.iter().all(|s| s.is_finite()) {
+        let (step, next_multiplier) = split.step(&hessian, &gradient, &vertical_slope, &equilibrium)?;
+        if !(step.iter().all(|s| s.is_finite()) && next_multiplier.is_finite()) {
             return None;
         }
         let fraction = fraction_to_boundary(&h, &step);
         h += step * fraction;
-        multipliers = Some(nu + Vector3::new(delta[4], delta[5], delta[6]) * fraction);
+        multiplier = Some(nu + (next_multiplier - nu) * fraction);
         if fraction == 1.0 && converged(&h, &step) {
             return Some((h, iteration));
         }

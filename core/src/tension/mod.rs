@@ -10,6 +10,7 @@
 mod catenary;
 mod constraint;
 mod faces;
+mod kkt;
 mod straight;
 
 use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
