@@ -24,23 +24,23 @@ use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
 use crate::cable::{catenary_end_derivatives, CableModel};
 
-const MAX_ITERATIONS: u32 = 60;
+pub(super) const MAX_ITERATIONS: u32 = 60;
 /// Relative step size at which Newton stops, the step applied. Convergence is
 /// quadratic, so the error left after a step of 1e-9 |H| is of order 1e-18 |H|:
 /// waiting for a step at round-off level would cost one more iteration per solve.
 const STEP_TOLERANCE: f64 = 1e-9;
 /// Relative constraint violation tolerated in a returned distribution.
-const FEASIBILITY_TOLERANCE: f64 = 1e-9;
+pub(super) const FEASIBILITY_TOLERANCE: f64 = 1e-9;
 const OPTIMUM_METHOD: &str = "catenary minimum-variance point";
 
 /// Per-cable values and H-derivatives at the current iterate, `[value, d/dH, d^2/dH^2]`.
-struct CurvePoint {
-    tension: [[f64; 3]; 4],
-    vertical: [[f64; 3]; 4],
+pub(super) struct CurvePoint {
+    pub tension: [[f64; 3]; 4],
+    pub vertical: [[f64; 3]; 4],
 }
 
 impl CurvePoint {
-    fn new(problem: &Problem, h: &Vector4<f64>) -> Self {
+    pub fn new(problem: &Problem, h: &Vector4<f64>) -> Self {
         let mut point = CurvePoint {
             tension: [[0.0; 3]; 4],
             vertical: [[0.0; 3]; 4],
@@ -52,7 +52,7 @@ impl CurvePoint {
     }
 
     /// Equilibrium residual `g(H)`.
-    fn equilibrium(&self, problem: &Problem, h: &Vector4<f64>) -> Vector3<f64> {
+    pub fn equilibrium(&self, problem: &Problem, h: &Vector4<f64>) -> Vector3<f64> {
         let mut g = -problem.force;
         for i in 0..4 {
             g[0] += problem.spans[i].direction[0] * h[i];
@@ -73,7 +73,7 @@ fn variance(tensions: &[f64; 4]) -> f64 {
 }
 
 /// Largest step fraction in (0, 1] that keeps every H above a tenth of its value.
-fn fraction_to_boundary(h: &Vector4<f64>, step: &Vector4<f64>) -> f64 {
+pub(super) fn fraction_to_boundary(h: &Vector4<f64>, step: &Vector4<f64>) -> f64 {
     (0..4).fold(1.0_f64, |fraction, i| {
         if step[i] < -0.9 * h[i] {
             fraction.min(-0.9 * h[i] / step[i])
@@ -83,7 +83,7 @@ fn fraction_to_boundary(h: &Vector4<f64>, step: &Vector4<f64>) -> f64 {
     })
 }
 
-fn converged(h: &Vector4<f64>, step: &Vector4<f64>) -> bool {
+pub(super) fn converged(h: &Vector4<f64>, step: &Vector4<f64>) -> bool {
     step.amax() <= STEP_TOLERANCE * h.amax()
 }
 
@@ -127,7 +127,7 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
 }
 
 /// The constraints that `h` breaks.
-fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
+pub(super) fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
     let mut broken = Vec::new();
     for (range, &force) in ranges.iter().zip(h.iter()) {
         if force < range.lower * (1.0 - FEASIBILITY_TOLERANCE) {
@@ -209,6 +209,15 @@ pub(crate) fn solve(
             if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
                 return Ok(distribution);
             }
+        }
+    }
+    // Natively, a KKT point that breaks bounds on one side only is walked to the end
+    // of the feasible interval on that side (`repair`); the browser module leaves
+    // the walk out for size and takes the face search.
+    #[cfg(not(target_arch = "wasm32"))]
+    if let (false, Some((origin, _))) = (options.lambda_interval, kkt) {
+        if let Some(d) = super::repair::repaired(problem, &ranges, &origin, &mut iterations) {
+            return Ok(d);
         }
     }
     best_in_box(problem, &ranges, kkt.map(|(h, _)| h), iterations)

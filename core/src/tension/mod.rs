@@ -11,6 +11,8 @@ mod catenary;
 mod constraint;
 mod faces;
 mod kkt;
+#[cfg(not(target_arch = "wasm32"))]
+mod repair;
 mod straight;
 
 use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
