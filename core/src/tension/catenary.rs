@@ -7,9 +7,10 @@
 //! horizontal equations eliminated: `kkt`). Every cable quantity depends on its own
 //! H_i only, so exact first and second derivatives come from second-order dual numbers.
 //! Bounds are per-cable ranges of H on the taut branch (`ForceRange`,
-//! docs/SPEC.md section 10.3). Fast path, when the interval is not wanted: the KKT
+//! docs/SPEC.md section 10.3). Fast paths, when the interval is not wanted: the KKT
 //! point (from the warm start, else from the straight optimum with half the cable
-//! weights) when it keeps every range. The full path brackets every end of every
+//! weights) when it keeps every range, and along trajectories the arc end on the one
+//! bound it breaks. The full path brackets every end of every
 //! feasible arc on the faces of the box of ranges (`faces`), runs Newton on the KKT
 //! system from them when no KKT point is in the box, and takes the candidate in the
 //! box with the least variance: feasibility is then monotone in every bound, and
@@ -18,29 +19,29 @@
 use nalgebra::{Matrix4, Vector3, Vector4};
 
 use super::constraint::{Constraint, ForceRange, Limits};
-use super::faces::face_points;
+use super::faces::{face_point_near, face_points};
 use super::kkt::HorizontalSplit;
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
 use crate::cable::{catenary_end_derivatives, CableModel};
 
-pub(super) const MAX_ITERATIONS: u32 = 60;
+const MAX_ITERATIONS: u32 = 60;
 /// Relative step size at which Newton stops, the step applied. Convergence is
 /// quadratic, so the error left after a step of 1e-9 |H| is of order 1e-18 |H|:
 /// waiting for a step at round-off level would cost one more iteration per solve.
 const STEP_TOLERANCE: f64 = 1e-9;
 /// Relative constraint violation tolerated in a returned distribution.
-pub(super) const FEASIBILITY_TOLERANCE: f64 = 1e-9;
+const FEASIBILITY_TOLERANCE: f64 = 1e-9;
 const OPTIMUM_METHOD: &str = "catenary minimum-variance point";
 
 /// Per-cable values and H-derivatives at the current iterate, `[value, d/dH, d^2/dH^2]`.
-pub(super) struct CurvePoint {
-    pub tension: [[f64; 3]; 4],
-    pub vertical: [[f64; 3]; 4],
+struct CurvePoint {
+    tension: [[f64; 3]; 4],
+    vertical: [[f64; 3]; 4],
 }
 
 impl CurvePoint {
-    pub fn new(problem: &Problem, h: &Vector4<f64>) -> Self {
+    fn new(problem: &Problem, h: &Vector4<f64>) -> Self {
         let mut point = CurvePoint {
             tension: [[0.0; 3]; 4],
             vertical: [[0.0; 3]; 4],
@@ -52,7 +53,7 @@ impl CurvePoint {
     }
 
     /// Equilibrium residual `g(H)`.
-    pub fn equilibrium(&self, problem: &Problem, h: &Vector4<f64>) -> Vector3<f64> {
+    fn equilibrium(&self, problem: &Problem, h: &Vector4<f64>) -> Vector3<f64> {
         let mut g = -problem.force;
         for i in 0..4 {
             g[0] += problem.spans[i].direction[0] * h[i];
@@ -73,7 +74,7 @@ fn variance(tensions: &[f64; 4]) -> f64 {
 }
 
 /// Largest step fraction in (0, 1] that keeps every H above a tenth of its value.
-pub(super) fn fraction_to_boundary(h: &Vector4<f64>, step: &Vector4<f64>) -> f64 {
+fn fraction_to_boundary(h: &Vector4<f64>, step: &Vector4<f64>) -> f64 {
     (0..4).fold(1.0_f64, |fraction, i| {
         if step[i] < -0.9 * h[i] {
             fraction.min(-0.9 * h[i] / step[i])
@@ -83,7 +84,7 @@ pub(super) fn fraction_to_boundary(h: &Vector4<f64>, step: &Vector4<f64>) -> f64
     })
 }
 
-pub(super) fn converged(h: &Vector4<f64>, step: &Vector4<f64>) -> bool {
+fn converged(h: &Vector4<f64>, step: &Vector4<f64>) -> bool {
     step.amax() <= STEP_TOLERANCE * h.amax()
 }
 
@@ -127,7 +128,7 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
 }
 
 /// The constraints that `h` breaks.
-pub(super) fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
+fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
     let mut broken = Vec::new();
     for (range, &force) in ranges.iter().zip(h.iter()) {
         if force < range.lower * (1.0 - FEASIBILITY_TOLERANCE) {
@@ -210,14 +211,22 @@ pub(crate) fn solve(
                 return Ok(distribution);
             }
         }
-    }
-    // Natively, a KKT point that breaks bounds on one side only is walked to the end
-    // of the feasible interval on that side (`repair`); the browser module leaves
-    // the walk out for size and takes the face search.
-    #[cfg(not(target_arch = "wasm32"))]
-    if let (false, Some((origin, _))) = (options.lambda_interval, kkt) {
-        if let Some(d) = super::repair::repaired(problem, &ranges, &origin, &mut iterations) {
-            return Ok(d);
+        // Along a trajectory whose optimum sits on a bound: a KKT point that breaks
+        // exactly one bound lies beyond the arc end where that bound is active, and
+        // the variance is unimodal, so that end (found on its face near the previous
+        // sample) is the optimum when it keeps every bound.
+        let broken = violated(&ranges, &h);
+        if let (false, Some(previous), [broken]) = (options.lambda_interval, warm_start, broken.as_slice()) {
+            let cable = broken.cable().unwrap_or(0);
+            let upper = matches!(broken, Constraint::TensionMax { .. });
+            let near = Vector4::from_column_slice(previous);
+            if let Some(end) = face_point_near(problem, &ranges, cable, upper, &near) {
+                if violated(&ranges, &end).is_empty() {
+                    if let Ok(distribution) = problem.distribution(CableModel::Catenary, &end, None, iterations) {
+                        return Ok(distribution);
+                    }
+                }
+            }
         }
     }
     best_in_box(problem, &ranges, kkt.map(|(h, _)| h), iterations)
