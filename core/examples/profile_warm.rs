@@ -1,7 +1,13 @@
-//! Warm-started catenary solves along the spiral without the lambda interval, for
-//! profilers: the inner loop of trajectories.
+//! The core's benchmarked loops without criterion, for profilers (callgrind counts
+//! instructions, which the load of a shared machine does not change):
+//! `profile_warm [repeats] [warm|cold|straight|sample]`. Warm: catenary solves along
+//! the spiral, each from the previous sample's solution, without the lambda interval
+//! (the inner loop of trajectories); cold: with the interval, no warm start;
+//! straight: the closed form; sample: one trajectory sample with stability (P, Q).
+//! Run once with 0 repeats and subtract to remove the set-up.
+use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
-use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions};
+use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
 
 fn main() {
     let robot = Robot::default();
@@ -15,14 +21,37 @@ fn main() {
                 .horizontal_forces()
         })
         .collect();
+    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
     let repeats: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1);
+    let mode = std::env::args().nth(2).unwrap_or_else(|| "warm".to_string());
     let options = SolveOptions { lambda_interval: false };
     let mut iterations = 0;
     for _ in 0..repeats {
+        let mut along = TrajectoryWarmStart::default();
         for k in 1..poses.len() {
-            let d = solve_tensions(&robot, CableModel::Catenary, &poses[k], Some(&warm[k - 1]), options).unwrap();
-            iterations += d.iterations;
+            iterations += match mode.as_str() {
+                "cold" => {
+                    tension_distribution(&robot, CableModel::Catenary, &poses[k], None)
+                        .unwrap()
+                        .iterations
+                }
+                "straight" => {
+                    tension_distribution(&robot, CableModel::Straight, &poses[k], None)
+                        .unwrap()
+                        .iterations
+                }
+                "sample" => context
+                    .evaluate_along(&poses[k], &mut along)
+                    .unwrap()
+                    .distribution
+                    .map_or(0, |d| d.iterations),
+                _ => {
+                    solve_tensions(&robot, CableModel::Catenary, &poses[k], Some(&warm[k - 1]), options)
+                        .unwrap()
+                        .iterations
+                }
+            };
         }
     }
-    println!("{iterations} Newton iterations");
+    println!("{iterations} Newton iterations ({mode})");
 }

@@ -1,6 +1,6 @@
 //! The inequality constraints of docs/SPEC.md section 3, cable by cable.
 
-use num_dual::Dual2_64;
+use num_dual::Dual64;
 use serde::{Deserialize, Serialize};
 
 use super::SolveError;
@@ -106,10 +106,10 @@ impl Limits {
         let guess = self.weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * self.sag_ratio_max);
         let sag_force = increasing_root(
             &|h| {
-                let excess = -(catenary_sag(span, self.weight, Dual2_64::from_re(h).derivative())
+                let excess = -(catenary_sag(span, self.weight, Dual64::from_re(h).derivative())
                     * (1.0 / span.horizontal)
                     - self.sag_ratio_max);
-                (excess.re, excess.v1)
+                (excess.re, excess.eps)
             },
             guess,
             0.0,
