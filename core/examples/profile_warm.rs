@@ -1,9 +1,10 @@
 //! The core's benchmarked loops without criterion, for profilers (callgrind counts
 //! instructions, which the load of a shared machine does not change):
-//! `profile_warm [repeats] [warm|cold|straight|sample]`. Warm: catenary solves along
+//! `profile_warm [repeats] [warm|cold|straight|sample|midline]`. Warm: catenary solves along
 //! the spiral, each from the previous sample's solution, without the lambda interval
 //! (the inner loop of trajectories); cold: with the interval, no warm start;
-//! straight: the closed form; sample: one trajectory sample with stability (P, Q).
+//! straight: the closed form; sample: one trajectory sample with stability (P, Q);
+//! midline: Q alone, warm from the previous Q.
 //! Run once with 0 repeats and subtract to remove the set-up.
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
@@ -39,6 +40,14 @@ fn main() {
                     tension_distribution(&robot, CableModel::Straight, &poses[k], None)
                         .unwrap()
                         .iterations
+                }
+                "midline" => {
+                    let q = context
+                        .midline_at(poses[k].position[2], along.midline.as_ref())
+                        .unwrap()
+                        .unwrap();
+                    along.midline = Some(q.horizontal_forces());
+                    q.iterations
                 }
                 "sample" => context
                     .evaluate_along(&poses[k], &mut along)
