@@ -263,9 +263,28 @@ pub fn catenary_ends(span: &CableSpan, weight: f64, h: f64) -> CatenaryEnds {
 /// vertical force of a catenary on P alone, for the face search of the solver.
 pub(crate) fn catenary_vertical_force(span: &CableSpan, weight: f64, h: f64) -> f64 {
     let b = 0.5 * weight * span.horizontal / h;
-    let (sinh_b, _) = sinh_cosh(b);
-    let (sinh_phi, _) = sinh_cosh(asinh(span.chord_slope() * b / sinh_b) - b);
+    let (sinh_b, cosh_b) = sinh_cosh(b);
+    let s = span.chord_slope() * b / sinh_b;
+    let (sinh_phi, _) = sinh_cosh_phi(s, (1.0 + s * s).sqrt(), b, sinh_b, cosh_b);
     h * sinh_phi
+}
+
+/// Largest `sqrt(1+s^2) cosh b + |s| sinh b` for which [`sinh_cosh_phi`] uses the
+/// addition theorem: the cancellation then costs at most 4 bits of `cosh phi >= 1`
+/// (and of `sinh phi` against that scale).
+const ADDITION_SCALE: f64 = 16.0;
+
+/// `(sinh phi, cosh phi)` for `phi = asinh(s) - b`, given `root = sqrt(1 + s^2)`,
+/// `sinh b` and `cosh b`: by the addition theorem `sinh phi = s cosh b - root sinh b`,
+/// `cosh phi = root cosh b - s sinh b`, which saves the `log1p` of the asinh and the
+/// `expm1` of the sinh (taut cables, `b` and `s` of order 1); through phi itself
+/// where the two terms are large enough to cancel (deep sags).
+fn sinh_cosh_phi(s: f64, root: f64, b: f64, sinh_b: f64, cosh_b: f64) -> (f64, f64) {
+    if root * cosh_b + s.abs() * sinh_b <= ADDITION_SCALE {
+        (s * cosh_b - root * sinh_b, root * cosh_b - s * sinh_b)
+    } else {
+        sinh_cosh(asinh(s) - b)
+    }
 }
 
 /// `T_P` and `V_P` of a catenary with their first and second derivatives in H, as
@@ -282,13 +301,12 @@ pub(crate) fn catenary_end_derivatives(span: &CableSpan, weight: f64, h: f64) ->
     let lag = sinh_b - b * cosh_b;
     let s_b = k * lag / (sinh_b * sinh_b);
     let s_bb = k * (-b * sinh_b * sinh_b - 2.0 * cosh_b * lag) / (sinh_b * sinh_b * sinh_b);
-    let phi = asinh(s) - b;
     let phi_b = s_b / root - 1.0;
     let phi_bb = s_bb / root - s * s_b * s_b / (root * root * root);
     let (b_h, b_hh) = (-b / h, 2.0 * b / (h * h));
     let phi_h = phi_b * b_h;
     let phi_hh = phi_bb * b_h * b_h + phi_b * b_hh;
-    let (sinh_phi, cosh_phi) = sinh_cosh(phi);
+    let (sinh_phi, cosh_phi) = sinh_cosh_phi(s, root, b, sinh_b, cosh_b);
     let tension = [
         h * cosh_phi,
         cosh_phi + h * sinh_phi * phi_h,
@@ -379,6 +397,25 @@ mod tests {
                 (asinh(x) - f64::asinh(x)).abs() <= 4.0 * f64::EPSILON * f64::asinh(x).abs(),
                 "asinh {x}"
             );
+        }
+    }
+
+    #[test]
+    fn addition_theorem_equals_the_hyperbolic_functions_of_phi() {
+        for s in [-30.0, -3.0, -0.4, -1e-9, 0.0, 1e-7, 0.2, 1.0, 2.5, 15.0] {
+            for b in [1e-12, 1e-6, 1e-3, 0.05, 0.3, 1.0, 2.0, 5.0, 40.0] {
+                let (sinh_b, cosh_b) = sinh_cosh(b);
+                let root = f64::sqrt(1.0 + s * s);
+                let (sinh_phi, cosh_phi) = sinh_cosh_phi(s, root, b, sinh_b, cosh_b);
+                let phi = f64::asinh(s) - b;
+                // Against the scale cosh(phi) of the tension, as the solver uses them.
+                let scale = f64::cosh(phi);
+                assert!(
+                    (sinh_phi - f64::sinh(phi)).abs() <= 1e-14 * scale,
+                    "sinh at s={s} b={b}"
+                );
+                assert!((cosh_phi - scale).abs() <= 1e-14 * scale, "cosh at s={s} b={b}");
+            }
         }
     }
 
