@@ -1,13 +1,14 @@
 //! The core's benchmarked loops without criterion, for profilers (callgrind counts
 //! instructions, which the load of a shared machine does not change):
-//! `profile_warm [repeats] [warm|cold|straight|sample|midline]`. Warm: catenary solves along
+//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map]`. Warm: catenary solves along
 //! the spiral, each from the previous sample's solution, without the lambda interval
 //! (the inner loop of trajectories); cold: with the interval, no warm start;
 //! straight: the closed form; sample: one trajectory sample with stability (P, Q);
-//! midline: Q alone, warm from the previous Q.
+//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map.
 //! Run once with 0 repeats and subtract to remove the set-up.
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
+use cablestab::workspace::{workspace_map, WorkspaceGrid};
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
 
 fn main() {
@@ -26,6 +27,19 @@ fn main() {
     let repeats: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1);
     let mode = std::env::args().nth(2).unwrap_or_else(|| "warm".to_string());
     let options = SolveOptions { lambda_interval: false };
+    if mode == "map" {
+        // A 51 x 46 map at z = 10 m (the browser's 201 x 181 grid, a sixteenth of it).
+        let grid = WorkspaceGrid::over_frame(&robot, 10.0, 51, 46);
+        for _ in 0..repeats {
+            let map = workspace_map(&context, &grid).unwrap();
+            println!(
+                "{} of {} cells stable",
+                map.cells.iter().filter(|c| c.feasible).count(),
+                map.cells.len()
+            );
+        }
+        return;
+    }
     let mut iterations = 0;
     for _ in 0..repeats {
         let mut along = TrajectoryWarmStart::default();
