@@ -1,11 +1,14 @@
 //! The core's benchmarked loops without criterion, for profilers (callgrind counts
 //! instructions, which the load of a shared machine does not change):
-//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map]`. Warm: catenary solves along
+//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|floor]`. Warm: catenary solves along
 //! the spiral, each from the previous sample's solution, without the lambda interval
 //! (the inner loop of trajectories); cold: with the interval, no warm start;
 //! straight: the closed form; sample: one trajectory sample with stability (P, Q);
-//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map.
+//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map;
+//! floor: the four catenaries of each pose (`cable::catenary_ends`).
 //! Run once with 0 repeats and subtract to remove the set-up.
+use cablestab::cable::catenary_ends;
+use cablestab::pose::cable_spans;
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
@@ -27,6 +30,22 @@ fn main() {
     let repeats: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1);
     let mode = std::env::args().nth(2).unwrap_or_else(|| "warm".to_string());
     let options = SolveOptions { lambda_interval: false };
+    if mode == "floor" {
+        // The benchmarks' unit: the four catenaries of each pose at its solved H.
+        let weight = robot.cable_weight_per_length();
+        let spans: Vec<_> = poses.iter().map(|p| cable_spans(&robot, p.position).unwrap()).collect();
+        let mut total = 0.0;
+        for _ in 0..repeats {
+            for k in 1..poses.len() {
+                for i in 0..4 {
+                    let ends = catenary_ends(&spans[k][i], weight, warm[k][i]);
+                    total += ends.slope_effector + ends.tension_effector + ends.tension_pulley + ends.length;
+                }
+            }
+        }
+        println!("{total:e} (floor)");
+        return;
+    }
     if mode == "map" {
         // A 51 x 46 map at z = 10 m (the browser's 201 x 181 grid, a sixteenth of it).
         let grid = WorkspaceGrid::over_frame(&robot, 10.0, 51, 46);
