@@ -1,7 +1,18 @@
-//! Warm-started catenary solves along the spiral without the lambda interval, for
-//! profilers: the inner loop of trajectories.
+//! The core's benchmarked loops without criterion, for profilers (callgrind counts
+//! instructions, which the load of a shared machine does not change):
+//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|floor]`. Warm: catenary solves along
+//! the spiral, each from the previous sample's solution, without the lambda interval
+//! (the inner loop of trajectories); cold: with the interval, no warm start;
+//! straight: the closed form; sample: one trajectory sample with stability (P, Q);
+//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map;
+//! floor: the four catenaries of each pose (`cable::catenary_ends`).
+//! Run once with 0 repeats and subtract to remove the set-up.
+use cablestab::cable::catenary_ends;
+use cablestab::pose::cable_spans;
+use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
-use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions};
+use cablestab::workspace::{workspace_map, WorkspaceGrid};
+use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
 
 fn main() {
     let robot = Robot::default();
@@ -15,14 +26,74 @@ fn main() {
                 .horizontal_forces()
         })
         .collect();
+    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
     let repeats: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1);
+    let mode = std::env::args().nth(2).unwrap_or_else(|| "warm".to_string());
     let options = SolveOptions { lambda_interval: false };
+    if mode == "floor" {
+        // The benchmarks' unit: the four catenaries of each pose at its solved H.
+        let weight = robot.cable_weight_per_length();
+        let spans: Vec<_> = poses.iter().map(|p| cable_spans(&robot, p.position).unwrap()).collect();
+        let mut total = 0.0;
+        for _ in 0..repeats {
+            for k in 1..poses.len() {
+                for i in 0..4 {
+                    let ends = catenary_ends(&spans[k][i], weight, warm[k][i]);
+                    total += ends.slope_effector + ends.tension_effector + ends.tension_pulley + ends.length;
+                }
+            }
+        }
+        println!("{total:e} (floor)");
+        return;
+    }
+    if mode == "map" {
+        // A 51 x 46 map at z = 10 m (the browser's 201 x 181 grid, a sixteenth of it).
+        let grid = WorkspaceGrid::over_frame(&robot, 10.0, 51, 46);
+        for _ in 0..repeats {
+            let map = workspace_map(&context, &grid).unwrap();
+            println!(
+                "{} of {} cells stable",
+                map.cells.iter().filter(|c| c.feasible).count(),
+                map.cells.len()
+            );
+        }
+        return;
+    }
     let mut iterations = 0;
     for _ in 0..repeats {
+        let mut along = TrajectoryWarmStart::default();
         for k in 1..poses.len() {
-            let d = solve_tensions(&robot, CableModel::Catenary, &poses[k], Some(&warm[k - 1]), options).unwrap();
-            iterations += d.iterations;
+            iterations += match mode.as_str() {
+                "cold" => {
+                    tension_distribution(&robot, CableModel::Catenary, &poses[k], None)
+                        .unwrap()
+                        .iterations
+                }
+                "straight" => {
+                    tension_distribution(&robot, CableModel::Straight, &poses[k], None)
+                        .unwrap()
+                        .iterations
+                }
+                "midline" => {
+                    let q = context
+                        .midline_at(poses[k].position[2], along.midline.as_ref())
+                        .unwrap()
+                        .unwrap();
+                    along.midline = Some(q.horizontal_forces());
+                    q.iterations
+                }
+                "sample" => context
+                    .evaluate_along(&poses[k], &mut along)
+                    .unwrap()
+                    .distribution
+                    .map_or(0, |d| d.iterations),
+                _ => {
+                    solve_tensions(&robot, CableModel::Catenary, &poses[k], Some(&warm[k - 1]), options)
+                        .unwrap()
+                        .iterations
+                }
+            };
         }
     }
-    println!("{iterations} Newton iterations");
+    println!("{iterations} Newton iterations ({mode})");
 }

@@ -1,6 +1,6 @@
 //! The inequality constraints of docs/SPEC.md section 3, cable by cable.
 
-use num_dual::Dual2_64;
+use num_dual::Dual64;
 use serde::{Deserialize, Serialize};
 
 use super::SolveError;
@@ -125,9 +125,9 @@ impl Limits {
                     (self.sag_ratio_max - sag / span.horizontal, -slope / span.horizontal)
                 })
             } else {
-                let excess = -(catenary_sag(span, weight, Dual2_64::from_re(h).derivative()) * (1.0 / span.horizontal)
+                let excess = -(catenary_sag(span, weight, Dual64::from_re(h).derivative()) * (1.0 / span.horizontal)
                     - self.sag_ratio_max);
-                (excess.re, excess.v1)
+                (excess.re, excess.eps)
             }
         };
         // Sag limit: d(H)/l = r_max; the parabolic estimate w l sqrt(1+k^2)/(8 r_max)
