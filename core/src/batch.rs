@@ -1,4 +1,4 @@
-//! Many poses at once: the pose record of every pose (docs/SPEC.md section 10), in
+//! Many poses at once: the pose record of every pose (docs/SPEC.md section 11), in
 //! parallel chunks, each chunk warm-started along itself.
 //!
 //! The catenary optimum is unique, so the warm start changes results only at round-off
@@ -11,8 +11,10 @@ use crate::pose::PoseInput;
 use crate::record::{self, COLUMN_COUNT};
 use crate::stability::{StabilityContext, TrajectoryWarmStart};
 
-/// Poses of one warm-started run.
-pub const CHUNK: usize = 2048;
+/// Poses of one warm-started run, the same in every door that evaluates many poses
+/// (`cablestab batch`, Python's `evaluate`), so that they give the same bits. A cold
+/// start costs about two warm rows, so longer chunks gain nothing measurable.
+pub const CHUNK: usize = 1024;
 
 /// Evaluates `poses` in order, each warm-started from the one before, and hands
 /// `row(i, values, reason)` the record of pose `i` ([`record::values`]) and its reason

@@ -107,7 +107,7 @@ def evaluate(
     int64 for counts), and ``reason`` (str, "" where nothing is zeroed or clamped).
     An infeasible pose has zeros and its reason, as ``cablestab batch`` writes it.
 
-    Poses run in chunks of ``CHUNK`` (2048), each warm-started along itself, so
+    Poses run in chunks of ``CHUNK`` (1024), each warm-started along itself, so
     consecutive poses of a trajectory are fastest. Raises ``InputError`` for NaN or
     infinity (``field`` like ``poses[3].vx``), a bad shape, robot or model.
     The GIL is released while the core computes.

@@ -103,7 +103,7 @@ fn context(robot: Robot, model_name: &str) -> PyResult<StabilityContext> {
 /// evaluate(robot, poses, model="catenary", threads=None) -> dict of arrays
 ///
 /// The pose record of every row of `poses`, an (N, 9) array of x, y, z (m), vx, vy,
-/// vz (m/s), ax, ay, az (m/s^2), or (N, 12) with fex, fey, fez (N). Chunks of 2048
+/// vz (m/s), ax, ay, az (m/s^2), or (N, 12) with fex, fey, fez (N). Chunks of 1024
 /// rows run in parallel, each warm-started along itself, as `cablestab batch` does.
 #[pyfunction]
 #[pyo3(signature = (robot, poses, model="catenary", threads=None))]

@@ -28,9 +28,9 @@ use crate::config::RobotArgs;
 /// Input columns; the external force columns are optional.
 const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
 const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
-/// Rows of one parallel chunk (one warm-started run; a cold start costs about two warm
-/// rows, so longer chunks gain nothing measurable).
-const CHUNK: usize = 1024;
+/// Rows of one parallel chunk, one warm-started run: the core's, so that the batch and
+/// Python's `evaluate` give the same bits.
+const CHUNK: usize = cablestab::batch::CHUNK;
 /// Rows of one block: 16 chunks keep the cores busy. About three blocks are alive at a
 /// time (being read, solved, written), each about 13 MB of output text, which keeps the
 /// whole run under 64 MB resident for any file size.
