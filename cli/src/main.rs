@@ -35,7 +35,7 @@ enum Command {
     Pose(commands::pose::Args),
     /// Every pose of a CSV file, warm-started row to row.
     Batch(commands::batch::Args),
-    /// The paper's study (SPEC section 5).
+    /// The paper's study (docs/SPEC.md section 5).
     Study(commands::study::Args),
     /// Grey relational analysis of a CSV file.
     Gra(commands::gra::Args),

@@ -1,4 +1,4 @@
-//! Speed targets of the real-cables issue (docs/SPEC.md section 11), measured with
+//! Speed targets of the real-cables issue (docs/SPEC.md section 12), measured with
 //! criterion along the paper's spiral: a warm elastic inverse solve within 1.3x of
 //! the inextensible one; forward statics <= 20 us warm, <= 200 us cold; stiffness and
 //! frequencies <= 1 us on top of a solved pose.

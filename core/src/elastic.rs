@@ -1,4 +1,4 @@
-//! Irvine's elastic catenary, one cable at a time (docs/SPEC.md section 11).
+//! Irvine's elastic catenary, one cable at a time (docs/SPEC.md section 12).
 //!
 //! A cable of unstrained length `L0`, weight `w` per unstrained metre and axial
 //! stiffness `EA` runs from the end-effector P to its pulley B. `H` is its horizontal
@@ -179,7 +179,7 @@ fn asinh_over_x<D: DualNum<Primitive = f64> + Copy>(x: D) -> D {
 /// reached where the slope `V / H` equals the chord slope `k = c / l`. With
 /// `Delta = asinh k - asinh a`:
 /// `d = (H / w)[sqrt(1+k^2) 2 sinh^2(Delta/2) - k (sinh Delta - Delta)] + H^2 (k - a)^2 / (2 w EA)`
-/// (the first term is the inextensible sag of SPEC section 2 written from P).
+/// (the first term is the inextensible sag of docs/SPEC.md section 2 written from P).
 pub fn elastic_sag<D: DualNum<Primitive = f64> + Copy>(material: &CableMaterial, chord_slope: f64, h: D, v: D) -> D {
     if material.weight == 0.0 {
         return D::from(0.0);
@@ -230,7 +230,7 @@ impl ElasticState {
         self.unstrained_length + self.stretch
     }
 
-    /// The full cable state of SPEC section 3 (tensions, slopes, stretched length, sag).
+    /// The full cable state of docs/SPEC.md section 3 (tensions, slopes, stretched length, sag).
     pub fn cable_state(&self, material: &CableMaterial, span: &CableSpan) -> CableState {
         let h = self.horizontal_force;
         let v = self.vertical_force_effector;
@@ -346,7 +346,7 @@ fn newton(
     None
 }
 
-/// The inverse direction (winch lengths, docs/SPEC.md section 11.2): for the horizontal
+/// The inverse direction (winch lengths, docs/SPEC.md section 12.2): for the horizontal
 /// force `h` of the tension distribution and the span, the unstrained length `L0` and
 /// `V_P` from Irvine's two equations, by Newton from the inextensible catenary.
 /// `cable` (0-based) names the cable in errors.
@@ -390,7 +390,7 @@ fn solve_elastic_for_force(
     cable: usize,
 ) -> Result<([f64; 3], Matrix2<f64>), ElasticError> {
     let ([tension, _, _], [vertical, _, _]) = catenary_end_derivatives(span, material.weight, h);
-    // The inextensible catenary: T_B = T_P + w c and L = (V_B - V_P) / w (SPEC 2), the
+    // The inextensible catenary: T_B = T_P + w c and L = (V_B - V_P) / w (docs/SPEC.md 2), the
     // length from the full formula when the difference would lose the digits.
     let tension_pulley = tension + material.weight * span.vertical;
     let length = if material.weight * span.chord_length() > 1e-6 * h {
@@ -421,7 +421,7 @@ fn state_of(material: &CableMaterial, x: [f64; 3]) -> ElasticState {
     }
 }
 
-/// The forward direction (docs/SPEC.md section 11.3): for an unstrained length `l0`
+/// The forward direction (docs/SPEC.md section 12.3): for an unstrained length `l0`
 /// and the span, `H` and `V_P` from Irvine's two equations, by Newton from `guess`
 /// (`(H, V_P)` of a nearby solve) or from the Peyrot-Goulois estimate
 /// `lambda = sqrt(3 ((L0^2 - c^2) / l^2 - 1))`, `H = w l / (2 lambda)`,
@@ -490,7 +490,7 @@ pub fn flexibility(material: &CableMaterial, state: &ElasticState) -> Matrix2<f6
 
 /// An elastic catenary over a fixed span as a function of its horizontal force H, each
 /// quantity as `[value, d/dH, d^2/dH^2]`: what the tension
-/// distribution's Newton and its bounds need (docs/SPEC.md section 11.1); the sag on
+/// distribution's Newton and its bounds need (docs/SPEC.md section 12.1); the sag on
 /// demand ([`ForceCurve::sag`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ForceCurve {
@@ -503,7 +503,7 @@ pub(crate) struct ForceCurve {
 }
 
 impl ForceCurve {
-    /// The sag `d(H)` and `d'(H)` of the cable at `h` (docs/SPEC.md section 11.1).
+    /// The sag `d(H)` and `d'(H)` of the cable at `h` (docs/SPEC.md section 12.1).
     pub fn sag(&self, material: &CableMaterial, span: &CableSpan, h: f64) -> [f64; 2] {
         let sag = elastic_sag(
             material,
@@ -552,7 +552,7 @@ pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) ->
 }
 
 /// `T_P(H)`, `V_P(H)` with H-derivatives for either kind of catenary: Irvine's when
-/// the material has EA, else the inextensible closed forms of SPEC section 2 (the very
+/// the material has EA, else the inextensible closed forms of docs/SPEC.md section 2 (the very
 /// same call as before EA existed). A failed elastic solve gives NaN, which every
 /// Newton of the tension distribution rejects as a failed step.
 pub(crate) fn catenary_end_forces(material: &CableMaterial, span: &CableSpan, h: f64) -> ([f64; 3], [f64; 3]) {

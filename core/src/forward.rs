@@ -1,4 +1,4 @@
-//! Forward statics, the direct geometrico-static problem (docs/SPEC.md section 11.3):
+//! Forward statics, the direct geometrico-static problem (docs/SPEC.md section 12.3):
 //! given the four unstrained lengths and the load, where the end-effector rests and
 //! what the cables pull.
 //!
@@ -107,7 +107,7 @@ pub enum ForwardError {
 }
 
 /// The static pose of the end-effector for the unstrained lengths and load of `input`
-/// (docs/SPEC.md section 11.3).
+/// (docs/SPEC.md section 12.3).
 pub fn forward_statics(
     robot: &Robot,
     model: CableModel,
@@ -315,7 +315,7 @@ impl Elastic<'_> {
 
     /// Newton on P and, for catenaries, every `(H_i, V_P,i)` at once: with the span
     /// gaps `r_i` and inverse flexibilities, `dP = K^-1 (R - sum_i E_i F_i^-1 r_i)`,
-    /// `d(H, V)_i = F_i^-1 (-r_i - E_i^T dP)` (docs/SPEC.md section 11.3). Steps are
+    /// `d(H, V)_i = F_i^-1 (-r_i - E_i^T dP)` (docs/SPEC.md section 12.3). Steps are
     /// cut to keep H_i > 0 and halved until the merit falls.
     fn newton_for(
         &self,

@@ -1,16 +1,16 @@
 //! # cablestab
 //!
 //! Tensions and stability of long-span 4-1 cable robots: a point-mass end-effector
-//! hanging from four cables. The science is `SPEC.md` (shared with the project);
+//! hanging from four cables. The science is `docs/SPEC.md` (shared with the project);
 //! section numbers in this documentation refer to it.
 //!
-//! - [`robot`]: the robot description (SPEC 1);
-//! - [`cable`]: straight and catenary cables (SPEC 2), [`single_cable`] the calculator (SPEC 7);
-//! - [`elastic`]: Irvine's elastic catenary of one cable (SPEC 11);
-//! - [`tension`]: the exact min-variance tension distribution (SPEC 3);
-//! - [`stability`]: the stability index (SPEC 4);
-//! - [`gra`]: grey relational analysis (SPEC 6);
-//! - [`trajectory`] and [`study`]: the paper's spiral study (SPEC 5);
+//! - [`robot`]: the robot description (docs/SPEC.md 1);
+//! - [`cable`]: straight and catenary cables (docs/SPEC.md 2), [`single_cable`] the calculator (docs/SPEC.md 7);
+//! - [`elastic`]: Irvine's elastic catenary of one cable (docs/SPEC.md 12);
+//! - [`tension`]: the exact min-variance tension distribution (docs/SPEC.md 3);
+//! - [`stability`]: the stability index (docs/SPEC.md 4);
+//! - [`gra`]: grey relational analysis (docs/SPEC.md 6);
+//! - [`trajectory`] and [`study`]: the paper's spiral study (docs/SPEC.md 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
 //! - [`forward`]: forward statics, the pose for given winch lengths (docs/SPEC.md 12);
 //! - [`stiffness`]: stiffness and natural frequencies with the winches locked (docs/SPEC.md 12);

@@ -1,4 +1,4 @@
-//! What real cables add to a pose report (docs/SPEC.md section 11.5): the winch
+//! What real cables add to a pose report (docs/SPEC.md section 12.5): the winch
 //! lengths, the stretches and the lowest natural frequency, computed in one pass from
 //! a solved distribution.
 
@@ -15,12 +15,12 @@ use crate::winch::cable_states;
 /// The real-cable outputs of one pose.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RealCables {
-    /// Unstrained lengths `L0_i` the winches pay out, m (section 11.2).
+    /// Unstrained lengths `L0_i` the winches pay out, m (section 12.2).
     pub unstrained_lengths: [f64; 4],
     /// Stretches `L_i - L0_i`, m (0 for inextensible cables).
     pub stretches: [f64; 4],
     /// Lowest natural frequency f_min of the end-effector with the winches locked, Hz
-    /// (section 11.4); `None` when the stiffness is not defined (straight inextensible
+    /// (section 12.4); `None` when the stiffness is not defined (straight inextensible
     /// cables hold P rigidly) or not positive definite (unstable).
     pub lowest_frequency: Option<f64>,
 }

@@ -159,7 +159,7 @@ pub struct RobotSpec {
     /// Height z_M of the top of the vertical midline, m; `None` means computed
     /// (docs/SPEC.md section 4: highest midline point with a feasible static distribution).
     pub midline_top: Option<f64>,
-    /// Axial stiffness EA of each cable, N; `None` means inextensible (docs/SPEC.md section 11).
+    /// Axial stiffness EA of each cable, N; `None` means inextensible (docs/SPEC.md section 12).
     pub cable_stiffness: Option<f64>,
 }
 

@@ -1,4 +1,4 @@
-//! Exact sensitivity of the tension distribution to the pose (SPEC section 3).
+//! Exact sensitivity of the tension distribution to the pose (docs/SPEC.md section 3).
 //!
 //! The min-variance distribution `H*` solves a square system of four equations in the
 //! four horizontal forces: equilibrium (three equations,
@@ -153,7 +153,7 @@ struct Ends<D> {
     tension_pulley: D,
 }
 
-/// `T_P`, `V_P` and `T_B` of SPEC section 2 as functions of the span and of H, generic
+/// `T_P`, `V_P` and `T_B` of docs/SPEC.md section 2 as functions of the span and of H, generic
 /// so that every derivative is exact. Straight: `T = H sqrt(l^2 + c^2) / l` at both
 /// ends, `V_P = H c / l`. Catenary: with `b = w l / (2H)`, `s = (c/l) b / sinh b`,
 /// `T_P = H cosh(asinh s - b)`, `V_P = H sinh(asinh s - b)`, `T_B = H cosh(asinh s + b)`
@@ -182,7 +182,7 @@ fn cable_ends<D: DualNum<Primitive = f64> + Copy>(model: CableModel, span: &Span
 }
 
 /// The catenary sag ratio `d / l`, `d = (H/w)[cosh alpha - sqrt(1 + k^2) - k(alpha - asinh k)]`,
-/// `alpha = b + asinh s` (SPEC section 2). Used only where the sag bound is active,
+/// `alpha = b + asinh s` (docs/SPEC.md section 2). Used only where the sag bound is active,
 /// `d / l = r_max` (a sagging cable), where this direct form keeps its digits.
 fn sag_ratio<D: DualNum<Primitive = f64> + Copy>(span: &Span<D>, weight: f64, h: D) -> D {
     let k = span.vertical / span.horizontal;
@@ -232,7 +232,7 @@ impl System<'_> {
         let spans = self.dual_spans(dp);
         let spec = self.robot.spec();
         let mass = spec.end_effector_mass;
-        // F = m_p (a + g e_z) - f_e (SPEC section 3).
+        // F = m_p (a + g e_z) - f_e (docs/SPEC.md section 3).
         let force: [Dual64; 3] = std::array::from_fn(|a| {
             let gravity = if a == 2 { spec.gravity } else { 0.0 };
             Dual::new(self.pose.acceleration[a] + gravity, dp[3 + a]) * mass
@@ -423,5 +423,28 @@ mod tests {
                 }
             }
         }
+    }
+}
+
+/// A pose report with the exact tension Jacobian of its distribution (`None` when P is
+/// infeasible or the Jacobian cannot be formed): what `cablestab pose --json` and
+/// Python's `pose(detail=True)` return, so both give the same data.
+#[derive(Debug, Clone, Serialize)]
+pub struct DetailedReport<'a> {
+    /// The report.
+    #[serde(flatten)]
+    pub report: &'a crate::stability::PoseReport,
+    /// dT_P, dT_B and dH with respect to x, y, z, ax, ay, az, fex, fey, fez.
+    pub sensitivity: Option<TensionSensitivity>,
+}
+
+impl<'a> DetailedReport<'a> {
+    /// The report of `pose` with the Jacobian of its distribution.
+    pub fn new(robot: &Robot, model: CableModel, pose: &PoseInput, report: &'a crate::stability::PoseReport) -> Self {
+        let sensitivity = report
+            .distribution
+            .as_ref()
+            .and_then(|d| tension_sensitivity(robot, model, pose, d).ok());
+        DetailedReport { report, sensitivity }
     }
 }

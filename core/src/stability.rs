@@ -1,4 +1,4 @@
-//! The stability index (SPEC section 4).
+//! The stability index (docs/SPEC.md section 4).
 //!
 //! For a pose P the index compares the weakest cable (smallest `T_P`) at P with the
 //! weakest cable at Q, the midline point at P's height, and Q with M, the top of the
@@ -31,7 +31,7 @@ const TRAJECTORY: SolveOptions = SolveOptions { lambda_interval: false };
 /// height where those are coarser, section 10.4).
 pub const MIDLINE_TOLERANCE: f64 = 1e-3;
 
-/// The four factors of SPEC section 4.
+/// The four factors of docs/SPEC.md section 4.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct StabilityFactors {
     /// Horizontal tension factor `R_Th = T_P,min / T_Q,min`.

@@ -1,5 +1,5 @@
 //! Translational stiffness of the end-effector with the winches locked, and its natural
-//! frequencies (docs/SPEC.md section 11.4).
+//! frequencies (docs/SPEC.md section 12.4).
 //!
 //! With every unstrained length L0_i fixed, the cables pull P with `F(P)`; the
 //! stiffness is `K = -dF/dP`, the sum of the cables' own matrices. A catenary (elastic

@@ -1,5 +1,5 @@
 //! Winch lengths: the unstrained length each winch pays out at a solved pose
-//! (inverse kinematics with sag and stretch, docs/SPEC.md section 11.2).
+//! (inverse kinematics with sag and stretch, docs/SPEC.md section 12.2).
 
 use serde::{Deserialize, Serialize};
 

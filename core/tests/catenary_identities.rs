@@ -1,4 +1,4 @@
-//! SPEC section 2 identities as property tests over random geometry.
+//! docs/SPEC.md section 2 identities as property tests over random geometry.
 
 use cablestab::cable::catenary_profile;
 use cablestab::{CableSpan, CableState};

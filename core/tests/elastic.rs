@@ -1,4 +1,4 @@
-//! Irvine's elastic catenary (docs/SPEC.md section 11.1): the closed forms against the
+//! Irvine's elastic catenary (docs/SPEC.md section 12.1): the closed forms against the
 //! plain formulas and numerical integration, the straight (w -> 0) and inextensible
 //! (EA -> inf) limits, both solve directions, and the elastic tension distribution.
 

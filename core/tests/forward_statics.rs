@@ -1,4 +1,4 @@
-//! Forward statics (docs/SPEC.md section 11.3): pose -> winch lengths -> forward gives
+//! Forward statics (docs/SPEC.md section 12.3): pose -> winch lengths -> forward gives
 //! the pose back, for straight and catenary cables, elastic and inextensible; slack
 //! cables; bad input and lengths with no equilibrium.
 

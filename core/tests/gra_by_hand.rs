@@ -1,4 +1,4 @@
-//! Grey relational analysis on small examples computed by hand (SPEC section 6).
+//! Grey relational analysis on small examples computed by hand (docs/SPEC.md section 6).
 
 use cablestab::gra::{decision_matrix, sequences, Criterion, Extremes, GraError, GraOptions, Normalisation};
 

@@ -1,4 +1,4 @@
-//! The paper's study (SPEC section 5) against facts that do not depend on tuning.
+//! The paper's study (docs/SPEC.md section 5) against facts that do not depend on tuning.
 
 use cablestab::study::{paper_study, StudyParameters, FACTOR_NAMES};
 use cablestab::{tension_distribution, CableModel, Robot};

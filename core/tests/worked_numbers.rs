@@ -1,4 +1,4 @@
-//! SPEC section 9: the worked numbers for self-checks.
+//! docs/SPEC.md section 9: the worked numbers for self-checks.
 
 use cablestab::{tension_distribution, CableModel, CableSpan, CableState, PoseInput, Robot};
 

@@ -234,7 +234,7 @@ mod tests {
         let setup = Setup::new(&values).unwrap();
         let mut warm = TrajectoryWarmStart::default();
         assert_eq!(compute(&setup, &mut values, 0.0, &mut warm), Ok(Outcome::Feasible));
-        // SPEC section 9, straight cables at the spiral's t = 0.
+        // docs/SPEC.md section 9, straight cables at the spiral's t = 0.
         let expected = [849.2521, 442.2346, 270.6154, 423.5681];
         for (i, t) in expected.iter().enumerate() {
             let got = values[(vr::T1 + i as u32) as usize];

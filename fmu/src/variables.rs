@@ -185,7 +185,7 @@ macro_rules! variables {
 const M: Option<&str> = Some("m");
 const N: Option<&str> = Some("N");
 const NONE: Option<&str> = None;
-/// The paper's spiral at t = 0 (SPEC section 5): P = (28.5, 20, 10) m,
+/// The paper's spiral at t = 0 (docs/SPEC.md section 5): P = (28.5, 20, 10) m,
 /// v = (0, R w, 0), a = (-R w^2, 0, a_z).
 const SPIRAL_SPEED: f64 = 10.0 * 0.2 * std::f64::consts::PI;
 const SPIRAL_CENTRIPETAL: f64 = -10.0 * 0.2 * std::f64::consts::PI * 0.2 * std::f64::consts::PI;

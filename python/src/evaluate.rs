@@ -4,6 +4,7 @@
 
 use cablestab::batch::{self, Records};
 use cablestab::record::{self, ColumnKind, COLUMNS};
+use cablestab::sensitivity::DetailedReport;
 use cablestab::{PoseInput, Robot, StabilityContext};
 use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -158,13 +159,14 @@ pub fn pose<'py>(
         external_force: [fex, fey, fez],
     };
     let model = model.to_string();
-    let (report, speed_max) = py.detach(|| -> PyResult<_> {
+    let (report, speed_max, context) = py.detach(|| -> PyResult<_> {
         let context = context(robot, &model)?;
         let report = context.evaluate(&pose, None).map_err(from_core)?;
-        Ok((report, context.robot().spec().speed_max))
+        Ok((report, context.robot().spec().speed_max, context))
     })?;
     if detail {
-        return to_python(py, &report);
+        let detailed = DetailedReport::new(context.robot(), context.model(), &pose, &report);
+        return to_python(py, &detailed);
     }
     let dict = PyDict::new(py);
     for (column, value) in COLUMNS.iter().zip(record::values(Ok(&report))) {

@@ -46,7 +46,7 @@ HISTORY = {"iterations"}
 
 
 def spiral(t, radius=10.0, omega=0.2 * math.pi, centre=(18.5, 20.0), z0=10.0, v0=0.0, a=-0.2):
-    """The paper's spiral (SPEC section 5): position, velocity, acceleration at t."""
+    """The paper's spiral (docs/SPEC.md section 5): position, velocity, acceleration at t."""
     t = np.asarray(t, dtype=float)
     s, c = np.sin(omega * t), np.cos(omega * t)
     return {

@@ -111,7 +111,7 @@ pub fn record_columns() -> Result<JsValue, JsValue> {
     to_js(&api::record_columns())
 }
 
-/// The paper's camera robot, every field filled in (SPEC section 1).
+/// The paper's camera robot, every field filled in (docs/SPEC.md section 1).
 #[wasm_bindgen(js_name = defaultRobot)]
 pub fn default_robot() -> Result<JsValue, JsValue> {
     to_js(&api::default_robot())
@@ -125,7 +125,7 @@ pub fn validate_robot(robot: JsValue) -> Result<JsValue, JsValue> {
     to_js(&api::validate_robot(spec).map_err(js_error)?)
 }
 
-/// The single-cable calculator (SPEC section 7). `given` is `{horizontal_force: H}` or
+/// The single-cable calculator (docs/SPEC.md section 7). `given` is `{horizontal_force: H}` or
 /// `{length: L}`. Returns the cable state plus its profile (`points` pairs of
 /// horizontal distance and height above the low end). A cable whose numbers overflow
 /// (H far too small for its span) is an error naming the field at fault (`span`,
@@ -159,7 +159,7 @@ impl Calculator {
     }
 
     /// `{straight, catenary, centre}`: the height z_M of the top of the midline per model,
-    /// and the midline's centre `[x_c, y_c]` (centroid of the pulleys, SPEC section 4).
+    /// and the midline's centre `[x_c, y_c]` (centroid of the pulleys, docs/SPEC.md section 4).
     #[wasm_bindgen(js_name = midlineTop)]
     pub fn midline_top(&self) -> Result<JsValue, JsValue> {
         to_js(&self.inner.midline_top())
@@ -202,7 +202,7 @@ impl Calculator {
         Ok(out.into())
     }
 
-    /// The paper's study (SPEC section 5) with `params` (`{spiral, duration, samples}`,
+    /// The paper's study (docs/SPEC.md section 5) with `params` (`{spiral, duration, samples}`,
     /// missing fields = paper defaults). Series are Float64Arrays.
     #[wasm_bindgen(js_name = paperStudy)]
     pub fn paper_study(&self, params: JsValue) -> Result<JsValue, JsValue> {
@@ -217,7 +217,7 @@ impl Calculator {
     }
 }
 
-/// Grey relational analysis of sequences (SPEC section 6): `reference` a
+/// Grey relational analysis of sequences (docs/SPEC.md section 6): `reference` a
 /// Float64Array, `comparisons` an array of them, `options`
 /// `{zeta, normalisation: "min-max"|"initial"|"mean", extremes: "global"|"per-sequence", weights}`
 /// (missing fields: zeta 0.5, min-max, global).
@@ -255,7 +255,7 @@ fn gra_to_js(degrees: &[f64], ranks: &[usize]) -> Result<JsValue, JsValue> {
 
 // ---------------------------------------------------------------- the page's views (issue 9)
 
-/// The pose at time `t` of the study's spiral (SPEC section 5, Eq. 26): `{position,
+/// The pose at time `t` of the study's spiral (docs/SPEC.md section 5, Eq. 26): `{position,
 /// velocity, acceleration, external_force}`; `study` as for `paperStudy`.
 #[wasm_bindgen(js_name = spiralPose)]
 pub fn spiral_pose(study: JsValue, t: f64) -> Result<JsValue, JsValue> {
@@ -272,7 +272,7 @@ pub fn spiral_path(params: JsValue, points: usize) -> Result<JsValue, JsValue> {
     to_js(&serde_json::json!(path))
 }
 
-/// The paper's Table 3, Table 4 and minimum eps, as the core holds them (SPEC 8.7, 8.8).
+/// The paper's Table 3, Table 4 and minimum eps, as the core holds them (docs/SPEC.md 8.7, 8.8).
 #[wasm_bindgen(js_name = paperTables)]
 pub fn paper_tables() -> Result<JsValue, JsValue> {
     to_js(&page::paper_tables())

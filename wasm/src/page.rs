@@ -15,7 +15,7 @@ use serde_json::{json, Value};
 
 use crate::api::ApiError;
 
-/// The spiral's pose at time `t` (SPEC section 5, Eq. 26).
+/// The spiral's pose at time `t` (docs/SPEC.md section 5, Eq. 26).
 pub fn spiral_pose(spiral: &Spiral, t: f64) -> Result<PoseInput, ApiError> {
     spiral.validate()?;
     if !t.is_finite() {
@@ -39,7 +39,7 @@ pub fn spiral_path(params: &StudyParameters, points: usize) -> Result<Vec<[f64; 
     Ok(times.iter().map(|&t| params.spiral.pose(t).position).collect())
 }
 
-/// The paper's published values the page shows beside ours (SPEC 8.7, 8.8).
+/// The paper's published values the page shows beside ours (docs/SPEC.md 8.7, 8.8).
 pub fn paper_tables() -> Value {
     json!({
         "table3": PAPER_TABLE_3.iter().map(|(model, min, max)| json!({"model": model.name(), "min": min, "max": max})).collect::<Vec<_>>(),
@@ -164,7 +164,7 @@ pub fn map_row(context: &StabilityContext, grid: &WorkspaceGrid, row: usize, spe
     Ok(out)
 }
 
-/// How close each cable of a feasible pose is to its bounds (SPEC section 3): per
+/// How close each cable of a feasible pose is to its bounds (docs/SPEC.md section 3): per
 /// cable the pulley-end tension over T_max, T_min over the effector-end tension, and
 /// the sag ratio over r_max (1 = at the bound), as 3 numbers per cable in that order.
 /// Takes the cables' `T_P`, `T_B` and `d/l` (plain numbers: no deserialiser of a whole

@@ -1,4 +1,4 @@
-//! `cablestab cable`: the single-cable calculator (SPEC section 7).
+//! `cablestab cable`: the single-cable calculator (docs/SPEC.md section 7).
 
 use cablestab::single_cable::{solve_cable, CableGiven};
 

@@ -1,5 +1,5 @@
 //! `cablestab forward`: forward statics, the pose for given winch lengths
-//! (docs/SPEC.md section 11.3).
+//! (docs/SPEC.md section 12.3).
 
 use cablestab::forward::{forward_statics, ForwardInput, ForwardSolution};
 use cablestab::{Robot, RobotSpec};

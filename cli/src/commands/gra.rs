@@ -1,4 +1,4 @@
-//! `cablestab gra`: grey relational analysis of a CSV file (SPEC section 6).
+//! `cablestab gra`: grey relational analysis of a CSV file (docs/SPEC.md section 6).
 
 use std::path::PathBuf;
 
@@ -17,7 +17,7 @@ enum Mode {
 
 #[derive(Clone, Copy, ValueEnum)]
 enum NormaliseArg {
-    /// (x - min) / (max - min) of each sequence (SPEC 6).
+    /// (x - min) / (max - min) of each sequence (docs/SPEC.md 6).
     MinMax,
     /// x / x(1): divided by the sequence's first value.
     Initial,

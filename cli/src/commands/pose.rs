@@ -1,6 +1,6 @@
 //! `cablestab pose`: one pose.
 
-use cablestab::sensitivity::{tension_sensitivity, TensionSensitivity};
+use cablestab::sensitivity::DetailedReport;
 use cablestab::{PoseInput, PoseReport, StabilityContext};
 
 use crate::config::{to_json, RobotArgs};
@@ -81,31 +81,12 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     let report = context.evaluate(&pose, None).map_err(|e| e.to_string())?;
     if args.json {
-        // The exact tension Jacobian (core `sensitivity`), null when infeasible.
-        let sensitivity = report
-            .distribution
-            .as_ref()
-            .and_then(|d| tension_sensitivity(context.robot(), context.model(), &pose, d).ok());
-        out!(
-            "{}",
-            to_json(&PoseJson {
-                report: &report,
-                sensitivity
-            })?
-        );
+        let detailed = DetailedReport::new(context.robot(), context.model(), &pose, &report);
+        out!("{}", to_json(&detailed)?);
     } else {
         out_raw!("{}", table(&report, context.midline_top()));
     }
     Ok(())
-}
-
-/// `pose --json`: the report and, for a feasible pose, the derivatives of T_P, T_B
-/// and H with respect to x, y, z, ax, ay, az, fex, fey, fez.
-#[derive(serde::Serialize)]
-struct PoseJson<'a> {
-    #[serde(flatten)]
-    report: &'a PoseReport,
-    sensitivity: Option<TensionSensitivity>,
 }
 
 fn table(report: &PoseReport, midline_top: f64) -> String {

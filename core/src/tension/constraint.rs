@@ -98,7 +98,7 @@ impl Limits {
         let k = span.chord_slope();
         let weight = self.material.weight;
         // T_P, T_B and the sag ratio excess, each with its slope in H. For the
-        // inextensible catenary T_B = T_P + w c (SPEC section 2) has the slope of T_P.
+        // inextensible catenary T_B = T_P + w c (docs/SPEC.md section 2) has the slope of T_P.
         let rise_weight = weight * span.vertical;
         let elastic = self.material.elastic_stiffness().is_some();
         let curve = |h: f64| force_curve(&self.material, span, h).ok();

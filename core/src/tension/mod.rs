@@ -130,7 +130,7 @@ pub(crate) struct Problem {
     pub null: Vector4<f64>,
     /// Chord structure matrix, columns `[u_i; c_i / l_i]`.
     pub chord_matrix: Matrix3x4<f64>,
-    /// Weight and axial stiffness of the cables (docs/SPEC.md section 11).
+    /// Weight and axial stiffness of the cables (docs/SPEC.md section 12).
     pub material: CableMaterial,
     pub tension_min: f64,
     pub tension_max: f64,
