@@ -13,27 +13,8 @@ pub struct Args {
     /// Unstrained cable lengths L0_1..L0_4, m, comma-separated.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true, required = true)]
     lengths: Vec<f64>,
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        help = "External force x, N"
-    )]
-    fex: f64,
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        help = "External force y, N"
-    )]
-    fey: f64,
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        help = "External force z, N"
-    )]
-    fez: f64,
+    #[command(flatten)]
+    external_force: super::ExternalForceArgs,
     /// Where Newton starts, x,y,z in m (default: below the pulleys, where the cables reach).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     guess: Option<Vec<f64>>,
@@ -69,7 +50,7 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     let input = ForwardInput {
         lengths,
-        external_force: [args.fex, args.fey, args.fez],
+        external_force: args.external_force.vector(),
         guess,
     };
     let solution = forward_statics(&robot, args.robot.model, &input).map_err(|e| e.to_string())?;

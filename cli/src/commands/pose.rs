@@ -45,27 +45,8 @@ pub struct Args {
         help = "Acceleration z, m/s^2"
     )]
     az: f64,
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        help = "External force x, N"
-    )]
-    fex: f64,
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        help = "External force y, N"
-    )]
-    fey: f64,
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        help = "External force z, N"
-    )]
-    fez: f64,
+    #[command(flatten)]
+    external_force: super::ExternalForceArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -77,7 +58,7 @@ pub fn run(args: Args) -> Result<(), String> {
         position: [args.x, args.y, args.z],
         velocity: [args.vx, args.vy, args.vz],
         acceleration: [args.ax, args.ay, args.az],
-        external_force: [args.fex, args.fey, args.fez],
+        external_force: args.external_force.vector(),
     };
     let report = context.evaluate(&pose, None).map_err(|e| e.to_string())?;
     if args.json {
