@@ -9,7 +9,7 @@ use std::process::Command;
 
 use cablestab_fmu::variables::by_name;
 
-use crate::shell::{root, run};
+use crate::shell::{output, root, run};
 
 /// The outputs compared, as the CLI's batch columns name them.
 const OUTPUTS: [&str; 10] = ["T1", "T2", "T3", "T4", "H1", "L1", "sag1", "omega_s", "f_v", "omega_d"];
@@ -70,19 +70,6 @@ fn table(text: &str, separator: char, header: usize) -> Result<Vec<Vec<f64>>, St
                 .collect()
         })
         .collect()
-}
-
-fn output(command: &mut Command) -> Result<String, String> {
-    let shown = format!("{command:?}");
-    eprintln!("xtask: running {shown}");
-    let out = command
-        .current_dir(root())
-        .output()
-        .map_err(|e| format!("{shown}: {e}"))?;
-    if !out.status.success() {
-        return Err(format!("{shown} failed: {}", String::from_utf8_lossy(&out.stderr)));
-    }
-    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
 /// The CLI on the paper's spiral: one row per sample (t = 0, 0.01, .., 10), the

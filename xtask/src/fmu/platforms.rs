@@ -13,7 +13,7 @@ use cablestab_fmu::description::{token, FmiVersion, MODEL_IDENTIFIER};
 use cablestab_fmu::variables::by_name;
 
 use super::binaries;
-use crate::shell::{root, run};
+use crate::shell::{output, root, run};
 
 /// Relative agreement of another platform's outputs with Linux x86-64's.
 const AGREEMENT: f64 = 1e-12;
@@ -114,24 +114,6 @@ fn apt_install(program: &str, packages: &[&str]) -> Result<(), String> {
         .args(["-o", wait_for_lock, "install", "-y", "--no-install-recommends"])
         .args(packages)
         .env("DEBIAN_FRONTEND", "noninteractive"))
-}
-
-/// Runs `command`, returning its standard output; fails with its standard error.
-fn output(command: &mut Command) -> Result<String, String> {
-    let shown = format!("{command:?}");
-    eprintln!("xtask: running {shown}");
-    let out = command
-        .current_dir(root())
-        .output()
-        .map_err(|e| format!("{shown}: {e}"))?;
-    if !out.status.success() {
-        return Err(format!(
-            "{shown} failed ({}): {}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr)
-        ));
-    }
-    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
 /// The harness arguments after the program: library, GUID, steps, step size, vrs.
