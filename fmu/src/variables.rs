@@ -6,7 +6,7 @@
 //! outputs are the core's pose record ([`cablestab::record::COLUMNS`]), so the FMU
 //! emits exactly the columns of `cablestab batch`. The same table gives the value-reference
 //! constants in [`vr`] that the code uses, the `modelDescription.xml` of FMI 2.0 and
-//! FMI 3.0 ([`crate::description`]) and the variable list of
+//! FMI 3.0 ([`cablestab_fmi::description`]) and the variable list of
 //! `documentation/index.html`, so the description can never drift from the code.
 //!
 //! Value references are the table indices (checked by a unit test), which lets an
@@ -14,92 +14,15 @@
 
 use cablestab::record::{Inputs, COLUMNS, COLUMN_COUNT};
 
-/// How a variable is set or computed (FMI `causality`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    /// Simulation time.
-    Independent,
-    /// Set before initialisation, fixed afterwards.
-    Parameter,
-    /// Set by the importer at any time.
-    Input,
-    /// Computed by the unit.
-    Output,
-}
+pub use cablestab_fmi::variables::{Causality, Depends, Kind, Variability, Variable};
 
-impl Causality {
-    /// The attribute value in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Causality::Independent => "independent",
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        }
-    }
-}
+/// The dependency groups of the inputs ([`Depends`] bits). Time is a dependency of
+/// every output because the built-in spiral makes the pose a function of time.
+pub mod depends {
+    use super::Depends;
 
-/// When a variable may change (FMI `variability`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Variability {
-    /// Fixed after initialisation (all parameters: changing the robot means a new
-    /// midline top z_M, computed once).
-    Fixed,
-    /// Changes continuously in time.
-    Continuous,
-}
-
-impl Variability {
-    /// The attribute value in modelDescription.xml.
-    pub fn name(self) -> &'static str {
-        match self {
-            Variability::Fixed => "fixed",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
-
-/// The FMI type of a variable. Every value is kept as `f64` inside an instance;
-/// integers and booleans are exact in it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// FMI 2 `Real`, FMI 3 `Float64`.
-    Real,
-    /// FMI 2 `Integer`, FMI 3 `Int32`.
-    Integer,
-    /// FMI 2 `Boolean`, FMI 3 `Boolean`.
-    Boolean,
-}
-
-impl Kind {
-    /// Element name in FMI 2 (`<Real .../>` inside `<ScalarVariable>`).
-    pub fn fmi2_name(self) -> &'static str {
-        match self {
-            Kind::Real => "Real",
-            Kind::Integer => "Integer",
-            Kind::Boolean => "Boolean",
-        }
-    }
-
-    /// Element name in FMI 3 (`<Float64 .../>`).
-    pub fn fmi3_name(self) -> &'static str {
-        match self {
-            Kind::Real => "Float64",
-            Kind::Integer => "Int32",
-            Kind::Boolean => "Boolean",
-        }
-    }
-}
-
-/// Which inputs an output depends on: a bit set over [`Variable`] groups. Time is a
-/// dependency of every output because the built-in spiral makes the pose a function
-/// of time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Depends(pub u8);
-
-impl Depends {
     /// No dependency (not an output).
-    pub const NONE: Depends = Depends(0);
+    pub const NONE: Depends = Depends::NONE;
     /// Input x (and time).
     pub const X: Depends = Depends(1);
     /// Input y (and time).
@@ -119,43 +42,19 @@ impl Depends {
     pub const LOAD: Depends = Depends(7 | 16 | 32);
     /// Every input.
     pub const ALL: Depends = Depends(63);
-
-    /// Whether input `variable` (an input of the table) is in the set.
-    pub fn contains(self, variable: &Variable) -> bool {
-        let bit = match variable.vr {
-            vr::X => 1,
-            vr::Y => 2,
-            vr::Z => 4,
-            vr::VX | vr::VY | vr::VZ => 8,
-            vr::AX | vr::AY | vr::AZ => 16,
-            vr::FX | vr::FY | vr::FZ => 32,
-            _ => 0,
-        };
-        self.0 & bit != 0
-    }
 }
 
-/// One FMU variable.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Variable {
-    /// Variable name (flat naming convention).
-    pub name: &'static str,
-    /// Value reference (equal to the index in [`VARIABLES`]).
-    pub vr: u32,
-    /// Causality.
-    pub causality: Causality,
-    /// Variability.
-    pub variability: Variability,
-    /// Type.
-    pub kind: Kind,
-    /// SI unit, declared in the UnitDefinitions; `None` for dimensionless values.
-    pub unit: Option<&'static str>,
-    /// Start value (parameters and inputs); `None` for time and outputs.
-    pub start: Option<f64>,
-    /// One-line description.
-    pub description: &'static str,
-    /// The inputs an output depends on (besides time).
-    pub depends: Depends,
+/// The dependency group of input `vr` (0 for every other variable).
+const fn input_group(vr: u32) -> u64 {
+    match vr {
+        vr_inputs::X => depends::X.0,
+        vr_inputs::Y => depends::Y.0,
+        vr_inputs::Z => depends::Z.0,
+        vr_inputs::VX..=vr_inputs::VZ => depends::VELOCITY.0,
+        vr_inputs::AX..=vr_inputs::AZ => depends::ACCELERATION.0,
+        vr_inputs::FX..=vr_inputs::FZ => depends::FORCE.0,
+        _ => 0,
+    }
 }
 
 macro_rules! variables {
@@ -176,7 +75,9 @@ macro_rules! variables {
                 unit: $unit,
                 start: $start,
                 description: $desc,
-                depends: Depends::$deps,
+                depends: depends::$deps,
+                group: input_group($vr),
+                derivative_of: None,
             }, )*
         ];
     };
@@ -253,11 +154,11 @@ const POSE_OUTPUTS: [Variable; 3] = [
     pose_output(
         "pose_x",
         0,
-        Depends::X,
+        depends::X,
         "Position used, x (the input or the built-in spiral)",
     ),
-    pose_output("pose_y", 1, Depends::Y, "Position used, y"),
-    pose_output("pose_z", 2, Depends::Z, "Position used, z"),
+    pose_output("pose_y", 1, depends::Y, "Position used, y"),
+    pose_output("pose_z", 2, depends::Z, "Position used, z"),
 ];
 
 const fn pose_output(name: &'static str, axis: u32, depends: Depends, description: &'static str) -> Variable {
@@ -271,6 +172,8 @@ const fn pose_output(name: &'static str, axis: u32, depends: Depends, descriptio
         start: None,
         description,
         depends,
+        group: 0,
+        derivative_of: None,
     }
 }
 
@@ -278,16 +181,16 @@ const fn pose_output(name: &'static str, axis: u32, depends: Depends, descriptio
 const fn depends_of(inputs: Inputs) -> Depends {
     let mut bits = 0;
     if inputs.contains(Inputs::POSITION) {
-        bits |= Depends::POSITION.0;
+        bits |= depends::POSITION.0;
     }
     if inputs.contains(Inputs::VELOCITY) {
-        bits |= Depends::VELOCITY.0;
+        bits |= depends::VELOCITY.0;
     }
     if inputs.contains(Inputs::ACCELERATION) {
-        bits |= Depends::ACCELERATION.0;
+        bits |= depends::ACCELERATION.0;
     }
     if inputs.contains(Inputs::EXTERNAL_FORCE) {
-        bits |= Depends::FORCE.0;
+        bits |= depends::FORCE.0;
     }
     Depends(bits)
 }
@@ -312,6 +215,8 @@ const fn record_output(i: usize) -> Variable {
         start: None,
         description: column.description,
         depends: depends_of(column.depends),
+        group: 0,
+        derivative_of: None,
     }
 }
 
@@ -424,6 +329,11 @@ mod tests {
             assert_eq!(v.vr as usize, i, "{}", v.name);
             assert_eq!(by_name(v.name).map(|w| w.vr), Some(v.vr), "duplicate name {}", v.name);
         }
+    }
+
+    #[test]
+    fn the_table_keeps_the_layer_rules() {
+        assert_eq!(cablestab_fmi::variables::check_table(VARIABLES), Ok(()));
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! `modelDescription.xml` (FMI 2.0 and 3.0) and `documentation/index.html`, generated
-//! from the variable table.
+//! from a model's [`ModelInfo`] and its variable table.
 //!
 //! The GUID (FMI 2) / instantiation token (FMI 3) is a hash of the description
 //! generated with an empty token, so any change to the variables gives a new token and
@@ -7,10 +7,9 @@
 
 use std::fmt::Write as _;
 
-use crate::variables::{Causality, Kind, Variability, Variable, VARIABLES};
-
-/// The model identifier: the binary's file name and the prefix-free FMU name.
-pub const MODEL_IDENTIFIER: &str = "CableRobot";
+use crate::instance::LOG_CATEGORIES;
+use crate::variables::{Causality, Kind, Variability, Variable};
+use crate::ModelInfo;
 
 /// Which standard a description is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,24 +19,6 @@ pub enum FmiVersion {
     /// FMI 3.0.
     Fmi3,
 }
-
-/// The log categories the unit declares, with their descriptions. Messages of the
-/// status categories are always sent to the importer's callback when it has one;
-/// `logEvents` and `logCalls` only when logging is on and the category is enabled.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Entering and leaving infeasible poses, (re)building the robot",
-    ),
-    ("logStatusWarning", "Warnings, such as an infeasible pose"),
-    ("logStatusDiscard", "Steps that cannot be computed and may be retried"),
-    ("logStatusError", "Errors: illegal calls, bad values"),
-    (
-        "logStatusFatal",
-        "Internal failures; the instance cannot be used any more",
-    ),
-    ("logCalls", "Every FMI call (verbose)"),
-];
 
 /// A unit of the variables: its name, SI base-unit exponents (kg, m, s, rad), and the
 /// type that carries it (`TypeDefinitions`: name and quantity). Variables name the
@@ -129,13 +110,10 @@ fn declared_type(v: &Variable) -> String {
     format!(" declaredType=\"{}\"", t.type_name)
 }
 
-const DESCRIPTION: &str = "Cable tensions and dynamic stability index of a 4-1 cable robot \
-(point-mass end-effector on four catenary or straight cables)";
-
 /// The instantiation token of `version`'s description: a 128-bit FNV-1a hash of the
 /// description generated with an empty token, written as a braced UUID.
-pub fn token(version: FmiVersion) -> String {
-    let text = render(version, "");
+pub fn token(info: &ModelInfo, version: FmiVersion) -> String {
+    let text = render(info, version, "");
     let bytes = text.as_bytes();
     let mut hash: u128 = 0x6c62272e07bb014262b821756295c58d;
     for &b in bytes {
@@ -154,8 +132,8 @@ pub fn token(version: FmiVersion) -> String {
 }
 
 /// The complete `modelDescription.xml` for `version`.
-pub fn model_description(version: FmiVersion) -> String {
-    render(version, &token(version))
+pub fn model_description(info: &ModelInfo, version: FmiVersion) -> String {
+    render(info, version, &token(info, version))
 }
 
 /// Formats a start value so that it reads back to the same `f64` (shortest
@@ -187,68 +165,79 @@ fn xml_escape(text: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Variables an output depends on, as FMI 2 indices (1-based) or FMI 3 value
-/// references. Time comes first: every output follows the built-in spiral.
-fn dependencies(output: &Variable, version: FmiVersion) -> Vec<u32> {
-    VARIABLES
+/// The value references output `output` depends on, in value-reference order: time
+/// when the model says every output does (a built-in trajectory), the inputs of its
+/// dependency set, and every continuous state.
+pub fn dependencies(info: &ModelInfo, output: &Variable) -> Vec<u32> {
+    info.variables
         .iter()
-        .filter(|v| {
-            v.causality == Causality::Independent || (v.causality == Causality::Input && output.depends.contains(v))
+        .filter(|v| match v.causality {
+            Causality::Independent => info.outputs_depend_on_time,
+            Causality::Input => output.depends.contains(v),
+            _ => info.states.contains(&v.vr),
         })
-        .map(|v| match version {
-            FmiVersion::Fmi2 => v.vr + 1,
-            FmiVersion::Fmi3 => v.vr,
-        })
+        .map(|v| v.vr)
         .collect()
+}
+
+/// A value reference as the standard numbers variables: FMI 2 indices are 1-based.
+fn number_of(vr: u32, version: FmiVersion) -> u32 {
+    match version {
+        FmiVersion::Fmi2 => vr + 1,
+        FmiVersion::Fmi3 => vr,
+    }
 }
 
 fn join(numbers: &[u32]) -> String {
     numbers.iter().map(u32::to_string).collect::<Vec<_>>().join(" ")
 }
 
-fn render(version: FmiVersion, token: &str) -> String {
+fn render(info: &ModelInfo, version: FmiVersion, token: &str) -> String {
     let mut x = String::new();
-    let id = MODEL_IDENTIFIER;
-    let tool = concat!("cablestab-fmu ", env!("CARGO_PKG_VERSION"));
+    let id = info.identifier;
+    let tool = info.generation_tool;
+    let description = xml_escape(info.description);
+    let indicators = info.event_indicators.len();
+    let derivatives = info.provides_derivatives;
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     match version {
         FmiVersion::Fmi2 => {
             let _ = writeln!(
                 x,
                 "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{id}\" guid=\"{token}\" \
-                 description=\"{DESCRIPTION}\" generationTool=\"{tool}\" \
-                 variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">"
+                 description=\"{description}\" generationTool=\"{tool}\" \
+                 variableNamingConvention=\"flat\" numberOfEventIndicators=\"{indicators}\">"
             );
             let _ = writeln!(
                 x,
                 "  <ModelExchange modelIdentifier=\"{id}\" completedIntegratorStepNotNeeded=\"true\" \
                  canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
-                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
+                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{derivatives}\"/>"
             );
             let _ = writeln!(
                 x,
                 "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" \
                  canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" \
-                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>"
+                 canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"{derivatives}\"/>"
             );
         }
         FmiVersion::Fmi3 => {
             let _ = writeln!(
                 x,
                 "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{id}\" instantiationToken=\"{token}\" \
-                 description=\"{DESCRIPTION}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\">"
+                 description=\"{description}\" generationTool=\"{tool}\" variableNamingConvention=\"flat\">"
             );
             let _ = writeln!(
                 x,
                 "  <ModelExchange modelIdentifier=\"{id}\" needsCompletedIntegratorStep=\"false\" \
                  canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" \
-                 providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"true\"/>"
+                 providesDirectionalDerivatives=\"{derivatives}\" providesAdjointDerivatives=\"{derivatives}\"/>"
             );
             let _ = writeln!(
                 x,
                 "  <CoSimulation modelIdentifier=\"{id}\" canHandleVariableCommunicationStepSize=\"true\" \
                  canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" hasEventMode=\"false\" \
-                 providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"true\"/>"
+                 providesDirectionalDerivatives=\"{derivatives}\" providesAdjointDerivatives=\"{derivatives}\"/>"
             );
         }
     }
@@ -281,7 +270,7 @@ fn render(version: FmiVersion, token: &str) -> String {
     }
     x.push_str("  </TypeDefinitions>\n");
     x.push_str("  <LogCategories>\n");
-    for (name, description) in LOG_CATEGORIES {
+    for (name, description) in LOG_CATEGORIES.iter().zip(info.log_descriptions) {
         let _ = writeln!(
             x,
             "    <Category name=\"{name}\" description=\"{}\"/>",
@@ -289,9 +278,13 @@ fn render(version: FmiVersion, token: &str) -> String {
         );
     }
     x.push_str("  </LogCategories>\n");
-    x.push_str("  <DefaultExperiment startTime=\"0.0\" stopTime=\"10.0\" stepSize=\"0.01\"/>\n");
+    let [start, stop, step] = info.default_experiment.map(number);
+    let _ = writeln!(
+        x,
+        "  <DefaultExperiment startTime=\"{start}\" stopTime=\"{stop}\" stepSize=\"{step}\"/>"
+    );
     x.push_str("  <ModelVariables>\n");
-    for v in VARIABLES {
+    for v in info.variables {
         let common = format!(
             "name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
             v.name,
@@ -302,11 +295,15 @@ fn render(version: FmiVersion, token: &str) -> String {
         );
         let unit = declared_type(v);
         let start = start_attribute(v);
+        let derivative = v
+            .derivative_of
+            .map(|state| format!(" derivative=\"{}\"", number_of(state, version)))
+            .unwrap_or_default();
         match version {
             FmiVersion::Fmi2 => {
                 let _ = writeln!(
                     x,
-                    "    <!-- index {} -->\n    <ScalarVariable {common}>\n      <{}{unit}{start}/>\n    </ScalarVariable>",
+                    "    <!-- index {} -->\n    <ScalarVariable {common}>\n      <{}{unit}{start}{derivative}/>\n    </ScalarVariable>",
                     v.vr + 1,
                     v.kind.fmi2_name()
                 );
@@ -314,13 +311,24 @@ fn render(version: FmiVersion, token: &str) -> String {
             FmiVersion::Fmi3 => {
                 // Integer and Boolean parameters are fixed too; FMI 3 wants
                 // "discrete" for non-real variables that are not parameters (none here).
-                let _ = writeln!(x, "    <{} {common}{unit}{start}/>", v.kind.fmi3_name());
+                let _ = writeln!(x, "    <{} {common}{unit}{start}{derivative}/>", v.kind.fmi3_name());
             }
         }
     }
     x.push_str("  </ModelVariables>\n");
     x.push_str("  <ModelStructure>\n");
-    let outputs: Vec<&Variable> = VARIABLES.iter().filter(|v| v.causality == Causality::Output).collect();
+    let outputs: Vec<&Variable> = info
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    let depends = |v: &Variable| {
+        let numbers: Vec<u32> = dependencies(info, v)
+            .into_iter()
+            .map(|r| number_of(r, version))
+            .collect();
+        join(&numbers)
+    };
     match version {
         FmiVersion::Fmi2 => {
             x.push_str("    <Outputs>\n");
@@ -329,10 +337,20 @@ fn render(version: FmiVersion, token: &str) -> String {
                     x,
                     "      <Unknown index=\"{}\" dependencies=\"{}\"/>",
                     v.vr + 1,
-                    join(&dependencies(v, version))
+                    depends(v)
                 );
             }
-            x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+            x.push_str("    </Outputs>\n");
+            if !info.derivatives.is_empty() {
+                // No dependencies attribute: a derivative depends on every state and
+                // input, which is what its absence means.
+                x.push_str("    <Derivatives>\n");
+                for vr in info.derivatives {
+                    let _ = writeln!(x, "      <Unknown index=\"{}\"/>", vr + 1);
+                }
+                x.push_str("    </Derivatives>\n");
+            }
+            x.push_str("    <InitialUnknowns>\n");
             // No dependencies attribute: during initialisation an output depends on
             // every known (parameters included), which is what its absence means.
             for v in &outputs {
@@ -346,11 +364,17 @@ fn render(version: FmiVersion, token: &str) -> String {
                     x,
                     "    <Output valueReference=\"{}\" dependencies=\"{}\"/>",
                     v.vr,
-                    join(&dependencies(v, version))
+                    depends(v)
                 );
+            }
+            for vr in info.derivatives {
+                let _ = writeln!(x, "    <ContinuousStateDerivative valueReference=\"{vr}\"/>");
             }
             for v in &outputs {
                 let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
+            }
+            for vr in info.event_indicators {
+                let _ = writeln!(x, "    <EventIndicator valueReference=\"{vr}\"/>");
             }
         }
     }
@@ -359,7 +383,8 @@ fn render(version: FmiVersion, token: &str) -> String {
 }
 
 /// `documentation/index.html`: what the unit does and every variable.
-pub fn documentation(version: FmiVersion) -> String {
+pub fn documentation(info: &ModelInfo, version: FmiVersion) -> String {
+    let id = info.identifier;
     let standard = match version {
         FmiVersion::Fmi2 => "FMI 2.0",
         FmiVersion::Fmi3 => "FMI 3.0",
@@ -367,20 +392,15 @@ pub fn documentation(version: FmiVersion) -> String {
     let mut h = String::new();
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{MODEL_IDENTIFIER}</title>\n\
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head><meta charset=\"utf-8\"><title>{id}</title>\n\
          <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}table{{border-collapse:collapse}}\
          td,th{{border:1px solid #999;padding:2px 6px;text-align:left}}</style></head>\n<body>\n\
-         <h1>{MODEL_IDENTIFIER} ({standard}, Co-Simulation and Model Exchange)</h1>\n\
-         <p>{DESCRIPTION}. Each evaluation solves the exact min-variance tension distribution and the \
-         stability index of the cablestab core. No continuous states: the outputs are algebraic functions \
-         of the pose (and of time when <code>trajectory_source = 1</code>, the paper's spiral, so a bare \
-         simulation over the default 0..10 s reproduces the paper's study).</p>\n\
-         <p>An infeasible pose gives <code>feasible = 0</code> and zero tension and stability outputs, \
-         with one warning each time the robot enters infeasibility. A NaN or infinite value is refused \
-         with an error naming the variable.</p>\n<table>\n<tr><th>vr</th><th>name</th><th>causality</th>\
-         <th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n"
+         <h1>{id} ({standard}, Co-Simulation and Model Exchange)</h1>\n{}\n<table>\n\
+         <tr><th>vr</th><th>name</th><th>causality</th>\
+         <th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n",
+        info.documentation
     );
-    for v in VARIABLES {
+    for v in info.variables {
         let kind = match version {
             FmiVersion::Fmi2 => v.kind.fmi2_name(),
             FmiVersion::Fmi3 => v.kind.fmi3_name(),
@@ -407,45 +427,4 @@ pub fn documentation(version: FmiVersion) -> String {
     }
     h.push_str("</table>\n</body>\n</html>\n");
     h
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn tokens_differ_per_version_and_are_stable() {
-        assert_ne!(token(FmiVersion::Fmi2), token(FmiVersion::Fmi3));
-        assert_eq!(token(FmiVersion::Fmi2), token(FmiVersion::Fmi2));
-        assert!(model_description(FmiVersion::Fmi2).contains(&token(FmiVersion::Fmi2)));
-    }
-
-    #[test]
-    fn units_through_declared_types_and_one_for_dimensionless() {
-        for version in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
-            let xml = model_description(version);
-            // No unit attribute on a variable: only type definitions carry units.
-            let variables = &xml[xml.find("<ModelVariables>").unwrap()..];
-            assert!(!variables.contains(" unit="), "{version:?}");
-            assert!(xml.contains("<Unit name=\"1\">"));
-            let omega = variables
-                .lines()
-                .skip_while(|l| !l.contains("\"omega_s\""))
-                .take(3)
-                .collect::<String>();
-            assert!(omega.contains("declaredType=\"Dimensionless\""), "{omega}");
-        }
-        assert_eq!(
-            model_description(FmiVersion::Fmi2)
-                .matches("canNotUseMemoryManagementFunctions=\"true\"")
-                .count(),
-            2
-        );
-    }
-
-    #[test]
-    fn every_output_depends_on_time() {
-        let xml = model_description(FmiVersion::Fmi3);
-        assert_eq!(xml.matches("<Output ").count(), xml.matches("dependencies=\"0").count());
-    }
 }

@@ -14,11 +14,12 @@ use std::ffi::{c_char, c_int, c_uint, c_void, CString};
 use crate::description::{token, FmiVersion};
 use crate::instance::{call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, State, Status};
 use crate::variables::Kind;
+use crate::Model;
 
-type Component = *mut c_void;
-type Fmi2Status = c_int;
-type Fmi2Boolean = c_int;
-type ValueReference = c_uint;
+pub type Component = *mut c_void;
+pub type Fmi2Status = c_int;
+pub type Fmi2Boolean = c_int;
+pub type ValueReference = c_uint;
 
 /// `fmi2CallbackLogger` (variadic: the message is a printf format).
 pub type CallbackLogger = Option<
@@ -160,26 +161,13 @@ const FMU_STATE: &str = "FMUstate";
 /// What [`fmi2GetString`] and [`fmi2SetString`] say the unit has none of.
 const NO_STRINGS: &str = "String variables";
 
-/// The export of a continuous-state or event-indicator function `name(c, pointer, n)`
-/// (allowed in the states `mask::name`): the unit has none, so only `n = 0` is accepted.
-macro_rules! no_states {
-    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty, $n:ident);)*) => {$(
-        $(#[$doc])*
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(c: Component, $pointer: $t, $n: usize) -> Fmi2Status {
-            status(unsafe { call(c, stringify!($name), mask::$name, |inst| inst.no_states(stringify!($name), $n)) })
-        }
-    )*};
-}
-
 /// The export of `name(c, ..)`, allowed in the states `mask::name`, for a capability the
 /// description declares absent: Error, naming the attribute that says so.
 macro_rules! unsupported {
     ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*), $why:literal;)*) => {$(
         $(#[$doc])*
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(c: Component, $($arg: $t),*) -> Fmi2Status {
-            status(unsafe { call(c, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why)) })
+                pub unsafe fn $name<M: Model>(c: Component, $($arg: $t),*) -> Fmi2Status {
+            status(unsafe { call::<M>(c, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why)) })
         }
     )*};
 }
@@ -200,21 +188,18 @@ unsafe fn known_status<T>(kind: c_int, known: c_int, value: *mut T, answer: T) -
 }
 
 /// `fmi2GetTypesPlatform`.
-#[no_mangle]
-pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+pub fn fmi2GetTypesPlatform<M: Model>() -> *const c_char {
     c"default".as_ptr()
 }
 
 /// `fmi2GetVersion`.
-#[no_mangle]
-pub extern "C" fn fmi2GetVersion() -> *const c_char {
+pub fn fmi2GetVersion<M: Model>() -> *const c_char {
     c"2.0".as_ptr()
 }
 
 /// `fmi2Instantiate`: checks the GUID against this binary's description and the
 /// instance name; returns null (after logging) when either is wrong.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Instantiate(
+pub unsafe fn fmi2Instantiate<M: Model>(
     instance_name: *const c_char,
     fmu_type: c_int,
     fmu_guid: *const c_char,
@@ -237,7 +222,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if name.is_empty() {
             return refuse("fmi2Instantiate: the instance name must not be empty".into());
         }
-        let expected = token(FmiVersion::Fmi2);
+        let expected = token(&M::INFO, FmiVersion::Fmi2);
         let guid = unsafe { string(fmu_guid) }.unwrap_or_default();
         if guid != expected {
             return refuse(format!(
@@ -249,37 +234,34 @@ pub unsafe extern "C" fn fmi2Instantiate(
             1 => Interface::CoSimulation,
             other => return refuse(format!("fmi2Instantiate: unknown fmuType {other}")),
         };
-        Box::into_raw(Box::new(Instance::new(name, interface, logger))) as Component
+        Box::into_raw(Box::new(Instance::<M>::new(name, interface, logger))) as Component
     })
 }
 
 /// `fmi2FreeInstance`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
+pub unsafe fn fmi2FreeInstance<M: Model>(c: Component) {
     if !c.is_null() {
         // SAFETY: c came from fmi2Instantiate and is freed once.
-        guarded((), || drop(unsafe { Box::from_raw(c as *mut Instance) }));
+        guarded((), || drop(unsafe { Box::from_raw(c as *mut Instance<M>) }));
     }
 }
 
 /// `fmi2SetDebugLogging`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
+pub unsafe fn fmi2SetDebugLogging<M: Model>(
     c: Component,
     logging_on: Fmi2Boolean,
     n: usize,
     categories: *const *const c_char,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SetDebugLogging", mask::fmi2SetDebugLogging, |inst| {
+        call::<M>(c, "fmi2SetDebugLogging", mask::fmi2SetDebugLogging, |inst| {
             inst.set_debug_logging("fmi2SetDebugLogging", logging_on != 0, categories, n)
         })
     })
 }
 
 /// `fmi2SetupExperiment`: the start time.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
+pub unsafe fn fmi2SetupExperiment<M: Model>(
     c: Component,
     _tolerance_defined: Fmi2Boolean,
     _tolerance: f64,
@@ -288,17 +270,16 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     _stop_time: f64,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SetupExperiment", mask::fmi2SetupExperiment, |inst| {
+        call::<M>(c, "fmi2SetupExperiment", mask::fmi2SetupExperiment, |inst| {
             inst.set_time(start_time)
         })
     })
 }
 
 /// `fmi2EnterInitializationMode`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Fmi2Status {
+pub unsafe fn fmi2EnterInitializationMode<M: Model>(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(
+        call::<M>(
             c,
             "fmi2EnterInitializationMode",
             mask::fmi2EnterInitializationMode,
@@ -308,10 +289,9 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Fmi2Status
 }
 
 /// `fmi2ExitInitializationMode`: builds the robot and computes the first outputs.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Fmi2Status {
+pub unsafe fn fmi2ExitInitializationMode<M: Model>(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(
+        call::<M>(
             c,
             "fmi2ExitInitializationMode",
             mask::fmi2ExitInitializationMode,
@@ -321,20 +301,18 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Fmi2Status 
 }
 
 /// `fmi2Terminate`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Fmi2Status {
+pub unsafe fn fmi2Terminate<M: Model>(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2Terminate", mask::fmi2Terminate, |inst| {
+        call::<M>(c, "fmi2Terminate", mask::fmi2Terminate, |inst| {
             inst.enter(State::Terminated)
         })
     })
 }
 
 /// `fmi2Reset`: start values, state Instantiated (also the way out of the error state).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: Component) -> Fmi2Status {
+pub unsafe fn fmi2Reset<M: Model>(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2Reset", mask::fmi2Reset, |inst| {
+        call::<M>(c, "fmi2Reset", mask::fmi2Reset, |inst| {
             inst.reset();
             Status::Ok
         })
@@ -344,7 +322,7 @@ pub unsafe extern "C" fn fmi2Reset(c: Component) -> Fmi2Status {
 /// A typed getter: the `nvr` values of type `kind` into `value`, each read with
 /// `convert`. A null `value` is refused before the instance is looked at, so with
 /// Error but without a message or a change of state.
-unsafe fn get<T>(
+unsafe fn get<M: Model, T>(
     c: Component,
     function: &str,
     mask: u32,
@@ -358,7 +336,7 @@ unsafe fn get<T>(
         return status(Status::Error);
     };
     status(unsafe {
-        call(c, function, mask, |inst| {
+        call::<M>(c, function, mask, |inst| {
             let Some(vrs) = slice(vr, nvr) else {
                 inst.error(&format!("{function}: vr is null"));
                 return Status::Error;
@@ -370,7 +348,7 @@ unsafe fn get<T>(
 
 /// A typed setter in the states `mask`: the `nvr` values at `value`, each made a
 /// real with `convert`, into the variables of type `kind`.
-unsafe fn set<T: Copy>(
+unsafe fn set<M: Model, T: Copy>(
     c: Component,
     function: &str,
     mask: u32,
@@ -382,7 +360,7 @@ unsafe fn set<T: Copy>(
 ) -> Fmi2Status {
     let values = unsafe { slice(value, nvr) };
     status(unsafe {
-        call(c, function, mask, |inst| {
+        call::<M>(c, function, mask, |inst| {
             let (Some(vrs), Some(values)) = (slice(vr, nvr), values) else {
                 inst.error(&format!("{function}: vr or value is null"));
                 return Status::Error;
@@ -393,26 +371,24 @@ unsafe fn set<T: Copy>(
 }
 
 /// `fmi2GetReal`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
+pub unsafe fn fmi2GetReal<M: Model>(
     c: Component,
     vr: *const ValueReference,
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    unsafe { get(c, "fmi2GetReal", mask::fmi2GetReal, Kind::Real, vr, nvr, value, |v| v) }
+    unsafe { get::<M, _>(c, "fmi2GetReal", mask::fmi2GetReal, Kind::Real, vr, nvr, value, |v| v) }
 }
 
 /// `fmi2GetInteger`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
+pub unsafe fn fmi2GetInteger<M: Model>(
     c: Component,
     vr: *const ValueReference,
     nvr: usize,
     value: *mut c_int,
 ) -> Fmi2Status {
     unsafe {
-        get(
+        get::<M, _>(
             c,
             "fmi2GetInteger",
             mask::fmi2GetInteger,
@@ -426,15 +402,14 @@ pub unsafe extern "C" fn fmi2GetInteger(
 }
 
 /// `fmi2GetBoolean`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
+pub unsafe fn fmi2GetBoolean<M: Model>(
     c: Component,
     vr: *const ValueReference,
     nvr: usize,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        get(
+        get::<M, _>(
             c,
             "fmi2GetBoolean",
             mask::fmi2GetBoolean,
@@ -448,41 +423,38 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 }
 
 /// `fmi2GetString`: the unit has no String variables.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
+pub unsafe fn fmi2GetString<M: Model>(
     c: Component,
     _vr: *const ValueReference,
     nvr: usize,
     _value: *mut *const c_char,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetString", mask::fmi2GetString, |inst| {
+        call::<M>(c, "fmi2GetString", mask::fmi2GetString, |inst| {
             inst.no_variables("fmi2GetString", nvr, NO_STRINGS)
         })
     })
 }
 
 /// `fmi2SetReal`: NaN and infinities are refused with Error, naming the variable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
+pub unsafe fn fmi2SetReal<M: Model>(
     c: Component,
     vr: *const ValueReference,
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    unsafe { set(c, "fmi2SetReal", mask::fmi2SetReal, Kind::Real, vr, nvr, value, |x| x) }
+    unsafe { set::<M, _>(c, "fmi2SetReal", mask::fmi2SetReal, Kind::Real, vr, nvr, value, |x| x) }
 }
 
 /// `fmi2SetInteger`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
+pub unsafe fn fmi2SetInteger<M: Model>(
     c: Component,
     vr: *const ValueReference,
     nvr: usize,
     value: *const c_int,
 ) -> Fmi2Status {
     unsafe {
-        set(
+        set::<M, _>(
             c,
             "fmi2SetInteger",
             mask::fmi2SetInteger,
@@ -496,15 +468,14 @@ pub unsafe extern "C" fn fmi2SetInteger(
 }
 
 /// `fmi2SetBoolean`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
+pub unsafe fn fmi2SetBoolean<M: Model>(
     c: Component,
     vr: *const ValueReference,
     nvr: usize,
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        set(
+        set::<M, _>(
             c,
             "fmi2SetBoolean",
             mask::fmi2SetBoolean,
@@ -518,55 +489,50 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 }
 
 /// `fmi2SetString`: the unit has no String variables.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
+pub unsafe fn fmi2SetString<M: Model>(
     c: Component,
     _vr: *const ValueReference,
     nvr: usize,
     _value: *const *const c_char,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SetString", mask::fmi2SetString, |inst| {
+        call::<M>(c, "fmi2SetString", mask::fmi2SetString, |inst| {
             inst.no_variables("fmi2SetString", nvr, NO_STRINGS)
         })
     })
 }
 
 /// `fmi2GetFMUstate`: a copy of the state (reusing `*state` when it is one already).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
+pub unsafe fn fmi2GetFMUstate<M: Model>(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetFMUstate", mask::fmi2GetFMUstate, |inst| {
+        call::<M>(c, "fmi2GetFMUstate", mask::fmi2GetFMUstate, |inst| {
             inst.get_fmu_state("fmi2GetFMUstate", FMU_STATE, state)
         })
     })
 }
 
 /// `fmi2SetFMUstate`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fmi2Status {
+pub unsafe fn fmi2SetFMUstate<M: Model>(c: Component, state: *mut c_void) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SetFMUstate", mask::fmi2SetFMUstate, |inst| {
+        call::<M>(c, "fmi2SetFMUstate", mask::fmi2SetFMUstate, |inst| {
             inst.set_fmu_state("fmi2SetFMUstate", FMU_STATE, state)
         })
     })
 }
 
 /// `fmi2FreeFMUstate`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
+pub unsafe fn fmi2FreeFMUstate<M: Model>(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2FreeFMUstate", mask::fmi2FreeFMUstate, |_| {
-            Instance::free_fmu_state(state)
+        call::<M>(c, "fmi2FreeFMUstate", mask::fmi2FreeFMUstate, |_| {
+            Instance::<M>::free_fmu_state(state)
         })
     })
 }
 
 /// `fmi2SerializedFMUstateSize`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Component, _state: *mut c_void, size: *mut usize) -> Fmi2Status {
+pub unsafe fn fmi2SerializedFMUstateSize<M: Model>(c: Component, _state: *mut c_void, size: *mut usize) -> Fmi2Status {
     status(unsafe {
-        call(
+        call::<M>(
             c,
             "fmi2SerializedFMUstateSize",
             mask::fmi2SerializedFMUstateSize,
@@ -576,39 +542,36 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: Component, _state: *mut c
 }
 
 /// `fmi2SerializeFMUstate`: the versioned byte form of [`Snapshot`](crate::instance::Snapshot).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
+pub unsafe fn fmi2SerializeFMUstate<M: Model>(
     c: Component,
     state: *mut c_void,
     bytes: *mut c_char,
     size: usize,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2SerializeFMUstate", mask::fmi2SerializeFMUstate, |inst| {
+        call::<M>(c, "fmi2SerializeFMUstate", mask::fmi2SerializeFMUstate, |inst| {
             inst.serialize_fmu_state("fmi2SerializeFMUstate", FMU_STATE, state, bytes as *mut u8, size)
         })
     })
 }
 
 /// `fmi2DeSerializeFMUstate`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+pub unsafe fn fmi2DeSerializeFMUstate<M: Model>(
     c: Component,
     bytes: *const c_char,
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2DeSerializeFMUstate", mask::fmi2DeSerializeFMUstate, |inst| {
+        call::<M>(c, "fmi2DeSerializeFMUstate", mask::fmi2DeSerializeFMUstate, |inst| {
             inst.deserialize_fmu_state("fmi2DeSerializeFMUstate", FMU_STATE, bytes as *const u8, size, state)
         })
     })
 }
 
 /// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown`, `J` the derivatives of
-/// the outputs `vUnknown_ref` by the inputs `vKnown_ref` ([`crate::derivatives`]).
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+/// the outputs `vUnknown_ref` by the inputs `vKnown_ref` ([`Model::jacobian`]).
+pub unsafe fn fmi2GetDirectionalDerivative<M: Model>(
     c: Component,
     unknowns: *const ValueReference,
     n_unknowns: usize,
@@ -619,7 +582,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ) -> Fmi2Status {
     const NAME: &str = "fmi2GetDirectionalDerivative";
     status(unsafe {
-        call(c, NAME, mask::fmi2GetDirectionalDerivative, |inst| {
+        call::<M>(c, NAME, mask::fmi2GetDirectionalDerivative, |inst| {
             let arrays = (
                 slice(unknowns, n_unknowns),
                 slice(knowns, n_knowns),
@@ -638,20 +601,18 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 // ---- Model Exchange ----
 
 /// `fmi2EnterEventMode`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterEventMode(c: Component) -> Fmi2Status {
+pub unsafe fn fmi2EnterEventMode<M: Model>(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2EnterEventMode", mask::fmi2EnterEventMode, |inst| {
+        call::<M>(c, "fmi2EnterEventMode", mask::fmi2EnterEventMode, |inst| {
             inst.enter(State::EventMode)
         })
     })
 }
 
 /// `fmi2NewDiscreteStates`: no discrete states, no time events.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Component, info: *mut EventInfo) -> Fmi2Status {
+pub unsafe fn fmi2NewDiscreteStates<M: Model>(c: Component, info: *mut EventInfo) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2NewDiscreteStates", mask::fmi2NewDiscreteStates, |inst| {
+        call::<M>(c, "fmi2NewDiscreteStates", mask::fmi2NewDiscreteStates, |inst| {
             let Some(info) = info.as_mut() else {
                 inst.error("fmi2NewDiscreteStates: eventInfo is null");
                 return Status::Error;
@@ -670,10 +631,9 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Component, info: *mut EventInf
 }
 
 /// `fmi2EnterContinuousTimeMode`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> Fmi2Status {
+pub unsafe fn fmi2EnterContinuousTimeMode<M: Model>(c: Component) -> Fmi2Status {
     status(unsafe {
-        call(
+        call::<M>(
             c,
             "fmi2EnterContinuousTimeMode",
             mask::fmi2EnterContinuousTimeMode,
@@ -683,15 +643,14 @@ pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Component) -> Fmi2Status
 }
 
 /// `fmi2CompletedIntegratorStep`: never asks for an event.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+pub unsafe fn fmi2CompletedIntegratorStep<M: Model>(
     c: Component,
     _no_set_prior: Fmi2Boolean,
     enter_event_mode: *mut Fmi2Boolean,
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     status(unsafe {
-        call(
+        call::<M>(
             c,
             "fmi2CompletedIntegratorStep",
             mask::fmi2CompletedIntegratorStep,
@@ -709,22 +668,56 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 }
 
 /// `fmi2SetTime`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetTime(c: Component, time: f64) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2SetTime", mask::fmi2SetTime, |inst| inst.set_time(time)) })
+pub unsafe fn fmi2SetTime<M: Model>(c: Component, time: f64) -> Fmi2Status {
+    status(unsafe { call::<M>(c, "fmi2SetTime", mask::fmi2SetTime, |inst| inst.set_time(time)) })
 }
 
-no_states! {
-    /// `fmi2SetContinuousStates`: the unit has no states.
-    fmi2SetContinuousStates(_x: *const f64, nx);
-    /// `fmi2GetDerivatives`: the unit has no states.
-    fmi2GetDerivatives(_dx: *mut f64, nx);
-    /// `fmi2GetEventIndicators`: the unit has none.
-    fmi2GetEventIndicators(_z: *mut f64, ni);
-    /// `fmi2GetContinuousStates`: the unit has no states.
-    fmi2GetContinuousStates(_x: *mut f64, nx);
-    /// `fmi2GetNominalsOfContinuousStates`: the unit has no states.
-    fmi2GetNominalsOfContinuousStates(_x: *mut f64, nx);
+/// `fmi2SetContinuousStates`: finite values only.
+pub unsafe fn fmi2SetContinuousStates<M: Model>(c: Component, x: *const f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call::<M>(c, "fmi2SetContinuousStates", mask::fmi2SetContinuousStates, |inst| {
+            inst.set_states("fmi2SetContinuousStates", slice(x, nx))
+        })
+    })
+}
+
+/// `fmi2GetDerivatives`: the state derivatives, evaluating first when stale.
+pub unsafe fn fmi2GetDerivatives<M: Model>(c: Component, dx: *mut f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call::<M>(c, "fmi2GetDerivatives", mask::fmi2GetDerivatives, |inst| {
+            inst.get_states("fmi2GetDerivatives", slice_mut(dx, nx), true)
+        })
+    })
+}
+
+/// `fmi2GetEventIndicators`: the model's event indicators.
+pub unsafe fn fmi2GetEventIndicators<M: Model>(c: Component, z: *mut f64, ni: usize) -> Fmi2Status {
+    status(unsafe {
+        call::<M>(c, "fmi2GetEventIndicators", mask::fmi2GetEventIndicators, |inst| {
+            inst.get_event_indicators("fmi2GetEventIndicators", slice_mut(z, ni))
+        })
+    })
+}
+
+/// `fmi2GetContinuousStates`.
+pub unsafe fn fmi2GetContinuousStates<M: Model>(c: Component, x: *mut f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call::<M>(c, "fmi2GetContinuousStates", mask::fmi2GetContinuousStates, |inst| {
+            inst.get_states("fmi2GetContinuousStates", slice_mut(x, nx), false)
+        })
+    })
+}
+
+/// `fmi2GetNominalsOfContinuousStates`: 1 for every state.
+pub unsafe fn fmi2GetNominalsOfContinuousStates<M: Model>(c: Component, x: *mut f64, nx: usize) -> Fmi2Status {
+    status(unsafe {
+        call::<M>(
+            c,
+            "fmi2GetNominalsOfContinuousStates",
+            mask::fmi2GetNominalsOfContinuousStates,
+            |inst| inst.get_nominals("fmi2GetNominalsOfContinuousStates", slice_mut(x, nx)),
+        )
+    })
 }
 
 // ---- Co-Simulation ----
@@ -749,10 +742,9 @@ unsupported! {
 /// `fmi2DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
 /// core cannot evaluate gives Discard (state stepFailed, the time stays at `t`): the
 /// master may set new inputs and retry, or restore an FMU state.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(c: Component, current: f64, step: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2DoStep<M: Model>(c: Component, current: f64, step: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2DoStep", mask::fmi2DoStep, |inst| {
+        call::<M>(c, "fmi2DoStep", mask::fmi2DoStep, |inst| {
             let s = inst.do_step("fmi2DoStep", current, step);
             match s {
                 Status::Discard => inst.state = State::StepFailed,
@@ -766,49 +758,43 @@ pub unsafe extern "C" fn fmi2DoStep(c: Component, current: f64, step: f64, _no_s
 }
 
 /// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2CancelStep", mask::fmi2CancelStep, |_| Status::Error) })
+pub unsafe fn fmi2CancelStep<M: Model>(c: Component) -> Fmi2Status {
+    status(unsafe { call::<M>(c, "fmi2CancelStep", mask::fmi2CancelStep, |_| Status::Error) })
 }
 
 /// `fmi2GetStatus`: only meaningful for asynchronous steps, which the unit does not do.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2GetStatus", mask::fmi2GetStatus, |_| Status::Discard) })
+pub unsafe fn fmi2GetStatus<M: Model>(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
+    status(unsafe { call::<M>(c, "fmi2GetStatus", mask::fmi2GetStatus, |_| Status::Discard) })
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (kind 2) is the unit's time.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, value: *mut f64) -> Fmi2Status {
+pub unsafe fn fmi2GetRealStatus<M: Model>(c: Component, kind: c_int, value: *mut f64) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetRealStatus", mask::fmi2GetRealStatus, |inst| {
+        call::<M>(c, "fmi2GetRealStatus", mask::fmi2GetRealStatus, |inst| {
             known_status(kind, 2, value, inst.time)
         })
     })
 }
 
 /// `fmi2GetIntegerStatus`: no integer status is defined.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
+pub unsafe fn fmi2GetIntegerStatus<M: Model>(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetIntegerStatus", mask::fmi2GetIntegerStatus, |_| {
+        call::<M>(c, "fmi2GetIntegerStatus", mask::fmi2GetIntegerStatus, |_| {
             Status::Discard
         })
     })
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (kind 3) is always false.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
+pub unsafe fn fmi2GetBooleanStatus<M: Model>(c: Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     status(unsafe {
-        call(c, "fmi2GetBooleanStatus", mask::fmi2GetBooleanStatus, |_| {
+        call::<M>(c, "fmi2GetBooleanStatus", mask::fmi2GetBooleanStatus, |_| {
             known_status(kind, 3, value, 0)
         })
     })
 }
 
 /// `fmi2GetStringStatus`: `fmi2PendingStatus` never applies.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: Component, _kind: c_int, _value: *mut *const c_char) -> Fmi2Status {
-    status(unsafe { call(c, "fmi2GetStringStatus", mask::fmi2GetStringStatus, |_| Status::Discard) })
+pub unsafe fn fmi2GetStringStatus<M: Model>(c: Component, _kind: c_int, _value: *mut *const c_char) -> Fmi2Status {
+    status(unsafe { call::<M>(c, "fmi2GetStringStatus", mask::fmi2GetStringStatus, |_| Status::Discard) })
 }

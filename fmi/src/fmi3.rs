@@ -12,14 +12,16 @@
 
 use std::ffi::{c_char, c_int, c_void, CString};
 
+use crate::description::dependencies;
 use crate::description::{token, FmiVersion};
 use crate::instance::{call, guarded, slice, slice_mut, string, Instance, Interface, LogSink, Logger, State, Status};
-use crate::variables::{by_vr, Causality, Kind, VARIABLES};
+use crate::variables::{Causality, Kind};
+use crate::Model;
 
-type Instance3 = *mut c_void;
-type Fmi3Status = c_int;
-type Fmi3Boolean = u8;
-type ValueReference = u32;
+pub type Instance3 = *mut c_void;
+pub type Fmi3Status = c_int;
+pub type Fmi3Boolean = u8;
+pub type ValueReference = u32;
 
 /// `fmi3LogMessageCallback`.
 pub type LogMessageCallback =
@@ -149,29 +151,15 @@ fn status(s: Status) -> Fmi3Status {
 /// The FMI 3 spelling of "FMU state" in messages.
 const FMU_STATE: &str = "FMUState";
 
-/// The export of a continuous-state or event-indicator function
-/// `name(instance, pointer, n)` allowed in the states `mask`: the unit has none, so
-/// only `n = 0` is accepted.
-macro_rules! no_states {
-    ($($(#[$doc:meta])* $name:ident($pointer:ident: $t:ty);)*) => {$(
-        $(#[$doc])*
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(instance: Instance3, $pointer: $t, n: usize) -> Fmi3Status {
-            status(unsafe { call(instance, stringify!($name), mask::$name, |inst| inst.no_states(stringify!($name), n)) })
-        }
-    )*};
-}
-
 /// The export of `name(instance, ..)`, allowed in the states `mask`, for a
 /// capability the description declares absent: Error, naming the attribute or the
 /// reason.
 macro_rules! unsupported {
     ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*), $why:literal;)*) => {$(
         $(#[$doc])*
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(instance: Instance3, $($arg: $t),*) -> Fmi3Status {
+                pub unsafe fn $name<M: Model>(instance: Instance3, $($arg: $t),*) -> Fmi3Status {
             status(unsafe {
-                call(instance, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why))
+                call::<M>(instance, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why))
             })
         }
     )*};
@@ -200,7 +188,7 @@ fn log_sink(callback: LogMessageCallback, env: *mut c_void) -> Option<LogSink> {
     }))
 }
 
-unsafe fn instantiate(
+unsafe fn instantiate<M: Model>(
     function: &str,
     interface: Interface,
     name: *const c_char,
@@ -219,7 +207,7 @@ unsafe fn instantiate(
         if name.is_empty() {
             return refuse(format!("{function}: the instance name must not be empty"));
         }
-        let expected = token(FmiVersion::Fmi3);
+        let expected = token(&M::INFO, FmiVersion::Fmi3);
         let given = unsafe { string(instantiation_token) }.unwrap_or_default();
         if given != expected {
             return refuse(format!(
@@ -227,34 +215,31 @@ unsafe fn instantiate(
                  (modelDescription.xml and binary differ)"
             ));
         }
-        Box::into_raw(Box::new(Instance::new(name, interface, logger))) as Instance3
+        Box::into_raw(Box::new(Instance::<M>::new(name, interface, logger))) as Instance3
     })
 }
 
 /// `fmi3GetVersion`.
-#[no_mangle]
-pub extern "C" fn fmi3GetVersion() -> *const c_char {
+pub fn fmi3GetVersion<M: Model>() -> *const c_char {
     c"3.0".as_ptr()
 }
 
 /// `fmi3SetDebugLogging`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetDebugLogging(
+pub unsafe fn fmi3SetDebugLogging<M: Model>(
     instance: Instance3,
     logging_on: bool,
     n: usize,
     categories: *const *const c_char,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3SetDebugLogging", mask::fmi3SetDebugLogging, |inst| {
+        call::<M>(instance, "fmi3SetDebugLogging", mask::fmi3SetDebugLogging, |inst| {
             inst.set_debug_logging("fmi3SetDebugLogging", logging_on, categories, n)
         })
     })
 }
 
 /// `fmi3InstantiateModelExchange`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+pub unsafe fn fmi3InstantiateModelExchange<M: Model>(
     instance_name: *const c_char,
     instantiation_token: *const c_char,
     _resource_path: *const c_char,
@@ -264,7 +249,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     log_message: LogMessageCallback,
 ) -> Instance3 {
     unsafe {
-        instantiate(
+        instantiate::<M>(
             "fmi3InstantiateModelExchange",
             Interface::ModelExchange,
             instance_name,
@@ -278,8 +263,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 
 /// `fmi3InstantiateCoSimulation`: no event mode, no early return, no intermediate
 /// updates (the description says so; requests for them are refused).
-#[no_mangle]
-pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+pub unsafe fn fmi3InstantiateCoSimulation<M: Model>(
     instance_name: *const c_char,
     instantiation_token: *const c_char,
     _resource_path: *const c_char,
@@ -294,7 +278,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _intermediate_update: IntermediateUpdateCallback,
 ) -> Instance3 {
     let instance = unsafe {
-        instantiate(
+        instantiate::<M>(
             "fmi3InstantiateCoSimulation",
             Interface::CoSimulation,
             instance_name,
@@ -306,7 +290,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     };
     if !instance.is_null() && (event_mode_used || n_required_intermediate_variables > 0) {
         // SAFETY: just created.
-        let inst = unsafe { Box::from_raw(instance as *mut Instance) };
+        let inst = unsafe { Box::from_raw(instance as *mut Instance<M>) };
         inst.error(
             "fmi3InstantiateCoSimulation: event mode and intermediate variables are not supported (hasEventMode=false)",
         );
@@ -316,8 +300,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 }
 
 /// `fmi3InstantiateScheduledExecution`: not supported (no ScheduledExecution interface).
-#[no_mangle]
-pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+pub unsafe fn fmi3InstantiateScheduledExecution<M: Model>(
     _instance_name: *const c_char,
     _instantiation_token: *const c_char,
     _resource_path: *const c_char,
@@ -340,17 +323,15 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
 }
 
 /// `fmi3FreeInstance`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3FreeInstance(instance: Instance3) {
+pub unsafe fn fmi3FreeInstance<M: Model>(instance: Instance3) {
     if !instance.is_null() {
         // SAFETY: from an instantiate function, freed once.
-        guarded((), || drop(unsafe { Box::from_raw(instance as *mut Instance) }));
+        guarded((), || drop(unsafe { Box::from_raw(instance as *mut Instance<M>) }));
     }
 }
 
 /// `fmi3EnterInitializationMode`: the start time.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterInitializationMode(
+pub unsafe fn fmi3EnterInitializationMode<M: Model>(
     instance: Instance3,
     _tolerance_defined: bool,
     _tolerance: f64,
@@ -359,7 +340,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     _stop_time: f64,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3EnterInitializationMode",
             mask::fmi3EnterInitializationMode,
@@ -375,10 +356,9 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 }
 
 /// `fmi3ExitInitializationMode`: builds the robot and computes the first outputs.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3ExitInitializationMode<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3ExitInitializationMode",
             mask::fmi3ExitInitializationMode,
@@ -388,37 +368,34 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: Instance3) -> Fmi3
 }
 
 /// `fmi3EnterEventMode` (Model Exchange).
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterEventMode(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3EnterEventMode<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3EnterEventMode", mask::fmi3EnterEventMode, |inst| {
+        call::<M>(instance, "fmi3EnterEventMode", mask::fmi3EnterEventMode, |inst| {
             inst.enter(State::EventMode)
         })
     })
 }
 
 /// `fmi3Terminate`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3Terminate(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3Terminate<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3Terminate", mask::fmi3Terminate, |inst| {
+        call::<M>(instance, "fmi3Terminate", mask::fmi3Terminate, |inst| {
             inst.enter(State::Terminated)
         })
     })
 }
 
 /// `fmi3Reset`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3Reset(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3Reset<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3Reset", mask::fmi3Reset, |inst| {
+        call::<M>(instance, "fmi3Reset", mask::fmi3Reset, |inst| {
             inst.reset();
             Status::Ok
         })
     })
 }
 
-fn check_counts(inst: &Instance, function: &str, nvr: usize, n_values: usize) -> Result<(), Status> {
+fn check_counts<M: Model>(inst: &Instance<M>, function: &str, nvr: usize, n_values: usize) -> Result<(), Status> {
     if nvr == n_values {
         Ok(())
     } else {
@@ -432,7 +409,7 @@ fn check_counts(inst: &Instance, function: &str, nvr: usize, n_values: usize) ->
 /// A typed getter: the `nvr` values of type `kind` into the `n_values` at `values`,
 /// each read with `convert`. A null `values` is refused before the instance is
 /// looked at, so with Error but without a message or a change of state.
-unsafe fn get<T>(
+unsafe fn get<M: Model, T>(
     instance: Instance3,
     function: &str,
     mask: u32,
@@ -447,7 +424,7 @@ unsafe fn get<T>(
         return status(Status::Error);
     };
     status(unsafe {
-        call(instance, function, mask, |inst| {
+        call::<M>(instance, function, mask, |inst| {
             if let Err(s) = check_counts(inst, function, nvr, n_values) {
                 return s;
             }
@@ -462,7 +439,7 @@ unsafe fn get<T>(
 
 /// A typed setter in the states `mask`: the `n_values` at `values`, each made a
 /// real with `convert`, into the `nvr` variables of type `kind`.
-unsafe fn set<T: Copy>(
+unsafe fn set<M: Model, T: Copy>(
     instance: Instance3,
     function: &str,
     mask: u32,
@@ -475,7 +452,7 @@ unsafe fn set<T: Copy>(
 ) -> Fmi3Status {
     let values = unsafe { slice(values, n_values) };
     status(unsafe {
-        call(instance, function, mask, |inst| {
+        call::<M>(instance, function, mask, |inst| {
             if let Err(s) = check_counts(inst, function, nvr, n_values) {
                 return s;
             }
@@ -489,8 +466,7 @@ unsafe fn set<T: Copy>(
 }
 
 /// `fmi3GetFloat64`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetFloat64(
+pub unsafe fn fmi3GetFloat64<M: Model>(
     instance: Instance3,
     vr: *const ValueReference,
     nvr: usize,
@@ -498,7 +474,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     n_values: usize,
 ) -> Fmi3Status {
     unsafe {
-        get(
+        get::<M, _>(
             instance,
             "fmi3GetFloat64",
             mask::fmi3GetFloat64,
@@ -513,8 +489,7 @@ pub unsafe extern "C" fn fmi3GetFloat64(
 }
 
 /// `fmi3GetInt32`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetInt32(
+pub unsafe fn fmi3GetInt32<M: Model>(
     instance: Instance3,
     vr: *const ValueReference,
     nvr: usize,
@@ -522,7 +497,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
     n_values: usize,
 ) -> Fmi3Status {
     unsafe {
-        get(
+        get::<M, _>(
             instance,
             "fmi3GetInt32",
             mask::fmi3GetInt32,
@@ -537,8 +512,7 @@ pub unsafe extern "C" fn fmi3GetInt32(
 }
 
 /// `fmi3GetBoolean`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetBoolean(
+pub unsafe fn fmi3GetBoolean<M: Model>(
     instance: Instance3,
     vr: *const ValueReference,
     nvr: usize,
@@ -546,7 +520,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     n_values: usize,
 ) -> Fmi3Status {
     unsafe {
-        get(
+        get::<M, _>(
             instance,
             "fmi3GetBoolean",
             mask::fmi3GetBoolean,
@@ -561,8 +535,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
 }
 
 /// `fmi3SetFloat64`: NaN and infinities are refused with Error, naming the variable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetFloat64(
+pub unsafe fn fmi3SetFloat64<M: Model>(
     instance: Instance3,
     vr: *const ValueReference,
     nvr: usize,
@@ -570,7 +543,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     n_values: usize,
 ) -> Fmi3Status {
     unsafe {
-        set(
+        set::<M, _>(
             instance,
             "fmi3SetFloat64",
             mask::fmi3SetFloat64,
@@ -585,8 +558,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
 }
 
 /// `fmi3SetInt32`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetInt32(
+pub unsafe fn fmi3SetInt32<M: Model>(
     instance: Instance3,
     vr: *const ValueReference,
     nvr: usize,
@@ -594,7 +566,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
     n_values: usize,
 ) -> Fmi3Status {
     unsafe {
-        set(
+        set::<M, _>(
             instance,
             "fmi3SetInt32",
             mask::fmi3SetInt32,
@@ -609,8 +581,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
 }
 
 /// `fmi3SetBoolean`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetBoolean(
+pub unsafe fn fmi3SetBoolean<M: Model>(
     instance: Instance3,
     vr: *const ValueReference,
     nvr: usize,
@@ -619,7 +590,7 @@ pub unsafe extern "C" fn fmi3SetBoolean(
 ) -> Fmi3Status {
     let convert = |x: Fmi3Boolean| (x != 0) as u8 as f64;
     unsafe {
-        set(
+        set::<M, _>(
             instance,
             "fmi3SetBoolean",
             mask::fmi3SetBoolean,
@@ -642,15 +613,14 @@ const NO_VARIABLES: &str = "variables of this type";
 macro_rules! no_variables {
     ($($name:ident($($arg:ident: $t:ty),*), $doc:literal;)*) => {$(
         #[doc = concat!("`", stringify!($name), "`: ", $doc)]
-        #[no_mangle]
-        pub unsafe extern "C" fn $name(
+                pub unsafe fn $name<M: Model>(
             instance: Instance3,
             _vr: *const ValueReference,
             nvr: usize,
             $($arg: $t),*
         ) -> Fmi3Status {
             status(unsafe {
-                call(instance, stringify!($name), mask::$name, |inst| {
+                call::<M>(instance, stringify!($name), mask::$name, |inst| {
                     inst.no_variables(stringify!($name), nvr, NO_VARIABLES)
                 })
             })
@@ -696,33 +666,27 @@ no_variables! {
     fmi3SetShiftFraction(_counters: *const u64, _resolutions: *const u64), "the unit has no clocks.";
 }
 
-/// The inputs (and time) output `vr` depends on, as in the ModelStructure.
-fn dependencies_of(vr: ValueReference) -> Option<Vec<ValueReference>> {
-    let output = by_vr(vr).filter(|v| v.causality == Causality::Output)?;
-    Some(
-        VARIABLES
-            .iter()
-            .filter(|v| {
-                v.causality == Causality::Independent || (v.causality == Causality::Input && output.depends.contains(v))
-            })
-            .map(|v| v.vr)
-            .collect(),
-    )
+/// The variables output `vr` depends on, as in the ModelStructure.
+fn dependencies_of<M: Model>(vr: ValueReference) -> Option<Vec<ValueReference>> {
+    let output = M::INFO
+        .variables
+        .get(vr as usize)
+        .filter(|v| v.causality == Causality::Output)?;
+    Some(dependencies(&M::INFO, output))
 }
 
 /// `fmi3GetNumberOfVariableDependencies`: from the variable table.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+pub unsafe fn fmi3GetNumberOfVariableDependencies<M: Model>(
     instance: Instance3,
     vr: ValueReference,
     n: *mut usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3GetNumberOfVariableDependencies",
             mask::fmi3GetNumberOfVariableDependencies,
-            |inst| match (dependencies_of(vr), n.as_mut()) {
+            |inst| match (dependencies_of::<M>(vr), n.as_mut()) {
                 (Some(deps), Some(n)) => {
                     *n = deps.len();
                     Status::Ok
@@ -739,8 +703,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
 }
 
 /// `fmi3GetVariableDependencies`: from the variable table (all kinds `fmi3Dependent`).
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetVariableDependencies(
+pub unsafe fn fmi3GetVariableDependencies<M: Model>(
     instance: Instance3,
     dependent: ValueReference,
     element_indices_of_dependent: *mut usize,
@@ -750,12 +713,12 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     n: usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3GetVariableDependencies",
             mask::fmi3GetVariableDependencies,
             |inst| {
-                let Some(deps) = dependencies_of(dependent) else {
+                let Some(deps) = dependencies_of::<M>(dependent) else {
                     inst.error(&format!("fmi3GetVariableDependencies: vr {dependent} is not an output"));
                     return Status::Error;
                 };
@@ -789,44 +752,40 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 }
 
 /// `fmi3GetFMUState`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
+pub unsafe fn fmi3GetFMUState<M: Model>(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3GetFMUState", mask::fmi3GetFMUState, |inst| {
+        call::<M>(instance, "fmi3GetFMUState", mask::fmi3GetFMUState, |inst| {
             inst.get_fmu_state("fmi3GetFMUState", FMU_STATE, state)
         })
     })
 }
 
 /// `fmi3SetFMUState`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetFMUState(instance: Instance3, state: *mut c_void) -> Fmi3Status {
+pub unsafe fn fmi3SetFMUState<M: Model>(instance: Instance3, state: *mut c_void) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3SetFMUState", mask::fmi3SetFMUState, |inst| {
+        call::<M>(instance, "fmi3SetFMUState", mask::fmi3SetFMUState, |inst| {
             inst.set_fmu_state("fmi3SetFMUState", FMU_STATE, state)
         })
     })
 }
 
 /// `fmi3FreeFMUState`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3FreeFMUState(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
+pub unsafe fn fmi3FreeFMUState<M: Model>(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3FreeFMUState", mask::fmi3FreeFMUState, |_| {
-            Instance::free_fmu_state(state)
+        call::<M>(instance, "fmi3FreeFMUState", mask::fmi3FreeFMUState, |_| {
+            Instance::<M>::free_fmu_state(state)
         })
     })
 }
 
 /// `fmi3SerializedFMUStateSize`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+pub unsafe fn fmi3SerializedFMUStateSize<M: Model>(
     instance: Instance3,
     _state: *mut c_void,
     size: *mut usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3SerializedFMUStateSize",
             mask::fmi3SerializedFMUStateSize,
@@ -836,30 +795,28 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
 }
 
 /// `fmi3SerializeFMUState`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SerializeFMUState(
+pub unsafe fn fmi3SerializeFMUState<M: Model>(
     instance: Instance3,
     state: *mut c_void,
     bytes: *mut u8,
     size: usize,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3SerializeFMUState", mask::fmi3SerializeFMUState, |inst| {
+        call::<M>(instance, "fmi3SerializeFMUState", mask::fmi3SerializeFMUState, |inst| {
             inst.serialize_fmu_state("fmi3SerializeFMUState", FMU_STATE, state, bytes, size)
         })
     })
 }
 
 /// `fmi3DeserializeFMUState`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3DeserializeFMUState(
+pub unsafe fn fmi3DeserializeFMUState<M: Model>(
     instance: Instance3,
     bytes: *const u8,
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3DeserializeFMUState",
             mask::fmi3DeserializeFMUState,
@@ -870,8 +827,8 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 
 /// The FMI 3 derivative functions: `sensitivity = J seed` (directional) or
 /// `J^T seed` (adjoint), `J` the derivatives of the outputs `unknowns` by the inputs
-/// `knowns` ([`crate::derivatives`]).
-unsafe fn derivative(
+/// `knowns` ([`Model::jacobian`]).
+unsafe fn derivative<M: Model>(
     instance: Instance3,
     function: &str,
     mask: u32,
@@ -882,7 +839,7 @@ unsafe fn derivative(
     adjoint: bool,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, function, mask, |inst| {
+        call::<M>(instance, function, mask, |inst| {
             let arrays = (
                 slice(unknowns, n_unknowns),
                 slice(knowns, n_knowns),
@@ -899,8 +856,7 @@ unsafe fn derivative(
 }
 
 /// `fmi3GetDirectionalDerivative`: `sensitivity = J seed`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+pub unsafe fn fmi3GetDirectionalDerivative<M: Model>(
     instance: Instance3,
     unknowns: *const ValueReference,
     n_unknowns: usize,
@@ -912,7 +868,7 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     n_sensitivity: usize,
 ) -> Fmi3Status {
     unsafe {
-        derivative(
+        derivative::<M>(
             instance,
             "fmi3GetDirectionalDerivative",
             mask::fmi3GetDirectionalDerivative,
@@ -926,8 +882,7 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
 }
 
 /// `fmi3GetAdjointDerivative`: `sensitivity = J^T seed`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetAdjointDerivative(
+pub unsafe fn fmi3GetAdjointDerivative<M: Model>(
     instance: Instance3,
     unknowns: *const ValueReference,
     n_unknowns: usize,
@@ -939,7 +894,7 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     n_sensitivity: usize,
 ) -> Fmi3Status {
     unsafe {
-        derivative(
+        derivative::<M>(
             instance,
             "fmi3GetAdjointDerivative",
             mask::fmi3GetAdjointDerivative,
@@ -958,10 +913,9 @@ unsupported! {
 }
 
 /// `fmi3ExitConfigurationMode`: never in configuration mode.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3ExitConfigurationMode<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3ExitConfigurationMode",
             mask::fmi3ExitConfigurationMode,
@@ -971,10 +925,9 @@ pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: Instance3) -> Fmi3S
 }
 
 /// `fmi3EvaluateDiscreteStates`: nothing discrete to evaluate.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3EvaluateDiscreteStates<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3EvaluateDiscreteStates",
             mask::fmi3EvaluateDiscreteStates,
@@ -984,8 +937,7 @@ pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: Instance3) -> Fmi3
 }
 
 /// `fmi3UpdateDiscreteStates`: no discrete states, no time events.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+pub unsafe fn fmi3UpdateDiscreteStates<M: Model>(
     instance: Instance3,
     discrete_states_need_update: *mut bool,
     terminate_simulation: *mut bool,
@@ -995,7 +947,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     next_event_time: *mut f64,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3UpdateDiscreteStates",
             mask::fmi3UpdateDiscreteStates,
@@ -1017,10 +969,9 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 }
 
 /// `fmi3EnterContinuousTimeMode`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3EnterContinuousTimeMode<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3EnterContinuousTimeMode",
             mask::fmi3EnterContinuousTimeMode,
@@ -1030,15 +981,14 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: Instance3) -> Fmi
 }
 
 /// `fmi3CompletedIntegratorStep`: never asks for an event.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+pub unsafe fn fmi3CompletedIntegratorStep<M: Model>(
     instance: Instance3,
     _no_set_prior: bool,
     enter_event_mode: *mut bool,
     terminate_simulation: *mut bool,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3CompletedIntegratorStep",
             mask::fmi3CompletedIntegratorStep,
@@ -1051,54 +1001,98 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 }
 
 /// `fmi3SetTime`.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetTime(instance: Instance3, time: f64) -> Fmi3Status {
-    status(unsafe { call(instance, "fmi3SetTime", mask::fmi3SetTime, |inst| inst.set_time(time)) })
+pub unsafe fn fmi3SetTime<M: Model>(instance: Instance3, time: f64) -> Fmi3Status {
+    status(unsafe { call::<M>(instance, "fmi3SetTime", mask::fmi3SetTime, |inst| inst.set_time(time)) })
 }
 
-no_states! {
-    /// `fmi3SetContinuousStates`: no states.
-    fmi3SetContinuousStates(_x: *const f64);
-    /// `fmi3GetContinuousStateDerivatives`: no states.
-    fmi3GetContinuousStateDerivatives(_dx: *mut f64);
-    /// `fmi3GetEventIndicators`: none.
-    fmi3GetEventIndicators(_z: *mut f64);
-    /// `fmi3GetContinuousStates`: no states.
-    fmi3GetContinuousStates(_x: *mut f64);
-    /// `fmi3GetNominalsOfContinuousStates`: no states.
-    fmi3GetNominalsOfContinuousStates(_x: *mut f64);
-}
-
-/// `fmi3GetNumberOfEventIndicators`: 0.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: Instance3, n: *mut usize) -> Fmi3Status {
+/// `fmi3SetContinuousStates`: finite values only.
+pub unsafe fn fmi3SetContinuousStates<M: Model>(instance: Instance3, x: *const f64, n: usize) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
+            instance,
+            "fmi3SetContinuousStates",
+            mask::fmi3SetContinuousStates,
+            |inst| inst.set_states("fmi3SetContinuousStates", slice(x, n)),
+        )
+    })
+}
+
+/// `fmi3GetContinuousStateDerivatives`: evaluating first when stale.
+pub unsafe fn fmi3GetContinuousStateDerivatives<M: Model>(instance: Instance3, dx: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call::<M>(
+            instance,
+            "fmi3GetContinuousStateDerivatives",
+            mask::fmi3GetContinuousStateDerivatives,
+            |inst| inst.get_states("fmi3GetContinuousStateDerivatives", slice_mut(dx, n), true),
+        )
+    })
+}
+
+/// `fmi3GetEventIndicators`: the model's event indicators.
+pub unsafe fn fmi3GetEventIndicators<M: Model>(instance: Instance3, z: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call::<M>(
+            instance,
+            "fmi3GetEventIndicators",
+            mask::fmi3GetEventIndicators,
+            |inst| inst.get_event_indicators("fmi3GetEventIndicators", slice_mut(z, n)),
+        )
+    })
+}
+
+/// `fmi3GetContinuousStates`.
+pub unsafe fn fmi3GetContinuousStates<M: Model>(instance: Instance3, x: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call::<M>(
+            instance,
+            "fmi3GetContinuousStates",
+            mask::fmi3GetContinuousStates,
+            |inst| inst.get_states("fmi3GetContinuousStates", slice_mut(x, n), false),
+        )
+    })
+}
+
+/// `fmi3GetNominalsOfContinuousStates`: 1 for every state.
+pub unsafe fn fmi3GetNominalsOfContinuousStates<M: Model>(instance: Instance3, x: *mut f64, n: usize) -> Fmi3Status {
+    status(unsafe {
+        call::<M>(
+            instance,
+            "fmi3GetNominalsOfContinuousStates",
+            mask::fmi3GetNominalsOfContinuousStates,
+            |inst| inst.get_nominals("fmi3GetNominalsOfContinuousStates", slice_mut(x, n)),
+        )
+    })
+}
+
+/// `fmi3GetNumberOfEventIndicators`.
+pub unsafe fn fmi3GetNumberOfEventIndicators<M: Model>(instance: Instance3, n: *mut usize) -> Fmi3Status {
+    status(unsafe {
+        call::<M>(
             instance,
             "fmi3GetNumberOfEventIndicators",
             mask::fmi3GetNumberOfEventIndicators,
-            |inst| write_zero(inst, n),
+            |inst| write_count(inst, n, M::INFO.event_indicators.len()),
         )
     })
 }
 
-/// `fmi3GetNumberOfContinuousStates`: 0.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: Instance3, n: *mut usize) -> Fmi3Status {
+/// `fmi3GetNumberOfContinuousStates`.
+pub unsafe fn fmi3GetNumberOfContinuousStates<M: Model>(instance: Instance3, n: *mut usize) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3GetNumberOfContinuousStates",
             mask::fmi3GetNumberOfContinuousStates,
-            |inst| write_zero(inst, n),
+            |inst| write_count(inst, n, M::INFO.states.len()),
         )
     })
 }
 
-unsafe fn write_zero(inst: &Instance, n: *mut usize) -> Status {
+unsafe fn write_count<M: Model>(inst: &Instance<M>, n: *mut usize, count: usize) -> Status {
     match unsafe { n.as_mut() } {
         Some(n) => {
-            *n = 0;
+            *n = count;
             Status::Ok
         }
         None => {
@@ -1110,10 +1104,9 @@ unsafe fn write_zero(inst: &Instance, n: *mut usize) -> Status {
 
 /// `fmi3EnterStepMode`: only after event mode, which the Co-Simulation interface does
 /// not use (`hasEventMode` is false).
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterStepMode(instance: Instance3) -> Fmi3Status {
+pub unsafe fn fmi3EnterStepMode<M: Model>(instance: Instance3) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3EnterStepMode", mask::fmi3EnterStepMode, |inst| {
+        call::<M>(instance, "fmi3EnterStepMode", mask::fmi3EnterStepMode, |inst| {
             if inst.interface == Interface::CoSimulation {
                 inst.state = State::StepMode;
                 Status::Ok
@@ -1137,8 +1130,7 @@ unsupported! {
 
 /// `fmi3DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
 /// core cannot evaluate gives Discard.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3DoStep(
+pub unsafe fn fmi3DoStep<M: Model>(
     instance: Instance3,
     current: f64,
     step: f64,
@@ -1149,7 +1141,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     last_successful_time: *mut f64,
 ) -> Fmi3Status {
     status(unsafe {
-        call(instance, "fmi3DoStep", mask::fmi3DoStep, |inst| {
+        call::<M>(instance, "fmi3DoStep", mask::fmi3DoStep, |inst| {
             let s = inst.do_step("fmi3DoStep", current, step);
             clear(&[event_handling_needed, terminate_simulation, early_return]);
             if let Some(t) = last_successful_time.as_mut() {
@@ -1161,14 +1153,13 @@ pub unsafe extern "C" fn fmi3DoStep(
 }
 
 /// `fmi3ActivateModelPartition`: Scheduled Execution is not provided.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3ActivateModelPartition(
+pub unsafe fn fmi3ActivateModelPartition<M: Model>(
     instance: Instance3,
     _clock: ValueReference,
     _time: f64,
 ) -> Fmi3Status {
     status(unsafe {
-        call(
+        call::<M>(
             instance,
             "fmi3ActivateModelPartition",
             mask::fmi3ActivateModelPartition,

@@ -7,12 +7,21 @@
 use std::ffi::{c_char, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use cablestab::stability::TrajectoryWarmStart;
+use crate::variables::{start_values, Causality, Kind, Variable};
+use crate::{read_f64s, write_f64s, Model};
 
-use crate::derivatives::{self, Point};
-use crate::description::LOG_CATEGORIES;
-use crate::model::{compute, describe, zero_outputs, Outcome, Setup};
-use crate::variables::{by_vr, start_values, vr, Causality, Kind, COUNT, VARIABLES};
+/// The log categories every unit declares (their descriptions are the model's,
+/// [`crate::ModelInfo::log_descriptions`]). Messages of the status categories are
+/// always sent to the importer's callback when it has one; `logEvents` and `logCalls`
+/// only when logging is on and the category is enabled.
+pub const LOG_CATEGORIES: [&str; 6] = [
+    "logEvents",
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+    "logCalls",
+];
 
 /// Return status, with the numbering FMI 2.0 and FMI 3.0 share.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -122,14 +131,14 @@ impl Logger {
         Logger {
             sink,
             logging_on,
-            enabled: std::array::from_fn(|i| LOG_CATEGORIES[i].0 != "logCalls"),
+            enabled: std::array::from_fn(|i| LOG_CATEGORIES[i] != "logCalls"),
         }
     }
 
     fn category_enabled(&self, category: &str) -> bool {
         LOG_CATEGORIES
             .iter()
-            .position(|(name, _)| *name == category)
+            .position(|name| *name == category)
             .is_some_and(|i| self.enabled[i])
     }
 
@@ -157,7 +166,7 @@ impl Logger {
         for name in categories {
             let i = LOG_CATEGORIES
                 .iter()
-                .position(|(known, _)| known == name)
+                .position(|known| known == name)
                 .ok_or_else(|| format!("unknown log category \"{name}\""))?;
             enabled[i] = on;
         }
@@ -173,55 +182,44 @@ impl Logger {
 
 /// A copy of everything that determines the future of an instance, the state of the
 /// call sequence included (restoring a copy restores the state machine too).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Snapshot {
+#[derive(Debug, Clone)]
+pub struct Snapshot<M: Model> {
     state: State,
-    values: [f64; COUNT],
+    values: Vec<f64>,
     time: f64,
-    warm: TrajectoryWarmStart,
-    infeasible: bool,
+    saved: M::Saved,
     dirty: bool,
 }
 
-/// Magic and version of the serialised FMU state. Version 2: magic, version (u32),
-/// variable count (u32), call state (u32, its [`State`] bit), values, time, flags
-/// (u8: dirty, infeasible, warm P, warm Q), warm starts (2 x 4 f64), all
-/// little-endian. (Version 1 had no call state.)
-const STATE_MAGIC: &[u8; 8] = b"CBLSTAB\0";
-const STATE_VERSION: u32 = 2;
-
-impl Snapshot {
+/// The serialised FMU state: the model's magic and version (u32), the variable count
+/// (u32), the call state (u32, its [`State`] bit), the values, the time, a flag byte
+/// (bit 0 dirty, the model's 7 flag bits above) and the model's bytes
+/// ([`Model::write_saved`]), all little-endian.
+impl<M: Model> Snapshot<M> {
     /// Serialised size in bytes.
     pub fn serialized_size() -> usize {
-        8 + 4 + 4 + 4 + 8 * COUNT + 8 + 1 + 8 * 8
+        8 + 4 + 4 + 4 + 8 * M::INFO.variables.len() + 8 + 1 + M::SAVED_SIZE
     }
 
     /// The versioned byte form.
     pub fn serialize(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(Self::serialized_size());
-        out.extend_from_slice(STATE_MAGIC);
-        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
-        out.extend_from_slice(&(COUNT as u32).to_le_bytes());
+        out.extend_from_slice(M::INFO.state_magic);
+        out.extend_from_slice(&M::INFO.state_version.to_le_bytes());
+        out.extend_from_slice(&(self.values.len() as u32).to_le_bytes());
         out.extend_from_slice(&self.state.bit().to_le_bytes());
-        for v in self.values {
-            out.extend_from_slice(&v.to_le_bytes());
-        }
+        write_f64s(&self.values, &mut out);
         out.extend_from_slice(&self.time.to_le_bytes());
-        let flags = self.dirty as u8
-            | (self.infeasible as u8) << 1
-            | (self.warm.effector.is_some() as u8) << 2
-            | (self.warm.midline.is_some() as u8) << 3;
-        out.push(flags);
-        for forces in [self.warm.effector, self.warm.midline] {
-            for v in forces.unwrap_or([0.0; 4]) {
-                out.extend_from_slice(&v.to_le_bytes());
-            }
-        }
+        let flags_at = out.len();
+        out.push(0);
+        let flags = M::write_saved(&self.saved, &mut out);
+        out[flags_at] = self.dirty as u8 | flags << 1;
         out
     }
 
     /// Reads the byte form back; checks magic, version and size.
-    pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
+    pub fn deserialize(bytes: &[u8]) -> Result<Self, String> {
+        let count = M::INFO.variables.len();
         if bytes.len() != Self::serialized_size() {
             return Err(format!(
                 "serialized state has {} bytes, expected {}",
@@ -229,50 +227,44 @@ impl Snapshot {
                 Self::serialized_size()
             ));
         }
-        if &bytes[..8] != STATE_MAGIC {
-            return Err("not a serialized CableRobot state".into());
+        if &bytes[..8] != M::INFO.state_magic {
+            return Err(format!("not a serialized {} state", M::INFO.identifier));
         }
         let u32_at = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
-        let f64_at = |at: usize| f64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
-        if u32_at(8) != STATE_VERSION {
+        let version = M::INFO.state_version;
+        if u32_at(8) != version {
             return Err(format!(
-                "serialized state version {} is not supported (expected {STATE_VERSION})",
+                "serialized state version {} is not supported (expected {version})",
                 u32_at(8)
             ));
         }
-        if u32_at(12) as usize != COUNT {
+        if u32_at(12) as usize != count {
             return Err(format!(
-                "serialized state has {} variables, expected {COUNT}",
+                "serialized state has {} variables, expected {count}",
                 u32_at(12)
             ));
         }
         let state = State::from_bit(u32_at(16))
             .ok_or_else(|| format!("serialized state has an unknown call state {}", u32_at(16)))?;
         let mut at = 20;
-        let values = std::array::from_fn(|i| f64_at(at + 8 * i));
-        at += 8 * COUNT;
-        let time = f64_at(at);
+        let values = (0..count).map(|i| read_f64s::<1>(&bytes[at + 8 * i..])[0]).collect();
+        at += 8 * count;
+        let [time] = read_f64s::<1>(&bytes[at..]);
         at += 8;
         let flags = bytes[at];
         at += 1;
-        let forces = |start: usize| -> [f64; 4] { std::array::from_fn(|i| f64_at(start + 8 * i)) };
-        let warm = TrajectoryWarmStart {
-            effector: (flags & 4 != 0).then(|| forces(at)),
-            midline: (flags & 8 != 0).then(|| forces(at + 32)),
-        };
         Ok(Snapshot {
             state,
             values,
             time,
-            warm,
-            infeasible: flags & 2 != 0,
+            saved: M::read_saved(flags >> 1, &bytes[at..])?,
             dirty: flags & 1 != 0,
         })
     }
 }
 
-/// One FMU instance.
-pub struct Instance {
+/// One FMU instance of model `M`.
+pub struct Instance<M: Model> {
     /// The instance name given at instantiation.
     pub name: String,
     /// Model Exchange or Co-Simulation.
@@ -280,34 +272,37 @@ pub struct Instance {
     /// The call-sequence state.
     pub state: State,
     /// Every variable's value, indexed by value reference.
-    pub values: [f64; COUNT],
+    pub values: Vec<f64>,
     /// Current time, s.
     pub time: f64,
     /// Logging.
     pub logger: Logger,
-    setup: Option<Setup>,
-    warm: TrajectoryWarmStart,
-    /// Outputs are stale (an input, a parameter or the time changed).
+    /// The model built from the parameters (none before the first evaluation).
+    model: Option<M>,
+    /// What the model keeps between evaluations, while no model is built.
+    saved: M::Saved,
+    /// Outputs are stale (an input, a parameter, a state or the time changed).
     dirty: bool,
-    /// The last evaluation was infeasible: warn only when entering infeasibility.
-    infeasible: bool,
 }
 
-impl Instance {
+impl<M: Model> Instance<M> {
     /// A fresh instance with the start values.
     pub fn new(name: String, interface: Interface, logger: Logger) -> Self {
         Instance {
             name,
             interface,
             state: State::Instantiated,
-            values: start_values(),
+            values: start_values(M::INFO.variables),
             time: 0.0,
             logger,
-            setup: None,
-            warm: TrajectoryWarmStart::default(),
+            model: None,
+            saved: M::Saved::default(),
             dirty: true,
-            infeasible: false,
         }
+    }
+
+    fn variables() -> &'static [Variable] {
+        M::INFO.variables
     }
 
     /// Logs an error.
@@ -315,17 +310,28 @@ impl Instance {
         self.logger.log(Status::Error, "logStatusError", message);
     }
 
-    /// Back to the start values, state Instantiated (`fmiXReset`). The solved robot
-    /// is kept when the start parameters equal the ones it was built from.
+    /// Back to the start values, state Instantiated (`fmiXReset`). The built model is
+    /// kept when the start parameters equal the ones it was built from.
     pub fn reset(&mut self) {
-        self.values = start_values();
+        self.values = start_values(Self::variables());
         self.time = 0.0;
-        self.warm = TrajectoryWarmStart::default();
         self.dirty = true;
-        self.infeasible = false;
         self.state = State::Instantiated;
-        if !self.setup.as_ref().is_some_and(|s| s.matches(&self.values)) {
-            self.setup = None;
+        self.load(&M::Saved::default());
+        if !self.model.as_ref().is_some_and(|m| m.built_from(&self.values)) {
+            self.model = None;
+        }
+    }
+
+    /// What the model keeps between evaluations, built or not.
+    fn saved(&self) -> M::Saved {
+        self.model.as_ref().map_or_else(|| self.saved.clone(), M::save)
+    }
+
+    fn load(&mut self, saved: &M::Saved) {
+        self.saved = saved.clone();
+        if let Some(model) = self.model.as_mut() {
+            model.load(saved);
         }
     }
 
@@ -334,7 +340,7 @@ impl Instance {
     fn check(&self, function: &str, vrs: &[u32], kind: Kind) -> Result<bool, Status> {
         let mut any_output = false;
         for &r in vrs {
-            match by_vr(r) {
+            match Self::variables().get(r as usize) {
                 Some(v) if v.kind == kind => any_output |= v.causality == Causality::Output,
                 Some(v) => {
                     self.error(&format!(
@@ -361,7 +367,7 @@ impl Instance {
         }
         let parameters_settable = self.state.before_initialization_end();
         for (i, &r) in vrs.iter().enumerate() {
-            let v = &VARIABLES[r as usize];
+            let v = &Self::variables()[r as usize];
             let value = value(i);
             let problem = match v.causality {
                 Causality::Output | Causality::Independent => {
@@ -386,6 +392,15 @@ impl Instance {
         Status::Ok
     }
 
+    /// Whether the current state may evaluate the model (not after an error, a
+    /// termination or a failed step).
+    fn can_evaluate(&self) -> bool {
+        !matches!(
+            self.state,
+            State::Error | State::Fatal | State::Terminated | State::StepFailed
+        )
+    }
+
     /// Reads values of type `kind` into `out`, evaluating first when outputs are
     /// stale. A pose that cannot be evaluated gives `Discard` in Model Exchange (the
     /// importer may retry with other inputs) and zero outputs.
@@ -395,17 +410,14 @@ impl Instance {
             Err(status) => return status,
         };
         let mut status = Status::Ok;
-        let can_evaluate = !matches!(
-            self.state,
-            State::Error | State::Fatal | State::Terminated | State::StepFailed
-        );
-        if self.dirty && wants_outputs && can_evaluate {
+        if self.dirty && wants_outputs && self.can_evaluate() {
             status = self.evaluate(function);
         }
         for (i, &r) in vrs.iter().enumerate() {
+            let independent = Self::variables()[r as usize].causality == Causality::Independent;
             out(
                 i,
-                if r == vr::TIME {
+                if independent {
                     self.time
                 } else {
                     self.values[r as usize]
@@ -415,95 +427,55 @@ impl Instance {
         status
     }
 
-    /// Builds the robot from the parameters when they changed (or never were).
-    fn ensure_setup(&mut self, function: &str) -> Result<&Setup, Status> {
-        if !self.setup.as_ref().is_some_and(|s| s.matches(&self.values)) {
-            match Setup::new(&self.values) {
-                Ok(setup) => {
-                    self.logger.log(
-                        Status::Ok,
-                        "logEvents",
-                        &format!(
-                            "robot ready: {} cables, z_M = {} m",
-                            setup.context.model().name(),
-                            setup.context.midline_top()
-                        ),
-                    );
-                    self.setup = Some(setup);
-                    self.warm = TrajectoryWarmStart::default();
+    /// Builds the model from the parameters when they changed (or never were).
+    fn ensure_model(&mut self, function: &str) -> Result<&mut M, Status> {
+        if !self.model.as_ref().is_some_and(|m| m.built_from(&self.values)) {
+            match M::build(&self.values) {
+                Ok(model) => {
+                    self.logger.log(Status::Ok, "logEvents", &model.built_message());
+                    self.saved = model.save();
+                    self.model = Some(model);
                 }
                 Err(e) => {
-                    self.error(&format!("{function}: bad parameter {}", e.0));
+                    self.error(&format!("{function}: bad parameter {e}"));
                     return Err(Status::Error);
                 }
             }
         }
-        Ok(self.setup.as_ref().expect("just built"))
+        Ok(self.model.as_mut().expect("just built"))
     }
 
-    /// Evaluates the pose at the current time (or with the current inputs).
-    pub fn evaluate(&mut self, function: &str) -> Status {
-        if let Err(status) = self.ensure_setup(function) {
-            zero_outputs(&mut self.values);
+    /// Sets every output to zero (a failed evaluation: never NaN).
+    fn zero_outputs(&mut self) {
+        for (value, v) in self.values.iter_mut().zip(Self::variables()) {
+            if v.causality == Causality::Output {
+                *value = 0.0;
+            }
+        }
+    }
+
+    /// Runs `body` on the model (built first when the parameters changed) with the
+    /// values and the logger; the outputs are current afterwards.
+    fn with_model(&mut self, function: &str, body: impl FnOnce(&mut M, &mut [f64], &Logger) -> Status) -> Status {
+        if let Err(status) = self.ensure_model(function) {
+            self.zero_outputs();
             return status;
         }
-        let setup = self.setup.as_ref().expect("ensured");
-        let result = compute(setup, &mut self.values, self.time, &mut self.warm);
+        let model = self.model.as_mut().expect("ensured");
+        let status = body(model, &mut self.values, &self.logger);
         self.dirty = false;
-        match result {
-            Ok(Outcome::Feasible) => {
-                if self.infeasible {
-                    self.logger.log(
-                        Status::Ok,
-                        "logEvents",
-                        &format!("t = {} s: the pose is feasible again", self.time),
-                    );
-                }
-                self.infeasible = false;
-                Status::Ok
-            }
-            Ok(Outcome::Infeasible(why)) => {
-                // The pose is the world's, not an error: Warning on entering
-                // infeasibility (the call that logs the warning returns it), OK while
-                // the robot stays infeasible.
-                let entering = !self.infeasible;
-                if entering {
-                    let reason = match why {
-                        Some(why) => why,
-                        None => "the midline point Q at this height has no feasible static distribution".into(),
-                    };
-                    self.logger.log(
-                        Status::Warning,
-                        "logStatusWarning",
-                        &format!(
-                            "t = {} s: the robot enters infeasibility ({reason}); outputs are 0",
-                            self.time
-                        ),
-                    );
-                }
-                self.infeasible = true;
-                if entering {
-                    Status::Warning
-                } else {
-                    Status::Ok
-                }
-            }
-            Err(e) => {
-                // Outputs stay zero (feasible = 0) until an input, parameter or the time
-                // changes: a getter after a discarded step reads them without retrying.
-                zero_outputs(&mut self.values);
-                let message = format!(
-                    "{function}: t = {} s: cannot evaluate the pose: {}",
-                    self.time,
-                    describe(&e)
-                );
-                self.logger.log(Status::Discard, "logStatusDiscard", &message);
-                Status::Discard
-            }
-        }
+        status
     }
 
-    /// Leaves initialisation: builds the robot and computes the first outputs.
+    /// Evaluates the model at the current time with the current inputs and states.
+    pub fn evaluate(&mut self, function: &str) -> Status {
+        let time = self.time;
+        self.with_model(function, |model, values, logger| {
+            model.evaluate(values, time, function, logger)
+        })
+    }
+
+    /// Leaves initialisation: builds the model and computes the first outputs.
     pub fn exit_initialization(&mut self, function: &str) -> Status {
         let status = self.evaluate(function);
         if status >= Status::Error {
@@ -516,7 +488,7 @@ impl Instance {
         status
     }
 
-    /// Sets the time (Model Exchange); outputs follow it in spiral mode.
+    /// Sets the time (Model Exchange); outputs follow it.
     pub fn set_time(&mut self, time: f64) -> Status {
         if !time.is_finite() {
             self.error(&format!("SetTime: time = {time}: must be a finite number"));
@@ -546,7 +518,9 @@ impl Instance {
         }
         self.time = current + step;
         self.dirty = true;
-        let status = self.evaluate(function);
+        let status = self.with_model(function, |model, values, logger| {
+            model.step(values, current, step, function, logger)
+        });
         if status == Status::Discard {
             // The step did not happen: a retry starts from the same point.
             self.time = current;
@@ -555,13 +529,12 @@ impl Instance {
     }
 
     /// A copy of the state.
-    pub fn snapshot(&self) -> Snapshot {
+    pub fn snapshot(&self) -> Snapshot<M> {
         Snapshot {
             state: self.state,
-            values: self.values,
+            values: self.values.clone(),
             time: self.time,
-            warm: self.warm,
-            infeasible: self.infeasible,
+            saved: self.saved(),
             dirty: self.dirty,
         }
     }
@@ -571,10 +544,10 @@ impl Instance {
     /// parameters change only together with the state: a copy taken before the end
     /// of initialisation brings the instance back before it, where they are settable
     /// anyway, so no fixed parameter ever changes in an initialised instance. The
-    /// robot is rebuilt (before the warm starts are restored, so that the
-    /// continuation is bit-identical) only for an initialised copy whose parameters
-    /// differ; an uninitialised one builds it at `ExitInitializationMode`.
-    pub fn restore(&mut self, function: &str, snapshot: &Snapshot) -> Status {
+    /// model is rebuilt (before what it saved is restored, so that the continuation
+    /// is bit-identical) only for an initialised copy whose parameters differ; an
+    /// uninitialised one builds it at `ExitInitializationMode`.
+    pub fn restore(&mut self, function: &str, snapshot: &Snapshot<M>) -> Status {
         if !snapshot.state.belongs_to(self.interface) {
             self.error(&format!(
                 "{function}: the state was saved in {:?}, which a {:?} instance has not",
@@ -582,50 +555,20 @@ impl Instance {
             ));
             return Status::Error;
         }
-        self.values = snapshot.values;
+        self.values.clone_from(&snapshot.values);
         self.time = snapshot.time;
-        self.infeasible = snapshot.infeasible;
         self.dirty = snapshot.dirty;
         self.state = snapshot.state;
         let initialized = !snapshot.state.before_initialization_end();
         if initialized {
-            if let Err(status) = self.ensure_setup(function) {
+            if let Err(status) = self.ensure_model(function) {
                 return status;
             }
+        } else if !self.model.as_ref().is_some_and(|m| m.built_from(&self.values)) {
+            self.model = None;
         }
-        self.warm = snapshot.warm;
+        self.load(&snapshot.saved);
         Status::Ok
-    }
-
-    /// `J[u][k] = d unknowns[u] / d knowns[k]` at the current point (outputs by
-    /// inputs; [`crate::derivatives`] says which are exact), evaluating first when
-    /// stale.
-    fn jacobian(&mut self, function: &str, unknowns: &[u32], knowns: &[u32]) -> Result<Vec<f64>, Status> {
-        if let Err(e) = derivatives::check(function, unknowns, knowns) {
-            self.error(&e);
-            return Err(Status::Error);
-        }
-        if self.dirty {
-            let status = self.evaluate(function);
-            if status >= Status::Discard {
-                return Err(status);
-            }
-        }
-        let Some(setup) = self.setup.as_ref() else {
-            self.error(&format!("{function}: the unit is not initialised"));
-            return Err(Status::Error);
-        };
-        let point = Point {
-            setup,
-            values: &self.values,
-            time: self.time,
-            warm: self.warm,
-        };
-        derivatives::jacobian(&point, unknowns, knowns).map_err(|e| {
-            self.logger
-                .log(Status::Discard, "logStatusDiscard", &format!("{function}: {e}"));
-            Status::Discard
-        })
     }
 
     /// The directional derivative `out = J seed` (`seed` over the knowns, `out` over
@@ -640,6 +583,9 @@ impl Instance {
         out: &mut [f64],
         adjoint: bool,
     ) -> Status {
+        if !M::INFO.provides_derivatives {
+            return self.unsupported(function, "the unit provides no derivatives");
+        }
         let (seeds, outs) = if adjoint {
             (unknowns.len(), knowns.len())
         } else {
@@ -670,6 +616,31 @@ impl Instance {
         Status::Ok
     }
 
+    /// `J[u][k] = d unknowns[u] / d knowns[k]` at the current point, evaluating first
+    /// when stale.
+    fn jacobian(&mut self, function: &str, unknowns: &[u32], knowns: &[u32]) -> Result<Vec<f64>, Status> {
+        if let Err(e) = M::check_derivative(function, unknowns, knowns) {
+            self.error(&e);
+            return Err(Status::Error);
+        }
+        if self.dirty {
+            let status = self.evaluate(function);
+            if status >= Status::Discard {
+                return Err(status);
+            }
+        }
+        let time = self.time;
+        let Some(model) = self.model.as_mut() else {
+            self.error(&format!("{function}: the unit is not initialised"));
+            return Err(Status::Error);
+        };
+        model.jacobian(&self.values, time, unknowns, knowns).map_err(|e| {
+            self.logger
+                .log(Status::Discard, "logStatusDiscard", &format!("{function}: {e}"));
+            Status::Discard
+        })
+    }
+
     /// Moves to `state` (the enter/terminate functions whose only work is the move).
     pub fn enter(&mut self, state: State) -> Status {
         self.state = state;
@@ -682,17 +653,106 @@ impl Instance {
         Status::Error
     }
 
-    /// For the functions of continuous states and event indicators, of which the unit
-    /// has none: an empty call is fine, any other is an Error.
-    pub fn no_states(&self, function: &str, n: usize) -> Status {
-        if n == 0 {
-            Status::Ok
-        } else {
+    /// Checks the length `n` of a state vector (`expected` states) or of the event
+    /// indicators; an Error names both.
+    fn check_length(&self, function: &str, n: usize, expected: usize, what: &str) -> Result<(), Status> {
+        if n == expected {
+            return Ok(());
+        }
+        if M::INFO.states.is_empty() && M::INFO.event_indicators.is_empty() {
             self.error(&format!(
                 "{function}: the unit has no continuous states or event indicators (n must be 0, got {n})"
             ));
-            Status::Error
+        } else {
+            self.error(&format!(
+                "{function}: the unit has {expected} {what} (n must be {expected}, got {n})"
+            ));
         }
+        Err(Status::Error)
+    }
+
+    /// Evaluates when the outputs are stale, where evaluating is allowed.
+    fn refresh(&mut self, function: &str) -> Status {
+        if self.dirty && self.can_evaluate() {
+            self.evaluate(function)
+        } else {
+            Status::Ok
+        }
+    }
+
+    /// `fmiXGetContinuousStates` (`derivatives = false`) and
+    /// `fmiXGetDerivatives` / `fmi3GetContinuousStateDerivatives` (`true`) into `out`.
+    pub fn get_states(&mut self, function: &str, out: Option<&mut [f64]>, derivatives: bool) -> Status {
+        let vrs = if derivatives {
+            M::INFO.derivatives
+        } else {
+            M::INFO.states
+        };
+        self.read_vector(function, out, vrs, "continuous states", derivatives)
+    }
+
+    /// `fmiXGetEventIndicators` into `out`.
+    pub fn get_event_indicators(&mut self, function: &str, out: Option<&mut [f64]>) -> Status {
+        self.read_vector(function, out, M::INFO.event_indicators, "event indicators", true)
+    }
+
+    /// The values of `vrs` into `out`, after an evaluation when `computed` ones are
+    /// stale.
+    fn read_vector(
+        &mut self,
+        function: &str,
+        out: Option<&mut [f64]>,
+        vrs: &[u32],
+        what: &str,
+        computed: bool,
+    ) -> Status {
+        let Some(out) = out else {
+            self.error(&format!("{function}: null argument"));
+            return Status::Error;
+        };
+        if let Err(status) = self.check_length(function, out.len(), vrs.len(), what) {
+            return status;
+        }
+        let status = if computed { self.refresh(function) } else { Status::Ok };
+        for (slot, &r) in out.iter_mut().zip(vrs) {
+            *slot = self.values[r as usize];
+        }
+        status
+    }
+
+    /// `fmiXGetNominalsOfContinuousStates`: 1 for every state.
+    pub fn get_nominals(&self, function: &str, out: Option<&mut [f64]>) -> Status {
+        let Some(out) = out else {
+            self.error(&format!("{function}: null argument"));
+            return Status::Error;
+        };
+        if let Err(status) = self.check_length(function, out.len(), M::INFO.states.len(), "continuous states") {
+            return status;
+        }
+        out.fill(1.0);
+        Status::Ok
+    }
+
+    /// `fmiXSetContinuousStates`: finite values only, naming the state.
+    pub fn set_states(&mut self, function: &str, x: Option<&[f64]>) -> Status {
+        let Some(x) = x else {
+            self.error(&format!("{function}: null argument"));
+            return Status::Error;
+        };
+        let states = M::INFO.states;
+        if let Err(status) = self.check_length(function, x.len(), states.len(), "continuous states") {
+            return status;
+        }
+        if let Some((value, &r)) = x.iter().zip(states).find(|(value, _)| !value.is_finite()) {
+            let name = Self::variables()[r as usize].name;
+            self.error(&format!("{function}: {name} = {value}: must be a finite number"));
+            return Status::Error;
+        }
+        for (&value, &r) in x.iter().zip(states) {
+            self.values[r as usize] = value;
+        }
+        self.dirty = true;
+        Status::Ok
     }
 
     /// For the getters and setters of a type the unit has no variables of: an empty
@@ -753,7 +813,7 @@ impl Instance {
             *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
         } else {
             // SAFETY: the caller guarantees a state from this library.
-            unsafe { *(*slot as *mut Snapshot) = snapshot };
+            unsafe { *(*slot as *mut Snapshot<M>) = snapshot };
         }
         Status::Ok
     }
@@ -763,7 +823,7 @@ impl Instance {
     /// # Safety
     /// `state` must be null or a state from this library.
     pub unsafe fn set_fmu_state(&mut self, function: &str, term: &str, state: *mut c_void) -> Status {
-        match unsafe { (state as *const Snapshot).as_ref() } {
+        match unsafe { (state as *const Snapshot<M>).as_ref() } {
             Some(snapshot) => self.restore(function, snapshot),
             None => {
                 self.error(&format!("{function}: {term} is null"));
@@ -780,7 +840,7 @@ impl Instance {
     pub unsafe fn free_fmu_state(slot: *mut *mut c_void) -> Status {
         if let Some(slot) = unsafe { slot.as_mut() } {
             if !slot.is_null() {
-                drop(unsafe { Box::from_raw(*slot as *mut Snapshot) });
+                drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M>) });
                 *slot = std::ptr::null_mut();
             }
         }
@@ -794,7 +854,7 @@ impl Instance {
     pub unsafe fn serialized_fmu_state_size(&self, function: &str, size: *mut usize) -> Status {
         match unsafe { size.as_mut() } {
             Some(size) => {
-                *size = Snapshot::serialized_size();
+                *size = Snapshot::<M>::serialized_size();
                 Status::Ok
             }
             None => {
@@ -818,7 +878,7 @@ impl Instance {
         bytes: *mut u8,
         size: usize,
     ) -> Status {
-        let (Some(snapshot), Some(out)) = (unsafe { (state as *const Snapshot).as_ref() }, unsafe {
+        let (Some(snapshot), Some(out)) = (unsafe { (state as *const Snapshot<M>).as_ref() }, unsafe {
             slice_mut(bytes, size)
         }) else {
             self.error(&format!("{function}: {term} or serializedState is null"));
@@ -850,7 +910,7 @@ impl Instance {
             self.error(&format!("{function}: serializedState or {term} is null"));
             return Status::Error;
         };
-        match Snapshot::deserialize(data) {
+        match Snapshot::<M>::deserialize(data) {
             Ok(snapshot) => {
                 *slot = Box::into_raw(Box::new(snapshot)) as *mut c_void;
                 Status::Ok
@@ -871,17 +931,17 @@ impl Instance {
 /// # Safety
 /// `pointer` must be null or an instance returned by this library and not yet freed,
 /// used by one thread at a time.
-pub unsafe fn call(
+pub unsafe fn call<M: Model>(
     pointer: *mut c_void,
     function: &str,
     allowed: u32,
-    body: impl FnOnce(&mut Instance) -> Status,
+    body: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Status {
     if pointer.is_null() {
         return Status::Error;
     }
     // SAFETY: the caller guarantees a live instance used by one thread.
-    let instance = unsafe { &mut *(pointer as *mut Instance) };
+    let instance = unsafe { &mut *(pointer as *mut Instance<M>) };
     if instance.logger.calls_enabled() {
         instance.logger.log(Status::Ok, "logCalls", function);
     }
@@ -972,50 +1032,5 @@ pub unsafe fn string(pointer: *const c_char) -> Option<String> {
                 .to_string_lossy()
                 .into_owned(),
         )
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use std::cell::RefCell;
-    use std::rc::Rc;
-
-    fn instance(log: Rc<RefCell<Vec<(Status, String)>>>) -> Box<Instance> {
-        let sink: LogSink = Box::new(move |s, _, m| log.borrow_mut().push((s, m.to_string())));
-        Box::new(Instance::new(
-            "t".into(),
-            Interface::CoSimulation,
-            Logger::new(Some(sink), false),
-        ))
-    }
-
-    #[test]
-    fn a_panic_is_caught_logged_and_fatal() {
-        let log = Rc::new(RefCell::new(Vec::new()));
-        let pointer = Box::into_raw(instance(log.clone())) as *mut c_void;
-        let all = u32::MAX;
-        let status = unsafe { call(pointer, "fmi2DoStep", all, |_| panic!("boom")) };
-        assert_eq!(status, Status::Fatal);
-        assert!(log
-            .borrow()
-            .iter()
-            .any(|(s, m)| *s == Status::Fatal && m.contains("boom")));
-        // Fatal: nothing but free is allowed any more.
-        let reset = unsafe { call(pointer, "fmi2Reset", all & !State::Fatal.bit(), |_| Status::Ok) };
-        assert_eq!(reset, Status::Error);
-        drop(unsafe { Box::from_raw(pointer as *mut Instance) });
-    }
-
-    #[test]
-    fn snapshot_bytes_round_trip() {
-        let mut inst = instance(Rc::new(RefCell::new(Vec::new())));
-        inst.state = State::StepMode;
-        assert_eq!(inst.do_step("step", 0.0, 0.5), Status::Ok);
-        let snapshot = inst.snapshot();
-        let bytes = snapshot.serialize();
-        assert_eq!(bytes.len(), Snapshot::serialized_size());
-        assert_eq!(Snapshot::deserialize(&bytes), Ok(snapshot));
-        assert!(Snapshot::deserialize(&bytes[1..]).is_err());
     }
 }
