@@ -127,6 +127,21 @@ pub fn irvine_spans<D: DualNum<Primitive = f64> + Copy>(material: &CableMaterial
     }
 }
 
+/// The complementary energy of a cable of fixed unstrained length (docs/SPEC.md
+/// section 13.3), `Phi(H, V_P) = int_0^L0 T^2 / (2 EA) ds + int_0^L0 T ds`, whose
+/// gradient is Irvine's spans: `dPhi/dH = l`, `dPhi/dV_P = c` (so the flexibility is
+/// its Hessian). In closed form, without cancellation,
+/// `Phi = L0 (H^2 + (V_P^2 + V_P V_B + V_B^2) / 3) / (2 EA) + L0 H (S + A) / 2`,
+/// `S` and `A` the divided differences of `t sqrt(1+t^2)` and `asinh t` over `[a, b]`.
+pub fn complementary_energy<D: DualNum<Primitive = f64> + Copy>(material: &CableMaterial, h: D, v: D, l0: D) -> D {
+    let a = v / h;
+    let delta = l0 * material.weight / h;
+    let d = divided_differences(a, delta);
+    let vb = v + l0 * material.weight;
+    let strain = l0 * (h * h + (v * v + v * vb + vb * vb) * (1.0 / 3.0)) * (0.5 * material.compliance());
+    strain + l0 * h * (d.area + d.asinh) * 0.5
+}
+
 /// Divided differences over `[a, a + delta]` of `asinh t`, `sqrt(1 + t^2)` and
 /// `t sqrt(1 + t^2)`, each written without cancellation for small `delta`.
 struct DividedDifferences<D> {
@@ -595,6 +610,34 @@ mod tests {
             assert!((d.asinh - exact_asinh).abs() < 1e-13, "asinh {a} {delta}");
             assert!((d.root - exact_root).abs() < 1e-13, "root {a} {delta}");
             assert!((d.area - exact_area).abs() < 1e-12, "area {a} {delta}");
+        }
+    }
+
+    #[test]
+    fn complementary_energy_has_the_spans_for_gradient() {
+        for (weight, stiffness) in [(1.8424, Some(2e5)), (1.8424, None), (1e-9, Some(1e6)), (0.0, Some(1e6))] {
+            let material = CableMaterial { weight, stiffness };
+            for (h, v, l0) in [(800.0, 150.0, 101.0), (60.0, -30.0, 25.0), (300.0, 900.0, 21.0)] {
+                let by = |k: usize| {
+                    let seed = |j: usize, x: f64| {
+                        if j == k {
+                            Dual64::from_re(x).derivative()
+                        } else {
+                            Dual64::from_re(x)
+                        }
+                    };
+                    complementary_energy(&material, seed(0, h), seed(1, v), Dual64::from_re(l0)).eps
+                };
+                let spans = irvine_spans(&material, h, v, l0);
+                assert!(
+                    (by(0) - spans.horizontal).abs() < 1e-12 * spans.horizontal,
+                    "dPhi/dH {weight} {h}"
+                );
+                assert!(
+                    (by(1) - spans.vertical).abs() < 1e-12 * spans.horizontal,
+                    "dPhi/dV {weight} {h}"
+                );
+            }
         }
     }
 

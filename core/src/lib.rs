@@ -15,6 +15,8 @@
 //! - [`forward`]: forward statics, the pose for given winch lengths (docs/SPEC.md 12);
 //! - [`stiffness`]: stiffness and natural frequencies with the winches locked (docs/SPEC.md 12);
 //! - [`winch`]: the unstrained lengths the winches pay out (docs/SPEC.md 12);
+//! - `plant` (feature `elastic`): the robot as a dynamic system, driven by winch
+//!   lengths, for closed-loop co-simulation (docs/SPEC.md 13);
 //! - [`real_cables`]: winch lengths, stretches and f_min of a solved pose (docs/SPEC.md 12);
 //! - [`record`]: the pose record, the one table of outputs every door derives from;
 //!   [`batch`] the records of many poses in parallel warm-started chunks.
@@ -28,6 +30,8 @@ pub mod cable;
 pub mod elastic;
 pub mod error;
 pub mod forward;
+#[cfg(feature = "elastic")]
+pub mod plant;
 pub mod pose;
 pub mod real_cables;
 pub mod record;

@@ -1,0 +1,254 @@
+//! The four cables of the plant at one position (docs/SPEC.md sections 13.1-13.3):
+//! quasi-static and massless in the dynamics, each in its equilibrium for its end
+//! points and unstrained length, warm-started from the previous evaluation.
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+use crate::cable::{CableModel, CableSpan};
+use crate::elastic::{
+    complementary_energy, elastic_sag, flexibility, solve_for_length, CableMaterial, ElasticError, ElasticState,
+};
+use crate::error::InputError;
+use crate::robot::Robot;
+use crate::stiffness::{catenary_cable_stiffness, straight_chord_stiffness};
+
+use super::PlantError;
+
+/// Largest strain `T / EA` accepted: past it Hooke's law, and any real cable, have long
+/// failed, and an unstrained length that needs it is "too short to reach".
+pub const MAX_STRAIN: f64 = 1.0;
+
+/// One cable at one position, before damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct CableAt {
+    /// The elastic (quasi-static) force of the cable on P, N.
+    pub force: Vector3<f64>,
+    /// Unit chord `e = (B - P) / |B - P|`.
+    pub chord: Vector3<f64>,
+    /// `|B - P|`, m.
+    pub distance: f64,
+    /// Tension at P, N.
+    pub tension_effector: f64,
+    /// Tension at the pulley, N.
+    pub tension_pulley: f64,
+    /// Axial stiffness along the chord `e^T K_i e`, N/m (0 when not computed or slack).
+    pub axial_stiffness: f64,
+    /// Catenary: the cable's `(H, V_P)`; straight: unused.
+    pub forces: [f64; 2],
+    /// Straight cables: false when `|B - P| <= L0` (pulls nothing).
+    pub taut: bool,
+}
+
+/// What the plant's cables are made of, and how to evaluate them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Cables {
+    pub model: CableModel,
+    pub material: CableMaterial,
+    /// EA, N.
+    pub stiffness: f64,
+    pub pulleys: [[f64; 3]; 4],
+    /// Smallest horizontal span of a catenary, m (P right under a pulley has none).
+    pub min_horizontal: f64,
+}
+
+impl Cables {
+    pub fn new(robot: &Robot, model: CableModel, stiffness: f64) -> Self {
+        Cables {
+            model,
+            material: crate::winch::material(robot, model),
+            stiffness,
+            pulleys: std::array::from_fn(|i| robot.pulley(i)),
+            min_horizontal: 1e-9 * robot.size(),
+        }
+    }
+
+    /// Cable `i` with unstrained length `l0` at `position`; `warm` is its `(H, V_P)`
+    /// from the last evaluation (catenaries), updated. `axial` asks for the axial
+    /// stiffness (the damping needs it).
+    pub fn at(
+        &self,
+        i: usize,
+        position: &Vector3<f64>,
+        l0: f64,
+        warm: &mut Option<[f64; 2]>,
+        axial: bool,
+    ) -> Result<CableAt, PlantError> {
+        let offset = Vector3::from(self.pulleys[i]) - position;
+        let distance = offset.norm();
+        if !(distance > 0.0) {
+            return Err(PlantError::Input(InputError::invalid(
+                "plant.position",
+                format!("the end-effector is at pulley {}", i + 1),
+            )));
+        }
+        let chord = offset / distance;
+        let cable = match self.model {
+            CableModel::Straight => self.straight(chord, distance, l0),
+            CableModel::Catenary => self.catenary(i, position, chord, distance, l0, warm, axial)?,
+        };
+        if cable.tension_effector.max(cable.tension_pulley) > MAX_STRAIN * self.stiffness {
+            return Err(PlantError::Cable {
+                cable: i + 1,
+                message: format!(
+                    "unstrained length {l0} m is too short to reach its pulley {distance} m away: \
+                     the cable would need a strain T / EA above {MAX_STRAIN} (docs/SPEC.md section 13.1)"
+                ),
+            });
+        }
+        Ok(cable)
+    }
+
+    /// A straight elastic cable: `T = EA (|B - P| - L0) / L0` when stretched, else slack.
+    fn straight(&self, chord: Vector3<f64>, distance: f64, l0: f64) -> CableAt {
+        let taut = distance > l0;
+        let tension = if taut {
+            self.stiffness * (distance - l0) / l0
+        } else {
+            0.0
+        };
+        CableAt {
+            force: chord * tension,
+            chord,
+            distance,
+            tension_effector: tension,
+            tension_pulley: tension,
+            axial_stiffness: if taut { self.stiffness / l0 } else { 0.0 },
+            forces: [0.0; 2],
+            taut,
+        }
+    }
+
+    /// An elastic catenary: `(H, V_P)` from Irvine's equations for its length
+    /// ([`solve_for_length`], warm, then cold if the warm start fails); force
+    /// `(H u, V_P)`; axial stiffness `(E^T e)^T F^-1 (E^T e)` (the lateral part of
+    /// K_i is across the cable's plane, so e sees none of it).
+    #[allow(clippy::too_many_arguments)]
+    fn catenary(
+        &self,
+        i: usize,
+        position: &Vector3<f64>,
+        chord: Vector3<f64>,
+        distance: f64,
+        l0: f64,
+        warm: &mut Option<[f64; 2]>,
+        axial: bool,
+    ) -> Result<CableAt, PlantError> {
+        let span = self.span(i, position)?;
+        let solved = match solve_for_length(&self.material, &span, l0, *warm, i) {
+            Err(_) if warm.is_some() => solve_for_length(&self.material, &span, l0, None, i),
+            result => result,
+        };
+        let (state, _) = solved.map_err(|e| cable_error(i, e))?;
+        let (h, v) = (state.horizontal_force, state.vertical_force_effector);
+        *warm = Some([h, v]);
+        let vb = state.vertical_force_pulley(&self.material);
+        let axial_stiffness = if axial {
+            let along = Vector2::new(span.horizontal, span.vertical) / distance;
+            flexibility(&self.material, &state)
+                .try_inverse()
+                .map(|k| along.dot(&(k * along)))
+                .filter(|k| k.is_finite())
+                .ok_or_else(|| PlantError::Cable {
+                    cable: i + 1,
+                    message: "the catenary's flexibility is singular".into(),
+                })?
+        } else {
+            0.0
+        };
+        let [ux, uy] = span.direction;
+        Ok(CableAt {
+            force: Vector3::new(h * ux, h * uy, v),
+            chord,
+            distance,
+            tension_effector: h.hypot(v),
+            tension_pulley: h.hypot(vb),
+            axial_stiffness,
+            forces: [h, v],
+            taut: true,
+        })
+    }
+
+    fn span(&self, i: usize, position: &Vector3<f64>) -> Result<CableSpan, PlantError> {
+        CableSpan::between((*position).into(), self.pulleys[i], self.min_horizontal, i).map_err(|_| {
+            PlantError::Input(InputError::invalid(
+                "plant.position",
+                format!(
+                    "the end-effector is directly under pulley {}: a catenary needs a horizontal span",
+                    i + 1
+                ),
+            ))
+        })
+    }
+
+    fn elastic_state(&self, cable: &CableAt, l0: f64) -> ElasticState {
+        ElasticState {
+            horizontal_force: cable.forces[0],
+            vertical_force_effector: cable.forces[1],
+            unstrained_length: l0,
+            stretch: 0.0,
+        }
+    }
+
+    /// The cable's potential at P (docs/SPEC.md section 13.3), J: straight
+    /// `EA (|B - P| - L0)^2 / (2 L0)` when taut, 0 when slack; catenary
+    /// `U = H l + V_P c - Phi(H, V_P; L0) + w L0 z_B` (strain energy plus the cable's
+    /// weight times the height of its centre of gravity; `grad_P U = -f`).
+    pub fn potential(&self, i: usize, position: &Vector3<f64>, cable: &CableAt, l0: f64) -> Result<f64, PlantError> {
+        match self.model {
+            CableModel::Straight => Ok(0.5 * cable.tension_effector * (cable.distance - l0).max(0.0)),
+            CableModel::Catenary => {
+                let span = self.span(i, position)?;
+                let [h, v] = cable.forces;
+                let phi = complementary_energy(&self.material, h, v, l0);
+                Ok(h * span.horizontal + v * span.vertical - phi + self.material.weight * l0 * self.pulleys[i][2])
+            }
+        }
+    }
+
+    /// The cable's stiffness K_i on P with its winch locked (docs/SPEC.md section 12.4).
+    pub fn stiffness(
+        &self,
+        i: usize,
+        position: &Vector3<f64>,
+        cable: &CableAt,
+        l0: f64,
+    ) -> Result<Matrix3<f64>, PlantError> {
+        Ok(match self.model {
+            CableModel::Straight if !cable.taut => Matrix3::zeros(),
+            CableModel::Straight => straight_chord_stiffness(
+                &(cable.chord * cable.distance),
+                cable.tension_effector,
+                l0,
+                self.stiffness,
+            ),
+            CableModel::Catenary => {
+                catenary_cable_stiffness(&self.material, &self.span(i, position)?, &self.elastic_state(cable, l0))
+            }
+        })
+    }
+
+    /// The sag of the cable, m (0 for straight cables).
+    pub fn sag(&self, i: usize, position: &Vector3<f64>, cable: &CableAt) -> Result<f64, PlantError> {
+        Ok(match self.model {
+            CableModel::Straight => 0.0,
+            CableModel::Catenary => {
+                let span = self.span(i, position)?;
+                elastic_sag(&self.material, span.chord_slope(), cable.forces[0], cable.forces[1])
+            }
+        })
+    }
+}
+
+fn cable_error(i: usize, error: ElasticError) -> PlantError {
+    match error {
+        ElasticError::Input(e) => PlantError::Input(e),
+        ElasticError::NotConverged { iterations, .. } => PlantError::Cable {
+            cable: i + 1,
+            message: format!("the elastic catenary did not converge in {iterations} Newton iterations"),
+        },
+        ElasticError::TooShort { length, chord, .. } => PlantError::Cable {
+            cable: i + 1,
+            message: format!("unstrained length {length} m is shorter than the chord {chord} m"),
+        },
+    }
+}
