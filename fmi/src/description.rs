@@ -77,6 +77,24 @@ const UNIT_TYPES: &[UnitType] = &[
         quantity: Some("AngularVelocity"),
     },
     UnitType {
+        unit: "N.s/m",
+        base: [1, 0, -1, 0],
+        type_name: "DampingCoefficient",
+        quantity: Some("DampingCoefficient"),
+    },
+    UnitType {
+        unit: "J",
+        base: [1, 2, -2, 0],
+        type_name: "Energy",
+        quantity: Some("Energy"),
+    },
+    UnitType {
+        unit: "Hz",
+        base: [0, 0, -1, 0],
+        type_name: "Frequency",
+        quantity: Some("Frequency"),
+    },
+    UnitType {
         unit: "s",
         base: [0, 0, 1, 0],
         type_name: "Time",
@@ -241,8 +259,13 @@ fn render(info: &ModelInfo, version: FmiVersion, token: &str) -> String {
             );
         }
     }
+    // The units the variables use, in the order of UNIT_TYPES.
+    let used: Vec<&UnitType> = UNIT_TYPES
+        .iter()
+        .filter(|t| info.variables.iter().any(|v| unit_of(v) == Some(t.unit)))
+        .collect();
     x.push_str("  <UnitDefinitions>\n");
-    for t in UNIT_TYPES {
+    for t in &used {
         let mut base = String::new();
         for (symbol, exponent) in ["kg", "m", "s", "rad"].into_iter().zip(t.base) {
             if exponent != 0 {
@@ -257,7 +280,7 @@ fn render(info: &ModelInfo, version: FmiVersion, token: &str) -> String {
     }
     x.push_str("  </UnitDefinitions>\n");
     x.push_str("  <TypeDefinitions>\n");
-    for t in UNIT_TYPES {
+    for t in &used {
         let quantity = t.quantity.map(|q| format!(" quantity=\"{q}\"")).unwrap_or_default();
         let (name, unit) = (t.type_name, t.unit);
         let _ = match version {

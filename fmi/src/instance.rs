@@ -283,6 +283,9 @@ pub struct Instance<M: Model> {
     saved: M::Saved,
     /// Outputs are stale (an input, a parameter, a state or the time changed).
     dirty: bool,
+    /// The state derivatives and event indicators are stale (as `dirty`, but an
+    /// evaluation of the derivatives alone clears it).
+    derivatives_dirty: bool,
 }
 
 impl<M: Model> Instance<M> {
@@ -298,6 +301,7 @@ impl<M: Model> Instance<M> {
             model: None,
             saved: M::Saved::default(),
             dirty: true,
+            derivatives_dirty: true,
         }
     }
 
@@ -315,7 +319,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) {
         self.values = start_values(Self::variables());
         self.time = 0.0;
-        self.dirty = true;
+        self.stale();
         self.state = State::Instantiated;
         self.load(&M::Saved::default());
         if !self.model.as_ref().is_some_and(|m| m.built_from(&self.values)) {
@@ -388,7 +392,7 @@ impl<M: Model> Instance<M> {
         for (i, &r) in vrs.iter().enumerate() {
             self.values[r as usize] = value(i);
         }
-        self.dirty = true;
+        self.stale();
         Status::Ok
     }
 
@@ -445,10 +449,17 @@ impl<M: Model> Instance<M> {
         Ok(self.model.as_mut().expect("just built"))
     }
 
-    /// Sets every output to zero (a failed evaluation: never NaN).
+    /// Marks every output stale.
+    fn stale(&mut self) {
+        self.dirty = true;
+        self.derivatives_dirty = true;
+    }
+
+    /// Sets every output but the continuous states to zero (a failed evaluation:
+    /// never NaN).
     fn zero_outputs(&mut self) {
         for (value, v) in self.values.iter_mut().zip(Self::variables()) {
-            if v.causality == Causality::Output {
+            if v.causality == Causality::Output && !M::INFO.states.contains(&v.vr) {
                 *value = 0.0;
             }
         }
@@ -464,6 +475,7 @@ impl<M: Model> Instance<M> {
         let model = self.model.as_mut().expect("ensured");
         let status = body(model, &mut self.values, &self.logger);
         self.dirty = false;
+        self.derivatives_dirty = false;
         status
     }
 
@@ -495,7 +507,7 @@ impl<M: Model> Instance<M> {
             return Status::Error;
         }
         self.time = time;
-        self.dirty = true;
+        self.stale();
         Status::Ok
     }
 
@@ -517,7 +529,7 @@ impl<M: Model> Instance<M> {
             return Status::Error;
         }
         self.time = current + step;
-        self.dirty = true;
+        self.stale();
         let status = self.with_model(function, |model, values, logger| {
             model.step(values, current, step, function, logger)
         });
@@ -558,6 +570,7 @@ impl<M: Model> Instance<M> {
         self.values.clone_from(&snapshot.values);
         self.time = snapshot.time;
         self.dirty = snapshot.dirty;
+        self.derivatives_dirty = snapshot.dirty;
         self.state = snapshot.state;
         let initialized = !snapshot.state.before_initialization_end();
         if initialized {
@@ -671,13 +684,19 @@ impl<M: Model> Instance<M> {
         Err(Status::Error)
     }
 
-    /// Evaluates when the outputs are stale, where evaluating is allowed.
-    fn refresh(&mut self, function: &str) -> Status {
-        if self.dirty && self.can_evaluate() {
-            self.evaluate(function)
-        } else {
-            Status::Ok
+    /// Evaluates the derivatives and event indicators when they are stale, where
+    /// evaluating is allowed (the other outputs stay stale).
+    fn refresh_derivatives(&mut self, function: &str) -> Status {
+        if !(self.derivatives_dirty && self.can_evaluate()) {
+            return Status::Ok;
         }
+        let time = self.time;
+        let dirty = self.dirty;
+        let status = self.with_model(function, |model, values, logger| {
+            model.derivatives(values, time, function, logger)
+        });
+        self.dirty = dirty;
+        status
     }
 
     /// `fmiXGetContinuousStates` (`derivatives = false`) and
@@ -713,7 +732,11 @@ impl<M: Model> Instance<M> {
         if let Err(status) = self.check_length(function, out.len(), vrs.len(), what) {
             return status;
         }
-        let status = if computed { self.refresh(function) } else { Status::Ok };
+        let status = if computed {
+            self.refresh_derivatives(function)
+        } else {
+            Status::Ok
+        };
         for (slot, &r) in out.iter_mut().zip(vrs) {
             *slot = self.values[r as usize];
         }
@@ -751,7 +774,7 @@ impl<M: Model> Instance<M> {
         for (&value, &r) in x.iter().zip(states) {
             self.values[r as usize] = value;
         }
-        self.dirty = true;
+        self.stale();
         Status::Ok
     }
 

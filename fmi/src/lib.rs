@@ -89,6 +89,11 @@ pub trait Model: Sized + 'static {
     /// output. The status says how it went (and what was logged): Warning or
     /// Discard are logged here, through `logger`.
     fn evaluate(&mut self, values: &mut [f64], time: f64, function: &str, logger: &Logger) -> Status;
+    /// Writes the state derivatives and the event indicators only (the Model
+    /// Exchange solver's fast path); by default the whole [`Model::evaluate`].
+    fn derivatives(&mut self, values: &mut [f64], time: f64, function: &str, logger: &Logger) -> Status {
+        self.evaluate(values, time, function, logger)
+    }
     /// One Co-Simulation step from `time` by `step` with the inputs held, then the
     /// outputs at `time + step`. On Discard the values of the states are those at
     /// `time` (the step did not happen). By default (no states) the evaluation at the

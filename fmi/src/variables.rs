@@ -141,6 +141,18 @@ pub fn start_values(variables: &[Variable]) -> Vec<f64> {
     variables.iter().map(|v| v.start.unwrap_or(0.0)).collect()
 }
 
+/// The bits of every parameter value, in value-reference order (to tell whether a
+/// model was built from the parameters in `values`: a parameter set to the same value
+/// keeps it).
+pub fn parameter_bits(variables: &[Variable], values: &[f64]) -> Vec<u64> {
+    variables
+        .iter()
+        .zip(values)
+        .filter(|(v, _)| v.causality == Causality::Parameter)
+        .map(|(_, value)| value.to_bits())
+        .collect()
+}
+
 /// Checks the rules every table keeps: value references are indices, names are
 /// unique, parameters and inputs have start values, only outputs have dependencies,
 /// a derivative names a real variable. The message names the first offender.

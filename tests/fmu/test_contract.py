@@ -1,5 +1,7 @@
 """The FMI contract: call sequence, logging, bad input, instances in threads, FMU
-state, exported symbols."""
+state, exported symbols. The tests of the contract run on both units, the calculator
+`CableRobot` and the plant `CableRobotPlant` (each described by a `Unit`); the ones
+about the calculator's own behaviour run on it alone."""
 
 import math
 import re
@@ -7,6 +9,7 @@ import subprocess
 import threading
 from ctypes import byref, c_double, c_int, c_void_p
 
+import numpy as np
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
@@ -19,7 +22,7 @@ from fmpy.fmi2 import (
 )
 from fmpy.fmi3 import FMU3Model, FMU3Slave
 
-from conftest import HISTORY, LIBRARY, vrs
+from conftest import FMU2, FMU3, HISTORY, LIBRARY, ROOT, vrs
 
 ERROR = 3
 
@@ -60,6 +63,76 @@ class Log:
         return [m for s, _, m in self.lines if s == 1]
 
 
+class Unit:
+    """What the contract tests need to know about one FMU: its files, identifier,
+    the magic of its serialised state, outputs to read at each step with a check that
+    a row is a healthy one, two inputs to refuse NaN and infinity in, the parameters
+    of two instances that differ, the start of a run that moves, and whether a
+    serialised state continues bit for bit (the plant's does not carry its warm
+    starts: it continues to the cables' solver tolerance)."""
+
+    def __init__(self, identifier, fmus, magic, out, healthy, bad_inputs, instances, moving, exact, library):
+        self.identifier = identifier
+        self.fmus = fmus
+        self.magic = magic
+        self.out = out
+        self.healthy = healthy
+        self.bad_inputs = bad_inputs
+        self.instances = instances
+        self.moving = moving
+        self.exact = exact
+        self.library = library
+
+
+def plant_library(directory):
+    return directory / "binaries" / "linux64" / "CableRobotPlant.so"
+
+
+UNITS = {
+    "calculator": Unit(
+        "CableRobot",
+        {2: FMU2, 3: FMU3},
+        b"CBLSTAB\0",
+        ["T1", "T2", "T3", "T4", "omega_d", "feasible"],
+        lambda row: row[-1] == 1.0,
+        ["z", "ax"],
+        [{"m_p": 50.0}, {"m_p": 80.0, "rho": 0.3}],
+        {"m_p": 60.0},
+        True,
+        lambda directory: LIBRARY,
+    ),
+    "plant": Unit(
+        "CableRobotPlant",
+        {2: ROOT / "target/fmu/CableRobotPlant.fmu", 3: ROOT / "target/fmu/CableRobotPlant-fmi3.fmu"},
+        b"CBLPLNT\0",
+        ["x", "y", "z", "T1", "T2", "T3", "T4", "omega_d"],
+        lambda row: all(t > 0.0 for t in row[3:7]),
+        ["L0_1", "fex"],
+        [{"m_p": 50.0}, {"m_p": 80.0, "rho": 0.3}],
+        {"m_p": 60.0, "start_at_rest": 0.0, "x0": 29.5, "damping": 5.0},
+        False,
+        plant_library,
+    ),
+}
+
+
+@pytest.fixture(scope="module", params=list(UNITS))
+def unit(request):
+    """Each unit with both FMUs extracted: (Unit, {2: (dir, description), 3: ...})."""
+    import shutil
+
+    from fmpy import extract, read_model_description
+
+    profile = UNITS[request.param]
+    dirs = {}
+    for version, fmu in profile.fmus.items():
+        directory = extract(str(fmu))
+        dirs[version] = (directory, read_model_description(directory))
+    yield profile, dirs
+    for directory, _ in dirs.values():
+        shutil.rmtree(directory, ignore_errors=True)
+
+
 def slave(unzipped, version, name="a", log=None, model_exchange=False, logging_on=False):
     directory, md = unzipped[version]
     cls = {(2, False): FMU2Slave, (2, True): FMU2Model, (3, False): FMU3Slave, (3, True): FMU3Model}[
@@ -82,8 +155,19 @@ def initialize(fmu, version, parameters=None, md=None):
         fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     for name, value in (parameters or {}).items():
-        set_real(fmu, version, vrs(md, name), [value])
+        set_value(fmu, version, md, name, value)
     fmu.exitInitializationMode()
+
+
+def set_value(fmu, version, md, name, value):
+    """Sets a Real, Integer or Boolean variable by name."""
+    [variable] = [v for v in md.modelVariables if v.name == name]
+    if variable.type == "Boolean":
+        fmu.setBoolean([variable.valueReference], [bool(value)])
+    elif variable.type in ("Integer", "Int32"):
+        (fmu.setInteger if version == 2 else fmu.setInt32)([variable.valueReference], [int(value)])
+    else:
+        set_real(fmu, version, [variable.valueReference], [value])
 
 
 def set_real(fmu, version, refs, values):
@@ -104,8 +188,8 @@ def step(fmu, version, t, h):
 OUT = ["T1", "T2", "T3", "T4", "omega_d", "feasible"]
 
 
-def run_steps(fmu, version, md, start, steps, h=0.01):
-    out = vrs(md, *OUT)
+def run_steps(fmu, version, md, start, steps, h=0.01, names=OUT):
+    out = vrs(md, *names)
     rows = []
     for k in range(steps):
         t = start + k * h
@@ -115,7 +199,8 @@ def run_steps(fmu, version, md, start, steps, h=0.01):
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_wrong_state_gives_error_and_reset_recovers(unzipped, version):
+def test_wrong_state_gives_error_and_reset_recovers(unit, version):
+    profile, unzipped = unit
     fmu, md, log = slave(unzipped, version)
     with pytest.raises(FMICallException) as error:
         step(fmu, version, 0.0, 0.01)  # before initialisation
@@ -125,15 +210,15 @@ def test_wrong_state_gives_error_and_reset_recovers(unzipped, version):
         fmu.exitInitializationMode()  # still refused: the instance is in the error state
     fmu.reset()
     initialize(fmu, version)
-    rows = run_steps(fmu, version, md, 0.0, 5)
-    assert rows[-1][OUT.index("feasible")] == 1.0
+    rows = run_steps(fmu, version, md, 0.0, 5, names=profile.out)
+    assert profile.healthy(rows[-1]), rows[-1]
     fmu.terminate()
     fmu.freeInstance()
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_model_exchange_call_on_co_simulation_instance_is_refused(unzipped, version):
-    fmu, md, log = slave(unzipped, version)
+def test_model_exchange_call_on_co_simulation_instance_is_refused(unit, version):
+    fmu, md, log = slave(unit[1], version)
     initialize(fmu, version)
     assert raw_set_time(fmu, version, 1.0) == ERROR
     assert any("fmi%dSetTime" % version in m for m in log.errors())
@@ -141,26 +226,29 @@ def test_model_exchange_call_on_co_simulation_instance_is_refused(unzipped, vers
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_nan_input_is_an_error_naming_the_variable(unzipped, version):
+def test_nan_input_is_an_error_naming_the_variable(unit, version):
+    profile, unzipped = unit
+    first, second = profile.bad_inputs
     fmu, md, log = slave(unzipped, version)
     initialize(fmu, version)
     with pytest.raises(FMICallException) as error:
-        set_real(fmu, version, vrs(md, "z"), [math.nan])
+        set_real(fmu, version, vrs(md, first), [math.nan])
     assert error.value.status == ERROR
-    assert any(re.search(r"\bz = NaN: must be a finite number", m) for m in log.errors()), log.lines
+    pattern = r"\b%s = NaN: must be a finite number" % first
+    assert any(re.search(pattern, m) for m in log.errors()), log.lines
     with pytest.raises(FMICallException):
-        set_real(fmu, version, vrs(md, "ax"), [math.inf])  # error state until reset
+        set_real(fmu, version, vrs(md, second), [math.inf])  # error state until reset
     fmu.reset()
     initialize(fmu, version)
     with pytest.raises(FMICallException):
-        set_real(fmu, version, vrs(md, "ax"), [math.inf])
-    assert any("ax = inf" in m for m in log.errors())
+        set_real(fmu, version, vrs(md, second), [math.inf])
+    assert any(f"{second} = inf" in m for m in log.errors())
     fmu.freeInstance()
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_bad_parameter_is_an_error_naming_it(unzipped, version):
-    fmu, md, log = slave(unzipped, version)
+def test_bad_parameter_is_an_error_naming_it(unit, version):
+    fmu, md, log = slave(unit[1], version)
     if version == 2:
         fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
@@ -172,10 +260,11 @@ def test_bad_parameter_is_an_error_naming_it(unzipped, version):
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_wrong_guid_is_refused(unzipped, version):
+def test_wrong_guid_is_refused(unit, version):
+    profile, unzipped = unit
     directory, md = unzipped[version]
     cls = FMU2Slave if version == 2 else FMU3Slave
-    fmu = cls(guid="{not-the-guid}", unzipDirectory=directory, modelIdentifier="CableRobot", instanceName="x")
+    fmu = cls(guid="{not-the-guid}", unzipDirectory=directory, modelIdentifier=profile.identifier, instanceName="x")
     log = Log()
     with pytest.raises(Exception, match="instantiate"):
         if version == 2:
@@ -220,13 +309,14 @@ def test_infeasible_pose_zero_outputs_one_warning_per_entry(unzipped, version, l
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_two_instances_in_two_threads_equal_one_at_a_time(unzipped, version):
-    parameters = [{"m_p": 50.0}, {"m_p": 80.0, "rho": 0.3}]
+def test_two_instances_in_two_threads_equal_one_at_a_time(unit, version):
+    profile, unzipped = unit
+    parameters = profile.instances
 
     def run(p, name, results):
         fmu, md, _ = slave(unzipped, version, name=name)
         initialize(fmu, version, p, md)
-        results[name] = run_steps(fmu, version, md, 0.0, 1000)
+        results[name] = run_steps(fmu, version, md, 0.0, 1000, names=profile.out)
         fmu.terminate()
         fmu.freeInstance()
 
@@ -244,10 +334,11 @@ def test_two_instances_in_two_threads_equal_one_at_a_time(unzipped, version):
 
 
 @pytest.mark.parametrize("version", [2, 3])
-def test_serialized_state_restored_in_fresh_instance_continues_identically(unzipped, version):
+def test_serialized_state_restored_in_fresh_instance_continues_identically(unit, version):
+    profile, unzipped = unit
     fmu, md, _ = slave(unzipped, version, name="original")
-    initialize(fmu, version, {"m_p": 60.0}, md)
-    run_steps(fmu, version, md, 0.0, 300)
+    initialize(fmu, version, profile.moving, md)
+    run_steps(fmu, version, md, 0.0, 300, names=profile.out)
     if version == 2:
         state = fmu.getFMUstate()
         data = fmu.serializeFMUstate(state)
@@ -256,8 +347,8 @@ def test_serialized_state_restored_in_fresh_instance_continues_identically(unzip
         state = fmu.getFMUState()
         data = fmu.serializeFMUState(state)
         fmu.freeFMUState(state)
-    assert bytes(data[:8]) == b"CBLSTAB\0"
-    expected = run_steps(fmu, version, md, 3.0, 300)
+    assert bytes(data[:8]) == profile.magic
+    expected = run_steps(fmu, version, md, 3.0, 300, names=profile.out)
     fmu.freeInstance()
 
     fresh, md, _ = slave(unzipped, version, name="restored")
@@ -271,8 +362,36 @@ def test_serialized_state_restored_in_fresh_instance_continues_identically(unzip
         fresh.setFMUState(state)
         fresh.freeFMUState(state)
     assert get_real(fresh, version, vrs(md, "m_p")) == [60.0]
-    assert run_steps(fresh, version, md, 3.0, 300) == expected
+    continued = run_steps(fresh, version, md, 3.0, 300, names=profile.out)
+    if profile.exact:
+        assert continued == expected
+    else:
+        # The serialised plant state holds no warm starts and no substep size: the
+        # integrator restarts with a first substep of its own and the cables' Newton
+        # solves cold, so the continuation is the same trajectory within the
+        # integrator's error bound (tolerance = 1e-9 m per substep), not bit for bit.
+        gap = np.abs(np.array(continued) - np.array(expected)) / np.maximum(1.0, np.abs(expected))
+        assert gap.max() <= 1e-8, gap.max()
+    assert continued[0] != continued[-1]  # it moves on
     fresh.freeInstance()
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_restored_fmu_state_continues_bit_for_bit(unit, version):
+    """An FMU state in memory holds everything, warm starts included: going back to
+    it and stepping again repeats the same numbers exactly."""
+    profile, unzipped = unit
+    fmu, md, _ = slave(unzipped, version)
+    initialize(fmu, version, profile.moving, md)
+    run_steps(fmu, version, md, 0.0, 100, names=profile.out)
+    state = fmu.getFMUstate() if version == 2 else fmu.getFMUState()
+    first = run_steps(fmu, version, md, 1.0, 100, names=profile.out)
+    (fmu.setFMUstate if version == 2 else fmu.setFMUState)(state)
+    again = run_steps(fmu, version, md, 1.0, 100, names=profile.out)
+    (fmu.freeFMUstate if version == 2 else fmu.freeFMUState)(state)
+    assert again == first
+    assert first[0] != first[-1]
+    fmu.freeInstance()
 
 
 @pytest.mark.parametrize("version", [2, 3])
@@ -295,25 +414,37 @@ def raw_set_time(fmu, version, time):
     return function(fmu.component, time)
 
 
-def test_exports_exactly_the_standard_functions():
+def test_exports_exactly_the_standard_functions(unit):
     import fmpy
 
+    profile, unzipped = unit
+    library = profile.library(pathlib_of(unzipped[2][0]))
     headers = pathlib_headers(fmpy)
     declared = set()
     for header in headers:
         declared |= set(re.findall(r"FMI[23]_Export\s+\w+TYPE\s+(fmi[23]\w+)\s*;", header.read_text()))
     assert len(declared) == 44 + 75
     symbols = subprocess.run(
-        ["nm", "-D", "--defined-only", str(LIBRARY)], check=True, capture_output=True, text=True
+        ["nm", "-D", "--defined-only", str(library)], check=True, capture_output=True, text=True
     ).stdout.split()
     exported = {s for s in symbols if s.startswith(("fmi2", "fmi3"))}
     assert exported == declared
-    assert {s for s in symbols if s.startswith("cablestab_")} >= {
-        "cablestab_robot_new",
-        "cablestab_solve",
-        "cablestab_last_error",
-        "cablestab_robot_free",
-    }
+    c_abi = {s for s in symbols if s.startswith("cablestab_")}
+    if profile.identifier == "CableRobot":
+        assert c_abi >= {
+            "cablestab_robot_new",
+            "cablestab_solve",
+            "cablestab_last_error",
+            "cablestab_robot_free",
+        }
+    else:
+        assert c_abi == set()  # the C API is the calculator's
+
+
+def pathlib_of(directory):
+    import pathlib
+
+    return pathlib.Path(directory)
 
 
 def pathlib_headers(fmpy):

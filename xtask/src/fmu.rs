@@ -5,7 +5,9 @@
 //! Windows x86-64, macOS x86-64 and aarch64, with cargo-zigbuild) and packs the
 //! binaries with the generated `modelDescription.xml` and `documentation/index.html`
 //! into `target/fmu/CableRobot.fmu` (FMI 2.0) and `target/fmu/CableRobot-fmi3.fmu`
-//! (FMI 3.0); it regenerates the C header `fmu/include/cablestab.h`.
+//! (FMI 3.0), and the plant's `target/fmu/CableRobotPlant.fmu` and
+//! `target/fmu/CableRobotPlant-fmi3.fmu`; it regenerates the C header
+//! `fmu/include/cablestab.h`.
 //!
 //! `test` builds the same, checks that the checked-in header is current, installs
 //! fmpy into a virtual environment under `target/venv`, validates both FMUs, checks
@@ -18,14 +20,15 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use cablestab_fmu::description::{documentation, model_description, FmiVersion, MODEL_IDENTIFIER};
+use cablestab_fmi::description::{documentation, model_description, FmiVersion};
+use cablestab_fmi::{Model, ModelInfo};
 
 mod binaries;
 mod cross;
 mod importer;
 mod platforms;
 
-use cross::{Builds, Built};
+use cross::{Builds, Built, Package};
 
 use crate::shell::{cargo, root, run};
 
@@ -67,39 +70,74 @@ fn generate_header() -> Result<String, String> {
     String::from_utf8(out).map_err(|e| format!("cbindgen output: {e}"))
 }
 
-/// Builds the library for every platform the machine can build (Linux natively
-/// when zig is missing) and packs both FMUs with the binaries built.
+/// The FMUs: each crate with the facts of its model.
+fn models() -> [(Package, &'static ModelInfo); 2] {
+    const CALCULATOR: &ModelInfo = &cablestab_fmu::calculator::Calculator::INFO;
+    const PLANT: &ModelInfo = &cablestab_plant_fmu::model::PlantModel::INFO;
+    [(cross::CALCULATOR, CALCULATOR), (cross::PLANT, PLANT)]
+}
+
+/// Builds the libraries for every platform the machine can build (Linux natively
+/// when zig is missing) and packs the FMUs with the binaries built: the calculator's
+/// FMI 2.0 and 3.0 units, then the plant's.
 fn build_fmus() -> Result<(Vec<PathBuf>, Builds), String> {
     let mut builds = cross::build_all();
-    if builds.get(cross::LINUX_X86_64).is_none() {
+    if builds.get(cross::LINUX_X86_64, cross::CALCULATOR).is_none() {
         // Without zig: this machine's glibc, so the FMU may not load on older ones.
-        cargo(&["build", "--release", "-p", "cablestab-fmu", "--lib"])?;
+        let mut args = vec!["build", "--release", "--lib"];
+        for package in cross::PACKAGES {
+            args.extend(["-p", package.name]);
+        }
+        cargo(&args)?;
         eprintln!("xtask: Linux x86-64 built natively instead (it needs this machine's glibc)");
-        builds.built.insert(
-            0,
-            Built {
-                platform: cross::LINUX_X86_64,
-                path: root().join("target/release/libcablestab_fmu.so"),
-            },
-        );
+        for (at, package) in cross::PACKAGES.into_iter().enumerate() {
+            let platform = cross::LINUX_X86_64;
+            let path = root().join("target/release").join(platform.library(package));
+            builds.built.insert(
+                at,
+                Built {
+                    platform,
+                    package,
+                    path,
+                },
+            );
+        }
     }
     let out_dir = root().join("target/fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
     let mut fmus = Vec::new();
-    for (version, file) in [
-        (FmiVersion::Fmi2, format!("{MODEL_IDENTIFIER}.fmu")),
-        (FmiVersion::Fmi3, format!("{MODEL_IDENTIFIER}-fmi3.fmu")),
-    ] {
+    for (package, info) in models() {
+        for version in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+            fmus.push(write_fmu(&out_dir, package, info, version, &builds)?);
+        }
+    }
+    Ok((fmus, builds))
+}
+
+/// Writes `<identifier>.fmu` (FMI 2.0) or `<identifier>-fmi3.fmu` into `out_dir`.
+fn write_fmu(
+    out_dir: &Path,
+    package: Package,
+    info: &ModelInfo,
+    version: FmiVersion,
+    builds: &Builds,
+) -> Result<PathBuf, String> {
+    let id = info.identifier;
+    let file = match version {
+        FmiVersion::Fmi2 => format!("{id}.fmu"),
+        FmiVersion::Fmi3 => format!("{id}-fmi3.fmu"),
+    };
+    {
         let path = out_dir.join(file);
-        let documentation = documentation(version).into_bytes();
+        let documentation = documentation(info, version).into_bytes();
         let mut entries = vec![
             (
                 "modelDescription.xml".to_string(),
-                model_description(version).into_bytes(),
+                model_description(info, version).into_bytes(),
             ),
             ("documentation/index.html".to_string(), documentation.clone()),
         ];
-        entries.extend(binary_entries(version, &builds)?);
+        entries.extend(binary_entries(id, package, version, builds)?);
         if version == FmiVersion::Fmi2 {
             // FMI 2.0 names the entry point of the documentation _main.html.
             entries.push(("documentation/_main.html".to_string(), documentation));
@@ -110,18 +148,22 @@ fn build_fmus() -> Result<(Vec<PathBuf>, Builds), String> {
             .filter_map(|(name, _)| name.strip_prefix("binaries/"))
             .collect();
         eprintln!("xtask: wrote {} ({})", path.display(), held.join(", "));
-        fmus.push(path);
+        Ok(path)
     }
-    Ok((fmus, builds))
 }
 
-/// The `binaries/<platform>/CableRobot.<ext>` entries of one standard. FMI 2.0's
-/// `darwin64` gets one universal binary of both macOS architectures.
-fn binary_entries(version: FmiVersion, builds: &Builds) -> Result<Vec<(String, Vec<u8>)>, String> {
+/// The `binaries/<platform>/<id>.<ext>` entries of `package` for one standard.
+/// FMI 2.0's `darwin64` gets one universal binary of both macOS architectures.
+fn binary_entries(
+    id: &str,
+    package: Package,
+    version: FmiVersion,
+    builds: &Builds,
+) -> Result<Vec<(String, Vec<u8>)>, String> {
     let read = |b: &Built| std::fs::read(&b.path).map_err(|e| format!("{}: {e}", b.path.display()));
     let mut entries = Vec::new();
     let mut darwin = Vec::new();
-    for built in &builds.built {
+    for built in builds.built.iter().filter(|b| b.package == package) {
         let p = built.platform;
         let folder = match version {
             FmiVersion::Fmi3 => p.fmi3,
@@ -134,17 +176,11 @@ fn binary_entries(version: FmiVersion, builds: &Builds) -> Result<Vec<(String, V
                 None => continue,
             },
         };
-        entries.push((
-            format!("binaries/{folder}/{MODEL_IDENTIFIER}.{}", p.extension),
-            read(built)?,
-        ));
+        entries.push((format!("binaries/{folder}/{id}.{}", p.extension), read(built)?));
     }
     if !darwin.is_empty() {
         let slices: Vec<&[u8]> = darwin.iter().map(Vec::as_slice).collect();
-        entries.push((
-            format!("binaries/darwin64/{MODEL_IDENTIFIER}.dylib"),
-            binaries::fat_macho(&slices)?,
-        ));
+        entries.push((format!("binaries/darwin64/{id}.dylib"), binaries::fat_macho(&slices)?));
     }
     Ok(entries)
 }
@@ -218,13 +254,17 @@ pub fn test() -> Result<(), String> {
         run(Command::new(&python).args(["-m", "fmpy.cli", "validate"]).arg(fmu))?;
     }
     platforms::check_binaries(&fmus, &fmpy_c_code(&python)?)?;
-    platforms::run_harnesses(&fmus[0], &fmus[1], builds.zig_bin.as_deref())?;
+    // The harnesses and the second importer step the calculator's built-in spiral.
+    let calculator = &fmus[..2];
+    platforms::run_harnesses(&calculator[0], &calculator[1], builds.zig_bin.as_deref())?;
     cargo(&["build", "--release", "-p", "cablestab-cli"])?;
-    importer::test(&fmus, &root().join("target/release/cablestab"))?;
+    importer::test(calculator, &root().join("target/release/cablestab"))?;
     let c_dir = root().join("target/c_abi");
     std::fs::create_dir_all(&c_dir).map_err(|e| format!("{}: {e}", c_dir.display()))?;
     // The C program links the library the FMUs hold for Linux x86-64.
-    let linux = builds.get(cross::LINUX_X86_64).expect("checked above");
+    let linux = builds
+        .get(cross::LINUX_X86_64, cross::CALCULATOR)
+        .expect("checked above");
     let release = linux.path.parent().expect("a file in a folder").to_path_buf();
     run(Command::new("gcc")
         .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-o"])

@@ -29,8 +29,8 @@ pub struct Platform {
     pub fmi2: Option<&'static str>,
     /// The FMI 3.0 platform tuple.
     pub fmi3: &'static str,
-    /// The file cargo writes.
-    pub library: &'static str,
+    /// What cargo puts before the library's name ("lib" but on Windows).
+    pub prefix: &'static str,
     /// The extension of the binary inside the FMU.
     pub extension: &'static str,
 }
@@ -42,7 +42,7 @@ pub const LINUX_X86_64: Platform = Platform {
     zig_target: "x86_64-unknown-linux-gnu.2.17",
     fmi2: Some("linux64"),
     fmi3: "x86_64-linux",
-    library: "libcablestab_fmu.so",
+    prefix: "lib",
     extension: "so",
 };
 
@@ -53,7 +53,7 @@ pub const WINDOWS_X86_64: Platform = Platform {
     zig_target: "x86_64-pc-windows-gnu",
     fmi2: Some("win64"),
     fmi3: "x86_64-windows",
-    library: "cablestab_fmu.dll",
+    prefix: "",
     extension: "dll",
 };
 
@@ -64,7 +64,7 @@ pub const LINUX_AARCH64: Platform = Platform {
     zig_target: "aarch64-unknown-linux-gnu.2.17",
     fmi2: None,
     fmi3: "aarch64-linux",
-    library: "libcablestab_fmu.so",
+    prefix: "lib",
     extension: "so",
 };
 
@@ -75,7 +75,7 @@ pub const MACOS_X86_64: Platform = Platform {
     zig_target: "x86_64-apple-darwin",
     fmi2: Some("darwin64"),
     fmi3: "x86_64-darwin",
-    library: "libcablestab_fmu.dylib",
+    prefix: "lib",
     extension: "dylib",
 };
 
@@ -86,9 +86,40 @@ pub const MACOS_AARCH64: Platform = Platform {
     zig_target: "aarch64-apple-darwin",
     fmi2: Some("darwin64"),
     fmi3: "aarch64-darwin",
-    library: "libcablestab_fmu.dylib",
+    prefix: "lib",
     extension: "dylib",
 };
+
+impl Platform {
+    /// The file cargo writes for `package`.
+    pub fn library(&self, package: Package) -> String {
+        format!("{}{}.{}", self.prefix, package.library, self.extension)
+    }
+}
+
+/// One FMU crate: its package and the name of the library it builds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Package {
+    /// The cargo package.
+    pub name: &'static str,
+    /// The library's name (the crate name with underscores).
+    pub library: &'static str,
+}
+
+/// The calculator FMU `CableRobot` (and the C ABI).
+pub const CALCULATOR: Package = Package {
+    name: "cablestab-fmu",
+    library: "cablestab_fmu",
+};
+
+/// The plant FMU `CableRobotPlant`.
+pub const PLANT: Package = Package {
+    name: "cablestab-plant-fmu",
+    library: "cablestab_plant_fmu",
+};
+
+/// The FMU crates, built together for each platform.
+pub const PACKAGES: [Package; 2] = [CALCULATOR, PLANT];
 
 /// Every platform, in build order (the one the tests run natively first).
 pub const PLATFORMS: [Platform; 5] = [LINUX_X86_64, WINDOWS_X86_64, LINUX_AARCH64, MACOS_X86_64, MACOS_AARCH64];
@@ -98,6 +129,8 @@ pub const PLATFORMS: [Platform; 5] = [LINUX_X86_64, WINDOWS_X86_64, LINUX_AARCH6
 pub struct Built {
     /// Its platform.
     pub platform: Platform,
+    /// Its crate.
+    pub package: Package,
     /// The library file.
     pub path: PathBuf,
 }
@@ -115,9 +148,11 @@ pub struct Builds {
 }
 
 impl Builds {
-    /// The binary of `platform`, if built.
-    pub fn get(&self, platform: Platform) -> Option<&Built> {
-        self.built.iter().find(|b| b.platform == platform)
+    /// The binary of `package` for `platform`, if built.
+    pub fn get(&self, platform: Platform, package: Package) -> Option<&Built> {
+        self.built
+            .iter()
+            .find(|b| b.platform == platform && b.package == package)
     }
 }
 
@@ -176,25 +211,37 @@ pub fn build_all() -> Builds {
     builds.zig_bin = Some(bin.clone());
     for platform in PLATFORMS {
         let result = ensure_rust_target(platform.rust_target).and_then(|()| {
-            run(Command::new(bin.join("cargo-zigbuild"))
-                .args(["zigbuild", "--release", "-p", "cablestab-fmu", "--lib", "--target"])
+            let mut zigbuild = Command::new(bin.join("cargo-zigbuild"));
+            zigbuild.args(["zigbuild", "--release"]);
+            for package in PACKAGES {
+                zigbuild.args(["-p", package.name]);
+            }
+            run(zigbuild
+                .args(["--lib", "--target"])
                 .arg(platform.zig_target)
                 .env("PATH", &path))
         });
-        let library = root()
-            .join("target")
-            .join(platform.rust_target)
-            .join("release")
-            .join(platform.library);
-        match result {
-            Ok(()) if library.exists() => builds.built.push(Built {
+        if let Err(e) = result {
+            builds.skipped.push((platform, e));
+            continue;
+        }
+        let libraries = PACKAGES.map(|package| {
+            let path = root()
+                .join("target")
+                .join(platform.rust_target)
+                .join("release")
+                .join(platform.library(package));
+            Built {
                 platform,
-                path: library,
-            }),
-            Ok(()) => builds
+                package,
+                path,
+            }
+        });
+        match libraries.iter().find(|b| !b.path.exists()) {
+            None => builds.built.extend(libraries),
+            Some(missing) => builds
                 .skipped
-                .push((platform, format!("{} was not written", library.display()))),
-            Err(e) => builds.skipped.push((platform, e)),
+                .push((platform, format!("{} was not written", missing.path.display()))),
         }
     }
     for built in &builds.built {
