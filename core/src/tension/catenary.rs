@@ -17,6 +17,7 @@
 
 use nalgebra::{Matrix4, Vector3, Vector4};
 
+use super::active_face::{active_face_optimum, BoundCheck};
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
 use super::kkt::HorizontalSplit;
@@ -189,10 +190,26 @@ pub(crate) fn solve(
     // that keeps every bound is the optimum (the variance is unimodal on the
     // curve); only the interval, which nobody asked for, is left out.
     if let (false, Some((h, iterations))) = (options.lambda_interval, warm_kkt) {
-        let taut = CurvePoint::new(problem, &h).tension.iter().all(|t| t[1] >= 0.0);
-        if let (true, Ok(distribution)) = (taut, problem.distribution(CableModel::Catenary, &h, None, iterations)) {
-            if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
-                return Ok(distribution);
+        let slopes = CurvePoint::new(problem, &h).tension.map(|t| t[1]);
+        if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
+            match BoundCheck::of(&limits, &distribution.cables, &slopes, FEASIBILITY_TOLERANCE) {
+                BoundCheck::Kept => return Ok(distribution),
+                // The optimum on the one bound the KKT point breaks, certified a
+                // local minimum there (`active_face`).
+                BoundCheck::One { cable, upper } => {
+                    let warm = Vector4::from_column_slice(warm_start.unwrap_or(&[0.0; 4]));
+                    if let Some((end, spent)) =
+                        active_face_optimum(problem, &limits, cable, upper, &warm, STEP_TOLERANCE)
+                    {
+                        let distribution = problem.distribution(CableModel::Catenary, &end, None, iterations + spent);
+                        if let Ok(distribution) = distribution {
+                            if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
+                                return Ok(distribution);
+                            }
+                        }
+                    }
+                }
+                BoundCheck::Several => {}
             }
         }
     }

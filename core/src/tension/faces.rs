@@ -35,25 +35,26 @@ pub(crate) struct Faces {
     pub nearest: Vec<Constraint>,
 }
 
-/// One face: cable `cable` pinned at `value`; the others on `p + s m`, `s` in `[lo, hi]`.
+/// One face: the line of a face, clipped to the box as `s` in `interval`.
 struct Face {
-    cable: usize,
-    value: f64,
+    line: FaceLine,
     constraint: Constraint,
-    others: [usize; 3],
-    particular: Vector3<f64>,
-    direction: Vector3<f64>,
     interval: [f64; 2],
 }
 
-impl Face {
-    fn new(problem: &Problem, ranges: &[ForceRange; 4], cable: usize, upper: bool) -> Option<Face> {
-        let range = &ranges[cable];
-        let (value, constraint) = if upper {
-            (range.upper, range.upper_constraint)
-        } else {
-            (range.lower, range.lower_constraint)
-        };
+/// The line of a face: cable `cable` pinned at `value`, the horizontal equations
+/// solved for the other three as `H_J(s) = particular + s direction`.
+pub(crate) struct FaceLine {
+    pub cable: usize,
+    pub value: f64,
+    pub others: [usize; 3],
+    pub particular: Vector3<f64>,
+    pub direction: Vector3<f64>,
+}
+
+impl FaceLine {
+    /// `None` when the other three horizontal directions do not span the plane.
+    pub fn new(problem: &Problem, cable: usize, value: f64) -> Option<FaceLine> {
         let others: [usize; 3] = match cable {
             0 => [1, 2, 3],
             1 => [0, 2, 3],
@@ -80,9 +81,58 @@ impl Face {
         if direction.norm() <= 1e-12 || !particular.iter().all(|x| x.is_finite()) {
             return None;
         }
+        Some(FaceLine {
+            cable,
+            value,
+            others,
+            particular,
+            direction,
+        })
+    }
+
+    /// The four horizontal forces at `s`.
+    pub fn forces(&self, s: f64) -> Vector4<f64> {
+        let mut h = Vector4::zeros();
+        h[self.cable] = self.value;
+        for (k, &j) in self.others.iter().enumerate() {
+            h[j] = self.particular[k] + s * self.direction[k];
+        }
+        h
+    }
+
+    /// The s of the point of the line nearest to `h` (in the three free forces).
+    pub fn nearest(&self, h: &Vector4<f64>) -> f64 {
+        let offset = Vector3::from_fn(|k, _| h[self.others[k]]) - self.particular;
+        offset.dot(&self.direction) / self.direction.norm_squared()
+    }
+
+    /// The vertical equation on the face, `sum_i V_P,i(H_i) - F_z`, with the pinned
+    /// cable's part `pinned = V_P(bound) - F_z` computed once.
+    pub fn vertical(&self, problem: &Problem, pinned: f64, s: f64) -> f64 {
+        self.others
+            .iter()
+            .enumerate()
+            .map(|(k, &j)| {
+                let h = self.particular[k] + s * self.direction[k];
+                vertical_force(problem, j, h)
+            })
+            .sum::<f64>()
+            + pinned
+    }
+}
+
+impl Face {
+    fn new(problem: &Problem, ranges: &[ForceRange; 4], cable: usize, upper: bool) -> Option<Face> {
+        let range = &ranges[cable];
+        let (value, constraint) = if upper {
+            (range.upper, range.upper_constraint)
+        } else {
+            (range.lower, range.lower_constraint)
+        };
+        let line = FaceLine::new(problem, cable, value)?;
         let mut interval = [f64::NEG_INFINITY, f64::INFINITY];
-        for (k, &j) in others.iter().enumerate() {
-            let (p, m) = (particular[k], direction[k]);
+        for (k, &j) in line.others.iter().enumerate() {
+            let (p, m) = (line.particular[k], line.direction[k]);
             let [a, b] = [ranges[j].lower, ranges[j].upper];
             if m == 0.0 {
                 if p < a || p > b {
@@ -95,37 +145,10 @@ impl Face {
             interval[1] = interval[1].min(s1.max(s2));
         }
         (interval[0] <= interval[1]).then_some(Face {
-            cable,
-            value,
+            line,
             constraint,
-            others,
-            particular,
-            direction,
             interval,
         })
-    }
-
-    fn forces(&self, s: f64) -> Vector4<f64> {
-        let mut h = Vector4::zeros();
-        h[self.cable] = self.value;
-        for (k, &j) in self.others.iter().enumerate() {
-            h[j] = self.particular[k] + s * self.direction[k];
-        }
-        h
-    }
-
-    /// The vertical equation on the face, `sum_i V_P,i(H_i) - F_z`, with the pinned
-    /// cable's part `pinned = V_P(bound) - F_z` computed once.
-    fn vertical(&self, problem: &Problem, pinned: f64, s: f64) -> f64 {
-        self.others
-            .iter()
-            .enumerate()
-            .map(|(k, &j)| {
-                let h = self.particular[k] + s * self.direction[k];
-                vertical_force(problem, j, h)
-            })
-            .sum::<f64>()
-            + pinned
     }
 }
 
@@ -139,31 +162,31 @@ pub(crate) fn face_points(problem: &Problem, ranges: &[ForceRange; 4]) -> Faces 
                 continue;
             };
             let [lo, hi] = face.interval;
-            let pinned = vertical_force(problem, cable, face.value) - problem.force[2];
+            let pinned = vertical_force(problem, cable, face.line.value) - problem.force[2];
             let at = |k: usize| lo + (hi - lo) * k as f64 / SAMPLES as f64;
-            let mut previous = (at(0), face.vertical(problem, pinned, at(0)));
+            let mut previous = (at(0), face.line.vertical(problem, pinned, at(0)));
             let mut closest = previous.1.abs();
             for k in 0..=SAMPLES {
                 let s = at(k);
                 let g = if k == 0 {
                     previous.1
                 } else {
-                    face.vertical(problem, pinned, s)
+                    face.line.vertical(problem, pinned, s)
                 };
                 closest = closest.min(g.abs());
                 if g == 0.0 {
-                    points.push(face.forces(s));
+                    points.push(face.line.forces(s));
                 } else if k > 0 && previous.1 != 0.0 && (g > 0.0) != (previous.1 > 0.0) {
                     let tolerance = 1e-15 * (lo.abs() + hi.abs()) + f64::MIN_POSITIVE;
                     let root = bracketed_root(
-                        |s| face.vertical(problem, pinned, s),
+                        |s| face.line.vertical(problem, pinned, s),
                         previous.0,
                         s,
                         previous.1,
                         g,
                         tolerance,
                     );
-                    points.push(face.forces(root));
+                    points.push(face.line.forces(root));
                 }
                 previous = (s, g);
                 if hi == lo {

@@ -7,6 +7,7 @@
 //! solver picks the distribution that minimises `(1/4) sum_i (T_P,i - mean T_P)^2`
 //! subject to `T_min <= T_P,i`, `T_B,i <= T_max` and, for catenaries, `d_i/l_i <= r_max`.
 
+mod active_face;
 mod catenary;
 mod constraint;
 mod faces;
@@ -223,7 +224,7 @@ impl Problem {
 
 /// The unit null vector of a full-rank 3x4 matrix from its signed 3x3 minors,
 /// oriented with a positive first component; `None` when the rank is below 3.
-fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
+pub(crate) fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
     let minor = |skip: usize| {
         let column = |k: usize| matrix.column(if k < skip { k } else { k + 1 }).into_owned();
         Matrix3::from_columns(&[column(0), column(1), column(2)]).determinant()
