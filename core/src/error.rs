@@ -80,6 +80,9 @@ pub(crate) fn positive(field: &str, value: f64) -> Result<f64, InputError> {
 /// Checks every component of a 3-vector, naming it `field.x`, `field.y`, `field.z`.
 pub(crate) fn finite3(field: &str, value: [f64; 3]) -> Result<[f64; 3], InputError> {
     // The field name is only built for the error: this runs for every pose.
+    if value[0].is_finite() && value[1].is_finite() && value[2].is_finite() {
+        return Ok(value);
+    }
     match ["x", "y", "z"]
         .iter()
         .zip(value)

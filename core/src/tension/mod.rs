@@ -14,7 +14,7 @@ mod faces;
 mod kkt;
 mod straight;
 
-use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
+use nalgebra::{Matrix3x4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -225,14 +225,14 @@ impl Problem {
 /// The unit null vector of a full-rank 3x4 matrix from its signed 3x3 minors,
 /// oriented with a positive first component; `None` when the rank is below 3.
 pub(crate) fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
-    let minor = |skip: usize| {
-        let column = |k: usize| matrix.column(if k < skip { k } else { k + 1 }).into_owned();
-        Matrix3::from_columns(&[column(0), column(1), column(2)]).determinant()
-    };
-    let mut null = Vector4::new(minor(0), -minor(1), minor(2), -minor(3));
-    let scale = matrix.norm().powi(3);
+    let c = |k: usize| matrix.fixed_view::<3, 1>(0, k).into_owned();
+    // Each minor is the triple product of the three other columns.
+    let (c0, c1, c2, c3) = (c(0), c(1), c(2), c(3));
+    let (c23, c13) = (c2.cross(&c3), c1.cross(&c3));
+    let mut null = Vector4::new(c1.dot(&c23), -c0.dot(&c23), c0.dot(&c13), -c0.dot(&c1.cross(&c2)));
+    let scale = matrix.norm_squared();
     let norm = null.norm();
-    if norm.is_nan() || norm <= 1e-12 * scale {
+    if norm.is_nan() || norm <= 1e-12 * scale * scale.sqrt() {
         return None;
     }
     null /= norm;
