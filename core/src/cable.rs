@@ -131,7 +131,8 @@ impl CableState {
     /// `T = H |B - P| / l`, slope `c / l`, length `|B - P|`, sag 0.
     pub fn straight(span: &CableSpan, horizontal_force: f64) -> Self {
         let chord_slope = span.chord_slope();
-        let tension = horizontal_force * span.chord_length() / span.horizontal;
+        let length = span.chord_length();
+        let tension = horizontal_force * length / span.horizontal;
         CableState {
             horizontal_force,
             tension_effector: tension,
@@ -140,7 +141,7 @@ impl CableState {
             slope_effector: chord_slope,
             slope_pulley: chord_slope,
             chord_slope,
-            length: span.chord_length(),
+            length,
             sag: 0.0,
             sag_ratio: 0.0,
         }
@@ -155,10 +156,14 @@ impl CableState {
     /// `d = (H/w)[cosh alpha - sqrt(1 + c^2/l^2) - (c/l)(alpha - asinh(c/l))]`.
     pub fn catenary(span: &CableSpan, weight: f64, horizontal_force: f64) -> Self {
         let h = horizontal_force;
-        let (beta, alpha, sinh_beta) = catenary_angles(span, weight, h);
-        let (sinh_alpha, cosh_alpha) = sinh_cosh(alpha);
-        let (sinh_phi, cosh_phi) = sinh_cosh(alpha - 2.0 * beta);
-        let sag = catenary_sag(span, weight, h);
+        // One expm1 for sinh b and cosh b; alpha and phi by the addition theorem
+        // (`sinh_cosh_ends`), the sag from the same sinh b.
+        let beta = 0.5 * weight * span.horizontal / h;
+        let (sinh_beta, cosh_beta) = sinh_cosh(beta);
+        let s = span.chord_slope() * beta / sinh_beta;
+        let root = (1.0 + s * s).sqrt();
+        let [(sinh_alpha, cosh_alpha), (sinh_phi, cosh_phi)] = sinh_cosh_ends(s, root, beta, sinh_beta, cosh_beta);
+        let sag = sag_given_beta(span, weight, h, beta, sinh_beta);
         CableState {
             horizontal_force: h,
             tension_effector: h * cosh_phi,
@@ -287,6 +292,22 @@ fn sinh_cosh_phi(s: f64, root: f64, b: f64, sinh_b: f64, cosh_b: f64) -> (f64, f
     }
 }
 
+/// `[(sinh alpha, cosh alpha), (sinh phi, cosh phi)]` for `alpha = asinh(s) + b` and
+/// `phi = asinh(s) - b`: both by the addition theorem under the same bound as
+/// [`sinh_cosh_phi`] (which also bounds the cancellation of `s cosh b + root sinh b`
+/// for `s < 0`), else through asinh.
+fn sinh_cosh_ends(s: f64, root: f64, b: f64, sinh_b: f64, cosh_b: f64) -> [(f64, f64); 2] {
+    if root * cosh_b + s.abs() * sinh_b <= ADDITION_SCALE {
+        [
+            (s * cosh_b + root * sinh_b, root * cosh_b + s * sinh_b),
+            (s * cosh_b - root * sinh_b, root * cosh_b - s * sinh_b),
+        ]
+    } else {
+        let a = asinh(s);
+        [sinh_cosh(a + b), sinh_cosh(a - b)]
+    }
+}
+
 /// `T_P` and `V_P` of a catenary with their first and second derivatives in H, as
 /// `[value, d/dH, d^2/dH^2]`: the formulas of [`CableState::catenary`] with the chain
 /// rule written out, about three times cheaper than dual numbers (the Newton
@@ -330,15 +351,21 @@ pub(crate) fn catenary_end_derivatives(span: &CableSpan, weight: f64, h: f64) ->
 /// `asinh x - asinh k = asinh((x^2 - k^2) / (x sqrt(1+k^2) + k sqrt(1+x^2)))`, with
 /// `beta / sinh beta - 1` and `sinh delta - delta` from their series when small.
 pub(crate) fn catenary_sag<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan, weight: f64, h: D) -> D {
-    let k = span.chord_slope();
     let beta = h.recip() * (0.5 * weight * span.horizontal);
+    sag_given_beta(span, weight, h, beta, beta.sinh())
+}
+
+/// [`catenary_sag`] given `beta = w l / (2H)` and `sinh beta`, which the cable state
+/// has already computed.
+fn sag_given_beta<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan, weight: f64, h: D, beta: D, sinh_beta: D) -> D {
+    let k = span.chord_slope();
     let secant = (1.0 + k * k).sqrt();
     // m = beta / sinh(beta) - 1
     let m = if beta.re().abs() < 1e-2 {
         let b2 = beta * beta;
         b2 * (-1.0 / 6.0) + b2 * b2 * (7.0 / 360.0) - b2 * b2 * b2 * (31.0 / 15120.0)
     } else {
-        beta / beta.sinh() - 1.0
+        beta / sinh_beta - 1.0
     };
     let x = (m + 1.0) * k;
     let asinh_difference = if k == 0.0 {
@@ -347,14 +374,14 @@ pub(crate) fn catenary_sag<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan,
         (m * (m + 2.0) * (k * k) / (x * secant + (x * x + 1.0).sqrt() * k)).asinh()
     };
     let delta = beta + asinh_difference;
-    // sinh(delta) - delta
+    let half = (delta * 0.5).sinh();
+    // sinh(delta) - delta, with sinh(delta) = 2 sinh(delta/2) cosh(delta/2)
     let sinh_excess = if delta.re().abs() < 1e-2 {
         let d2 = delta * delta;
         delta * d2 * (1.0 / 6.0) + delta * d2 * d2 * (1.0 / 120.0) + delta * d2 * d2 * d2 * (1.0 / 5040.0)
     } else {
-        delta.sinh() - delta
+        half * (half * half + 1.0).sqrt() * 2.0 - delta
     };
-    let half = (delta * 0.5).sinh();
     h * (1.0 / weight) * (half * half * (2.0 * secant) + sinh_excess * k)
 }
 
@@ -415,6 +442,16 @@ mod tests {
                     "sinh at s={s} b={b}"
                 );
                 assert!((cosh_phi - scale).abs() <= 1e-14 * scale, "cosh at s={s} b={b}");
+                // Both ends as the cable state computes them.
+                let [(sinh_alpha, cosh_alpha), ends_phi] = sinh_cosh_ends(s, root, b, sinh_b, cosh_b);
+                assert_eq!(ends_phi, (sinh_phi, cosh_phi));
+                let alpha = f64::asinh(s) + b;
+                let scale = f64::cosh(alpha);
+                assert!(
+                    (sinh_alpha - f64::sinh(alpha)).abs() <= 1e-14 * scale,
+                    "sinh alpha at s={s} b={b}"
+                );
+                assert!((cosh_alpha - scale).abs() <= 1e-14 * scale, "cosh alpha at s={s} b={b}");
             }
         }
     }
