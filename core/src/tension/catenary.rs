@@ -15,12 +15,12 @@
 //! box with the least variance: feasibility is then monotone in every bound, and
 //! "infeasible" means that the curve meets no face of the box.
 
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Vector3, Vector4};
 
 use super::active_face::{active_face_optimum, BoundCheck};
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
-use super::kkt::HorizontalSplit;
+use super::kkt::{HorizontalSplit, LagrangianHessian};
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
 use crate::cable::CableModel;
@@ -105,14 +105,12 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
         // First iterate: the least-squares multiplier of grad f = J^T nu.
         let nu = multiplier.unwrap_or_else(|| split.least_squares_multiplier(&gradient, &vertical_slope));
         // Hessian of the Lagrangian: f's (mean removed) and the vertical equation's.
-        let hessian = Matrix4::from_fn(|i, k| {
-            let mean_term = if i == k { 0.75 } else { -0.25 };
-            let mut value = 0.5 * mean_term * point.tension[i][1] * point.tension[k][1];
-            if i == k {
-                value += 0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][2] - nu * point.vertical[i][2];
-            }
-            value
-        });
+        let hessian = LagrangianHessian {
+            tension_slopes: Vector4::from_fn(|i, _| point.tension[i][1]),
+            diagonal: Vector4::from_fn(|i, _| {
+                0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][2] - nu * point.vertical[i][2]
+            }),
+        };
         let equilibrium = point.equilibrium(problem, &h);
         let (step, next_multiplier) = split.step(&hessian, &gradient, &vertical_slope, &equilibrium)?;
         if !(step.iter().all(|s| s.is_finite()) && next_multiplier.is_finite()) {

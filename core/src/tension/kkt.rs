@@ -12,9 +12,29 @@
 //! system, for the cost of a 3x3 one; only `nu_z` enters the Hessian
 //! `W = grad^2 f - nu_z grad^2 (sum V_P)`.
 
-use nalgebra::{Matrix2, Matrix3, Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix2, Matrix3, Vector3, Vector4};
 
 use super::Problem;
+
+/// The Hessian of the Lagrangian, `W = grad^2 f - nu_z grad^2 (sum V_P)`: with
+/// `f = (1/4) sum (T_i - mean T)^2` it is `(1/2) D (I - 11^T/4) D + diag(d)` with
+/// `D = diag(dT_i/dH_i)` and `d_i = (1/2)(T_i - mean T) T_i'' - nu_z V_i''`, applied to
+/// a vector without forming the 4x4 matrix.
+pub(crate) struct LagrangianHessian {
+    /// `dT_i/dH_i`.
+    pub tension_slopes: Vector4<f64>,
+    /// `d_i`.
+    pub diagonal: Vector4<f64>,
+}
+
+impl LagrangianHessian {
+    /// `W v = (1/2) t' o (x - mean x) + d o v`, `x = t' o v`.
+    fn apply(&self, v: &Vector4<f64>) -> Vector4<f64> {
+        let x = self.tension_slopes.component_mul(v);
+        let mean = x.sum() / 4.0;
+        x.map(|xi| xi - mean).component_mul(&self.tension_slopes) * 0.5 + self.diagonal.component_mul(v)
+    }
+}
 
 /// The split of the space of H by the horizontal equations: an orthonormal basis
 /// `[n, m]` of their null space (n the chord null vector) and the columns of `A^+`.
@@ -75,16 +95,16 @@ impl HorizontalSplit {
     /// residual `g`; `None` when the reduced system is singular.
     pub fn step(
         &self,
-        hessian: &Matrix4<f64>,
+        hessian: &LagrangianHessian,
         gradient: &Vector4<f64>,
         vertical_slope: &Vector4<f64>,
         equilibrium: &Vector3<f64>,
     ) -> Option<(Vector4<f64>, f64)> {
         let [n0, n1] = &self.basis;
         let base = -(self.pseudo_inverse[0] * equilibrium[0] + self.pseudo_inverse[1] * equilibrium[1]);
-        let (wn0, wn1) = (hessian * n0, hessian * n1);
+        let (wn0, wn1) = (hessian.apply(n0), hessian.apply(n1));
         let a = [n0.dot(vertical_slope), n1.dot(vertical_slope)];
-        let r = gradient + hessian * base;
+        let r = gradient + hessian.apply(&base);
         let matrix = Matrix3::new(
             n0.dot(&wn0),
             n0.dot(&wn1),
@@ -99,5 +119,28 @@ impl HorizontalSplit {
         let rhs = Vector3::new(-n0.dot(&r), -n1.dot(&r), -equilibrium[2] - vertical_slope.dot(&base));
         let solution = matrix.lu().solve(&rhs)?;
         Some((base + n0 * solution[0] + n1 * solution[1], solution[2]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix4;
+
+    #[test]
+    fn the_hessian_product_equals_the_matrix_product() {
+        let hessian = LagrangianHessian {
+            tension_slopes: Vector4::new(1.3, -0.2, 4.0e3, 0.7),
+            diagonal: Vector4::new(-2.0, 1e-6, 3.5, 0.0),
+        };
+        let t = &hessian.tension_slopes;
+        let matrix = Matrix4::from_fn(|i, k| {
+            let mean_term = if i == k { 0.75 } else { -0.25 };
+            0.5 * mean_term * t[i] * t[k] + if i == k { hessian.diagonal[i] } else { 0.0 }
+        });
+        for v in [Vector4::new(1.0, 2.0, -3.0, 0.5), Vector4::new(-1e3, 0.0, 1e-4, 7.0)] {
+            let (a, b) = (hessian.apply(&v), matrix * v);
+            assert!((a - b).amax() <= 1e-12 * b.amax(), "{a} vs {b}");
+        }
     }
 }
