@@ -1,10 +1,10 @@
 //! The core's benchmarked loops without criterion, for profilers (callgrind counts
 //! instructions, which the load of a shared machine does not change):
-//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|floor]`. Warm: catenary solves along
+//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|study|floor]`. Warm: catenary solves along
 //! the spiral, each from the previous sample's solution, without the lambda interval
 //! (the inner loop of trajectories); cold: with the interval, no warm start;
 //! straight: the closed form; sample: one trajectory sample with stability (P, Q);
-//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map;
+//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map; study: the paper's study;
 //! floor: the four catenaries of each pose (`cable::catenary_ends`).
 //! Run once with 0 repeats and subtract to remove the set-up.
 use cablestab::cable::catenary_ends;
@@ -44,6 +44,15 @@ fn main() {
             }
         }
         println!("{total:e} (floor)");
+        return;
+    }
+    if mode == "study" {
+        // The paper's study: 4 cases x 1001 samples and the GRA, z_M searched per model.
+        let parameters = cablestab::study::StudyParameters::default();
+        for _ in 0..repeats {
+            let study = cablestab::study::paper_study(&robot, &parameters).unwrap();
+            println!("eps_min {}", study.epsilon_min);
+        }
         return;
     }
     if mode == "map" {

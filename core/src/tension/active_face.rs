@@ -17,7 +17,7 @@ use nalgebra::{Matrix3x4, Vector4};
 use super::constraint::Limits;
 use super::faces::FaceLine;
 use super::{null_vector, Problem};
-use crate::cable::CableState;
+use crate::cable::{catenary_sag, CableState};
 use crate::elastic::catenary_end_forces;
 
 const MAX_ITERATIONS: u32 = 30;
@@ -50,6 +50,28 @@ impl BoundCheck {
         }
         check
     }
+}
+
+/// The cable whose sag ratio at `h` lies within 1 % of r_max (the nearest such):
+/// where the previous sample's optimum sat on that cable's sag limit, the solver
+/// tries its face first. Only a guess of where to look (the parabolic ratio
+/// `w l sqrt(1 + k^2) / (8H)` screens the cables before the exact sag); the answer
+/// is certified either way.
+pub(crate) fn sag_limited_cable(problem: &Problem, h: &Vector4<f64>) -> Option<usize> {
+    let (weight, limit) = (problem.material.weight, problem.sag_ratio_max);
+    let mut nearest: Option<(f64, usize)> = None;
+    for (i, span) in problem.spans.iter().enumerate() {
+        let k = span.chord_slope();
+        let parabolic = weight * span.horizontal * (1.0 + k * k).sqrt() / (8.0 * h[i]);
+        if (parabolic / limit - 1.0).abs() > 0.1 {
+            continue;
+        }
+        let gap = (catenary_sag(span, weight, h[i]) / span.horizontal / limit - 1.0).abs();
+        if gap <= 1e-2 && nearest.is_none_or(|(g, _)| gap < g) {
+            nearest = Some((gap, i));
+        }
+    }
+    nearest.map(|(_, i)| i)
 }
 
 /// The arc end on the face where `cable` sits at its upper (or lower) bound, by

@@ -17,7 +17,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
-use super::active_face::{active_face_optimum, BoundCheck};
+use super::active_face::{active_face_optimum, sag_limited_cable, BoundCheck};
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
 use super::kkt::{HorizontalSplit, LagrangianHessian};
@@ -179,32 +179,32 @@ pub(crate) fn solve(
         tension_max: problem.tension_max,
         sag_ratio_max: problem.sag_ratio_max,
     };
-    // The KKT point from the warm start, computed once for both paths below.
-    let warm_kkt = warm_start
+    let warm = warm_start
         .map(|w| Vector4::from_column_slice(w))
-        .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0))
-        .and_then(|w| kkt_point(problem, w));
+        .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0));
+    // Along a trajectory whose previous optimum sat on a cable's sag limit, that
+    // face first: its arc end, when certified (`active_face`), is the answer.
+    if let (false, Some(w)) = (options.lambda_interval, &warm) {
+        if let Some(cable) = sag_limited_cable(problem, w) {
+            if let Some(distribution) = certified_face_end(problem, &limits, cable, false, w, 0) {
+                return Ok(distribution);
+            }
+        }
+    }
+    // The KKT point from the warm start, computed once for both paths below.
+    let warm_kkt = warm.and_then(|w| kkt_point(problem, w));
     // Fast path along trajectories: a warm-started KKT point on the taut branch
     // that keeps every bound is the optimum (the variance is unimodal on the
     // curve); only the interval, which nobody asked for, is left out.
-    if let (false, Some((h, iterations))) = (options.lambda_interval, warm_kkt) {
+    if let (false, Some((h, iterations)), Some(w)) = (options.lambda_interval, warm_kkt, &warm) {
         let slopes = CurvePoint::new(problem, &h).tension.map(|t| t[1]);
         if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
             match BoundCheck::of(&limits, &distribution.cables, &slopes, FEASIBILITY_TOLERANCE) {
                 BoundCheck::Kept => return Ok(distribution),
-                // The optimum on the one bound the KKT point breaks, certified a
-                // local minimum there (`active_face`).
+                // The optimum on the one bound the KKT point breaks.
                 BoundCheck::One { cable, upper } => {
-                    let warm = Vector4::from_column_slice(warm_start.unwrap_or(&[0.0; 4]));
-                    if let Some((end, spent)) =
-                        active_face_optimum(problem, &limits, cable, upper, &warm, STEP_TOLERANCE)
-                    {
-                        let distribution = problem.distribution(CableModel::Catenary, &end, None, iterations + spent);
-                        if let Ok(distribution) = distribution {
-                            if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
-                                return Ok(distribution);
-                            }
-                        }
+                    if let Some(distribution) = certified_face_end(problem, &limits, cable, upper, w, iterations) {
+                        return Ok(distribution);
                     }
                 }
                 BoundCheck::Several => {}
@@ -228,6 +228,26 @@ pub(crate) fn solve(
         }
     }
     best_in_box(problem, &ranges, kkt.map(|(h, _)| h), iterations)
+}
+
+/// The distribution at the arc end on the face of `cable`'s upper (or lower) bound
+/// found from `start`, when it is certified a local minimum and keeps every bound
+/// (`active_face`); `iterations` already spent are added to its own.
+fn certified_face_end(
+    problem: &Problem,
+    limits: &Limits,
+    cable: usize,
+    upper: bool,
+    start: &Vector4<f64>,
+    iterations: u32,
+) -> Option<TensionDistribution> {
+    let (end, spent) = active_face_optimum(problem, limits, cable, upper, start, STEP_TOLERANCE)?;
+    let distribution = problem
+        .distribution(CableModel::Catenary, &end, None, iterations + spent)
+        .ok()?;
+    limits
+        .keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE)
+        .then_some(distribution)
 }
 
 /// The full path: every end of every feasible arc by bracketing on the faces of the
