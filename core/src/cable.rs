@@ -155,30 +155,7 @@ impl CableState {
     /// `L = sqrt(c^2 + (2H/w)^2 sinh^2 beta)`,
     /// `d = (H/w)[cosh alpha - sqrt(1 + c^2/l^2) - (c/l)(alpha - asinh(c/l))]`.
     pub fn catenary(span: &CableSpan, weight: f64, horizontal_force: f64) -> Self {
-        let h = horizontal_force;
-        // One expm1 for sinh b and cosh b; alpha and phi by the addition theorem
-        // (`sinh_cosh_ends`), the sag from the same sinh b.
-        let beta = 0.5 * weight * span.horizontal / h;
-        let (sinh_beta, cosh_beta) = sinh_cosh(beta);
-        let s = span.chord_slope() * beta / sinh_beta;
-        let root = (1.0 + s * s).sqrt();
-        let [(sinh_alpha, cosh_alpha), (sinh_phi, cosh_phi)] = sinh_cosh_ends(s, root, beta, sinh_beta, cosh_beta);
-        let sag = sag_given_beta(span, weight, h, beta, sinh_beta);
-        CableState {
-            horizontal_force: h,
-            tension_effector: h * cosh_phi,
-            tension_pulley: h * cosh_alpha,
-            vertical_force_effector: h * sinh_phi,
-            slope_effector: sinh_phi,
-            slope_pulley: sinh_alpha,
-            chord_slope: span.chord_slope(),
-            length: {
-                let projected = 2.0 * h / weight * sinh_beta;
-                (span.vertical * span.vertical + projected * projected).sqrt()
-            },
-            sag,
-            sag_ratio: sag / span.horizontal,
-        }
+        catenary_state_and_tension_slope(span, weight, horizontal_force).0
     }
 
     /// True when every number of the state is finite.
@@ -206,6 +183,42 @@ impl CableState {
             CableModel::Catenary => CableState::catenary(span, weight, horizontal_force),
         }
     }
+}
+
+/// [`CableState::catenary`] with `dT_P/dH = cosh phi + H sinh phi dphi/dH` (the
+/// taut-branch test of docs/SPEC.md section 10.3), from the same hyperbolic functions.
+pub(crate) fn catenary_state_and_tension_slope(
+    span: &CableSpan,
+    weight: f64,
+    horizontal_force: f64,
+) -> (CableState, f64) {
+    let h = horizontal_force;
+    // One expm1 for sinh b and cosh b; alpha and phi by the addition theorem
+    // (`sinh_cosh_ends`), the sag from the same sinh b.
+    let beta = 0.5 * weight * span.horizontal / h;
+    let (sinh_beta, cosh_beta) = sinh_cosh(beta);
+    let s = span.chord_slope() * beta / sinh_beta;
+    let root = (1.0 + s * s).sqrt();
+    let [(sinh_alpha, cosh_alpha), (sinh_phi, cosh_phi)] = sinh_cosh_ends(s, root, beta, sinh_beta, cosh_beta);
+    let sag = sag_given_beta(span, weight, h, beta, sinh_beta);
+    let (_, phi_b) = phi_slope(span.chord_slope(), beta, sinh_beta, cosh_beta, root);
+    let tension_slope = cosh_phi - sinh_phi * beta * phi_b;
+    let state = CableState {
+        horizontal_force: h,
+        tension_effector: h * cosh_phi,
+        tension_pulley: h * cosh_alpha,
+        vertical_force_effector: h * sinh_phi,
+        slope_effector: sinh_phi,
+        slope_pulley: sinh_alpha,
+        chord_slope: span.chord_slope(),
+        length: {
+            let projected = 2.0 * h / weight * sinh_beta;
+            (span.vertical * span.vertical + projected * projected).sqrt()
+        },
+        sag,
+        sag_ratio: sag / span.horizontal,
+    };
+    (state, tension_slope)
 }
 
 /// `beta = w l / (2H)` and `alpha = beta + asinh(beta (c/l) / sinh beta)` of docs/SPEC.md
@@ -308,6 +321,14 @@ fn sinh_cosh_ends(s: f64, root: f64, b: f64, sinh_b: f64, cosh_b: f64) -> [(f64,
     }
 }
 
+/// `ds/db` and `dphi/db` for `s = k b / sinh b`, `phi = asinh(s) - b` (`root = sqrt(1+s^2)`):
+/// `ds/db = k (sinh b - b cosh b) / sinh^2 b`, `dphi/db = (ds/db) / root - 1`; with
+/// `db/dH = -b/H`, `dphi/dH = -(b/H) dphi/db`.
+fn phi_slope(k: f64, b: f64, sinh_b: f64, cosh_b: f64, root: f64) -> (f64, f64) {
+    let s_b = k * (sinh_b - b * cosh_b) / (sinh_b * sinh_b);
+    (s_b, s_b / root - 1.0)
+}
+
 /// `T_P` and `V_P` of a catenary with their first and second derivatives in H, as
 /// `[value, d/dH, d^2/dH^2]`: the formulas of [`CableState::catenary`] with the chain
 /// rule written out, about three times cheaper than dual numbers (the Newton
@@ -319,10 +340,9 @@ pub(crate) fn catenary_end_derivatives(span: &CableSpan, weight: f64, h: f64) ->
     let (sinh_b, cosh_b) = sinh_cosh(b);
     let s = k * b / sinh_b;
     let root = (1.0 + s * s).sqrt();
+    let (s_b, phi_b) = phi_slope(k, b, sinh_b, cosh_b, root);
     let lag = sinh_b - b * cosh_b;
-    let s_b = k * lag / (sinh_b * sinh_b);
     let s_bb = k * (-b * sinh_b * sinh_b - 2.0 * cosh_b * lag) / (sinh_b * sinh_b * sinh_b);
-    let phi_b = s_b / root - 1.0;
     let phi_bb = s_bb / root - s * s_b * s_b / (root * root * root);
     let (b_h, b_hh) = (-b / h, 2.0 * b / (h * h));
     let phi_h = phi_b * b_h;
@@ -469,7 +489,12 @@ mod tests {
                 direction: [1.0, 0.0],
             };
             let ends = catenary_ends(&span, w, h);
-            let state = CableState::catenary(&span, w, h);
+            let (state, tension_slope) = catenary_state_and_tension_slope(&span, w, h);
+            let slope = catenary_end_derivatives(&span, w, h).0[1];
+            assert!(
+                (tension_slope - slope).abs() <= 1e-12 * slope.abs().max(1.0),
+                "dT/dH at h={h}"
+            );
             let pairs = [
                 (ends.slope_effector, state.slope_effector),
                 (ends.tension_effector, state.tension_effector),

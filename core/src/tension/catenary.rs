@@ -23,8 +23,8 @@ use super::faces::face_points;
 use super::kkt::{HorizontalSplit, LagrangianHessian};
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
-use crate::cable::CableModel;
-use crate::elastic::catenary_end_forces;
+use crate::cable::{catenary_state_and_tension_slope, CableModel, CableState};
+use crate::elastic::{catenary_end_forces, catenary_state};
 
 const MAX_ITERATIONS: u32 = 60;
 /// Relative step size at which Newton stops, the step applied. Convergence is
@@ -197,8 +197,8 @@ pub(crate) fn solve(
     // that keeps every bound is the optimum (the variance is unimodal on the
     // curve); only the interval, which nobody asked for, is left out.
     if let (false, Some((h, iterations)), Some(w)) = (options.lambda_interval, warm_kkt, &warm) {
-        let slopes = CurvePoint::new(problem, &h).tension.map(|t| t[1]);
-        if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
+        let (cables, slopes) = states_and_tension_slopes(problem, &h);
+        if let Ok(distribution) = problem.distribution_of(CableModel::Catenary, cables, &h, None, iterations) {
             match BoundCheck::of(&limits, &distribution.cables, &slopes, FEASIBILITY_TOLERANCE) {
                 BoundCheck::Kept => return Ok(distribution),
                 // The optimum on the one bound the KKT point breaks.
@@ -228,6 +228,18 @@ pub(crate) fn solve(
         }
     }
     best_in_box(problem, &ranges, kkt.map(|(h, _)| h), iterations)
+}
+
+/// The cable states at `h` with their `dT_P/dH` (the taut-branch test), from the
+/// same hyperbolic functions for inextensible cables.
+fn states_and_tension_slopes(problem: &Problem, h: &Vector4<f64>) -> ([CableState; 4], [f64; 4]) {
+    if problem.material.elastic_stiffness().is_some() {
+        let cables = std::array::from_fn(|i| catenary_state(&problem.material, &problem.spans[i], h[i]));
+        return (cables, CurvePoint::new(problem, h).tension.map(|t| t[1]));
+    }
+    let pairs: [_; 4] =
+        std::array::from_fn(|i| catenary_state_and_tension_slope(&problem.spans[i], problem.material.weight, h[i]));
+    (pairs.map(|p| p.0), pairs.map(|p| p.1))
 }
 
 /// The distribution at the arc end on the face of `cable`'s upper (or lower) bound

@@ -189,6 +189,18 @@ impl Problem {
             CableModel::Catenary => catenary_state(&self.material, &self.spans[i], horizontal_forces[i]),
             CableModel::Straight => CableState::straight(&self.spans[i], horizontal_forces[i]),
         });
+        self.distribution_of(model, cables, horizontal_forces, lambda_interval, iterations)
+    }
+
+    /// [`Self::distribution`] of cable states already computed at `horizontal_forces`.
+    fn distribution_of(
+        &self,
+        model: CableModel,
+        cables: [CableState; 4],
+        horizontal_forces: &Vector4<f64>,
+        lambda_interval: Option<[f64; 2]>,
+        iterations: u32,
+    ) -> Result<TensionDistribution, SolveError> {
         let mut net = Vector3::zeros();
         for (i, cable) in cables.iter().enumerate() {
             net += Vector3::new(
