@@ -15,15 +15,16 @@
 //! box with the least variance: feasibility is then monotone in every bound, and
 //! "infeasible" means that the curve meets no face of the box.
 
-use nalgebra::{Matrix4, Vector3, Vector4};
+use nalgebra::{Vector3, Vector4};
 
+use super::active_face::{active_face_optimum, sag_limited_cable, BoundCheck};
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
-use super::kkt::HorizontalSplit;
+use super::kkt::{HorizontalSplit, LagrangianHessian};
 use super::straight::StraightOptimum;
 use super::{Infeasibility, Problem, SolveError, SolveOptions, TensionDistribution};
-use crate::cable::CableModel;
-use crate::elastic::catenary_end_forces;
+use crate::cable::{catenary_state_and_tension_slope, CableModel, CableState};
+use crate::elastic::{catenary_end_forces, catenary_state};
 
 const MAX_ITERATIONS: u32 = 60;
 /// Relative step size at which Newton stops, the step applied. Convergence is
@@ -104,14 +105,12 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
         // First iterate: the least-squares multiplier of grad f = J^T nu.
         let nu = multiplier.unwrap_or_else(|| split.least_squares_multiplier(&gradient, &vertical_slope));
         // Hessian of the Lagrangian: f's (mean removed) and the vertical equation's.
-        let hessian = Matrix4::from_fn(|i, k| {
-            let mean_term = if i == k { 0.75 } else { -0.25 };
-            let mut value = 0.5 * mean_term * point.tension[i][1] * point.tension[k][1];
-            if i == k {
-                value += 0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][2] - nu * point.vertical[i][2];
-            }
-            value
-        });
+        let hessian = LagrangianHessian {
+            tension_slopes: Vector4::from_fn(|i, _| point.tension[i][1]),
+            diagonal: Vector4::from_fn(|i, _| {
+                0.5 * (point.tension[i][0] - tension_mean) * point.tension[i][2] - nu * point.vertical[i][2]
+            }),
+        };
         let equilibrium = point.equilibrium(problem, &h);
         let (step, next_multiplier) = split.step(&hessian, &gradient, &vertical_slope, &equilibrium)?;
         if !(step.iter().all(|s| s.is_finite()) && next_multiplier.is_finite()) {
@@ -180,19 +179,35 @@ pub(crate) fn solve(
         tension_max: problem.tension_max,
         sag_ratio_max: problem.sag_ratio_max,
     };
-    // The KKT point from the warm start, computed once for both paths below.
-    let warm_kkt = warm_start
+    let warm = warm_start
         .map(|w| Vector4::from_column_slice(w))
-        .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0))
-        .and_then(|w| kkt_point(problem, w));
+        .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0));
+    // Along a trajectory whose previous optimum sat on a cable's sag limit, that
+    // face first: its arc end, when certified (`active_face`), is the answer.
+    if let (false, Some(w)) = (options.lambda_interval, &warm) {
+        if let Some(cable) = sag_limited_cable(problem, w) {
+            if let Some(distribution) = certified_face_end(problem, &limits, cable, false, w, 0) {
+                return Ok(distribution);
+            }
+        }
+    }
+    // The KKT point from the warm start, computed once for both paths below.
+    let warm_kkt = warm.and_then(|w| kkt_point(problem, w));
     // Fast path along trajectories: a warm-started KKT point on the taut branch
     // that keeps every bound is the optimum (the variance is unimodal on the
     // curve); only the interval, which nobody asked for, is left out.
-    if let (false, Some((h, iterations))) = (options.lambda_interval, warm_kkt) {
-        let taut = CurvePoint::new(problem, &h).tension.iter().all(|t| t[1] >= 0.0);
-        if let (true, Ok(distribution)) = (taut, problem.distribution(CableModel::Catenary, &h, None, iterations)) {
-            if limits.keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE) {
-                return Ok(distribution);
+    if let (false, Some((h, iterations)), Some(w)) = (options.lambda_interval, warm_kkt, &warm) {
+        let (cables, slopes) = states_and_tension_slopes(problem, &h);
+        if let Ok(distribution) = problem.distribution_of(CableModel::Catenary, cables, &h, None, iterations) {
+            match BoundCheck::of(&limits, &distribution.cables, &slopes, FEASIBILITY_TOLERANCE) {
+                BoundCheck::Kept => return Ok(distribution),
+                // The optimum on the one bound the KKT point breaks.
+                BoundCheck::One { cable, upper } => {
+                    if let Some(distribution) = certified_face_end(problem, &limits, cable, upper, w, iterations) {
+                        return Ok(distribution);
+                    }
+                }
+                BoundCheck::Several => {}
             }
         }
     }
@@ -213,6 +228,38 @@ pub(crate) fn solve(
         }
     }
     best_in_box(problem, &ranges, kkt.map(|(h, _)| h), iterations)
+}
+
+/// The cable states at `h` with their `dT_P/dH` (the taut-branch test), from the
+/// same hyperbolic functions for inextensible cables.
+fn states_and_tension_slopes(problem: &Problem, h: &Vector4<f64>) -> ([CableState; 4], [f64; 4]) {
+    if problem.material.elastic_stiffness().is_some() {
+        let cables = std::array::from_fn(|i| catenary_state(&problem.material, &problem.spans[i], h[i]));
+        return (cables, CurvePoint::new(problem, h).tension.map(|t| t[1]));
+    }
+    let pairs: [_; 4] =
+        std::array::from_fn(|i| catenary_state_and_tension_slope(&problem.spans[i], problem.material.weight, h[i]));
+    (pairs.map(|p| p.0), pairs.map(|p| p.1))
+}
+
+/// The distribution at the arc end on the face of `cable`'s upper (or lower) bound
+/// found from `start`, when it is certified a local minimum and keeps every bound
+/// (`active_face`); `iterations` already spent are added to its own.
+fn certified_face_end(
+    problem: &Problem,
+    limits: &Limits,
+    cable: usize,
+    upper: bool,
+    start: &Vector4<f64>,
+    iterations: u32,
+) -> Option<TensionDistribution> {
+    let (end, spent) = active_face_optimum(problem, limits, cable, upper, start, STEP_TOLERANCE)?;
+    let distribution = problem
+        .distribution(CableModel::Catenary, &end, None, iterations + spent)
+        .ok()?;
+    limits
+        .keeps_bounds(&distribution.cables, FEASIBILITY_TOLERANCE)
+        .then_some(distribution)
 }
 
 /// The full path: every end of every feasible arc by bracketing on the faces of the
