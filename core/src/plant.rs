@@ -22,11 +22,18 @@ use crate::stability::{StabilityContext, TrajectoryWarmStart};
 use crate::stiffness::Stiffness;
 
 mod cables;
+mod dynamics;
 mod integrator;
 
+use cables::Cables;
 pub use cables::MAX_STRAIN;
-use cables::{CableAt, Cables};
-use integrator::{integrate, Sample, Vector};
+use dynamics::{dynamics, Dynamics};
+use integrator::{integrate, Hybrid, Sample, Vector};
+
+/// Largest `h omega` of a substep: inside Dormand-Prince 5(4)'s stability region on the
+/// imaginary axis (|h lambda| < 3.3), so that a state at rest cannot take substeps that
+/// amplify the fastest axial mode until the error estimate notices (docs/SPEC.md 13.5).
+const STABILITY_LIMIT: f64 = 3.0;
 
 /// What the plant is: the robot, its cable model and its damping (docs/SPEC.md 13).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -69,7 +76,8 @@ pub struct PlantCable {
     pub tension_pulley: f64,
     /// Sag, m (0 for straight cables).
     pub sag: f64,
-    /// Straight: the cable pulls nothing; catenary: `T_P < T_min` (docs/SPEC.md 13.2).
+    /// Straight: `|B - P| <= L0`, the cable is not stretched and pulls nothing;
+    /// catenary: `T_P < T_min`, the paper's bound (docs/SPEC.md 13.2).
     pub slack: bool,
     /// The cable's force on the end-effector, dashpot included, N.
     pub force: [f64; 3],
@@ -150,15 +158,6 @@ pub struct Plant {
     substep: Option<f64>,
 }
 
-/// The cables and the acceleration at one state.
-struct Dynamics {
-    cables: [CableAt; 4],
-    /// Each cable's force on P, dashpot included, N.
-    forces: [Vector3<f64>; 4],
-    acceleration: Vector3<f64>,
-    indicators: [f64; 4],
-}
-
 impl Plant {
     /// Validates `spec` (EA present, damping finite and >= 0) and solves the top of the
     /// midline z_M once for the stability index.
@@ -215,7 +214,7 @@ impl Plant {
                 tension_end_effector: cable.tension_effector,
                 tension_pulley: cable.tension_pulley,
                 sag: self.cables.sag(i, &position, cable)?,
-                slack: !(d.indicators[i] > 0.0),
+                slack: !d.pulling[i],
                 force: d.forces[i].into(),
             };
         }
@@ -292,8 +291,9 @@ impl Plant {
 
     /// Advances `state` by `dt` (s) with the inputs held (docs/SPEC.md 13.5):
     /// Dormand-Prince 5(4) substeps, each error below `tolerance` (m) in position and
-    /// `tolerance omega` in velocity (`omega^2 = sum_i EA / (L0_i m_p)`, the highest
-    /// axial angular frequency's bound), slack/taut events located inside the step.
+    /// `tolerance sqrt(g / max L0_i)` in velocity (the swing of a pendulum as long as the
+    /// longest cable), no substep beyond the stability limit of the fastest axial mode,
+    /// slack/taut events located inside the step.
     pub fn step(
         &mut self,
         state: &PlantState,
@@ -301,12 +301,33 @@ impl Plant {
         dt: f64,
         tolerance: f64,
     ) -> Result<PlantStep, PlantError> {
+        self.step_with_rates(state, input, [0.0; 4], dt, tolerance)
+    }
+
+    /// [`Self::step`] with the winches paying out at constant rates over the step,
+    /// `L0_i(t) = L0_i + rate_i t` (t from the start of the step, m/s; FMI's input
+    /// derivatives), so that a lengthening cable goes slack inside the step.
+    pub fn step_with_rates(
+        &mut self,
+        state: &PlantState,
+        input: &PlantInput,
+        length_rates: [f64; 4],
+        dt: f64,
+        tolerance: f64,
+    ) -> Result<PlantStep, PlantError> {
         validate_state(state)?;
         validate_input(input)?;
         positive("plant.step_size", dt)?;
         positive("plant.tolerance", tolerance)?;
-        let omega = self.axial_frequency_bound(input);
-        let scales: Vector = std::array::from_fn(|j| if j < 3 { tolerance } else { tolerance * omega });
+        let end = validate_rates(input, &length_rates, dt)?;
+        // The fastest axial mode of the step is at its shortest lengths.
+        let shortest = PlantInput {
+            unstrained_lengths: std::array::from_fn(|i| end.unstrained_lengths[i].min(input.unstrained_lengths[i])),
+            ..*input
+        };
+        let omega = self.axial_frequency_bound(&shortest);
+        let swing = self.swing_frequency(&end.unstrained_lengths, &input.unstrained_lengths);
+        let scales: Vector = std::array::from_fn(|j| if j < 3 { tolerance } else { tolerance * swing });
         let y: Vector = std::array::from_fn(|j| {
             if j < 3 {
                 state.position[j]
@@ -314,10 +335,17 @@ impl Plant {
                 state.velocity[j - 3]
             }
         });
-        let start = self.sample(&y, input)?;
+        let position = Vector3::from(state.position);
+        let modes = self.dynamics(&position, &Vector3::from(state.velocity), input)?.pulling;
         let first_step = self.substep.unwrap_or(dt).min(dt);
-        let mut rhs = |y: &Vector| self.sample(y, input);
-        let outcome = integrate(&mut rhs, y, start, dt, &scales, first_step)?;
+        let max_substep = self.max_substep(omega);
+        let mut stepping = Stepping {
+            plant: self,
+            input,
+            rates: length_rates,
+            modes,
+        };
+        let outcome = integrate(&mut stepping, y, dt, &scales, first_step, max_substep)?;
         self.substep = Some(outcome.next_step);
         let state = PlantState {
             position: [outcome.state[0], outcome.state[1], outcome.state[2]],
@@ -332,6 +360,24 @@ impl Plant {
         })
     }
 
+    /// The longest substep, s: `3 / |lambda|_max` with
+    /// `|lambda|_max <= omega (zeta + sqrt(1 + zeta^2)) + c / m_p`, the fastest
+    /// eigenvalue of the locked, damped end-effector.
+    fn max_substep(&self, omega: f64) -> f64 {
+        let zeta = self.spec.axial_damping_ratio;
+        let fastest = omega * (zeta + zeta.hypot(1.0)) + self.spec.damping / self.spec.robot.spec().end_effector_mass;
+        STABILITY_LIMIT / fastest
+    }
+
+    /// `omega_s = sqrt(g / max_i L0_i)`, rad/s, over the lengths of both ends of a step:
+    /// a pendulum as long as the longest cable, the scale of the slowest swing. A
+    /// velocity error `dv` sets that swing going with amplitude `dv / omega_s`, so
+    /// velocity errors are held to `tolerance omega_s` (docs/SPEC.md 13.5).
+    fn swing_frequency(&self, start: &[f64; 4], end: &[f64; 4]) -> f64 {
+        let longest = start.iter().chain(end).fold(0.0, |a: f64, &b| a.max(b));
+        (self.spec.robot.spec().gravity / longest).sqrt()
+    }
+
     /// `omega = sqrt(sum_i EA / (L0_i m_p))`, rad/s: no axial mode of the locked
     /// cables is faster (the trace of K's axial part bounds its largest eigenvalue).
     pub fn axial_frequency_bound(&self, input: &PlantInput) -> f64 {
@@ -343,60 +389,60 @@ impl Plant {
         (stiffness / self.spec.robot.spec().end_effector_mass).sqrt()
     }
 
-    fn sample(&mut self, y: &Vector, input: &PlantInput) -> Result<Sample, PlantError> {
-        let d = self.dynamics(&Vector3::new(y[0], y[1], y[2]), &Vector3::new(y[3], y[4], y[5]), input)?;
-        let a = d.acceleration;
-        Ok(Sample {
-            derivative: [y[3], y[4], y[5], a[0], a[1], a[2]],
-            indicators: d.indicators,
-        })
-    }
-
-    /// The cables, their dashpots and the acceleration at `(position, velocity)`.
-    ///
-    /// Dashpot of cable i along its chord e_i: `c_i = 2 zeta sqrt(k_i m_p)` on the chord's
-    /// rate `dd_i/dt = -e_i . v`, capped so that the cable's pull along e_i stays >= 0:
-    /// `d_i = max(c_i dd_i/dt, -max(f_i . e_i, 0)) e_i`.
+    /// The dynamics at `(position, velocity)`, modes from the indicators' signs.
     fn dynamics(
         &mut self,
         position: &Vector3<f64>,
         velocity: &Vector3<f64>,
         input: &PlantInput,
     ) -> Result<Dynamics, PlantError> {
-        let spec = self.spec.robot.spec();
-        let mass = spec.end_effector_mass;
-        let zeta = self.spec.axial_damping_ratio;
-        let damped = zeta > 0.0;
-        let mut total = Vector3::from(input.external_force) - velocity * self.spec.damping;
-        total[2] -= mass * spec.gravity;
-        let mut cables = [None; 4];
-        let mut forces = [Vector3::zeros(); 4];
-        let mut indicators = [0.0; 4];
-        for i in 0..4 {
-            let l0 = input.unstrained_lengths[i];
-            let cable = self.cables.at(i, position, l0, &mut self.warm[i], damped)?;
-            let rate = -cable.chord.dot(velocity);
-            let coefficient = 2.0 * zeta * (cable.axial_stiffness * mass).sqrt();
-            let pull = cable.force.dot(&cable.chord);
-            let dashpot = (coefficient * rate).max(-pull.max(0.0));
-            forces[i] = cable.force + cable.chord * dashpot;
-            indicators[i] = match self.spec.model {
-                // Taut and pulling: |B - P| > L0 and T + c_i dd/dt > 0 (docs/SPEC.md 13.2).
-                CableModel::Straight => {
-                    let relaxation = 2.0 * zeta * (mass * l0 / self.cables.stiffness).sqrt();
-                    cable.distance - l0 + relaxation * rate.min(0.0)
-                }
-                CableModel::Catenary => cable.tension_effector - spec.tension_min,
-            };
-            total += forces[i];
-            cables[i] = Some(cable);
-        }
-        Ok(Dynamics {
-            cables: cables.map(|c| c.expect("every cable evaluated")),
-            forces,
-            acceleration: total / mass,
-            indicators,
+        dynamics(
+            &self.spec,
+            &self.cables,
+            &mut self.warm,
+            position,
+            velocity,
+            input,
+            None,
+        )
+    }
+}
+
+/// One step's integration: the plant with its cables' modes held between events and
+/// the winch lengths ramped.
+struct Stepping<'a> {
+    plant: &'a mut Plant,
+    input: &'a PlantInput,
+    rates: [f64; 4],
+    modes: [bool; 4],
+}
+
+impl Hybrid for Stepping<'_> {
+    fn sample(&mut self, t: f64, y: &Vector) -> Result<Sample, PlantError> {
+        let input = PlantInput {
+            unstrained_lengths: std::array::from_fn(|i| self.input.unstrained_lengths[i] + self.rates[i] * t),
+            ..*self.input
+        };
+        let plant = &mut *self.plant;
+        let (position, velocity) = (Vector3::new(y[0], y[1], y[2]), Vector3::new(y[3], y[4], y[5]));
+        let d = dynamics(
+            &plant.spec,
+            &plant.cables,
+            &mut plant.warm,
+            &position,
+            &velocity,
+            &input,
+            Some(&self.modes),
+        )?;
+        let a = d.acceleration;
+        Ok(Sample {
+            derivative: [y[3], y[4], y[5], a[0], a[1], a[2]],
+            switching: d.switching,
         })
+    }
+
+    fn switch(&mut self, cable: usize) {
+        self.modes[cable] = !self.modes[cable];
     }
 }
 
@@ -416,6 +462,29 @@ fn validate_state(state: &PlantState) -> Result<(), InputError> {
         at_most_axis("plant.velocity", axis, v.abs(), MAX_SPEED, "m/s in magnitude")?;
     }
     Ok(())
+}
+
+/// Finite rates that keep every length positive over the step; the input at its end.
+fn validate_rates(input: &PlantInput, rates: &[f64; 4], dt: f64) -> Result<PlantInput, InputError> {
+    let mut end = *input;
+    for (i, &rate) in rates.iter().enumerate() {
+        let field = || format!("plant.unstrained_length_rates[{}]", i + 1);
+        if !rate.is_finite() {
+            finite(&field(), rate)?;
+        }
+        end.unstrained_lengths[i] += rate * dt;
+        if !end.unstrained_lengths[i].is_finite() || end.unstrained_lengths[i] <= 0.0 {
+            return Err(InputError::invalid(
+                field(),
+                format!(
+                    "{rate} m/s would shorten L0_{} = {} m to zero within the step of {dt} s",
+                    i + 1,
+                    input.unstrained_lengths[i]
+                ),
+            ));
+        }
+    }
+    Ok(end)
 }
 
 fn validate_input(input: &PlantInput) -> Result<(), InputError> {

@@ -19,7 +19,7 @@ use super::PlantError;
 pub const MAX_STRAIN: f64 = 1.0;
 
 /// One cable at one position, before damping.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(super) struct CableAt {
     /// The elastic (quasi-static) force of the cable on P, N.
     pub force: Vector3<f64>,
@@ -75,7 +75,7 @@ impl Cables {
     ) -> Result<CableAt, PlantError> {
         let offset = Vector3::from(self.pulleys[i]) - position;
         let distance = offset.norm();
-        if !(distance > 0.0) {
+        if distance.is_nan() || distance <= 0.0 {
             return Err(PlantError::Input(InputError::invalid(
                 "plant.position",
                 format!("the end-effector is at pulley {}", i + 1),
@@ -250,5 +250,77 @@ fn cable_error(i: usize, error: ElasticError) -> PlantError {
             cable: i + 1,
             message: format!("unstrained length {length} m is shorter than the chord {chord} m"),
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::RobotSpec;
+
+    /// `grad_P U_i = -f_i` (the envelope theorem, docs/SPEC.md 13.3), by central
+    /// differences with one Richardson step, for each cable, both models, slack or not.
+    #[test]
+    fn each_cable_force_is_minus_the_gradient_of_its_potential() {
+        let robot = Robot::new(RobotSpec {
+            cable_stiffness: Some(1e6),
+            ..RobotSpec::default()
+        })
+        .unwrap();
+        for model in CableModel::ALL {
+            let cables = Cables::new(&robot, model, 1e6);
+            for (p, lengths) in [
+                ([40.0, 50.0, 10.0], [65.31, 79.21, 73.27, 58.0]),
+                ([70.0, 20.0, 3.0], [76.0, 39.0, 81.0, 100.0]),
+                ([20.0, 75.0, 18.0], [76.0, 85.9, 82.0, 30.0]),
+            ] {
+                let position = Vector3::from(p);
+                for (i, &l0) in lengths.iter().enumerate() {
+                    let potential = |q: Vector3<f64>| {
+                        let cable = cables.at(i, &q, l0, &mut None, false).unwrap();
+                        cables.potential(i, &q, &cable, l0).unwrap()
+                    };
+                    let force = cables.at(i, &position, l0, &mut None, false).unwrap().force;
+                    for k in 0..3 {
+                        let derivative = |h: f64| {
+                            let mut step = Vector3::zeros();
+                            step[k] = h;
+                            (potential(position + step) - potential(position - step)) / (2.0 * h)
+                        };
+                        let h = 1e-3;
+                        let gradient = (4.0 * derivative(h / 2.0) - derivative(h)) / 3.0;
+                        let scale = force.norm().max(1.0);
+                        assert!(
+                            (gradient + force[k]).abs() < 1e-6 * scale,
+                            "{model:?} cable {} at {p:?}, axis {k}: {gradient} vs {}",
+                            i + 1,
+                            -force[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_axial_stiffness_is_the_chord_component_of_k() {
+        let robot = Robot::new(RobotSpec {
+            cable_stiffness: Some(2e5),
+            ..RobotSpec::default()
+        })
+        .unwrap();
+        for model in CableModel::ALL {
+            let cables = Cables::new(&robot, model, 2e5);
+            let position = Vector3::new(35.0, 40.0, 8.0);
+            for (i, l0) in [60.0, 80.0, 85.0, 60.0].into_iter().enumerate() {
+                let cable = cables.at(i, &position, l0, &mut None, true).unwrap();
+                let k = cables.stiffness(i, &position, &cable, l0).unwrap();
+                let along = cable.chord.dot(&(k * cable.chord));
+                assert!(
+                    (along - cable.axial_stiffness).abs() < 1e-9 * along.abs().max(1.0),
+                    "{model:?} {i}"
+                );
+            }
+        }
     }
 }

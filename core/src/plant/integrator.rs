@@ -1,18 +1,30 @@
 //! Dormand-Prince 5(4) with error control, its continuous extension and event location
-//! (docs/SPEC.md section 13.5). Written here rather than taken from a crate: the
-//! right-hand side is stateful (warm starts) and fallible (a cable solve can fail, which
-//! rejects the substep), and events are located on the dense output between substeps.
+//! for a hybrid system (docs/SPEC.md section 13.5): each cable has a mode (pulling or
+//! slack) held between events, so that the right-hand side is smooth inside a substep;
+//! a switching function per cable says, where positive, that its mode must change.
+//! Written here rather than taken from a crate: the right-hand side is stateful (warm
+//! starts, modes) and fallible (a failed cable solve rejects the substep), and the modes
+//! switch at events located on the continuous extension.
 
 use super::PlantError;
 
 /// The plant's state `(P, v)` as one vector.
 pub(super) type Vector = [f64; 6];
 
-/// The right-hand side at one state: the derivative and the four event indicators.
+/// The right-hand side at one state in the current modes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Sample {
     pub derivative: Vector,
-    pub indicators: [f64; 4],
+    /// Positive: cable i must switch mode.
+    pub switching: [f64; 4],
+}
+
+/// A system whose cables switch modes.
+pub(super) trait Hybrid {
+    /// The derivative and switching functions at time `t` (from the start) and `y`.
+    fn sample(&mut self, t: f64, y: &Vector) -> Result<Sample, PlantError>;
+    /// Cable `cable` changes mode.
+    fn switch(&mut self, cable: usize);
 }
 
 /// What one call to [`integrate`] did.
@@ -21,7 +33,7 @@ pub(super) struct Outcome {
     pub state: Vector,
     /// Accepted substeps.
     pub substeps: u32,
-    /// Indicator sign changes located.
+    /// Mode switches.
     pub events: u32,
     /// The step size the controller proposes next, s.
     pub next_step: f64,
@@ -35,6 +47,7 @@ pub const MAX_SUBSTEPS: u32 = 200_000;
 const EVENT_TOLERANCE: f64 = 1e-12;
 const MAX_LOCATION_ITERATIONS: u32 = 200;
 
+const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [
     [0.0; 6],
     [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -86,7 +99,7 @@ const D: [f64; 7] = [
     69997945.0 / 29380423.0,
 ];
 
-/// One Dormand-Prince substep from `y` (where the derivative is `k[0]`): the stages,
+/// One Dormand-Prince substep from `y` at time `t` (where the derivative is `k[0]`): the stages,
 /// the new state, the error norm and the sample at the new state (FSAL).
 struct Trial {
     stages: [Vector; 7],
@@ -99,15 +112,19 @@ fn axpy(y: &Vector, h: f64, stages: &[Vector], weights: &[f64]) -> Vector {
     std::array::from_fn(|j| y[j] + h * stages.iter().zip(weights).map(|(k, w)| w * k[j]).sum::<f64>())
 }
 
-fn trial<F>(rhs: &mut F, y: &Vector, k1: &Vector, h: f64, scales: &Vector) -> Result<Trial, PlantError>
-where
-    F: FnMut(&Vector) -> Result<Sample, PlantError>,
-{
+fn trial<M: Hybrid>(
+    model: &mut M,
+    t: f64,
+    y: &Vector,
+    k1: &Vector,
+    h: f64,
+    scales: &Vector,
+) -> Result<Trial, PlantError> {
     let mut stages = [*k1; 7];
     let mut end = None;
     for s in 1..7 {
         let at = axpy(y, h, &stages[..s], &A[s][..s]);
-        let sample = rhs(&at)?;
+        let sample = model.sample(t + C[s] * h, &at)?;
         stages[s] = sample.derivative;
         end = Some((at, sample));
     }
@@ -135,37 +152,38 @@ fn dense(y: &Vector, h: f64, trial: &Trial, theta: f64) -> Vector {
     })
 }
 
-/// A cable pulls (or is above T_min) when its indicator is positive.
-fn side(g: f64) -> bool {
-    g > 0.0
+/// A positive switching function: the mode must change.
+fn due(s: f64) -> bool {
+    s > 0.0
 }
 
-/// Integrates over `[0, duration]` from `y` with derivative and indicators `start`,
-/// the error of each component against `scales`, starting with substep `first_step`.
-/// Each accepted substep whose end has an indicator on the other side is cut back to
-/// the first crossing, located on the continuous extension (Illinois regula falsi).
-pub(super) fn integrate<F>(
-    rhs: &mut F,
+/// Integrates over `[0, duration]` from `y`, the error of each component against
+/// `scales`, starting with substep `first_step`, no substep longer than `max_step`.
+/// When an accepted substep ends with a switching function positive, the first crossing
+/// is located on the continuous extension and the substep redone up to it; the mode
+/// switches there and the integration restarts. The modes must start consistent (every
+/// switching function <= 0).
+pub(super) fn integrate<M: Hybrid>(
+    model: &mut M,
     mut y: Vector,
-    start: Sample,
     duration: f64,
     scales: &Vector,
     first_step: f64,
-) -> Result<Outcome, PlantError>
-where
-    F: FnMut(&Vector) -> Result<Sample, PlantError>,
-{
-    let (mut t, mut k1, mut indicators) = (0.0, start.derivative, start.indicators);
-    let mut h = first_step.min(duration);
+    max_step: f64,
+) -> Result<Outcome, PlantError> {
+    let mut t = 0.0;
+    let mut current = model.sample(t, &y)?;
+    let mut h = first_step.min(duration).min(max_step);
     let (mut substeps, mut events, mut last_event) = (0_u32, 0_u32, None);
-    // The accepted size of a substep that was cut back to an event, to resume with.
-    let mut uncut: Option<f64> = None;
+    // A substep cut back to the first crossing: that cable, and the size to resume with.
+    let mut pending: Option<(usize, f64)> = None;
     let mut last_failure: Option<PlantError> = None;
     while t < duration {
         let remaining = duration - t;
         // A last substep a sliver short of the end is stretched to it.
         let h_try = if h >= remaining * (1.0 - 1e-9) { remaining } else { h };
-        if !(h_try > 16.0 * f64::EPSILON * duration.max(t)) {
+        let smallest = 16.0 * f64::EPSILON * duration.max(t);
+        if h_try.is_nan() || h_try <= smallest {
             let why = last_failure.map_or(String::new(), |e| format!(" (last failure: {e})"));
             return Err(PlantError::NotConverged(format!(
                 "the step size underflowed to {h_try:e} s at {t:e} s into the step{why}"
@@ -176,52 +194,71 @@ where
                 "more than {MAX_SUBSTEPS} substeps; at {t:e} s of {duration:e} s"
             )));
         }
-        let result = match trial(rhs, &y, &k1, h_try, scales) {
+        let result = match trial(model, t, &y, &current.derivative, h_try, scales) {
             Err(e) => {
                 last_failure = Some(e);
-                (h, uncut) = (0.25 * h_try, None);
+                (h, pending) = (0.25 * h_try, None);
                 continue;
             }
-            Ok(result) if !(result.error <= 1.0) => {
+            Ok(result) if result.error.is_nan() || result.error > 1.0 => {
                 let shrink = if result.error.is_finite() {
                     (0.9 * result.error.powf(-0.2)).max(0.2)
                 } else {
                     0.25
                 };
-                (h, uncut) = (h_try * shrink, None);
+                (h, pending) = (h_try * shrink, None);
                 continue;
             }
             Ok(result) => result,
         };
-        let crossed = (0..4)
-            .filter(|&i| side(indicators[i]) != side(result.end.indicators[i]))
-            .count() as u32;
-        if crossed > 0 && uncut.is_none() {
-            let mut first = 1.0_f64;
-            for i in (0..4).filter(|&i| side(indicators[i]) != side(result.end.indicators[i])) {
-                first = first.min(locate(rhs, &y, h_try, &result, i, indicators[i])?);
+        let switching: Vec<usize> = (0..4).filter(|&i| due(result.end.switching[i])).collect();
+        if pending.is_none() && !switching.is_empty() {
+            let (mut first, mut cable) = (1.0_f64, switching[0]);
+            for &i in &switching {
+                let theta = locate(model, t, &y, h_try, &result, i, current.switching[i])?;
+                if theta < first {
+                    (first, cable) = (theta, i);
+                }
+            }
+            if first * h_try <= 4.0 * smallest {
+                // The crossing is at the start: switch there and try again.
+                model.switch(cable);
+                (events, last_event) = (events + 1, Some(t));
+                current = model.sample(t, &y)?;
+                continue;
             }
             if first < 1.0 {
                 // Redo the substep up to just past the first crossing.
-                (h, uncut) = (first * h_try, Some(h_try));
+                (h, pending) = (first * h_try, Some((cable, h_try)));
                 continue;
             }
         }
         substeps += 1;
         t = if h_try == remaining { duration } else { t + h_try };
-        if crossed > 0 {
-            events += crossed;
-            last_event = Some(t);
-        }
         y = result.state;
-        k1 = result.end.derivative;
-        indicators = result.end.indicators;
         let growth = if result.error > 0.0 {
             0.9 * result.error.powf(-0.2)
         } else {
             5.0
         };
-        h = uncut.take().unwrap_or(h_try * growth.clamp(0.2, 5.0));
+        h = (h_try * growth.clamp(0.2, 5.0)).min(max_step);
+        // The located cable switches even if round-off left its function a hair short.
+        let mut switched = switching;
+        if let Some((cable, resume)) = pending.take() {
+            if !switched.contains(&cable) {
+                switched.push(cable);
+            }
+            h = resume.min(max_step);
+        }
+        if switched.is_empty() {
+            current = result.end;
+            continue;
+        }
+        for &cable in &switched {
+            model.switch(cable);
+        }
+        (events, last_event) = (events + switched.len() as u32, Some(t));
+        current = model.sample(t, &y)?;
     }
     Ok(Outcome {
         state: y,
@@ -232,43 +269,46 @@ where
     })
 }
 
-/// The fraction of the substep at which indicator `i` first reaches the side it ends on:
-/// the upper end of a bracket of relative width [`EVENT_TOLERANCE`].
-fn locate<F>(rhs: &mut F, y: &Vector, h: f64, trial: &Trial, i: usize, g_start: f64) -> Result<f64, PlantError>
-where
-    F: FnMut(&Vector) -> Result<Sample, PlantError>,
-{
+/// The fraction of the substep at which switching function `i` (`s_start <= 0` at the
+/// start, positive at the end) first turns positive: the upper end of a bracket of
+/// relative width [`EVENT_TOLERANCE`], by Illinois regula falsi on the continuous
+/// extension (bisection when the secant leaves the bracket's middle).
+fn locate<M: Hybrid>(
+    model: &mut M,
+    t: f64,
+    y: &Vector,
+    h: f64,
+    trial: &Trial,
+    i: usize,
+    s_start: f64,
+) -> Result<f64, PlantError> {
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-    let (mut g_lo, mut g_hi) = (g_start, trial.end.indicators[i]);
-    let start_side = side(g_start);
+    let (mut s_lo, mut s_hi) = (s_start, trial.end.switching[i]);
     let mut last_moved = 0_i8;
     for _ in 0..MAX_LOCATION_ITERATIONS {
-        if hi - lo <= EVENT_TOLERANCE {
+        let width = hi - lo;
+        if width <= EVENT_TOLERANCE {
             return Ok(hi);
         }
-        let secant = lo + (hi - lo) * g_lo / (g_lo - g_hi);
-        // Regula falsi, kept inside the bracket and off its ends; bisection otherwise.
-        let width = hi - lo;
+        let secant = lo + width * s_lo / (s_lo - s_hi);
         let theta = if secant.is_finite() && secant > lo + 0.01 * width && secant < hi - 0.01 * width {
             secant
         } else {
             0.5 * (lo + hi)
         };
-        let g = rhs(&dense(y, h, trial, theta))?.indicators[i];
-        if side(g) == start_side {
-            lo = theta;
-            g_lo = g;
-            if last_moved == -1 {
-                g_hi *= 0.5; // Illinois: the end that stays still loses weight.
-            }
-            last_moved = -1;
-        } else {
-            hi = theta;
-            g_hi = g;
+        let s = model.sample(t + theta * h, &dense(y, h, trial, theta))?.switching[i];
+        if due(s) {
+            (hi, s_hi) = (theta, s);
             if last_moved == 1 {
-                g_lo *= 0.5;
+                s_lo *= 0.5; // Illinois: the end that stays still loses weight.
             }
             last_moved = 1;
+        } else {
+            (lo, s_lo) = (theta, s);
+            if last_moved == -1 {
+                s_hi *= 0.5;
+            }
+            last_moved = -1;
         }
     }
     Err(PlantError::NotConverged(format!(
@@ -281,35 +321,57 @@ where
 mod tests {
     use super::*;
 
-    /// `x'' = -x` from (1, 0), with the indicator `x - 0.5` (cable 1) and `cos` exact.
-    fn oscillator(y: &Vector) -> Result<Sample, PlantError> {
-        let mut derivative = [0.0; 6];
-        derivative[0] = y[3];
-        derivative[3] = -y[0];
-        Ok(Sample {
-            derivative,
-            indicators: [y[0] - 0.5, 1.0, 1.0, 1.0],
-        })
+    /// `x'' = -x` from (1, 0), or `x' = cos t` from 0; cable 1 switches when
+    /// `x - 0.5` reaches the side opposite to its mode (`above`), the modes counted.
+    struct Oscillator {
+        forced: bool,
+        above: bool,
+        switches: u32,
     }
 
-    fn start() -> (Vector, Sample) {
-        let y = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        (y, oscillator(&y).unwrap())
+    impl Hybrid for Oscillator {
+        fn sample(&mut self, t: f64, y: &Vector) -> Result<Sample, PlantError> {
+            let mut derivative = [0.0; 6];
+            if self.forced {
+                derivative[0] = t.cos();
+            } else {
+                derivative[0] = y[3];
+                derivative[3] = -y[0];
+            }
+            let g = y[0] - 0.5;
+            Ok(Sample {
+                derivative,
+                switching: [if self.above { -g } else { g }, -1.0, -1.0, -1.0],
+            })
+        }
+        fn switch(&mut self, cable: usize) {
+            assert_eq!(cable, 0);
+            self.above = !self.above;
+            self.switches += 1;
+        }
     }
+
+    fn oscillator() -> Oscillator {
+        Oscillator {
+            forced: false,
+            above: true,
+            switches: 0,
+        }
+    }
+
+    const START: Vector = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
 
     #[test]
     fn fifth_order_and_tolerance_met() {
-        let (y, s) = start();
-        let tight = [1e-10; 6];
-        let out = integrate(&mut oscillator, y, s, 3.0, &tight, 0.1).unwrap();
+        let out = integrate(&mut oscillator(), START, 3.0, &[1e-10; 6], 0.1, 1.0).unwrap();
         assert!((out.state[0] - 3.0_f64.cos()).abs() < 1e-8, "{}", out.state[0]);
         assert!((out.state[3] + 3.0_f64.sin()).abs() < 1e-8);
         // Fixed steps (error never checked): halving h divides the error by about 2^5.
         let fixed = |h: f64| {
-            let mut y = y;
-            let mut k = s.derivative;
+            let mut model = oscillator();
+            let (mut y, mut k) = (START, model.sample(0.0, &START).unwrap().derivative);
             for _ in 0..(1.0 / h).round() as usize {
-                let t = trial(&mut oscillator, &y, &k, h, &[1.0; 6]).unwrap();
+                let t = trial(&mut model, 0.0, &y, &k, h, &[1.0; 6]).unwrap();
                 y = t.state;
                 k = t.end.derivative;
             }
@@ -321,49 +383,67 @@ mod tests {
 
     #[test]
     fn dense_output_is_fourth_order_accurate() {
-        let (y, s) = start();
+        let mut model = oscillator();
         let h = 0.2;
-        let t = trial(&mut oscillator, &y, &s.derivative, h, &[1.0; 6]).unwrap();
+        let k = model.sample(0.0, &START).unwrap().derivative;
+        let t = trial(&mut model, 0.0, &START, &k, h, &[1.0; 6]).unwrap();
         for theta in [0.25, 0.5, 0.9] {
-            let d = dense(&y, h, &t, theta);
+            let d = dense(&START, h, &t, theta);
             let tt = theta * h;
             assert!((d[0] - tt.cos()).abs() < 1e-6, "theta {theta}");
             assert!((d[3] + tt.sin()).abs() < 1e-6, "theta {theta}");
         }
-        assert_eq!(dense(&y, h, &t, 1.0), t.state);
+        assert_eq!(dense(&START, h, &t, 1.0), t.state);
     }
 
     #[test]
-    fn events_are_located_and_counted() {
-        let (y, s) = start();
+    fn events_are_located_and_switch_the_mode() {
         // cos t = 0.5 at t = pi/3, inside the first substep tried.
-        let out = integrate(&mut oscillator, y, s, 1.2, &[1e-10; 6], 1.2).unwrap();
-        assert_eq!(out.events, 1);
+        let mut model = oscillator();
+        let out = integrate(&mut model, START, 1.2, &[1e-10; 6], 1.2, 2.0).unwrap();
+        assert_eq!((out.events, model.switches, model.above), (1, 1, false));
         let located = out.last_event.unwrap();
         assert!((located - std::f64::consts::FRAC_PI_3).abs() < 1e-9, "{located}");
         assert!((out.state[0] - 1.2_f64.cos()).abs() < 1e-8);
-        // Going on past the event: no second one.
-        let again = integrate(
-            &mut oscillator,
-            out.state,
-            oscillator(&out.state).unwrap(),
-            0.5,
-            &[1e-10; 6],
-            0.1,
-        );
-        assert_eq!(again.unwrap().events, 0);
+        // Going on past the event: no second one until x comes back up.
+        let again = integrate(&mut model, out.state, 0.5, &[1e-10; 6], 0.1, 1.0).unwrap();
+        assert_eq!(again.events, 0);
     }
 
     #[test]
-    fn a_failing_right_hand_side_underflows_with_its_reason() {
-        let (y, s) = start();
-        let mut failing = |_: &Vector| -> Result<Sample, PlantError> {
+    fn a_time_dependent_right_hand_side_sees_the_stage_times() {
+        // x' = cos t, x(0) = 0: x = sin t, crossing 0.5 at t = pi/6.
+        let mut model = Oscillator {
+            forced: true,
+            above: false,
+            switches: 0,
+        };
+        let out = integrate(&mut model, [0.0; 6], 1.0, &[1e-11; 6], 1.0, 1.0).unwrap();
+        assert!((out.state[0] - 1.0_f64.sin()).abs() < 1e-10, "{}", out.state[0]);
+        assert!((out.last_event.unwrap() - std::f64::consts::FRAC_PI_6).abs() < 1e-9);
+    }
+
+    struct Failing;
+
+    impl Hybrid for Failing {
+        fn sample(&mut self, t: f64, _: &Vector) -> Result<Sample, PlantError> {
+            if t == 0.0 {
+                return Ok(Sample {
+                    derivative: [0.0; 6],
+                    switching: [-1.0; 4],
+                });
+            }
             Err(PlantError::Cable {
                 cable: 2,
                 message: "boom".into(),
             })
-        };
-        let error = integrate(&mut failing, y, s, 1.0, &[1e-9; 6], 0.1).unwrap_err();
+        }
+        fn switch(&mut self, _: usize) {}
+    }
+
+    #[test]
+    fn a_failing_right_hand_side_underflows_with_its_reason() {
+        let error = integrate(&mut Failing, START, 1.0, &[1e-9; 6], 0.1, 1.0).unwrap_err();
         let text = error.to_string();
         assert!(matches!(error, PlantError::NotConverged(_)), "{text}");
         assert!(text.contains("underflowed") && text.contains("cable 2: boom"), "{text}");
