@@ -340,12 +340,19 @@ impl<M: Model> Instance<M> {
     }
 
     /// Checks that every value reference exists and has type `kind` (without
-    /// allocating: this runs on every get and set); tells whether any is an output.
+    /// allocating: this runs on every get and set); tells whether any is an output
+    /// that an evaluation computes. The continuous states are outputs too, but after
+    /// initialisation their values are the current ones (set by the importer or by
+    /// the last step), so reading them alone evaluates nothing.
     fn check(&self, function: &str, vrs: &[u32], kind: Kind) -> Result<bool, Status> {
         let mut any_output = false;
+        let states_current = !self.state.before_initialization_end();
         for &r in vrs {
             match Self::variables().get(r as usize) {
-                Some(v) if v.kind == kind => any_output |= v.causality == Causality::Output,
+                Some(v) if v.kind == kind => {
+                    let computed = !(states_current && M::INFO.states.contains(&r));
+                    any_output |= v.causality == Causality::Output && computed;
+                }
                 Some(v) => {
                     self.error(&format!(
                         "{function}: variable {} (vr {r}) is of type {:?}, not {kind:?}",
@@ -536,6 +543,10 @@ impl<M: Model> Instance<M> {
         if status == Status::Discard {
             // The step did not happen: a retry starts from the same point.
             self.time = current;
+        } else if M::STEP_LEAVES_OUTPUTS_STALE {
+            // The outputs at the end of the step follow from its states: computed
+            // when the master reads one.
+            self.stale();
         }
         status
     }

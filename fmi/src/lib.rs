@@ -76,6 +76,9 @@ pub trait Model: Sized + 'static {
     const INFO: ModelInfo;
     /// Size in bytes of a serialised [`Self::Saved`].
     const SAVED_SIZE: usize;
+    /// Whether [`Model::step`] advances the states only, leaving the other outputs to
+    /// the next read (a master that reads only the states pays for no evaluation).
+    const STEP_LEAVES_OUTPUTS_STALE: bool = false;
 
     /// The model for the parameter values in `values`, validated; the error names the
     /// parameter as the user knows it.
@@ -95,9 +98,10 @@ pub trait Model: Sized + 'static {
         self.evaluate(values, time, function, logger)
     }
     /// One Co-Simulation step from `time` by `step` with the inputs held, then the
-    /// outputs at `time + step`. On Discard the values of the states are those at
-    /// `time` (the step did not happen). By default (no states) the evaluation at the
-    /// end of the step.
+    /// outputs at `time + step` (or only the states, with
+    /// [`Model::STEP_LEAVES_OUTPUTS_STALE`]). On Discard the values of the states are
+    /// those at `time` (the step did not happen). By default (no states) the
+    /// evaluation at the end of the step.
     fn step(&mut self, values: &mut [f64], time: f64, step: f64, function: &str, logger: &Logger) -> Status {
         self.evaluate(values, time + step, function, logger)
     }

@@ -3,9 +3,9 @@
 //! harness printing medians, not a test.
 //!
 //! - Co-Simulation: 10 s of the spiral's feed-forward lengths at 1 ms communication
-//!   steps (`fmi2SetReal` of L0_1..L0_4, `fmi2DoStep`, `fmi2GetReal` of x, y, z),
-//!   median wall time of 5 runs (issue 11's target: <= 0.5 s), with the largest
-//!   tracking error;
+//!   steps (`fmi2SetReal` of L0_1..L0_4, `fmi2DoStep`, `fmi2GetReal` of x, y, z or of
+//!   every output), median wall time of 5 runs (issue 11's target: <= 0.5 s), with the
+//!   largest tracking error;
 //! - Model Exchange: one `fmi2SetContinuousStates` + `fmi2GetDerivatives` at a state
 //!   near the last (warm), median over 10 000 calls (target <= 10 us).
 
@@ -87,12 +87,16 @@ impl Drop for Instance {
     }
 }
 
-/// One Co-Simulation run over the samples; the wall time and the largest distance
-/// from the spiral.
-fn co_simulation(samples: &[Sample]) -> (f64, f64) {
+/// One Co-Simulation run over the samples, reading the position (the states) or
+/// every output at each step; the wall time and the largest distance from the spiral.
+fn co_simulation(samples: &[Sample], every_output: bool) -> (f64, f64) {
     let instance = Instance::new(1, &samples[0]);
-    let refs = [vr::X, vr::Y, vr::Z];
-    let mut position = [0.0; 3];
+    let refs: Vec<u32> = if every_output {
+        (vr::X..=vr::INDICATOR4).collect()
+    } else {
+        vec![vr::X, vr::Y, vr::Z]
+    };
+    let mut position = vec![0.0; refs.len()];
     let mut error: f64 = 0.0;
     let start = Instant::now();
     for (k, pair) in samples.windows(2).enumerate() {
@@ -139,19 +143,21 @@ fn median(values: &mut [f64]) -> f64 {
 
 fn main() {
     let samples = spiral_lengths(STEP, 10.0).expect("the spiral's feed-forward");
-    let mut walls = Vec::new();
-    let mut error = 0.0;
-    for _ in 0..RUNS {
-        let (wall, e) = co_simulation(&samples);
-        walls.push(wall);
-        error = e;
+    for (every_output, read) in [(false, "x, y, z"), (true, "every output")] {
+        let mut walls = Vec::new();
+        let mut error = 0.0;
+        for _ in 0..RUNS {
+            let (wall, e) = co_simulation(&samples, every_output);
+            walls.push(wall);
+            error = e;
+        }
+        println!(
+            "CableRobotPlant CS, 10 s of the spiral at 1 ms steps, reading {read}: median {:.3} s of {RUNS} runs \
+             (largest tracking error {:.4} m)",
+            median(&mut walls),
+            error
+        );
     }
-    println!(
-        "CableRobotPlant CS, 10 s of the spiral at 1 ms steps: median {:.3} s of {RUNS} runs \
-         (largest tracking error {:.4} m)",
-        median(&mut walls),
-        error
-    );
     println!(
         "CableRobotPlant ME, fmi2SetContinuousStates + fmi2GetDerivatives: median {:.2} us",
         derivative_evaluation(&samples) * 1e6

@@ -221,6 +221,10 @@ impl Model for PlantModel {
         generation_tool: concat!("cablestab-plant-fmu ", env!("CARGO_PKG_VERSION")),
     };
     const SAVED_SIZE: usize = 0;
+    /// A step integrates; the outputs at its end are evaluated when read (a
+    /// controller that reads only the position and velocity pays for no evaluation
+    /// of the tensions, the stability index, f_min and the energy).
+    const STEP_LEAVES_OUTPUTS_STALE: bool = true;
 
     fn build(values: &[f64]) -> Result<Self, String> {
         let v = |r: u32| values[r as usize];
@@ -355,7 +359,7 @@ impl Model for PlantModel {
                 Err(e) => return Self::discard(function, time, &e, logger),
             }
         }
-        self.evaluate(values, time + step, function, logger)
+        Status::Ok
     }
 
     fn save(&self) -> Saved {

@@ -1,12 +1,16 @@
 """Helpers of the plant FMU tests (`CableRobotPlant`): the FMUs, their start values,
 a Co-Simulation instance stepped from Python, and a PD controller on the pose."""
 
+import os
+import pathlib
+
 import numpy as np
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-from conftest import ROOT
+# The workspace root (as in conftest.py, without pytest: closed_loop.py runs alone).
+ROOT = pathlib.Path(os.environ.get("CABLESTAB_ROOT", pathlib.Path(__file__).resolve().parents[2]))
 
 PLANT2 = ROOT / "target/fmu/CableRobotPlant.fmu"
 PLANT3 = ROOT / "target/fmu/CableRobotPlant-fmi3.fmu"

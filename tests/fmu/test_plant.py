@@ -13,7 +13,7 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 import closed_loop
-from conftest import CLI
+from conftest import CLI, ROOT
 from plant import (
     LENGTHS,
     PLANT2,
@@ -28,6 +28,7 @@ from plant import (
 )
 
 IDS = ["fmi2", "fmi3"]
+SPIRAL_LENGTHS = ROOT / "target/release/examples/spiral_lengths"
 
 
 @pytest.mark.parametrize("fmu", PLANTS, ids=IDS)
@@ -196,3 +197,48 @@ def test_closed_loop_pd_holds_the_pose_against_a_force_step(version):
     assert 0.0 < offset < locked / 5
     assert settling < 0.5
     assert overshoot < 0.25
+
+
+def spiral_feed_forward(step):
+    """The spiral's feed-forward lengths every `step` s (the `spiral_lengths` example,
+    built by `cargo xtask test`), as an fmpy signal table with the reference pose."""
+    out = subprocess.run([str(SPIRAL_LENGTHS), repr(step), "10"], check=True, capture_output=True, text=True).stdout
+    rows = np.array([[float(v) for v in line.split(",")] for line in out.splitlines()[1:]])
+    names = ["time"] + LENGTHS + ["x_ref", "y_ref", "z_ref", "vx_ref", "vy_ref", "vz_ref"]
+    table = np.zeros(len(rows), dtype=[(n, float) for n in names])
+    for k, name in enumerate(names):
+        table[name] = rows[:, k]
+    return table
+
+
+@pytest.mark.parametrize("fmu", PLANTS, ids=IDS)
+def test_the_plant_follows_the_spiral_fed_forward(fmu):
+    """L0_i(t) of the spiral's inverse solution drive the plant (Co-Simulation, 1 ms
+    steps) from the spiral's start state: it follows the spiral, and what it misses is
+    the uncompensated damping force c v over the softest mode's stiffness
+    m_p (2 pi f_min)^2 (the swing at f_min): a few cm with c = 1 N s/m, under 1 cm
+    without."""
+    table = spiral_feed_forward(1e-3)
+    s = table[0]
+    start = {"start_at_rest": False, "x0": s["x_ref"], "y0": s["y_ref"], "z0": s["z_ref"]}
+    start.update({"vx0": s["vx_ref"], "vy0": s["vy_ref"], "vz0": s["vz_ref"]})
+    [damping, mass] = start_values(fmu, ["damping", "m_p"])
+    errors = {}
+    for c in (damping, 0.0):
+        result = simulate_fmu(
+            str(fmu),
+            fmi_type="CoSimulation",
+            stop_time=10.0,
+            output_interval=1e-3,
+            input=table[["time"] + LENGTHS],
+            start_values={**start, "damping": c},
+            output=POSITION + ["f_min"],
+        )
+        gap = np.sqrt(sum((result[n] - table[n + "_ref"]) ** 2 for n in POSITION))
+        errors[c] = (gap.max(), result["f_min"])
+        print(f"{fmu.name}: damping {c} N s/m, largest distance from the spiral {gap.max() * 100:.2f} cm")
+    with_damping, f_min = errors[damping]
+    speed = np.hypot(table["vx_ref"], table["vy_ref"]).max()
+    predicted = damping * speed / (mass * (2 * np.pi * f_min.min()) ** 2)
+    assert 0.5 * predicted < with_damping < 2.0 * predicted, (with_damping, predicted)
+    assert errors[0.0][0] < 0.01

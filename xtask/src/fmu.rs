@@ -259,6 +259,15 @@ pub fn test() -> Result<(), String> {
     platforms::run_harnesses(&calculator[0], &calculator[1], builds.zig_bin.as_deref())?;
     cargo(&["build", "--release", "-p", "cablestab-cli"])?;
     importer::test(calculator, &root().join("target/release/cablestab"))?;
+    // The spiral's feed-forward lengths for the plant's tests.
+    cargo(&[
+        "build",
+        "--release",
+        "-p",
+        "cablestab-plant-fmu",
+        "--example",
+        "spiral_lengths",
+    ])?;
     let c_dir = root().join("target/c_abi");
     std::fs::create_dir_all(&c_dir).map_err(|e| format!("{}: {e}", c_dir.display()))?;
     // The C program links the library the FMUs hold for Linux x86-64.
