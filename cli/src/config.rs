@@ -2,10 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
-use cablestab::{CableModel, Robot};
+use cablestab::{CableModel, Robot, RobotSpec};
 use clap::Args;
 
-/// `--config` and `--model`.
+/// `--config`, `--model` and `--cable-stiffness`.
 #[derive(Args, Debug, Clone)]
 pub struct RobotArgs {
     /// Robot description, TOML or JSON by extension (default: the paper's camera robot).
@@ -14,6 +14,10 @@ pub struct RobotArgs {
     /// Cable model: straight (massless, no sag) or catenary (heavy cables that sag).
     #[arg(long, default_value = "catenary", value_parser = model_parser())]
     pub model: CableModel,
+    /// Axial stiffness EA of the cables, N (overrides the robot file's
+    /// `cable_stiffness`; default: the file's, else inextensible).
+    #[arg(long, allow_negative_numbers = true, value_name = "EA")]
+    pub cable_stiffness: Option<f64>,
 }
 
 /// The cable models by name; clap lists them in `--help` and in its error.
@@ -24,9 +28,17 @@ fn model_parser() -> impl clap::builder::TypedValueParser<Value = CableModel> {
 
 impl RobotArgs {
     pub fn robot(&self) -> Result<Robot, String> {
-        match &self.config {
-            None => Ok(Robot::default()),
-            Some(path) => load_robot(path),
+        let robot = match &self.config {
+            None => Robot::default(),
+            Some(path) => load_robot(path)?,
+        };
+        match self.cable_stiffness {
+            None => Ok(robot),
+            Some(ea) => Robot::new(RobotSpec {
+                cable_stiffness: Some(ea),
+                ..robot.spec().clone()
+            })
+            .map_err(|e| format!("--cable-stiffness: {e}")),
         }
     }
 }

@@ -82,3 +82,60 @@ fn bad_input_is_one_line() {
         assert!(stderr.contains(needle), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn the_winch_lengths_of_pose_give_the_pose_back_through_forward() {
+    for (model, ea) in [("catenary", Some("1e6")), ("catenary", None), ("straight", Some("1e5"))] {
+        let mut args = vec![
+            "pose", "--x", "30", "--y", "40", "--z", "15", "--model", model, "--json",
+        ];
+        if let Some(ea) = ea {
+            args.extend(["--cable-stiffness", ea]);
+        }
+        let report = json(&args);
+        let real = &report["real_cables"];
+        let lengths: Vec<f64> = real["unstrained_lengths"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l.as_f64().unwrap())
+            .collect();
+        for (i, stretch) in real["stretches"].as_array().unwrap().iter().enumerate() {
+            assert_eq!(
+                stretch.as_f64().unwrap() > 0.0,
+                ea.is_some(),
+                "{model} {ea:?} cable {i}"
+            );
+        }
+        assert!(real["lowest_frequency"].as_f64().unwrap() > 0.0, "{model} {ea:?}");
+        let joined = lengths.iter().map(|l| format!("{l:?}")).collect::<Vec<_>>().join(",");
+        let mut args = vec!["forward", "--lengths", &joined, "--model", model, "--json"];
+        if let Some(ea) = ea {
+            args.extend(["--cable-stiffness", ea]);
+        }
+        let solution = json(&args);
+        let p = solution["position"].as_array().unwrap();
+        for (got, want) in p.iter().zip([30.0, 40.0, 15.0]) {
+            assert!((got.as_f64().unwrap() - want).abs() < 1e-8, "{model} {ea:?}: {p:?}");
+        }
+    }
+    // The elastic catenary's lengths are the ones the table above starts from.
+    let report = json(&[
+        "pose",
+        "--x",
+        "30",
+        "--y",
+        "40",
+        "--z",
+        "15",
+        "--cable-stiffness",
+        "1e6",
+        "--json",
+    ]);
+    let lengths = report["real_cables"]["unstrained_lengths"].as_array().unwrap();
+    for (got, want) in lengths.iter().zip(LENGTHS.split(',')) {
+        // To the round-off of the distribution's solve, which may take another path.
+        let (got, want) = (got.as_f64().unwrap(), want.parse::<f64>().unwrap());
+        assert!((got - want).abs() < 1e-12 * want, "{got} vs {want}");
+    }
+}

@@ -1,13 +1,13 @@
 //! What real cables add to a pose report (docs/SPEC.md section 12.5): the winch
 //! lengths, the stretches and the lowest natural frequency, computed in one pass from
-//! a solved distribution.
+//! a solved distribution. Every pose report carries them
+//! ([`crate::stability::PoseReport::real_cables`]).
 
 use serde::{Deserialize, Serialize};
 
 use crate::elastic::ElasticError;
 use crate::pose::cable_spans;
 use crate::robot::Robot;
-use crate::stability::PoseReport;
 use crate::stiffness::{stiffness_matrix, Stiffness};
 use crate::tension::TensionDistribution;
 use crate::winch::cable_states;
@@ -40,10 +40,4 @@ pub fn real_cables(
         stretches: states.map(|s| s.stretch),
         lowest_frequency,
     })
-}
-
-/// [`real_cables`] of a pose report; `None` when P is infeasible or a cable solve fails.
-pub fn of_report(robot: &Robot, report: &PoseReport) -> Option<RealCables> {
-    let distribution = report.distribution.as_ref()?;
-    real_cables(robot, report.pose.position, distribution).ok()
 }

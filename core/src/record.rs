@@ -16,6 +16,7 @@
 use std::fmt;
 
 use crate::cable::CableState;
+use crate::elastic::ElasticError;
 use crate::error::InputError;
 use crate::stability::PoseReport;
 use crate::tension::Infeasibility;
@@ -95,15 +96,30 @@ fn flag(value: bool) -> f64 {
     }
 }
 
-/// Builds [`COLUMNS`]: `cables` rows become four columns (`T1`..`T4`), the others one.
+/// The winch of cable `i` at P: its unstrained length and stretch (docs/SPEC.md 12.2).
+struct Winch {
+    unstrained_length: f64,
+    stretch: f64,
+}
+
+/// Winch `i` at P, when P is feasible and its real-cable outputs were computed.
+fn winch(report: &PoseReport, i: usize) -> Option<Winch> {
+    report.real_cables.as_ref().map(|c| Winch {
+        unstrained_length: c.unstrained_lengths[i],
+        stretch: c.stretches[i],
+    })
+}
+
+/// Builds [`COLUMNS`]: `cables` rows become four columns (`T1`..`T4`), read as
+/// `source(report, i).field` (`cable` or `winch`), the others one.
 macro_rules! columns {
     (@rows [$($done:tt)*]) => { [$($done)*] };
-    (@rows [$($done:tt)*] cables $name:literal, $unit:literal, $deps:ident, $desc:literal, $field:ident; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] cables $name:literal, $unit:literal, $deps:ident, $desc:literal, $source:ident . $field:ident; $($rest:tt)*) => {
         columns!(@rows [$($done)*
-            columns!(@cable $name, $unit, $deps, $desc, $field, "1", 0),
-            columns!(@cable $name, $unit, $deps, $desc, $field, "2", 1),
-            columns!(@cable $name, $unit, $deps, $desc, $field, "3", 2),
-            columns!(@cable $name, $unit, $deps, $desc, $field, "4", 3),
+            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "1", 0),
+            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "2", 1),
+            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "3", 2),
+            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "4", 3),
         ] $($rest)*)
     };
     (@rows [$($done:tt)*] $kind:ident $name:literal, $unit:literal, $deps:ident, $desc:literal, $value:expr; $($rest:tt)*) => {
@@ -112,9 +128,9 @@ macro_rules! columns {
                      depends: Inputs::$deps, value: $value },
         ] $($rest)*)
     };
-    (@cable $name:literal, $unit:literal, $deps:ident, $desc:literal, $field:ident, $n:literal, $i:literal) => {
+    (@cable $name:literal, $unit:literal, $deps:ident, $desc:literal, $source:ident, $field:ident, $n:literal, $i:literal) => {
         Column { name: concat!($name, $n), unit: $unit, description: concat!($desc, " of cable ", $n),
-                 kind: ColumnKind::Real, depends: Inputs::$deps, value: |r| cable(r, $i).map_or(0.0, |c| c.$field) }
+                 kind: ColumnKind::Real, depends: Inputs::$deps, value: |r| $source(r, $i).map_or(0.0, |c| c.$field) }
     };
 }
 
@@ -124,12 +140,14 @@ pub const COLUMNS: &[Column] = &columns! { @rows []
     Flag "stable", "1", LOAD, "1 when the stability index is defined (P and its midline point Q feasible)", |r| flag(r.stable());
     Flag "speed_exceeded", "1", VELOCITY, "1 when |v| > v_max (f(v) clamped at 0)", |r| flag(r.stability.flags.speed_exceeded);
     Flag "index_outside_unit", "1", ALL, "1 when Omega_s or Omega_d lies outside [0, 1]", |r| flag(r.stability.flags.index_outside_unit);
-    cables "T", "N", LOAD, "Tension at the end-effector T_P", tension_effector;
-    cables "TB", "N", LOAD, "Tension at the pulley T_B", tension_pulley;
-    cables "H", "N", LOAD, "Horizontal force H", horizontal_force;
-    cables "L", "m", LOAD, "Length L", length;
-    cables "sag", "m", LOAD, "Sag d (largest vertical gap to the chord)", sag;
-    cables "sag_ratio", "1", LOAD, "Sag-to-span ratio d / l", sag_ratio;
+    cables "T", "N", LOAD, "Tension at the end-effector T_P", cable.tension_effector;
+    cables "TB", "N", LOAD, "Tension at the pulley T_B", cable.tension_pulley;
+    cables "H", "N", LOAD, "Horizontal force H", cable.horizontal_force;
+    cables "L", "m", LOAD, "Length L", cable.length;
+    cables "sag", "m", LOAD, "Sag d (largest vertical gap to the chord)", cable.sag;
+    cables "sag_ratio", "1", LOAD, "Sag-to-span ratio d / l", cable.sag_ratio;
+    cables "L0_", "m", LOAD, "Unstrained length L0 the winch pays out", winch.unstrained_length;
+    cables "stretch", "m", LOAD, "Stretch L - L0", winch.stretch;
     Real "omega_s", "1", LOAD, "Static stability index Omega_s", |r| r.stability.omega_s;
     Real "f_v", "1", VELOCITY, "Velocity function f(v) = 1 - |v|^2 / v_max^2, clamped at 0", |r| r.stability.velocity_factor;
     Real "omega_d", "1", ALL, "Dynamic stability index Omega_d = Omega_s f(v)", |r| r.stability.omega_d;
@@ -137,6 +155,8 @@ pub const COLUMNS: &[Column] = &columns! { @rows []
     Real "R_sh", "1", LOAD, "Horizontal position factor tan(gamma_P) / tan(gamma_Q)", |r| r.stability.factors.position_horizontal;
     Real "R_Tv", "1", LOAD, "Vertical tension factor T_Q,min / T_M,min", |r| r.stability.factors.tension_vertical;
     Real "R_sv", "1", LOAD, "Vertical position factor tan(gamma_M) / tan(gamma_Q)", |r| r.stability.factors.position_vertical;
+    Real "f_min", "Hz", LOAD, "Lowest natural frequency with the winches locked (0 when undefined: straight inextensible cables are rigid, or K is not positive definite)",
+        |r| r.real_cables.as_ref().and_then(|c| c.lowest_frequency).unwrap_or(0.0);
     Count "weakest_cable", "1", LOAD, "Cable with the smallest tension at P, 1..4 (0 when infeasible)",
         |r| r.distribution.as_ref().map_or(0.0, |d| (d.weakest_cable() + 1) as f64);
     Real "residual", "1", LOAD, "Relative equilibrium residual of the distribution at P", |r| r.distribution.as_ref().map_or(0.0, |d| d.residual);
@@ -163,7 +183,7 @@ pub fn values(evaluation: Result<&PoseReport, &InputError>) -> [f64; COLUMN_COUN
 }
 
 /// Why a record has zeros or a clamped f(v): the first that applies of P infeasible,
-/// Q infeasible, speed above v_max (docs/SPEC.md section 11).
+/// Q infeasible, the winch lengths unsolved, speed above v_max (docs/SPEC.md section 11).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Reason<'a> {
     /// The pose could not be evaluated at all.
@@ -172,6 +192,9 @@ pub enum Reason<'a> {
     Infeasible(&'a Infeasibility),
     /// P is feasible but its midline point Q is not: the index is undefined.
     MidlineInfeasible(&'a Infeasibility),
+    /// P is feasible but a cable's winch length could not be solved: `L0_i`,
+    /// `stretch_i` and `f_min` are 0 (docs/SPEC.md section 12.5).
+    RealCables(&'a ElasticError),
     /// `|v| > v_max`: f(v) = 0, so Omega_d = 0.
     SpeedExceeded {
         /// The speed |v|, m/s.
@@ -187,6 +210,7 @@ impl fmt::Display for Reason<'_> {
             Reason::Unevaluated(error) => write!(f, "not evaluated: {error}"),
             Reason::Infeasible(why) => write!(f, "at P: {why}"),
             Reason::MidlineInfeasible(why) => write!(f, "at the midline point Q (index undefined): {why}"),
+            Reason::RealCables(why) => write!(f, "winch lengths and f_min not computed: {why}"),
             Reason::SpeedExceeded { speed, speed_max } => {
                 write!(f, "speed {speed} m/s above v_max = {speed_max} m/s: f(v) = 0")
             }
@@ -205,6 +229,9 @@ pub fn reason<'a>(evaluation: Result<&'a PoseReport, &'a InputError>, speed_max:
     }
     if let Some(why) = &report.midline_infeasibility {
         return Some(Reason::MidlineInfeasible(why));
+    }
+    if let Some(why) = &report.real_cables_failure {
+        return Some(Reason::RealCables(why));
     }
     report.stability.flags.speed_exceeded.then(|| Reason::SpeedExceeded {
         speed: report.pose.speed(),
@@ -226,5 +253,82 @@ mod tests {
             COLUMNS[index_of("sag_ratio3").unwrap()].description,
             "Sag-to-span ratio d / l of cable 3"
         );
+    }
+
+    #[test]
+    fn the_real_cable_columns_follow_the_sag_ratios_and_the_factors() {
+        let at = |name: &str| index_of(name).unwrap();
+        assert_eq!(at("L0_1"), at("sag_ratio4") + 1);
+        assert_eq!(at("stretch1"), at("L0_4") + 1);
+        assert_eq!(at("f_min"), at("R_sv") + 1);
+        assert_eq!(COLUMNS[at("L0_2")].unit, "m");
+        assert_eq!(COLUMNS[at("f_min")].unit, "Hz");
+    }
+
+    fn record_at(robot: crate::Robot, model: crate::CableModel, position: [f64; 3]) -> [f64; COLUMN_COUNT] {
+        let context = crate::StabilityContext::new(robot, model).unwrap();
+        let report = context.evaluate(&crate::PoseInput::at_rest(position), None).unwrap();
+        values(Ok(&report))
+    }
+
+    #[test]
+    fn inextensible_catenaries_pay_out_their_arc_length_and_swing() {
+        let record = record_at(crate::Robot::default(), crate::CableModel::Catenary, [30.0, 60.0, 14.0]);
+        for n in 1..=4 {
+            let (l, l0) = (
+                record[index_of(&format!("L{n}")).unwrap()],
+                record[index_of(&format!("L0_{n}")).unwrap()],
+            );
+            assert!(l0 > 0.0);
+            assert_eq!(l0.to_bits(), l.to_bits(), "cable {n}");
+            assert_eq!(record[index_of(&format!("stretch{n}")).unwrap()], 0.0);
+        }
+        let f_min = record[index_of("f_min").unwrap()];
+        assert!(f_min > 0.01 && f_min < 10.0, "f_min {f_min}");
+    }
+
+    #[test]
+    fn straight_inextensible_cables_have_no_frequency_and_an_infeasible_pose_no_lengths() {
+        let record = record_at(crate::Robot::default(), crate::CableModel::Straight, [30.0, 60.0, 14.0]);
+        assert!(record[index_of("L0_1").unwrap()] > 0.0);
+        assert_eq!(record[index_of("f_min").unwrap()], 0.0);
+        let outside = record_at(
+            crate::Robot::default(),
+            crate::CableModel::Catenary,
+            [50.0, 45.0, 22.99],
+        );
+        assert_eq!(outside[index_of("feasible").unwrap()], 0.0);
+        for name in ["L0_1", "L0_4", "stretch2", "f_min"] {
+            assert_eq!(outside[index_of(name).unwrap()], 0.0, "{name}");
+        }
+    }
+
+    #[cfg(feature = "elastic")]
+    #[test]
+    fn elastic_cables_stretch_under_their_tension() {
+        let robot = |ea| {
+            crate::Robot::new(crate::RobotSpec {
+                cable_stiffness: Some(ea),
+                ..crate::RobotSpec::default()
+            })
+            .unwrap()
+        };
+        for model in [crate::CableModel::Straight, crate::CableModel::Catenary] {
+            let soft = record_at(robot(1e5), model, [30.0, 60.0, 14.0]);
+            let stiff = record_at(robot(1e7), model, [30.0, 60.0, 14.0]);
+            for n in 1..=4 {
+                let stretch = |r: &[f64; COLUMN_COUNT]| r[index_of(&format!("stretch{n}")).unwrap()];
+                assert!(stretch(&soft) > 0.0, "{model:?} cable {n}");
+                // A hundred times stiffer cables stretch about a hundred times less.
+                let ratio = stretch(&soft) / stretch(&stiff);
+                assert!((50.0..200.0).contains(&ratio), "{model:?} cable {n}: {ratio}");
+                let length = soft[index_of(&format!("L{n}")).unwrap()];
+                let l0 = soft[index_of(&format!("L0_{n}")).unwrap()];
+                assert!((length - l0 - stretch(&soft)).abs() < 1e-9 * length);
+            }
+            // Softer cables make a softer suspension.
+            let f_min = |r: &[f64; COLUMN_COUNT]| r[index_of("f_min").unwrap()];
+            assert!(f_min(&soft) > 0.0 && f_min(&soft) < f_min(&stiff), "{model:?}");
+        }
     }
 }

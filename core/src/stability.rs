@@ -17,8 +17,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::cable::CableModel;
+use crate::elastic::ElasticError;
 use crate::error::InputError;
 use crate::pose::PoseInput;
+use crate::real_cables::{real_cables, RealCables};
 use crate::robot::Robot;
 use crate::tension::{
     solve_tensions, tension_distribution, Infeasibility, SolveError, SolveOptions, TensionDistribution,
@@ -90,6 +92,13 @@ pub struct PoseReport {
     pub midline_infeasibility: Option<Infeasibility>,
     /// The stability index.
     pub stability: Stability,
+    /// Winch lengths, stretches and f_min at P (docs/SPEC.md section 12.5), when P is
+    /// feasible and they could be computed.
+    pub real_cables: Option<RealCables>,
+    /// Why a feasible P has no real-cable outputs (a per-cable elastic solve failed);
+    /// the pose record gives it as the reason (docs/SPEC.md section 11).
+    #[serde(skip)]
+    pub real_cables_failure: Option<ElasticError>,
 }
 
 impl PoseReport {
@@ -261,6 +270,13 @@ impl StabilityContext {
             Err(SolveError::Input(e)) => return Err(e),
             Err(e @ SolveError::NotConverged { .. }) => return Err(not_converged(e)),
         };
+        let (real_cables, real_cables_failure) = match &distribution {
+            Some(d) => match real_cables(&self.robot, pose.position, d) {
+                Ok(cables) => (Some(cables), None),
+                Err(e) => (None, Some(e)),
+            },
+            None => (None, None),
+        };
         let (velocity_factor, speed_exceeded) = velocity_factor(pose.speed(), self.robot.spec().speed_max);
         let stability = match (&distribution, midline) {
             (Some(d), Ok(q)) => {
@@ -305,6 +321,8 @@ impl StabilityContext {
             infeasibility,
             midline_infeasibility: midline.as_ref().err().cloned(),
             stability,
+            real_cables,
+            real_cables_failure,
         })
     }
 }

@@ -194,7 +194,7 @@ fn the_real_cable_outputs_of_a_report_agree_with_their_parts() {
     let robot = robot(Some(1e6), 0.188);
     let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
     let report = context.evaluate(&PoseInput::at_rest([30.0, 60.0, 14.0]), None).unwrap();
-    let real = cablestab::real_cables::of_report(&robot, &report).unwrap();
+    let real = report.real_cables.unwrap();
     let lengths = cablestab::winch::winch_lengths(&robot, &report).unwrap();
     assert_eq!(real.unstrained_lengths, lengths.unstrained);
     assert_eq!(real.stretches, lengths.stretch);
@@ -205,5 +205,5 @@ fn the_real_cable_outputs_of_a_report_agree_with_their_parts() {
         .evaluate(&PoseInput::at_rest([50.0, 45.0, 22.99]), None)
         .unwrap();
     assert!(!outside.feasible());
-    assert!(cablestab::real_cables::of_report(&robot, &outside).is_none());
+    assert!(outside.real_cables.is_none());
 }

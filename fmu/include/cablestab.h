@@ -24,7 +24,7 @@
  * Number of columns of the pose record (docs/SPEC.md section 11); the names are
  * given by [`cablestab_column_name`].
  */
-#define CABLESTAB_RECORD_COLUMNS 38
+#define CABLESTAB_RECORD_COLUMNS 47
 
 /**
  * Capacity of [`CablestabRecord::reason`], bytes with the terminating NUL.

@@ -52,7 +52,7 @@ pub struct CablestabPose {
 
 /// Number of columns of the pose record (docs/SPEC.md section 11); the names are
 /// given by [`cablestab_column_name`].
-pub const CABLESTAB_RECORD_COLUMNS: usize = 38;
+pub const CABLESTAB_RECORD_COLUMNS: usize = 47;
 /// Capacity of [`CablestabRecord::reason`], bytes with the terminating NUL.
 pub const CABLESTAB_REASON_CAPACITY: usize = 256;
 const _: () = assert!(

@@ -102,6 +102,12 @@ const UNIT_TYPES: &[UnitType] = &[
         quantity: Some("Time"),
     },
     UnitType {
+        unit: "Hz",
+        base: [0, 0, -1, 0],
+        type_name: "Frequency",
+        quantity: Some("Frequency"),
+    },
+    UnitType {
         unit: DIMENSIONLESS,
         base: [0, 0, 0, 0],
         type_name: "Dimensionless",

@@ -50,6 +50,7 @@ pub fn fmu_name(field: &str) -> &'static str {
         "robot.gravity" => "g",
         "robot.speed_max" => "v_max",
         "robot.midline_top" => "z_M",
+        "robot.cable_stiffness" => "cable_stiffness",
         f if f.starts_with("robot.weights") => "p1, p2, q1, q2",
         f if f.starts_with("robot.pulleys") => "B1_x .. B4_z",
         f if f.starts_with("spiral") => "spiral_*",
@@ -69,9 +70,12 @@ pub fn describe(error: &InputError) -> String {
     format!("{}: {error}", fmu_name(error.field()))
 }
 
-/// The parameter values (every parameter lies in this value-reference range).
-fn parameter_values(values: &[f64; COUNT]) -> &[f64] {
-    &values[vr::B1_X as usize..=vr::SPIRAL_A as usize]
+/// The parameter values: the range `B1_x..spiral_a`, then `cable_stiffness` (added
+/// after the inputs).
+fn parameter_values(values: &[f64; COUNT]) -> impl Iterator<Item = &f64> {
+    values[vr::B1_X as usize..=vr::SPIRAL_A as usize]
+        .iter()
+        .chain(std::iter::once(&values[vr::CABLE_STIFFNESS as usize]))
 }
 
 impl Setup {
@@ -84,6 +88,7 @@ impl Setup {
             [v(first), v(first + 1), v(first + 2)]
         });
         let z_m = v(vr::Z_M);
+        let cable_stiffness = v(vr::CABLE_STIFFNESS);
         let spec = RobotSpec {
             pulleys,
             cable_density: v(vr::RHO),
@@ -100,7 +105,13 @@ impl Setup {
                 q2: v(vr::Q2),
             },
             midline_top: if z_m == 0.0 { None } else { Some(z_m) },
-            cable_stiffness: None,
+            // 0 is the FMU's "absent" (inextensible); anything else goes to the core,
+            // which refuses what is not a positive finite EA.
+            cable_stiffness: if cable_stiffness == 0.0 {
+                None
+            } else {
+                Some(cable_stiffness)
+            },
         };
         let model = match v(vr::CABLE_MODEL) as i32 {
             1 => CableModel::Straight,
@@ -137,7 +148,7 @@ impl Setup {
             context,
             velocity_influence: v(vr::VELOCITY_INFLUENCE) != 0.0,
             source,
-            parameters: parameter_values(values).to_vec(),
+            parameters: parameter_values(values).copied().collect(),
         })
     }
 
@@ -145,13 +156,11 @@ impl Setup {
     pub fn matches(&self, values: &[f64; COUNT]) -> bool {
         // Bitwise comparison: a parameter set to the same value keeps the setup.
         // Runs on every evaluation, so it must not allocate.
-        let current = parameter_values(values);
-        self.parameters.len() == current.len()
-            && self
-                .parameters
-                .iter()
-                .zip(current)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
+        // The number of parameters is fixed, so zip compares them all.
+        self.parameters
+            .iter()
+            .zip(parameter_values(values))
+            .all(|(a, b)| a.to_bits() == b.to_bits())
     }
 
     /// The pose at `time`: the inputs, or the spiral.
@@ -264,5 +273,38 @@ mod tests {
         values[vr::T_MIN as usize] = -1.0;
         let error = Setup::new(&values).unwrap_err();
         assert!(error.0.starts_with("T_min"), "{}", error.0);
+    }
+
+    #[test]
+    fn a_bad_cable_stiffness_names_the_parameter() {
+        for bad in [-1.0, f64::NAN, f64::INFINITY] {
+            let mut values = start_values();
+            values[vr::CABLE_STIFFNESS as usize] = bad;
+            let error = Setup::new(&values).unwrap_err();
+            assert!(error.0.starts_with("cable_stiffness: "), "{bad}: {}", error.0);
+        }
+    }
+
+    #[test]
+    fn elastic_cables_stretch_and_a_new_stiffness_rebuilds_the_setup() {
+        let output = |name: &str| (FIRST_OUTPUT as usize) + record::index_of(name).unwrap();
+        let mut rigid = start_values();
+        let setup = Setup::new(&rigid).unwrap();
+        compute(&setup, &mut rigid, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        let mut elastic = start_values();
+        elastic[vr::CABLE_STIFFNESS as usize] = 1e6;
+        assert!(!setup.matches(&elastic));
+        let elastic_setup = Setup::new(&elastic).unwrap();
+        assert!(elastic_setup.matches(&elastic));
+        compute(&elastic_setup, &mut elastic, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        for n in 1..=4 {
+            let stretch = format!("stretch{n}");
+            assert_eq!(rigid[output(&stretch)], 0.0);
+            assert!(elastic[output(&stretch)] > 0.0, "{stretch}");
+            let l0 = format!("L0_{n}");
+            assert!(elastic[output(&l0)] < rigid[output(&l0)], "{l0}");
+        }
+        assert!(elastic[output("f_min")] > 0.0);
+        assert!(elastic[output("f_min")] < rigid[output("f_min")]);
     }
 }

@@ -241,11 +241,14 @@ variables! {
     FY = 45, "fey", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, y";
     FZ = 46, "fez", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, z";
 
+    // After the inputs so that the value references of the older variables stay.
+    CABLE_STIFFNESS = 47, "cable_stiffness", Parameter, Fixed, Real, N, Some(0.0), NONE, "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12)";
+
 }
 
 /// Value reference of the first output: the outputs are the core's pose record
 /// ([`cablestab::record::COLUMNS`], in its order), then `pose_x`, `pose_y`, `pose_z`.
-pub const FIRST_OUTPUT: u32 = vr_inputs::FZ + 1;
+pub const FIRST_OUTPUT: u32 = vr_inputs::CABLE_STIFFNESS + 1;
 /// Value reference of `pose_x` (after the record).
 const FIRST_POSE: u32 = FIRST_OUTPUT + COLUMN_COUNT as u32;
 /// The FMU's own outputs after the record: the pose actually used.

@@ -78,12 +78,13 @@ int main(int argc, char **argv) {
     void (*free_instance)(Component) = (void (*)(Component))symbol(library, "fmi2FreeInstance");
 
     /* Value references of modelDescription.xml: trajectory_source 27, inputs 35..46,
-     * outputs 47..87 (the 38 columns of the pose record, then pose_x/y/z). */
+     * cable_stiffness 47, outputs 48..97 (the 47 columns of the pose record, then
+     * pose_x/y/z). */
     const unsigned source_vr = 27;
-    unsigned inputs[12], outputs[41];
+    unsigned inputs[12], outputs[50];
     for (int i = 0; i < 12; i++) inputs[i] = 35 + i;
-    for (int i = 0; i < 41; i++) outputs[i] = 47 + i;
-    double values[41];
+    for (int i = 0; i < 50; i++) outputs[i] = 48 + i;
+    double values[50];
     double *times = malloc(sizeof(double) * steps);
     const double h = 1e-3, w = 0.2 * 3.14159265358979323846;
     Callbacks callbacks = {0};

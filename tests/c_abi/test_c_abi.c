@@ -1,6 +1,7 @@
 /* Embedding test of the cablestab C API: compiled with the system C compiler against
  * fmu/include/cablestab.h and linked to the shared library by `cargo xtask test`.
- * Checks the error paths itself, then reads poses from stdin (12 numbers a line:
+ * Usage: test_c_abi [straight|catenary] [robot JSON]. Checks the error paths itself,
+ * then reads poses from stdin (12 numbers a line:
  * x y z vx vy vz ax ay az fex fey fez) and prints the pose record of each as CSV: a
  * header of the record's column names, then `status,values...,reason` per pose, which
  * tests/fmu/test_doors.py compares with `cablestab batch`. */
@@ -22,6 +23,8 @@ static void check(int ok, const char *what) {
 static void error_paths(int model) {
     check(cablestab_robot_new("{\"tension_min\": -1}", model) == NULL, "negative T_min refused");
     check(strstr(cablestab_last_error(), "tension_min") != NULL, "error names tension_min");
+    check(cablestab_robot_new("{\"cable_stiffness\": -1}", model) == NULL, "negative EA refused");
+    check(strstr(cablestab_last_error(), "cable_stiffness") != NULL, "error names cable_stiffness");
     check(cablestab_robot_new("{not json", model) == NULL, "bad JSON refused");
     check(cablestab_robot_new(NULL, 7) == NULL, "unknown model refused");
     check(strstr(cablestab_last_error(), "model") != NULL, "error names the model");
@@ -33,7 +36,7 @@ static void error_paths(int model) {
 int main(int argc, char **argv) {
     int model = argc > 1 && strcmp(argv[1], "straight") == 0 ? CABLESTAB_STRAIGHT : CABLESTAB_CATENARY;
     error_paths(model);
-    CablestabRobot *robot = cablestab_robot_new(NULL, model);
+    CablestabRobot *robot = cablestab_robot_new(argc > 2 ? argv[2] : NULL, model);
     check(robot != NULL, "paper robot created");
     if (robot == NULL) {
         fprintf(stderr, "%s\n", cablestab_last_error());

@@ -76,9 +76,10 @@ def spiral_signals(stop=10.0, step=0.01):
     return table
 
 
-def cli_batch(rows, model="catenary"):
+def cli_batch(rows, model="catenary", robot=None):
     """Runs `cablestab batch` on rows (dicts with t and the INPUTS) and returns its
-    output rows as dicts of floats."""
+    output rows as dicts of floats; `robot` is a robot description as JSON text
+    (default: the paper's robot)."""
     with tempfile.TemporaryDirectory() as tmp:
         source = pathlib.Path(tmp, "poses.csv")
         target = pathlib.Path(tmp, "results.csv")
@@ -87,8 +88,12 @@ def cli_batch(rows, model="catenary"):
             writer.writerow(["t"] + INPUTS)
             for row in rows:
                 writer.writerow([repr(float(row["t"]))] + [repr(float(row[name])) for name in INPUTS])
+        config = []
+        if robot is not None:
+            pathlib.Path(tmp, "robot.json").write_text(robot)
+            config = ["--config", str(pathlib.Path(tmp, "robot.json"))]
         subprocess.run(
-            [str(CLI), "batch", "--input", str(source), "--output", str(target), "--model", model],
+            [str(CLI), "batch", "--input", str(source), "--output", str(target), "--model", model, *config],
             check=True,
             capture_output=True,
         )

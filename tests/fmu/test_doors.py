@@ -1,10 +1,13 @@
 """Every door emits the same pose record (docs/SPEC.md section 11): `cablestab batch`,
 the C ABI (the program of tests/c_abi) and both FMUs, on poses that are ordinary,
 unstable (P feasible, its midline point Q not), over v_max, infeasible and under a
-pulley. The browser's door is compared in www/tests/api.test.mjs."""
+pulley, with inextensible cables and with the cable stiffness EA set (the winch
+lengths, stretches and f_min of docs/SPEC.md section 12 then all change). The browser's
+door is compared in www/tests/api.test.mjs."""
 
 import csv
 import io
+import json
 import math
 import subprocess
 
@@ -28,16 +31,25 @@ POSES = [
     ("under pulley 1", [0, 0, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0]),
 ]
 UNDER_PULLEY = 6
+# Cable stiffness EA, N: absent (inextensible) and a soft steel rope.
+STIFFNESSES = [None, 1e6]
+REAL_CABLES = [f"{c}{n}" for c in ("L0_", "stretch") for n in range(1, 5)] + ["f_min"]
 
 
-def reference(model):
+def robot_json(stiffness):
+    return None if stiffness is None else json.dumps({"cable_stiffness": stiffness})
+
+
+def reference(model, stiffness=None):
     rows = [{"t": 0.0, **dict(zip(INPUTS, values))} for _, values in POSES]
-    return cli_batch(rows, model)
+    return cli_batch(rows, model, robot_json(stiffness))
 
 
-def c_records(model):
+def c_records(model, stiffness=None):
     stdin = "".join(" ".join(repr(float(v)) for v in values) + "\n" for _, values in POSES)
-    run = subprocess.run([str(PROGRAM), model], input=stdin, capture_output=True, text=True)
+    robot = robot_json(stiffness)
+    arguments = [str(PROGRAM), model] + ([] if robot is None else [robot])
+    run = subprocess.run(arguments, input=stdin, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     lines = [line for line in run.stdout.splitlines() if not line.startswith("#")]
     return list(csv.DictReader(io.StringIO("\n".join(lines))))
@@ -50,10 +62,11 @@ def assert_same_record(got, want, door, what):
         assert close(float(got[name]), want[name]), f"{door}, {what}: {name} = {got[name]}, CLI {want[name]}"
 
 
+@pytest.mark.parametrize("stiffness", STIFFNESSES)
 @pytest.mark.parametrize("model", ["catenary", "straight"])
-def test_c_abi_emits_the_batch_record(model):
-    want = reference(model)
-    got = c_records(model)
+def test_c_abi_emits_the_batch_record(model, stiffness):
+    want = reference(model, stiffness)
+    got = c_records(model, stiffness)
     assert [k for k in got[0] if k not in ("status", "reason")] == SHARED
     for (what, _), g, w in zip(POSES, got, want):
         assert_same_record(g, w, "C ABI", what)
@@ -74,10 +87,27 @@ def test_the_poses_show_every_case():
     assert "directly under pulley 1" in want[UNDER_PULLEY]["reason"]
 
 
+@pytest.mark.parametrize("model", ["catenary", "straight"])
+def test_the_real_cable_columns_change_with_the_stiffness(model):
+    """The doors are compared on columns that carry the stiffness: a feasible pose
+    stretches its cables only when EA is set, and every door must pass EA through."""
+    rigid, elastic = reference(model), reference(model, 1e6)
+    for r, e in zip(rigid, elastic):
+        if not r["feasible"]:
+            assert all(r[name] == 0 for name in REAL_CABLES)
+            continue
+        for n in range(1, 5):
+            assert r[f"stretch{n}"] == 0 and e[f"stretch{n}"] > 0
+            assert e[f"L0_{n}"] < r[f"L0_{n}"]
+        # Straight inextensible cables are rigid: f_min is 0 by convention (SPEC 12.5).
+        assert (r["f_min"] == 0) == (model == "straight") and e["f_min"] > 0
+
+
+@pytest.mark.parametrize("stiffness", STIFFNESSES)
 @pytest.mark.parametrize("version", [2, 3])
 @pytest.mark.parametrize("model", ["catenary", "straight"])
-def test_fmu_emits_the_batch_record(unzipped, version, model):
-    want = reference(model)
+def test_fmu_emits_the_batch_record(unzipped, version, model, stiffness):
+    want = reference(model, stiffness)
     for k, (what, values) in enumerate(POSES):
         fmu, md, _ = slave(unzipped, version, name=f"door{k}")
         if version == 2:
@@ -86,6 +116,8 @@ def test_fmu_emits_the_batch_record(unzipped, version, model):
         integer = fmu.setInteger if version == 2 else fmu.setInt32
         integer(vrs(md, "trajectory_source", "cable_model"), [0, 1 if model == "straight" else 2])
         set_real(fmu, version, vrs(md, *INPUTS), values)
+        if stiffness is not None:
+            set_real(fmu, version, vrs(md, "cable_stiffness"), [stiffness])
         try:
             fmu.exitInitializationMode()
             fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)

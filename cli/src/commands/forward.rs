@@ -2,7 +2,7 @@
 //! (docs/SPEC.md section 12.3).
 
 use cablestab::forward::{forward_statics, ForwardInput, ForwardSolution};
-use cablestab::{Robot, RobotSpec};
+use cablestab::Robot;
 
 use crate::config::{to_json, RobotArgs};
 
@@ -18,9 +18,6 @@ pub struct Args {
     /// Where Newton starts, x,y,z in m (default: below the pulleys, where the cables reach).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     guess: Option<Vec<f64>>,
-    /// Axial stiffness EA of the cables, N (overrides the robot file; default inextensible).
-    #[arg(long, allow_negative_numbers = true)]
-    cable_stiffness: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -40,14 +37,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 .map_err(|_| format!("--guess: expected x,y,z, got {} numbers", g.len()))?,
         ),
     };
-    let mut robot = args.robot.robot()?;
-    if let Some(ea) = args.cable_stiffness {
-        robot = Robot::new(RobotSpec {
-            cable_stiffness: Some(ea),
-            ..robot.spec().clone()
-        })
-        .map_err(|e| e.to_string())?;
-    }
+    let robot = args.robot.robot()?;
     let input = ForwardInput {
         lengths,
         external_force: args.external_force.vector(),

@@ -65,12 +65,15 @@ pub fn run(args: Args) -> Result<(), String> {
         let detailed = DetailedReport::new(context.robot(), context.model(), &pose, &report);
         out!("{}", to_json(&detailed)?);
     } else {
-        out_raw!("{}", table(&report, context.midline_top()));
+        out_raw!("{}", table(&report, &context));
     }
     Ok(())
 }
 
-fn table(report: &PoseReport, midline_top: f64) -> String {
+fn table(report: &PoseReport, context: &StabilityContext) -> String {
+    let midline_top = context.midline_top();
+    // Straight inextensible cables hold P rigidly: no stiffness, no f_min (SPEC 12.4).
+    let rigid = report.model == cablestab::CableModel::Straight && context.robot().spec().cable_stiffness.is_none();
     let mut out = String::new();
     let p = report.pose.position;
     out += &format!(
@@ -83,17 +86,24 @@ fn table(report: &PoseReport, midline_top: f64) -> String {
     );
     match (&report.distribution, &report.infeasibility) {
         (Some(d), _) => {
-            out += "cable    T_P [N]     T_B [N]     H [N]     L [m]    sag [m]  sag/span\n";
+            out += "cable    T_P [N]     T_B [N]     H [N]     L [m]    sag [m]  sag/span    L0 [m] stretch [mm]\n";
             for (i, c) in d.cables.iter().enumerate() {
+                // The winch length and stretch (0 in the record when not computed).
+                let (l0, stretch) = report
+                    .real_cables
+                    .as_ref()
+                    .map_or((0.0, 0.0), |r| (r.unstrained_lengths[i], r.stretches[i]));
                 out += &format!(
-                    "{:>5} {:>10.4} {:>11.4} {:>9.4} {:>9.4} {:>9.4} {:>9.5}\n",
+                    "{:>5} {:>10.4} {:>11.4} {:>9.4} {:>9.4} {:>9.4} {:>9.5} {:>9.4} {:>12.3}\n",
                     i + 1,
                     c.tension_effector,
                     c.tension_pulley,
                     c.horizontal_force,
                     c.length,
                     c.sag,
-                    c.sag_ratio
+                    c.sag_ratio,
+                    l0,
+                    stretch * 1e3
                 );
             }
             let interval = d
@@ -106,6 +116,18 @@ fn table(report: &PoseReport, midline_top: f64) -> String {
         }
         (None, Some(why)) => out += &format!("{why}\n"),
         (None, None) => {}
+    }
+    if report.distribution.is_some() {
+        out += &match report.real_cables.as_ref().and_then(|r| r.lowest_frequency) {
+            Some(f) => format!("f_min {f:.4} Hz (lowest natural frequency, winches locked)\n"),
+            None if rigid && report.real_cables.is_some() => {
+                "f_min: none (straight inextensible cables hold P rigidly)\n".to_string()
+            }
+            None => match &report.real_cables_failure {
+                Some(why) => format!("winch lengths and f_min not computed: {why}\n"),
+                None => "f_min: none (the stiffness is not positive definite: unstable)\n".to_string(),
+            },
+        };
     }
     let s = &report.stability;
     if !s.flags.stable {

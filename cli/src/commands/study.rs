@@ -29,6 +29,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let robot = RobotArgs {
         config: args.config.clone(),
         model: cablestab::CableModel::Catenary,
+        cable_stiffness: None,
     }
     .robot()?;
     let parameters = StudyParameters {
