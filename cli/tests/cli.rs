@@ -140,6 +140,63 @@ fn gra_cable_and_map_commands_work() {
 }
 
 #[test]
+fn map_shows_the_quantity_asked_for_in_its_csv() {
+    let column = |quantity: &str, extra: &[&str]| -> (String, Vec<(bool, f64)>) {
+        let dir = scratch(&format!("map-{quantity}"));
+        let mut args = vec![
+            "map",
+            "--z",
+            "10",
+            "--nx",
+            "11",
+            "--ny",
+            "9",
+            "--quantity",
+            quantity,
+            "--out",
+        ];
+        args.push(dir.to_str().unwrap());
+        args.extend(extra);
+        let out = cablestab(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = std::fs::read_to_string(dir.join("map.csv")).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap().to_string();
+        let cells = lines
+            .map(|l| {
+                let v: Vec<&str> = l.split(',').collect();
+                (v[2] == "1", v[3].parse::<f64>().unwrap())
+            })
+            .collect();
+        (header, cells)
+    };
+    let (header, omega) = column("omega_s", &[]);
+    assert_eq!(header, "x,y,feasible,omega_s");
+    let (header, f_min) = column("f_min", &[]);
+    assert_eq!(header, "x,y,feasible,f_min");
+    let (_, tension) = column("max_tension", &[]);
+    assert_eq!(omega.len(), 99);
+    for ((o, f), t) in omega.iter().zip(&f_min).zip(&tension) {
+        // The same cells are feasible whatever is shown; each value is 0 exactly where not.
+        assert!(o.0 == f.0 && f.0 == t.0);
+        assert_eq!(f.1 > 0.0, f.0);
+        assert_eq!(t.1 >= 10.0 && t.1 <= 10_000.0, t.0, "{t:?}");
+    }
+    // Elastic straight cables swing; softer ones swing slower.
+    let (_, stiff) = column("f_min", &["--model", "straight", "--cable-stiffness", "1e7"]);
+    let (_, soft) = column("f_min", &["--model", "straight", "--cable-stiffness", "1e5"]);
+    for (s, t) in soft.iter().zip(&stiff) {
+        assert_eq!(s.0, t.0);
+        assert!(!s.0 || (s.1 > 0.0 && s.1 < t.1), "{s:?} {t:?}");
+    }
+    fails_with(
+        &["map", "--z", "10", "--quantity", "f_min", "--model", "straight"],
+        "--quantity f_min",
+    );
+    fails_with(&["map", "--z", "10", "--quantity", "omega"], "--quantity");
+}
+
+#[test]
 fn bad_input_gives_one_line_naming_the_field() {
     fails_with(&["pose", "--x", "nan", "--y", "0", "--z", "10"], "pose.position.x");
     fails_with(

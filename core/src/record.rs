@@ -156,7 +156,7 @@ pub const COLUMNS: &[Column] = &columns! { @rows []
     Real "R_Tv", "1", LOAD, "Vertical tension factor T_Q,min / T_M,min", |r| r.stability.factors.tension_vertical;
     Real "R_sv", "1", LOAD, "Vertical position factor tan(gamma_M) / tan(gamma_Q)", |r| r.stability.factors.position_vertical;
     Real "f_min", "Hz", LOAD, "Lowest natural frequency with the winches locked (0 when undefined: straight inextensible cables are rigid, or K is not positive definite)",
-        |r| r.real_cables.as_ref().and_then(|c| c.lowest_frequency).unwrap_or(0.0);
+        |r| r.lowest_frequency().unwrap_or(0.0);
     Count "weakest_cable", "1", LOAD, "Cable with the smallest tension at P, 1..4 (0 when infeasible)",
         |r| r.distribution.as_ref().map_or(0.0, |d| (d.weakest_cable() + 1) as f64);
     Real "residual", "1", LOAD, "Relative equilibrium residual of the distribution at P", |r| r.distribution.as_ref().map_or(0.0, |d| d.residual);

@@ -112,6 +112,24 @@ impl PoseReport {
     pub fn stable(&self) -> bool {
         self.stability.flags.stable
     }
+
+    /// The lowest natural frequency f_min with the winches locked, Hz (docs/SPEC.md
+    /// section 12.4), when P is feasible and its stiffness positive definite.
+    pub fn lowest_frequency(&self) -> Option<f64> {
+        self.real_cables.as_ref()?.lowest_frequency
+    }
+
+    /// The largest tension of the four cables at either end, `max_i max(T_P,i, T_B,i)`,
+    /// N, when P is feasible.
+    pub fn largest_tension(&self) -> Option<f64> {
+        let cables = &self.distribution.as_ref()?.cables;
+        Some(
+            cables
+                .iter()
+                .map(|c| c.tension_effector.max(c.tension_pulley))
+                .fold(0.0, f64::max),
+        )
+    }
 }
 
 /// The weakest cable of a solved pose: its tension `T_P` and chord slope `c/l`.

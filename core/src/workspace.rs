@@ -1,8 +1,12 @@
-//! The workspace map: feasibility and Omega_s over an x-y grid at one height.
+//! The workspace map: feasibility and a quantity of the pose report over an x-y grid at
+//! one height: Omega_s (the paper's), the lowest natural frequency f_min with the winches
+//! locked (docs/SPEC.md section 12.4) or the largest cable tension ([`MapQuantity`]).
 //!
 //! Every cell is a static pose (no velocity, acceleration or external force). The
 //! midline point Q is the same for the whole grid, so it is solved once. With the
 //! `parallel` feature, rows are computed on all cores (rayon).
+
+use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
@@ -94,6 +98,69 @@ pub struct WorkspaceCell {
     pub feasible: bool,
     /// Omega_s (0 where infeasible).
     pub omega_s: f64,
+    /// Lowest natural frequency f_min with the winches locked, Hz (0 where infeasible,
+    /// and where it is not defined: straight inextensible cables hold P rigidly).
+    pub f_min: f64,
+    /// Largest cable tension `max_i max(T_P,i, T_B,i)`, N (0 where infeasible).
+    pub max_tension: f64,
+}
+
+/// What a workspace map shows (`cablestab map --quantity`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapQuantity {
+    /// The static stability index Omega_s (docs/SPEC.md section 4).
+    #[default]
+    OmegaS,
+    /// The lowest natural frequency f_min, Hz (docs/SPEC.md section 12.4).
+    FMin,
+    /// The largest cable tension, N.
+    MaxTension,
+}
+
+impl MapQuantity {
+    /// Every quantity, in the order of the CLI's help.
+    pub const ALL: [MapQuantity; 3] = [MapQuantity::OmegaS, MapQuantity::FMin, MapQuantity::MaxTension];
+
+    /// Its name in the doors (`omega_s`, `f_min`, `max_tension`).
+    pub fn name(self) -> &'static str {
+        match self {
+            MapQuantity::OmegaS => "omega_s",
+            MapQuantity::FMin => "f_min",
+            MapQuantity::MaxTension => "max_tension",
+        }
+    }
+
+    /// Its SI unit, `"1"` for the index.
+    pub fn unit(self) -> &'static str {
+        match self {
+            MapQuantity::OmegaS => "1",
+            MapQuantity::FMin => "Hz",
+            MapQuantity::MaxTension => "N",
+        }
+    }
+
+    /// A cell's value of this quantity (0 where the cell is infeasible).
+    pub fn of(self, cell: &WorkspaceCell) -> f64 {
+        match self {
+            MapQuantity::OmegaS => cell.omega_s,
+            MapQuantity::FMin => cell.f_min,
+            MapQuantity::MaxTension => cell.max_tension,
+        }
+    }
+}
+
+impl FromStr for MapQuantity {
+    type Err = InputError;
+
+    fn from_str(text: &str) -> Result<Self, InputError> {
+        MapQuantity::ALL.into_iter().find(|q| q.name() == text).ok_or_else(|| {
+            InputError::invalid(
+                "quantity",
+                format!("must be omega_s, f_min or max_tension, got {text:?}"),
+            )
+        })
+    }
 }
 
 /// The map: `grid.nx * grid.ny` cells, row-major (row j = y index).
@@ -123,11 +190,14 @@ fn row_with_midline(
                 Ok(report) => {
                     warm = report.distribution.as_ref().map(|d| d.horizontal_forces());
                     let feasible = report.stable();
+                    let given = |value: Option<f64>| if feasible { value.unwrap_or(0.0) } else { 0.0 };
                     WorkspaceCell {
                         x,
                         y,
                         feasible,
                         omega_s: report.stability.omega_s,
+                        f_min: given(report.lowest_frequency()),
+                        max_tension: given(report.largest_tension()),
                     }
                 }
                 Err(_) => WorkspaceCell {
@@ -135,6 +205,8 @@ fn row_with_midline(
                     y,
                     feasible: false,
                     omega_s: 0.0,
+                    f_min: 0.0,
+                    max_tension: 0.0,
                 },
             }
         })
@@ -178,4 +250,64 @@ pub fn workspace_map(context: &StabilityContext, grid: &WorkspaceGrid) -> Result
         grid: *grid,
         cells: rows.into_iter().flatten().collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::{index_of, values};
+    use crate::CableModel;
+
+    fn map(model: CableModel) -> (StabilityContext, WorkspaceMap) {
+        let robot = Robot::default();
+        let grid = WorkspaceGrid::over_frame(&robot, 10.0, 11, 10);
+        let context = StabilityContext::new(robot, model).unwrap();
+        let map = workspace_map(&context, &grid).unwrap();
+        (context, map)
+    }
+
+    #[test]
+    fn every_quantity_of_a_cell_is_the_record_of_its_pose() {
+        let (context, map) = map(CableModel::Catenary);
+        let feasible: Vec<&WorkspaceCell> = map.cells.iter().filter(|c| c.feasible).collect();
+        assert!(feasible.len() > 20 && feasible.len() < map.cells.len());
+        for cell in &map.cells {
+            let report = context.evaluate(&PoseInput::at_rest([cell.x, cell.y, 10.0]), None);
+            let Ok(report) = report else {
+                assert!(!cell.feasible);
+                continue;
+            };
+            let record = values(Ok(&report));
+            let column = |name: &str| record[index_of(name).unwrap()];
+            assert_eq!(cell.feasible, column("stable") == 1.0);
+            if !cell.feasible {
+                assert_eq!([cell.omega_s, cell.f_min, cell.max_tension], [0.0; 3]);
+                continue;
+            }
+            // The map's warm start differs from a cold solve: equal to round-off.
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+            assert!(close(cell.f_min, column("f_min")), "{cell:?}");
+            let largest = (1..=4)
+                .flat_map(|n| [column(&format!("T{n}")), column(&format!("TB{n}"))])
+                .fold(0.0, f64::max);
+            assert!(close(cell.max_tension, largest), "{cell:?}");
+            let spec = context.robot().spec();
+            assert!(cell.max_tension >= spec.tension_min && cell.max_tension <= spec.tension_max);
+            assert!(cell.f_min > 0.0);
+            for q in MapQuantity::ALL {
+                assert_eq!(q.name().parse::<MapQuantity>().unwrap(), q);
+                assert!(q.of(cell) > 0.0, "{q:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn straight_inextensible_cables_have_no_frequency_anywhere() {
+        let (_, map) = map(CableModel::Straight);
+        assert!(map.cells.iter().any(|c| c.feasible));
+        assert!(map.cells.iter().all(|c| c.f_min == 0.0));
+        assert!(map.cells.iter().filter(|c| c.feasible).all(|c| c.max_tension > 0.0));
+        let error = "omega".parse::<MapQuantity>().unwrap_err();
+        assert_eq!(error.field(), "quantity");
+    }
 }
