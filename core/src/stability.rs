@@ -17,8 +17,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::cable::CableModel;
+use crate::elastic::ElasticError;
 use crate::error::InputError;
 use crate::pose::PoseInput;
+use crate::real_cables::{real_cables, RealCables};
 use crate::robot::Robot;
 use crate::tension::{
     solve_tensions, tension_distribution, Infeasibility, SolveError, SolveOptions, TensionDistribution,
@@ -90,6 +92,13 @@ pub struct PoseReport {
     pub midline_infeasibility: Option<Infeasibility>,
     /// The stability index.
     pub stability: Stability,
+    /// Winch lengths, stretches and f_min at P (docs/SPEC.md section 12.5), when P is
+    /// feasible and they could be computed.
+    pub real_cables: Option<RealCables>,
+    /// Why a feasible P has no real-cable outputs (a per-cable elastic solve failed);
+    /// the pose record gives it as the reason (docs/SPEC.md section 11).
+    #[serde(skip)]
+    pub real_cables_failure: Option<ElasticError>,
 }
 
 impl PoseReport {
@@ -102,6 +111,24 @@ impl PoseReport {
     /// P and its midline point Q are both feasible.
     pub fn stable(&self) -> bool {
         self.stability.flags.stable
+    }
+
+    /// The lowest natural frequency f_min with the winches locked, Hz (docs/SPEC.md
+    /// section 12.4), when P is feasible and its stiffness positive definite.
+    pub fn lowest_frequency(&self) -> Option<f64> {
+        self.real_cables.as_ref()?.lowest_frequency
+    }
+
+    /// The largest tension of the four cables at either end, `max_i max(T_P,i, T_B,i)`,
+    /// N, when P is feasible.
+    pub fn largest_tension(&self) -> Option<f64> {
+        let cables = &self.distribution.as_ref()?.cables;
+        Some(
+            cables
+                .iter()
+                .map(|c| c.tension_effector.max(c.tension_pulley))
+                .fold(0.0, f64::max),
+        )
     }
 }
 
@@ -261,6 +288,13 @@ impl StabilityContext {
             Err(SolveError::Input(e)) => return Err(e),
             Err(e @ SolveError::NotConverged { .. }) => return Err(not_converged(e)),
         };
+        let (real_cables, real_cables_failure) = match &distribution {
+            Some(d) => match real_cables(&self.robot, pose.position, d) {
+                Ok(cables) => (Some(cables), None),
+                Err(e) => (None, Some(e)),
+            },
+            None => (None, None),
+        };
         let (velocity_factor, speed_exceeded) = velocity_factor(pose.speed(), self.robot.spec().speed_max);
         let stability = match (&distribution, midline) {
             (Some(d), Ok(q)) => {
@@ -305,6 +339,8 @@ impl StabilityContext {
             infeasibility,
             midline_infeasibility: midline.as_ref().err().cloned(),
             stability,
+            real_cables,
+            real_cables_failure,
         })
     }
 }
