@@ -89,12 +89,6 @@ const UNIT_TYPES: &[UnitType] = &[
         quantity: Some("Energy"),
     },
     UnitType {
-        unit: "Hz",
-        base: [0, 0, -1, 0],
-        type_name: "Frequency",
-        quantity: Some("Frequency"),
-    },
-    UnitType {
         unit: "s",
         base: [0, 0, 1, 0],
         type_name: "Time",
@@ -456,4 +450,22 @@ pub fn documentation(info: &ModelInfo, version: FmiVersion) -> String {
     }
     h.push_str("</table>\n</body>\n</html>\n");
     h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_unit_and_type_is_declared_once() {
+        for (i, t) in UNIT_TYPES.iter().enumerate() {
+            let later = &UNIT_TYPES[i + 1..];
+            assert!(later.iter().all(|u| u.unit != t.unit), "unit {} twice", t.unit);
+            assert!(
+                later.iter().all(|u| u.type_name != t.type_name),
+                "type {} twice",
+                t.type_name
+            );
+        }
+    }
 }

@@ -141,6 +141,26 @@ pub fn start_values(variables: &[Variable]) -> Vec<f64> {
     variables.iter().map(|v| v.start.unwrap_or(0.0)).collect()
 }
 
+/// The FMU parameter(s) behind a robot field of the core's errors
+/// (`robot.cable_density` -> `rho`): both cablestab units name the robot's
+/// parameters alike, so that a message names what the user can change.
+pub fn robot_parameter(field: &str) -> Option<&'static str> {
+    Some(match field {
+        "robot.cable_density" => "rho",
+        "robot.end_effector_mass" => "m_p",
+        "robot.tension_min" => "T_min",
+        "robot.tension_max" => "T_max",
+        "robot.sag_ratio_max" => "r_max",
+        "robot.gravity" => "g",
+        "robot.speed_max" => "v_max",
+        "robot.midline_top" => "z_M",
+        "robot.cable_stiffness" => "cable_stiffness",
+        f if f.starts_with("robot.weights") => "p1, p2, q1, q2",
+        f if f.starts_with("robot.pulleys") => "B1_x .. B4_z",
+        _ => return None,
+    })
+}
+
 /// The bits of every parameter value, in value-reference order (to tell whether a
 /// model was built from the parameters in `values`: a parameter set to the same value
 /// keeps it).

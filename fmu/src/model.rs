@@ -41,18 +41,10 @@ pub struct ParameterError(pub String);
 /// The FMU variable behind a field name of the core's errors, so that a message
 /// names what the user of the FMU can change.
 pub fn fmu_name(field: &str) -> &'static str {
+    if let Some(name) = cablestab_fmi::variables::robot_parameter(field) {
+        return name;
+    }
     match field {
-        "robot.cable_density" => "rho",
-        "robot.end_effector_mass" => "m_p",
-        "robot.tension_min" => "T_min",
-        "robot.tension_max" => "T_max",
-        "robot.sag_ratio_max" => "r_max",
-        "robot.gravity" => "g",
-        "robot.speed_max" => "v_max",
-        "robot.midline_top" => "z_M",
-        "robot.cable_stiffness" => "cable_stiffness",
-        f if f.starts_with("robot.weights") => "p1, p2, q1, q2",
-        f if f.starts_with("robot.pulleys") => "B1_x .. B4_z",
         f if f.starts_with("spiral") => "spiral_*",
         "pose.position.x" => "x",
         "pose.position.y" => "y",

@@ -6,7 +6,7 @@
 use cablestab::plant::{Plant, PlantError, PlantEvaluation, PlantInput, PlantSpec, PlantState};
 use cablestab::{CableModel, InputError, Robot, RobotSpec, StabilityWeights};
 use cablestab_fmi::instance::{Logger, Status};
-use cablestab_fmi::variables::parameter_bits;
+use cablestab_fmi::variables::{parameter_bits, robot_parameter};
 use cablestab_fmi::{Model, ModelInfo};
 
 use crate::variables::{vr, DERIVATIVES, EVENT_INDICATORS, STATES, VARIABLES};
@@ -36,18 +36,10 @@ pub struct Saved {
 
 /// The FMU variable behind a field name of the core's errors.
 pub fn fmu_name(field: &str) -> &'static str {
+    if let Some(name) = robot_parameter(field) {
+        return name;
+    }
     match field {
-        "robot.cable_density" => "rho",
-        "robot.end_effector_mass" => "m_p",
-        "robot.tension_min" => "T_min",
-        "robot.tension_max" => "T_max",
-        "robot.sag_ratio_max" => "r_max",
-        "robot.gravity" => "g",
-        "robot.speed_max" => "v_max",
-        "robot.midline_top" => "z_M",
-        "robot.cable_stiffness" => "cable_stiffness",
-        f if f.starts_with("robot.weights") => "p1, p2, q1, q2",
-        f if f.starts_with("robot.pulleys") => "B1_x .. B4_z",
         "plant.damping" => "damping",
         "plant.axial_damping_ratio" => "axial_damping_ratio",
         "plant.tolerance" => "tolerance",

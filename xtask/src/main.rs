@@ -13,7 +13,7 @@ use std::time::Instant;
 
 const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
   test   formatting, clippy, rustdoc, every test (core, CLI, documented commands, FMU with fmpy, browser)
-  fmu    build target/fmu/CableRobot.fmu (FMI 2.0) and CableRobot-fmi3.fmu (FMI 3.0)
+  fmu    build target/fmu/CableRobot.fmu, CableRobotPlant.fmu (FMI 2.0) and their -fmi3.fmu (FMI 3.0)
   www    build the browser calculator into target/www
   python build the Python wheel (manylinux2014, abi3) into target/wheels
   serve  build the FMUs and the page, serve the page on http://127.0.0.1:8000
