@@ -25,8 +25,8 @@ mod cables;
 mod dynamics;
 mod integrator;
 
-use cables::Cables;
 pub use cables::MAX_STRAIN;
+use cables::{Cables, Warm};
 use dynamics::{dynamics, Dynamics};
 use integrator::{integrate, Hybrid, Sample, Vector};
 
@@ -153,7 +153,7 @@ pub struct Plant {
     spec: PlantSpec,
     cables: Cables,
     stability: StabilityContext,
-    warm: [Option<[f64; 2]>; 4],
+    warm: [Warm; 4],
     stability_warm: TrajectoryWarmStart,
     substep: Option<f64>,
 }
@@ -175,7 +175,7 @@ impl Plant {
             cables: Cables::new(&spec.robot, spec.model, stiffness),
             spec,
             stability,
-            warm: [None; 4],
+            warm: [Warm::default(); 4],
             stability_warm: TrajectoryWarmStart::default(),
             substep: None,
         })
@@ -281,7 +281,7 @@ impl Plant {
         if self.spec.model == CableModel::Catenary {
             self.warm = solution
                 .cables
-                .map(|c| Some([c.horizontal_force, c.vertical_force_effector]));
+                .map(|c| Warm::from_forces(c.horizontal_force, c.vertical_force_effector));
         }
         Ok(PlantState {
             position: solution.position,
@@ -336,16 +336,22 @@ impl Plant {
             }
         });
         let position = Vector3::from(state.position);
-        let modes = self.dynamics(&position, &Vector3::from(state.velocity), input)?.pulling;
+        // The modes start from the indicators' signs; so do the switching functions.
+        let d = self.dynamics(&position, &Vector3::from(state.velocity), input)?;
+        let a = d.acceleration;
+        let start = Sample {
+            derivative: [y[3], y[4], y[5], a[0], a[1], a[2]],
+            switching: d.switching,
+        };
         let first_step = self.substep.unwrap_or(dt).min(dt);
         let max_substep = self.max_substep(omega);
         let mut stepping = Stepping {
             plant: self,
             input,
             rates: length_rates,
-            modes,
+            modes: d.pulling,
         };
-        let outcome = integrate(&mut stepping, y, dt, &scales, first_step, max_substep)?;
+        let outcome = integrate(&mut stepping, y, start, dt, &scales, first_step, max_substep)?;
         self.substep = Some(outcome.next_step);
         let state = PlantState {
             position: [outcome.state[0], outcome.state[1], outcome.state[2]],

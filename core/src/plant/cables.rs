@@ -2,7 +2,7 @@
 //! quasi-static and massless in the dynamics, each in its equilibrium for its end
 //! points and unstrained length, warm-started from the previous evaluation.
 
-use nalgebra::{Matrix3, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 use crate::cable::{CableModel, CableSpan};
 use crate::elastic::{
@@ -39,6 +39,36 @@ pub(super) struct CableAt {
     pub taut: bool,
 }
 
+/// What a catenary carries to its next solve: its `(H, V_P)` and, when its flexibility
+/// was computed, the first-order predictor `d(H, V_P) = F^-1 d(l, c)` from the span it
+/// was solved at (one Newton iteration saved per solve).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct Warm {
+    forces: Option<[f64; 2]>,
+    predictor: Option<(Matrix2<f64>, Vector2<f64>)>,
+}
+
+impl Warm {
+    /// A warm start from known forces.
+    pub fn from_forces(h: f64, v: f64) -> Self {
+        Warm {
+            forces: Some([h, v]),
+            predictor: None,
+        }
+    }
+
+    fn guess(&self, span: &CableSpan) -> Option<[f64; 2]> {
+        let [h, v] = self.forces?;
+        Some(match self.predictor {
+            Some((inverse, at)) => {
+                let step = inverse * (Vector2::new(span.horizontal, span.vertical) - at);
+                [h + step[0], v + step[1]]
+            }
+            None => [h, v],
+        })
+    }
+}
+
 /// What the plant's cables are made of, and how to evaluate them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Cables {
@@ -70,7 +100,7 @@ impl Cables {
         i: usize,
         position: &Vector3<f64>,
         l0: f64,
-        warm: &mut Option<[f64; 2]>,
+        warm: &mut Warm,
         axial: bool,
     ) -> Result<CableAt, PlantError> {
         let offset = Vector3::from(self.pulleys[i]) - position;
@@ -130,28 +160,31 @@ impl Cables {
         chord: Vector3<f64>,
         distance: f64,
         l0: f64,
-        warm: &mut Option<[f64; 2]>,
+        warm: &mut Warm,
         axial: bool,
     ) -> Result<CableAt, PlantError> {
         let span = self.span(i, position)?;
-        let solved = match solve_for_length(&self.material, &span, l0, *warm, i) {
-            Err(_) if warm.is_some() => solve_for_length(&self.material, &span, l0, None, i),
+        let guess = warm.guess(&span);
+        let solved = match solve_for_length(&self.material, &span, l0, guess, i) {
+            Err(_) if guess.is_some() => solve_for_length(&self.material, &span, l0, None, i),
             result => result,
         };
         let (state, _) = solved.map_err(|e| cable_error(i, e))?;
         let (h, v) = (state.horizontal_force, state.vertical_force_effector);
-        *warm = Some([h, v]);
+        *warm = Warm::from_forces(h, v);
         let vb = state.vertical_force_pulley(&self.material);
         let axial_stiffness = if axial {
-            let along = Vector2::new(span.horizontal, span.vertical) / distance;
-            flexibility(&self.material, &state)
+            let spans = Vector2::new(span.horizontal, span.vertical);
+            let inverse = flexibility(&self.material, &state)
                 .try_inverse()
-                .map(|k| along.dot(&(k * along)))
-                .filter(|k| k.is_finite())
+                .filter(|k| k.iter().all(|x| x.is_finite()))
                 .ok_or_else(|| PlantError::Cable {
                     cable: i + 1,
                     message: "the catenary's flexibility is singular".into(),
-                })?
+                })?;
+            warm.predictor = Some((inverse, spans));
+            let along = spans / distance;
+            along.dot(&(inverse * along))
         } else {
             0.0
         };
@@ -277,10 +310,10 @@ mod tests {
                 let position = Vector3::from(p);
                 for (i, &l0) in lengths.iter().enumerate() {
                     let potential = |q: Vector3<f64>| {
-                        let cable = cables.at(i, &q, l0, &mut None, false).unwrap();
+                        let cable = cables.at(i, &q, l0, &mut Warm::default(), false).unwrap();
                         cables.potential(i, &q, &cable, l0).unwrap()
                     };
-                    let force = cables.at(i, &position, l0, &mut None, false).unwrap().force;
+                    let force = cables.at(i, &position, l0, &mut Warm::default(), false).unwrap().force;
                     for k in 0..3 {
                         let derivative = |h: f64| {
                             let mut step = Vector3::zeros();
@@ -313,7 +346,7 @@ mod tests {
             let cables = Cables::new(&robot, model, 2e5);
             let position = Vector3::new(35.0, 40.0, 8.0);
             for (i, l0) in [60.0, 80.0, 85.0, 60.0].into_iter().enumerate() {
-                let cable = cables.at(i, &position, l0, &mut None, true).unwrap();
+                let cable = cables.at(i, &position, l0, &mut Warm::default(), true).unwrap();
                 let k = cables.stiffness(i, &position, &cable, l0).unwrap();
                 let along = cable.chord.dot(&(k * cable.chord));
                 assert!(

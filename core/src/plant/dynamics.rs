@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 
 use crate::cable::CableModel;
 
-use super::cables::{CableAt, Cables};
+use super::cables::{CableAt, Cables, Warm};
 use super::{PlantError, PlantInput, PlantSpec};
 
 /// The cables and the acceleration at one state.
@@ -39,7 +39,7 @@ struct Pull {
 pub(super) fn dynamics(
     spec: &PlantSpec,
     cables: &Cables,
-    warm: &mut [Option<[f64; 2]>; 4],
+    warm: &mut [Warm; 4],
     position: &Vector3<f64>,
     velocity: &Vector3<f64>,
     input: &PlantInput,

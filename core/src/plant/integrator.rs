@@ -157,7 +157,7 @@ fn due(s: f64) -> bool {
     s > 0.0
 }
 
-/// Integrates over `[0, duration]` from `y`, the error of each component against
+/// Integrates over `[0, duration]` from `y`, where the model's sample is `start`, the error of each component against
 /// `scales`, starting with substep `first_step`, no substep longer than `max_step`.
 /// When an accepted substep ends with a switching function positive, the first crossing
 /// is located on the continuous extension and the substep redone up to it; the mode
@@ -166,13 +166,13 @@ fn due(s: f64) -> bool {
 pub(super) fn integrate<M: Hybrid>(
     model: &mut M,
     mut y: Vector,
+    start: Sample,
     duration: f64,
     scales: &Vector,
     first_step: f64,
     max_step: f64,
 ) -> Result<Outcome, PlantError> {
-    let mut t = 0.0;
-    let mut current = model.sample(t, &y)?;
+    let (mut t, mut current) = (0.0, start);
     let mut h = first_step.min(duration).min(max_step);
     let (mut substeps, mut events, mut last_event) = (0_u32, 0_u32, None);
     // A substep cut back to the first crossing: that cable, and the size to resume with.
@@ -363,7 +363,16 @@ mod tests {
 
     #[test]
     fn fifth_order_and_tolerance_met() {
-        let out = integrate(&mut oscillator(), START, 3.0, &[1e-10; 6], 0.1, 1.0).unwrap();
+        let out = integrate(
+            &mut oscillator(),
+            START,
+            oscillator().sample(0.0, &START).unwrap(),
+            3.0,
+            &[1e-10; 6],
+            0.1,
+            1.0,
+        )
+        .unwrap();
         assert!((out.state[0] - 3.0_f64.cos()).abs() < 1e-8, "{}", out.state[0]);
         assert!((out.state[3] + 3.0_f64.sin()).abs() < 1e-8);
         // Fixed steps (error never checked): halving h divides the error by about 2^5.
@@ -400,13 +409,15 @@ mod tests {
     fn events_are_located_and_switch_the_mode() {
         // cos t = 0.5 at t = pi/3, inside the first substep tried.
         let mut model = oscillator();
-        let out = integrate(&mut model, START, 1.2, &[1e-10; 6], 1.2, 2.0).unwrap();
+        let first = model.sample(0.0, &START).unwrap();
+        let out = integrate(&mut model, START, first, 1.2, &[1e-10; 6], 1.2, 2.0).unwrap();
         assert_eq!((out.events, model.switches, model.above), (1, 1, false));
         let located = out.last_event.unwrap();
         assert!((located - std::f64::consts::FRAC_PI_3).abs() < 1e-9, "{located}");
         assert!((out.state[0] - 1.2_f64.cos()).abs() < 1e-8);
         // Going on past the event: no second one until x comes back up.
-        let again = integrate(&mut model, out.state, 0.5, &[1e-10; 6], 0.1, 1.0).unwrap();
+        let next = model.sample(0.0, &out.state).unwrap();
+        let again = integrate(&mut model, out.state, next, 0.5, &[1e-10; 6], 0.1, 1.0).unwrap();
         assert_eq!(again.events, 0);
     }
 
@@ -418,7 +429,8 @@ mod tests {
             above: false,
             switches: 0,
         };
-        let out = integrate(&mut model, [0.0; 6], 1.0, &[1e-11; 6], 1.0, 1.0).unwrap();
+        let first = model.sample(0.0, &[0.0; 6]).unwrap();
+        let out = integrate(&mut model, [0.0; 6], first, 1.0, &[1e-11; 6], 1.0, 1.0).unwrap();
         assert!((out.state[0] - 1.0_f64.sin()).abs() < 1e-10, "{}", out.state[0]);
         assert!((out.last_event.unwrap() - std::f64::consts::FRAC_PI_6).abs() < 1e-9);
     }
@@ -443,7 +455,8 @@ mod tests {
 
     #[test]
     fn a_failing_right_hand_side_underflows_with_its_reason() {
-        let error = integrate(&mut Failing, START, 1.0, &[1e-9; 6], 0.1, 1.0).unwrap_err();
+        let first = Failing.sample(0.0, &START).unwrap();
+        let error = integrate(&mut Failing, START, first, 1.0, &[1e-9; 6], 0.1, 1.0).unwrap_err();
         let text = error.to_string();
         assert!(matches!(error, PlantError::NotConverged(_)), "{text}");
         assert!(text.contains("underflowed") && text.contains("cable 2: boom"), "{text}");
