@@ -448,6 +448,19 @@ pub fn solve_for_length(
     guess: Option<[f64; 2]>,
     cable: usize,
 ) -> Result<(ElasticState, u32), ElasticError> {
+    solve_for_length_with_jacobian(material, span, l0, guess, cable).map(|(state, iterations, _)| (state, iterations))
+}
+
+/// [`solve_for_length`] with its last Newton Jacobian `d(l, c)/d(H, V_P)`, taken at the
+/// iterate before the final (relative) step of at most 1e-9: the [`flexibility`] at the
+/// solution to that accuracy, without two more dual passes.
+pub fn solve_for_length_with_jacobian(
+    material: &CableMaterial,
+    span: &CableSpan,
+    l0: f64,
+    guess: Option<[f64; 2]>,
+    cable: usize,
+) -> Result<(ElasticState, u32, Matrix2<f64>), ElasticError> {
     let chord = span.chord_length();
     if material.stiffness.is_none() && l0 <= chord {
         return Err(ElasticError::TooShort {
@@ -460,11 +473,11 @@ pub fn solve_for_length(
         Some([h, v]) if h > 0.0 && h.is_finite() && v.is_finite() => [h, v, l0],
         _ => length_guess(material, span, l0),
     };
-    let (x, iterations, _) = newton(material, span, start, [0, 1], 0).ok_or(ElasticError::NotConverged {
+    let (x, iterations, jacobian) = newton(material, span, start, [0, 1], 0).ok_or(ElasticError::NotConverged {
         cable: cable + 1,
         iterations: MAX_ITERATIONS,
     })?;
-    Ok((state_of(material, x), iterations))
+    Ok((state_of(material, x), iterations, jacobian))
 }
 
 /// A start for [`solve_for_length`]: the Peyrot-Goulois estimate for a sagging cable,

@@ -6,7 +6,7 @@ use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 use crate::cable::{CableModel, CableSpan};
 use crate::elastic::{
-    complementary_energy, elastic_sag, flexibility, solve_for_length, CableMaterial, ElasticError, ElasticState,
+    complementary_energy, elastic_sag, solve_for_length_with_jacobian, CableMaterial, ElasticError, ElasticState,
 };
 use crate::error::InputError;
 use crate::robot::Robot;
@@ -165,17 +165,20 @@ impl Cables {
     ) -> Result<CableAt, PlantError> {
         let span = self.span(i, position)?;
         let guess = warm.guess(&span);
-        let solved = match solve_for_length(&self.material, &span, l0, guess, i) {
-            Err(_) if guess.is_some() => solve_for_length(&self.material, &span, l0, None, i),
+        let solve = |guess| solve_for_length_with_jacobian(&self.material, &span, l0, guess, i);
+        let solved = match solve(guess) {
+            Err(_) if guess.is_some() => solve(None),
             result => result,
         };
-        let (state, _) = solved.map_err(|e| cable_error(i, e))?;
+        let (state, _, flexibility) = solved.map_err(|e| cable_error(i, e))?;
         let (h, v) = (state.horizontal_force, state.vertical_force_effector);
         *warm = Warm::from_forces(h, v);
         let vb = state.vertical_force_pulley(&self.material);
         let axial_stiffness = if axial {
             let spans = Vector2::new(span.horizontal, span.vertical);
-            let inverse = flexibility(&self.material, &state)
+            // Newton's last Jacobian: the flexibility to a relative 1e-9, which is all
+            // the dashpot and the predictor need.
+            let inverse = flexibility
                 .try_inverse()
                 .filter(|k| k.iter().all(|x| x.is_finite()))
                 .ok_or_else(|| PlantError::Cable {
@@ -349,10 +352,10 @@ mod tests {
                 let cable = cables.at(i, &position, l0, &mut Warm::default(), true).unwrap();
                 let k = cables.stiffness(i, &position, &cable, l0).unwrap();
                 let along = cable.chord.dot(&(k * cable.chord));
-                assert!(
-                    (along - cable.axial_stiffness).abs() < 1e-9 * along.abs().max(1.0),
-                    "{model:?} {i}"
-                );
+                // Newton's last Jacobian is the flexibility before a relative step of
+                // at most 1e-9, so the two agree to about that.
+                let relative = (along - cable.axial_stiffness).abs() / along.abs().max(1.0);
+                assert!(relative < 1e-8, "{model:?} cable {}: {relative:e}", i + 1);
             }
         }
     }
