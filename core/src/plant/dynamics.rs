@@ -82,6 +82,12 @@ pub(super) fn dynamics(
     }
     result.cables = at.map(|c| c.expect("every cable evaluated"));
     result.acceleration = total / mass;
+    if !result.acceleration.iter().all(|a| a.is_finite()) {
+        return Err(PlantError::NotConverged(format!(
+            "the acceleration is not finite at P = ({}, {}, {}) m",
+            position[0], position[1], position[2]
+        )));
+    }
     Ok(result)
 }
 

@@ -177,6 +177,9 @@ pub(super) fn integrate<M: Hybrid>(
     let (mut substeps, mut events, mut last_event) = (0_u32, 0_u32, None);
     // A substep cut back to the first crossing: that cable, and the size to resume with.
     let mut pending: Option<(usize, f64)> = None;
+    // A mode switched where the integration stands: a second one there (a function
+    // grazing zero) waits for the end of the next substep, so modes cannot ping-pong.
+    let mut switched_here = false;
     let mut last_failure: Option<PlantError> = None;
     while t < duration {
         let remaining = duration - t;
@@ -212,7 +215,7 @@ pub(super) fn integrate<M: Hybrid>(
             Ok(result) => result,
         };
         let switching: Vec<usize> = (0..4).filter(|&i| due(result.end.switching[i])).collect();
-        if pending.is_none() && !switching.is_empty() {
+        if pending.is_none() && !switching.is_empty() && !switched_here {
             let (mut first, mut cable) = (1.0_f64, switching[0]);
             for &i in &switching {
                 let theta = locate(model, t, &y, h_try, &result, i, current.switching[i])?;
@@ -223,7 +226,7 @@ pub(super) fn integrate<M: Hybrid>(
             if first * h_try <= 4.0 * smallest {
                 // The crossing is at the start: switch there and try again.
                 model.switch(cable);
-                (events, last_event) = (events + 1, Some(t));
+                (events, last_event, switched_here) = (events + 1, Some(t), true);
                 current = model.sample(t, &y)?;
                 continue;
             }
@@ -234,6 +237,7 @@ pub(super) fn integrate<M: Hybrid>(
             }
         }
         substeps += 1;
+        switched_here = false;
         t = if h_try == remaining { duration } else { t + h_try };
         y = result.state;
         let growth = if result.error > 0.0 {
@@ -282,6 +286,9 @@ fn locate<M: Hybrid>(
     i: usize,
     s_start: f64,
 ) -> Result<f64, PlantError> {
+    if due(s_start) {
+        return Ok(0.0); // Already due at the start (left a hair past zero by round-off).
+    }
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
     let (mut s_lo, mut s_hi) = (s_start, trial.end.switching[i]);
     let mut last_moved = 0_i8;
