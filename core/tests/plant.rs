@@ -486,3 +486,28 @@ fn the_axial_bound_is_above_the_highest_natural_frequency() {
         }
     }
 }
+
+/// Thrown away from pulley 1 at 2 km/s, the end-effector stretches cable 1 past the
+/// strain the plant accepts within the step: the substeps shrink to nothing and the
+/// step says so, naming the cable.
+#[test]
+fn a_step_whose_substeps_underflow_says_why() {
+    let robot = robot_with(RobotSpec::default());
+    let pose = [40.0, 50.0, 10.0];
+    let (_, input) = inverse(&robot, CableModel::Straight, pose);
+    let mut plant = plant(&robot, CableModel::Straight, 0.0, 0.0);
+    let pulley = robot.pulley(0);
+    let away: Vec<f64> = (0..3).map(|k| pose[k] - pulley[k]).collect();
+    let norm = away.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let state = PlantState {
+        position: pose,
+        velocity: [0, 1, 2].map(|k| 2000.0 * away[k] / norm),
+    };
+    match plant.step(&state, &input, 0.1, 1e-6) {
+        Err(PlantError::NotConverged(why)) => {
+            assert!(why.contains("underflowed"), "{why}");
+            assert!(why.contains("cable 1: unstrained length"), "{why}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
