@@ -95,22 +95,15 @@ fn spiral(c: &mut Criterion) {
         .map(|k| lengths(&context, &spiral.pose(k as f64 * STEP)))
         .collect();
     let start = spiral.pose(0.0);
+    let start = PlantState {
+        position: start.position,
+        velocity: start.velocity,
+    };
     group.bench_function("1 ms Co-Simulation steps at 1e-6 m", |b| {
         b.iter(|| {
-            let mut plant = plant(CableModel::Catenary);
-            let mut state = PlantState {
-                position: start.position,
-                velocity: start.velocity,
-            };
-            for pair in inputs.windows(2) {
-                let rates =
-                    std::array::from_fn(|i| (pair[1].unstrained_lengths[i] - pair[0].unstrained_lengths[i]) / STEP);
-                state = plant
-                    .step_with_rates(&state, &pair[0], rates, STEP, TOLERANCE)
-                    .unwrap()
-                    .state;
-            }
-            state
+            plant(CableModel::Catenary)
+                .follow(&start, black_box(&inputs), STEP, TOLERANCE)
+                .unwrap()
         })
     });
     group.finish();

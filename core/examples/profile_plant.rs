@@ -40,18 +40,12 @@ fn main() {
             let spiral = Spiral::default();
             let inputs: Vec<PlantInput> = (0..=repeats).map(|k| lengths(&spiral.pose(k as f64 * STEP))).collect();
             let start = spiral.pose(0.0);
-            let mut state = PlantState {
+            let start = PlantState {
                 position: start.position,
                 velocity: start.velocity,
             };
-            for pair in inputs.windows(2) {
-                let rates =
-                    std::array::from_fn(|i| (pair[1].unstrained_lengths[i] - pair[0].unstrained_lengths[i]) / STEP);
-                state = plant
-                    .step_with_rates(&state, &pair[0], rates, STEP, TOLERANCE)
-                    .unwrap()
-                    .state;
-            }
+            let states = plant.follow(&start, &inputs, STEP, TOLERANCE).unwrap();
+            let state = states[states.len() - 1];
             println!("{:?}", state.position);
         }
         _ => {

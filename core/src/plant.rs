@@ -366,6 +366,26 @@ impl Plant {
         })
     }
 
+    /// Feed-forward: from `start`, one step of `dt` per pair of consecutive `inputs`
+    /// (winch lengths sampled every `dt`), the winches paying out linearly from one
+    /// sample to the next ([`Self::step_with_rates`]); the state at every sample.
+    pub fn follow(
+        &mut self,
+        start: &PlantState,
+        inputs: &[PlantInput],
+        dt: f64,
+        tolerance: f64,
+    ) -> Result<Vec<PlantState>, PlantError> {
+        let mut states = Vec::with_capacity(inputs.len());
+        states.push(*start);
+        for pair in inputs.windows(2) {
+            let rates = std::array::from_fn(|i| (pair[1].unstrained_lengths[i] - pair[0].unstrained_lengths[i]) / dt);
+            let last = states[states.len() - 1];
+            states.push(self.step_with_rates(&last, &pair[0], rates, dt, tolerance)?.state);
+        }
+        Ok(states)
+    }
+
     /// The longest substep, s: `3 / |lambda|_max` with
     /// `|lambda|_max <= omega (zeta + sqrt(1 + zeta^2)) + c / m_p`, the fastest
     /// eigenvalue of the locked, damped end-effector.

@@ -3,10 +3,13 @@
 
 use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::plant::{Plant, PlantError, PlantInput, PlantSpec, PlantState};
-use cablestab::winch::winch_lengths;
-use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext, TensionDistribution};
+use cablestab::winch::{winch_lengths, winch_lengths_of};
+use cablestab::{
+    solve_tensions, CableModel, PoseInput, Robot, RobotSpec, SolveOptions, StabilityContext, TensionDistribution,
+};
 
 const EA: f64 = 1e6;
+const TRAJECTORY: SolveOptions = SolveOptions { lambda_interval: false };
 
 fn robot_with(spec: RobotSpec) -> Robot {
     Robot::new(RobotSpec {
@@ -509,5 +512,45 @@ fn a_step_whose_substeps_underflow_says_why() {
             assert!(why.contains("cable 1: unstrained length"), "{why}");
         }
         other => panic!("{other:?}"),
+    }
+}
+
+/// Without damping, the winch lengths of the spiral's poses (their accelerations
+/// included) make the plant started on the spiral follow it: the plant's dynamics and
+/// the calculator's `F = m_p (a + g e_z) - f_e` agree.
+#[test]
+fn feed_forward_along_the_spiral_follows_it() {
+    let robot = robot_with(RobotSpec::default());
+    let spiral = cablestab::trajectory::Spiral::default();
+    for model in CableModel::ALL {
+        let poses: Vec<PoseInput> = (0..=500).map(|k| spiral.pose(k as f64 * 1e-3)).collect();
+        let mut warm: Option<[f64; 4]> = None;
+        let inputs: Vec<PlantInput> = poses
+            .iter()
+            .map(|pose| {
+                let distribution = solve_tensions(&robot, model, pose, warm.as_ref(), TRAJECTORY).unwrap();
+                warm = Some(distribution.horizontal_forces());
+                PlantInput {
+                    unstrained_lengths: winch_lengths_of(&robot, pose.position, &distribution)
+                        .unwrap()
+                        .unstrained,
+                    external_force: [0.0; 3],
+                }
+            })
+            .collect();
+        let start = PlantState {
+            position: poses[0].position,
+            velocity: poses[0].velocity,
+        };
+        let states = plant(&robot, model, 0.0, 0.0)
+            .follow(&start, &inputs, 1e-3, 1e-9)
+            .unwrap();
+        let worst = states
+            .iter()
+            .zip(&poses)
+            .map(|(s, p)| distance(s.position, p.position))
+            .fold(0.0, f64::max);
+        // What is left is the winch lengths' linear interpolation between the samples.
+        assert!(worst < 2e-6, "{model:?}: {worst:e} m off the spiral");
     }
 }

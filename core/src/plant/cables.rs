@@ -294,17 +294,21 @@ mod tests {
     use super::*;
     use crate::robot::RobotSpec;
 
+    /// The paper's robot's cables with axial stiffness `ea`.
+    fn paper_cables(model: CableModel, ea: f64) -> Cables {
+        let spec = RobotSpec {
+            cable_stiffness: Some(ea),
+            ..RobotSpec::default()
+        };
+        Cables::new(&Robot::new(spec).unwrap(), model, ea)
+    }
+
     /// `grad_P U_i = -f_i` (the envelope theorem, docs/SPEC.md 13.3), by central
     /// differences with one Richardson step, for each cable, both models, slack or not.
     #[test]
     fn each_cable_force_is_minus_the_gradient_of_its_potential() {
-        let robot = Robot::new(RobotSpec {
-            cable_stiffness: Some(1e6),
-            ..RobotSpec::default()
-        })
-        .unwrap();
         for model in CableModel::ALL {
-            let cables = Cables::new(&robot, model, 1e6);
+            let cables = paper_cables(model, 1e6);
             for (p, lengths) in [
                 ([40.0, 50.0, 10.0], [65.31, 79.21, 73.27, 58.0]),
                 ([70.0, 20.0, 3.0], [76.0, 39.0, 81.0, 100.0]),
@@ -340,13 +344,8 @@ mod tests {
 
     #[test]
     fn the_axial_stiffness_is_the_chord_component_of_k() {
-        let robot = Robot::new(RobotSpec {
-            cable_stiffness: Some(2e5),
-            ..RobotSpec::default()
-        })
-        .unwrap();
         for model in CableModel::ALL {
-            let cables = Cables::new(&robot, model, 2e5);
+            let cables = paper_cables(model, 2e5);
             let position = Vector3::new(35.0, 40.0, 8.0);
             for (i, l0) in [60.0, 80.0, 85.0, 60.0].into_iter().enumerate() {
                 let cable = cables.at(i, &position, l0, &mut Warm::default(), true).unwrap();
