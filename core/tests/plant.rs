@@ -150,14 +150,18 @@ fn without_damping_energy_is_conserved_for_ten_seconds() {
 fn energy_falls_with_damping() {
     let robot = robot_with(RobotSpec::default());
     let pose = [40.0, 50.0, 10.0];
-    for (damping, zeta) in [(50.0, 0.0), (0.0, 0.05)] {
-        let (_, input) = inverse(&robot, CableModel::Catenary, pose);
-        let mut plant = plant(&robot, CableModel::Catenary, damping, zeta);
+    for (model, damping, zeta) in [
+        (CableModel::Catenary, 50.0, 0.0),
+        (CableModel::Catenary, 0.0, 0.05),
+        (CableModel::Straight, 0.0, 0.05),
+    ] {
+        let (_, input) = inverse(&robot, model, pose);
+        let mut plant = plant(&robot, model, damping, zeta);
         let states = run(&mut plant, displaced(pose), &input, 0.1, 2.0, 1e-9);
         let energies: Vec<f64> = states.iter().map(|s| plant.energy(s, &input).unwrap()).collect();
         assert!(
             energies.windows(2).all(|w| w[1] < w[0]),
-            "c {damping} zeta {zeta}: {energies:?}"
+            "{model:?} c {damping} zeta {zeta}: {energies:?}"
         );
     }
 }
@@ -552,5 +556,47 @@ fn feed_forward_along_the_spiral_follows_it() {
             .fold(0.0, f64::max);
         // What is left is the winch lengths' linear interpolation between the samples.
         assert!(worst < 2e-6, "{model:?}: {worst:e} m off the spiral");
+    }
+}
+
+/// However fast the end-effector runs at the pulleys, no cable pushes: its force along
+/// its chord (dashpot included) stays >= 0.
+#[test]
+fn a_cable_never_pushes() {
+    let robot = robot_with(RobotSpec::default());
+    let pose = [40.0, 50.0, 10.0];
+    for model in CableModel::ALL {
+        let (_, input) = inverse(&robot, model, pose);
+        let mut plant = plant(&robot, model, 0.0, 1.0);
+        for i in 0..4 {
+            let pulley = robot.pulley(i);
+            let towards: Vec<f64> = (0..3).map(|k| pulley[k] - pose[k]).collect();
+            let norm = towards.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let state = PlantState {
+                position: pose,
+                velocity: [0, 1, 2].map(|k| 50.0 * towards[k] / norm),
+            };
+            let evaluation = plant.evaluate(&state, &input).unwrap();
+            for (j, cable) in evaluation.cables.iter().enumerate() {
+                let b = robot.pulley(j);
+                let chord: Vec<f64> = (0..3).map(|k| b[k] - pose[k]).collect();
+                let length = chord.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let along: f64 = (0..3).map(|k| cable.force[k] * chord[k]).sum::<f64>() / length;
+                // A capped dashpot cancels the pull along e to round-off.
+                let round_off = 1e-12 * cable.tension_end_effector;
+                assert!(
+                    along >= -round_off,
+                    "{model:?}, running at pulley {}: cable {} pushes with {along} N",
+                    i + 1,
+                    j + 1
+                );
+            }
+            let slack = &evaluation.cables[i];
+            assert!(
+                slack.slack || model == CableModel::Catenary,
+                "{model:?}: cable {} pulls",
+                i + 1
+            );
+        }
     }
 }
