@@ -3,10 +3,13 @@
 
 use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::plant::{Plant, PlantError, PlantInput, PlantSpec, PlantState};
-use cablestab::winch::winch_lengths;
-use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext, TensionDistribution};
+use cablestab::winch::{winch_lengths, winch_lengths_of};
+use cablestab::{
+    solve_tensions, CableModel, PoseInput, Robot, RobotSpec, SolveOptions, StabilityContext, TensionDistribution,
+};
 
 const EA: f64 = 1e6;
+const TRAJECTORY: SolveOptions = SolveOptions { lambda_interval: false };
 
 fn robot_with(spec: RobotSpec) -> Robot {
     Robot::new(RobotSpec {
@@ -147,14 +150,18 @@ fn without_damping_energy_is_conserved_for_ten_seconds() {
 fn energy_falls_with_damping() {
     let robot = robot_with(RobotSpec::default());
     let pose = [40.0, 50.0, 10.0];
-    for (damping, zeta) in [(50.0, 0.0), (0.0, 0.05)] {
-        let (_, input) = inverse(&robot, CableModel::Catenary, pose);
-        let mut plant = plant(&robot, CableModel::Catenary, damping, zeta);
+    for (model, damping, zeta) in [
+        (CableModel::Catenary, 50.0, 0.0),
+        (CableModel::Catenary, 0.0, 0.05),
+        (CableModel::Straight, 0.0, 0.05),
+    ] {
+        let (_, input) = inverse(&robot, model, pose);
+        let mut plant = plant(&robot, model, damping, zeta);
         let states = run(&mut plant, displaced(pose), &input, 0.1, 2.0, 1e-9);
         let energies: Vec<f64> = states.iter().map(|s| plant.energy(s, &input).unwrap()).collect();
         assert!(
             energies.windows(2).all(|w| w[1] < w[0]),
-            "c {damping} zeta {zeta}: {energies:?}"
+            "{model:?} c {damping} zeta {zeta}: {energies:?}"
         );
     }
 }
@@ -482,6 +489,113 @@ fn the_axial_bound_is_above_the_highest_natural_frequency() {
             assert!(
                 highest < bound && bound < 3.0 * highest,
                 "{model:?} at {pose:?}: {highest} Hz, bound {bound} Hz"
+            );
+        }
+    }
+}
+
+/// Thrown away from pulley 1 at 2 km/s, the end-effector stretches cable 1 past the
+/// strain the plant accepts within the step: the substeps shrink to nothing and the
+/// step says so, naming the cable.
+#[test]
+fn a_step_whose_substeps_underflow_says_why() {
+    let robot = robot_with(RobotSpec::default());
+    let pose = [40.0, 50.0, 10.0];
+    let (_, input) = inverse(&robot, CableModel::Straight, pose);
+    let mut plant = plant(&robot, CableModel::Straight, 0.0, 0.0);
+    let pulley = robot.pulley(0);
+    let away: Vec<f64> = (0..3).map(|k| pose[k] - pulley[k]).collect();
+    let norm = away.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let state = PlantState {
+        position: pose,
+        velocity: [0, 1, 2].map(|k| 2000.0 * away[k] / norm),
+    };
+    match plant.step(&state, &input, 0.1, 1e-6) {
+        Err(PlantError::NotConverged(why)) => {
+            assert!(why.contains("underflowed"), "{why}");
+            assert!(why.contains("cable 1: unstrained length"), "{why}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Without damping, the winch lengths of the spiral's poses (their accelerations
+/// included) make the plant started on the spiral follow it: the plant's dynamics and
+/// the calculator's `F = m_p (a + g e_z) - f_e` agree.
+#[test]
+fn feed_forward_along_the_spiral_follows_it() {
+    let robot = robot_with(RobotSpec::default());
+    let spiral = cablestab::trajectory::Spiral::default();
+    for model in CableModel::ALL {
+        let poses: Vec<PoseInput> = (0..=500).map(|k| spiral.pose(k as f64 * 1e-3)).collect();
+        let mut warm: Option<[f64; 4]> = None;
+        let inputs: Vec<PlantInput> = poses
+            .iter()
+            .map(|pose| {
+                let distribution = solve_tensions(&robot, model, pose, warm.as_ref(), TRAJECTORY).unwrap();
+                warm = Some(distribution.horizontal_forces());
+                PlantInput {
+                    unstrained_lengths: winch_lengths_of(&robot, pose.position, &distribution)
+                        .unwrap()
+                        .unstrained,
+                    external_force: [0.0; 3],
+                }
+            })
+            .collect();
+        let start = PlantState {
+            position: poses[0].position,
+            velocity: poses[0].velocity,
+        };
+        let states = plant(&robot, model, 0.0, 0.0)
+            .follow(&start, &inputs, 1e-3, 1e-9)
+            .unwrap();
+        let worst = states
+            .iter()
+            .zip(&poses)
+            .map(|(s, p)| distance(s.position, p.position))
+            .fold(0.0, f64::max);
+        // What is left is the winch lengths' linear interpolation between the samples.
+        assert!(worst < 2e-6, "{model:?}: {worst:e} m off the spiral");
+    }
+}
+
+/// However fast the end-effector runs at the pulleys, no cable pushes: its force along
+/// its chord (dashpot included) stays >= 0.
+#[test]
+fn a_cable_never_pushes() {
+    let robot = robot_with(RobotSpec::default());
+    let pose = [40.0, 50.0, 10.0];
+    for model in CableModel::ALL {
+        let (_, input) = inverse(&robot, model, pose);
+        let mut plant = plant(&robot, model, 0.0, 1.0);
+        for i in 0..4 {
+            let pulley = robot.pulley(i);
+            let towards: Vec<f64> = (0..3).map(|k| pulley[k] - pose[k]).collect();
+            let norm = towards.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let state = PlantState {
+                position: pose,
+                velocity: [0, 1, 2].map(|k| 50.0 * towards[k] / norm),
+            };
+            let evaluation = plant.evaluate(&state, &input).unwrap();
+            for (j, cable) in evaluation.cables.iter().enumerate() {
+                let b = robot.pulley(j);
+                let chord: Vec<f64> = (0..3).map(|k| b[k] - pose[k]).collect();
+                let length = chord.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let along: f64 = (0..3).map(|k| cable.force[k] * chord[k]).sum::<f64>() / length;
+                // A capped dashpot cancels the pull along e to round-off.
+                let round_off = 1e-12 * cable.tension_end_effector;
+                assert!(
+                    along >= -round_off,
+                    "{model:?}, running at pulley {}: cable {} pushes with {along} N",
+                    i + 1,
+                    j + 1
+                );
+            }
+            let slack = &evaluation.cables[i];
+            assert!(
+                slack.slack || model == CableModel::Catenary,
+                "{model:?}: cable {} pulls",
+                i + 1
             );
         }
     }

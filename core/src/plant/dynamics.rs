@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 
 use crate::cable::CableModel;
 
-use super::cables::{CableAt, Cables};
+use super::cables::{CableAt, Cables, Warm};
 use super::{PlantError, PlantInput, PlantSpec};
 
 /// The cables and the acceleration at one state.
@@ -39,7 +39,7 @@ struct Pull {
 pub(super) fn dynamics(
     spec: &PlantSpec,
     cables: &Cables,
-    warm: &mut [Option<[f64; 2]>; 4],
+    warm: &mut [Warm; 4],
     position: &Vector3<f64>,
     velocity: &Vector3<f64>,
     input: &PlantInput,
@@ -82,6 +82,12 @@ pub(super) fn dynamics(
     }
     result.cables = at.map(|c| c.expect("every cable evaluated"));
     result.acceleration = total / mass;
+    if !result.acceleration.iter().all(|a| a.is_finite()) {
+        return Err(PlantError::NotConverged(format!(
+            "the acceleration is not finite at P = ({}, {}, {}) m",
+            position[0], position[1], position[2]
+        )));
+    }
     Ok(result)
 }
 
