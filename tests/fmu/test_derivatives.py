@@ -4,6 +4,7 @@ itself, at an interior optimum and at an active bound, and against `pose --json`
 
 import json
 import subprocess
+import sys
 
 import pytest
 
@@ -48,7 +49,11 @@ def differences(fmu, version, md, unknowns, known):
     set_real(fmu, version, [ref], [value - step])
     minus = get_real(fmu, version, unknowns)
     set_real(fmu, version, [ref], [value])
-    return [(p - m) / (2 * step) for p, m in zip(plus, minus)]
+    derivatives = [(p - m) / (2 * step) for p, m in zip(plus, minus)]
+    # Each output is rounded (and the solver's warm start moves its last bits): the
+    # differences cannot resolve less than a few ulp of the output over 2 step.
+    round_off = [4 * sys.float_info.epsilon * max(abs(p), abs(m)) / (2 * step) for p, m in zip(plus, minus)]
+    return derivatives, round_off
 
 
 def assert_jacobian_matches_differences(fmu, version, md, names, relative):
@@ -56,10 +61,10 @@ def assert_jacobian_matches_differences(fmu, version, md, names, relative):
     for known in KNOWNS:
         [ref] = vrs(md, known)
         exact = directional(fmu, version, unknowns, [ref], [1.0])
-        approx = differences(fmu, version, md, unknowns, known)
+        approx, round_off = differences(fmu, version, md, unknowns, known)
         scale = max(1e-3, max(abs(e) for e in exact))
-        for name, e, a in zip(names, exact, approx):
-            assert abs(e - a) <= relative * scale, f"d{name}/d{known}: FMU {e} differences {a}"
+        for name, e, a, r in zip(names, exact, approx, round_off):
+            assert abs(e - a) <= relative * scale + r, f"d{name}/d{known}: FMU {e} differences {a}"
 
 
 @pytest.mark.parametrize("version,model_exchange", [(2, False), (2, True), (3, False), (3, True)])
