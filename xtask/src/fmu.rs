@@ -40,8 +40,15 @@ const HEADER: &str = "fmu/include/cablestab.h";
 pub fn build() -> Result<Vec<PathBuf>, String> {
     let (fmus, _) = build_fmus()?;
     let header = root().join(HEADER);
-    std::fs::write(&header, generate_header()?).map_err(|e| format!("{}: {e}", header.display()))?;
-    eprintln!("xtask: wrote {}", header.display());
+    let generated = generate_header()?;
+    // Rewritten only when it changes: a new modification time of a file in fmu/ makes
+    // cargo document and rebuild the crate again in every profile.
+    if std::fs::read_to_string(&header).ok().as_deref() == Some(generated.as_str()) {
+        eprintln!("xtask: {} is current", header.display());
+    } else {
+        std::fs::write(&header, generated).map_err(|e| format!("{}: {e}", header.display()))?;
+        eprintln!("xtask: wrote {}", header.display());
+    }
     Ok(fmus)
 }
 

@@ -20,8 +20,8 @@ const USAGE: &str = "usage: cargo xtask <test|fmu|www|serve|bench|study>
   bench  criterion benchmarks of the core, then cablestab batch over 100 000 poses
   bench-batch  only the cablestab batch harness
   study  run the paper study through the CLI into target/study
-The parts of `test` that run beside the Rust checks, on their own: test-fmu, build-www
-(test-www builds the page and runs its tests).";
+The parts of `test` that run beside the Rust checks, on their own: test-fmu, test-www
+(build-www only builds what the page's tests need).";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -58,24 +58,22 @@ fn main() -> ExitCode {
 }
 
 /// The whole suite. After the formatting check (the fastest to fail) three chains run
-/// side by side: the Rust checks and the Python package here (dev profile, then the
-/// wheel's), the FMU suite (release profile)
-/// and the browser build (release-wasm, then the release CLI). Cargo locks each
+/// side by side: the Rust checks and the Python package here (dev profile), the FMU
+/// suite (the release cross builds) and the browser's (release-wasm, the release CLI,
+/// then the page's tests, which record their times but assert none). Cargo locks each
 /// profile's directory on its own, so the chains build at the same time, each
 /// artefact once; where two chains need the same one (the release CLI) the second
 /// waits for the first and finds it built. Each chain's installs and test runs fill
-/// the time the others spend compiling. The browser tests, some of which time the
-/// page, run last, when nothing of this suite compiles any more.
+/// the time the others spend compiling.
 fn test() -> Result<(), String> {
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
     let fmu = shell::Step::start("fmu", "test-fmu")?;
-    let page = shell::Step::start("www", "build-www")?;
-    // The Python package builds the core once more (its own profile and features):
-    // it runs after the Rust checks, beside the other chains.
+    let www = shell::Step::start("www", "test-www")?;
+    // The Python package builds the core once more (its own features), in the dev
+    // profile after the Rust checks.
     let rust = rust_checks().and_then(|()| python::test());
-    let page = page.finish();
+    let www = www.finish();
     let fmu = fmu.finish();
-    let www = page.and_then(|()| www::run_tests());
     let failures: Vec<String> = [rust, fmu, www].into_iter().filter_map(Result::err).collect();
     if failures.is_empty() {
         Ok(())
@@ -84,11 +82,14 @@ fn test() -> Result<(), String> {
     }
 }
 
-/// clippy, rustdoc and every cargo test.
+/// clippy, rustdoc and every cargo test. xtask's own tests run in its profile (the
+/// alias's), where its dependencies are already built with its features; the rest of
+/// the workspace in the dev profile without xtask, whose features would change them.
 fn rust_checks() -> Result<(), String> {
     shell::cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     shell::cargo_env(&["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])?;
-    shell::cargo(&["test", "--workspace"])
+    shell::cargo(&["test", "--workspace", "--exclude", "xtask"])?;
+    shell::cargo(&["test", "-p", "xtask", "--profile", "xtask"])
 }
 
 /// The FMU suite, then the README's FMU commands run as written; the README's pip

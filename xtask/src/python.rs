@@ -5,8 +5,8 @@
 //!
 //! `test` installs the pinned tools into a virtual environment under
 //! `target/python-venv`, installs the package from `python/` as a user would
-//! (`pip install ./python`), and runs the pytest suite of `tests/python` against the
-//! release CLI.
+//! (`pip install ./python`, but in the dev profile), and runs the pytest suite of
+//! `tests/python` against the release CLI.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -83,6 +83,10 @@ pub fn test() -> Result<(), String> {
             "--no-deps",
         ])
         .arg("./python")
+        // The dev profile, after `cargo test` in the same directory: half the CPU of the
+        // release wheel's LTO build, for a pytest run about 20 s longer (BENCHMARKS.md,
+        // the test suite). `cargo xtask python` and the README's install stay release.
+        .env("MATURIN_PEP517_ARGS", "--profile dev")
         .env("PATH", path_with(&python)))?;
     cargo(&["build", "--release", "-p", "cablestab-cli"])?;
     run(Command::new(&python)

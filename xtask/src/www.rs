@@ -60,13 +60,13 @@ pub fn build() -> Result<(), String> {
         &format!("profile.{PROFILE}.package.cablestab.opt-level={CORE_OPT_LEVEL}"),
     ])?;
     let out = out_dir();
+    let wasm = root().join(format!("target/{WASM_TARGET}/{PROFILE}/cablestab_wasm.wasm"));
+    ensure_npm_packages()?;
+    let pkg = bindings(&wasm)?;
     if out.exists() {
         fs::remove_dir_all(&out).map_err(|e| format!("removing {}: {e}", out.display()))?;
     }
-    let wasm = root().join(format!("target/{WASM_TARGET}/{PROFILE}/cablestab_wasm.wasm"));
-    generate_bindings(&wasm, &out.join("pkg"))?;
-    ensure_npm_packages()?;
-    optimise_wasm(&out.join("pkg/cablestab_wasm_bg.wasm"))?; // issue 9
+    copy_tree(&pkg, &out.join("pkg"))?;
     copy_tree(&root().join("www/src"), &out)?;
     let modules = root().join("www/node_modules");
     let vendor = out.join("vendor");
@@ -111,8 +111,9 @@ pub fn build_for_tests() -> Result<(), String> {
     cargo(&["build", "--release", "-p", "cablestab-cli"])
 }
 
-/// The tests of a page built by [`build_for_tests`]. Some of them time the page
-/// (first numbers within 1 s), so `cargo xtask test` runs them when its builds are done.
+/// The tests of a page built by [`build_for_tests`]. Some of them time the page and
+/// print the times without asserting them (benchmark figures, not timed tests), so
+/// `cargo xtask test` runs them beside its other builds.
 pub fn run_tests() -> Result<(), String> {
     let cli = root().join("target/release/cablestab");
     run(Command::new("node")
@@ -160,6 +161,34 @@ fn ensure_wasm_target() -> Result<(), String> {
         return Ok(());
     }
     run(Command::new("rustup").args(["target", "add", WASM_TARGET]))
+}
+
+/// The bindings of `wasm`, optimised (`target/www-pkg/pkg`): made again only when the
+/// module cargo built differs from the one they were made from (kept beside them), so
+/// that a run with nothing changed skips wasm-opt (about a minute).
+fn bindings(wasm: &Path) -> Result<PathBuf, String> {
+    let cache = root().join("target/www-pkg");
+    let pkg = cache.join("pkg");
+    let source = cache.join("source.wasm");
+    let module = fs::read(wasm).map_err(|e| format!("{}: {e}", wasm.display()))?;
+    let optimised = pkg.join("cablestab_wasm_bg.wasm");
+    if optimised.exists() && fs::read(&source).ok().as_deref() == Some(module.as_slice()) {
+        eprintln!(
+            "xtask: {} is unchanged: its bindings in {} are kept",
+            wasm.display(),
+            pkg.display()
+        );
+        return Ok(pkg);
+    }
+    // The copy of the source goes last: an interrupted run leaves no stale match.
+    let _ = fs::remove_file(&source);
+    if pkg.exists() {
+        fs::remove_dir_all(&pkg).map_err(|e| format!("removing {}: {e}", pkg.display()))?;
+    }
+    generate_bindings(wasm, &pkg)?;
+    optimise_wasm(&optimised)?; // issue 9
+    fs::write(&source, &module).map_err(|e| format!("{}: {e}", source.display()))?;
+    Ok(pkg)
 }
 
 /// The JavaScript bindings of `wasm` into `out` (`--target web`), generated in-process

@@ -194,7 +194,11 @@ fn ensure_rust_target(target: &str) -> Result<(), String> {
     run(Command::new("rustup").args(["target", "add", target]))
 }
 
-/// Builds the library in release mode for every platform the machine can build.
+/// Builds the libraries in release mode for every platform the machine can build: all
+/// of them in one cargo invocation, so that the single-threaded LTO of one platform
+/// overlaps the compiling of the others (five invocations one after the other left a
+/// core idle). When that invocation fails, each platform is built on its own to find
+/// the ones that cannot be built here.
 pub fn build_all() -> Builds {
     let mut builds = Builds::default();
     let bin = match zig_venv() {
@@ -209,20 +213,37 @@ pub fn build_all() -> Builds {
     };
     let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
     builds.zig_bin = Some(bin.clone());
+    let mut buildable = Vec::new();
     for platform in PLATFORMS {
-        let result = ensure_rust_target(platform.rust_target).and_then(|()| {
-            let mut zigbuild = Command::new(bin.join("cargo-zigbuild"));
-            zigbuild.args(["zigbuild", "--release"]);
-            for package in PACKAGES {
-                zigbuild.args(["-p", package.name]);
-            }
-            run(zigbuild
-                .args(["--lib", "--target"])
-                .arg(platform.zig_target)
-                .env("PATH", &path))
-        });
-        if let Err(e) = result {
-            builds.skipped.push((platform, e));
+        match ensure_rust_target(platform.rust_target) {
+            Ok(()) => buildable.push(platform),
+            Err(e) => builds.skipped.push((platform, e)),
+        }
+    }
+    let zigbuild = |platforms: &[Platform]| {
+        let mut command = Command::new(bin.join("cargo-zigbuild"));
+        command.args(["zigbuild", "--release", "--lib"]);
+        for package in PACKAGES {
+            command.args(["-p", package.name]);
+        }
+        for platform in platforms {
+            command.args(["--target", platform.zig_target]);
+        }
+        run(command.env("PATH", &path))
+    };
+    let failed: Vec<(Platform, String)> = match zigbuild(&buildable) {
+        Ok(()) => Vec::new(),
+        Err(all) => {
+            eprintln!("xtask: the cross build of every platform at once failed ({all}); building each on its own");
+            buildable
+                .iter()
+                .filter_map(|&p| zigbuild(&[p]).err().map(|e| (p, e)))
+                .collect()
+        }
+    };
+    for platform in buildable {
+        if let Some((_, e)) = failed.iter().find(|(p, _)| *p == platform) {
+            builds.skipped.push((platform, e.clone()));
             continue;
         }
         let libraries = PACKAGES.map(|package| {
