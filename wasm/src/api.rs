@@ -7,6 +7,7 @@
 use std::collections::BTreeMap;
 
 use cablestab::cable::catenary_profile;
+use cablestab::forward::{forward_statics, ForwardError, ForwardInput};
 use cablestab::gra::{self, Criterion, GraOptions};
 use cablestab::pose::cable_spans;
 use cablestab::record::{self, ColumnKind, COLUMNS, COLUMN_COUNT};
@@ -286,15 +287,22 @@ impl Calculator {
         let Some(distribution) = &report.distribution else {
             return Ok(Value::Null);
         };
-        let spans = cable_spans(&self.robot, pose.position)?;
-        let p = pose.position;
+        let forces = distribution.cables.map(|c| Some(c.horizontal_force));
+        self.curves(pose.position, model, forces)
+    }
+
+    /// 3D points of each cable from `position` to B_i: the catenary of horizontal force
+    /// `H_i` (the chord for straight cables); a slack cable (`None`) is drawn as its chord.
+    fn curves(&self, position: [f64; 3], model: CableModel, forces: [Option<f64>; 4]) -> Result<Value, ApiError> {
+        let spans = cable_spans(&self.robot, position)?;
+        let p = position;
         let weight = self.robot.cable_weight_per_length();
         let curves: Vec<Vec<[f64; 3]>> = (0..4)
             .map(|i| {
                 let span = &spans[i];
-                let points = match model {
-                    CableModel::Straight => vec![[0.0, 0.0], [span.horizontal, span.vertical]],
-                    CableModel::Catenary => catenary_profile(span, weight, distribution.cables[i].horizontal_force, 33),
+                let points = match (model, forces[i]) {
+                    (CableModel::Catenary, Some(h)) => catenary_profile(span, weight, h, 33),
+                    _ => vec![[0.0, 0.0], [span.horizontal, span.vertical]],
                 };
                 points
                     .iter()
@@ -303,6 +311,21 @@ impl Calculator {
             })
             .collect();
         json_of(&curves)
+    }
+
+    /// Forward statics for one model (docs/SPEC.md section 12.3): where the end-effector
+    /// rests for the unstrained lengths and load of `input`. The core's solution as JSON
+    /// plus `profiles` (as for [`Self::pose`]; a slack cable is its chord).
+    pub fn forward(&self, input: &ForwardInput, model: &str) -> Result<Value, ApiError> {
+        let model = model_of(model)?;
+        let solution = forward_statics(&self.robot, model, input).map_err(|e| match e {
+            ForwardError::Input(e) => ApiError::from(e),
+            other => ApiError::plain(other.to_string()),
+        })?;
+        let forces = solution.cables.map(|c| c.taut.then_some(c.horizontal_force));
+        let mut value = json_of(&solution)?;
+        value["profiles"] = self.curves(solution.position, model, forces)?;
+        Ok(value)
     }
 
     pub fn workspace_grid(&self, height: f64, nx: usize, ny: usize) -> Result<Value, ApiError> {
@@ -543,6 +566,55 @@ mod tests {
         let end = &both["catenary"]["profiles"][1][32];
         assert!((end[0].as_f64().unwrap() - 100.0).abs() < 1e-9);
         assert!((end[2].as_f64().unwrap() - 23.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_winch_lengths_of_a_pose_give_it_back_through_forward() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let position = [30.0, 40.0, 15.0];
+        for model in ["catenary", "straight"] {
+            let report = calc.pose(&PoseInput::at_rest(position), model).unwrap();
+            let lengths: Vec<f64> = report["real_cables"]["unstrained_lengths"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|l| l.as_f64().unwrap())
+                .collect();
+            // Straight inextensible cables: four consistent lengths hold P exactly.
+            let input = ForwardInput {
+                lengths: lengths.clone().try_into().unwrap(),
+                external_force: [0.0; 3],
+                guess: None,
+            };
+            let solution = calc.forward(&input, model).unwrap();
+            for (k, want) in position.iter().enumerate() {
+                let got = solution["position"][k].as_f64().unwrap();
+                assert!((got - want).abs() < 1e-8, "{model}: {got} vs {want}");
+            }
+            assert_eq!(solution["profiles"].as_array().unwrap().len(), 4);
+            let end = &solution["profiles"][2].as_array().unwrap().last().unwrap().clone();
+            assert!((end[0].as_f64().unwrap() - 100.0).abs() < 1e-9, "{model}: {end}");
+            assert!((end[2].as_f64().unwrap() - 23.0).abs() < 1e-6, "{model}: {end}");
+        }
+    }
+
+    #[test]
+    fn forward_refuses_bad_lengths_naming_them() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let input = ForwardInput {
+            lengths: [50.0, -1.0, 80.0, 60.0],
+            external_force: [0.0; 3],
+            guess: None,
+        };
+        let error = calc.forward(&input, "catenary").unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("forward.lengths[2]"));
+        // Lengths far too short to reach the end-effector anywhere: an error, no pose.
+        let short = ForwardInput {
+            lengths: [1.0; 4],
+            ..input
+        };
+        assert!(calc.forward(&short, "catenary").is_err());
+        assert!(calc.forward(&short, "straight").is_err());
     }
 
     #[test]

@@ -181,6 +181,17 @@ impl Calculator {
         to_js(&self.inner.pose_both(&pose).map_err(js_error)?)
     }
 
+    /// Forward statics (docs/SPEC.md section 12.3) for one model: `input` is
+    /// `{lengths: [L0_1..L0_4] (m), external_force: [x, y, z] (N), guess: [x, y, z] | null}`;
+    /// returns `{position, cables: [{taut, horizontal_force, vertical_force_effector,
+    /// tension_effector, tension_pulley, stretch}], stiffness, stable, iterations,
+    /// continued, residual, profiles}`. Lengths the cables cannot reach with are an
+    /// error naming `forward.lengths[i]` or the cable.
+    pub fn forward(&self, input: JsValue, model: &str) -> Result<JsValue, JsValue> {
+        let input: cablestab::forward::ForwardInput = from_js(input, "forward")?;
+        to_js(&self.inner.forward(&input, model).map_err(js_error)?)
+    }
+
     /// The workspace grid over the frame at `height` (`{height, nx, ny, x_range, y_range}`).
     #[wasm_bindgen(js_name = workspaceGrid)]
     pub fn workspace_grid(&self, height: f64, nx: usize, ny: usize) -> Result<JsValue, JsValue> {

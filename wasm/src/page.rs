@@ -142,12 +142,7 @@ pub fn map_row(context: &StabilityContext, grid: &WorkspaceGrid, row: usize, spe
                 let finite = |v: f64| if usable && v.is_finite() { v } else { 0.0 };
                 out.omega_s.push(finite(report.stability.omega_s));
                 out.omega_d.push(finite(report.stability.omega_d));
-                out.tension_max.push(report.distribution.as_ref().map_or(0.0, |d| {
-                    d.cables
-                        .iter()
-                        .map(|c| c.tension_effector.max(c.tension_pulley))
-                        .fold(0.0, f64::max)
-                }));
+                out.tension_max.push(report.largest_tension().unwrap_or(0.0));
                 out.binding.push(binding_code(&report));
                 out.feasible.push(u8::from(usable));
             }

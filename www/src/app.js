@@ -14,6 +14,7 @@ import { buildPoseForm, computePose, poseFromSpiral, render3d, setPoseInputs } f
 import { buildStudyForm, computeGra, computeStudy } from './study.js';
 import { buildWorkspaceForm, computeWorkspace, keepScale, showQuantity, workerCount } from './workspace.js';
 import { buildCableForm, computeCable } from './cable.js';
+import { buildForwardForm, computeForward, forwardFromPose } from './forward.js';
 import { load as loadTrajectory, setupTrajectory } from './trajectory.js';
 import { axisLabels, resizePlots } from './plots.js';
 import { exportText } from './export.js';
@@ -91,6 +92,9 @@ function wire() {
   $('#pose-form').addEventListener('input', (e) => { if (e.target.id !== 'spiral-t') computePose(); });
   $('#pose-form').addEventListener('submit', (e) => e.preventDefault());
   $('#pose-from-spiral').addEventListener('click', poseFromSpiral);
+  $('#forward-run').addEventListener('click', computeForward);
+  $('#forward-from-pose').addEventListener('click', forwardFromPose);
+  $('#forward-form').addEventListener('submit', (e) => { e.preventDefault(); computeForward(); });
   $('#study-form').addEventListener('input', debounce(computeStudy, 150));
   $('#zeta').addEventListener('input', (e) => { state.zeta = Number(e.target.value); computeGra(); writeHash(); });
   $('#workspace-run').addEventListener('click', computeWorkspace);
@@ -130,6 +134,7 @@ async function main() {
   app.state = readHash();
   buildRobotForm();
   buildPoseForm();
+  buildForwardForm();
   buildStudyForm();
   buildWorkspaceForm();
   buildCableForm();

@@ -1,5 +1,7 @@
 // The pose view: position, velocity, acceleration and external force in; both cable
-// models side by side out (tensions, factors, Omega_d), with the 3D view.
+// models side by side out (tensions, winch lengths, factors, Omega_d, f_min), with the
+// 3D view (which shows the forward-statics pose after a forward solve, until the pose
+// changes).
 
 import { spiralPose } from './pkg/cablestab_wasm.js';
 import { $, clearErrors, fieldError, numberInput, showError, valueOf } from './fields.js';
@@ -24,6 +26,12 @@ export const CABLE_ROWS = [
   ['length', 'L cable length', 'm'],
   ['sag', 'd sag', 'm'],
   ['sag_ratio', 'd / l sag ratio', ''],
+];
+
+/** Rows of the cable table read from the report's real-cable outputs (docs/SPEC.md 12.2). */
+export const WINCH_ROWS = [
+  ['unstrained_lengths', 'L<sub>0</sub> winch length (unstrained)', 'm'],
+  ['stretches', 'L − L<sub>0</sub> stretch', 'm'],
 ];
 
 export function buildPoseForm() {
@@ -90,6 +98,7 @@ export function computePose() {
     const pose = readPoseForm();
     const both = calculator.poseBoth(pose);
     clearErrors('pose');
+    app.show3d = 'pose';
     app.state.pose = pose;
     app.results.pose = both;
     renderPose(both);
@@ -132,6 +141,14 @@ function renderCables(both) {
     }
     html += '</tr>';
   }
+  for (const [key, label, unit] of WINCH_ROWS) {
+    html += `<tr><th scope="row">${label} <span class="unit">(${unit})</span></th>`;
+    for (const m of MODELS) {
+      const r = both[m].real_cables;
+      for (let i = 0; i < 4; i++) html += r ? cell(r[key][i], `${m}.${key}.${i}`) : '<td class="na">—</td>';
+    }
+    html += '</tr>';
+  }
   html += '<tr class="meta"><th scope="row">solver</th>';
   for (const m of MODELS) {
     const d = both[m].distribution;
@@ -153,10 +170,24 @@ const STABILITY_ROWS = [
   ['Ω<sub>d</sub> dynamic index', (s) => s.omega_d, 'omega_d', 'Ω<sub>d</sub>'],
 ];
 
+/** f_min, or why there is none: straight inextensible cables hold P rigidly (SPEC 12.4). */
+function frequencyText(report) {
+  const r = report.real_cables;
+  if (!r) return 'none (infeasible at P)';
+  if (r.lowest_frequency === null) return report.model === 'straight' && app.calculator.robot().cable_stiffness == null ? 'none (rigid: straight inextensible cables)' : 'none (unstable)';
+  return null;
+}
+
+function frequencyCell(report, m) {
+  const none = frequencyText(report);
+  return none ? `<td class="na" data-key="${m}.lowest_frequency">${none}</td>` : cell(report.real_cables.lowest_frequency, `${m}.lowest_frequency`, 4);
+}
+
 function renderStability(both) {
   const S = (m) => both[m].stability;
   let st = '<thead><tr><th scope="col">index</th><th scope="col" class="straight">straight</th><th scope="col" class="catenary">catenary</th></tr></thead><tbody>';
   for (const [label, get, key] of STABILITY_ROWS) st += `<tr><th scope="row">${label}</th>${MODELS.map((m) => cell(get(S(m)), `${m}.${key}`)).join('')}</tr>`;
+  st += `<tr><th scope="row">f<sub>min</sub> lowest natural frequency <span class="unit">(Hz)</span></th>${MODELS.map((m) => frequencyCell(both[m], m)).join('')}</tr>`;
   st += `<tr><th scope="row">weakest cable</th>${MODELS.map((m) => `<td>${S(m).weakest_cable === null ? '—' : S(m).weakest_cable + 1}</td>`).join('')}</tr>`;
   st += `<tr><th scope="row">flags</th>${MODELS.map((m) => `<td>${flagText(S(m).flags)}</td>`).join('')}</tr></tbody>`;
   $('#stability-table').innerHTML = st;
@@ -205,6 +236,16 @@ function explain(report, m, margins) {
   return lines.map((l) => `<div>${l}</div>`).join('');
 }
 
+/** The pose card's line on the winches: L0_1..L0_4 and f_min (docs/SPEC.md 12.5). */
+function winchText(report, m) {
+  const r = report.real_cables;
+  if (!r) return 'winch lengths: none (infeasible at P)';
+  const lengths = r.unstrained_lengths.map((l, i) => `<span data-key="${m}.winch.${i}" data-value="${l}">${fmt(l, 6)}</span>`).join(', ');
+  const none = frequencyText(report);
+  const f = none ? `f<sub>min</sub> ${none}` : `f<sub>min</sub> <span data-key="${m}.f_min" data-value="${r.lowest_frequency}">${fmt(r.lowest_frequency, 4)}</span> Hz`;
+  return `L<sub>0</sub> ${lengths} m · ${f}`;
+}
+
 const escapeHtml = (t) => t.replace(/[&<>]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;' }[c]));
 
 function renderBig(both) {
@@ -232,6 +273,7 @@ function renderBig(both) {
       <div class="value" data-key="${m}.omega_d.big" data-value="${s.omega_d}">${ok ? fmt(s.omega_d, 4) : 'no index'}</div>
       <div class="gauge" aria-hidden="true"><i style="width:${pct}%"></i></div>
       <div class="label small">Ω<sub>s</sub> ${fmt(s.omega_s, 4)} · f(v) ${fmt(s.velocity_factor, 4)}</div>
+      <div class="label small winch">${winchText(both[m], m)}</div>
       <div class="why" data-why="${m}">${explain(both[m], m, margins[m])}</div></div>`;
   }).join('');
   renderMargins(both, margins);
@@ -263,6 +305,10 @@ export function renderPose(both) {
 
 export function render3d() {
   const { results, state, calculator, view3d } = app;
+  if (app.show3d === 'forward' && results.forward && view3d && calculator) {
+    renderForward3d();
+    return;
+  }
   if (!results.pose || !view3d || !calculator) return;
   const report = results.pose[state.model3d];
   const robot = calculator.robot();
@@ -274,4 +320,13 @@ export function render3d() {
     range = [Math.min(...all), Math.max(...all)];
   }
   view3d.setScene({ pulleys: robot.pulleys, midline: app.midline.centre, position: report.pose.position, cables, tensionRange: range });
+}
+
+/** The forward-statics pose in the 3D view: the cables of the last forward solve. */
+function renderForward3d() {
+  const { results, calculator, view3d } = app;
+  const f = results.forward;
+  const cables = f.profiles.map((points, i) => ({ points, H: f.cables[i].horizontal_force }));
+  const all = f.cables.flatMap((c) => [c.tension_effector, c.tension_pulley]);
+  view3d.setScene({ pulleys: calculator.robot().pulleys, midline: app.midline.centre, position: f.position, cables, tensionRange: [Math.min(...all), Math.max(...all)] });
 }

@@ -15,7 +15,11 @@ const SCALARS = [
   ['gravity', 'Gravity', 'g', 'm/s²'],
   ['speed_max', 'Maximum speed', 'v<sub>max</sub>', 'm/s'],
   ['midline_top', 'Midline top', 'z<sub>M</sub>', 'm'],
+  ['cable_stiffness', 'Cable stiffness', 'EA', 'N'],
 ];
+
+/** Optional fields: empty means what the placeholder says (docs/SPEC.md sections 4 and 12). */
+const OPTIONAL = { midline_top: 'computed', cable_stiffness: 'inextensible' };
 
 export function buildRobotForm() {
   const { state } = app;
@@ -42,8 +46,8 @@ export function buildRobotForm() {
   const scalars = $('#robot-scalars');
   scalars.querySelectorAll('.field').forEach((n) => n.remove());
   for (const [key, label, symbol, unit] of SCALARS) {
-    const optional = key === 'midline_top';
-    scalars.appendChild(fieldRow({ scope: 'robot', field: `robot.${key}`, label, unit, value: state.robot[key], optional, placeholder: optional ? 'computed' : undefined }, `${label} ${symbol}`));
+    const optional = key in OPTIONAL;
+    scalars.appendChild(fieldRow({ scope: 'robot', field: `robot.${key}`, label, unit, value: state.robot[key], optional, placeholder: OPTIONAL[key] }, `${label} ${symbol}`));
   }
   const weights = $('#weights-row');
   weights.innerHTML = '';

@@ -321,3 +321,37 @@ test('map rows: Omega_d at a speed, largest tension, binding codes; trajectory C
   map.free();
   calc.free();
 });
+
+test('real cables: winch lengths and f_min in every pose, elastic robots, forward statics gives the pose back', () => {
+  const position = [30, 40, 15];
+  for (const ea of [null, 1e6]) {
+    const calc = new Calculator({ ...defaultRobot(), cable_stiffness: ea });
+    const both = calc.poseBoth({ position });
+    for (const model of ['straight', 'catenary']) {
+      const real = both[model].real_cables;
+      assert.equal(real.unstrained_lengths.length, 4);
+      real.stretches.forEach((s, i) => assert.equal(s > 0, ea !== null, `${model} EA ${ea} stretch ${i + 1}: ${s}`));
+      // Straight inextensible cables are rigid: no frequency (SPEC 12.4).
+      assert.equal(real.lowest_frequency === null, model === 'straight' && ea === null, `${model} EA ${ea}`);
+      const solution = calc.forward({ lengths: real.unstrained_lengths, external_force: [0, 0, 0], guess: null }, model);
+      solution.position.forEach((p, k) => assert.ok(Math.abs(p - position[k]) < 1e-8, `${model} EA ${ea}: P[${k}] = ${p}`));
+      assert.equal(solution.profiles.length, 4);
+      assertNoNaN(solution);
+      // The record has the same numbers, in its columns.
+      const columns = recordColumns().map((c) => c.name);
+      const record = both[model].record;
+      close(record[columns.indexOf('L0_3')], real.unstrained_lengths[2], 1e-15);
+      assert.equal(record[columns.indexOf('f_min')], real.lowest_frequency ?? 0);
+    }
+    const r = calc.trajectory([{ position }, { position: [50, 45, 30] }], 'catenary');
+    assert.ok(r.L0_1[0] > 0 && r.f_min[0] > 0);
+    assert.deepEqual([r.L0_1[1], r.stretch1[1], r.f_min[1]], [0, 0, 0], 'infeasible: zeros');
+    calc.free();
+  }
+  const calc = new Calculator(defaultRobot());
+  assert.equal(thrown(() => calc.forward({ lengths: [50, -1, 80, 60], external_force: [0, 0, 0], guess: null }, 'catenary')).field, 'forward.lengths[2]');
+  assert.equal(thrown(() => calc.forward({ lengths: [50, 80, 80], external_force: [0, 0, 0], guess: null }, 'catenary')).field, 'forward');
+  assert.ok(thrown(() => calc.forward({ lengths: [1, 1, 1, 1], external_force: [0, 0, 0], guess: null }, 'catenary')).message.length > 0);
+  assert.equal(thrown(() => new Calculator({ ...defaultRobot(), cable_stiffness: -5 })).field, 'robot.cable_stiffness');
+  calc.free();
+});

@@ -99,9 +99,12 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   measured.wasm_bytes = wasm;
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
-  assert.ok(wasm <= 300 * 1024, `wasm module is ${wasm} bytes`);
+  // The module's size budget (docs/browser.md): 300 KB until issue 10; forward statics and
+  // the real-cable outputs of every pose measured 375 205 bytes, plus a 4 KiB margin.
+  assert.ok(wasm <= 375205 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
-  assert.equal(cells, 2 * 4 * 9);
+  // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.
+  assert.equal(cells, 2 * 4 * 11);
   await shot('pose');
   assert.deepEqual(problems, []);
 });
@@ -451,6 +454,76 @@ test('a low or zero Omega_d says why in its card, with margins and a reference; 
   const catenary = table[2].split(',');
   closeRel(Number(catenary[columns.indexOf('omega_d')]), report.stability.omega_d, 1e-15, 'omega_d in the CSV');
   await shot('pose-why');
+  await fill('#pose-velocity-y', '6.283185307179586');
+  assert.deepEqual(problems, []);
+});
+
+test('the pose card shows the winch lengths and f_min of `cablestab pose`; forward statics gives the pose back, in the 3D view', async () => {
+  await page.click('#tab-pose');
+  const position = [30, 40, 15];
+  for (const [k, axis] of ['x', 'y', 'z'].entries()) await fill(`#pose-position-${axis}`, position[k]);
+  for (const key of ['velocity', 'acceleration', 'external_force']) for (const axis of ['x', 'y', 'z']) await fill(`#pose-${key}-${axis}`, 0);
+  await page.waitForFunction((z) => {
+    const pose = JSON.parse(window.cablestab.export('pose', 'json')).catenary.pose;
+    return pose.position[2] === z && pose.external_force.every((f) => f === 0) && pose.acceleration.every((a) => a === 0);
+  }, position[2]);
+  // The CLI runs on the page's robot (earlier tests may have changed it).
+  const robotFile = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-robot-')), 'robot.json');
+  fs.writeFileSync(robotFile, await exported(page, 'robot'));
+  const args = ['pose', '--x', '30', '--y', '40', '--z', '15', '--config', robotFile];
+  for (const model of ['straight', 'catenary']) {
+    const want = JSON.parse(cli([...args, '--model', model, '--json'])).real_cables;
+    for (let i = 0; i < 4; i++) {
+      const card = await page.$eval(`[data-key="${model}.winch.${i}"]`, (e) => Number(e.dataset.value));
+      closeRel(card, want.unstrained_lengths[i], 1e-9, `${model} L0_${i + 1} in the pose card`);
+      const row = await page.$eval(`[data-key="${model}.unstrained_lengths.${i}"]`, (e) => Number(e.dataset.value));
+      closeRel(row, want.unstrained_lengths[i], 1e-9, `${model} L0_${i + 1} in the cable table`);
+    }
+    if (model === 'catenary') {
+      const f = await page.$eval('[data-key="catenary.f_min"]', (e) => Number(e.dataset.value));
+      closeRel(f, want.lowest_frequency, 1e-9, 'catenary f_min in the pose card');
+    } else {
+      // Straight inextensible cables hold P rigidly: no frequency, and the card says why.
+      assert.equal(want.lowest_frequency, null);
+      assert.match(await page.$eval('[data-key="straight.lowest_frequency"]', (e) => e.textContent), /rigid/);
+    }
+  }
+  // Forward statics from the pose's winch lengths: the pose again, as the CLI finds it.
+  const before = await page.$eval('#view3d', (c) => c.toDataURL());
+  await page.selectOption('#forward-model', 'catenary');
+  await page.click('#forward-from-pose');
+  await page.waitForSelector('[data-key="forward.position.2"]');
+  const lengths = await Promise.all([1, 2, 3, 4].map((i) => page.$eval(`#forward-length-${i}`, (e) => e.value)));
+  const want = JSON.parse(cli(['forward', '--lengths', lengths.join(','), '--config', robotFile, '--json']));
+  for (let k = 0; k < 3; k++) {
+    const got = await page.$eval(`[data-key="forward.position.${k}"]`, (e) => Number(e.dataset.value));
+    closeRel(got, want.position[k], 1e-9, `forward P[${k}] vs the CLI`);
+    assert.ok(Math.abs(got - position[k]) < 1e-8, `forward P[${k}] = ${got}, pose ${position[k]}`);
+  }
+  const f = await page.$eval('[data-key="forward.f_min"]', (e) => Number(e.dataset.value));
+  closeRel(f, want.stiffness.frequencies[0], 1e-9, 'forward f_min vs the CLI');
+  assert.match(await page.$eval('#forward-result', (e) => e.textContent), /stable/);
+  // The 3D view moved to the forward solution (same pose, its own cables drawn).
+  assert.ok(await page.evaluate(() => document.querySelector('#view3d') !== null));
+  // Cable 3 2 m longer than needed on straight cables (P lies over the triangle of the other
+  // three pulleys, which hold it): cable 3 goes slack, and the table says so.
+  await page.selectOption('#forward-model', 'straight');
+  await page.click('#forward-from-pose');
+  await page.waitForFunction(() => document.querySelector('[data-key="forward.taut.2"]')?.textContent === 'taut');
+  await fill('#forward-length-3', Number(await page.$eval('#forward-length-3', (e) => e.value)) + 2);
+  await page.click('#forward-run');
+  await page.waitForFunction(() => document.querySelector('[data-key="forward.taut.2"]').textContent === 'slack');
+  assert.notEqual(await page.$eval('#view3d', (c) => c.toDataURL()), before, 'the 3D view should show the forward pose');
+  // A length that is not a number is refused beside its field, in the user's words.
+  await fill('#forward-length-3', 'abc');
+  await page.click('#forward-run');
+  const message = await page.$eval('#err-forward-length-3', (e) => e.textContent);
+  assert.match(message, /^Winch length L0_3 \(m\): /);
+  assert.equal(await page.$eval('#forward-length-3', (e) => e.getAttribute('aria-invalid')), 'true');
+  await page.click('#forward-from-pose');
+  await page.waitForSelector('[data-key="forward.position.2"]');
+  fs.rmSync(path.dirname(robotFile), { recursive: true });
+  await shot('pose-forward');
   await fill('#pose-velocity-y', '6.283185307179586');
   assert.deepEqual(problems, []);
 });
