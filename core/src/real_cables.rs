@@ -34,7 +34,7 @@ pub fn real_cables(
     let spans = cable_spans(robot, position)?;
     let states = cable_states(robot, &spans, distribution)?;
     let lowest_frequency = stiffness_matrix(robot, distribution.model, &spans, &states)
-        .and_then(|k| Stiffness::new(k, robot.spec().end_effector_mass).lowest_frequency());
+        .and_then(|k| Stiffness::lowest_frequency_of(k, robot.spec().end_effector_mass));
     Ok(RealCables {
         unstrained_lengths: states.map(|s| s.unstrained_length),
         stretches: states.map(|s| s.stretch),

@@ -56,6 +56,11 @@ pub fn straight_chord_stiffness(chord: &Vector3<f64>, tension: f64, unstrained_l
     along * (ea / unstrained_length) + (Matrix3::identity() - along) * (tension / distance)
 }
 
+/// `f = sqrt(lambda / m) / (2 pi)`, Hz.
+fn natural_frequency(lambda: f64, mass: f64) -> f64 {
+    (lambda / mass).sqrt() / (2.0 * std::f64::consts::PI)
+}
+
 /// The stiffness of P and what follows from it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Stiffness {
@@ -83,14 +88,22 @@ impl Stiffness {
             let v = eigen.eigenvectors.column(k);
             [v[0], v[1], v[2]]
         });
-        let frequency = |lambda: f64| (lambda / mass).sqrt() / (2.0 * std::f64::consts::PI);
         let positive = eigenvalues[0] > 0.0 && eigenvalues.iter().all(|l| l.is_finite());
         Stiffness {
             matrix: std::array::from_fn(|r| std::array::from_fn(|c| matrix[(r, c)])),
             eigenvalues,
             eigenvectors,
-            frequencies: positive.then(|| eigenvalues.map(frequency)),
+            frequencies: positive.then(|| eigenvalues.map(|lambda| natural_frequency(lambda, mass))),
         }
+    }
+
+    /// [`Self::lowest_frequency`] of `matrix` and `mass` without the eigenvectors (what
+    /// the pose record needs, at about half the cost): the same eigenvalues.
+    pub fn lowest_frequency_of(matrix: Matrix3<f64>, mass: f64) -> Option<f64> {
+        let eigenvalues = ((matrix + matrix.transpose()) * 0.5).symmetric_eigenvalues();
+        let lowest = eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
+        let positive = lowest > 0.0 && eigenvalues.iter().all(|l| l.is_finite());
+        positive.then(|| natural_frequency(lowest, mass))
     }
 
     /// True when K is positive definite: the equilibrium is stable.
