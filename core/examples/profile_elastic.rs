@@ -2,8 +2,9 @@
 //! for profilers (docs/SPEC.md section 12.1; BENCHMARKS.md, "Real cables"):
 //! `profile_elastic [repeats] [elastic|inextensible]`. Each sample is solved from the
 //! previous sample's horizontal forces, without the lambda interval, as the benchmark
-//! `elastic catenary pose, warm along the spiral` does. Run once with 0 repeats and
-//! subtract to remove the set-up.
+//! `elastic catenary pose, warm along the spiral` does; each repeat starts with one
+//! cold solve at t = 0 (about 0.1 % of a repeat). Run once with 0 repeats and subtract
+//! to remove the set-up.
 use cablestab::trajectory::Spiral;
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, RobotSpec, SolveOptions};
 
@@ -16,20 +17,16 @@ fn main() {
     })
     .unwrap();
     let spiral = Spiral::default();
-    let poses: Vec<_> = (0..1001).map(|k| spiral.pose(k as f64 * 0.01)).collect();
-    let warm: Vec<[f64; 4]> = poses
-        .iter()
-        .map(|p| {
-            tension_distribution(&robot, CableModel::Catenary, p, None)
-                .unwrap()
-                .horizontal_forces()
-        })
-        .collect();
     let options = SolveOptions { lambda_interval: false };
     let mut total = 0.0;
     for _ in 0..repeats {
-        for k in 1..poses.len() {
-            let d = solve_tensions(&robot, CableModel::Catenary, &poses[k], Some(&warm[k - 1]), options).unwrap();
+        // One cold solve at t = 0, then each sample from the previous one's forces.
+        let start = tension_distribution(&robot, CableModel::Catenary, &spiral.pose(0.0), None).unwrap();
+        let mut previous = start.horizontal_forces();
+        for k in 1..1001 {
+            let pose = spiral.pose(k as f64 * 0.01);
+            let d = solve_tensions(&robot, CableModel::Catenary, &pose, Some(&previous), options).unwrap();
+            previous = d.horizontal_forces();
             total += d.cables[0].tension_effector;
         }
     }
