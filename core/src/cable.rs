@@ -391,7 +391,7 @@ fn sag_given_beta<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan, weight: 
     let asinh_difference = if k == 0.0 {
         D::from(0.0)
     } else {
-        (m * (m + 2.0) * (k * k) / (x * secant + (x * x + 1.0).sqrt() * k)).asinh()
+        dual_asinh(m * (m + 2.0) * (k * k) / (x * secant + (x * x + 1.0).sqrt() * k))
     };
     let delta = beta + asinh_difference;
     let half = (delta * 0.5).sinh();
@@ -403,6 +403,19 @@ fn sag_given_beta<D: DualNum<Primitive = f64> + Copy>(span: &CableSpan, weight: 
         half * (half * half + 1.0).sqrt() * 2.0 - delta
     };
     h * (1.0 / weight) * (half * half * (2.0 * secant) + sinh_excess * k)
+}
+
+/// [`asinh`] for dual numbers too: `sign(x) log1p(|x| + x^2 / (1 + sqrt(1 + x^2)))`,
+/// without the `hypot` of the standard library's version.
+fn dual_asinh<D: DualNum<Primitive = f64> + Copy>(x: D) -> D {
+    let negative = x.re() < 0.0;
+    let a = if negative { -x } else { x };
+    let value = (a + a * a / ((a * a + 1.0).sqrt() + 1.0)).ln_1p();
+    if negative {
+        -value
+    } else {
+        value
+    }
 }
 
 /// Points of the catenary profile from P (`s = 0`) to B (`s = l`), as
@@ -444,6 +457,13 @@ mod tests {
                 (asinh(x) - f64::asinh(x)).abs() <= 4.0 * f64::EPSILON * f64::asinh(x).abs(),
                 "asinh {x}"
             );
+            assert!(
+                (dual_asinh(x) - f64::asinh(x)).abs() <= 4.0 * f64::EPSILON * f64::asinh(x).abs(),
+                "dual asinh {x}"
+            );
+            let dual = dual_asinh(num_dual::Dual64::from_re(x).derivative());
+            let slope = 1.0 / f64::sqrt(1.0 + x * x);
+            assert!((dual.eps - slope).abs() <= 4.0 * f64::EPSILON * slope, "asinh' {x}");
         }
     }
 
