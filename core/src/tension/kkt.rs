@@ -117,7 +117,9 @@ impl HorizontalSplit {
             0.0,
         );
         let rhs = Vector3::new(-n0.dot(&r), -n1.dot(&r), -equilibrium[2] - vertical_slope.dot(&base));
-        let solution = matrix.lu().solve(&rhs)?;
+        // The closed-form inverse of the 3x3 (Newton tolerates its rounding; a
+        // singular system, determinant 0, stops the iteration as the LU did).
+        let solution = matrix.try_inverse()? * rhs;
         Some((base + n0 * solution[0] + n1 * solution[1], solution[2]))
     }
 }
