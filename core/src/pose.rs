@@ -39,6 +39,16 @@ impl PoseInput {
     /// [`MAX_SPEED`], external force within [`MAX_FORCE`]), naming the first one
     /// that is not.
     pub fn validate(&self) -> Result<(), InputError> {
+        // Every pose of every door passes here: the common case in one test, the
+        // checks below only to name the field that fails.
+        let within = |v: [f64; 3], limit: f64| v.iter().all(|x| x.abs() <= limit);
+        if within(self.position, MAX_COORDINATE)
+            && within(self.velocity, MAX_SPEED)
+            && within(self.external_force, MAX_FORCE)
+            && self.acceleration.iter().all(|a| a.is_finite())
+        {
+            return Ok(());
+        }
         finite3("pose.position", self.position)?;
         finite3("pose.velocity", self.velocity)?;
         finite3("pose.acceleration", self.acceleration)?;
