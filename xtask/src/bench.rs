@@ -1,5 +1,6 @@
-//! `cargo xtask bench`: the criterion benchmarks of the core, then a harness that
-//! times `cablestab batch` over 100 000 poses and prints the median of five runs.
+//! `cargo xtask bench`: the criterion benchmarks of the core (with the floor that
+//! BENCHMARKS.md divides by) and of the FMU step, then a harness that times
+//! `cablestab batch` over 100 000 poses and prints the median of five runs.
 
 use std::process::Command;
 use std::time::Instant;
@@ -11,6 +12,7 @@ const RUNS: usize = 5;
 
 pub fn run_all() -> Result<(), String> {
     cargo(&["bench", "-p", "cablestab"])?;
+    cargo(&["bench", "-p", "cablestab-fmu", "--bench", "step"])?;
     batch()
 }
 
