@@ -11,16 +11,23 @@
 //! multiplier of the active bound of the sign of a minimum, i.e. the variance does
 //! not fall along the curve into the box, `grad f . t >= 0` with the curve tangent
 //! `t` (`J t = 0`) oriented into the box. Anything else takes the full face search.
+//!
+//! The browser module (wasm32) leaves this path out for its size budget (300 KiB):
+//! there such samples take the full search, which finds the same arc end.
 
-use nalgebra::{Matrix3x4, Vector4};
+use nalgebra::Vector4;
 
 use super::constraint::Limits;
 use super::faces::FaceLine;
-use super::{null_vector, Problem};
+use super::Problem;
 use crate::cable::{catenary_sag, CableState};
 use crate::elastic::catenary_end_forces;
 
 const MAX_ITERATIONS: u32 = 30;
+
+/// Whether the solver takes this path: not in the browser module (wasm32), whose
+/// size budget it exceeds; there the same samples take the full search.
+pub(crate) const ENABLED: bool = !cfg!(target_arch = "wasm32");
 
 /// Which bounds a point of the curve breaks, to a relative `tolerance`.
 pub(crate) enum BoundCheck {
@@ -90,7 +97,7 @@ pub(crate) fn active_face_optimum(
     let bound = if upper { range.upper } else { range.lower };
     let line = FaceLine::new(problem, cable, bound)?;
     let (h, iterations) = face_root(problem, &line, line.nearest(start), step_tolerance)?;
-    is_local_minimum(problem, &h, cable, upper).then_some((h, iterations))
+    is_local_minimum(problem, &line, &h, upper).then_some((h, iterations))
 }
 
 /// Newton on `G(s) = sum_k V_P,k(p_k + s m_k) + V_P,j(bound) - F_z`, each step kept
@@ -131,19 +138,26 @@ fn face_root(problem: &Problem, line: &FaceLine, start: f64, step_tolerance: f64
 /// True when at `h` every cable is on its taut branch and the variance does not
 /// fall along the curve into the box through the face of `cable`: the KKT
 /// multiplier of that bound has the sign of a minimum.
-fn is_local_minimum(problem: &Problem, h: &Vector4<f64>, cable: usize, upper: bool) -> bool {
+fn is_local_minimum(problem: &Problem, line: &FaceLine, h: &Vector4<f64>, upper: bool) -> bool {
+    let cable = line.cable;
     let ends: [_; 4] = std::array::from_fn(|i| catenary_end_forces(&problem.material, &problem.spans[i], h[i]));
     if !ends.iter().all(|(tension, _)| tension[1] >= 0.0) {
         return false;
     }
-    let jacobian = Matrix3x4::from_fn(|row, i| match row {
-        0 => problem.spans[i].direction[0],
-        1 => problem.spans[i].direction[1],
-        _ => ends[i].1[1],
-    });
-    let Some(mut tangent) = null_vector(&jacobian) else {
+    // The tangent t (J t = 0) from two solutions of the horizontal equations, the
+    // chord null vector n and the face line's direction e (0 for the pinned cable):
+    // t = (v' . e) n - (v' . n) e keeps the vertical row v' = dV_P/dH too.
+    let mut e = Vector4::zeros();
+    for (k, &j) in line.others.iter().enumerate() {
+        e[j] = line.direction[k];
+    }
+    let slopes = Vector4::from_fn(|i, _| ends[i].1[1]);
+    let mut tangent = problem.null * slopes.dot(&e) - e * slopes.dot(&problem.null);
+    let size = tangent.norm();
+    if !(size > 0.0 && size.is_finite()) {
         return false;
-    };
+    }
+    tangent /= size;
     // Into the box: H_j grows from a lower face, falls from an upper one. A curve
     // (nearly) tangent to the face gives no sign to trust.
     let inward = if upper { -tangent[cable] } else { tangent[cable] };

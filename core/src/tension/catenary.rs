@@ -17,7 +17,7 @@
 
 use nalgebra::{Vector3, Vector4};
 
-use super::active_face::{active_face_optimum, sag_limited_cable, BoundCheck};
+use super::active_face::{self, active_face_optimum, sag_limited_cable, BoundCheck};
 use super::constraint::{Constraint, ForceRange, Limits};
 use super::faces::face_points;
 use super::kkt::{HorizontalSplit, LagrangianHessian};
@@ -126,18 +126,11 @@ fn kkt_point(problem: &Problem, start: Vector4<f64>) -> Option<(Vector4<f64>, u3
     None
 }
 
-/// The constraints that `h` breaks.
-fn violated(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> Vec<Constraint> {
-    let mut broken = Vec::new();
-    for (range, &force) in ranges.iter().zip(h.iter()) {
-        if force < range.lower * (1.0 - FEASIBILITY_TOLERANCE) {
-            broken.push(range.lower_constraint);
-        }
-        if force > range.upper * (1.0 + FEASIBILITY_TOLERANCE) {
-            broken.push(range.upper_constraint);
-        }
-    }
-    broken
+/// True when `h` keeps every cable's force range (to the feasibility tolerance).
+fn in_box(ranges: &[ForceRange; 4], h: &Vector4<f64>) -> bool {
+    ranges.iter().zip(h.iter()).all(|(range, &force)| {
+        force >= range.lower * (1.0 - FEASIBILITY_TOLERANCE) && force <= range.upper * (1.0 + FEASIBILITY_TOLERANCE)
+    })
 }
 
 /// The straight optimum of the load with half of each cable's chord weight added,
@@ -184,7 +177,7 @@ pub(crate) fn solve(
         .filter(|w| w.iter().all(|x| x.is_finite() && *x > 0.0));
     // Along a trajectory whose previous optimum sat on a cable's sag limit, that
     // face first: its arc end, when certified (`active_face`), is the answer.
-    if let (false, Some(w)) = (options.lambda_interval, &warm) {
+    if let (true, false, Some(w)) = (active_face::ENABLED, options.lambda_interval, &warm) {
         if let Some(cable) = sag_limited_cable(problem, w) {
             if let Some(distribution) = certified_face_end(problem, &limits, cable, false, w, 0) {
                 return Ok(distribution);
@@ -202,12 +195,12 @@ pub(crate) fn solve(
             match BoundCheck::of(&limits, &distribution.cables, &slopes, FEASIBILITY_TOLERANCE) {
                 BoundCheck::Kept => return Ok(distribution),
                 // The optimum on the one bound the KKT point breaks.
-                BoundCheck::One { cable, upper } => {
+                BoundCheck::One { cable, upper } if active_face::ENABLED => {
                     if let Some(distribution) = certified_face_end(problem, &limits, cable, upper, w, iterations) {
                         return Ok(distribution);
                     }
                 }
-                BoundCheck::Several => {}
+                _ => {}
             }
         }
     }
@@ -221,7 +214,7 @@ pub(crate) fn solve(
         // Fast path: a KKT point that keeps every bound is the optimum (the variance
         // is unimodal on the curve); only the interval, when nobody asked for it, is
         // left out.
-        if !options.lambda_interval && violated(&ranges, &h).is_empty() {
+        if !options.lambda_interval && in_box(&ranges, &h) {
             if let Ok(distribution) = problem.distribution(CableModel::Catenary, &h, None, iterations) {
                 return Ok(distribution);
             }
@@ -278,7 +271,7 @@ fn best_in_box(
     // A KKT point in the box is the optimum (the variance is unimodal along the
     // curve); without one, Newton on the KKT system from each arc end looks for an
     // interior minimum of its arc.
-    if !kkt.is_some_and(|h| violated(ranges, &h).is_empty()) {
+    if !kkt.is_some_and(|h| in_box(ranges, &h)) {
         for point in &faces.points {
             if let Some((h, spent)) = kkt_point(problem, *point) {
                 iterations += spent;
@@ -288,7 +281,7 @@ fn best_in_box(
     }
     let feasible: Vec<Vector4<f64>> = candidates
         .into_iter()
-        .filter(|h| h.iter().all(|x| x.is_finite() && *x > 0.0) && violated(ranges, h).is_empty())
+        .filter(|h| h.iter().all(|x| x.is_finite() && *x > 0.0) && in_box(ranges, h))
         .collect();
     let Some(chosen) = feasible
         .iter()

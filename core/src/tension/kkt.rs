@@ -14,7 +14,7 @@
 
 use nalgebra::{Matrix2, Matrix3, Vector3, Vector4};
 
-use super::Problem;
+use super::{solve3, Problem};
 
 /// The Hessian of the Lagrangian, `W = grad^2 f - nu_z grad^2 (sum V_P)`: with
 /// `f = (1/4) sum (T_i - mean T)^2` it is `(1/2) D (I - 11^T/4) D + diag(d)` with
@@ -30,9 +30,9 @@ pub(crate) struct LagrangianHessian {
 impl LagrangianHessian {
     /// `W v = (1/2) t' o (x - mean x) + d o v`, `x = t' o v`.
     fn apply(&self, v: &Vector4<f64>) -> Vector4<f64> {
-        let x = self.tension_slopes.component_mul(v);
-        let mean = x.sum() / 4.0;
-        x.map(|xi| xi - mean).component_mul(&self.tension_slopes) * 0.5 + self.diagonal.component_mul(v)
+        let (t, d) = (&self.tension_slopes, &self.diagonal);
+        let mean = (t[0] * v[0] + t[1] * v[1] + t[2] * v[2] + t[3] * v[3]) / 4.0;
+        Vector4::from_fn(|i, _| 0.5 * t[i] * (t[i] * v[i] - mean) + d[i] * v[i])
     }
 }
 
@@ -117,9 +117,9 @@ impl HorizontalSplit {
             0.0,
         );
         let rhs = Vector3::new(-n0.dot(&r), -n1.dot(&r), -equilibrium[2] - vertical_slope.dot(&base));
-        // The closed-form inverse of the 3x3 (Newton tolerates its rounding; a
-        // singular system, determinant 0, stops the iteration as the LU did).
-        let solution = matrix.try_inverse()? * rhs;
+        // By the adjugate (Newton tolerates its rounding; a singular system stops
+        // the iteration as the LU did).
+        let solution = solve3(&matrix, &rhs)?;
         Some((base + n0 * solution[0] + n1 * solution[1], solution[2]))
     }
 }

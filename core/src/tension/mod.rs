@@ -14,7 +14,7 @@ mod faces;
 mod kkt;
 mod straight;
 
-use nalgebra::{Matrix3x4, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix3x4, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -234,14 +234,44 @@ impl Problem {
     }
 }
 
+/// The solution of the 3x3 system `m x = b` by the adjugate,
+/// `x = (b_0 (r_1 x r_2) + b_1 (r_2 x r_0) + b_2 (r_0 x r_1)) / (r_0 . (r_1 x r_2))` for the
+/// rows `r_i` of `m`: small code (the browser module has a size budget) and cheaper
+/// than an LU; `None` when the determinant is 0 or the result is not finite.
+pub(crate) fn solve3(m: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let row = |i: usize| [m[(i, 0)], m[(i, 1)], m[(i, 2)]];
+    let (r0, r1, r2) = (row(0), row(1), row(2));
+    let (c0, c1, c2) = (cross(&r1, &r2), cross(&r2, &r0), cross(&r0, &r1));
+    let determinant = dot(&r0, &c0);
+    let x = Vector3::from_fn(|k, _| (c0[k] * b[0] + c1[k] * b[1] + c2[k] * b[2]) / determinant);
+    (determinant != 0.0 && x.iter().all(|v| v.is_finite())).then_some(x)
+}
+
+fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
 /// The unit null vector of a full-rank 3x4 matrix from its signed 3x3 minors,
 /// oriented with a positive first component; `None` when the rank is below 3.
 pub(crate) fn null_vector(matrix: &Matrix3x4<f64>) -> Option<Vector4<f64>> {
-    let c = |k: usize| matrix.fixed_view::<3, 1>(0, k).into_owned();
+    let c = |k: usize| [matrix[(0, k)], matrix[(1, k)], matrix[(2, k)]];
     // Each minor is the triple product of the three other columns.
     let (c0, c1, c2, c3) = (c(0), c(1), c(2), c(3));
-    let (c23, c13) = (c2.cross(&c3), c1.cross(&c3));
-    let mut null = Vector4::new(c1.dot(&c23), -c0.dot(&c23), c0.dot(&c13), -c0.dot(&c1.cross(&c2)));
+    let (c23, c13) = (cross(&c2, &c3), cross(&c1, &c3));
+    let mut null = Vector4::new(
+        dot(&c1, &c23),
+        -dot(&c0, &c23),
+        dot(&c0, &c13),
+        -dot(&c0, &cross(&c1, &c2)),
+    );
     let scale = matrix.norm_squared();
     let norm = null.norm();
     if norm.is_nan() || norm <= 1e-12 * scale * scale.sqrt() {
@@ -296,5 +326,28 @@ pub fn solve_tensions(
     match model {
         CableModel::Straight => straight::solve(&problem),
         CableModel::Catenary => catenary::solve(&problem, warm_start, options),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solve3_agrees_with_lu_and_refuses_a_singular_system() {
+        let cases = [
+            Matrix3::new(2.0, -1.0, 0.3, 0.5, 4.0, -2.0, 1.0, 1.0, 0.0),
+            // A KKT saddle: zero in the corner.
+            Matrix3::new(1e-3, 2.0, -0.7, 2.0, -5.0, 0.2, 0.7, -0.2, 0.0),
+            Matrix3::new(1e6, 1.0, 0.0, 1.0, 1e-6, 1.0, 0.0, 1.0, 3.0),
+        ];
+        let b = Vector3::new(1.0, -2.0, 0.5);
+        for m in cases {
+            let (ours, lu) = (solve3(&m, &b).unwrap(), m.lu().solve(&b).unwrap());
+            assert!((ours - lu).amax() <= 1e-12 * lu.amax(), "{ours} vs {lu}");
+            assert!((m * ours - b).amax() <= 1e-9 * b.amax());
+        }
+        let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
+        assert!(solve3(&singular, &b).is_none());
     }
 }

@@ -8,7 +8,7 @@
 
 use nalgebra::Vector4;
 
-use super::{Constraint, Infeasibility, Problem, SolveError, TensionDistribution};
+use super::{solve3, Constraint, Infeasibility, Problem, SolveError, TensionDistribution};
 use crate::cable::CableModel;
 
 /// The straight-cable optimum, possibly outside the bounds, with the bound interval.
@@ -25,9 +25,9 @@ impl StraightOptimum {
         let j = &problem.chord_matrix;
         let gram = j * j.transpose();
         // Full rank is checked in Problem::new, so the Gram matrix is invertible.
-        // The closed-form inverse of the symmetric 3x3 Gram matrix (cheaper than an LU;
-        // the residual check of section 10.2 guards the result).
-        let particular = j.transpose() * gram.try_inverse().map(|g| g * problem.force).unwrap_or_default();
+        // The Gram system by the adjugate (cheaper than an LU; the residual check of
+        // section 10.2 guards the result).
+        let particular = j.transpose() * solve3(&gram, &problem.force).unwrap_or_default();
         let secant = Vector4::from_fn(|i, _| problem.spans[i].chord_length() / problem.spans[i].horizontal);
         let a = particular.component_mul(&secant);
         let b = problem.null.component_mul(&secant);
