@@ -1,10 +1,10 @@
 //! The core's benchmarked loops without criterion, for profilers (callgrind counts
 //! instructions, which the load of a shared machine does not change):
-//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|study|floor]`. Warm: catenary solves along
+//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|study|fine|floor]`. Warm: catenary solves along
 //! the spiral, each from the previous sample's solution, without the lambda interval
 //! (the inner loop of trajectories); cold: with the interval, no warm start;
 //! straight: the closed form; sample: one trajectory sample with stability (P, Q);
-//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map; study: the paper's study;
+//! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map; study: the paper's study; fine: samples at 1 ms steps (10 000);
 //! floor: the four catenaries of each pose (`cable::catenary_ends`).
 //! Run once with 0 repeats and subtract to remove the set-up.
 use cablestab::cable::catenary_ends;
@@ -44,6 +44,19 @@ fn main() {
             }
         }
         println!("{total:e} (floor)");
+        return;
+    }
+    if mode == "fine" {
+        // Trajectory samples (P, Q) at 1 ms steps over the whole turn (the FMU's step).
+        let mut iterations = 0;
+        for _ in 0..repeats {
+            let mut along = TrajectoryWarmStart::default();
+            for k in 0..10_000 {
+                let report = context.evaluate_along(&spiral.pose(k as f64 * 1e-3), &mut along).unwrap();
+                iterations += report.distribution.map_or(0, |d| d.iterations);
+            }
+        }
+        println!("{iterations} Newton iterations (fine)");
         return;
     }
     if mode == "study" {
