@@ -77,10 +77,28 @@ const UNIT_TYPES: &[UnitType] = &[
         quantity: Some("AngularVelocity"),
     },
     UnitType {
+        unit: "N.s/m",
+        base: [1, 0, -1, 0],
+        type_name: "DampingCoefficient",
+        quantity: Some("DampingCoefficient"),
+    },
+    UnitType {
+        unit: "J",
+        base: [1, 2, -2, 0],
+        type_name: "Energy",
+        quantity: Some("Energy"),
+    },
+    UnitType {
         unit: "s",
         base: [0, 0, 1, 0],
         type_name: "Time",
         quantity: Some("Time"),
+    },
+    UnitType {
+        unit: "Hz",
+        base: [0, 0, -1, 0],
+        type_name: "Frequency",
+        quantity: Some("Frequency"),
     },
     UnitType {
         unit: DIMENSIONLESS,
@@ -241,8 +259,13 @@ fn render(info: &ModelInfo, version: FmiVersion, token: &str) -> String {
             );
         }
     }
+    // The units the variables use, in the order of UNIT_TYPES.
+    let used: Vec<&UnitType> = UNIT_TYPES
+        .iter()
+        .filter(|t| info.variables.iter().any(|v| unit_of(v) == Some(t.unit)))
+        .collect();
     x.push_str("  <UnitDefinitions>\n");
-    for t in UNIT_TYPES {
+    for t in &used {
         let mut base = String::new();
         for (symbol, exponent) in ["kg", "m", "s", "rad"].into_iter().zip(t.base) {
             if exponent != 0 {
@@ -257,7 +280,7 @@ fn render(info: &ModelInfo, version: FmiVersion, token: &str) -> String {
     }
     x.push_str("  </UnitDefinitions>\n");
     x.push_str("  <TypeDefinitions>\n");
-    for t in UNIT_TYPES {
+    for t in &used {
         let quantity = t.quantity.map(|q| format!(" quantity=\"{q}\"")).unwrap_or_default();
         let (name, unit) = (t.type_name, t.unit);
         let _ = match version {
@@ -427,4 +450,22 @@ pub fn documentation(info: &ModelInfo, version: FmiVersion) -> String {
     }
     h.push_str("</table>\n</body>\n</html>\n");
     h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_unit_and_type_is_declared_once() {
+        for (i, t) in UNIT_TYPES.iter().enumerate() {
+            let later = &UNIT_TYPES[i + 1..];
+            assert!(later.iter().all(|u| u.unit != t.unit), "unit {} twice", t.unit);
+            assert!(
+                later.iter().all(|u| u.type_name != t.type_name),
+                "type {} twice",
+                t.type_name
+            );
+        }
+    }
 }
