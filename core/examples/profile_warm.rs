@@ -52,7 +52,9 @@ fn main() {
         for _ in 0..repeats {
             let mut along = TrajectoryWarmStart::default();
             for k in 0..10_000 {
-                let report = context.evaluate_along(&spiral.pose(k as f64 * 1e-3), &mut along).unwrap();
+                let report = context
+                    .evaluate_along(&spiral.pose(k as f64 * 1e-3), &mut along)
+                    .unwrap();
                 iterations += report.distribution.map_or(0, |d| d.iterations);
             }
         }
