@@ -100,8 +100,8 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
   // The module's size budget (docs/browser.md): 300 KB until issue 10; with forward statics
-  // and the real-cable outputs of every pose it measured 382 580 bytes, plus a 4 KiB margin.
-  assert.ok(wasm <= 382580 + 4096, `wasm module is ${wasm} bytes`);
+  // and the real-cable outputs of every pose it measured 378 814 bytes, plus a 4 KiB margin.
+  assert.ok(wasm <= 378814 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
   // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.
   assert.equal(cells, 2 * 4 * 11);
