@@ -298,8 +298,12 @@ pub fn test() -> Result<(), String> {
         .arg(c_dir.join("bench_step"))
         .arg("tests/c_abi/bench_step.c")
         .args(["-ldl", "-lm"]))?;
+    // `cargo run` puts xtask's own target folders on LD_LIBRARY_PATH, which the dynamic
+    // loader searches before the C program's RUNPATH: a libcablestab_fmu.so left there
+    // by an earlier build (even of an older commit) would stand in for the one under test.
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/fmu"])
+        .env_remove("LD_LIBRARY_PATH")
         .env("CABLESTAB_ROOT", root())
         .env("CABLESTAB_LIBRARY", &linux.path))
 }
