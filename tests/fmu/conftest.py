@@ -1,7 +1,7 @@
 """Shared helpers of the FMU tests (run by `cargo xtask test` in target/venv).
 
-`cargo xtask test` builds target/fmu/*.fmu, the release CLI and the C program before
-running these tests; CABLESTAB_ROOT is the workspace root.
+`cargo xtask test` builds target/fmu/*.fmu, the dev CLI and the C program before
+running these tests and passes their paths; CABLESTAB_ROOT is the workspace root.
 """
 
 import csv
@@ -19,7 +19,7 @@ from fmpy import extract, read_model_description
 ROOT = pathlib.Path(os.environ.get("CABLESTAB_ROOT", pathlib.Path(__file__).resolve().parents[2]))
 FMU2 = ROOT / "target/fmu/CableRobot.fmu"
 FMU3 = ROOT / "target/fmu/CableRobot-fmi3.fmu"
-CLI = ROOT / "target/release/cablestab"
+CLI = pathlib.Path(os.environ.get("CABLESTAB_CLI", ROOT / "target/debug/cablestab"))
 # The Linux x86-64 library the FMUs hold (cargo xtask test passes its path).
 LIBRARY = pathlib.Path(os.environ.get("CABLESTAB_LIBRARY", ROOT / "target/release/libcablestab_fmu.so"))
 

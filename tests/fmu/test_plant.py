@@ -2,7 +2,9 @@
 event, Model Exchange against Co-Simulation, and a closed loop with a PD controller
 in Python."""
 
+import functools
 import json
+import os
 import pathlib
 import subprocess
 import tempfile
@@ -28,7 +30,7 @@ from plant import (
 )
 
 IDS = ["fmi2", "fmi3"]
-SPIRAL_LENGTHS = ROOT / "target/release/examples/spiral_lengths"
+SPIRAL_LENGTHS = pathlib.Path(os.environ.get("CABLESTAB_SPIRAL_LENGTHS", ROOT / "target/debug/examples/spiral_lengths"))
 
 
 @pytest.mark.parametrize("fmu", PLANTS, ids=IDS)
@@ -199,9 +201,11 @@ def test_closed_loop_pd_holds_the_pose_against_a_force_step(version):
     assert overshoot < 0.25
 
 
+@functools.cache
 def spiral_feed_forward(step):
     """The spiral's feed-forward lengths every `step` s (the `spiral_lengths` example,
-    built by `cargo xtask test`), as an fmpy signal table with the reference pose."""
+    built by `cargo xtask test`), as an fmpy signal table with the reference pose;
+    computed once for both FMI versions (the dev build takes seconds)."""
     out = subprocess.run([str(SPIRAL_LENGTHS), repr(step), "10"], check=True, capture_output=True, text=True).stdout
     rows = np.array([[float(v) for v in line.split(",")] for line in out.splitlines()[1:]])
     names = ["time"] + LENGTHS + ["x_ref", "y_ref", "z_ref", "vx_ref", "vy_ref", "vz_ref"]

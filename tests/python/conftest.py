@@ -13,10 +13,10 @@ ROOT = Path(os.environ.get("CABLESTAB_ROOT", Path(__file__).resolve().parents[2]
 
 @pytest.fixture(scope="session")
 def cli():
-    """Runs the `cablestab` binary (release build, as `cargo xtask test` makes it)."""
-    path = Path(os.environ.get("CABLESTAB_CLI", ROOT / "target/release/cablestab"))
+    """Runs the `cablestab` binary (the dev build `cargo xtask test` makes and passes)."""
+    path = Path(os.environ.get("CABLESTAB_CLI", ROOT / "target/debug/cablestab"))
     if not path.exists():
-        subprocess.run(["cargo", "build", "--release", "-p", "cablestab-cli"], cwd=ROOT, check=True)
+        subprocess.run(["cargo", "build", "-p", "cablestab-cli"], cwd=ROOT, check=True)
 
     def run(*args, parse_json=False):
         done = subprocess.run([str(path), *map(str, args)], capture_output=True, text=True)

@@ -247,7 +247,7 @@ test('trajectory: the pose record of every case, zeros and reasons as in the bat
 });
 
 test('trajectory: the same pose record as `cablestab batch`, column by column', () => {
-  const cli = process.env.CABLESTAB_CLI ?? path.join(root, 'target/release/cablestab');
+  const cli = process.env.CABLESTAB_CLI ?? path.join(root, 'target/debug/cablestab');
   const poses = [
     [28.5, 20, 10, 0, 2 * Math.PI, 0, -0.4 * Math.PI * Math.PI, 0, -0.2, 0, 0, 0],
     [50, 45, 22.2, 0, 0, 0, 0, 0, -9, 0, 0, 0],

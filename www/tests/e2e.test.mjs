@@ -17,7 +17,7 @@ import { chromium } from 'playwright-core';
 import { AxeBuilder } from '@axe-core/playwright';
 
 const URL_BASE = process.env.CABLESTAB_URL || 'http://127.0.0.1:8000/';
-const CLI = process.env.CABLESTAB_CLI || 'target/release/cablestab';
+const CLI = process.env.CABLESTAB_CLI || 'target/debug/cablestab';
 const SHOTS = process.env.CABLESTAB_SCREENSHOTS || 'target/screenshots';
 const CHROMIUM = process.env.CABLESTAB_CHROMIUM || '/usr/bin/chromium';
 const WWW = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../../target/www');

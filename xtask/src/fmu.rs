@@ -30,10 +30,11 @@ mod platforms;
 
 use cross::{Builds, Built, Package};
 
-use crate::shell::{cargo, root, run};
+use crate::shell::{self, cargo, root, run};
 
 /// The fmpy release the tests are written against.
 const FMPY: &str = "fmpy==0.3.32";
+const PYTEST: &str = "pytest==9.2.0";
 const HEADER: &str = "fmu/include/cablestab.h";
 
 /// Builds the FMUs and the header; returns the FMU paths.
@@ -208,27 +209,9 @@ fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     Ok(())
 }
 
-/// The virtual environment with fmpy and pytest, created on first use.
+/// The virtual environment `target/venv` with fmpy and pytest.
 fn venv() -> Result<PathBuf, String> {
-    let venv = root().join("target/venv");
-    let python = venv.join("bin/python");
-    if !python.exists() {
-        run(Command::new("python3").args(["-m", "venv"]).arg(&venv)).map_err(|e| {
-            format!(
-                "{e}: creating a virtual environment needs Python's venv module (Debian: apt-get install python3-venv)"
-            )
-        })?;
-    }
-    let ready = Command::new(&python)
-        .args(["-c", "import fmpy, pytest; assert fmpy.__version__ == '0.3.32'"])
-        .current_dir(root())
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if !ready {
-        run(Command::new(&python).args(["-m", "pip", "install", "--quiet", FMPY, "pytest"]))?;
-    }
-    Ok(python)
+    shell::venv("venv", &[FMPY, PYTEST])
 }
 
 /// The folder of the FMI headers fmpy ships (`fmpy/c-code`).
@@ -245,7 +228,14 @@ fn fmpy_c_code(python: &Path) -> Result<PathBuf, String> {
 
 /// FMU tests (header, fmpy validate, simulation against the CLI, the C program).
 pub fn test() -> Result<(), String> {
+    // Downloads and installs, beside the cross builds that keep both cores busy.
+    let tools = std::thread::spawn(|| {
+        platforms::install_tools()?;
+        importer::install_tools()?;
+        venv()
+    });
     let (fmus, builds) = build_fmus()?;
+    let python = shell::joined(tools, "installing the FMU tests' tools")?;
     for required in [cross::LINUX_X86_64, cross::WINDOWS_X86_64] {
         if let Some((_, why)) = builds.skipped.iter().find(|(p, _)| *p == required) {
             return Err(format!("the tests need the {} binary: {why}", required.name));
@@ -255,7 +245,6 @@ pub fn test() -> Result<(), String> {
     if checked_in != generate_header()? {
         return Err(format!("{HEADER} is stale: run `cargo xtask fmu` and commit it"));
     }
-    let python = venv()?;
     for fmu in &fmus {
         // `fmpy validate` exits with the number of problems.
         run(Command::new(&python).args(["-m", "fmpy.cli", "validate"]).arg(fmu))?;
@@ -264,17 +253,9 @@ pub fn test() -> Result<(), String> {
     // The harnesses and the second importer step the calculator's built-in spiral.
     let calculator = &fmus[..2];
     platforms::run_harnesses(&calculator[0], &calculator[1], builds.zig_bin.as_deref())?;
-    cargo(&["build", "--release", "-p", "cablestab-cli"])?;
-    importer::test(calculator, &root().join("target/release/cablestab"))?;
-    // The spiral's feed-forward lengths for the plant's tests.
-    cargo(&[
-        "build",
-        "--release",
-        "-p",
-        "cablestab-plant-fmu",
-        "--example",
-        "spiral_lengths",
-    ])?;
+    // The CLI to compare with and the spiral's feed-forward lengths for the plant's tests.
+    let programs = shell::test_programs()?;
+    importer::test(calculator, &programs.cli)?;
     let c_dir = root().join("target/c_abi");
     std::fs::create_dir_all(&c_dir).map_err(|e| format!("{}: {e}", c_dir.display()))?;
     // The C program links the library the FMUs hold for Linux x86-64.
@@ -305,5 +286,7 @@ pub fn test() -> Result<(), String> {
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/fmu"])
         .env_remove("LD_LIBRARY_PATH")
         .env("CABLESTAB_ROOT", root())
+        .env("CABLESTAB_CLI", &programs.cli)
+        .env("CABLESTAB_SPIRAL_LENGTHS", &programs.spiral_lengths)
         .env("CABLESTAB_LIBRARY", &linux.path))
 }

@@ -31,7 +31,7 @@ fn main() -> ExitCode {
         "test" => test(),
         "test-fmu" => test_fmu(),
         "test-www" => test_www(),
-        "build-www" => www::prepare().and_then(|()| www::build_for_tests()),
+        "build-www" => www::build_for_tests().map(|_| ()),
         "fmu" => fmu::build().map(|_| ()),
         "www" => www::build(),
         "python" => python::build(),
@@ -70,8 +70,11 @@ fn test() -> Result<(), String> {
     let fmu = shell::Step::start("fmu", "test-fmu")?;
     let www = shell::Step::start("www", "test-www")?;
     // The Python package builds the core once more (its own features), in the dev
-    // profile after the Rust checks.
-    let rust = rust_checks().and_then(|()| python::test());
+    // profile after the Rust checks; its environment downloads beside them.
+    let python_env = std::thread::spawn(python::venv);
+    let rust = rust_checks();
+    let python_env = shell::joined(python_env, "the Python environment's install");
+    let rust = rust.and(python_env).and_then(|_| python::test());
     let www = www.finish();
     let fmu = fmu.finish();
     let failures: Vec<String> = [rust, fmu, www].into_iter().filter_map(Result::err).collect();
@@ -97,9 +100,7 @@ fn rust_checks() -> Result<(), String> {
 fn test_fmu() -> Result<(), String> {
     let install = std::thread::spawn(docs::prepare_fmu_first_steps);
     let suite = fmu::test();
-    let installed = install
-        .join()
-        .map_err(|_| "the README's install block panicked".to_string())?;
+    let installed = shell::joined(install, "the README's install block");
     suite?;
     installed?;
     docs::fmu_first_steps()
@@ -107,7 +108,6 @@ fn test_fmu() -> Result<(), String> {
 
 /// What the page's tests need installed, then the page's tests.
 fn test_www() -> Result<(), String> {
-    www::prepare()?;
     www::test()
 }
 

@@ -6,12 +6,12 @@
 //! `test` installs the pinned tools into a virtual environment under
 //! `target/python-venv`, installs the package from `python/` as a user would
 //! (`pip install ./python`, but in the dev profile), and runs the pytest suite of
-//! `tests/python` against the release CLI.
+//! `tests/python` against the dev CLI ([`shell::test_programs`]).
 
 use std::path::PathBuf;
 use std::process::Command;
 
-use crate::shell::{cargo, root, run};
+use crate::shell::{self, root, run};
 
 /// Exact versions the tests and the sweep example are written against.
 const PINNED: [&str; 9] = [
@@ -26,27 +26,9 @@ const PINNED: [&str; 9] = [
     "ziglang==0.17.1",
 ];
 
-/// The virtual environment with [`PINNED`], created or brought up to date on use.
-fn venv() -> Result<PathBuf, String> {
-    let venv = root().join("target/python-venv");
-    let python = venv.join("bin/python");
-    if !python.exists() {
-        run(Command::new("python3").args(["-m", "venv"]).arg(&venv)).map_err(|e| {
-            format!(
-                "{e}: creating a virtual environment needs Python's venv module (Debian: apt-get install python3-venv)"
-            )
-        })?;
-    }
-    // A marker of what was installed: pip runs only when the pins change.
-    let marker = venv.join("cablestab-pins.txt");
-    let wanted = PINNED.join("\n");
-    if std::fs::read_to_string(&marker).ok().as_deref() != Some(wanted.as_str()) {
-        run(Command::new(&python)
-            .args(["-m", "pip", "install", "--quiet"])
-            .args(PINNED))?;
-        std::fs::write(&marker, &wanted).map_err(|e| format!("{}: {e}", marker.display()))?;
-    }
-    Ok(python)
+/// The virtual environment `target/python-venv` with [`PINNED`].
+pub fn venv() -> Result<PathBuf, String> {
+    shell::venv("python-venv", &PINNED)
 }
 
 /// `PATH` with the environment's `bin` first (maturin finds zig and pip there).
@@ -88,9 +70,9 @@ pub fn test() -> Result<(), String> {
         // the test suite). `cargo xtask python` and the README's install stay release.
         .env("MATURIN_PEP517_ARGS", "--profile dev")
         .env("PATH", path_with(&python)))?;
-    cargo(&["build", "--release", "-p", "cablestab-cli"])?;
+    let programs = shell::test_programs()?;
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
-        .env("CABLESTAB_CLI", root().join("target/release/cablestab"))
+        .env("CABLESTAB_CLI", programs.cli)
         .env("CABLESTAB_ROOT", root()))
 }

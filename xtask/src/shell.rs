@@ -1,7 +1,7 @@
 //! Running commands from xtask, always from the workspace root.
 
 use std::io::{BufRead, BufReader, Read};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::thread::JoinHandle;
 use std::time::Instant;
@@ -63,6 +63,93 @@ pub fn cargo_env(args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
         command.env(key, value);
     }
     run(&mut command)
+}
+
+/// Installs `packages` from Debian (none: nothing to do) in one apt-get run, the
+/// recommended packages too when `recommends`. Another apt-get run on the machine (the
+/// other chain's, beside this one) holds dpkg's lock for a while: wait for it.
+pub fn apt_install(packages: &[&str], recommends: bool) -> Result<(), String> {
+    if packages.is_empty() {
+        return Ok(());
+    }
+    eprintln!("xtask: installing Debian's {}", packages.join(" "));
+    let wait_for_lock = "DPkg::Lock::Timeout=600";
+    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
+    let mut install = Command::new("apt-get");
+    install.args(["-o", wait_for_lock, "install", "-y"]);
+    if !recommends {
+        install.arg("--no-install-recommends");
+    }
+    run(install.args(packages).env("DEBIAN_FRONTEND", "noninteractive"))
+}
+
+/// The packages of `wanted` (a file each installs, the package) whose file is missing.
+pub fn missing<'a>(wanted: &[(&str, &'a str)]) -> Vec<&'a str> {
+    wanted
+        .iter()
+        .filter(|(file, _)| !Path::new(file).exists())
+        .map(|&(_, package)| package)
+        .collect()
+}
+
+/// The virtual environment `target/<name>` with exactly `pins` installed; returns its
+/// `python`. Created on first use; pip runs again only when the pins change (the
+/// marker file `cablestab-pins.txt` in it lists what was installed).
+pub fn venv(name: &str, pins: &[&str]) -> Result<PathBuf, String> {
+    let venv = root().join("target").join(name);
+    let python = venv.join("bin/python");
+    if !python.exists() {
+        run(Command::new("python3").args(["-m", "venv"]).arg(&venv)).map_err(|e| {
+            format!(
+                "{e}: creating a virtual environment needs Python's venv module (Debian: apt-get install python3-venv)"
+            )
+        })?;
+    }
+    let marker = venv.join("cablestab-pins.txt");
+    let wanted = pins.join("\n");
+    if std::fs::read_to_string(&marker).ok().as_deref() != Some(wanted.as_str()) {
+        run(Command::new(&python)
+            .args(["-m", "pip", "install", "--quiet"])
+            .args(pins))?;
+        std::fs::write(&marker, &wanted).map_err(|e| format!("{}: {e}", marker.display()))?;
+    }
+    Ok(python)
+}
+
+/// The programs the FMU, page and Python tests compare with: the CLI and the plant's
+/// spiral feed-forward example, in the dev profile.
+pub struct TestPrograms {
+    /// `target/debug/cablestab`.
+    pub cli: PathBuf,
+    /// `target/debug/examples/spiral_lengths`.
+    pub spiral_lengths: PathBuf,
+}
+
+/// Builds [`TestPrograms`] with the workspace's features and its dev-dependencies (an
+/// example is among them), as `cargo test --workspace --exclude xtask` resolves them:
+/// the same artefacts, built once for the Rust checks and these tests, where a release
+/// CLI cost its own dependency tree (BENCHMARKS.md, the test suite).
+pub fn test_programs() -> Result<TestPrograms, String> {
+    cargo(&[
+        "build",
+        "--workspace",
+        "--exclude",
+        "xtask",
+        "--bin",
+        "cablestab",
+        "--example",
+        "spiral_lengths",
+    ])?;
+    let debug = root().join("target/debug");
+    Ok(TestPrograms {
+        cli: debug.join("cablestab"),
+        spiral_lengths: debug.join("examples/spiral_lengths"),
+    })
+}
+
+/// The result of a thread started for `what`, a panic in it as an error.
+pub fn joined<T>(handle: JoinHandle<Result<T, String>>, what: &str) -> Result<T, String> {
+    handle.join().map_err(|_| format!("{what} panicked"))?
 }
 
 /// An xtask task running as a child process beside this one, its output shown line by

@@ -19,9 +19,10 @@ use std::path::{Component, Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::thread::JoinHandle;
 use std::time::Duration;
 
-use crate::shell::{cargo, root, run};
+use crate::shell::{self, cargo, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
@@ -35,12 +36,13 @@ fn out_dir() -> PathBuf {
 }
 
 /// Installs what the build and the tests need and no compiler makes: the wasm32
-/// target, the npm packages and Chromium (`cargo xtask test` runs this beside the
-/// Rust checks).
-pub fn prepare() -> Result<(), String> {
+/// target and the npm packages, with Chromium beside them and the page's build
+/// (`cargo xtask test` runs this beside the Rust checks); returns the Chromium install.
+pub fn prepare() -> Result<JoinHandle<Result<(), String>>, String> {
+    let chromium = std::thread::spawn(ensure_chromium);
     ensure_wasm_target()?;
     ensure_npm_packages()?;
-    ensure_chromium()
+    Ok(chromium)
 }
 
 /// Builds the page into target/www.
@@ -101,25 +103,29 @@ pub fn serve() -> Result<(), String> {
 
 /// Node unit tests of the wasm API, then end-to-end tests in headless Chromium.
 pub fn test() -> Result<(), String> {
-    build_for_tests()?;
-    run_tests()
+    run_tests(&build_for_tests()?)
 }
 
-/// The page and the release CLI that the end-to-end tests compare it with.
-pub fn build_for_tests() -> Result<(), String> {
+/// Everything the page's tests need: the tools ([`prepare`], Chromium installing
+/// meanwhile), the page, and the CLI the tests compare it with, whose path it returns
+/// ([`shell::test_programs`]).
+pub fn build_for_tests() -> Result<PathBuf, String> {
+    let chromium = prepare()?;
     build()?;
-    cargo(&["build", "--release", "-p", "cablestab-cli"])
+    let cli = shell::test_programs()?.cli;
+    shell::joined(chromium, "the Chromium install")?;
+    Ok(cli)
 }
 
 /// The tests of a page built by [`build_for_tests`]. Some of them time the page and
 /// print the times without asserting them (benchmark figures, not timed tests), so
 /// `cargo xtask test` runs them beside its other builds.
-pub fn run_tests() -> Result<(), String> {
-    let cli = root().join("target/release/cablestab");
+pub fn run_tests(cli: &Path) -> Result<(), String> {
     run(Command::new("node")
         .arg("--test")
         .arg("--test-reporter=spec")
-        .arg(root().join("www/tests/api.test.mjs")))?;
+        .arg(root().join("www/tests/api.test.mjs"))
+        .env("CABLESTAB_CLI", cli))?;
     ensure_chromium()?;
     let listener = TcpListener::bind("127.0.0.1:0").map_err(|e| format!("cannot start the test server: {e}"))?;
     let address = listener.local_addr().map_err(|e| e.to_string())?;
@@ -138,7 +144,7 @@ pub fn run_tests() -> Result<(), String> {
         .arg("--test-concurrency=1")
         .arg(root().join("www/tests/e2e.test.mjs"))
         .env("CABLESTAB_URL", format!("http://127.0.0.1:{port}/"))
-        .env("CABLESTAB_CLI", &cli)
+        .env("CABLESTAB_CLI", cli)
         .env("CABLESTAB_SCREENSHOTS", &screenshots)
         .env("CABLESTAB_CHROMIUM", CHROMIUM));
     stop.store(true, Ordering::SeqCst);
@@ -264,16 +270,8 @@ const WASM_FEATURES: [&str; 6] = [
 
 /// Debian's chromium for the end-to-end tests (Playwright cannot download a browser here).
 fn ensure_chromium() -> Result<(), String> {
-    if Path::new(CHROMIUM).exists() {
-        return Ok(());
-    }
-    eprintln!("xtask: {CHROMIUM} is missing; installing Debian's chromium");
-    // Other apt-get or dpkg runs on the machine hold its lock for a while: wait for it.
-    let wait_for_lock = "DPkg::Lock::Timeout=600";
-    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
-    run(Command::new("apt-get")
-        .args(["-o", wait_for_lock, "install", "-y", "chromium", "fonts-dejavu-core"])
-        .env("DEBIAN_FRONTEND", "noninteractive"))
+    let packages = shell::missing(&[(CHROMIUM, "chromium"), (CHROMIUM, "fonts-dejavu-core")]);
+    shell::apt_install(&packages, true)
 }
 
 fn copy_file(from: &Path, to: &Path) -> Result<(), String> {

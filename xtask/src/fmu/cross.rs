@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use crate::shell::{root, run};
+use crate::shell::{self, root, run};
 
 /// The pinned releases of the cross-linking tools (Python packages on PyPI).
 const CARGO_ZIGBUILD: &str = "cargo-zigbuild==0.24.1";
@@ -156,42 +156,34 @@ impl Builds {
     }
 }
 
-/// The virtual environment with cargo-zigbuild and zig; its `bin` goes first on
-/// the PATH of the builds (cargo-zigbuild finds zig through `python -m ziglang`).
+/// The virtual environment `target/zig-venv` with cargo-zigbuild and zig; its `bin`
+/// goes first on the PATH of the builds (cargo-zigbuild finds zig through
+/// `python -m ziglang`).
 fn zig_venv() -> Result<PathBuf, String> {
-    let venv = root().join("target/zig-venv");
-    let python = venv.join("bin/python");
-    if !python.exists() {
-        run(Command::new("python3").args(["-m", "venv"]).arg(&venv))
-            .map_err(|e| format!("{e} (creating a venv needs python3-venv)"))?;
-    }
-    let wanted = [CARGO_ZIGBUILD, ZIGLANG];
-    let installed = Command::new(&python)
-        .args(["-m", "pip", "freeze"])
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).to_lowercase())
-        .unwrap_or_default();
-    if !wanted.iter().all(|w| installed.lines().any(|l| l == *w)) {
-        run(Command::new(&python)
-            .args(["-m", "pip", "install", "--quiet"])
-            .args(wanted))?;
-    }
-    Ok(venv.join("bin"))
+    let python = shell::venv("zig-venv", &[CARGO_ZIGBUILD, ZIGLANG])?;
+    Ok(python.parent().expect("bin/python").to_path_buf())
 }
 
-/// Installs the Rust standard library of `target` when missing.
-fn ensure_rust_target(target: &str) -> Result<(), String> {
-    let installed = Command::new("rustup")
-        .args(["target", "list", "--installed"])
-        .output()
-        .map_err(|e| format!("rustup: {e}"))?;
-    if String::from_utf8_lossy(&installed.stdout)
-        .lines()
-        .any(|l| l.trim() == target)
-    {
-        return Ok(());
-    }
-    run(Command::new("rustup").args(["target", "add", target]))
+/// The platforms whose Rust standard library is installed, after installing the
+/// missing ones in one `rustup target add` (each a download); the others with why.
+fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
+    let installed = || {
+        let listed = Command::new("rustup").args(["target", "list", "--installed"]).output();
+        let text = listed.map(|o| String::from_utf8_lossy(&o.stdout).into_owned());
+        let text = text.unwrap_or_default();
+        move |p: &Platform| text.lines().any(|l| l.trim() == p.rust_target)
+    };
+    let before = installed();
+    let missing: Vec<&str> = PLATFORMS.iter().filter(|p| !before(p)).map(|p| p.rust_target).collect();
+    let why = match missing.is_empty() {
+        true => String::new(),
+        false => run(Command::new("rustup").args(["target", "add"]).args(&missing))
+            .err()
+            .unwrap_or_default(),
+    };
+    let has = installed();
+    let (buildable, unavailable): (Vec<Platform>, Vec<Platform>) = PLATFORMS.iter().partition(|p| has(p));
+    (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }
 
 /// Builds the libraries in release mode for every platform the machine can build: all
@@ -213,13 +205,8 @@ pub fn build_all() -> Builds {
     };
     let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
     builds.zig_bin = Some(bin.clone());
-    let mut buildable = Vec::new();
-    for platform in PLATFORMS {
-        match ensure_rust_target(platform.rust_target) {
-            Ok(()) => buildable.push(platform),
-            Err(e) => builds.skipped.push((platform, e)),
-        }
-    }
+    let (buildable, unavailable) = installed_platforms();
+    builds.skipped.extend(unavailable);
     let zigbuild = |platforms: &[Platform]| {
         let mut command = Command::new(bin.join("cargo-zigbuild"));
         command.args(["zigbuild", "--release", "--lib"]);

@@ -9,7 +9,7 @@ use std::process::Command;
 
 use cablestab_fmu::variables::by_name;
 
-use crate::shell::{output, root, run};
+use crate::shell::{self, output, root, run};
 
 /// The outputs compared, as the CLI's batch columns name them.
 const OUTPUTS: [&str; 10] = ["T1", "T2", "T3", "T4", "H1", "L1", "sag1", "omega_s", "f_v", "omega_d"];
@@ -29,29 +29,15 @@ fn has_libclang() -> bool {
         .any(|e| e.path().join("lib/libclang.so").exists())
 }
 
-fn ensure_libclang() -> Result<(), String> {
-    if has_libclang() {
-        return Ok(());
-    }
-    eprintln!("xtask: libclang is missing (the fmi crate's bindgen needs it); installing Debian's libclang-dev");
-    // Other apt-get runs (the browser suite's, beside this one) hold dpkg's lock: wait.
-    let wait_for_lock = "DPkg::Lock::Timeout=600";
-    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
-    run(Command::new("apt-get")
-        .args([
-            "-o",
-            wait_for_lock,
-            "install",
-            "-y",
-            "--no-install-recommends",
-            "libclang-dev",
-        ])
-        .env("DEBIAN_FRONTEND", "noninteractive"))
+/// Installs Debian's libclang-dev when missing (the fmi crate's bindgen needs it).
+pub fn install_tools() -> Result<(), String> {
+    let packages: &[&str] = if has_libclang() { &[] } else { &["libclang-dev"] };
+    shell::apt_install(packages, false)
 }
 
 /// Builds the importer program (its own workspace, its own target folder).
 fn build_importer() -> Result<PathBuf, String> {
-    ensure_libclang()?;
+    install_tools()?;
     let target = root().join("target/rust-fmi");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     run(Command::new(cargo)

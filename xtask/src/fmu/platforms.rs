@@ -13,7 +13,7 @@ use cablestab_fmu::description::{token, FmiVersion, MODEL_IDENTIFIER};
 use cablestab_fmu::variables::by_name;
 
 use super::binaries;
-use crate::shell::{output, root, run};
+use crate::shell::{self, output, root, run};
 
 /// Relative agreement of another platform's outputs with Linux x86-64's.
 const AGREEMENT: f64 = 1e-12;
@@ -101,19 +101,17 @@ pub fn check_binaries(fmus: &[PathBuf], fmpy_c_code: &Path) -> Result<(), String
     Ok(())
 }
 
-/// Installs Debian packages when `program` is missing.
-fn apt_install(program: &str, packages: &[&str]) -> Result<(), String> {
-    if Path::new(program).exists() {
-        return Ok(());
-    }
-    eprintln!("xtask: {program} is missing; installing {}", packages.join(" "));
-    // Other apt-get runs (the browser suite's, beside this one) hold dpkg's lock: wait.
-    let wait_for_lock = "DPkg::Lock::Timeout=600";
-    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
-    run(Command::new("apt-get")
-        .args(["-o", wait_for_lock, "install", "-y", "--no-install-recommends"])
-        .args(packages)
-        .env("DEBIAN_FRONTEND", "noninteractive"))
+/// What the harnesses run with (a file each package installs, the package).
+const TOOLS: [(&str, &str); 4] = [
+    ("/usr/bin/x86_64-w64-mingw32-gcc", "gcc-mingw-w64-x86-64"),
+    ("/usr/lib/wine/wine64", "wine64"),
+    ("/usr/bin/qemu-aarch64", "qemu-user"),
+    ("/usr/aarch64-linux-gnu/lib/libc.so.6", "libc6-arm64-cross"),
+];
+
+/// Installs the Debian packages of [`TOOLS`] that are missing, in one apt-get run.
+pub fn install_tools() -> Result<(), String> {
+    shell::apt_install(&shell::missing(&TOOLS), false)
 }
 
 /// The harness arguments after the program: library, GUID, steps, step size, vrs.
@@ -196,8 +194,7 @@ pub fn run_harnesses(fmu2: &Path, fmu3: &Path, zig_bin: Option<&Path>) -> Result
     )?)?;
 
     // Windows x86-64 under wine, with the test-only bcryptprimitives stand-in.
-    apt_install("/usr/bin/x86_64-w64-mingw32-gcc", &["gcc-mingw-w64-x86-64"])?;
-    apt_install("/usr/lib/wine/wine64", &["wine64"])?;
+    install_tools()?;
     let win = dir.join("win64");
     extract(
         fmu2,
@@ -230,8 +227,6 @@ pub fn run_harnesses(fmu2: &Path, fmu3: &Path, zig_bin: Option<&Path>) -> Result
     let has_aarch64 = binaries_of(fmu3)?.iter().any(|(n, _)| *n == aarch64_entry);
     match (has_aarch64, zig_bin) {
         (true, Some(zig_bin)) => {
-            apt_install("/usr/bin/qemu-aarch64", &["qemu-user"])?;
-            apt_install("/usr/aarch64-linux-gnu/lib/libc.so.6", &["libc6-arm64-cross"])?;
             let arm = dir.join("aarch64-linux");
             extract(fmu3, &aarch64_entry, &arm.join(format!("{id}.so")))?;
             run(Command::new(zig_bin.join("python"))
