@@ -1,14 +1,16 @@
 //! The core's benchmarked loops without criterion, for profilers (callgrind counts
 //! instructions, which the load of a shared machine does not change):
-//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|study|fine|floor]`. Warm: catenary solves along
+//! `profile_warm [repeats] [warm|cold|straight|sample|midline|map|study|fine|floor|record]`. Warm: catenary solves along
 //! the spiral, each from the previous sample's solution, without the lambda interval
 //! (the inner loop of trajectories); cold: with the interval, no warm start;
 //! straight: the closed form; sample: one trajectory sample with stability (P, Q);
 //! midline: Q alone, warm from the previous Q; map: a 51 x 46 workspace map; study: the paper's study; fine: samples at 1 ms steps (10 000);
-//! floor: the four catenaries of each pose (`cable::catenary_ends`).
+//! floor: the four catenaries of each pose (`cable::catenary_ends`); record: the real-cable
+//! record of each pose (`real_cables::real_cables`) from its solved distribution.
 //! Run once with 0 repeats and subtract to remove the set-up.
 use cablestab::cable::catenary_ends;
 use cablestab::pose::cable_spans;
+use cablestab::real_cables::real_cables;
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
@@ -44,6 +46,22 @@ fn main() {
             }
         }
         println!("{total:e} (floor)");
+        return;
+    }
+    if mode == "record" {
+        // What every pose report adds to its solve: winch lengths, stretches and f_min.
+        let solved: Vec<_> = poses
+            .iter()
+            .map(|p| tension_distribution(&robot, CableModel::Catenary, p, None).unwrap())
+            .collect();
+        let mut total = 0.0;
+        for _ in 0..repeats {
+            for k in 1..poses.len() {
+                let record = real_cables(&robot, poses[k].position, &solved[k]).unwrap();
+                total += record.unstrained_lengths[0] + record.lowest_frequency.unwrap_or(0.0);
+            }
+        }
+        println!("{total:e} (record)");
         return;
     }
     if mode == "fine" {

@@ -516,6 +516,86 @@ pub fn flexibility(material: &CableMaterial, state: &ElasticState) -> Matrix2<f6
     spans_and_jacobian(material, x, [0, 1]).1
 }
 
+/// The in-plane stiffness of a cable with its unstrained length fixed, the symmetric
+/// `G = F^-1 = d(H, V_P) / d(l, c)` (docs/SPEC.md section 12.4): for an inextensible
+/// catenary in closed form ([`inextensible_in_plane_stiffness`]), otherwise the inverse
+/// of the [`flexibility`] (NaN where that is singular).
+pub fn in_plane_stiffness(material: &CableMaterial, state: &ElasticState) -> Matrix2<f64> {
+    if material.stiffness.is_none() {
+        if let Some(g) = inextensible_in_plane_stiffness(material.weight, state) {
+            return g;
+        }
+    }
+    flexibility(material, state)
+        .try_inverse()
+        .unwrap_or_else(|| Matrix2::repeat(f64::NAN))
+}
+
+/// [`in_plane_stiffness`] of an inextensible catenary of weight `w` per metre
+/// (docs/SPEC.md section 12.4). With `A = asinh a`, `B = asinh b` (`a = V_P / H`,
+/// `b = a + w L0 / H`), `u = (B - A) / 2`, `M = (A + B) / 2` and
+/// `e(u) = u cosh u - sinh u`, the flexibility's determinant is
+/// `4 sinh u e(u) / (w^2 cosh A cosh B)`, so that
+/// `G_HH = w cosh u / (2 e)`, `G_HV = w (a + b)(b - a) / (4 (sqrt(1+a^2) + sqrt(1+b^2)) sinh u e)`,
+/// `G_VV = w cosh u / (2 sinh u) + w u sinh^2 M / (2 sinh u e)`: sums of terms of one
+/// sign, where the inverse of the dual-number flexibility loses the digits of its
+/// determinant (of order `(b - a)^4`) on a light or taut cable. `None` when the cable
+/// has no weight or the result is not finite (the caller then inverts `F`).
+pub fn inextensible_in_plane_stiffness(weight: f64, state: &ElasticState) -> Option<Matrix2<f64>> {
+    let h = state.horizontal_force;
+    let a = state.vertical_force_effector / h;
+    let delta = weight * state.unstrained_length / h;
+    let b = a + delta;
+    let (root_a, root_b) = ((1.0 + a * a).sqrt(), (1.0 + b * b).sqrt());
+    let sum = a + b;
+    // sinh(B - A) = b sqrt(1+a^2) - a sqrt(1+b^2) and sinh(A + B) = a sqrt(1+b^2) +
+    // b sqrt(1+a^2): whichever cancels (by the signs of a, b) is written as the quotient
+    // (b^2 - a^2) / (the other one).
+    let (x, s) = if a * b > 0.0 {
+        (delta * sum / (b * root_a + a * root_b), a * root_b + b * root_a)
+    } else {
+        let x = b * root_a - a * root_b;
+        (x, sum * delta / x)
+    };
+    let u = 0.5 * x.asinh();
+    // cosh u and sinh u from sinh 2u = x, without cancellation.
+    let cosh_u = (0.5 * (1.0 + (1.0 + x * x).sqrt())).sqrt();
+    let sinh_u = 0.5 * x / cosh_u;
+    let excess = u_cosh_u_minus_sinh_u(u, cosh_u, sinh_u);
+    // sinh^2 M = sinh^2(2M) / (2 (1 + cosh 2M)).
+    let sinh_mid_squared = s * s / (2.0 * (1.0 + (1.0 + s * s).sqrt()));
+    let scale = weight / (2.0 * sinh_u * excess);
+    let g_hh = 0.5 * weight * cosh_u / excess;
+    let g_hv = 0.5 * scale * sum * delta / (root_a + root_b);
+    let g_vv = 0.5 * weight * cosh_u / sinh_u + scale * u * sinh_mid_squared;
+    let g = Matrix2::new(g_hh, g_hv, g_hv, g_vv);
+    (delta > 0.0 && g.iter().all(|v| v.is_finite())).then_some(g)
+}
+
+/// `u cosh u - sinh u` for `u >= 0` given its hyperbolic functions: by its series
+/// `sum_k 2k u^(2k+1) / (2k+1)!` (positive terms, truncated below 1e-20 relative)
+/// under 1, where the difference would lose digits, directly above.
+fn u_cosh_u_minus_sinh_u(u: f64, cosh_u: f64, sinh_u: f64) -> f64 {
+    if u >= 1.0 {
+        return u * cosh_u - sinh_u;
+    }
+    const DENOMINATORS: [f64; 10] = [
+        3.0,
+        30.0,
+        840.0,
+        45_360.0,
+        3_991_680.0,
+        518_918_400.0,
+        93_405_312_000.0,
+        22_230_464_256_000.0,
+        6_758_061_133_824_000.0,
+        2_554_547_108_585_472_000.0,
+    ];
+    let t = u * u;
+    let series = DENOMINATORS.iter().rev().fold(0.0, |acc, d| acc * t + 1.0 / d);
+    u * t * series
+}
+
 /// An elastic catenary over a fixed span as a function of its horizontal force H, each
 /// quantity as `[value, d/dH, d^2/dH^2]`: what the tension
 /// distribution's Newton and its bounds need (docs/SPEC.md section 12.1); the sag on
@@ -624,6 +704,109 @@ mod tests {
             assert!((d.root - exact_root).abs() < 1e-13, "root {a} {delta}");
             assert!((d.area - exact_area).abs() < 1e-12, "area {a} {delta}");
         }
+    }
+
+    fn inextensible(h: f64, a: f64, l0: f64) -> ElasticState {
+        ElasticState {
+            horizontal_force: h,
+            vertical_force_effector: a * h,
+            unstrained_length: l0,
+            stretch: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_closed_form_in_plane_stiffness_inverts_the_flexibility() {
+        let material = CableMaterial {
+            weight: 1.8424,
+            stiffness: None,
+        };
+        for delta in [0.05, 0.3, 1.0, 2.5, 10.0] {
+            for a in [-7.0, -1.3, -0.3, -0.5 * delta, -0.2 * delta, 0.0, 0.2, 1.0, 4.0] {
+                let (h, l0) = (300.0, 300.0 * delta / material.weight);
+                let state = inextensible(h, a, l0);
+                let g = inextensible_in_plane_stiffness(material.weight, &state).unwrap();
+                let inverse = flexibility(&material, &state).try_inverse().unwrap();
+                // The inverse of the dual-number F loses up to ~1e-10 of its digits here
+                // (a = -7, delta = 0.05; the reference values below are the arbiter).
+                let error = (g - inverse).norm() / g.norm();
+                assert!(error < 1e-8, "a {a} delta {delta}: {error:e}");
+                assert_eq!(g, in_plane_stiffness(&material, &state));
+            }
+        }
+    }
+
+    // The reference values keep the 20 digits mpmath printed.
+    #[allow(clippy::excessive_precision)]
+    #[test]
+    fn the_closed_form_in_plane_stiffness_matches_60_digit_values() {
+        // (w, H, a, L0) and (G_HH, G_HV, G_VV), the latter from l(H, V) and c(H, V) of
+        // docs/SPEC.md 12.1 differentiated and inverted at 60 digits with mpmath.
+        let cases: [([f64; 4], [f64; 3]); 6] = [
+            (
+                [1.8424, 300.0, -7.0, 300.0 * 0.05 / 1.8424],
+                [61878406.708688170896, -431596453.80789880561, 3010360261.8261514135],
+            ),
+            (
+                [1.8424, 300.0, 0.2, 300.0 / 1.8424],
+                [43.202343613882766481, 25.704919845952074429, 18.514531976692913565],
+            ),
+            (
+                [1.8424, 300.0, -1.3, 300.0 * 2.5 / 1.8424],
+                [3.4567644201987327303, -0.067489194810801007201, 1.1817037078123990523],
+            ),
+            (
+                [1.8424, 300.0, -0.06, 300.0 * 0.3 / 1.8424],
+                [845.24533324275770372, 74.410993639581813876, 12.833123431073618865],
+            ),
+            (
+                [1.8424, 300.0, 4.0, 300.0 * 10.0 / 1.8424],
+                [13.412038445215811349, 84.101338408479487286, 594.81181872953183063],
+            ),
+            // Taut and light: the dual-number inverse is 3e-3 off here.
+            (
+                [1e-4, 1e3, -0.5e-6, 10.0],
+                [1200000000000269.885, 0.0, 100.0000000000125],
+            ),
+        ];
+        for ([w, h, a, l0], expected) in cases {
+            let g = inextensible_in_plane_stiffness(w, &inextensible(h, a, l0)).unwrap();
+            for (value, exact) in [g[(0, 0)], g[(0, 1)], g[(1, 1)]].iter().zip(expected) {
+                assert!(
+                    (value - exact).abs() <= 1e-14 * exact.abs(),
+                    "a {a}: {value} against {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_closed_form_in_plane_stiffness_keeps_its_digits_on_a_taut_light_cable() {
+        // A level chord (a = -delta / 2): G_HV = 0, and to O(delta^2) the classical
+        // G_HH = 12 H^3 / (w^2 L0^3) and G_VV = H / L0; the determinant of F is of order
+        // delta^4, which the inverse of F loses to cancellation.
+        let (weight, h, l0) = (1e-4, 1e3, 10.0);
+        let delta = weight * l0 / h;
+        let state = inextensible(h, -0.5 * delta, l0);
+        let g = inextensible_in_plane_stiffness(weight, &state).unwrap();
+        let along = 12.0 * h.powi(3) / (weight * weight * l0.powi(3));
+        assert!((g[(0, 0)] / along - 1.0).abs() < 1e-10, "{:e}", g[(0, 0)] / along - 1.0);
+        assert!((g[(1, 1)] * l0 / h - 1.0).abs() < 1e-10);
+        assert!(g[(0, 1)].abs() < 1e-12 * g[(1, 1)], "{}", g[(0, 1)]);
+        // No weight: no closed form (the inverse of F is singular).
+        assert_eq!(inextensible_in_plane_stiffness(0.0, &state), None);
+    }
+
+    #[test]
+    fn u_cosh_u_minus_sinh_u_is_continuous_where_the_series_ends() {
+        for u in [1.0 - 1e-12, 1.0, 0.5, 1e-3] {
+            let direct = u * u.cosh() - u.sinh();
+            let value = u_cosh_u_minus_sinh_u(u, u.cosh(), u.sinh());
+            // The direct difference loses about u^-2 ulps.
+            assert!((value - direct).abs() <= 8.0 * f64::EPSILON * u.cosh() * u, "{u}");
+        }
+        let tiny = u_cosh_u_minus_sinh_u(1e-8, 1.0, 1e-8);
+        assert!((tiny - 1e-24 / 3.0).abs() <= f64::EPSILON * tiny);
     }
 
     #[test]

@@ -11,28 +11,37 @@
 //! from P to B_i. Natural frequencies of the end-effector (massless cables):
 //! `f_k = sqrt(lambda_k / m_p) / (2 pi)`.
 
-use nalgebra::{Matrix2x3, Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::cable::{CableModel, CableSpan};
-use crate::elastic::{flexibility, CableMaterial, ElasticState};
+use crate::elastic::{in_plane_stiffness, CableMaterial, ElasticState};
 use crate::pose::cable_spans;
 use crate::robot::Robot;
 use crate::stability::PoseReport;
 use crate::winch::cable_states;
 
-/// The stiffness of one catenary cable (elastic or not) on P, 3x3, symmetric.
+/// The stiffness of one catenary cable (elastic or not) on P, 3x3, symmetric
+/// (docs/SPEC.md section 12.4): `K_i = E G E^T + (H / l)(I - u u^T)_xy` with the
+/// in-plane stiffness `G = F^-1` ([`in_plane_stiffness`]), written out entry by entry.
 pub fn catenary_cable_stiffness(material: &CableMaterial, span: &CableSpan, state: &ElasticState) -> Matrix3<f64> {
     let [ux, uy] = span.direction;
-    let plane = Matrix2x3::new(ux, uy, 0.0, 0.0, 0.0, 1.0); // E^T
-    let in_plane = flexibility(material, state)
-        .try_inverse()
-        .unwrap_or_else(|| nalgebra::Matrix2::repeat(f64::NAN));
+    let g = in_plane_stiffness(material, state);
     let lateral = state.horizontal_force / span.horizontal;
-    let mut k = plane.transpose() * in_plane * plane;
-    let perpendicular = Vector3::new(-uy, ux, 0.0);
-    k += perpendicular * perpendicular.transpose() * lateral;
-    k
+    let (along, across) = (g[(0, 0)], g[(0, 1)]);
+    let xy = (along - lateral) * ux * uy;
+    let (xz, yz) = (across * ux, across * uy);
+    Matrix3::new(
+        along * ux * ux + lateral * uy * uy,
+        xy,
+        xz,
+        xy,
+        along * uy * uy + lateral * ux * ux,
+        yz,
+        xz,
+        yz,
+        g[(1, 1)],
+    )
 }
 
 /// The classical stiffness of a straight elastic cable with tension `tension` and
