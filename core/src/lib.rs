@@ -51,6 +51,7 @@ pub mod gra;
 pub mod stability;
 pub mod stiffness;
 pub mod study;
+mod symmetric3;
 pub mod trajectory;
 pub mod winch;
 pub mod workspace;

@@ -11,7 +11,7 @@
 //! from P to B_i. Natural frequencies of the end-effector (massless cables):
 //! `f_k = sqrt(lambda_k / m_p) / (2 pi)`.
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::cable::{CableModel, CableSpan};
@@ -19,6 +19,7 @@ use crate::elastic::{in_plane_stiffness, CableMaterial, ElasticState};
 use crate::pose::cable_spans;
 use crate::robot::Robot;
 use crate::stability::PoseReport;
+use crate::symmetric3::symmetric_eigen;
 use crate::winch::cable_states;
 
 /// The stiffness of one catenary cable (elastic or not) on P, 3x3, symmetric
@@ -65,6 +66,11 @@ pub fn straight_chord_stiffness(chord: &Vector3<f64>, tension: f64, unstrained_l
     along * (ea / unstrained_length) + (Matrix3::identity() - along) * (tension / distance)
 }
 
+/// `(K + K^T) / 2` row by row: the symmetric part the eigen-decomposition sees.
+fn symmetrised(matrix: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    std::array::from_fn(|r| std::array::from_fn(|c| 0.5 * (matrix[(r, c)] + matrix[(c, r)])))
+}
+
 /// `f = sqrt(lambda / m) / (2 pi)`, Hz.
 fn natural_frequency(lambda: f64, mass: f64) -> f64 {
     (lambda / mass).sqrt() / (2.0 * std::f64::consts::PI)
@@ -85,18 +91,10 @@ pub struct Stiffness {
 }
 
 impl Stiffness {
-    /// The eigen-decomposition of `matrix` (symmetrised) and the frequencies of a mass
-    /// `mass` on it.
+    /// The eigen-decomposition of `matrix` (symmetrised; the closed form of
+    /// docs/SPEC.md section 12.4) and the frequencies of a mass `mass` on it.
     pub fn new(matrix: Matrix3<f64>, mass: f64) -> Self {
-        let symmetric = (matrix + matrix.transpose()) * 0.5;
-        let eigen = SymmetricEigen::new(symmetric);
-        let mut order = [0, 1, 2];
-        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-        let eigenvalues = order.map(|k| eigen.eigenvalues[k]);
-        let eigenvectors = order.map(|k| {
-            let v = eigen.eigenvectors.column(k);
-            [v[0], v[1], v[2]]
-        });
+        let (eigenvalues, eigenvectors) = symmetric_eigen(&symmetrised(&matrix));
         let positive = eigenvalues[0] > 0.0 && eigenvalues.iter().all(|l| l.is_finite());
         Stiffness {
             matrix: std::array::from_fn(|r| std::array::from_fn(|c| matrix[(r, c)])),
@@ -106,13 +104,12 @@ impl Stiffness {
         }
     }
 
-    /// [`Self::lowest_frequency`] of `matrix` and `mass` without the eigenvectors (what
-    /// the pose record needs, at about half the cost): the same eigenvalues.
+    /// [`Self::lowest_frequency`] of `matrix` and `mass`: the same eigenvalues, bit for
+    /// bit (one function computes both), without building the report.
     pub fn lowest_frequency_of(matrix: Matrix3<f64>, mass: f64) -> Option<f64> {
-        let eigenvalues = ((matrix + matrix.transpose()) * 0.5).symmetric_eigenvalues();
-        let lowest = eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
-        let positive = lowest > 0.0 && eigenvalues.iter().all(|l| l.is_finite());
-        positive.then(|| natural_frequency(lowest, mass))
+        let (eigenvalues, _) = symmetric_eigen(&symmetrised(&matrix));
+        let positive = eigenvalues[0] > 0.0 && eigenvalues.iter().all(|l| l.is_finite());
+        positive.then(|| natural_frequency(eigenvalues[0], mass))
     }
 
     /// True when K is positive definite: the equilibrium is stable.
