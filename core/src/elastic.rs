@@ -557,9 +557,11 @@ pub fn inextensible_in_plane_stiffness(weight: f64, state: &ElasticState) -> Opt
         let x = b * root_a - a * root_b;
         (x, sum * delta / x)
     };
-    let u = 0.5 * x.asinh();
-    // cosh u and sinh u from sinh 2u = x, without cancellation.
-    let cosh_u = (0.5 * (1.0 + (1.0 + x * x).sqrt())).sqrt();
+    // 2u = asinh x = ln(1 + x + x^2 / (1 + cosh 2u)) for x > 0 (no cancellation; and
+    // without the hypot of f64::asinh); cosh u and sinh u from sinh 2u = x.
+    let cosh_2u = (1.0 + x * x).sqrt();
+    let u = 0.5 * (x + x * x / (1.0 + cosh_2u)).ln_1p();
+    let cosh_u = (0.5 * (1.0 + cosh_2u)).sqrt();
     let sinh_u = 0.5 * x / cosh_u;
     let excess = u_cosh_u_minus_sinh_u(u, cosh_u, sinh_u);
     // sinh^2 M = sinh^2(2M) / (2 (1 + cosh 2M)).
