@@ -1,10 +1,13 @@
 //! The trajectory fast path against the full search (docs/SPEC.md section 10.3):
-//! `trajectory_vs_full_search [trajectories]`. Trajectory 0 is the paper's spiral
+//! `trajectory_vs_full_search [trajectories] [predicted]`. Trajectory 0 is the paper's spiral
 //! with the default robot; the others are random spirals (radius, centre, speeds)
 //! of the paper's robot with a random sag limit r_max in [0.03, 0.53]. Every sample
 //! is solved as trajectories solve it (warm from the previous sample, no lambda
 //! interval) and by the full search (cold, with the interval); the counts of samples
-//! where the tensions differ by more than 1e-9 relative are printed.
+//! where the tensions differ by more than 1e-9 relative are printed. With `predicted`
+//! each start is `TrajectoryWarmStart::effector_start` of the samples before (the
+//! extrapolation of docs/SPEC.md 10.5) instead of the previous sample's forces.
+use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, TensionDistribution};
 
@@ -29,6 +32,7 @@ fn variance(d: &TensionDistribution) -> f64 {
 
 fn main() {
     let trajectories: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(50);
+    let predicted = std::env::args().nth(2).is_some_and(|a| a == "predicted");
     let mut random = Sequence(12345);
     let fast = SolveOptions { lambda_interval: false };
     let (mut samples, mut differ, mut trajectories_differing) = (0, 0, 0);
@@ -51,10 +55,12 @@ fn main() {
         };
         let robot = Robot::new(spec).expect("a valid robot");
         let mut warm: Option<[f64; 4]> = None;
+        let mut history = TrajectoryWarmStart::default();
         let before = differ;
         for k in 0..1001 {
             let pose = spiral.pose(k as f64 * 0.01);
-            let along = solve_tensions(&robot, CableModel::Catenary, &pose, warm.as_ref(), fast);
+            let start = if predicted { history.effector_start() } else { warm };
+            let along = solve_tensions(&robot, CableModel::Catenary, &pose, start.as_ref(), fast);
             let full = tension_distribution(&robot, CableModel::Catenary, &pose, None);
             samples += 1;
             match (&along, &full) {
@@ -76,6 +82,9 @@ fn main() {
                 _ => {}
             }
             warm = along.ok().map(|d| d.horizontal_forces());
+            history.record_effector(warm);
+            // As the plain warm start: cold after an infeasible sample.
+            history.effector = warm;
         }
         trajectories_differing += usize::from(differ > before);
     }

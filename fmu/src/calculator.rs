@@ -69,12 +69,15 @@ impl Model for Calculator {
         default_experiment: [0.0, 10.0, 0.01],
         provides_derivatives: true,
         state_magic: b"CBLSTAB\0",
-        // Version 2: version 1 had no call state.
-        state_version: 2,
+        // Version 3: the forces of the last three samples (the predicted start); version
+        // 2 had only the last ones, version 1 no call state.
+        state_version: 3,
         generation_tool: concat!("cablestab-fmu ", env!("CARGO_PKG_VERSION")),
     };
-    /// The warm starts of P and Q (4 forces each, zeros when absent).
-    const SAVED_SIZE: usize = 8 * 8;
+    /// The warm starts of P and Q and the forces of their last three samples (4 forces
+    /// each, zeros when absent: 8 x 32 bytes), then one byte of which of the six recent
+    /// ones are present.
+    const SAVED_SIZE: usize = 8 * 32 + 1;
 
     fn build(values: &[f64]) -> Result<Self, String> {
         let setup = Setup::new(array(values)).map_err(|e| e.0)?;
@@ -168,19 +171,31 @@ impl Model for Calculator {
     }
 
     /// Flags: infeasible, warm P, warm Q (bits 1..3 of the state's flag byte, as in
-    /// version 2 before the layer was split off).
+    /// version 2 before the layer was split off); the recent forces P then Q, latest
+    /// first, with their presence in the last byte (bit k for the k-th of the six). All
+    /// of it: a restored instance predicts the same starts and so continues bit for bit.
     fn write_saved(saved: &Saved, out: &mut Vec<u8>) -> u8 {
-        for forces in [saved.warm.effector, saved.warm.midline] {
+        let warm = &saved.warm;
+        let recent: Vec<_> = warm.effector_recent.iter().chain(&warm.midline_recent).collect();
+        for forces in [&warm.effector, &warm.midline]
+            .into_iter()
+            .chain(recent.iter().copied())
+        {
             write_f64s(&forces.unwrap_or([0.0; 4]), out);
         }
-        saved.infeasible as u8 | (saved.warm.effector.is_some() as u8) << 1 | (saved.warm.midline.is_some() as u8) << 2
+        out.push(recent.iter().enumerate().map(|(k, f)| (f.is_some() as u8) << k).sum());
+        saved.infeasible as u8 | (warm.effector.is_some() as u8) << 1 | (warm.midline.is_some() as u8) << 2
     }
 
     fn read_saved(flags: u8, bytes: &[u8]) -> Result<Saved, String> {
+        let present = bytes[8 * 32];
+        let recent = |k: usize| (present >> k & 1 != 0).then(|| read_f64s::<4>(&bytes[32 * (k + 2)..]));
         Ok(Saved {
             warm: TrajectoryWarmStart {
                 effector: (flags & 2 != 0).then(|| read_f64s::<4>(bytes)),
                 midline: (flags & 4 != 0).then(|| read_f64s::<4>(&bytes[32..])),
+                effector_recent: [recent(0), recent(1), recent(2)],
+                midline_recent: [recent(3), recent(4), recent(5)],
             },
             infeasible: flags & 1 != 0,
         })
@@ -236,8 +251,32 @@ mod tests {
         let back = Snapshot::<Calculator>::deserialize(&bytes).unwrap();
         assert_eq!(back.serialize(), bytes);
         assert!(Snapshot::<Calculator>::deserialize(&bytes[1..]).is_err());
-        // The warm starts are in it (flags 2 and 3 of the flag byte).
-        assert_eq!(bytes[bytes.len() - 65] >> 2 & 3, 3);
+        // The warm starts are in it (flags 2 and 3 of the flag byte), and after one
+        // step one sample of each in the recent forces (bits 0 and 3 of the last byte).
+        assert_eq!(bytes.len(), 8 + 4 + 4 + 4 + 8 * VARIABLES.len() + 8 + 1 + 257);
+        assert_eq!(bytes[bytes.len() - Calculator::SAVED_SIZE - 1] >> 2 & 3, 3);
+        assert_eq!(bytes[bytes.len() - 1], 0b1001);
+    }
+
+    #[test]
+    fn saved_warm_starts_round_trip_with_every_presence() {
+        let forces = |k: f64| Some([k, k + 0.25, k + 0.5, k + 0.75]);
+        for mask in [0u8, 0b101010, 0b010101, 0b111111] {
+            let pick = |k: usize| forces(k as f64).filter(|_| mask >> k & 1 != 0);
+            let saved = Saved {
+                warm: TrajectoryWarmStart {
+                    effector: pick(0),
+                    midline: forces(9.0),
+                    effector_recent: [pick(0), pick(1), pick(2)],
+                    midline_recent: [pick(3), pick(4), pick(5)],
+                },
+                infeasible: mask & 1 != 0,
+            };
+            let mut bytes = Vec::new();
+            let flags = Calculator::write_saved(&saved, &mut bytes);
+            assert_eq!(bytes.len(), Calculator::SAVED_SIZE);
+            assert_eq!(Calculator::read_saved(flags, &bytes).unwrap(), saved, "{mask:b}");
+        }
     }
 
     #[test]

@@ -476,3 +476,62 @@ fn a_co_simulation_state_is_refused_by_a_model_exchange_instance() {
         fmi2::fmi2FreeInstance(me);
     }
 }
+
+/// The Float64 outputs of the unit (every one of the record, `iterations` among them).
+fn real_outputs() -> Vec<u32> {
+    use cablestab_fmi::variables::{Causality, Kind};
+    cablestab_fmu::variables::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
+        .map(|v| v.vr)
+        .collect()
+}
+
+#[test]
+fn a_serialized_state_continues_bit_for_bit_in_a_fresh_instance() {
+    // The state carries the forces of the last samples, from which each start is
+    // predicted (docs/SPEC.md 10.5): the restored unit makes the same predictions.
+    let outputs = real_outputs();
+    let run = |unit: &Unit, from: usize| -> Vec<Vec<f64>> {
+        (from..from + 40)
+            .map(|k| {
+                assert_eq!(unit.step(k as f64 * 0.01, 0.01), OK);
+                unit.get(&outputs)
+            })
+            .collect()
+    };
+    let original = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    assert_eq!(original.initialize(), OK);
+    run(&original, 0);
+    let (mut state, mut size) = (std::ptr::null_mut(), 0usize);
+    let bytes = unsafe {
+        assert_eq!(fmi3::fmi3GetFMUState(original.instance, &mut state), OK);
+        assert_eq!(
+            fmi3::fmi3SerializedFMUStateSize(original.instance, state, &mut size),
+            OK
+        );
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            fmi3::fmi3SerializeFMUState(original.instance, state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        assert_eq!(fmi3::fmi3FreeFMUState(original.instance, &mut state), OK);
+        bytes
+    };
+    let expected = run(&original, 40);
+    let fresh = Unit::co_simulation(&token(FmiVersion::Fmi3)).unwrap();
+    assert_eq!(fresh.initialize(), OK);
+    let mut restored = std::ptr::null_mut();
+    unsafe {
+        assert_eq!(
+            fmi3::fmi3DeserializeFMUState(fresh.instance, bytes.as_ptr(), size, &mut restored),
+            OK
+        );
+        assert_eq!(fmi3::fmi3SetFMUState(fresh.instance, restored), OK);
+        assert_eq!(fmi3::fmi3FreeFMUState(fresh.instance, &mut restored), OK);
+    }
+    let continued = run(&fresh, 40);
+    let bits =
+        |rows: &[Vec<f64>]| -> Vec<Vec<u64>> { rows.iter().map(|r| r.iter().map(|v| v.to_bits()).collect()).collect() };
+    assert_eq!(bits(&continued), bits(&expected));
+}
