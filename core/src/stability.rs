@@ -179,12 +179,14 @@ impl TrajectoryWarmStart {
         predicted_start(self.midline, &self.midline_recent)
     }
 
-    /// Records the outcome of a sample at P: its forces, `None` when infeasible.
+    /// Records the outcome of a sample at P (docs/SPEC.md section 10.5): its forces,
+    /// `None` when infeasible or failed, which breaks the history the start is
+    /// extrapolated from (the last feasible forces stay the warm start).
     pub fn record_effector(&mut self, solved: Option<[f64; 4]>) {
         record(&mut self.effector, &mut self.effector_recent, solved);
     }
 
-    /// Records the outcome of a sample at Q.
+    /// Records the outcome of a sample at Q, as [`Self::record_effector`] at P.
     pub fn record_midline(&mut self, solved: Option<[f64; 4]>) {
         record(&mut self.midline, &mut self.midline_recent, solved);
     }
