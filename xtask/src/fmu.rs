@@ -231,8 +231,9 @@ pub fn test() -> Result<(), String> {
     // Downloads and installs, beside the cross builds that keep both cores busy.
     let tools = std::thread::spawn(|| {
         platforms::install_tools()?;
-        importer::install_tools()?;
-        venv()
+        let python = venv()?;
+        importer::prepare()?;
+        Ok(python)
     });
     let (fmus, builds) = build_fmus()?;
     let python = shell::joined(tools, "installing the FMU tests' tools")?;

@@ -29,8 +29,14 @@ fn has_libclang() -> bool {
         .any(|e| e.path().join("lib/libclang.so").exists())
 }
 
-/// Installs Debian's libclang-dev when missing (the fmi crate's bindgen needs it).
-pub fn install_tools() -> Result<(), String> {
+/// Installs Debian's libclang-dev when missing (the fmi crate's bindgen needs it)
+/// and builds the importer (its own target folder, so beside the FMU builds: when
+/// the other chains of `cargo xtask test` end, their last LTO links leave a core free).
+pub fn prepare() -> Result<(), String> {
+    build_importer().map(|_| ())
+}
+
+fn install_tools() -> Result<(), String> {
     let packages: &[&str] = if has_libclang() { &[] } else { &["libclang-dev"] };
     shell::apt_install(packages, false)
 }
