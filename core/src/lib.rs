@@ -53,6 +53,7 @@ pub mod stiffness;
 pub mod study;
 mod symmetric3;
 pub mod trajectory;
+mod vec3;
 pub mod winch;
 pub mod workspace;
 

@@ -14,6 +14,8 @@
 //! Every eigenvalue comes to within a few ulps of the largest entry (the accuracy of a
 //! backward-stable solver such as nalgebra's), and the eigenvectors are orthonormal.
 
+use crate::vec3::{cross, dot};
+
 /// Eigenvalues ascending and unit eigenvectors (`vectors[k]` belongs to `values[k]`) of
 /// the symmetric matrix whose upper triangle `a` holds (docs/SPEC.md section 12.4;
 /// module documentation). NaN everywhere when an entry is not finite.
@@ -85,18 +87,6 @@ fn largest_root(rho: f64) -> f64 {
         beta = next;
     }
     beta
-}
-
-fn cross(x: &[f64; 3], y: &[f64; 3]) -> [f64; 3] {
-    [
-        x[1] * y[2] - x[2] * y[1],
-        x[2] * y[0] - x[0] * y[2],
-        x[0] * y[1] - x[1] * y[0],
-    ]
-}
-
-fn dot(x: &[f64; 3], y: &[f64; 3]) -> f64 {
-    x[0] * y[0] + x[1] * y[1] + x[2] * y[2]
 }
 
 fn unit(x: [f64; 3]) -> [f64; 3] {

@@ -23,6 +23,7 @@ use crate::elastic::{catenary_state, CableMaterial};
 use crate::error::InputError;
 use crate::pose::{cable_spans, PoseInput};
 use crate::robot::Robot;
+use crate::vec3::{cross, dot};
 
 pub use constraint::Constraint;
 
@@ -245,18 +246,6 @@ pub(crate) fn solve3(m: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>>
     let determinant = dot(&r0, &c0);
     let x = Vector3::from_fn(|k, _| (c0[k] * b[0] + c1[k] * b[1] + c2[k] * b[2]) / determinant);
     (determinant != 0.0 && x.iter().all(|v| v.is_finite())).then_some(x)
-}
-
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// The unit null vector of a full-rank 3x4 matrix from its signed 3x3 minors,
