@@ -84,6 +84,22 @@ def test_robot_file_forces_and_bad_poses_match_batch(cli, tmp_path):
     assert result["speed_exceeded"].any()
 
 
+def test_elastic_robot_matches_batch(cli, tmp_path, spiral):
+    """The paper's robot with EA = 2e5 N along the spiral: the record, winch lengths and
+    stretches among it, as the CLI writes it."""
+    config = tmp_path / "robot.toml"
+    config.write_text("cable_stiffness = 2.0e5\n")
+    robot = cablestab.Robot.from_file(config)
+    assert robot.to_dict()["cable_stiffness"] == 2.0e5
+    poses = spiral[1][::10]
+    result = cablestab.evaluate(robot, poses)
+    assert_same_as_batch(result, batch_csv(cli, tmp_path, poses, "catenary", config))
+    assert result["feasible"].all()
+    for i in range(1, 5):
+        assert (result[f"stretch{i}"] > 0.0).all()
+        assert (result[f"L0_{i}"] < result[f"L{i}"]).all()
+
+
 def test_dataframe_in_and_out(spiral):
     times, poses, _ = spiral
     frame = pd.DataFrame(poses, columns=cablestab.POSE_COLUMNS[:9])
