@@ -133,15 +133,22 @@ def unit(request):
         shutil.rmtree(directory, ignore_errors=True)
 
 
+LIBRARY_LOADING = threading.Lock()
+
+
 def slave(unzipped, version, name="a", log=None, model_exchange=False, logging_on=False):
     directory, md = unzipped[version]
     cls = {(2, False): FMU2Slave, (2, True): FMU2Model, (3, False): FMU3Slave, (3, True): FMU3Model}[
         (version, model_exchange)
     ]
     interface = md.modelExchange if model_exchange else md.coSimulation
-    fmu = cls(
-        guid=md.guid, unzipDirectory=directory, modelIdentifier=interface.modelIdentifier, instanceName=name
-    )
+    # fmpy loads the library with the process's working directory changed to it and
+    # back, which two threads interleave: the test of two threads could leave the
+    # process in an extracted folder that the fixture then deletes.
+    with LIBRARY_LOADING:
+        fmu = cls(
+            guid=md.guid, unzipDirectory=directory, modelIdentifier=interface.modelIdentifier, instanceName=name
+        )
     log = log or Log()
     if version == 2:
         fmu.instantiate(callbacks=log.fmi2_callbacks(), loggingOn=logging_on)
