@@ -221,8 +221,7 @@ impl Plant {
         };
         // The integrator's stages are not equally spaced in time (and a rejected step
         // goes back): start from the last solution, not from an extrapolation.
-        self.stability_warm.effector_recent = [None; 3];
-        self.stability_warm.midline_recent = [None; 3];
+        self.stability_warm.forget_history();
         let report = self.stability.evaluate_along(&pose, &mut self.stability_warm)?;
         let mass = self.spec.robot.spec().end_effector_mass;
         Ok(PlantEvaluation {

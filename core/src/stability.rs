@@ -186,6 +186,14 @@ impl TrajectoryWarmStart {
         record(&mut self.effector, &mut self.effector_recent, solved);
     }
 
+    /// Forgets the samples the next start would be extrapolated from, keeping the last
+    /// feasible forces as the start: for evaluations not equally spaced in time (an
+    /// integrator's stages), where an extrapolation assumes they are.
+    pub fn forget_history(&mut self) {
+        self.effector_recent = [None; 3];
+        self.midline_recent = [None; 3];
+    }
+
     /// Records the outcome of a sample at Q, as [`Self::record_effector`] at P.
     pub fn record_midline(&mut self, solved: Option<[f64; 4]>) {
         record(&mut self.midline, &mut self.midline_recent, solved);
@@ -543,8 +551,7 @@ mod tests {
             let pose = spiral.pose(k as f64 * 0.01);
             let a = context.evaluate_along(&pose, &mut predicted).unwrap();
             // The start of before the predictor: the last solution alone.
-            last_only.effector_recent = [None; 3];
-            last_only.midline_recent = [None; 3];
+            last_only.forget_history();
             let b = context.evaluate_along(&pose, &mut last_only).unwrap();
             let (a, b) = (a.distribution.unwrap(), b.distribution.unwrap());
             for (x, y) in a.tensions().iter().zip(b.tensions()) {

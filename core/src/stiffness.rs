@@ -104,12 +104,9 @@ impl Stiffness {
         }
     }
 
-    /// [`Self::lowest_frequency`] of `matrix` and `mass`: the same eigenvalues, bit for
-    /// bit (one function computes both), without building the report.
+    /// [`Self::lowest_frequency`] of `matrix` and `mass`.
     pub fn lowest_frequency_of(matrix: Matrix3<f64>, mass: f64) -> Option<f64> {
-        let (eigenvalues, _) = symmetric_eigen(&symmetrised(&matrix));
-        let positive = eigenvalues[0] > 0.0 && eigenvalues.iter().all(|l| l.is_finite());
-        positive.then(|| natural_frequency(eigenvalues[0], mass))
+        Self::new(matrix, mass).lowest_frequency()
     }
 
     /// True when K is positive definite: the equilibrium is stable.

@@ -232,11 +232,12 @@ pub fn test() -> Result<(), String> {
     let tools = std::thread::spawn(|| {
         platforms::install_tools()?;
         let python = venv()?;
-        importer::prepare()?;
-        Ok(python)
+        Ok((python, importer::build()?))
     });
-    let (fmus, builds) = build_fmus()?;
-    let python = shell::joined(tools, "installing the FMU tests' tools")?;
+    let built = build_fmus();
+    let tools = shell::joined(tools, "installing the FMU tests' tools");
+    let (fmus, builds) = built?;
+    let (python, importer) = tools?;
     for required in [cross::LINUX_X86_64, cross::WINDOWS_X86_64] {
         if let Some((_, why)) = builds.skipped.iter().find(|(p, _)| *p == required) {
             return Err(format!("the tests need the {} binary: {why}", required.name));
@@ -256,7 +257,7 @@ pub fn test() -> Result<(), String> {
     platforms::run_harnesses(&calculator[0], &calculator[1], builds.zig_bin.as_deref())?;
     // The CLI to compare with and the spiral's feed-forward lengths for the plant's tests.
     let programs = shell::test_programs()?;
-    importer::test(calculator, &programs.cli)?;
+    importer::test(&importer, calculator, &programs.cli)?;
     let c_dir = root().join("target/c_abi");
     std::fs::create_dir_all(&c_dir).map_err(|e| format!("{}: {e}", c_dir.display()))?;
     // The C program links the library the FMUs hold for Linux x86-64.

@@ -111,10 +111,9 @@ pub fn test() -> Result<(), String> {
 /// ([`shell::test_programs`]).
 pub fn build_for_tests() -> Result<PathBuf, String> {
     let chromium = prepare()?;
-    build()?;
-    let cli = shell::test_programs()?.cli;
+    let built = build().and_then(|()| shell::test_programs());
     shell::joined(chromium, "the Chromium install")?;
-    Ok(cli)
+    Ok(built?.cli)
 }
 
 /// The tests of a page built by [`build_for_tests`]. Some of them time the page and
@@ -126,7 +125,6 @@ pub fn run_tests(cli: &Path) -> Result<(), String> {
         .arg("--test-reporter=spec")
         .arg(root().join("www/tests/api.test.mjs"))
         .env("CABLESTAB_CLI", cli))?;
-    ensure_chromium()?;
     let listener = TcpListener::bind("127.0.0.1:0").map_err(|e| format!("cannot start the test server: {e}"))?;
     let address = listener.local_addr().map_err(|e| e.to_string())?;
     let port = address.port();

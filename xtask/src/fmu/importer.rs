@@ -29,21 +29,13 @@ fn has_libclang() -> bool {
         .any(|e| e.path().join("lib/libclang.so").exists())
 }
 
-/// Installs Debian's libclang-dev when missing (the fmi crate's bindgen needs it)
-/// and builds the importer (its own target folder, so beside the FMU builds: when
-/// the other chains of `cargo xtask test` end, their last LTO links leave a core free).
-pub fn prepare() -> Result<(), String> {
-    build_importer().map(|_| ())
-}
-
-fn install_tools() -> Result<(), String> {
+/// Builds the importer program (its own workspace, its own target folder, so it can
+/// build beside the FMU builds: when the other chains of `cargo xtask test` end, their
+/// last LTO links leave a core free), installing Debian's libclang-dev when missing
+/// (the fmi crate's bindgen needs it); returns the program.
+pub fn build() -> Result<PathBuf, String> {
     let packages: &[&str] = if has_libclang() { &[] } else { &["libclang-dev"] };
-    shell::apt_install(packages, false)
-}
-
-/// Builds the importer program (its own workspace, its own target folder).
-fn build_importer() -> Result<PathBuf, String> {
-    install_tools()?;
+    shell::apt_install(packages, false)?;
     let target = root().join("target/rust-fmi");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     run(Command::new(cargo)
@@ -106,9 +98,8 @@ fn cli_spiral(cli: &Path) -> Result<Vec<Vec<f64>>, String> {
         .collect()
 }
 
-/// Loads each FMU with rust-fmi, steps the spiral and compares with the CLI.
-pub fn test(fmus: &[PathBuf], cli: &Path) -> Result<(), String> {
-    let importer = build_importer()?;
+/// Loads each FMU with `importer` ([`build`]), steps the spiral and compares with the CLI.
+pub fn test(importer: &Path, fmus: &[PathBuf], cli: &Path) -> Result<(), String> {
     let expected = cli_spiral(cli)?;
     if expected.len() != STEPS + 1 {
         return Err(format!(
@@ -123,7 +114,7 @@ pub fn test(fmus: &[PathBuf], cli: &Path) -> Result<(), String> {
         .collect();
     for fmu in fmus {
         let text = output(
-            Command::new(&importer)
+            Command::new(importer)
                 .arg(fmu)
                 .args([STEPS.to_string(), STEP_SIZE.to_string()])
                 .args(&vrs),

@@ -193,8 +193,8 @@ pub fn run_harnesses(fmu2: &Path, fmu3: &Path, zig_bin: Option<&Path>) -> Result
         Command::new(linux.join("step_spiral")).args(harness_arguments(&linux.join(format!("{id}.so")))),
     )?)?;
 
-    // Windows x86-64 under wine, with the test-only bcryptprimitives stand-in.
-    install_tools()?;
+    // Windows x86-64 under wine, with the test-only bcryptprimitives stand-in (wine
+    // and mingw-w64 from [`install_tools`]).
     let win = dir.join("win64");
     extract(
         fmu2,
