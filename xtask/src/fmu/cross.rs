@@ -15,6 +15,10 @@ use crate::shell::{self, root, run};
 const CARGO_ZIGBUILD: &str = "cargo-zigbuild==0.24.1";
 const ZIGLANG: &str = "ziglang==0.17.1";
 
+/// Set (to anything) in the environment, `cargo xtask fmu` builds only this machine's
+/// platform, natively and without zig: a quick FMU for development, never one to ship.
+pub const NATIVE_ONLY: &str = "CABLESTAB_FMU_NATIVE_ONLY";
+
 /// One platform of the FMUs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Platform {
@@ -193,6 +197,13 @@ fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
 /// the ones that cannot be built here.
 pub fn build_all() -> Builds {
     let mut builds = Builds::default();
+    if std::env::var_os(NATIVE_ONLY).is_some() {
+        builds.skipped = PLATFORMS
+            .iter()
+            .map(|&p| (p, format!("{NATIVE_ONLY} is set: this machine's platform only")))
+            .collect();
+        return builds;
+    }
     let bin = match zig_venv() {
         Ok(bin) => bin,
         Err(e) => {
