@@ -80,7 +80,13 @@ pub fn load_robot(path: &Path) -> Result<Robot, String> {
             let message = e.to_string();
             let suffix = format!(" at line {} column {}", e.line(), e.column());
             let message = message.strip_suffix(&suffix).unwrap_or(&message);
-            format!("{name}: line {}, column {}: {message}", e.line(), e.column())
+            // A field check after parsing has no position (serde_json says line 0):
+            // its message names the field instead.
+            if e.line() == 0 {
+                format!("{name}: {message}")
+            } else {
+                format!("{name}: line {}, column {}: {message}", e.line(), e.column())
+            }
         }),
         Format::Toml => toml::from_str(text).map_err(|e| {
             let message = e.message().trim().replace('\n', " ");

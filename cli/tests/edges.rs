@@ -60,14 +60,14 @@ fn robot_files_with_extra_or_missing_entries_are_refused() {
         (
             "four.toml",
             "pulleys = [[0, 0, 23, 7], [100, 0, 23], [100, 90, 23], [0, 90, 23]]\n",
-            "robot.pulleys[1]",
+            "robot.pulleys[0]",
         ),
         ("array.json", "[]", "robot"),
         ("heavy.toml", "end_effector_mass = 1e308\n", "robot.end_effector_mass"),
         (
             "far.toml",
             "pulleys = [[0, 0, 1e13], [100, 0, 1e13], [100, 90, 1e13], [0, 90, 1e13]]\n",
-            "robot.pulleys[1].z",
+            "robot.pulleys[0].z",
         ),
     ];
     for (name, text, field) in files {

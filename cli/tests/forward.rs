@@ -67,7 +67,7 @@ fn a_load_moves_the_pose() {
 fn bad_input_is_one_line() {
     for (args, needle) in [
         (vec!["forward", "--lengths", "50,1"], "expected 4"),
-        (vec!["forward", "--lengths", "50,-1,3,4"], "forward.lengths[2]"),
+        (vec!["forward", "--lengths", "50,-1,3,4"], "forward.lengths[1]"),
         (vec!["forward", "--lengths", "10,10,10,10"], "no static equilibrium"),
         (vec!["forward", "--lengths", LENGTHS, "--guess", "1,2"], "--guess"),
         (

@@ -22,9 +22,9 @@ use crate::cable::{CableModel, CableSpan};
 use crate::elastic::{irvine_spans, length_guess, solve_for_length, spans_and_jacobian, CableMaterial, ElasticError};
 use crate::error::{finite3, positive, InputError};
 use crate::pose::{cable_spans, PoseInput};
-use crate::robot::Robot;
+use crate::robot::{at_most, at_most_axis, Robot, MAX_COORDINATE, MAX_FORCE};
 use crate::stiffness::{straight_chord_stiffness, Stiffness};
-use crate::tension::tension_distribution;
+use crate::tension::{tension_distribution, RESIDUAL_TOLERANCE};
 use crate::winch::{cable_states, material};
 
 const MAX_ITERATIONS: u32 = 100;
@@ -34,6 +34,10 @@ const STEP_TOLERANCE: f64 = 1e-12;
 const FORCE_ROUND_OFF: f64 = 1e-13;
 /// A straight inextensible cable is taut when `|B - P| >= L0 (1 - TAUT)`.
 const TAUT: f64 = 1e-9;
+/// Shortest accepted length, relative to the robot size (docs/SPEC.md section 10.4):
+/// the least horizontal span of a cable (`pose::cable_spans`), below which P cannot be
+/// told apart from its pulley.
+pub const MIN_LENGTH_RATIO: f64 = 1e-9;
 
 /// What forward statics is given.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -113,13 +117,7 @@ pub fn forward_statics(
     model: CableModel,
     input: &ForwardInput,
 ) -> Result<ForwardSolution, ForwardError> {
-    for (i, &l) in input.lengths.iter().enumerate() {
-        positive(&format!("forward.lengths[{}]", i + 1), l)?;
-    }
-    finite3("forward.external_force", input.external_force)?;
-    if let Some(g) = input.guess {
-        finite3("forward.guess", g)?;
-    }
+    check_input(robot, input)?;
     let load = Vector3::from(
         PoseInput {
             external_force: input.external_force,
@@ -132,6 +130,86 @@ pub fn forward_statics(
             "the load is zero: every pose with slack cables is an equilibrium".into(),
         ));
     }
+    checked(solve(robot, model, input, load)?)
+}
+
+/// Refuses lengths outside `[MIN_LENGTH_RATIO size, MAX_COORDINATE]`, forces beyond
+/// [`MAX_FORCE`] and a guess beyond [`MAX_COORDINATE`] (docs/SPEC.md section 10.4).
+/// Lengths are numbered from 0, as in every field path.
+fn check_input(robot: &Robot, input: &ForwardInput) -> Result<(), InputError> {
+    let shortest = MIN_LENGTH_RATIO * robot.size();
+    for (i, &l) in input.lengths.iter().enumerate() {
+        let field = format!("forward.lengths[{i}]");
+        positive(&field, l)?;
+        at_most(&field, l, MAX_COORDINATE, "m")?;
+        if l < shortest {
+            return Err(InputError::invalid(
+                field,
+                format!(
+                    "must be at least {MIN_LENGTH_RATIO:e} of the robot size ({shortest:e} m), got {l:e} m \
+                     (docs/SPEC.md section 10.4)"
+                ),
+            ));
+        }
+    }
+    finite3("forward.external_force", input.external_force)?;
+    for (axis, f) in ["x", "y", "z"].iter().zip(input.external_force) {
+        at_most_axis("forward.external_force", axis, f.abs(), MAX_FORCE, "N in magnitude")?;
+    }
+    if let Some(g) = input.guess {
+        finite3("forward.guess", g)?;
+        for (axis, x) in ["x", "y", "z"].iter().zip(g) {
+            at_most_axis("forward.guess", axis, x.abs(), MAX_COORDINATE, "m in magnitude")?;
+        }
+    }
+    Ok(())
+}
+
+/// Every returned equilibrium is checked as the inverse's distributions are
+/// (docs/SPEC.md section 10.2): finite, and `|sum_i f_i - F| / |F| <= 1e-9`.
+fn checked(solution: ForwardSolution) -> Result<ForwardSolution, ForwardError> {
+    let c = &solution.cables;
+    let finite = solution.position.iter().all(|x| x.is_finite())
+        && c.iter().all(|c| {
+            [
+                c.horizontal_force,
+                c.vertical_force_effector,
+                c.tension_effector,
+                c.tension_pulley,
+                c.stretch,
+            ]
+            .iter()
+            .all(|x| x.is_finite())
+        })
+        && solution.stiffness.as_ref().is_none_or(|k| {
+            let frequencies = k.frequencies.unwrap_or_default();
+            k.matrix
+                .iter()
+                .flatten()
+                .chain(&k.eigenvalues)
+                .chain(&frequencies)
+                .all(|x| x.is_finite())
+        });
+    if finite && solution.residual <= RESIDUAL_TOLERANCE {
+        return Ok(solution);
+    }
+    Err(ForwardError::NotConverged(if finite {
+        format!(
+            "the equilibrium found misses the load by {:.3e} of it (at most {RESIDUAL_TOLERANCE:e} is accepted)",
+            solution.residual
+        )
+    } else {
+        "the equilibrium found holds a number that is not finite".into()
+    }))
+}
+
+/// Forward statics on input already checked, the load `load` non-zero.
+fn solve(
+    robot: &Robot,
+    model: CableModel,
+    input: &ForwardInput,
+    load: Vector3<f64>,
+) -> Result<ForwardSolution, ForwardError> {
     let material = material(robot, model);
     if model == CableModel::Straight && material.stiffness.is_none() {
         return rigid::solve(robot, &input.lengths, load);
@@ -150,7 +228,7 @@ pub fn forward_statics(
         }));
     };
     match problem.newton(start, None) {
-        Ok((state, iterations)) => Ok(problem.solution(state, iterations, false)),
+        Ok((state, iterations)) => problem.solution(state, iterations, false),
         Err(first) => problem.continuation(start).map_err(|e| match e {
             ForwardError::NotConverged(why) => ForwardError::NotConverged(format!("{first}; then {why}")),
             other => other,
@@ -425,7 +503,7 @@ impl Elastic<'_> {
                 Err(e) => return Err(e),
             }
         }
-        Ok(self.solution(current, iterations, true))
+        self.solution(current, iterations, true)
     }
 
     /// A pose with a feasible tension distribution near `start`: its position, winch
@@ -462,7 +540,17 @@ impl Elastic<'_> {
         ))
     }
 
-    fn solution(&self, state: Iterate, iterations: u32, continued: bool) -> ForwardSolution {
+    /// The result at the converged iterate `state`; refused when a catenary's shape
+    /// misses its span by more than [`RESIDUAL_TOLERANCE`] of the robot size.
+    fn solution(&self, state: Iterate, iterations: u32, continued: bool) -> Result<ForwardSolution, ForwardError> {
+        let size = self.robot.size();
+        if let Some(i) = (0..4).find(|&i| !(state.gaps[i].norm() <= RESIDUAL_TOLERANCE * size)) {
+            return Err(ForwardError::NotConverged(format!(
+                "cable {}: its shape misses its span by {:.3e} m",
+                i + 1,
+                state.gaps[i].norm()
+            )));
+        }
         let w = self.material.weight;
         let cables = std::array::from_fn(|i| match state.forces[i] {
             Some(hv) => {
@@ -493,7 +581,7 @@ impl Elastic<'_> {
             },
         });
         let stiffness = Stiffness::new(state.stiffness, self.robot.spec().end_effector_mass);
-        ForwardSolution {
+        Ok(ForwardSolution {
             model: self.model,
             position: state.position.into(),
             cables,
@@ -502,7 +590,7 @@ impl Elastic<'_> {
             iterations,
             continued,
             residual: state.misfit.norm() / self.load.norm(),
-        }
+        })
     }
 }
 

@@ -247,12 +247,7 @@ fn degrees_from_differences(differences: &[Vec<f64>], options: &GraOptions, weig
             row.iter()
                 .zip(weights)
                 .map(|(&delta, &w)| {
-                    // Every difference zero: the sequences coincide, a perfect relation.
-                    let coefficient = if delta_max == 0.0 {
-                        1.0
-                    } else {
-                        (delta_min + options.zeta * delta_max) / (delta + options.zeta * delta_max)
-                    };
+                    let coefficient = coefficient(delta, delta_min, delta_max, options.zeta);
                     w * coefficient
                 })
                 .sum::<f64>()
@@ -261,6 +256,23 @@ fn degrees_from_differences(differences: &[Vec<f64>], options: &GraOptions, weig
         .collect();
     let ranks = ranks(&degrees);
     GraResult { degrees, ranks }
+}
+
+/// `xi = (Delta_min + zeta Delta_max) / (Delta + zeta Delta_max)`, in (0, 1]. Where
+/// `zeta Delta_max` is below the normal range (a subnormal zeta or differences) it
+/// would lose its digits or vanish (0 / 0): the ratios to `Delta_max` are formed
+/// first, `(Delta_min / Delta_max + zeta) / (Delta / Delta_max + zeta)`.
+fn coefficient(delta: f64, delta_min: f64, delta_max: f64, zeta: f64) -> f64 {
+    // Every difference zero: the sequences coincide, a perfect relation.
+    if delta_max == 0.0 {
+        return 1.0;
+    }
+    let scaled = zeta * delta_max;
+    if scaled >= f64::MIN_POSITIVE {
+        (delta_min + scaled) / (delta + scaled)
+    } else {
+        (delta_min / delta_max + zeta) / (delta / delta_max + zeta)
+    }
 }
 
 /// Rank of each degree, 1 for the largest.

@@ -328,7 +328,7 @@ fn validate_state(state: &PlantState) -> Result<(), InputError> {
 fn validate_rates(input: &PlantInput, rates: &[f64; 4], dt: f64) -> Result<PlantInput, InputError> {
     let mut end = *input;
     for (i, &rate) in rates.iter().enumerate() {
-        let field = || format!("plant.unstrained_length_rates[{}]", i + 1);
+        let field = || format!("plant.unstrained_length_rates[{i}]");
         if !rate.is_finite() {
             finite(&field(), rate)?;
         }
@@ -351,7 +351,7 @@ fn validate_input(input: &PlantInput) -> Result<(), InputError> {
     for (i, &l0) in input.unstrained_lengths.iter().enumerate() {
         // The field name is only built for the error: this runs for every evaluation.
         if !(l0 > 0.0 && l0.is_finite()) {
-            positive(&format!("plant.unstrained_lengths[{}]", i + 1), l0)?;
+            positive(&format!("plant.unstrained_lengths[{i}]"), l0)?;
         }
     }
     finite3("plant.external_force", input.external_force)?;

@@ -23,6 +23,12 @@ pub const MAX_INDEX_WEIGHT: f64 = 1e6;
 /// Largest accepted `T_max / T_min` (section 10.4): the tension factors are ratios
 /// of tensions between these bounds.
 pub const MAX_TENSION_RATIO: f64 = 1e30;
+/// Smallest accepted end-effector mass m_p, kg (section 10.4): the natural
+/// frequencies `sqrt(lambda / m_p)` stay finite.
+pub const MIN_MASS: f64 = 1e-100;
+/// Largest accepted axial stiffness EA, N (section 10.4). The smallest is T_max: a
+/// cable at T_max is stretched by at most its own length (strain <= 1).
+pub const MAX_CABLE_STIFFNESS: f64 = MAX_FORCE;
 
 /// Weights of the stability index, docs/SPEC.md section 4:
 /// `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`.
@@ -85,8 +91,7 @@ fn four_points<'de, D: Deserializer<'de>>(deserializer: D) -> Result<[[f64; 3]; 
             while let Some(point) = seq.next_element::<Vec<f64>>()? {
                 if point.len() != 3 {
                     return Err(de::Error::custom(format!(
-                        "robot.pulleys[{}]: must have exactly 3 coordinates [x, y, z], got {}",
-                        count + 1,
+                        "robot.pulleys[{count}]: must have exactly 3 coordinates [x, y, z], got {}",
                         point.len()
                     )));
                 }
@@ -214,12 +219,13 @@ impl Robot {
     /// everywhere).
     pub fn new(spec: RobotSpec) -> Result<Self, InputError> {
         for (i, pulley) in spec.pulleys.iter().enumerate() {
-            let field = format!("robot.pulleys[{}]", i + 1);
+            let field = format!("robot.pulleys[{i}]");
             finite3(&field, *pulley)?;
             within_coordinates(&field, *pulley)?;
         }
         positive("robot.cable_density", spec.cable_density)?;
         positive("robot.end_effector_mass", spec.end_effector_mass)?;
+        at_least("robot.end_effector_mass", spec.end_effector_mass, MIN_MASS, "kg")?;
         positive("robot.tension_min", spec.tension_min)?;
         positive("robot.tension_max", spec.tension_max)?;
         at_most("robot.tension_max", spec.tension_max, MAX_FORCE, "N")?;
@@ -279,6 +285,17 @@ impl Robot {
         }
         if let Some(ea) = spec.cable_stiffness {
             positive("robot.cable_stiffness", ea)?;
+            at_most("robot.cable_stiffness", ea, MAX_CABLE_STIFFNESS, "N")?;
+            if ea < spec.tension_max {
+                return Err(InputError::invalid(
+                    "robot.cable_stiffness",
+                    format!(
+                        "must be at least tension_max ({:e} N): a cable at T_max would stretch by more \
+                         than its length, got {ea:e} N (docs/SPEC.md section 10.4)",
+                        spec.tension_max
+                    ),
+                ));
+            }
             crate::elastic::check_available()?;
         }
         check_pulley_layout(&spec.pulleys)?;
@@ -362,6 +379,17 @@ pub(crate) fn at_most(field: &str, value: f64, limit: f64, unit: &str) -> Result
     ))
 }
 
+/// Refuses `value < limit`, saying the limit.
+fn at_least(field: &str, value: f64, limit: f64, unit: &str) -> Result<(), InputError> {
+    if value >= limit {
+        return Ok(());
+    }
+    Err(InputError::invalid(
+        field,
+        format!("must be at least {limit:e} {unit}, got {value:e} {unit} (docs/SPEC.md section 10.4)"),
+    ))
+}
+
 /// [`at_most`] for the component `axis` of the vector `field`; the name
 /// `field.axis` is only built for the error (this runs for every pose).
 pub(crate) fn at_most_axis(field: &str, axis: &str, value: f64, limit: f64, unit: &str) -> Result<(), InputError> {
@@ -393,8 +421,8 @@ fn check_pulley_layout(pulleys: &[[f64; 3]; 4]) -> Result<(), InputError> {
             let d = (pulleys[i][0] - pulleys[j][0]).hypot(pulleys[i][1] - pulleys[j][1]);
             if d <= 1e-9 * scale {
                 return Err(InputError::invalid(
-                    format!("robot.pulleys[{}]", j + 1),
-                    format!("horizontally coincides with pulley {}", i + 1),
+                    format!("robot.pulleys[{j}]"),
+                    format!("horizontally coincides with robot.pulleys[{i}]"),
                 ));
             }
         }

@@ -71,7 +71,7 @@ fn robot_fields_are_validated() {
     assert_eq!(field_of(RobotSpec { gravity: 0.0, ..base() }), "robot.gravity");
     let mut pulleys = base().pulleys;
     pulleys[2][1] = f64::NAN;
-    assert_eq!(field_of(RobotSpec { pulleys, ..base() }), "robot.pulleys[3].y");
+    assert_eq!(field_of(RobotSpec { pulleys, ..base() }), "robot.pulleys[2].y");
     let mut coincident = base().pulleys;
     coincident[3] = coincident[0];
     assert_eq!(
@@ -79,7 +79,7 @@ fn robot_fields_are_validated() {
             pulleys: coincident,
             ..base()
         }),
-        "robot.pulleys[4]"
+        "robot.pulleys[3]"
     );
     let collinear = [
         [0.0, 0.0, 23.0],

@@ -153,7 +153,7 @@ fn bad_lengths_name_the_field() {
     };
     let error = forward_statics(&Robot::default(), CableModel::Catenary, &input).unwrap_err();
     match error {
-        ForwardError::Input(InputError::NotPositive { field, .. }) => assert_eq!(field, "forward.lengths[2]"),
+        ForwardError::Input(InputError::NotPositive { field, .. }) => assert_eq!(field, "forward.lengths[1]"),
         other => panic!("unexpected {other}"),
     }
 }

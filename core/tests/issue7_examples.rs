@@ -79,13 +79,13 @@ fn far_pulleys_and_huge_spans_are_refused_not_looped_on() {
     for pulley in &mut high.pulleys {
         pulley[2] = 1e13;
     }
-    assert_eq!(Robot::new(high).unwrap_err().field(), "robot.pulleys[1].z");
+    assert_eq!(Robot::new(high).unwrap_err().field(), "robot.pulleys[0].z");
     let mut wide = RobotSpec::default();
     for pulley in &mut wide.pulleys {
         pulley[0] *= 1e148;
         pulley[1] *= 1e148;
     }
-    assert_eq!(Robot::new(wide).unwrap_err().field(), "robot.pulleys[2].x");
+    assert_eq!(Robot::new(wide).unwrap_err().field(), "robot.pulleys[1].x");
     // Pulleys at 1e11 m are within the limit: z_M is found, to a tolerance that the
     // float spacing there allows, without looping.
     let mut tall = RobotSpec::default();
@@ -235,7 +235,7 @@ fn robot_files_with_wrong_array_lengths_are_refused() {
     let four_coordinates = "pulleys = [[0, 0, 23, 1], [100, 0, 23], [100, 90, 23], [0, 90, 23]]\n";
     let err = toml::from_str::<Robot>(four_coordinates).unwrap_err().to_string();
     assert!(
-        err.contains("robot.pulleys[1]") && err.contains("3 coordinates"),
+        err.contains("robot.pulleys[0]") && err.contains("3 coordinates"),
         "{err}"
     );
     let three = "pulleys = [[0, 0, 23], [100, 0, 23], [100, 90, 23]]\n";

@@ -348,12 +348,12 @@ fn bad_parameters_inputs_and_states_are_named() {
     bad_input.unstrained_lengths[2] = f64::NAN;
     assert_eq!(
         field(plant.derivatives(&state, &bad_input).map(|_| ())),
-        "plant.unstrained_lengths[3]"
+        "plant.unstrained_lengths[2]"
     );
     bad_input.unstrained_lengths[2] = 0.0;
     assert_eq!(
         field(plant.energy(&state, &bad_input).map(|_| ())),
-        "plant.unstrained_lengths[3]"
+        "plant.unstrained_lengths[2]"
     );
     bad_input = input;
     bad_input.external_force[2] = f64::NEG_INFINITY;

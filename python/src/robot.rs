@@ -24,7 +24,7 @@ use crate::error::{from_core, input_error, to_python};
 /// - `speed_max`: v_max of f(v), m/s; `weights`: dict p1, p2, q1, q2 of Omega_s;
 /// - `midline_top`: z_M, m, or None to compute it.
 ///
-/// Raises `InputError` naming the field (`robot.tension_min`, `robot.pulleys[2].z`).
+/// Raises `InputError` naming the field (`robot.tension_min`, `robot.pulleys[1].z`).
 #[pyclass(name = "Robot", module = "cablestab", frozen)]
 #[derive(Clone)]
 pub struct PyRobot {

@@ -38,7 +38,7 @@ def test_nan_in_robot_is_refused(field):
 
 def test_nan_in_nested_robot_fields():
     pulleys = [[0.0, 0.0, 23.0], [100.0, 0.0, 23.0], [100.0, 90.0, NAN], [0.0, 90.0, 23.0]]
-    raises_field("robot.pulleys[3].z", cablestab.Robot, pulleys=np.array(pulleys))
+    raises_field("robot.pulleys[2].z", cablestab.Robot, pulleys=np.array(pulleys))
     raises_field("robot.weights.q1", cablestab.Robot, weights={"p1": 0.5, "p2": 0.5, "q1": NAN, "q2": 0.5})
 
 

@@ -141,7 +141,7 @@ pub fn unknown_field(given: &Value, known: &Value, path: &str) -> Option<String>
             .iter()
             .zip(k)
             .enumerate()
-            .find_map(|(i, (a, b))| unknown_field(a, b, &format!("{path}[{}]", i + 1))),
+            .find_map(|(i, (a, b))| unknown_field(a, b, &format!("{path}[{i}]"))),
         _ => None,
     }
 }
@@ -607,7 +607,7 @@ mod tests {
             guess: None,
         };
         let error = calc.forward(&input, "catenary").unwrap_err();
-        assert_eq!(error.field.as_deref(), Some("forward.lengths[2]"));
+        assert_eq!(error.field.as_deref(), Some("forward.lengths[1]"));
         // Lengths far too short to reach the end-effector anywhere: an error, no pose.
         let short = ForwardInput {
             lengths: [1.0; 4],

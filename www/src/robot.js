@@ -32,7 +32,7 @@ export function buildRobotForm() {
     let first = null;
     ['x', 'y', 'z'].forEach((axis, k) => {
       const td = document.createElement('td');
-      const input = numberInput({ scope: 'robot', field: `robot.pulleys[${i + 1}].${axis}`, label: `Pulley B${i + 1} ${axis}`, unit: 'm', value: b[k] });
+      const input = numberInput({ scope: 'robot', field: `robot.pulleys[${i}].${axis}`, label: `Pulley B${i + 1} ${axis}`, unit: 'm', value: b[k] });
       input.setAttribute('aria-label', input.dataset.label);
       first = first || input;
       td.appendChild(input);
@@ -68,7 +68,7 @@ export function readRobotForm() {
     const f = input.dataset.field;
     const value = valueOf(input);
     let m;
-    if ((m = f.match(/^robot\.pulleys\[(\d)\]\.([xyz])$/))) spec.pulleys[Number(m[1]) - 1]['xyz'.indexOf(m[2])] = value;
+    if ((m = f.match(/^robot\.pulleys\[(\d)\]\.([xyz])$/))) spec.pulleys[Number(m[1])]['xyz'.indexOf(m[2])] = value;
     else if ((m = f.match(/^robot\.weights\.(\w+)$/))) spec.weights[m[1]] = value;
     else spec[f.slice('robot.'.length)] = value;
   }

@@ -349,7 +349,7 @@ test('real cables: winch lengths and f_min in every pose, elastic robots, forwar
     calc.free();
   }
   const calc = new Calculator(defaultRobot());
-  assert.equal(thrown(() => calc.forward({ lengths: [50, -1, 80, 60], external_force: [0, 0, 0], guess: null }, 'catenary')).field, 'forward.lengths[2]');
+  assert.equal(thrown(() => calc.forward({ lengths: [50, -1, 80, 60], external_force: [0, 0, 0], guess: null }, 'catenary')).field, 'forward.lengths[1]');
   assert.equal(thrown(() => calc.forward({ lengths: [50, 80, 80], external_force: [0, 0, 0], guess: null }, 'catenary')).field, 'forward');
   assert.ok(thrown(() => calc.forward({ lengths: [1, 1, 1, 1], external_force: [0, 0, 0], guess: null }, 'catenary')).message.length > 0);
   assert.equal(thrown(() => new Calculator({ ...defaultRobot(), cable_stiffness: -5 })).field, 'robot.cable_stiffness');

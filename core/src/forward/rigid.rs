@@ -26,7 +26,12 @@ pub(super) fn solve(robot: &Robot, lengths: &[f64; 4], load: Vector3<f64>) -> Re
     let cables = std::array::from_fn(|n| {
         let chord = pulleys[n] - position;
         let t = tensions[n];
-        let unit = chord / chord.norm();
+        // A slack cable pulls nothing, even with P at its pulley (a zero chord).
+        let unit = if t == 0.0 {
+            Vector3::zeros()
+        } else {
+            chord / chord.norm()
+        };
         net += unit * t;
         ForwardCable {
             taut: taut[n],
@@ -151,6 +156,11 @@ fn tensions(
         if let Ok(d) = tension_distribution(robot, CableModel::Straight, &pose, None) {
             return Ok(d.tensions());
         }
+    }
+    if active.is_empty() {
+        return Err(ForwardError::NoEquilibrium(
+            "no cable is taut at the lowest point".into(),
+        ));
     }
     let units: Vec<Vector3<f64>> = active.iter().map(|&n| (pulleys[n] - position).normalize()).collect();
     let a = nalgebra::DMatrix::from_fn(3, units.len(), |r, c| units[c][r]);
