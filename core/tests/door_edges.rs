@@ -390,6 +390,40 @@ mod regressions {
         }
     }
 
+    /// A deep sag limit (r_max = 751) on a short, heavy elastic cable: the parabolic
+    /// guess of the sag bound's H is where the cable's shape overflows; the pose,
+    /// feasible with r_max = 9.6, was lost.
+    #[test]
+    fn a_deeper_sag_limit_keeps_an_elastic_catenary_pose() {
+        let (width, depth) = (1.694292058629878, 9.60244585361365);
+        let tight = RobotSpec {
+            pulleys: [[0.0, 0.0, 1.0], [width, 0.0, 1.0], [width, depth, 1.0], [0.0, depth, 1.0]],
+            cable_density: 1.0,
+            end_effector_mass: 70.0427892051157,
+            tension_min: 331.4248697212989,
+            tension_max: 256600.41573408904,
+            sag_ratio_max: 9.60835508198092,
+            cable_stiffness: Some(20065257.39130218),
+            ..RobotSpec::default()
+        };
+        let pose = PoseInput {
+            position: [0.0, 6.175063565649633, 0.0],
+            acceleration: [6.144541587984832, 0.0, 0.0],
+            ..PoseInput::default()
+        };
+        for stiffness in [tight.cable_stiffness, None] {
+            let tight = RobotSpec { cable_stiffness: stiffness, ..tight.clone() };
+            let loose = RobotSpec {
+                sag_ratio_max: tight.sag_ratio_max * 78.19651162255127,
+                ..tight.clone()
+            };
+            check_monotone(&tight, &loose, &pose).unwrap();
+            let robot = Robot::new(loose).unwrap();
+            let d = tension_distribution(&robot, CableModel::Catenary, &pose, None).unwrap();
+            assert!(d.residual <= 1e-9, "{d:?}");
+        }
+    }
+
     #[test]
     fn a_subnormal_mass_is_refused_naming_it() {
         let error = Robot::new(RobotSpec {

@@ -188,7 +188,8 @@ impl Limits {
 /// The root of an increasing function of H > 0 given as `(value, derivative)`, by
 /// Newton safeguarded with a bracket: bisection inside it, doubling above it while
 /// no positive value has been seen. `floor` is a point where the function is known
-/// to be negative (or 0 when none is known); the root lies above it. Stops when the
+/// to be negative (or 0 when none is known); the root lies above it, and above a
+/// guess where the function cannot be evaluated (NaN) at all. Stops when the
 /// Newton step or the bracket is below 1e-14 of H; past the iteration cap (which
 /// allows about 1000 doublings and 100 bisections, the whole range of double
 /// precision) it reports non-convergence.
@@ -199,6 +200,7 @@ fn increasing_root(f: &dyn Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> Res
     if !(h > 0.0 && h.is_finite()) {
         h = f64::MIN_POSITIVE.max(floor);
     }
+    let mut evaluated = false;
     for _ in 0..ITERATIONS {
         let (value, slope) = f(h);
         if value == 0.0 {
@@ -208,10 +210,17 @@ fn increasing_root(f: &dyn Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> Res
             hi = h;
         } else if value < 0.0 {
             lo = h;
+        } else if !evaluated {
+            // NaN before any number: the guess is an H so small that the heavy
+            // cable's shape overflows (it grows as e^(w l / 2H); the parabolic guess
+            // of a deep sag limit lands there). The root lies above: double.
+            (lo, h) = (h, 2.0 * h);
+            continue;
         } else {
             // NaN: H is past where the formulas can be evaluated.
             break;
         }
+        evaluated = true;
         let mut next = h - value / slope;
         if !(next > lo && next < hi) {
             next = if hi.is_finite() {
