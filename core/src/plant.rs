@@ -17,7 +17,7 @@ use crate::cable::CableModel;
 use crate::error::{finite, finite3, positive, InputError};
 use crate::forward::{forward_statics, ForwardError, ForwardInput};
 use crate::pose::{PoseInput, MAX_SPEED};
-use crate::robot::{at_most_axis, within_coordinates, Robot, MAX_FORCE};
+use crate::robot::{at_most, at_most_axis, within_coordinates, Robot, MAX_COORDINATE, MAX_FORCE};
 use crate::stability::{StabilityContext, TrajectoryWarmStart};
 use crate::stiffness::Stiffness;
 
@@ -350,8 +350,10 @@ fn validate_rates(input: &PlantInput, rates: &[f64; 4], dt: f64) -> Result<Plant
 fn validate_input(input: &PlantInput) -> Result<(), InputError> {
     for (i, &l0) in input.unstrained_lengths.iter().enumerate() {
         // The field name is only built for the error: this runs for every evaluation.
-        if !(l0 > 0.0 && l0.is_finite()) {
-            positive(&format!("plant.unstrained_lengths[{i}]"), l0)?;
+        if !(l0 > 0.0 && l0 <= MAX_COORDINATE) {
+            let field = format!("plant.unstrained_lengths[{i}]");
+            positive(&field, l0)?;
+            at_most(&field, l0, MAX_COORDINATE, "m")?;
         }
     }
     finite3("plant.external_force", input.external_force)?;

@@ -250,19 +250,28 @@ fn check_monotone(tight: &RobotSpec, loose: &RobotSpec, pose: &PoseInput) -> Res
     Ok(())
 }
 
+/// Uniform in the logarithm over `[lo, hi)`.
+fn log_uniform(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    (lo.log10()..hi.log10()).prop_map(|e| 10f64.powf(e))
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
+    /// Robots over orders of magnitude (frame, density, mass, bounds, sag limits from
+    /// 1e-3 to 10 loosened up to 1e3), poses in and around the frame with loads, EA
+    /// from T_max up or inextensible: loosening any one bound keeps the pose.
     #[test]
     fn loosening_a_bound_never_loses_an_elastic_catenary_pose(
-        width in 5.0..300.0f64, depth in 5.0..300.0f64, height in 3.0..80.0f64, skew in -0.3..0.3f64,
-        density in 0.001..3.0f64, mass in 0.1..500.0f64,
-        tension_min in 0.1..200.0f64, tension_span in 10.0..50_000.0f64, sag in 0.01..0.5f64,
-        fx in -0.2..1.2f64, fy in -0.2..1.2f64, fz in -0.5..1.1f64,
-        ax in -20.0..20.0f64, az in -20.0..20.0f64, which in 0..3u8, factor in 1.0..10.0f64,
-        stiffness in prop_oneof![Just(None), (1.0..1e5f64).prop_map(Some)],
+        width in log_uniform(1.0, 1e3), depth in log_uniform(1.0, 1e3), height in log_uniform(1.0, 300.0),
+        skew in -0.4..0.4f64, density in log_uniform(1e-3, 10.0), mass in log_uniform(1e-2, 1e4),
+        tension_min in log_uniform(1e-3, 1e3), ratio in log_uniform(1.01, 1e6), sag in log_uniform(1e-3, 10.0),
+        fx in -0.3..1.3f64, fy in -0.3..1.3f64, fz in -1.0..1.1f64,
+        acceleration in prop::array::uniform3(-20.0..20.0f64), fex in -500.0..500.0f64, fez in -500.0..500.0f64,
+        factor in log_uniform(1.0000001, 1e3),
+        stiffness in prop_oneof![Just(None), log_uniform(1.0, 1e8).prop_map(Some)],
     ) {
-        let tension_max = tension_min + tension_span;
+        let tension_max = tension_min * ratio;
         let tight = RobotSpec {
             pulleys: [
                 [0.0, 0.0, height],
@@ -279,18 +288,21 @@ proptest! {
             cable_stiffness: stiffness.map(|s| s * tension_max * factor),
             ..RobotSpec::default()
         };
-        let mut loose = tight.clone();
-        match which {
-            0 => loose.sag_ratio_max *= factor,
-            1 => loose.tension_max *= factor,
-            _ => loose.tension_min /= factor,
-        }
         let pose = PoseInput {
             position: [fx * width, fy * depth, fz * height],
-            acceleration: [ax, 0.0, az],
+            acceleration,
+            external_force: [fex, 0.0, fez],
             ..PoseInput::default()
         };
-        check_monotone(&tight, &loose, &pose)?;
+        for which in 0..3 {
+            let mut loose = tight.clone();
+            match which {
+                0 => loose.sag_ratio_max = (sag * factor).min(1e3),
+                1 => loose.tension_max *= factor,
+                _ => loose.tension_min /= factor,
+            }
+            check_monotone(&tight, &loose, &pose)?;
+        }
     }
 }
 
@@ -397,7 +409,12 @@ mod regressions {
     fn a_deeper_sag_limit_keeps_an_elastic_catenary_pose() {
         let (width, depth) = (1.694292058629878, 9.60244585361365);
         let tight = RobotSpec {
-            pulleys: [[0.0, 0.0, 1.0], [width, 0.0, 1.0], [width, depth, 1.0], [0.0, depth, 1.0]],
+            pulleys: [
+                [0.0, 0.0, 1.0],
+                [width, 0.0, 1.0],
+                [width, depth, 1.0],
+                [0.0, depth, 1.0],
+            ],
             cable_density: 1.0,
             end_effector_mass: 70.0427892051157,
             tension_min: 331.4248697212989,
@@ -412,7 +429,10 @@ mod regressions {
             ..PoseInput::default()
         };
         for stiffness in [tight.cable_stiffness, None] {
-            let tight = RobotSpec { cable_stiffness: stiffness, ..tight.clone() };
+            let tight = RobotSpec {
+                cable_stiffness: stiffness,
+                ..tight.clone()
+            };
             let loose = RobotSpec {
                 sag_ratio_max: tight.sag_ratio_max * 78.19651162255127,
                 ..tight.clone()

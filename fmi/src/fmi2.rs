@@ -785,11 +785,15 @@ pub unsafe fn fmi2GetIntegerStatus<M: Model>(c: Component, _kind: c_int, _value:
     })
 }
 
-/// `fmi2GetBooleanStatus`: `fmi2Terminated` (kind 3) is always false.
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (kind 3) is true after a Discarded step.
+/// Such a step leaves the unit at its start (`fmi2LastSuccessfulTime` is the
+/// communication point), so the same step retried gives the same Discard: the
+/// simulation cannot go on unless the master changes inputs or restores a state.
 pub unsafe fn fmi2GetBooleanStatus<M: Model>(c: Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
     status(unsafe {
-        call::<M>(c, "fmi2GetBooleanStatus", mask::fmi2GetBooleanStatus, |_| {
-            known_status(kind, 3, value, 0)
+        call::<M>(c, "fmi2GetBooleanStatus", mask::fmi2GetBooleanStatus, |inst| {
+            let terminated = inst.state == State::StepFailed;
+            known_status(kind, 3, value, Fmi2Boolean::from(terminated))
         })
     })
 }

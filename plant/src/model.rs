@@ -348,6 +348,12 @@ impl Model for PlantModel {
                     }
                     write_state(values, &done.state);
                 }
+                // A value no step can use (the master's inputs): an error naming it.
+                Err(e @ PlantError::Input(_)) => {
+                    let message = format!("{function}: t = {time} s: {}", describe(&e));
+                    logger.log(Status::Error, "logStatusError", &message);
+                    return Status::Error;
+                }
                 Err(e) => return Self::discard(function, time, &e, logger),
             }
         }

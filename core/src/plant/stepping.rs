@@ -5,7 +5,7 @@
 use nalgebra::Vector3;
 
 use super::dynamics::dynamics;
-use super::integrator::{integrate, Hybrid, Sample, Vector};
+use super::integrator::{integrate, Hybrid, Sample, Vector, MAX_SUBSTEPS};
 use super::{validate_input, validate_rates, validate_state, Plant, PlantError, PlantInput, PlantState, PlantStep};
 use crate::error::positive;
 
@@ -71,6 +71,14 @@ impl Plant {
         };
         let first_step = self.substep.unwrap_or(dt).min(dt);
         let max_substep = self.max_substep(omega);
+        if dt > f64::from(MAX_SUBSTEPS) * max_substep {
+            // Known before the first substep: a shorter step is what cures it.
+            return Err(PlantError::NotConverged(format!(
+                "a step of {dt:e} s needs more than {MAX_SUBSTEPS} substeps of at most {max_substep:e} s \
+                 (the stability limit of the fastest axial mode); take steps of at most {:e} s",
+                f64::from(MAX_SUBSTEPS) * max_substep
+            )));
+        }
         let mut stepping = Stepping {
             plant: self,
             input,
