@@ -26,8 +26,9 @@ pub const MAX_TENSION_RATIO: f64 = 1e30;
 /// Smallest accepted end-effector mass m_p, kg (section 10.4): the natural
 /// frequencies `sqrt(lambda / m_p)` stay finite.
 pub const MIN_MASS: f64 = 1e-100;
-/// Largest accepted axial stiffness EA, N (section 10.4). The smallest is T_max: a
-/// cable at T_max is stretched by at most its own length (strain <= 1).
+/// Largest accepted axial stiffness EA, N (section 10.4). The smallest is the larger
+/// of T_max and the weight of a cable as long as the frame, `rho g size`: a cable at
+/// T_max, or under its own weight, stretches by at most its own length (strain <= 1).
 pub const MAX_CABLE_STIFFNESS: f64 = MAX_FORCE;
 
 /// Weights of the stability index, docs/SPEC.md section 4:
@@ -306,6 +307,19 @@ impl Robot {
             MAX_FORCE,
             "N of cable weight over the frame's size",
         )?;
+        if let Some(ea) = spec.cable_stiffness {
+            if ea < cable_weight * size {
+                return Err(InputError::invalid(
+                    "robot.cable_stiffness",
+                    format!(
+                        "must be at least the weight of a cable as long as the frame (rho g size = {:e} N): \
+                         under its own weight a cable would stretch by more than its length, got {ea:e} N \
+                         (docs/SPEC.md section 10.4)",
+                        cable_weight * size
+                    ),
+                ));
+            }
+        }
         Ok(Robot { spec })
     }
 
