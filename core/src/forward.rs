@@ -544,7 +544,9 @@ impl Elastic<'_> {
     /// misses its span by more than [`RESIDUAL_TOLERANCE`] of the robot size.
     fn solution(&self, state: Iterate, iterations: u32, continued: bool) -> Result<ForwardSolution, ForwardError> {
         let size = self.robot.size();
-        if let Some(i) = (0..4).find(|&i| !(state.gaps[i].norm() <= RESIDUAL_TOLERANCE * size)) {
+        if let Some(i) =
+            (0..4).find(|&i| state.gaps[i].norm().is_nan() || state.gaps[i].norm() > RESIDUAL_TOLERANCE * size)
+        {
             return Err(ForwardError::NotConverged(format!(
                 "cable {}: its shape misses its span by {:.3e} m",
                 i + 1,
