@@ -502,7 +502,7 @@ mod tests {
         );
         assert_eq!(
             unknown_field(&json!({"d": [{"h": 1}]}), &known, "x").as_deref(),
-            Some("x.d[1].h")
+            Some("x.d[0].h")
         );
     }
 

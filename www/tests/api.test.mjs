@@ -127,7 +127,7 @@ test('trajectory: warm-started series equal single poses', () => {
   const single = calc.pose(poses[6], 'catenary');
   close(r.T2[6], single.distribution.cables[1].tension_effector, 1e-9);
   close(r.omega_d[6], single.stability.omega_d, 1e-9);
-  assert.equal(thrown(() => calc.trajectory([{ position: [1, 2, 3], speed: 2 }], 'catenary')).field, 'poses[1].speed');
+  assert.equal(thrown(() => calc.trajectory([{ position: [1, 2, 3], speed: 2 }], 'catenary')).field, 'poses[0].speed');
   thrown(() => calc.trajectory([], 'straight'));
   calc.free();
 });
