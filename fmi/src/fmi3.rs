@@ -1129,7 +1129,7 @@ unsupported! {
 }
 
 /// `fmi3DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
-/// core cannot evaluate gives Discard.
+/// core cannot evaluate gives Discard, with `terminateSimulation` true.
 pub unsafe fn fmi3DoStep<M: Model>(
     instance: Instance3,
     current: f64,
@@ -1144,6 +1144,11 @@ pub unsafe fn fmi3DoStep<M: Model>(
         call::<M>(instance, "fmi3DoStep", mask::fmi3DoStep, |inst| {
             let s = inst.do_step("fmi3DoStep", current, step);
             clear(&[event_handling_needed, terminate_simulation, early_return]);
+            // As FMI 2.0's fmi2Terminated: a Discarded step leaves the unit at its
+            // start, and the same step retried would be discarded again.
+            if let (Status::Discard, Some(terminate)) = (s, terminate_simulation.as_mut()) {
+                *terminate = true;
+            }
             if let Some(t) = last_successful_time.as_mut() {
                 *t = if s <= Status::Warning { inst.time } else { current };
             }

@@ -279,7 +279,22 @@ fn pose_under_a_pulley_discards_the_step_and_a_retry_works() {
             OK
         );
     }
-    assert_eq!(unit.step(0.0, 0.1), DISCARD);
+    let (mut event, mut terminate, mut early, mut last) = (true, false, true, f64::NAN);
+    let status = unsafe {
+        fmi3::fmi3DoStep(
+            unit.instance,
+            0.0,
+            0.1,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        )
+    };
+    assert_eq!(status, DISCARD);
+    // The same step would be discarded again: terminate, at the step's start.
+    assert_eq!((event, terminate, early, last), (false, true, false, 0.0));
     let (status, _, message) = unit.log.last().unwrap();
     assert_eq!(*status, DISCARD);
     assert!(message.contains("x, y") && message.contains("pulley 1"), "{message}");
@@ -439,9 +454,15 @@ fn fmi2_discarded_step_is_retried_with_new_inputs_and_errors_are_left_by_restori
         let mut last = f64::NAN;
         assert_eq!(fmi2::fmi2GetRealStatus(c, 2, &mut last), OK);
         assert_eq!(last, 0.0);
+        // The same step would be discarded again: the unit says so.
+        let mut terminated = 0;
+        assert_eq!(fmi2::fmi2GetBooleanStatus(c, 3, &mut terminated), OK);
+        assert_eq!(terminated, 1);
         // stepFailed: new inputs and the same step again.
         assert_eq!(fmi2::fmi2SetReal(c, position.as_ptr(), 2, [30.0, 20.0].as_ptr()), OK);
         assert_eq!(fmi2::fmi2DoStep(c, 0.0, 0.1, 1), OK);
+        assert_eq!(fmi2::fmi2GetBooleanStatus(c, 3, &mut terminated), OK);
+        assert_eq!(terminated, 0);
         let mut feasible = [0.0];
         assert_eq!(
             fmi2::fmi2GetReal(c, [vr::FEASIBLE].as_ptr(), 1, feasible.as_mut_ptr()),
