@@ -14,8 +14,10 @@ fn honest(args: &[&str]) {
     );
     match out.status.code() {
         Some(0) => {
-            let lower = stdout.to_lowercase();
-            assert!(!lower.contains("nan") && !lower.contains("inf"), "{args:?}:\n{stdout}");
+            let bad = stdout
+                .split(|c: char| !c.is_ascii_alphanumeric())
+                .any(|word| ["nan", "inf", "infinity"].contains(&word.to_lowercase().as_str()));
+            assert!(!bad, "{args:?}:\n{stdout}");
         }
         Some(1) => assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}:\n{stderr}"),
         other => panic!("{args:?}: exit {other:?}\n{stderr}"),
@@ -119,6 +121,31 @@ fn forward_at_the_edges_is_honest() {
                     args.extend(["--cable-stiffness", ea]);
                 }
                 honest(&args);
+            }
+        }
+    }
+}
+
+/// A bounded generated suite over `--cable-stiffness`: every EA edge, both models,
+/// poses inside, at the edge of and outside the workspace, table and JSON.
+#[test]
+fn cable_stiffness_at_the_edges_is_honest() {
+    let stiffness = [
+        "-1", "0", "5e-324", "1e-9", "9999", "1e4", "1e6", "1e15", "1.1e15", "1e300", "inf", "nan",
+    ];
+    let positions = [
+        ("30", "40", "15"),
+        ("0.001", "0.001", "22.9"),
+        ("50", "45", "-1e6"),
+        ("150", "45", "10"),
+    ];
+    for ea in stiffness {
+        for (x, y, z) in positions {
+            for model in ["straight", "catenary"] {
+                let ea = format!("--cable-stiffness={ea}");
+                let pose = ["pose", "--x", x, "--y", y, "--z", z, "--model", model, &ea];
+                honest(&pose);
+                honest(&[&pose[..], &["--json"]].concat());
             }
         }
     }
