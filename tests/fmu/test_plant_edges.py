@@ -146,3 +146,67 @@ def test_a_discarded_fmi2_step_says_terminated_at_the_last_good_time():
     outcome = json.loads(done.stdout.strip().splitlines()[-1])
     # fmi2Discard = 2
     assert outcome == {"status": 2, "terminated": True, "last": 0.01}, outcome
+
+
+# The same edges under a second importer, libcosim (FMI 2.0), stepping at a fixed size.
+COSIM = textwrap.dedent(
+    """
+    import json, sys
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+    fmu, step, stop, start = json.loads(sys.argv[1])
+    execution = CosimExecution.from_step_size(step_size=int(step * 1e9))
+    index = execution.add_local_slave(local_slave=CosimLocalSlave(fmu_path=fmu, instance_name="plant"))
+    refs = {v.name.decode(): v.reference for v in execution.slave_variables(index)}
+    for name, value in start.items():
+        execution.real_initial_value(index, refs[name], value)
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    finished = execution.simulate_until(target_time=int(stop * 1e9))
+    values = observer.last_real_values(index, [refs[n] for n in ["x", "y", "z", "T1", "T2", "T3", "T4"]])
+    print(json.dumps({"finished": bool(finished), "values": list(values),
+                      "time": execution.status().current_time / 1e9}))
+    """
+)
+
+COSIM_CASES = {
+    "a short step": (0.01, 0.1, {}),
+    "a huge step": (1e6, 1e6, {}),
+    "negative length": (0.01, 0.1, {"L0_1": -1.0}),
+    "huge length": (0.01, 0.1, {"L0_2": 1e300}),
+    "lengths too short": (0.01, 0.1, {"L0_3": 1.0}),
+    "huge force": (0.01, 0.1, {"fez": 1e300}),
+}
+
+
+@pytest.mark.parametrize("case", COSIM_CASES, ids=list(COSIM_CASES))
+def test_an_edge_ends_in_time_under_libcosim(case):
+    """libcosim stops at a Discarded step (simulate_until is false at the step's
+    start); on an Error it reports the unit's message, naming the variable, and ends
+    (it aborts the process). Never a hang, never a NaN."""
+    pytest.importorskip("libcosimpy")
+    step, stop, start = COSIM_CASES[case]
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", COSIM, json.dumps([str(PLANT2), step, stop, start])],
+            capture_output=True,
+            text=True,
+            timeout=BOUND,
+        )
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"libcosim hangs: {case}")
+    lines = [line for line in done.stdout.splitlines() if line.startswith("{")]
+    if done.returncode == 0:
+        outcome = json.loads(lines[-1])
+        assert all(abs(v) < float("inf") for v in outcome["values"]), outcome
+        if case == "a short step":
+            assert outcome["finished"] and outcome["time"] == pytest.approx(0.1), outcome
+        else:
+            assert not outcome["finished"] and outcome["time"] == 0.0, outcome
+    else:
+        error = [line for line in done.stderr.splitlines() if "Model error" in line]
+        assert error, done.stderr[-2000:]
+        variable = {"L0_1": "L0_1 .. L0_4", "L0_2": "L0_1 .. L0_4", "L0_3": "cable 3", "fez": "fex, fey, fez"}
+        [name] = start
+        assert variable[name] in error[0], error[0]
