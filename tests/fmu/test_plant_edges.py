@@ -78,7 +78,10 @@ CASES = {
 @pytest.mark.parametrize("fmu", [PLANT2, PLANT3], ids=IDS)
 @pytest.mark.parametrize("case", CASES, ids=list(CASES))
 def test_an_edge_ends_in_time_with_finite_values_or_an_error(fmu, case):
-    honest(simulate(fmu, **CASES[case]))
+    outcome = honest(simulate(fmu, **CASES[case]))
+    if fmu == PLANT2 and case in ("huge step", "step of 1e300 s"):
+        # Discarded and terminated: fmpy records the last good time, the start.
+        assert outcome == {"finite": True, "end": 0.0}, outcome
 
 
 # Inputs that turn bad during the simulation (fmpy's input table), at t = 0.05 s.
