@@ -4,6 +4,7 @@
 mod bench;
 mod docs;
 mod fmu;
+mod machine;
 mod python;
 mod shell;
 mod www;

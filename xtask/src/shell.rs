@@ -1,7 +1,7 @@
 //! Running commands from xtask, always from the workspace root.
 
 use std::io::{BufRead, BufReader, Read};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::thread::JoinHandle;
 use std::time::Instant;
@@ -63,33 +63,6 @@ pub fn cargo_env(args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
         command.env(key, value);
     }
     run(&mut command)
-}
-
-/// Installs `packages` from Debian (none: nothing to do) in one apt-get run, the
-/// recommended packages too when `recommends`. Another apt-get run on the machine (the
-/// other chain's, beside this one) holds dpkg's lock for a while: wait for it.
-pub fn apt_install(packages: &[&str], recommends: bool) -> Result<(), String> {
-    if packages.is_empty() {
-        return Ok(());
-    }
-    eprintln!("xtask: installing Debian's {}", packages.join(" "));
-    let wait_for_lock = "DPkg::Lock::Timeout=600";
-    run(Command::new("apt-get").args(["-o", wait_for_lock, "update"]))?;
-    let mut install = Command::new("apt-get");
-    install.args(["-o", wait_for_lock, "install", "-y"]);
-    if !recommends {
-        install.arg("--no-install-recommends");
-    }
-    run(install.args(packages).env("DEBIAN_FRONTEND", "noninteractive"))
-}
-
-/// The packages of `wanted` (a file each installs, the package) whose file is missing.
-pub fn missing<'a>(wanted: &[(&str, &'a str)]) -> Vec<&'a str> {
-    wanted
-        .iter()
-        .filter(|(file, _)| !Path::new(file).exists())
-        .map(|&(_, package)| package)
-        .collect()
 }
 
 /// The virtual environment `target/<name>` with exactly `pins` installed; returns its

@@ -22,6 +22,7 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
+use crate::machine;
 use crate::shell::{self, cargo, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
@@ -152,19 +153,7 @@ pub fn run_tests(cli: &Path) -> Result<(), String> {
 }
 
 fn ensure_wasm_target() -> Result<(), String> {
-    let installed = Command::new("rustup")
-        .args(["target", "list", "--installed"])
-        .output()
-        .map(|o| {
-            String::from_utf8_lossy(&o.stdout)
-                .lines()
-                .any(|l| l.trim() == WASM_TARGET)
-        })
-        .unwrap_or(false);
-    if installed {
-        return Ok(());
-    }
-    run(Command::new("rustup").args(["target", "add", WASM_TARGET]))
+    machine::rustup_add(&[WASM_TARGET])
 }
 
 /// The bindings of `wasm`, optimised (`target/www-pkg/pkg`): made again only when the
@@ -268,8 +257,7 @@ const WASM_FEATURES: [&str; 6] = [
 
 /// Debian's chromium for the end-to-end tests (Playwright cannot download a browser here).
 fn ensure_chromium() -> Result<(), String> {
-    let packages = shell::missing(&[(CHROMIUM, "chromium"), (CHROMIUM, "fonts-dejavu-core")]);
-    shell::apt_install(&packages, true)
+    machine::apt_install(&[(CHROMIUM, "chromium"), (CHROMIUM, "fonts-dejavu-core")], true)
 }
 
 fn copy_file(from: &Path, to: &Path) -> Result<(), String> {

@@ -9,6 +9,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+use crate::machine;
 use crate::shell::{self, root, run};
 
 /// The pinned releases of the cross-linking tools (Python packages on PyPI).
@@ -171,21 +172,10 @@ fn zig_venv() -> Result<PathBuf, String> {
 /// The platforms whose Rust standard library is installed, after installing the
 /// missing ones in one `rustup target add` (each a download); the others with why.
 fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
-    let installed = || {
-        let listed = Command::new("rustup").args(["target", "list", "--installed"]).output();
-        let text = listed.map(|o| String::from_utf8_lossy(&o.stdout).into_owned());
-        let text = text.unwrap_or_default();
-        move |p: &Platform| text.lines().any(|l| l.trim() == p.rust_target)
-    };
-    let before = installed();
-    let missing: Vec<&str> = PLATFORMS.iter().filter(|p| !before(p)).map(|p| p.rust_target).collect();
-    let why = match missing.is_empty() {
-        true => String::new(),
-        false => run(Command::new("rustup").args(["target", "add"]).args(&missing))
-            .err()
-            .unwrap_or_default(),
-    };
-    let has = installed();
+    let targets: Vec<&str> = PLATFORMS.iter().map(|p| p.rust_target).collect();
+    let why = machine::rustup_add(&targets).err().unwrap_or_default();
+    let missing = machine::rustup_missing(&targets);
+    let has = |p: &Platform| !missing.contains(&p.rust_target);
     let (buildable, unavailable): (Vec<Platform>, Vec<Platform>) = PLATFORMS.iter().partition(|p| has(p));
     (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }

@@ -9,7 +9,8 @@ use std::process::Command;
 
 use cablestab_fmu::variables::by_name;
 
-use crate::shell::{self, output, root, run};
+use crate::machine;
+use crate::shell::{output, root, run};
 
 /// The outputs compared, as the CLI's batch columns name them.
 const OUTPUTS: [&str; 10] = ["T1", "T2", "T3", "T4", "H1", "L1", "sag1", "omega_s", "f_v", "omega_d"];
@@ -34,8 +35,9 @@ fn has_libclang() -> bool {
 /// last LTO links leave a core free), installing Debian's libclang-dev when missing
 /// (the fmi crate's bindgen needs it); returns the program.
 pub fn build() -> Result<PathBuf, String> {
-    let packages: &[&str] = if has_libclang() { &[] } else { &["libclang-dev"] };
-    shell::apt_install(packages, false)?;
+    if !has_libclang() {
+        machine::apt_install(&[("/nonexistent/libclang", "libclang-dev")], false)?;
+    }
     let target = root().join("target/rust-fmi");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     run(Command::new(cargo)

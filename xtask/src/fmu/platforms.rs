@@ -13,7 +13,8 @@ use cablestab_fmu::description::{token, FmiVersion, MODEL_IDENTIFIER};
 use cablestab_fmu::variables::by_name;
 
 use super::binaries;
-use crate::shell::{self, output, root, run};
+use crate::machine;
+use crate::shell::{output, root, run};
 
 /// Relative agreement of another platform's outputs with Linux x86-64's.
 const AGREEMENT: f64 = 1e-12;
@@ -111,7 +112,7 @@ const TOOLS: [(&str, &str); 4] = [
 
 /// Installs the Debian packages of [`TOOLS`] that are missing, in one apt-get run.
 pub fn install_tools() -> Result<(), String> {
-    shell::apt_install(&shell::missing(&TOOLS), false)
+    machine::apt_install(&TOOLS, false)
 }
 
 /// The harness arguments after the program: library, GUID, steps, step size, vrs.
