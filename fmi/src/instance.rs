@@ -384,6 +384,7 @@ impl<M: Model> Instance<M> {
                 Causality::Output | Causality::Independent => {
                     Some(format!("{} is an {} and cannot be set", v.name, v.causality.name()))
                 }
+                Causality::Local => Some(format!("{} is computed by the unit and cannot be set", v.name)),
                 Causality::Parameter if !parameters_settable => Some(format!(
                     "parameter {} is fixed after initialisation (reset the instance to change it)",
                     v.name

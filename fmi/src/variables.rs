@@ -16,6 +16,10 @@ pub enum Causality {
     Input,
     /// Computed by the unit.
     Output,
+    /// Computed by the unit and readable, but not a signal to connect (the FMI 3.0 event
+    /// indicators: the standard keeps them out of the initial unknowns, which list every
+    /// output).
+    Local,
 }
 
 impl Causality {
@@ -26,6 +30,7 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }

@@ -143,7 +143,7 @@ variables! {
     FZ = 46, "fez", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, z";
 
     // After the inputs so that the value references of the older variables stay.
-    CABLE_STIFFNESS = 47, "cable_stiffness", Parameter, Fixed, Real, N, Some(0.0), NONE, "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12)";
+    CABLE_STIFFNESS = 47, "cable_stiffness", Parameter, Fixed, Real, N, Some(0.0), NONE, "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12); to drive the plant CableRobotPlant with L0_1..4, set the plant's EA here (its default is 1e6 N)";
 
 }
 

@@ -90,10 +90,10 @@ variables! {
     Q2 = 23, "q2", Parameter, Fixed, Real, NONE, Some(0.5), NONE, NONE, None, "Weight of R_sv in the stability index";
     Z_M = 24, "z_M", Parameter, Fixed, Real, M, Some(0.0), NONE, NONE, None, "Top of the vertical midline; 0 = computed";
     CABLE_MODEL = 25, "cable_model", Parameter, Fixed, Integer, NONE, Some(2.0), NONE, NONE, None, "Cable model: 1 straight elastic (can go slack), 2 elastic catenary";
-    CABLE_STIFFNESS = 26, "cable_stiffness", Parameter, Fixed, Real, N, Some(1e6), NONE, NONE, None, "Axial stiffness EA of the cables";
+    CABLE_STIFFNESS = 26, "cable_stiffness", Parameter, Fixed, Real, N, Some(1e6), NONE, NONE, None, "Axial stiffness EA of the cables; lengths L0_i from the calculator need its cable_stiffness set to the same EA (its default 0 means inextensible)";
     DAMPING = 27, "damping", Parameter, Fixed, Real, Some("N.s/m"), Some(1.0), NONE, NONE, None, "Viscous damping on the end-effector";
     AXIAL_DAMPING = 28, "axial_damping_ratio", Parameter, Fixed, Real, NONE, Some(0.0), NONE, NONE, None, "Axial damping ratio zeta of the cables (dashpot 2 zeta sqrt(k m_p) along each chord)";
-    START_AT_REST = 29, "start_at_rest", Parameter, Fixed, Boolean, NONE, Some(1.0), NONE, NONE, None, "Start at the rest pose of the start lengths (forward statics); false: at x0, y0, z0 with vx0, vy0, vz0";
+    START_AT_REST = 29, "start_at_rest", Parameter, Fixed, Boolean, NONE, Some(1.0), NONE, NONE, None, "Start at the rest pose of the start lengths (forward statics); false: at x0, y0, z0 with vx0, vy0, vz0 (set them to a moving trajectory's start state)";
     X0 = 30, "x0", Parameter, Fixed, Real, M, Some(28.5), NONE, NONE, None, "Start position, x (start_at_rest = false; the guess of the rest pose otherwise)";
     Y0 = 31, "y0", Parameter, Fixed, Real, M, Some(20.0), NONE, NONE, None, "Start position, y";
     Z0 = 32, "z0", Parameter, Fixed, Real, M, Some(10.0), NONE, NONE, None, "Start position, z";
@@ -139,10 +139,10 @@ variables! {
     STABLE = 70, "stable", Output, Continuous, Real, NONE, None, INPUTS, NONE, None, "1 when omega_d is defined (P and its midline point have feasible distributions), else 0";
     F_MIN = 71, "f_min", Output, Continuous, Real, Some("Hz"), None, LENGTHS, NONE, None, "Lowest natural frequency with the winches locked (0 when the stiffness is not positive definite)";
     ENERGY = 72, "energy", Output, Continuous, Real, Some("J"), None, LENGTHS, NONE, None, "Mechanical energy: kinetic + gravity + the cables' strain energy and weight (conserved without damping)";
-    INDICATOR1 = 73, "event_indicator1", Output, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 1: its sign changes when the cable goes slack or taut (docs/SPEC.md 13.2)";
-    INDICATOR2 = 74, "event_indicator2", Output, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 2";
-    INDICATOR3 = 75, "event_indicator3", Output, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 3";
-    INDICATOR4 = 76, "event_indicator4", Output, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 4";
+    INDICATOR1 = 73, "event_indicator1", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 1: its sign changes when the cable goes slack or taut (docs/SPEC.md 13.2)";
+    INDICATOR2 = 74, "event_indicator2", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 2";
+    INDICATOR3 = 75, "event_indicator3", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 3";
+    INDICATOR4 = 76, "event_indicator4", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 4";
 }
 
 /// The continuous states: position, then velocity.

@@ -1,8 +1,10 @@
 """Helpers of the plant FMU tests (`CableRobotPlant`): the FMUs, their start values,
 a Co-Simulation instance stepped from Python, and a PD controller on the pose."""
 
+import functools
 import os
 import pathlib
+import subprocess
 
 import numpy as np
 from fmpy import read_model_description
@@ -15,6 +17,8 @@ ROOT = pathlib.Path(os.environ.get("CABLESTAB_ROOT", pathlib.Path(__file__).reso
 PLANT2 = ROOT / "target/fmu/CableRobotPlant.fmu"
 PLANT3 = ROOT / "target/fmu/CableRobotPlant-fmi3.fmu"
 PLANTS = [PLANT2, PLANT3]
+# The plant's spiral feed-forward table (cargo xtask test passes the example's path).
+SPIRAL_LENGTHS = pathlib.Path(os.environ.get("CABLESTAB_SPIRAL_LENGTHS", ROOT / "target/debug/examples/spiral_lengths"))
 LENGTHS = ["L0_1", "L0_2", "L0_3", "L0_4"]
 POSITION = ["x", "y", "z"]
 VELOCITY = ["vx", "vy", "vz"]
@@ -116,3 +120,17 @@ def step_response(times, values, final, start):
         settling = np.inf  # still outside the band at the end
     beyond = (values - final) * np.sign(final - start)
     return settling, max(0.0, beyond.max()) / size
+
+
+@functools.cache
+def spiral_feed_forward(step):
+    """The spiral's feed-forward lengths every `step` s (the `spiral_lengths` example,
+    built by `cargo xtask test`), as an fmpy signal table with the reference pose;
+    computed once for both FMI versions (the dev build takes seconds)."""
+    out = subprocess.run([str(SPIRAL_LENGTHS), repr(step), "10"], check=True, capture_output=True, text=True).stdout
+    rows = np.array([[float(v) for v in line.split(",")] for line in out.splitlines()[1:]])
+    names = ["time"] + LENGTHS + ["x_ref", "y_ref", "z_ref", "vx_ref", "vy_ref", "vz_ref"]
+    table = np.zeros(len(rows), dtype=[(n, float) for n in names])
+    for k, name in enumerate(names):
+        table[name] = rows[:, k]
+    return table

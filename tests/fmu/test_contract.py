@@ -502,3 +502,25 @@ def test_declared_dependencies_are_the_true_ones(unzipped):
         for name in ["T1", "T2", "T3", "T4", "omega_d"]:
             assert (name in changed) == (variable.name in declared[name]), (variable.name, name)
     fmu.freeInstance()
+
+
+@pytest.mark.parametrize("name", list(UNITS))
+def test_fmi3_model_structure_lists_what_the_standard_asks(name):
+    """FMI 3.0 section 2.4.8: every output (initial calculated) is an <InitialUnknown>,
+    and an event indicator is not: the plant's indicators are local variables, listed
+    only as <EventIndicator>s. Read from the XML itself, not through an importer."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    with zipfile.ZipFile(UNITS[name].fmus[3]) as fmu:
+        root = ET.fromstring(fmu.read("modelDescription.xml"))
+    variables = {int(v.get("valueReference")): v for v in root.find("ModelVariables")}
+    structure = root.find("ModelStructure")
+    listed = lambda tag: [int(e.get("valueReference")) for e in structure.findall(tag)]
+    outputs = sorted(vr for vr, v in variables.items() if v.get("causality") == "output")
+    indicators = listed("EventIndicator")
+    assert sorted(listed("Output")) == outputs
+    assert sorted(listed("InitialUnknown")) == outputs
+    assert not set(indicators) & set(listed("InitialUnknown"))
+    assert all(variables[vr].get("causality") == "local" for vr in indicators)
+    assert len(indicators) == (4 if name == "plant" else 0)

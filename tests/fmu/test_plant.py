@@ -2,9 +2,7 @@
 event, Model Exchange against Co-Simulation, and a closed loop with a PD controller
 in Python."""
 
-import functools
 import json
-import os
 import pathlib
 import subprocess
 import tempfile
@@ -15,7 +13,7 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 import closed_loop
-from conftest import CLI, ROOT
+from conftest import CLI
 from plant import (
     LENGTHS,
     PLANT2,
@@ -26,11 +24,11 @@ from plant import (
     START,
     TENSIONS,
     VELOCITY,
+    spiral_feed_forward,
     start_values,
 )
 
 IDS = ["fmi2", "fmi3"]
-SPIRAL_LENGTHS = pathlib.Path(os.environ.get("CABLESTAB_SPIRAL_LENGTHS", ROOT / "target/debug/examples/spiral_lengths"))
 
 
 @pytest.mark.parametrize("fmu", PLANTS, ids=IDS)
@@ -201,18 +199,6 @@ def test_closed_loop_pd_holds_the_pose_against_a_force_step(version):
     assert overshoot < 0.25
 
 
-@functools.cache
-def spiral_feed_forward(step):
-    """The spiral's feed-forward lengths every `step` s (the `spiral_lengths` example,
-    built by `cargo xtask test`), as an fmpy signal table with the reference pose;
-    computed once for both FMI versions (the dev build takes seconds)."""
-    out = subprocess.run([str(SPIRAL_LENGTHS), repr(step), "10"], check=True, capture_output=True, text=True).stdout
-    rows = np.array([[float(v) for v in line.split(",")] for line in out.splitlines()[1:]])
-    names = ["time"] + LENGTHS + ["x_ref", "y_ref", "z_ref", "vx_ref", "vy_ref", "vz_ref"]
-    table = np.zeros(len(rows), dtype=[(n, float) for n in names])
-    for k, name in enumerate(names):
-        table[name] = rows[:, k]
-    return table
 
 
 @pytest.mark.parametrize("fmu", PLANTS, ids=IDS)

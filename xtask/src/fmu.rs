@@ -1,4 +1,4 @@
-//! Building and testing the FMUs (issues 3 and 8).
+//! Building and testing the FMUs.
 //!
 //! `build` cross-compiles the shared library in release mode for every platform the
 //! machine can build ([`cross`]: Linux x86-64 and aarch64 against glibc 2.17,
@@ -10,11 +10,12 @@
 //! `fmu/include/cablestab.h`.
 //!
 //! `test` builds the same, checks that the checked-in header is current, installs
-//! fmpy into a virtual environment under `target/venv`, validates both FMUs, checks
-//! every binary's export and import tables ([`platforms`]), steps the spiral with the
-//! Windows DLL under wine and the aarch64 library under qemu-user against Linux, runs
-//! the second importer, rust-fmi ([`importer`]), compiles the C program of
-//! `tests/c_abi` and runs the Python tests of `tests/fmu`.
+//! fmpy, pytest and libcosimpy (the second importer, libcosim on the FMI Library) into
+//! a virtual environment under `target/venv`, validates the FMUs, checks every
+//! binary's export and import tables ([`platforms`]), steps the spiral with the
+//! Windows DLL under wine and the aarch64 library under qemu-user against Linux,
+//! compiles the C program of `tests/c_abi` and runs the Python tests of `tests/fmu`
+//! (fmpy and libcosim, the C blocks of the docs).
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -25,7 +26,6 @@ use cablestab_fmi::{Model, ModelInfo};
 
 mod binaries;
 mod cross;
-mod importer;
 mod platforms;
 
 use cross::{Builds, Built, Package};
@@ -35,11 +35,19 @@ use crate::shell::{self, cargo, root, run};
 /// The fmpy release the tests are written against.
 const FMPY: &str = "fmpy==0.3.32";
 const PYTEST: &str = "pytest==9.2.0";
+/// The second importer: libcosim (Open Simulation Platform) on the FMI Library, a wheel.
+const LIBCOSIMPY: &str = "libcosimpy==0.0.6";
 const HEADER: &str = "fmu/include/cablestab.h";
+/// The cargo profile of the FMUs users get (`cargo xtask fmu`): fat LTO, one codegen unit.
+const SHIPPED: &str = "release";
+/// The cargo profile of the FMUs the tests build: the same code without LTO and with
+/// parallel codegen, about half the CPU (BENCHMARKS.md, the test suite). No fast-math in
+/// either, so every platform computes the same numbers as the shipped build.
+const TESTED: &str = "fmu-test";
 
 /// Builds the FMUs and the header; returns the FMU paths.
 pub fn build() -> Result<Vec<PathBuf>, String> {
-    let (fmus, _) = build_fmus()?;
+    let (fmus, _) = build_fmus(SHIPPED)?;
     let header = root().join(HEADER);
     let generated = generate_header()?;
     // Rewritten only when it changes: a new modification time of a file in fmu/ makes
@@ -87,12 +95,12 @@ fn models() -> [(Package, &'static ModelInfo); 2] {
 
 /// Builds the libraries for every platform the machine can build (Linux natively
 /// when zig is missing) and packs the FMUs with the binaries built: the calculator's
-/// FMI 2.0 and 3.0 units, then the plant's.
-fn build_fmus() -> Result<(Vec<PathBuf>, Builds), String> {
-    let mut builds = cross::build_all();
+/// FMI 2.0 and 3.0 units, then the plant's; in cargo profile `profile`.
+fn build_fmus(profile: &str) -> Result<(Vec<PathBuf>, Builds), String> {
+    let mut builds = cross::build_all(profile);
     if builds.get(cross::LINUX_X86_64, cross::CALCULATOR).is_none() {
         // Without zig: this machine's glibc, so the FMU may not load on older ones.
-        let mut args = vec!["build", "--release", "--lib"];
+        let mut args = vec!["build", "--profile", profile, "--lib"];
         for package in cross::PACKAGES {
             args.extend(["-p", package.name]);
         }
@@ -100,7 +108,7 @@ fn build_fmus() -> Result<(Vec<PathBuf>, Builds), String> {
         eprintln!("xtask: Linux x86-64 built natively instead (it needs this machine's glibc)");
         for (at, package) in cross::PACKAGES.into_iter().enumerate() {
             let platform = cross::LINUX_X86_64;
-            let path = root().join("target/release").join(platform.library(package));
+            let path = root().join("target").join(profile).join(platform.library(package));
             builds.built.insert(
                 at,
                 Built {
@@ -209,9 +217,9 @@ fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     Ok(())
 }
 
-/// The virtual environment `target/venv` with fmpy and pytest.
+/// The virtual environment `target/venv` with fmpy, pytest and libcosimpy.
 fn venv() -> Result<PathBuf, String> {
-    shell::venv("venv", &[FMPY, PYTEST])
+    shell::venv("venv", &[FMPY, PYTEST, LIBCOSIMPY])
 }
 
 /// The folder of the FMI headers fmpy ships (`fmpy/c-code`).
@@ -231,13 +239,12 @@ pub fn test() -> Result<(), String> {
     // Downloads and installs, beside the cross builds that keep both cores busy.
     let tools = std::thread::spawn(|| {
         platforms::install_tools()?;
-        let python = venv()?;
-        Ok((python, importer::build()?))
+        venv()
     });
-    let built = build_fmus();
+    let built = build_fmus(TESTED);
     let tools = shell::joined(tools, "installing the FMU tests' tools");
     let (fmus, builds) = built?;
-    let (python, importer) = tools?;
+    let python = tools?;
     for required in [cross::LINUX_X86_64, cross::WINDOWS_X86_64] {
         if let Some((_, why)) = builds.skipped.iter().find(|(p, _)| *p == required) {
             return Err(format!("the tests need the {} binary: {why}", required.name));
@@ -252,12 +259,11 @@ pub fn test() -> Result<(), String> {
         run(Command::new(&python).args(["-m", "fmpy.cli", "validate"]).arg(fmu))?;
     }
     platforms::check_binaries(&fmus, &fmpy_c_code(&python)?)?;
-    // The harnesses and the second importer step the calculator's built-in spiral.
+    // The harnesses step the calculator's built-in spiral.
     let calculator = &fmus[..2];
     platforms::run_harnesses(&calculator[0], &calculator[1], builds.zig_bin.as_deref())?;
     // The CLI to compare with and the spiral's feed-forward lengths for the plant's tests.
     let programs = shell::test_programs()?;
-    importer::test(&importer, calculator, &programs.cli)?;
     let c_dir = root().join("target/c_abi");
     std::fs::create_dir_all(&c_dir).map_err(|e| format!("{}: {e}", c_dir.display()))?;
     // The C program links the library the FMUs hold for Linux x86-64.

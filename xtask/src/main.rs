@@ -92,7 +92,14 @@ fn test() -> Result<(), String> {
 fn rust_checks() -> Result<(), String> {
     shell::cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     shell::cargo_env(&["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])?;
-    shell::cargo(&["test", "--workspace", "--exclude", "xtask"])?;
+    shell::cargo(&[
+        "test",
+        "--workspace",
+        "--exclude",
+        "xtask",
+        "--exclude",
+        "xtask-bindgen",
+    ])?;
     shell::cargo(&["test", "-p", "xtask", "--profile", "xtask"])
 }
 

@@ -108,6 +108,8 @@ pub fn test_programs() -> Result<TestPrograms, String> {
         "--workspace",
         "--exclude",
         "xtask",
+        "--exclude",
+        "xtask-bindgen",
         "--bin",
         "cablestab",
         "--example",

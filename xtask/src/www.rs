@@ -1,9 +1,9 @@
-//! Building, serving and testing the browser calculator (issue 4).
+//! Building, serving and testing the browser calculator.
 //!
 //! `build` compiles `cablestab-wasm` for `wasm32-unknown-unknown` with the
-//! size-optimised `release-wasm` profile, generates the `--target web` bindings
-//! in-process with `wasm-bindgen-cli-support` (pinned by Cargo.lock to the version of
-//! `wasm-bindgen`, so no CLI to install), and lays out `target/www`: the page sources of `www/src`, the
+//! size-optimised `release-wasm` profile, generates the `--target web` bindings with
+//! `xtask/bindgen` on `wasm-bindgen-cli-support` (pinned by Cargo.lock to the version
+//! of `wasm-bindgen`, so no CLI to install), and lays out `target/www`: the page sources of `www/src`, the
 //! bindings in `pkg/`, and the npm libraries (uPlot) copied from `www/node_modules`
 //! into `vendor/` (installed by `npm ci` from the committed lock file). The result is
 //! static files that any HTTP server can serve.
@@ -184,30 +184,26 @@ fn bindings(wasm: &Path) -> Result<PathBuf, String> {
     Ok(pkg)
 }
 
-/// The JavaScript bindings of `wasm` into `out` (`--target web`), generated in-process
-/// by `wasm-bindgen-cli-support`, which xtask/Cargo.toml pins to the exact version of
-/// `wasm-bindgen` (the generator and the macro must agree). The options are those the
-/// CLI was run with: `--target web --no-typescript --remove-name-section
-/// --remove-producers-section`, with the CLI's default module path kept.
+/// The JavaScript bindings of `wasm` into `out`, made by the `xtask-bindgen` program
+/// (`xtask/bindgen`), built in xtask's profile only for the tasks that need it.
 fn generate_bindings(wasm: &Path, out: &Path) -> Result<(), String> {
     eprintln!(
         "xtask: generating the JavaScript bindings of {} into {}",
         wasm.display(),
         out.display()
     );
-    let start = std::time::Instant::now();
-    wasm_bindgen_cli_support::Bindgen::new()
-        .input_path(wasm)
-        .web(true)
-        .map_err(|e| format!("wasm-bindgen: {e}"))?
-        .typescript(false)
-        .omit_default_module_path(false)
-        .remove_name_section(true)
-        .remove_producers_section(true)
-        .generate(out)
-        .map_err(|e| format!("wasm-bindgen on {}: {e:#}", wasm.display()))?;
-    eprintln!("xtask: ok in {:.1} s: the bindings", start.elapsed().as_secs_f64());
-    Ok(())
+    let (wasm, out) = (wasm.display().to_string(), out.display().to_string());
+    cargo(&[
+        "run",
+        "--quiet",
+        "--profile",
+        "xtask",
+        "-p",
+        "xtask-bindgen",
+        "--",
+        &wasm,
+        &out,
+    ])
 }
 
 /// `npm ci` in www/ when node_modules is missing or older than the lock file.

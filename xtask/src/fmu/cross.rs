@@ -180,12 +180,12 @@ fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
     (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }
 
-/// Builds the libraries in release mode for every platform the machine can build: all
-/// of them in one cargo invocation, so that the single-threaded LTO of one platform
+/// Builds the libraries in cargo profile `profile` for every platform the machine can
+/// build: all of them in one cargo invocation, so that the single-threaded LTO of one platform
 /// overlaps the compiling of the others (five invocations one after the other left a
 /// core idle). When that invocation fails, each platform is built on its own to find
 /// the ones that cannot be built here.
-pub fn build_all() -> Builds {
+pub fn build_all(profile: &str) -> Builds {
     let mut builds = Builds::default();
     if std::env::var_os(NATIVE_ONLY).is_some() {
         builds.skipped = PLATFORMS
@@ -210,7 +210,7 @@ pub fn build_all() -> Builds {
     builds.skipped.extend(unavailable);
     let zigbuild = |platforms: &[Platform]| {
         let mut command = Command::new(bin.join("cargo-zigbuild"));
-        command.args(["zigbuild", "--release", "--lib"]);
+        command.args(["zigbuild", "--profile", profile, "--lib"]);
         for package in PACKAGES {
             command.args(["-p", package.name]);
         }
@@ -238,7 +238,7 @@ pub fn build_all() -> Builds {
             let path = root()
                 .join("target")
                 .join(platform.rust_target)
-                .join("release")
+                .join(profile)
                 .join(platform.library(package));
             Built {
                 platform,
