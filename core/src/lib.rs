@@ -19,7 +19,8 @@
 //!   lengths, for closed-loop co-simulation (docs/SPEC.md 13);
 //! - [`real_cables`]: winch lengths, stretches and f_min of a solved pose (docs/SPEC.md 12);
 //! - [`record`]: the pose record, the one table of outputs every door derives from;
-//!   [`batch`] the records of many poses in parallel warm-started chunks.
+//!   [`batch`] the records of many poses in parallel warm-started chunks;
+//! - [`unit_names`]: the FMU parameter names of the robot's fields.
 //!
 //! The crate does no I/O; every door (CLI, FMU, browser) only translates.
 
@@ -53,6 +54,7 @@ pub mod stiffness;
 pub mod study;
 mod symmetric3;
 pub mod trajectory;
+pub mod unit_names;
 mod vec3;
 pub mod winch;
 pub mod workspace;

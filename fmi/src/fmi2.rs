@@ -161,13 +161,13 @@ const FMU_STATE: &str = "FMUstate";
 /// What [`fmi2GetString`] and [`fmi2SetString`] say the unit has none of.
 const NO_STRINGS: &str = "String variables";
 
-/// The export of `name(c, ..)`, allowed in the states `mask::name`, for a capability the
+/// The function `name(c, ..)`, allowed in the states `mask::name`, for a capability the
 /// description declares absent: Error, naming the attribute that says so.
 macro_rules! unsupported {
     ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*), $why:literal;)*) => {$(
         $(#[$doc])*
                 pub unsafe fn $name<M: Model>(c: Component, $($arg: $t),*) -> Fmi2Status {
-            status(unsafe { call::<M>(c, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why)) })
+            function!($name(c), |inst, function| inst.unsupported(function, $why))
         }
     )*};
 }
@@ -253,11 +253,12 @@ pub unsafe fn fmi2SetDebugLogging<M: Model>(
     n: usize,
     categories: *const *const c_char,
 ) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2SetDebugLogging", mask::fmi2SetDebugLogging, |inst| {
-            inst.set_debug_logging("fmi2SetDebugLogging", logging_on != 0, categories, n)
-        })
-    })
+    function!(fmi2SetDebugLogging(c), |inst, function| inst.set_debug_logging(
+        function,
+        logging_on != 0,
+        categories,
+        n
+    ))
 }
 
 /// `fmi2SetupExperiment`: the start time.
@@ -269,53 +270,31 @@ pub unsafe fn fmi2SetupExperiment<M: Model>(
     _stop_time_defined: Fmi2Boolean,
     _stop_time: f64,
 ) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2SetupExperiment", mask::fmi2SetupExperiment, |inst| {
-            inst.set_time(start_time)
-        })
-    })
+    function!(fmi2SetupExperiment(c), |inst| inst.set_time(start_time))
 }
 
 /// `fmi2EnterInitializationMode`.
 pub unsafe fn fmi2EnterInitializationMode<M: Model>(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(
-            c,
-            "fmi2EnterInitializationMode",
-            mask::fmi2EnterInitializationMode,
-            |inst| inst.enter(State::InitializationMode),
-        )
-    })
+    function!(fmi2EnterInitializationMode(c), |inst| inst
+        .enter(State::InitializationMode))
 }
 
-/// `fmi2ExitInitializationMode`: builds the robot and computes the first outputs.
+/// `fmi2ExitInitializationMode`: builds the model and computes the first outputs.
 pub unsafe fn fmi2ExitInitializationMode<M: Model>(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(
-            c,
-            "fmi2ExitInitializationMode",
-            mask::fmi2ExitInitializationMode,
-            |inst| inst.exit_initialization("fmi2ExitInitializationMode"),
-        )
-    })
+    function!(fmi2ExitInitializationMode(c), |inst, function| inst
+        .exit_initialization(function))
 }
 
 /// `fmi2Terminate`.
 pub unsafe fn fmi2Terminate<M: Model>(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2Terminate", mask::fmi2Terminate, |inst| {
-            inst.enter(State::Terminated)
-        })
-    })
+    function!(fmi2Terminate(c), |inst| inst.enter(State::Terminated))
 }
 
 /// `fmi2Reset`: start values, state Instantiated (also the way out of the error state).
 pub unsafe fn fmi2Reset<M: Model>(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2Reset", mask::fmi2Reset, |inst| {
-            inst.reset();
-            Status::Ok
-        })
+    function!(fmi2Reset(c), |inst| {
+        inst.reset();
+        Status::Ok
     })
 }
 
@@ -324,8 +303,7 @@ pub unsafe fn fmi2Reset<M: Model>(c: Component) -> Fmi2Status {
 /// Error but without a message or a change of state.
 unsafe fn get<M: Model, T>(
     c: Component,
-    function: &str,
-    mask: u32,
+    (function, mask): (&str, u32),
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
@@ -350,8 +328,7 @@ unsafe fn get<M: Model, T>(
 /// real with `convert`, into the variables of type `kind`.
 unsafe fn set<M: Model, T: Copy>(
     c: Component,
-    function: &str,
-    mask: u32,
+    (function, mask): (&str, u32),
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
@@ -377,7 +354,7 @@ pub unsafe fn fmi2GetReal<M: Model>(
     nvr: usize,
     value: *mut f64,
 ) -> Fmi2Status {
-    unsafe { get::<M, _>(c, "fmi2GetReal", mask::fmi2GetReal, Kind::Real, vr, nvr, value, |v| v) }
+    unsafe { get::<M, _>(c, named!(fmi2GetReal), Kind::Real, vr, nvr, value, |v| v) }
 }
 
 /// `fmi2GetInteger`.
@@ -387,18 +364,7 @@ pub unsafe fn fmi2GetInteger<M: Model>(
     nvr: usize,
     value: *mut c_int,
 ) -> Fmi2Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            "fmi2GetInteger",
-            mask::fmi2GetInteger,
-            Kind::Integer,
-            vr,
-            nvr,
-            value,
-            |v| v as c_int,
-        )
-    }
+    unsafe { get::<M, _>(c, named!(fmi2GetInteger), Kind::Integer, vr, nvr, value, |v| v as c_int) }
 }
 
 /// `fmi2GetBoolean`.
@@ -409,16 +375,9 @@ pub unsafe fn fmi2GetBoolean<M: Model>(
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        get::<M, _>(
-            c,
-            "fmi2GetBoolean",
-            mask::fmi2GetBoolean,
-            Kind::Boolean,
-            vr,
-            nvr,
-            value,
-            |v| (v != 0.0) as Fmi2Boolean,
-        )
+        get::<M, _>(c, named!(fmi2GetBoolean), Kind::Boolean, vr, nvr, value, |v| {
+            (v != 0.0) as Fmi2Boolean
+        })
     }
 }
 
@@ -429,11 +388,8 @@ pub unsafe fn fmi2GetString<M: Model>(
     nvr: usize,
     _value: *mut *const c_char,
 ) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetString", mask::fmi2GetString, |inst| {
-            inst.no_variables("fmi2GetString", nvr, NO_STRINGS)
-        })
-    })
+    function!(fmi2GetString(c), |inst, function| inst
+        .no_variables(function, nvr, NO_STRINGS))
 }
 
 /// `fmi2SetReal`: NaN and infinities are refused with Error, naming the variable.
@@ -443,7 +399,7 @@ pub unsafe fn fmi2SetReal<M: Model>(
     nvr: usize,
     value: *const f64,
 ) -> Fmi2Status {
-    unsafe { set::<M, _>(c, "fmi2SetReal", mask::fmi2SetReal, Kind::Real, vr, nvr, value, |x| x) }
+    unsafe { set::<M, _>(c, named!(fmi2SetReal), Kind::Real, vr, nvr, value, |x| x) }
 }
 
 /// `fmi2SetInteger`.
@@ -453,18 +409,7 @@ pub unsafe fn fmi2SetInteger<M: Model>(
     nvr: usize,
     value: *const c_int,
 ) -> Fmi2Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            "fmi2SetInteger",
-            mask::fmi2SetInteger,
-            Kind::Integer,
-            vr,
-            nvr,
-            value,
-            |x| x as f64,
-        )
-    }
+    unsafe { set::<M, _>(c, named!(fmi2SetInteger), Kind::Integer, vr, nvr, value, |x| x as f64) }
 }
 
 /// `fmi2SetBoolean`.
@@ -475,16 +420,9 @@ pub unsafe fn fmi2SetBoolean<M: Model>(
     value: *const Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        set::<M, _>(
-            c,
-            "fmi2SetBoolean",
-            mask::fmi2SetBoolean,
-            Kind::Boolean,
-            vr,
-            nvr,
-            value,
-            |x| (x != 0) as u8 as f64,
-        )
+        set::<M, _>(c, named!(fmi2SetBoolean), Kind::Boolean, vr, nvr, value, |x| {
+            (x != 0) as u8 as f64
+        })
     }
 }
 
@@ -495,50 +433,31 @@ pub unsafe fn fmi2SetString<M: Model>(
     nvr: usize,
     _value: *const *const c_char,
 ) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2SetString", mask::fmi2SetString, |inst| {
-            inst.no_variables("fmi2SetString", nvr, NO_STRINGS)
-        })
-    })
+    function!(fmi2SetString(c), |inst, function| inst
+        .no_variables(function, nvr, NO_STRINGS))
 }
 
 /// `fmi2GetFMUstate`: a copy of the state (reusing `*state` when it is one already).
 pub unsafe fn fmi2GetFMUstate<M: Model>(c: Component, state: *mut *mut c_void) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetFMUstate", mask::fmi2GetFMUstate, |inst| {
-            inst.get_fmu_state("fmi2GetFMUstate", FMU_STATE, state)
-        })
-    })
+    function!(fmi2GetFMUstate(c), |inst, function| inst
+        .get_fmu_state(function, FMU_STATE, state))
 }
 
 /// `fmi2SetFMUstate`.
 pub unsafe fn fmi2SetFMUstate<M: Model>(c: Component, state: *mut c_void) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2SetFMUstate", mask::fmi2SetFMUstate, |inst| {
-            inst.set_fmu_state("fmi2SetFMUstate", FMU_STATE, state)
-        })
-    })
+    function!(fmi2SetFMUstate(c), |inst, function| inst
+        .set_fmu_state(function, FMU_STATE, state))
 }
 
 /// `fmi2FreeFMUstate`.
 pub unsafe fn fmi2FreeFMUstate<M: Model>(c: Component, state: *mut *mut c_void) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2FreeFMUstate", mask::fmi2FreeFMUstate, |_| {
-            Instance::<M>::free_fmu_state(state)
-        })
-    })
+    function!(fmi2FreeFMUstate(c), |_| Instance::<M>::free_fmu_state(state))
 }
 
 /// `fmi2SerializedFMUstateSize`.
 pub unsafe fn fmi2SerializedFMUstateSize<M: Model>(c: Component, _state: *mut c_void, size: *mut usize) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(
-            c,
-            "fmi2SerializedFMUstateSize",
-            mask::fmi2SerializedFMUstateSize,
-            |inst| inst.serialized_fmu_state_size("fmi2SerializedFMUstateSize", size),
-        )
-    })
+    function!(fmi2SerializedFMUstateSize(c), |inst, function| inst
+        .serialized_fmu_state_size(function, size))
 }
 
 /// `fmi2SerializeFMUstate`: the versioned byte form of [`Snapshot`](crate::instance::Snapshot).
@@ -548,11 +467,13 @@ pub unsafe fn fmi2SerializeFMUstate<M: Model>(
     bytes: *mut c_char,
     size: usize,
 ) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2SerializeFMUstate", mask::fmi2SerializeFMUstate, |inst| {
-            inst.serialize_fmu_state("fmi2SerializeFMUstate", FMU_STATE, state, bytes as *mut u8, size)
-        })
-    })
+    function!(fmi2SerializeFMUstate(c), |inst, function| inst.serialize_fmu_state(
+        function,
+        FMU_STATE,
+        state,
+        bytes as *mut u8,
+        size
+    ))
 }
 
 /// `fmi2DeSerializeFMUstate`.
@@ -562,11 +483,13 @@ pub unsafe fn fmi2DeSerializeFMUstate<M: Model>(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2DeSerializeFMUstate", mask::fmi2DeSerializeFMUstate, |inst| {
-            inst.deserialize_fmu_state("fmi2DeSerializeFMUstate", FMU_STATE, bytes as *const u8, size, state)
-        })
-    })
+    function!(fmi2DeSerializeFMUstate(c), |inst, function| inst.deserialize_fmu_state(
+        function,
+        FMU_STATE,
+        bytes as *const u8,
+        size,
+        state
+    ))
 }
 
 /// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown`, `J` the derivatives of
@@ -580,21 +503,18 @@ pub unsafe fn fmi2GetDirectionalDerivative<M: Model>(
     dv_known: *const f64,
     dv_unknown: *mut f64,
 ) -> Fmi2Status {
-    const NAME: &str = "fmi2GetDirectionalDerivative";
-    status(unsafe {
-        call::<M>(c, NAME, mask::fmi2GetDirectionalDerivative, |inst| {
-            let arrays = (
-                slice(unknowns, n_unknowns),
-                slice(knowns, n_knowns),
-                slice(dv_known, n_knowns),
-                slice_mut(dv_unknown, n_unknowns),
-            );
-            let (Some(unknowns), Some(knowns), Some(seed), Some(out)) = arrays else {
-                inst.error(&format!("{NAME}: null argument"));
-                return Status::Error;
-            };
-            inst.derivative(NAME, unknowns, knowns, seed, out, false)
-        })
+    function!(fmi2GetDirectionalDerivative(c), |inst, function| {
+        let arrays = (
+            slice(unknowns, n_unknowns),
+            slice(knowns, n_knowns),
+            slice(dv_known, n_knowns),
+            slice_mut(dv_unknown, n_unknowns),
+        );
+        let (Some(unknowns), Some(knowns), Some(seed), Some(out)) = arrays else {
+            inst.error(&format!("{function}: null argument"));
+            return Status::Error;
+        };
+        inst.derivative(function, unknowns, knowns, seed, out, false)
     })
 }
 
@@ -602,44 +522,32 @@ pub unsafe fn fmi2GetDirectionalDerivative<M: Model>(
 
 /// `fmi2EnterEventMode`.
 pub unsafe fn fmi2EnterEventMode<M: Model>(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2EnterEventMode", mask::fmi2EnterEventMode, |inst| {
-            inst.enter(State::EventMode)
-        })
-    })
+    function!(fmi2EnterEventMode(c), |inst| inst.enter(State::EventMode))
 }
 
 /// `fmi2NewDiscreteStates`: no discrete states, no time events.
 pub unsafe fn fmi2NewDiscreteStates<M: Model>(c: Component, info: *mut EventInfo) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2NewDiscreteStates", mask::fmi2NewDiscreteStates, |inst| {
-            let Some(info) = info.as_mut() else {
-                inst.error("fmi2NewDiscreteStates: eventInfo is null");
-                return Status::Error;
-            };
-            *info = EventInfo {
-                new_discrete_states_needed: 0,
-                terminate_simulation: 0,
-                nominals_of_continuous_states_changed: 0,
-                values_of_continuous_states_changed: 0,
-                next_event_time_defined: 0,
-                next_event_time: 0.0,
-            };
-            Status::Ok
-        })
+    function!(fmi2NewDiscreteStates(c), |inst| {
+        let Some(info) = info.as_mut() else {
+            inst.error("fmi2NewDiscreteStates: eventInfo is null");
+            return Status::Error;
+        };
+        *info = EventInfo {
+            new_discrete_states_needed: 0,
+            terminate_simulation: 0,
+            nominals_of_continuous_states_changed: 0,
+            values_of_continuous_states_changed: 0,
+            next_event_time_defined: 0,
+            next_event_time: 0.0,
+        };
+        Status::Ok
     })
 }
 
 /// `fmi2EnterContinuousTimeMode`.
 pub unsafe fn fmi2EnterContinuousTimeMode<M: Model>(c: Component) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(
-            c,
-            "fmi2EnterContinuousTimeMode",
-            mask::fmi2EnterContinuousTimeMode,
-            |inst| inst.enter(State::ContinuousTimeMode),
-        )
-    })
+    function!(fmi2EnterContinuousTimeMode(c), |inst| inst
+        .enter(State::ContinuousTimeMode))
 }
 
 /// `fmi2CompletedIntegratorStep`: never asks for an event.
@@ -649,75 +557,56 @@ pub unsafe fn fmi2CompletedIntegratorStep<M: Model>(
     enter_event_mode: *mut Fmi2Boolean,
     terminate_simulation: *mut Fmi2Boolean,
 ) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(
-            c,
-            "fmi2CompletedIntegratorStep",
-            mask::fmi2CompletedIntegratorStep,
-            |inst| {
-                let (Some(enter), Some(terminate)) = (enter_event_mode.as_mut(), terminate_simulation.as_mut()) else {
-                    inst.error("fmi2CompletedIntegratorStep: null argument");
-                    return Status::Error;
-                };
-                *enter = 0;
-                *terminate = 0;
-                Status::Ok
-            },
-        )
+    function!(fmi2CompletedIntegratorStep(c), |inst| {
+        let (Some(enter), Some(terminate)) = (enter_event_mode.as_mut(), terminate_simulation.as_mut()) else {
+            inst.error("fmi2CompletedIntegratorStep: null argument");
+            return Status::Error;
+        };
+        *enter = 0;
+        *terminate = 0;
+        Status::Ok
     })
 }
 
 /// `fmi2SetTime`.
 pub unsafe fn fmi2SetTime<M: Model>(c: Component, time: f64) -> Fmi2Status {
-    status(unsafe { call::<M>(c, "fmi2SetTime", mask::fmi2SetTime, |inst| inst.set_time(time)) })
+    function!(fmi2SetTime(c), |inst| inst.set_time(time))
 }
 
 /// `fmi2SetContinuousStates`: finite values only.
 pub unsafe fn fmi2SetContinuousStates<M: Model>(c: Component, x: *const f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2SetContinuousStates", mask::fmi2SetContinuousStates, |inst| {
-            inst.set_states("fmi2SetContinuousStates", slice(x, nx))
-        })
-    })
+    function!(fmi2SetContinuousStates(c), |inst, function| inst
+        .set_states(function, slice(x, nx)))
 }
 
 /// `fmi2GetDerivatives`: the state derivatives, evaluating first when stale.
 pub unsafe fn fmi2GetDerivatives<M: Model>(c: Component, dx: *mut f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetDerivatives", mask::fmi2GetDerivatives, |inst| {
-            inst.get_states("fmi2GetDerivatives", slice_mut(dx, nx), true)
-        })
-    })
+    function!(fmi2GetDerivatives(c), |inst, function| inst.get_states(
+        function,
+        slice_mut(dx, nx),
+        true
+    ))
 }
 
 /// `fmi2GetEventIndicators`: the model's event indicators.
 pub unsafe fn fmi2GetEventIndicators<M: Model>(c: Component, z: *mut f64, ni: usize) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetEventIndicators", mask::fmi2GetEventIndicators, |inst| {
-            inst.get_event_indicators("fmi2GetEventIndicators", slice_mut(z, ni))
-        })
-    })
+    function!(fmi2GetEventIndicators(c), |inst, function| inst
+        .get_event_indicators(function, slice_mut(z, ni)))
 }
 
 /// `fmi2GetContinuousStates`.
 pub unsafe fn fmi2GetContinuousStates<M: Model>(c: Component, x: *mut f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetContinuousStates", mask::fmi2GetContinuousStates, |inst| {
-            inst.get_states("fmi2GetContinuousStates", slice_mut(x, nx), false)
-        })
-    })
+    function!(fmi2GetContinuousStates(c), |inst, function| inst.get_states(
+        function,
+        slice_mut(x, nx),
+        false
+    ))
 }
 
 /// `fmi2GetNominalsOfContinuousStates`: 1 for every state.
 pub unsafe fn fmi2GetNominalsOfContinuousStates<M: Model>(c: Component, x: *mut f64, nx: usize) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(
-            c,
-            "fmi2GetNominalsOfContinuousStates",
-            mask::fmi2GetNominalsOfContinuousStates,
-            |inst| inst.get_nominals("fmi2GetNominalsOfContinuousStates", slice_mut(x, nx)),
-        )
-    })
+    function!(fmi2GetNominalsOfContinuousStates(c), |inst, function| inst
+        .get_nominals(function, slice_mut(x, nx)))
 }
 
 // ---- Co-Simulation ----
@@ -739,62 +628,48 @@ unsupported! {
     ), "maxOutputDerivativeOrder=0";
 }
 
-/// `fmi2DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
-/// core cannot evaluate gives Discard (state stepFailed, the time stays at `t`): the
+/// `fmi2DoStep`: outputs at `t + h` with the inputs set before the step. A step the
+/// model cannot take gives Discard (state stepFailed, the time stays at `t`): the
 /// master may set new inputs and retry, or restore an FMU state.
 pub unsafe fn fmi2DoStep<M: Model>(c: Component, current: f64, step: f64, _no_set_prior: Fmi2Boolean) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2DoStep", mask::fmi2DoStep, |inst| {
-            let s = inst.do_step("fmi2DoStep", current, step);
-            match s {
-                Status::Discard => inst.state = State::StepFailed,
-                // A retry after a Discard that succeeds is a completed step.
-                Status::Ok | Status::Warning => inst.state = State::StepMode,
-                _ => {}
-            }
-            s
-        })
+    function!(fmi2DoStep(c), |inst, function| {
+        let s = inst.do_step(function, current, step);
+        match s {
+            Status::Discard => inst.state = State::StepFailed,
+            // A retry after a Discard that succeeds is a completed step.
+            Status::Ok | Status::Warning => inst.state = State::StepMode,
+            _ => {}
+        }
+        s
     })
 }
 
 /// `fmi2CancelStep`: steps are synchronous, there is never one to cancel.
 pub unsafe fn fmi2CancelStep<M: Model>(c: Component) -> Fmi2Status {
-    status(unsafe { call::<M>(c, "fmi2CancelStep", mask::fmi2CancelStep, |_| Status::Error) })
+    function!(fmi2CancelStep(c), |_| Status::Error)
 }
 
 /// `fmi2GetStatus`: only meaningful for asynchronous steps, which the unit does not do.
 pub unsafe fn fmi2GetStatus<M: Model>(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
-    status(unsafe { call::<M>(c, "fmi2GetStatus", mask::fmi2GetStatus, |_| Status::Discard) })
+    function!(fmi2GetStatus(c), |_| Status::Discard)
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (kind 2) is the unit's time.
 pub unsafe fn fmi2GetRealStatus<M: Model>(c: Component, kind: c_int, value: *mut f64) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetRealStatus", mask::fmi2GetRealStatus, |inst| {
-            known_status(kind, 2, value, inst.time)
-        })
-    })
+    function!(fmi2GetRealStatus(c), |inst| known_status(kind, 2, value, inst.time))
 }
 
 /// `fmi2GetIntegerStatus`: no integer status is defined.
 pub unsafe fn fmi2GetIntegerStatus<M: Model>(c: Component, _kind: c_int, _value: *mut c_int) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetIntegerStatus", mask::fmi2GetIntegerStatus, |_| {
-            Status::Discard
-        })
-    })
+    function!(fmi2GetIntegerStatus(c), |_| Status::Discard)
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` (kind 3) is always false.
 pub unsafe fn fmi2GetBooleanStatus<M: Model>(c: Component, kind: c_int, value: *mut Fmi2Boolean) -> Fmi2Status {
-    status(unsafe {
-        call::<M>(c, "fmi2GetBooleanStatus", mask::fmi2GetBooleanStatus, |_| {
-            known_status(kind, 3, value, 0)
-        })
-    })
+    function!(fmi2GetBooleanStatus(c), |_| known_status(kind, 3, value, 0))
 }
 
 /// `fmi2GetStringStatus`: `fmi2PendingStatus` never applies.
 pub unsafe fn fmi2GetStringStatus<M: Model>(c: Component, _kind: c_int, _value: *mut *const c_char) -> Fmi2Status {
-    status(unsafe { call::<M>(c, "fmi2GetStringStatus", mask::fmi2GetStringStatus, |_| Status::Discard) })
+    function!(fmi2GetStringStatus(c), |_| Status::Discard)
 }

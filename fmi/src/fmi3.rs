@@ -158,9 +158,7 @@ macro_rules! unsupported {
     ($($(#[$doc:meta])* $name:ident($($arg:ident: $t:ty),*), $why:literal;)*) => {$(
         $(#[$doc])*
                 pub unsafe fn $name<M: Model>(instance: Instance3, $($arg: $t),*) -> Fmi3Status {
-            status(unsafe {
-                call::<M>(instance, stringify!($name), mask::$name, |inst| inst.unsupported(stringify!($name), $why))
-            })
+            function!($name(instance), |inst, function| inst.unsupported(function, $why))
         }
     )*};
 }
@@ -231,11 +229,8 @@ pub unsafe fn fmi3SetDebugLogging<M: Model>(
     n: usize,
     categories: *const *const c_char,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3SetDebugLogging", mask::fmi3SetDebugLogging, |inst| {
-            inst.set_debug_logging("fmi3SetDebugLogging", logging_on, categories, n)
-        })
-    })
+    function!(fmi3SetDebugLogging(instance), |inst, function| inst
+        .set_debug_logging(function, logging_on, categories, n))
 }
 
 /// `fmi3InstantiateModelExchange`.
@@ -339,59 +334,36 @@ pub unsafe fn fmi3EnterInitializationMode<M: Model>(
     _stop_time_defined: bool,
     _stop_time: f64,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3EnterInitializationMode",
-            mask::fmi3EnterInitializationMode,
-            |inst| {
-                let s = inst.set_time(start_time);
-                if s == Status::Ok {
-                    inst.state = State::InitializationMode;
-                }
-                s
-            },
-        )
+    function!(fmi3EnterInitializationMode(instance), |inst| {
+        let s = inst.set_time(start_time);
+        if s == Status::Ok {
+            inst.state = State::InitializationMode;
+        }
+        s
     })
 }
 
-/// `fmi3ExitInitializationMode`: builds the robot and computes the first outputs.
+/// `fmi3ExitInitializationMode`: builds the model and computes the first outputs.
 pub unsafe fn fmi3ExitInitializationMode<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3ExitInitializationMode",
-            mask::fmi3ExitInitializationMode,
-            |inst| inst.exit_initialization("fmi3ExitInitializationMode"),
-        )
-    })
+    function!(fmi3ExitInitializationMode(instance), |inst, function| inst
+        .exit_initialization(function))
 }
 
 /// `fmi3EnterEventMode` (Model Exchange).
 pub unsafe fn fmi3EnterEventMode<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3EnterEventMode", mask::fmi3EnterEventMode, |inst| {
-            inst.enter(State::EventMode)
-        })
-    })
+    function!(fmi3EnterEventMode(instance), |inst| inst.enter(State::EventMode))
 }
 
 /// `fmi3Terminate`.
 pub unsafe fn fmi3Terminate<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3Terminate", mask::fmi3Terminate, |inst| {
-            inst.enter(State::Terminated)
-        })
-    })
+    function!(fmi3Terminate(instance), |inst| inst.enter(State::Terminated))
 }
 
 /// `fmi3Reset`.
 pub unsafe fn fmi3Reset<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3Reset", mask::fmi3Reset, |inst| {
-            inst.reset();
-            Status::Ok
-        })
+    function!(fmi3Reset(instance), |inst| {
+        inst.reset();
+        Status::Ok
     })
 }
 
@@ -411,8 +383,7 @@ fn check_counts<M: Model>(inst: &Instance<M>, function: &str, nvr: usize, n_valu
 /// looked at, so with Error but without a message or a change of state.
 unsafe fn get<M: Model, T>(
     instance: Instance3,
-    function: &str,
-    mask: u32,
+    (function, mask): (&str, u32),
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
@@ -441,8 +412,7 @@ unsafe fn get<M: Model, T>(
 /// real with `convert`, into the `nvr` variables of type `kind`.
 unsafe fn set<M: Model, T: Copy>(
     instance: Instance3,
-    function: &str,
-    mask: u32,
+    (function, mask): (&str, u32),
     kind: Kind,
     vr: *const ValueReference,
     nvr: usize,
@@ -476,8 +446,7 @@ pub unsafe fn fmi3GetFloat64<M: Model>(
     unsafe {
         get::<M, _>(
             instance,
-            "fmi3GetFloat64",
-            mask::fmi3GetFloat64,
+            named!(fmi3GetFloat64),
             Kind::Real,
             vr,
             nvr,
@@ -499,8 +468,7 @@ pub unsafe fn fmi3GetInt32<M: Model>(
     unsafe {
         get::<M, _>(
             instance,
-            "fmi3GetInt32",
-            mask::fmi3GetInt32,
+            named!(fmi3GetInt32),
             Kind::Integer,
             vr,
             nvr,
@@ -522,8 +490,7 @@ pub unsafe fn fmi3GetBoolean<M: Model>(
     unsafe {
         get::<M, _>(
             instance,
-            "fmi3GetBoolean",
-            mask::fmi3GetBoolean,
+            named!(fmi3GetBoolean),
             Kind::Boolean,
             vr,
             nvr,
@@ -545,8 +512,7 @@ pub unsafe fn fmi3SetFloat64<M: Model>(
     unsafe {
         set::<M, _>(
             instance,
-            "fmi3SetFloat64",
-            mask::fmi3SetFloat64,
+            named!(fmi3SetFloat64),
             Kind::Real,
             vr,
             nvr,
@@ -568,8 +534,7 @@ pub unsafe fn fmi3SetInt32<M: Model>(
     unsafe {
         set::<M, _>(
             instance,
-            "fmi3SetInt32",
-            mask::fmi3SetInt32,
+            named!(fmi3SetInt32),
             Kind::Integer,
             vr,
             nvr,
@@ -592,8 +557,7 @@ pub unsafe fn fmi3SetBoolean<M: Model>(
     unsafe {
         set::<M, _>(
             instance,
-            "fmi3SetBoolean",
-            mask::fmi3SetBoolean,
+            named!(fmi3SetBoolean),
             Kind::Boolean,
             vr,
             nvr,
@@ -619,11 +583,7 @@ macro_rules! no_variables {
             nvr: usize,
             $($arg: $t),*
         ) -> Fmi3Status {
-            status(unsafe {
-                call::<M>(instance, stringify!($name), mask::$name, |inst| {
-                    inst.no_variables(stringify!($name), nvr, NO_VARIABLES)
-                })
-            })
+            function!($name(instance), |inst, function| inst.no_variables(function, nvr, NO_VARIABLES))
         }
     )*};
 }
@@ -681,25 +641,21 @@ pub unsafe fn fmi3GetNumberOfVariableDependencies<M: Model>(
     vr: ValueReference,
     n: *mut usize,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetNumberOfVariableDependencies",
-            mask::fmi3GetNumberOfVariableDependencies,
-            |inst| match (dependencies_of::<M>(vr), n.as_mut()) {
-                (Some(deps), Some(n)) => {
-                    *n = deps.len();
-                    Status::Ok
-                }
-                _ => {
-                    inst.error(&format!(
-                        "fmi3GetNumberOfVariableDependencies: vr {vr} is not an output (or n is null)"
-                    ));
-                    Status::Error
-                }
-            },
-        )
-    })
+    function!(
+        fmi3GetNumberOfVariableDependencies(instance),
+        |inst| match (dependencies_of::<M>(vr), n.as_mut()) {
+            (Some(deps), Some(n)) => {
+                *n = deps.len();
+                Status::Ok
+            }
+            _ => {
+                inst.error(&format!(
+                    "fmi3GetNumberOfVariableDependencies: vr {vr} is not an output (or n is null)"
+                ));
+                Status::Error
+            }
+        }
+    )
 }
 
 /// `fmi3GetVariableDependencies`: from the variable table (all kinds `fmi3Dependent`).
@@ -712,70 +668,53 @@ pub unsafe fn fmi3GetVariableDependencies<M: Model>(
     dependency_kinds: *mut c_int,
     n: usize,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetVariableDependencies",
-            mask::fmi3GetVariableDependencies,
-            |inst| {
-                let Some(deps) = dependencies_of::<M>(dependent) else {
-                    inst.error(&format!("fmi3GetVariableDependencies: vr {dependent} is not an output"));
-                    return Status::Error;
-                };
-                let outs = (
-                    slice_mut(element_indices_of_dependent, n),
-                    slice_mut(independents, n),
-                    slice_mut(element_indices_of_independents, n),
-                    slice_mut(dependency_kinds, n),
-                );
-                let (Some(a), Some(b), Some(c), Some(d)) = outs else {
-                    inst.error("fmi3GetVariableDependencies: null argument");
-                    return Status::Error;
-                };
-                if n != deps.len() {
-                    inst.error(&format!(
-                        "fmi3GetVariableDependencies: nDependencies must be {}",
-                        deps.len()
-                    ));
-                    return Status::Error;
-                }
-                for (i, vr) in deps.into_iter().enumerate() {
-                    a[i] = 0;
-                    b[i] = vr;
-                    c[i] = 0;
-                    d[i] = 5; // fmi3Dependent
-                }
-                Status::Ok
-            },
-        )
+    function!(fmi3GetVariableDependencies(instance), |inst| {
+        let Some(deps) = dependencies_of::<M>(dependent) else {
+            inst.error(&format!("fmi3GetVariableDependencies: vr {dependent} is not an output"));
+            return Status::Error;
+        };
+        let outs = (
+            slice_mut(element_indices_of_dependent, n),
+            slice_mut(independents, n),
+            slice_mut(element_indices_of_independents, n),
+            slice_mut(dependency_kinds, n),
+        );
+        let (Some(a), Some(b), Some(c), Some(d)) = outs else {
+            inst.error("fmi3GetVariableDependencies: null argument");
+            return Status::Error;
+        };
+        if n != deps.len() {
+            inst.error(&format!(
+                "fmi3GetVariableDependencies: nDependencies must be {}",
+                deps.len()
+            ));
+            return Status::Error;
+        }
+        for (i, vr) in deps.into_iter().enumerate() {
+            a[i] = 0;
+            b[i] = vr;
+            c[i] = 0;
+            d[i] = 5; // fmi3Dependent
+        }
+        Status::Ok
     })
 }
 
 /// `fmi3GetFMUState`.
 pub unsafe fn fmi3GetFMUState<M: Model>(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3GetFMUState", mask::fmi3GetFMUState, |inst| {
-            inst.get_fmu_state("fmi3GetFMUState", FMU_STATE, state)
-        })
-    })
+    function!(fmi3GetFMUState(instance), |inst, function| inst
+        .get_fmu_state(function, FMU_STATE, state))
 }
 
 /// `fmi3SetFMUState`.
 pub unsafe fn fmi3SetFMUState<M: Model>(instance: Instance3, state: *mut c_void) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3SetFMUState", mask::fmi3SetFMUState, |inst| {
-            inst.set_fmu_state("fmi3SetFMUState", FMU_STATE, state)
-        })
-    })
+    function!(fmi3SetFMUState(instance), |inst, function| inst
+        .set_fmu_state(function, FMU_STATE, state))
 }
 
 /// `fmi3FreeFMUState`.
 pub unsafe fn fmi3FreeFMUState<M: Model>(instance: Instance3, state: *mut *mut c_void) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3FreeFMUState", mask::fmi3FreeFMUState, |_| {
-            Instance::<M>::free_fmu_state(state)
-        })
-    })
+    function!(fmi3FreeFMUState(instance), |_| Instance::<M>::free_fmu_state(state))
 }
 
 /// `fmi3SerializedFMUStateSize`.
@@ -784,14 +723,8 @@ pub unsafe fn fmi3SerializedFMUStateSize<M: Model>(
     _state: *mut c_void,
     size: *mut usize,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3SerializedFMUStateSize",
-            mask::fmi3SerializedFMUStateSize,
-            |inst| inst.serialized_fmu_state_size("fmi3SerializedFMUStateSize", size),
-        )
-    })
+    function!(fmi3SerializedFMUStateSize(instance), |inst, function| inst
+        .serialized_fmu_state_size(function, size))
 }
 
 /// `fmi3SerializeFMUState`.
@@ -801,11 +734,8 @@ pub unsafe fn fmi3SerializeFMUState<M: Model>(
     bytes: *mut u8,
     size: usize,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3SerializeFMUState", mask::fmi3SerializeFMUState, |inst| {
-            inst.serialize_fmu_state("fmi3SerializeFMUState", FMU_STATE, state, bytes, size)
-        })
-    })
+    function!(fmi3SerializeFMUState(instance), |inst, function| inst
+        .serialize_fmu_state(function, FMU_STATE, state, bytes, size))
 }
 
 /// `fmi3DeserializeFMUState`.
@@ -815,14 +745,8 @@ pub unsafe fn fmi3DeserializeFMUState<M: Model>(
     size: usize,
     state: *mut *mut c_void,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3DeserializeFMUState",
-            mask::fmi3DeserializeFMUState,
-            |inst| inst.deserialize_fmu_state("fmi3DeserializeFMUState", FMU_STATE, bytes, size, state),
-        )
-    })
+    function!(fmi3DeserializeFMUState(instance), |inst, function| inst
+        .deserialize_fmu_state(function, FMU_STATE, bytes, size, state))
 }
 
 /// The FMI 3 derivative functions: `sensitivity = J seed` (directional) or
@@ -830,8 +754,7 @@ pub unsafe fn fmi3DeserializeFMUState<M: Model>(
 /// `knowns` ([`Model::jacobian`]).
 unsafe fn derivative<M: Model>(
     instance: Instance3,
-    function: &str,
-    mask: u32,
+    (function, mask): (&str, u32),
     (unknowns, n_unknowns): (*const ValueReference, usize),
     (knowns, n_knowns): (*const ValueReference, usize),
     (seed, n_seed): (*const f64, usize),
@@ -870,8 +793,7 @@ pub unsafe fn fmi3GetDirectionalDerivative<M: Model>(
     unsafe {
         derivative::<M>(
             instance,
-            "fmi3GetDirectionalDerivative",
-            mask::fmi3GetDirectionalDerivative,
+            named!(fmi3GetDirectionalDerivative),
             (unknowns, n_unknowns),
             (knowns, n_knowns),
             (seed, n_seed),
@@ -896,8 +818,7 @@ pub unsafe fn fmi3GetAdjointDerivative<M: Model>(
     unsafe {
         derivative::<M>(
             instance,
-            "fmi3GetAdjointDerivative",
-            mask::fmi3GetAdjointDerivative,
+            named!(fmi3GetAdjointDerivative),
             (unknowns, n_unknowns),
             (knowns, n_knowns),
             (seed, n_seed),
@@ -914,26 +835,12 @@ unsupported! {
 
 /// `fmi3ExitConfigurationMode`: never in configuration mode.
 pub unsafe fn fmi3ExitConfigurationMode<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3ExitConfigurationMode",
-            mask::fmi3ExitConfigurationMode,
-            |_| Status::Error,
-        )
-    })
+    function!(fmi3ExitConfigurationMode(instance), |_| Status::Error)
 }
 
 /// `fmi3EvaluateDiscreteStates`: nothing discrete to evaluate.
 pub unsafe fn fmi3EvaluateDiscreteStates<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3EvaluateDiscreteStates",
-            mask::fmi3EvaluateDiscreteStates,
-            |_| Status::Ok,
-        )
-    })
+    function!(fmi3EvaluateDiscreteStates(instance), |_| Status::Ok)
 }
 
 /// `fmi3UpdateDiscreteStates`: no discrete states, no time events.
@@ -946,38 +853,25 @@ pub unsafe fn fmi3UpdateDiscreteStates<M: Model>(
     next_event_time_defined: *mut bool,
     next_event_time: *mut f64,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3UpdateDiscreteStates",
-            mask::fmi3UpdateDiscreteStates,
-            |_| {
-                clear(&[
-                    discrete_states_need_update,
-                    terminate_simulation,
-                    nominals_changed,
-                    values_changed,
-                    next_event_time_defined,
-                ]);
-                if let Some(t) = next_event_time.as_mut() {
-                    *t = 0.0;
-                }
-                Status::Ok
-            },
-        )
+    function!(fmi3UpdateDiscreteStates(instance), |_| {
+        clear(&[
+            discrete_states_need_update,
+            terminate_simulation,
+            nominals_changed,
+            values_changed,
+            next_event_time_defined,
+        ]);
+        if let Some(t) = next_event_time.as_mut() {
+            *t = 0.0;
+        }
+        Status::Ok
     })
 }
 
 /// `fmi3EnterContinuousTimeMode`.
 pub unsafe fn fmi3EnterContinuousTimeMode<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3EnterContinuousTimeMode",
-            mask::fmi3EnterContinuousTimeMode,
-            |inst| inst.enter(State::ContinuousTimeMode),
-        )
-    })
+    function!(fmi3EnterContinuousTimeMode(instance), |inst| inst
+        .enter(State::ContinuousTimeMode))
 }
 
 /// `fmi3CompletedIntegratorStep`: never asks for an event.
@@ -987,106 +881,66 @@ pub unsafe fn fmi3CompletedIntegratorStep<M: Model>(
     enter_event_mode: *mut bool,
     terminate_simulation: *mut bool,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3CompletedIntegratorStep",
-            mask::fmi3CompletedIntegratorStep,
-            |_| {
-                clear(&[enter_event_mode, terminate_simulation]);
-                Status::Ok
-            },
-        )
+    function!(fmi3CompletedIntegratorStep(instance), |_| {
+        clear(&[enter_event_mode, terminate_simulation]);
+        Status::Ok
     })
 }
 
 /// `fmi3SetTime`.
 pub unsafe fn fmi3SetTime<M: Model>(instance: Instance3, time: f64) -> Fmi3Status {
-    status(unsafe { call::<M>(instance, "fmi3SetTime", mask::fmi3SetTime, |inst| inst.set_time(time)) })
+    function!(fmi3SetTime(instance), |inst| inst.set_time(time))
 }
 
 /// `fmi3SetContinuousStates`: finite values only.
 pub unsafe fn fmi3SetContinuousStates<M: Model>(instance: Instance3, x: *const f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3SetContinuousStates",
-            mask::fmi3SetContinuousStates,
-            |inst| inst.set_states("fmi3SetContinuousStates", slice(x, n)),
-        )
-    })
+    function!(fmi3SetContinuousStates(instance), |inst, function| inst
+        .set_states(function, slice(x, n)))
 }
 
 /// `fmi3GetContinuousStateDerivatives`: evaluating first when stale.
 pub unsafe fn fmi3GetContinuousStateDerivatives<M: Model>(instance: Instance3, dx: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetContinuousStateDerivatives",
-            mask::fmi3GetContinuousStateDerivatives,
-            |inst| inst.get_states("fmi3GetContinuousStateDerivatives", slice_mut(dx, n), true),
-        )
-    })
+    function!(fmi3GetContinuousStateDerivatives(instance), |inst, function| inst
+        .get_states(function, slice_mut(dx, n), true))
 }
 
 /// `fmi3GetEventIndicators`: the model's event indicators.
 pub unsafe fn fmi3GetEventIndicators<M: Model>(instance: Instance3, z: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetEventIndicators",
-            mask::fmi3GetEventIndicators,
-            |inst| inst.get_event_indicators("fmi3GetEventIndicators", slice_mut(z, n)),
-        )
-    })
+    function!(fmi3GetEventIndicators(instance), |inst, function| inst
+        .get_event_indicators(function, slice_mut(z, n)))
 }
 
 /// `fmi3GetContinuousStates`.
 pub unsafe fn fmi3GetContinuousStates<M: Model>(instance: Instance3, x: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetContinuousStates",
-            mask::fmi3GetContinuousStates,
-            |inst| inst.get_states("fmi3GetContinuousStates", slice_mut(x, n), false),
-        )
-    })
+    function!(fmi3GetContinuousStates(instance), |inst, function| inst.get_states(
+        function,
+        slice_mut(x, n),
+        false
+    ))
 }
 
 /// `fmi3GetNominalsOfContinuousStates`: 1 for every state.
 pub unsafe fn fmi3GetNominalsOfContinuousStates<M: Model>(instance: Instance3, x: *mut f64, n: usize) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetNominalsOfContinuousStates",
-            mask::fmi3GetNominalsOfContinuousStates,
-            |inst| inst.get_nominals("fmi3GetNominalsOfContinuousStates", slice_mut(x, n)),
-        )
-    })
+    function!(fmi3GetNominalsOfContinuousStates(instance), |inst, function| inst
+        .get_nominals(function, slice_mut(x, n)))
 }
 
 /// `fmi3GetNumberOfEventIndicators`.
 pub unsafe fn fmi3GetNumberOfEventIndicators<M: Model>(instance: Instance3, n: *mut usize) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetNumberOfEventIndicators",
-            mask::fmi3GetNumberOfEventIndicators,
-            |inst| write_count(inst, n, M::INFO.event_indicators.len()),
-        )
-    })
+    function!(fmi3GetNumberOfEventIndicators(instance), |inst| write_count(
+        inst,
+        n,
+        M::INFO.event_indicators.len()
+    ))
 }
 
 /// `fmi3GetNumberOfContinuousStates`.
 pub unsafe fn fmi3GetNumberOfContinuousStates<M: Model>(instance: Instance3, n: *mut usize) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3GetNumberOfContinuousStates",
-            mask::fmi3GetNumberOfContinuousStates,
-            |inst| write_count(inst, n, M::INFO.states.len()),
-        )
-    })
+    function!(fmi3GetNumberOfContinuousStates(instance), |inst| write_count(
+        inst,
+        n,
+        M::INFO.states.len()
+    ))
 }
 
 unsafe fn write_count<M: Model>(inst: &Instance<M>, n: *mut usize, count: usize) -> Status {
@@ -1105,15 +959,13 @@ unsafe fn write_count<M: Model>(inst: &Instance<M>, n: *mut usize, count: usize)
 /// `fmi3EnterStepMode`: only after event mode, which the Co-Simulation interface does
 /// not use (`hasEventMode` is false).
 pub unsafe fn fmi3EnterStepMode<M: Model>(instance: Instance3) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3EnterStepMode", mask::fmi3EnterStepMode, |inst| {
-            if inst.interface == Interface::CoSimulation {
-                inst.state = State::StepMode;
-                Status::Ok
-            } else {
-                inst.unsupported("fmi3EnterStepMode", "Model Exchange instance")
-            }
-        })
+    function!(fmi3EnterStepMode(instance), |inst, function| {
+        if inst.interface == Interface::CoSimulation {
+            inst.state = State::StepMode;
+            Status::Ok
+        } else {
+            inst.unsupported(function, "Model Exchange instance")
+        }
     })
 }
 
@@ -1128,8 +980,8 @@ unsupported! {
     ), "maxOutputDerivativeOrder=0";
 }
 
-/// `fmi3DoStep`: outputs at `t + h` with the inputs set before the step. A pose the
-/// core cannot evaluate gives Discard.
+/// `fmi3DoStep`: outputs at `t + h` with the inputs set before the step. A step the
+/// model cannot take gives Discard.
 pub unsafe fn fmi3DoStep<M: Model>(
     instance: Instance3,
     current: f64,
@@ -1140,15 +992,13 @@ pub unsafe fn fmi3DoStep<M: Model>(
     early_return: *mut bool,
     last_successful_time: *mut f64,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(instance, "fmi3DoStep", mask::fmi3DoStep, |inst| {
-            let s = inst.do_step("fmi3DoStep", current, step);
-            clear(&[event_handling_needed, terminate_simulation, early_return]);
-            if let Some(t) = last_successful_time.as_mut() {
-                *t = if s <= Status::Warning { inst.time } else { current };
-            }
-            s
-        })
+    function!(fmi3DoStep(instance), |inst, function| {
+        let s = inst.do_step(function, current, step);
+        clear(&[event_handling_needed, terminate_simulation, early_return]);
+        if let Some(t) = last_successful_time.as_mut() {
+            *t = if s <= Status::Warning { inst.time } else { current };
+        }
+        s
     })
 }
 
@@ -1158,12 +1008,5 @@ pub unsafe fn fmi3ActivateModelPartition<M: Model>(
     _clock: ValueReference,
     _time: f64,
 ) -> Fmi3Status {
-    status(unsafe {
-        call::<M>(
-            instance,
-            "fmi3ActivateModelPartition",
-            mask::fmi3ActivateModelPartition,
-            |_| Status::Error,
-        )
-    })
+    function!(fmi3ActivateModelPartition(instance), |_| Status::Error)
 }

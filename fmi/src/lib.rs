@@ -18,6 +18,33 @@
 //! - [`instance`]: one instance (values, call state, logging, snapshots, panic guard);
 //! - [`fmi2`], [`fmi3`]: the functions of both standards with their masks.
 
+/// The name string and the allowed-state mask of an FMI function from its name, after
+/// Reference-FMUs' `BEGIN_FUNCTION(F)` (`#F` and `MASK_##F`): `named!(fmi2Terminate)` is
+/// `("fmi2Terminate", mask::fmi2Terminate)`, `mask` being the calling standard's module.
+macro_rules! named {
+    ($name:ident) => {
+        (stringify!($name), mask::$name)
+    };
+}
+
+/// The body of an FMI function that takes an instance, after Reference-FMUs'
+/// `BEGIN_FUNCTION(F)` .. `END_FUNCTION()`: `function!(fmi2Terminate(c), |inst| body)`
+/// runs `body` on the instance behind `c` through [`instance::call`] (the allowed-state
+/// check, the panic guard) with the name and mask of [`named!`], and converts the status
+/// with the calling module's `status`. In `|inst, function| body`, `function` is the
+/// name string.
+macro_rules! function {
+    ($name:ident($instance:expr), |$inst:pat_param $(, $function:ident)?| $body:expr) => {{
+        let (name, mask) = named!($name);
+        status(unsafe {
+            $crate::instance::call::<M>($instance, name, mask, |$inst| {
+                $(let $function = name;)?
+                $body
+            })
+        })
+    }};
+}
+
 pub mod description;
 mod export;
 pub mod fmi2;

@@ -33,8 +33,8 @@ impl Causality {
 /// When a variable may change (FMI `variability`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
-    /// Fixed after initialisation (all parameters: changing the robot means a new
-    /// midline top z_M, computed once).
+    /// Fixed after initialisation (every parameter: the model is built from the
+    /// parameters once, at the end of initialisation).
     Fixed,
     /// Changes continuously in time.
     Continuous,
@@ -139,26 +139,6 @@ pub fn by_name(variables: &'static [Variable], name: &str) -> Option<&'static Va
 /// Start values of all variables (0 for time and outputs), indexed by value reference.
 pub fn start_values(variables: &[Variable]) -> Vec<f64> {
     variables.iter().map(|v| v.start.unwrap_or(0.0)).collect()
-}
-
-/// The FMU parameter(s) behind a robot field of the core's errors
-/// (`robot.cable_density` -> `rho`): both cablestab units name the robot's
-/// parameters alike, so that a message names what the user can change.
-pub fn robot_parameter(field: &str) -> Option<&'static str> {
-    Some(match field {
-        "robot.cable_density" => "rho",
-        "robot.end_effector_mass" => "m_p",
-        "robot.tension_min" => "T_min",
-        "robot.tension_max" => "T_max",
-        "robot.sag_ratio_max" => "r_max",
-        "robot.gravity" => "g",
-        "robot.speed_max" => "v_max",
-        "robot.midline_top" => "z_M",
-        "robot.cable_stiffness" => "cable_stiffness",
-        f if f.starts_with("robot.weights") => "p1, p2, q1, q2",
-        f if f.starts_with("robot.pulleys") => "B1_x .. B4_z",
-        _ => return None,
-    })
 }
 
 /// The bits of every parameter value, in value-reference order (to tell whether a

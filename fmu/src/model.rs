@@ -41,7 +41,7 @@ pub struct ParameterError(pub String);
 /// The FMU variable behind a field name of the core's errors, so that a message
 /// names what the user of the FMU can change.
 pub fn fmu_name(field: &str) -> &'static str {
-    if let Some(name) = cablestab_fmi::variables::robot_parameter(field) {
+    if let Some(name) = cablestab::unit_names::robot_parameter(field) {
         return name;
     }
     match field {

@@ -4,9 +4,10 @@
 //! computes (docs/SPEC.md section 13); this module only translates.
 
 use cablestab::plant::{Plant, PlantError, PlantEvaluation, PlantInput, PlantSpec, PlantState};
+use cablestab::unit_names::robot_parameter;
 use cablestab::{CableModel, InputError, Robot, RobotSpec, StabilityWeights};
 use cablestab_fmi::instance::{Logger, Status};
-use cablestab_fmi::variables::{parameter_bits, robot_parameter};
+use cablestab_fmi::variables::parameter_bits;
 use cablestab_fmi::{Model, ModelInfo};
 
 use crate::variables::{vr, DERIVATIVES, EVENT_INDICATORS, STATES, VARIABLES};
