@@ -1,5 +1,5 @@
-//! Issue 7 through the command line: answers that were lies before are now right,
-//! or refused in one line naming the field.
+//! The solver's edges through the command line: every answer is converged and
+//! checked, or refused in one line naming the field.
 
 mod common;
 use common::{cablestab, fails_with, scratch};

@@ -1,4 +1,4 @@
-//! What a user sees when a command is put together wrongly (issue 14 section 3):
+//! What a user sees when a command is put together wrongly:
 //! clap's help, tips and usage lines for usage mistakes, one line for a bad value, and
 //! readable one-line errors for robot and CSV files.
 

@@ -1,4 +1,4 @@
-//! Speed of the core, measured with criterion (targets in BENCHMARKS.md, issue 13).
+//! Speed of the core, measured with criterion (targets in BENCHMARKS.md).
 //!
 //! "catenary floor" is the unit: the four catenaries of one pose evaluated once
 //! (slope at P, both end tensions, length; `cable::catenary_ends`) over the same

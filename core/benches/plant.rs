@@ -1,4 +1,4 @@
-//! Speed targets of the plant (issue 11, docs/SPEC.md section 13), measured with
+//! Speed targets of the plant (docs/SPEC.md section 13), measured with
 //! criterion: one derivative evaluation <= 10 us warm; 10 s of the paper's spiral at
 //! 1 ms Co-Simulation steps <= 0.5 s (here the core alone, the FMU's floor).
 

@@ -662,8 +662,8 @@ pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) ->
 }
 
 /// `T_P(H)`, `V_P(H)` with H-derivatives for either kind of catenary: Irvine's when
-/// the material has EA, else the inextensible closed forms of docs/SPEC.md section 2 (the very
-/// same call as before EA existed). A failed elastic solve gives NaN, which every
+/// the material has EA, else the inextensible closed forms of docs/SPEC.md section 2
+/// (`catenary_end_derivatives`). A failed elastic solve gives NaN, which every
 /// Newton of the tension distribution rejects as a failed step.
 pub(crate) fn catenary_end_forces(material: &CableMaterial, span: &CableSpan, h: f64) -> ([f64; 3], [f64; 3]) {
     match material.elastic_stiffness() {

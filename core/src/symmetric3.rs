@@ -13,6 +13,14 @@
 //!
 //! Every eigenvalue comes to within a few ulps of the largest entry (the accuracy of a
 //! backward-stable solver such as nalgebra's), and the eigenvectors are orthonormal.
+//!
+//! Sources: the shifted and scaled matrix B and its characteristic cubic are O. K.
+//! Smith's, "Eigenvalues of a symmetric 3 x 3 matrix", Commun. ACM 4 (1961) 168; solving
+//! first for the root farthest from the other two, its eigenvector from cross products of
+//! rows and the other two in the orthogonal plane, is D. Eberly's "A Robust Eigensolver
+//! for 3 x 3 Symmetric Matrices" (Geometric Tools, 2014); eigenvectors from cross products
+//! of rows are also discussed by J. Kopp, "Efficient numerical diagonalization of
+//! hermitian 3 x 3 matrices", Int. J. Mod. Phys. C 19 (2008) 523-548.
 
 use crate::vec3::{cross, dot};
 

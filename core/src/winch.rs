@@ -97,7 +97,7 @@ pub fn winch_lengths_of(
 }
 
 /// The winch lengths of a pose report, `None` when P is infeasible (the rule of the
-/// zeros of docs/SPEC.md section 10) or an elastic solve fails.
+/// zeros of docs/SPEC.md section 11) or an elastic solve fails.
 pub fn winch_lengths(robot: &Robot, report: &PoseReport) -> Option<WinchLengths> {
     let distribution = report.distribution.as_ref()?;
     winch_lengths_of(robot, report.pose.position, distribution).ok()

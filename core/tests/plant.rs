@@ -135,7 +135,7 @@ fn without_damping_energy_is_conserved_for_ten_seconds() {
         for state in run(&mut plant, start, &input, 0.1, 10.0, 1e-10) {
             worst = worst.max((plant.energy(&state, &input).unwrap() - initial).abs());
         }
-        // Relative to the total (the measure) and to the energy of the motion
+        // Relative to the total energy and to the energy of the motion
         // above the rest state, which does not depend on where z = 0 is.
         assert!(worst < 1e-6 * initial.abs(), "{model:?}: {worst:e} J of {initial} J");
         assert!(

@@ -1,5 +1,5 @@
 //! Stiffness with the winches locked and natural frequencies (docs/SPEC.md section
-//! 11.4): K against central finite differences of the cable forces and of the forward
+//! 12.4): K against central finite differences of the cable forces and of the forward
 //! statics, symmetry, the straight-cable classical limit, frequencies.
 
 use cablestab::cable::CableSpan;

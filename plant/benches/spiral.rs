@@ -4,7 +4,7 @@
 //!
 //! - Co-Simulation: 10 s of the spiral's feed-forward lengths at 1 ms communication
 //!   steps (`fmi2SetReal` of L0_1..L0_4, `fmi2DoStep`, `fmi2GetReal` of x, y, z or of
-//!   every output), median wall time of 5 runs (issue 11's target: <= 0.5 s), with the
+//!   every output), median wall time of 5 runs (target: <= 0.5 s), with the
 //!   largest tracking error;
 //! - Model Exchange: one `fmi2SetContinuousStates` + `fmi2GetDerivatives` at a state
 //!   near the last (warm), median over 10 000 calls (target <= 10 us).

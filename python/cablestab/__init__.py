@@ -87,7 +87,7 @@ def evaluate(
     frame: bool = False,
     threads: Optional[int] = None,
 ) -> Any:
-    """The pose record of every pose (docs/SPEC.md section 10), on all cores.
+    """The pose record of every pose (docs/SPEC.md section 11), on all cores.
 
     Parameters
     ----------

@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 /// The pose record's columns as `(name, unit, kind, description)` tuples, kind one of
-/// `"flag"`, `"count"`, `"real"` (docs/SPEC.md section 10).
+/// `"flag"`, `"count"`, `"real"` (docs/SPEC.md section 11).
 fn columns(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyTuple>>> {
     COLUMNS
         .iter()

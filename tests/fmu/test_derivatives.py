@@ -1,4 +1,4 @@
-"""Directional and adjoint derivatives of the FMUs (issue 8, docs/fmu.md
+"""Directional and adjoint derivatives of the FMUs (docs/fmu.md
 "Derivatives"): the exact tension Jacobian against central differences of the unit
 itself, at an interior optimum and at an active bound, and against `pose --json`."""
 
@@ -16,7 +16,7 @@ KNOWNS = ["x", "y", "z", "vy", "ax", "az", "fex", "fez"]
 EXACT = ["T1", "T2", "T3", "T4", "TB1", "TB3", "H2", "H4", "pose_x"]
 BY_DIFFERENCES = ["omega_s", "omega_d", "L1", "sag2"]
 # Central differences of the unit: truncation and rounding leave about 1e-8 relative;
-# the exact rows must agree to 1e-6 (the issue's bound).
+# the exact rows must agree with them to 1e-6 relative.
 RELATIVE = 1e-6
 
 

@@ -1,4 +1,4 @@
-"""The plant FMU `CableRobotPlant` (issue 11): validation, rest, energy, a slack
+"""The plant FMU `CableRobotPlant` (docs/SPEC.md section 13): validation, rest, energy, a slack
 event, Model Exchange against Co-Simulation, and a closed loop with a PD controller
 in Python."""
 

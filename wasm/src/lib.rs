@@ -1,4 +1,4 @@
-//! WebAssembly bindings of the `cablestab` core for the browser calculator (issue 4).
+//! WebAssembly bindings of the `cablestab` core for the browser calculator.
 //!
 //! The JavaScript surface is small and flat: plain objects in (the same JSON shapes as
 //! the CLI's robot files and pose reports), plain objects out, series as
@@ -264,7 +264,7 @@ fn gra_to_js(degrees: &[f64], ranks: &[usize]) -> Result<JsValue, JsValue> {
     Ok(out.into())
 }
 
-// ---------------------------------------------------------------- the page's views (issue 9)
+// ---------------------------------------------------------------- the page's views
 
 /// The pose at time `t` of the study's spiral (docs/SPEC.md section 5, Eq. 26): `{position,
 /// velocity, acceleration, external_force}`; `study` as for `paperStudy`.

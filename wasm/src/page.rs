@@ -1,4 +1,4 @@
-//! What the page's views need beyond the pose and study reports (issue 9): the
+//! What the page's views need beyond the pose and study reports: the
 //! spiral's poses, the paper's reference tables, the workspace map's quantities, a
 //! trajectory CSV in the CLI's `batch` input format, and the single-cable calculator
 //! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,

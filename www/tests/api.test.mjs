@@ -279,7 +279,7 @@ test('trajectory: the same pose record as `cablestab batch`, column by column', 
   calc.free();
 });
 
-test('page functions: spiral pose and path, paper tables, checked single cable (issue 9)', () => {
+test('page functions: spiral pose and path, paper tables, checked single cable', () => {
   const { spiralPose, spiralPath, paperTables } = api;
   const pose = spiralPose({}, 2.5);
   close(pose.position[0], 10 * Math.cos(0.2 * Math.PI * 2.5) + 18.5, 1e-12);

@@ -99,8 +99,8 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   measured.wasm_bytes = wasm;
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
-  // The module's size budget (docs/browser.md): 300 KB until issue 10; with forward statics
-  // and the real-cable outputs of every pose it measured 378 814 bytes, plus a 4 KiB margin.
+  // The module's size budget (docs/browser.md): 378 814 bytes measured with forward
+  // statics and the real-cable outputs of every pose, plus a 4 KiB margin.
   assert.ok(wasm <= 378814 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
   // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.

@@ -5,6 +5,16 @@
 //! Written here rather than taken from a crate: the right-hand side is stateful (warm
 //! starts, modes) and fallible (a failed cable solve rejects the substep), and the modes
 //! switch at events located on the continuous extension.
+//!
+//! Sources: `C`, `A` and the error weights `E` are the RK5(4)7M pair of J. R. Dormand
+//! and P. J. Prince, "A family of embedded Runge-Kutta formulae", J. Comput. Appl.
+//! Math. 6 (1980) 19-26, used as a fifth-order method with the fourth-order error
+//! estimate; the continuous extension `D` of order 4 is L. F. Shampine's, "Some
+//! practical Runge-Kutta formulas", Math. Comp. 46 (1986) 135-150, in the form of
+//! E. Hairer's DOPRI5; the step-size control `h 0.9 err^(-1/5)`, the factor held in
+//! `[0.2, 5]`, follows E. Hairer, S. P. Norsett and G. Wanner, "Solving Ordinary
+//! Differential Equations I", 2nd ed., Springer 1993, sections II.4 (step-size
+//! control), II.5 (the Dormand-Prince pair) and II.6 (dense output).
 
 use super::PlantError;
 
@@ -88,7 +98,7 @@ const E: [f64; 7] = [
     22.0 / 525.0,
     -1.0 / 40.0,
 ];
-/// Hairer's continuous extension of order 4.
+/// The continuous extension of order 4 (Shampine 1986, as in Hairer's DOPRI5).
 const D: [f64; 7] = [
     -12715105075.0 / 11282082432.0,
     0.0,

@@ -1,6 +1,6 @@
-//! Every example of issue 7 ("a solver that never lies") as a regression test:
-//! each iterative method converges or says it did not, bounds are monotone, and
-//! magnitudes past double precision are refused naming the field.
+//! A solver that never lies, on examples at its edges: each iterative method
+//! converges or says it did not, bounds are monotone, and magnitudes past double
+//! precision are refused naming the field.
 
 use cablestab::gra::{self, GraOptions};
 use cablestab::single_cable::{solve_cable, CableGiven};

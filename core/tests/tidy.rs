@@ -1,0 +1,448 @@
+//! The architecture invariants of ARCHITECTURE.md, checked on the source tree (after
+//! rust-analyzer's tidy tests): the core's modules form a graph without cycles, the FMI
+//! layer knows nothing of robots, every public module has a `//!` doc, and every
+//! citation of docs/SPEC.md names a section that exists, the one its topic is in.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+fn repo() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("the repository holds core/")
+}
+
+/// Every file under `dir` whose name ends with one of `extensions`, build output,
+/// dependencies and git's files left out, sorted.
+fn files(dir: &Path, extensions: &[&str]) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(dir) = todo.pop() {
+        for entry in fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+            let path = entry.expect("a directory entry").path();
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+            if path.is_dir() {
+                if !matches!(name, "target" | "node_modules" | ".git" | ".venv" | "__pycache__") {
+                    todo.push(path);
+                }
+            } else if extensions.iter().any(|e| name.ends_with(e)) {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+fn read(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn relative(path: &Path) -> String {
+    path.strip_prefix(repo()).unwrap_or(path).display().to_string()
+}
+
+// ---- the core's modules form a DAG ----
+
+/// The core's top-level module of each file (`tension/catenary.rs` is `tension`) and
+/// the top-level modules its `use crate::` lines name, test modules left out (a test
+/// may use any module).
+fn core_graph() -> BTreeMap<String, BTreeSet<String>> {
+    let src = repo().join("core/src");
+    let modules: BTreeSet<String> = files(&src, &[".rs"])
+        .iter()
+        .map(|p| top_module(&src, p))
+        .filter(|m| m != "lib")
+        .collect();
+    let mut graph: BTreeMap<String, BTreeSet<String>> = modules.iter().map(|m| (m.clone(), BTreeSet::new())).collect();
+    for path in files(&src, &[".rs"]) {
+        let from = top_module(&src, &path);
+        if from == "lib" {
+            continue;
+        }
+        let text = read(&path);
+        let code = text.split("#[cfg(test)]\nmod tests").next().unwrap_or_default();
+        let mut lines = code.lines();
+        while let Some(line) = lines.next() {
+            let line = line.trim_start();
+            let line = line.strip_prefix("pub ").unwrap_or(line);
+            let line = line.strip_prefix("pub(crate) ").unwrap_or(line);
+            let Some(used) = line.strip_prefix("use crate::") else {
+                continue;
+            };
+            let mut statement = used.to_string();
+            while !statement.contains(';') {
+                statement.push_str(lines.next().unwrap_or(";"));
+            }
+            for name in used_modules(statement.split(';').next().unwrap_or_default()) {
+                if name != from && modules.contains(&name) {
+                    graph.get_mut(&from).expect("a module").insert(name);
+                }
+            }
+        }
+    }
+    graph
+}
+
+fn top_module(src: &Path, path: &Path) -> String {
+    let rel = path.strip_prefix(src).expect("under src");
+    let first = rel.components().next().expect("a file").as_os_str().to_string_lossy();
+    first.trim_end_matches(".rs").to_string()
+}
+
+/// The first path segment of each tree of `use crate::{a::X, b}` (`a`, `b`).
+fn used_modules(tree: &str) -> Vec<String> {
+    let tree = tree.trim();
+    let Some(inner) = tree.strip_prefix('{') else {
+        return vec![tree.split("::").next().unwrap_or_default().trim().to_string()];
+    };
+    let mut names = Vec::new();
+    let (mut depth, mut start) = (0, true);
+    let mut name = String::new();
+    for c in inner.chars() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                names.push(std::mem::take(&mut name));
+                start = true;
+                continue;
+            }
+            _ => {}
+        }
+        if depth == 0 && start {
+            if c.is_alphanumeric() || c == '_' {
+                name.push(c);
+            } else if !name.is_empty() {
+                start = false;
+            }
+        }
+    }
+    names.push(name);
+    names.into_iter().filter(|n| !n.is_empty()).collect()
+}
+
+/// The strongly connected components with more than one module (Tarjan's algorithm).
+fn cycles(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<BTreeSet<String>> {
+    struct Walk<'a> {
+        graph: &'a BTreeMap<String, BTreeSet<String>>,
+        index: BTreeMap<&'a str, usize>,
+        low: BTreeMap<&'a str, usize>,
+        stack: Vec<&'a str>,
+        out: Vec<BTreeSet<String>>,
+    }
+    impl<'a> Walk<'a> {
+        fn visit(&mut self, v: &'a str) {
+            let i = self.index.len();
+            self.index.insert(v, i);
+            self.low.insert(v, i);
+            self.stack.push(v);
+            for w in &self.graph[v] {
+                let w = w.as_str();
+                if !self.index.contains_key(w) {
+                    self.visit(w);
+                    let low = self.low[v].min(self.low[w]);
+                    self.low.insert(v, low);
+                } else if self.stack.contains(&w) {
+                    let low = self.low[v].min(self.index[w]);
+                    self.low.insert(v, low);
+                }
+            }
+            if self.low[v] == self.index[v] {
+                let mut component = BTreeSet::new();
+                while let Some(w) = self.stack.pop() {
+                    component.insert(w.to_string());
+                    if w == v {
+                        break;
+                    }
+                }
+                if component.len() > 1 {
+                    self.out.push(component);
+                }
+            }
+        }
+    }
+    let mut walk = Walk {
+        graph,
+        index: BTreeMap::new(),
+        low: BTreeMap::new(),
+        stack: Vec::new(),
+        out: Vec::new(),
+    };
+    for v in graph.keys() {
+        if !walk.index.contains_key(v.as_str()) {
+            walk.visit(v);
+        }
+    }
+    walk.out
+}
+
+/// The one cycle the core has today: `stability` evaluates the whole pose with the real
+/// cables, which need the stiffness and the winch lengths, and both of those read the
+/// pose's report, `stability::PoseReport`. Moving the report and its pipeline into a
+/// module of their own removes it; the test then says to empty this list.
+const KNOWN_CYCLE: [&str; 4] = ["real_cables", "stability", "stiffness", "winch"];
+
+#[test]
+fn the_core_modules_form_a_dag_but_for_the_known_cycle() {
+    let graph = core_graph();
+    assert!(
+        graph["tension"].contains("cable"),
+        "the parser sees `use crate::` lines: {graph:?}"
+    );
+    assert!(
+        graph["symmetric3"].contains("vec3"),
+        "and `use crate::{{..}}` trees: {graph:?}"
+    );
+    let known: BTreeSet<String> = KNOWN_CYCLE.iter().map(|s| s.to_string()).collect();
+    let found = cycles(&graph);
+    for cycle in &found {
+        assert!(
+            cycle == &known,
+            "a cycle among the core's modules: {cycle:?} (edges: {:?})",
+            cycle.iter().map(|m| (m, &graph[m])).collect::<Vec<_>>()
+        );
+    }
+    assert!(
+        found.contains(&known),
+        "the known cycle {known:?} is gone or smaller: remove it from KNOWN_CYCLE (found {found:?})"
+    );
+}
+
+#[test]
+fn the_cycle_finder_finds_cycles_and_only_them() {
+    let graph = |edges: &[(&str, &str)]| {
+        let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+        for (a, b) in edges {
+            g.entry(a.to_string()).or_default().insert(b.to_string());
+            g.entry(b.to_string()).or_default();
+        }
+        g
+    };
+    assert!(cycles(&graph(&[("a", "b"), ("b", "c"), ("a", "c")])).is_empty());
+    let found = cycles(&graph(&[("a", "b"), ("b", "c"), ("c", "a"), ("c", "d")]));
+    assert_eq!(found, vec![["a", "b", "c"].iter().map(|s| s.to_string()).collect()]);
+    assert_eq!(used_modules("{a::X, b, c::{d, e}}"), ["a", "b", "c"]);
+    assert_eq!(used_modules("tension::{Constraint, SolveError}"), ["tension"]);
+}
+
+// ---- fmi knows nothing of robots ----
+
+/// Words of the robot's world: none may appear in the generic FMI layer.
+const ROBOT_WORDS: [&str; 12] = [
+    "robot", "robots", "cable", "cables", "pose", "poses", "tension", "tensions", "winch", "winches", "pulley",
+    "pulleys",
+];
+
+#[test]
+fn fmi_knows_nothing_of_robots() {
+    let fmi = repo().join("fmi");
+    let mut offences = Vec::new();
+    for path in files(&fmi, &[".rs", ".toml", ".md"]) {
+        for (n, line) in read(&path).lines().enumerate() {
+            let words = line.split(|c: char| !c.is_alphanumeric()).map(str::to_lowercase);
+            if let Some(word) = words.into_iter().find(|w| ROBOT_WORDS.contains(&w.as_str())) {
+                offences.push(format!("{}:{}: {word}", relative(&path), n + 1));
+            }
+        }
+    }
+    assert!(offences.is_empty(), "robot words in fmi/: {offences:#?}");
+    let manifest = read(&fmi.join("Cargo.toml"));
+    let dependencies = manifest.split("[dependencies]").nth(1).unwrap_or_default();
+    assert!(
+        !dependencies.lines().any(|l| l.trim_start().starts_with("cablestab")),
+        "fmi/ depends on no crate of the project"
+    );
+}
+
+// ---- every public module has a `//!` doc ----
+
+/// The file of module `name` declared in `parent` (`a.rs` or `a/mod.rs` beside a
+/// `lib.rs`, `main.rs` or `mod.rs`; under `parent/` otherwise).
+fn module_file(parent: &Path, name: &str) -> Option<PathBuf> {
+    let stem = parent.file_stem()?.to_str()?;
+    let dir = parent.parent()?;
+    let dir = if matches!(stem, "lib" | "main" | "mod") {
+        dir.to_path_buf()
+    } else {
+        dir.join(stem)
+    };
+    [dir.join(format!("{name}.rs")), dir.join(name).join("mod.rs")]
+        .into_iter()
+        .find(|p| p.is_file())
+}
+
+fn has_module_doc(path: &Path) -> bool {
+    read(path)
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .is_some_and(|l| l.starts_with("//!"))
+}
+
+#[test]
+fn every_public_module_has_a_module_doc() {
+    let mut checked = 0;
+    let mut missing = Vec::new();
+    for krate in ["core", "cli", "fmi", "fmu", "plant", "wasm", "python", "xtask"] {
+        let src = repo().join(krate).join("src");
+        let roots = ["lib.rs", "main.rs"].map(|r| src.join(r));
+        for root in roots.iter().filter(|r| r.is_file()) {
+            checked += 1;
+            if !has_module_doc(root) {
+                missing.push(relative(root));
+            }
+        }
+        for path in files(&src, &[".rs"]) {
+            for line in read(&path).lines() {
+                let line = line.trim_start();
+                let Some(rest) = line.strip_prefix("pub mod ") else {
+                    continue;
+                };
+                let Some(name) = rest.strip_suffix(';') else { continue }; // inline: outer docs
+                let file = module_file(&path, name.trim())
+                    .unwrap_or_else(|| panic!("{}: no file for `pub mod {name}`", relative(&path)));
+                checked += 1;
+                if !has_module_doc(&file) {
+                    missing.push(relative(&file));
+                }
+            }
+        }
+    }
+    assert!(checked > 50, "only {checked} modules found: the walk is broken");
+    assert!(missing.is_empty(), "public modules without a `//!` doc: {missing:#?}");
+}
+
+// ---- every docs/SPEC.md citation names the section its topic is in ----
+
+/// The numbers and titles of docs/SPEC.md's sections (`"10.5"`, `"Samples and
+/// trajectories"`), and the items of the numbered lists of a section without
+/// subsections (`"8.7"`, the text of item 7 of section 8).
+fn spec_sections() -> BTreeMap<String, String> {
+    let mut sections = BTreeMap::new();
+    let mut items = BTreeMap::new();
+    let mut current = String::new();
+    for line in read(&repo().join("docs/SPEC.md")).lines() {
+        if let Some(heading) = line.strip_prefix("## ").or_else(|| line.strip_prefix("### ")) {
+            let (number, title) = heading.split_once(' ').unwrap_or((heading, ""));
+            let number = number.trim_end_matches('.');
+            if number.chars().all(|c| c.is_ascii_digit() || c == '.') {
+                current = number.to_string();
+                sections.insert(current.clone(), title.to_string());
+            }
+        } else if let Some((k, text)) = line.split_once(". ") {
+            // item k of a numbered list in section N, cited as N.k
+            if !k.is_empty() && k.chars().all(|c| c.is_ascii_digit()) && !current.contains('.') {
+                items.insert(format!("{current}.{k}"), text.to_string());
+            }
+        }
+    }
+    let with_subsections: BTreeSet<String> = sections
+        .keys()
+        .filter_map(|n| n.split_once('.').map(|(s, _)| s.to_string()))
+        .collect();
+    for (number, text) in items {
+        let section = number.split_once('.').map(|(s, _)| s.to_string()).unwrap_or_default();
+        if !with_subsections.contains(&section) {
+            sections.insert(number, text);
+        }
+    }
+    sections
+}
+
+/// Topics whose citations must cite their own section: a phrase of a heading. A
+/// citation whose last 40 characters before it hold the phrase cites that section
+/// (or one of its subsections).
+const TOPICS: [&str; 7] = [
+    "pose record",
+    "natural frequencies",
+    "grey relational",
+    "winch lengths",
+    "forward statics",
+    "limits of magnitude",
+    "samples and trajectories",
+];
+
+/// Every "docs/SPEC.md section N" and "docs/SPEC.md N" in the tree: the file and
+/// line, the cited number, and the text before it (comment markers and line breaks
+/// made single spaces).
+fn spec_citations() -> Vec<(String, String, String)> {
+    let mut out = Vec::new();
+    let extensions = [".rs", ".md", ".py", ".js", ".mjs", ".h", ".html", ".toml"];
+    for path in files(repo(), &extensions) {
+        let text = read(&path);
+        let mut flat = String::new();
+        let mut line_of = Vec::new();
+        for (n, line) in text.lines().enumerate() {
+            let line = line.trim_start().trim_start_matches(['/', '!', '#', '*', '"']).trim();
+            flat.push_str(line);
+            flat.push(' ');
+            line_of.resize(flat.len(), n + 1);
+        }
+        let mut from = 0;
+        while let Some(at) = flat[from..].find("docs/SPEC.md") {
+            let at = from + at;
+            from = at + "docs/SPEC.md".len();
+            let rest = &flat[from..];
+            let rest = rest
+                .strip_prefix(" section ")
+                .or_else(|| rest.strip_prefix(" sections "))
+                .unwrap_or(rest);
+            let number: String = rest
+                .trim_start()
+                .chars()
+                .take_while(|c| c.is_ascii_digit() || *c == '.')
+                .collect();
+            let number = number.trim_end_matches('.');
+            if number.is_empty() {
+                continue;
+            }
+            let before = flat[..at].chars().rev().take(40).collect::<Vec<_>>();
+            let before: String = before.into_iter().rev().collect();
+            let place = format!("{}:{}", relative(&path), line_of[at]);
+            out.push((place, number.to_string(), before.to_lowercase()));
+        }
+    }
+    out
+}
+
+#[test]
+fn spec_citations_name_the_section_of_their_topic() {
+    let sections = spec_sections();
+    assert_eq!(
+        sections
+            .get("11")
+            .map(String::as_str)
+            .map(|t| t.starts_with("The pose record")),
+        Some(true)
+    );
+    let section_of = |phrase: &str| {
+        let holders: Vec<_> = sections
+            .iter()
+            .filter(|(_, title)| title.to_lowercase().contains(phrase))
+            .map(|(n, _)| n.clone())
+            .collect();
+        // the outermost heading holding the phrase: its subsections are within it
+        let outermost = holders.iter().min_by_key(|n| n.len());
+        outermost
+            .unwrap_or_else(|| panic!("{phrase:?} is in no heading of docs/SPEC.md"))
+            .clone()
+    };
+    let topics: Vec<(&str, String)> = TOPICS.iter().map(|t| (*t, section_of(t))).collect();
+    let citations = spec_citations();
+    assert!(citations.len() > 100, "only {} citations found", citations.len());
+    let mut wrong = Vec::new();
+    for (place, number, before) in &citations {
+        if !sections.contains_key(number) {
+            wrong.push(format!("{place}: section {number} does not exist"));
+            continue;
+        }
+        for (phrase, section) in &topics {
+            let within = number == section || number.starts_with(&format!("{section}."));
+            if before.contains(phrase) && !within {
+                wrong.push(format!("{place}: {phrase} is section {section}, not {number}"));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "citations of docs/SPEC.md: {wrong:#?}");
+}
