@@ -6,6 +6,7 @@
 use cablestab::single_cable::{solve_cable, CableGiven};
 use cablestab::{tension_distribution, CableModel, PoseInput, Robot, RobotSpec, SolveError, TensionDistribution};
 use proptest::prelude::*;
+use proptest::test_runner::{RngAlgorithm, TestRng, TestRunner};
 
 fn variance(t: &[f64; 4]) -> f64 {
     let mean = t.iter().sum::<f64>() / 4.0;
@@ -29,11 +30,18 @@ fn honest(d: &TensionDistribution) -> bool {
 }
 
 /// The tight answer, when feasible, stays feasible under the loose bounds and its
-/// variance is not exceeded there.
-fn check_monotone(tight: &RobotSpec, loose: &RobotSpec, pose: &PoseInput) -> Result<(), TestCaseError> {
+/// variance is not exceeded there: `Ok(true)` when that was checked, `Ok(false)` when
+/// the tight problem is proven infeasible or refuses the input (nothing to check). A
+/// tight problem that did not converge fails: it is neither solved nor proven
+/// infeasible.
+fn check_monotone(tight: &RobotSpec, loose: &RobotSpec, pose: &PoseInput) -> Result<bool, TestCaseError> {
     let solve =
         |spec: &RobotSpec| tension_distribution(&Robot::new(spec.clone()).unwrap(), CableModel::Catenary, pose, None);
-    let Ok(narrow) = solve(tight) else { return Ok(()) };
+    let narrow = match solve(tight) {
+        Ok(narrow) => narrow,
+        Err(SolveError::Infeasible(_) | SolveError::Input(_)) => return Ok(false),
+        Err(e) => return Err(TestCaseError::fail(format!("the tight problem: {e}"))),
+    };
     prop_assert!(honest(&narrow), "{narrow:?}");
     let wide = solve(loose);
     prop_assert!(wide.is_ok(), "lost by loosening: {wide:?}");
@@ -45,7 +53,46 @@ fn check_monotone(tight: &RobotSpec, loose: &RobotSpec, pose: &PoseInput) -> Res
         v_wide <= v_narrow + 1e-7 * scale * scale,
         "variance raised by loosening: {v_wide} > {v_narrow}"
     );
-    Ok(())
+    Ok(true)
+}
+
+/// Cases of each monotonicity property of the paper's robot, and how many must be
+/// feasible under the tight bounds (17 to 31 are, from the fixed seed).
+const CASES: (u32, u32) = (48, 12);
+/// The same for random robots, whose tight bounds are mostly infeasible (80 are
+/// feasible).
+const RANDOM_ROBOT_CASES: (u32, u32) = (480, 40);
+
+/// Runs `cases` cases of `strategy` through `check` from a fixed seed (the same cases
+/// every run) and fails unless at least `at_least` of them were feasible under the
+/// tight bounds, so that the comparison really ran.
+fn counted<S: Strategy>(
+    (cases, at_least): (u32, u32),
+    strategy: S,
+    check: impl Fn(S::Value) -> Result<bool, TestCaseError>,
+) {
+    let config = ProptestConfig {
+        cases,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    };
+    let rng = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
+    let checked = std::cell::Cell::new(0u32);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let result = runner.run(&strategy, |value| {
+        if check(value)? {
+            checked.set(checked.get() + 1);
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    assert!(
+        checked.get() >= at_least,
+        "only {} of {cases} cases were feasible under the tight bounds (at least {at_least} wanted)",
+        checked.get()
+    );
 }
 
 fn random_pose() -> impl Strategy<Value = PoseInput> {
@@ -58,48 +105,109 @@ fn random_pose() -> impl Strategy<Value = PoseInput> {
         .prop_map(|(x, y, z, a)| accelerating([x, y, z], a))
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+#[test]
+fn raising_the_sag_limit_never_loses_a_pose() {
+    counted(
+        CASES,
+        (random_pose(), 0.02..2.0f64, 1.0..20.0f64),
+        |(pose, r, factor)| {
+            let tight = RobotSpec {
+                sag_ratio_max: r,
+                ..RobotSpec::default()
+            };
+            let loose = RobotSpec {
+                sag_ratio_max: (r * factor).min(1e3),
+                ..RobotSpec::default()
+            };
+            check_monotone(&tight, &loose, &pose)
+        },
+    );
+}
 
-    #[test]
-    fn raising_the_sag_limit_never_loses_a_pose(pose in random_pose(), r in 0.02..2.0f64, factor in 1.0..20.0f64) {
-        let tight = RobotSpec { sag_ratio_max: r, ..RobotSpec::default() };
-        let loose = RobotSpec { sag_ratio_max: (r * factor).min(1e3), ..RobotSpec::default() };
-        check_monotone(&tight, &loose, &pose)?;
-    }
+/// Deep sag limits, up to the largest accepted r_max.
+#[test]
+fn the_deepest_sag_limit_keeps_every_pose() {
+    counted(CASES, (random_pose(), 0.3..50.0f64), |(pose, r)| {
+        let tight = RobotSpec {
+            sag_ratio_max: r,
+            ..RobotSpec::default()
+        };
+        let loose = RobotSpec {
+            sag_ratio_max: 1e3,
+            ..RobotSpec::default()
+        };
+        check_monotone(&tight, &loose, &pose)
+    });
+}
 
-    /// Deep sag limits, up to the largest accepted r_max.
-    #[test]
-    fn the_deepest_sag_limit_keeps_every_pose(pose in random_pose(), r in 0.3..50.0f64) {
-        let tight = RobotSpec { sag_ratio_max: r, ..RobotSpec::default() };
-        let loose = RobotSpec { sag_ratio_max: 1e3, ..RobotSpec::default() };
-        check_monotone(&tight, &loose, &pose)?;
-    }
+#[test]
+fn raising_t_max_never_loses_a_pose() {
+    counted(
+        CASES,
+        (random_pose(), 300.0..3000.0f64, 1.0..10.0f64),
+        |(pose, t, factor)| {
+            let tight = RobotSpec {
+                tension_max: t,
+                sag_ratio_max: 0.3,
+                ..RobotSpec::default()
+            };
+            let loose = RobotSpec {
+                tension_max: t * factor,
+                sag_ratio_max: 0.3,
+                ..RobotSpec::default()
+            };
+            check_monotone(&tight, &loose, &pose)
+        },
+    );
+}
 
-    #[test]
-    fn raising_t_max_never_loses_a_pose(pose in random_pose(), t in 300.0..3000.0f64, factor in 1.0..10.0f64) {
-        let tight = RobotSpec { tension_max: t, sag_ratio_max: 0.3, ..RobotSpec::default() };
-        let loose = RobotSpec { tension_max: t * factor, sag_ratio_max: 0.3, ..RobotSpec::default() };
-        check_monotone(&tight, &loose, &pose)?;
-    }
+#[test]
+fn lowering_t_min_never_loses_a_pose() {
+    counted(
+        CASES,
+        (random_pose(), 1.0..400.0f64, 0.0..1.0f64),
+        |(pose, t, factor)| {
+            let tight = RobotSpec {
+                tension_min: t,
+                sag_ratio_max: 0.3,
+                ..RobotSpec::default()
+            };
+            let loose = RobotSpec {
+                tension_min: (t * factor).max(1e-3),
+                sag_ratio_max: 0.3,
+                ..RobotSpec::default()
+            };
+            check_monotone(&tight, &loose, &pose)
+        },
+    );
+}
 
-    #[test]
-    fn lowering_t_min_never_loses_a_pose(pose in random_pose(), t in 1.0..400.0f64, factor in 0.0..1.0f64) {
-        let tight = RobotSpec { tension_min: t, sag_ratio_max: 0.3, ..RobotSpec::default() };
-        let loose = RobotSpec { tension_min: (t * factor).max(1e-3), sag_ratio_max: 0.3, ..RobotSpec::default() };
-        check_monotone(&tight, &loose, &pose)?;
-    }
-
-    /// Random robots, loads and bounds: loosening any one bound by a factor keeps
-    /// every feasible pose, and the tight problem never fails to converge.
-    #[test]
-    fn random_robots_are_monotone_in_every_bound(
-        width in 5.0..300.0f64, depth in 5.0..300.0f64, height in 3.0..80.0f64, skew in -0.3..0.3f64,
-        density in 0.001..3.0f64, mass in 0.1..500.0f64,
-        tension_min in 0.1..200.0f64, tension_span in 10.0..50_000.0f64, sag in 0.01..0.5f64,
-        fx in -0.2..1.2f64, fy in -0.2..1.2f64, fz in -0.5..1.1f64,
-        ax in -20.0..20.0f64, az in -20.0..20.0f64, which in 0..3u8, factor in 1.0..10.0f64,
-    ) {
+/// Random robots, loads and bounds: loosening any one bound by a factor keeps every
+/// feasible pose, and the tight problem never fails to converge.
+#[test]
+fn random_robots_are_monotone_in_every_bound() {
+    let robot = (
+        5.0..300.0f64,
+        5.0..300.0f64,
+        3.0..80.0f64,
+        -0.3..0.3f64,
+        0.001..3.0f64,
+        0.1..500.0f64,
+    );
+    let bounds = (0.1..200.0f64, 10.0..50_000.0f64, 0.01..0.5f64);
+    let load = (
+        -0.2..1.2f64,
+        -0.2..1.2f64,
+        -0.5..1.1f64,
+        -20.0..20.0f64,
+        -20.0..20.0f64,
+        0..3u8,
+        1.0..10.0f64,
+    );
+    counted(RANDOM_ROBOT_CASES, (robot, bounds, load), |(robot, bounds, load)| {
+        let (width, depth, height, skew, density, mass) = robot;
+        let (tension_min, tension_span, sag) = bounds;
+        let (fx, fy, fz, ax, az, which, factor) = load;
         let tight = RobotSpec {
             pulleys: [
                 [0.0, 0.0, height],
@@ -115,7 +223,7 @@ proptest! {
             ..RobotSpec::default()
         };
         if Robot::new(tight.clone()).is_err() {
-            return Ok(());
+            return Ok(false);
         }
         let mut loose = tight.clone();
         match which {
@@ -124,10 +232,12 @@ proptest! {
             _ => loose.tension_min /= factor,
         }
         let pose = accelerating([fx * width, fy * depth, fz * height], [ax, 0.0, az]);
-        let narrow = tension_distribution(&Robot::new(tight.clone()).unwrap(), CableModel::Catenary, &pose, None);
-        prop_assert!(!matches!(narrow, Err(SolveError::NotConverged { .. })), "{narrow:?}");
-        check_monotone(&tight, &loose, &pose)?;
-    }
+        check_monotone(&tight, &loose, &pose)
+    });
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
 
     /// Robots and poses over many orders of magnitude: an error, or finite numbers
     /// with a residual below 1e-9.
