@@ -98,6 +98,15 @@ pub enum ElasticError {
         /// Iterations spent.
         iterations: u32,
     },
+    /// The Jacobian of Irvine's two equations in `(V_P, L0)` is singular at the
+    /// solution, so the derivatives by H of the implicit function theorem do not exist.
+    #[error("cable {cable}: the elastic catenary's Jacobian is singular at H = {horizontal_force} N, so its derivatives by H are undefined")]
+    SingularJacobian {
+        /// The cable, numbered from 1.
+        cable: usize,
+        /// The horizontal force H, N.
+        horizontal_force: f64,
+    },
 }
 
 /// The spans and stretched length of Irvine's elastic catenary.
@@ -629,11 +638,16 @@ impl ForceCurve {
 /// Irvine's two equations; after the real solve their first and second derivatives
 /// follow exactly from the implicit function theorem, with one first-order dual pass
 /// in H and one second-order pass along the curve's tangent.
-pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) -> Result<ForceCurve, ElasticError> {
-    let ([_, v, l0], jacobian) = solve_elastic_for_force(material, span, h, 0)?;
-    let inverse = jacobian.try_inverse().ok_or(ElasticError::NotConverged {
-        cable: 1,
-        iterations: 0,
+pub(crate) fn force_curve(
+    material: &CableMaterial,
+    span: &CableSpan,
+    h: f64,
+    cable: usize,
+) -> Result<ForceCurve, ElasticError> {
+    let ([_, v, l0], jacobian) = solve_elastic_for_force(material, span, h, cable)?;
+    let inverse = jacobian.try_inverse().ok_or(ElasticError::SingularJacobian {
+        cable: cable + 1,
+        horizontal_force: h,
     })?;
     // Implicit function theorem for x = (V_P, L0) on G(H, x) = spans - span = 0:
     // x' = -J^-1 G_H, then x'' = -J^-1 g''(0) with g(t) = G(H + t, x + t x').
@@ -664,11 +678,16 @@ pub(crate) fn force_curve(material: &CableMaterial, span: &CableSpan, h: f64) ->
 /// `T_P(H)`, `V_P(H)` with H-derivatives for either kind of catenary: Irvine's when
 /// the material has EA, else the inextensible closed forms of docs/SPEC.md section 2
 /// (`catenary_end_derivatives`). A failed elastic solve gives NaN, which every
-/// Newton of the tension distribution rejects as a failed step.
-pub(crate) fn catenary_end_forces(material: &CableMaterial, span: &CableSpan, h: f64) -> ([f64; 3], [f64; 3]) {
+/// Newton of the tension distribution rejects as a failed step. `cable` is 0-based.
+pub(crate) fn catenary_end_forces(
+    material: &CableMaterial,
+    span: &CableSpan,
+    h: f64,
+    cable: usize,
+) -> ([f64; 3], [f64; 3]) {
     match material.elastic_stiffness() {
         None => catenary_end_derivatives(span, material.weight, h),
-        Some(_) => match force_curve(material, span, h) {
+        Some(_) => match force_curve(material, span, h, cable) {
             Ok(curve) => (curve.tension_effector, curve.vertical),
             Err(_) => ([f64::NAN; 3], [f64::NAN; 3]),
         },
@@ -851,7 +870,7 @@ mod tests {
                 vertical: c,
                 direction: [1.0, 0.0],
             };
-            let at = |h: f64| force_curve(&material, &span, h).unwrap();
+            let at = |h: f64| force_curve(&material, &span, h, 0).unwrap();
             let (centre, step) = (at(h), 1e-4 * h);
             let (up, down) = (at(h + step), at(h - step));
             for (name, get) in [

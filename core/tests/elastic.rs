@@ -261,3 +261,15 @@ fn cable_stiffness_must_be_positive() {
     let toml: Robot = toml::from_str("cable_stiffness = 2.5e6\n").unwrap();
     assert_eq!(toml.spec().cable_stiffness, Some(2.5e6));
 }
+
+#[test]
+fn a_singular_jacobian_says_so_and_names_the_cable() {
+    let error = cablestab::elastic::ElasticError::SingularJacobian {
+        cable: 2,
+        horizontal_force: 800.0,
+    };
+    assert_eq!(
+        error.to_string(),
+        "cable 2: the elastic catenary's Jacobian is singular at H = 800 N, so its derivatives by H are undefined"
+    );
+}

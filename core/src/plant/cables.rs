@@ -286,6 +286,10 @@ fn cable_error(i: usize, error: ElasticError) -> PlantError {
             cable: i + 1,
             message: format!("unstrained length {length} m is shorter than the chord {chord} m"),
         },
+        ElasticError::SingularJacobian { horizontal_force, .. } => PlantError::Cable {
+            cable: i + 1,
+            message: format!("the elastic catenary's Jacobian is singular at H = {horizontal_force} N"),
+        },
     }
 }
 

@@ -103,7 +103,8 @@ pub(crate) fn active_face_optimum(
 /// Newton on `G(s) = sum_k V_P,k(p_k + s m_k) + V_P,j(bound) - F_z`, each step kept
 /// short of `H <= 0`; `None` when it leaves the region or does not converge.
 fn face_root(problem: &Problem, line: &FaceLine, start: f64, step_tolerance: f64) -> Option<(Vector4<f64>, u32)> {
-    let pinned = catenary_end_forces(&problem.material, &problem.spans[line.cable], line.value).1[0] - problem.force[2];
+    let pinned = catenary_end_forces(&problem.material, &problem.spans[line.cable], line.value, line.cable).1[0]
+        - problem.force[2];
     let mut s = start;
     for iteration in 1..=MAX_ITERATIONS {
         let h = line.forces(s);
@@ -112,7 +113,7 @@ fn face_root(problem: &Problem, line: &FaceLine, start: f64, step_tolerance: f64
         }
         let (mut value, mut slope) = (pinned, 0.0);
         for (k, &j) in line.others.iter().enumerate() {
-            let vertical = catenary_end_forces(&problem.material, &problem.spans[j], h[j]).1;
+            let vertical = catenary_end_forces(&problem.material, &problem.spans[j], h[j], j).1;
             value += vertical[0];
             slope += vertical[1] * line.direction[k];
         }
@@ -140,7 +141,7 @@ fn face_root(problem: &Problem, line: &FaceLine, start: f64, step_tolerance: f64
 /// multiplier of that bound has the sign of a minimum.
 fn is_local_minimum(problem: &Problem, line: &FaceLine, h: &Vector4<f64>, upper: bool) -> bool {
     let cable = line.cable;
-    let ends: [_; 4] = std::array::from_fn(|i| catenary_end_forces(&problem.material, &problem.spans[i], h[i]));
+    let ends: [_; 4] = std::array::from_fn(|i| catenary_end_forces(&problem.material, &problem.spans[i], h[i], i));
     if !ends.iter().all(|(tension, _)| tension[1] >= 0.0) {
         return false;
     }

@@ -48,7 +48,7 @@ impl CurvePoint {
             vertical: [[0.0; 3]; 4],
         };
         for i in 0..4 {
-            (point.tension[i], point.vertical[i]) = catenary_end_forces(&problem.material, &problem.spans[i], h[i]);
+            (point.tension[i], point.vertical[i]) = catenary_end_forces(&problem.material, &problem.spans[i], h[i], i);
         }
         point
     }

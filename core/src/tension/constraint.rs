@@ -101,7 +101,7 @@ impl Limits {
         // inextensible catenary T_B = T_P + w c (docs/SPEC.md section 2) has the slope of T_P.
         let rise_weight = weight * span.vertical;
         let elastic = self.material.elastic_stiffness().is_some();
-        let curve = |h: f64| force_curve(&self.material, span, h).ok();
+        let curve = |h: f64| force_curve(&self.material, span, h, cable).ok();
         let tension = |h: f64| {
             if elastic {
                 curve(h).map_or((f64::NAN, f64::NAN), |c| (c.tension_effector[0], c.tension_effector[1]))

@@ -250,6 +250,6 @@ fn bracketed_root(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64, mut fa: f64, m
 fn vertical_force(problem: &Problem, j: usize, h: f64) -> f64 {
     match problem.material.elastic_stiffness() {
         None => catenary_vertical_force(&problem.spans[j], problem.material.weight, h),
-        Some(_) => catenary_end_forces(&problem.material, &problem.spans[j], h).1[0],
+        Some(_) => catenary_end_forces(&problem.material, &problem.spans[j], h, j).1[0],
     }
 }
