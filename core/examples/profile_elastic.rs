@@ -1,5 +1,5 @@
 //! The warm inverse solve along the spiral with elastic cables (EA = 1e6 N) or without,
-//! for profilers (docs/SPEC.md section 12.1; BENCHMARKS.md, "Real cables"):
+//! for profilers (docs/SPEC.md section 12.1; BENCHMARKS.md, "Core instructions per call"):
 //! `profile_elastic [repeats] [elastic|inextensible]`. Each sample is solved from the
 //! previous sample's horizontal forces, without the lambda interval, as the benchmark
 //! `elastic catenary pose, warm along the spiral` does; each repeat starts with one
