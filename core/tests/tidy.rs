@@ -1,7 +1,8 @@
 //! The architecture invariants of ARCHITECTURE.md, checked on the source tree (after
 //! rust-analyzer's tidy tests): the core's modules form a graph without cycles, the FMI
-//! layer knows nothing of robots, every public module has a `//!` doc, and every
-//! citation of docs/SPEC.md names a section that exists, the one its topic is in.
+//! layer knows nothing of robots, every public module has a `//!` doc, every
+//! citation of docs/SPEC.md names a section that exists, the one its topic is in, and
+//! no text speaks of a tracker's issues.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs;
@@ -445,4 +446,44 @@ fn spec_citations_name_the_section_of_their_topic() {
         }
     }
     assert!(wrong.is_empty(), "citations of docs/SPEC.md: {wrong:#?}");
+}
+
+// ---- no text speaks of a tracker's issues ----
+
+/// Where a text says "issue 7", "issues 3 and 8", "issue #4" or "the issue's": the
+/// tracker is not in the repository, so the text must say what is meant.
+fn tracker_mention(line: &str) -> bool {
+    let line = line.to_lowercase();
+    let words: Vec<&str> = line.split_whitespace().collect();
+    words.windows(2).any(|pair| {
+        let word = pair[0].trim_start_matches(|c: char| !c.is_alphanumeric());
+        matches!(word, "issue" | "issues")
+            && pair[1]
+                .trim_start_matches('#')
+                .starts_with(|c: char| c.is_ascii_digit())
+    }) || line.contains("issue's")
+        || line.contains("the issue ")
+}
+
+#[test]
+fn no_text_speaks_of_a_tracker() {
+    assert!(tracker_mention("The FMUs (issues 3 and 8)."));
+    assert!(tracker_mention("(Issue #4) and so on"));
+    assert!(tracker_mention("the issue's bound"));
+    assert!(!tracker_mention("a known issue with 3 cables"));
+    let extensions = [".rs", ".md", ".py", ".js", ".mjs", ".h", ".html", ".toml", ".css"];
+    let mut found = Vec::new();
+    for path in files(repo(), &extensions) {
+        let place = relative(&path);
+        // xtask/ is not checked yet: its module docs still cite tracker numbers
+        if place.starts_with("xtask/") || place == "core/tests/tidy.rs" {
+            continue;
+        }
+        for (n, line) in read(&path).lines().enumerate() {
+            if tracker_mention(line) {
+                found.push(format!("{place}:{}: {}", n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(found.is_empty(), "tracker numbers in the tree: {found:#?}");
 }
