@@ -1,8 +1,10 @@
 """Threads: the GIL is released while the core computes, and results do not depend
 on how many threads run them."""
 
+import functools
+import gc
+import operator
 import threading
-import time
 
 import numpy as np
 
@@ -42,23 +44,34 @@ def test_concurrent_calls_from_python_threads(spiral):
 
 
 def test_the_gil_is_released_during_evaluate(spiral):
+    """While one thread is inside `evaluate`, another runs Python code: shown by the
+    order of marks in a list, not by a clock.
+
+    The worker's marks and calls run back to back in C (`list(map(operator.call, ..))`
+    over `functools.partial` objects and `list.append` executes no Python bytecode), so
+    a thread switch can happen between its first mark and its last only where a call
+    releases the GIL. The main thread spins until it sees the first mark, then adds its
+    own: before the worker's last mark if `evaluate` let it run, after it otherwise.
+    The garbage collector is off, so that no finaliser runs Python code in between."""
     _, poses, _ = spiral
-    many = np.tile(poses, (4, 1))
-    span = {}
-
-    def work():
-        span["start"] = time.perf_counter()
-        cablestab.evaluate(None, many, threads=1)
-        span["end"] = time.perf_counter()
-
-    worker = threading.Thread(target=work)
-    ticks = []
-    worker.start()
-    while worker.is_alive():
-        ticks.append(time.perf_counter())
-        time.sleep(0.001)
-    worker.join()
-    inside = [t for t in ticks if span["start"] < t < span["end"]]
-    # Held GIL: this thread could not run at all between start and end.
-    assert span["end"] - span["start"] > 0.05
-    assert len(inside) >= 5, (len(inside), span)
+    log = []
+    evaluate = functools.partial(cablestab.evaluate, None, poses, threads=1)
+    calls = [functools.partial(log.append, "start")]
+    for k in range(8):
+        calls += [evaluate, functools.partial(log.append, k)]
+    calls.append(functools.partial(log.append, "done"))
+    worker = threading.Thread(target=list, args=(map(operator.call, calls),))
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        worker.start()
+        while not log:
+            pass
+        log.append("main")
+        worker.join()
+    finally:
+        if collecting:
+            gc.enable()
+    assert log[0] == "start", log
+    # Held GIL: the main thread could not run between "start" and "done".
+    assert log.index("main") < log.index("done"), log
