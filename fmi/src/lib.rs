@@ -9,8 +9,10 @@
 //!
 //! Nothing here is `#[no_mangle]`: a `cdylib` exports every such symbol of its `rlib`
 //! dependencies, and two FMUs export the same names. Each FMU crate implements
-//! [`Model`] and calls [`export_fmi!`] once, which writes the thin
-//! `#[no_mangle] extern "C"` wrappers for its model.
+//! [`Model`] and calls [`export_fmi!`] once, which expands one list of every function
+//! (name, arguments, result) into the thin `#[no_mangle] extern "C"` wrappers for its
+//! model. Each function takes its name string and allowed-state mask from its name
+//! alone (`function!`, after Reference-FMUs' `BEGIN_FUNCTION`).
 //!
 //! - [`variables`]: the kinds a variable table is made of;
 //! - [`description`]: `modelDescription.xml` (both standards) and
