@@ -78,13 +78,16 @@ fn bad_rows_are_kept_with_their_reason_in_input_order() {
         "{}",
         rows[1][reason]
     );
-    assert_eq!((rows[1][feasible].as_str(), rows[1][t1].as_str()), ("0", "0.0"));
+    // A quantity that does not exist is an empty cell, not a 0 that reads as slack.
+    assert_eq!((rows[1][feasible].as_str(), rows[1][t1].as_str()), ("0", ""));
+    assert_eq!(rows[2][t1], "", "an unread row has its flags only");
+    assert_eq!(rows[2][feasible], "0");
     assert_eq!(rows[2][2], "abc", "an unread row echoes its fields");
     assert!(rows[2][reason].contains("line 4, column y"), "{}", rows[2][reason]);
     // P feasible, Q not: the tensions are kept, the index is zero, the reason says why.
     assert_eq!((rows[3][feasible].as_str(), rows[3][stable].as_str()), ("1", "0"));
     assert!(rows[3][t1].parse::<f64>().unwrap() > 1000.0);
-    assert_eq!(rows[3][omega], "0.0");
+    assert_eq!(rows[3][omega], "");
     assert!(rows[3][reason].contains("midline point Q"), "{}", rows[3][reason]);
     assert_eq!(rows[4][speed], "1");
     assert!(rows[4][reason].contains("v_max"), "{}", rows[4][reason]);

@@ -182,6 +182,30 @@ pub fn values(evaluation: Result<&PoseReport, &InputError>) -> [f64; COLUMN_COUN
     }
 }
 
+/// Whether each column of an evaluation's record holds a quantity that exists
+/// (docs/SPEC.md section 11): the flags and `f_v` always; the index and its factors
+/// when the pose is stable; `L0_i`, `stretch_i` when the winch lengths were solved;
+/// `f_min` when a lowest frequency is defined; every other column when P is
+/// feasible. A pose that could not be evaluated has its flags only. CSV doors leave
+/// the other cells empty; the FMU and the C ABI keep the zeros and the flags.
+/// `report` is `None` for a pose that could not be evaluated.
+pub fn defined(report: Option<&PoseReport>) -> [bool; COLUMN_COUNT] {
+    std::array::from_fn(|i| {
+        let column = &COLUMNS[i];
+        report.map_or(column.kind == ColumnKind::Flag, |report| exists(column, report))
+    })
+}
+
+fn exists(column: &Column, report: &PoseReport) -> bool {
+    match column.name {
+        "f_v" => true,
+        "omega_s" | "omega_d" | "R_Th" | "R_sh" | "R_Tv" | "R_sv" => report.stable(),
+        "f_min" => report.lowest_frequency().is_some(),
+        name if name.starts_with("L0_") || name.starts_with("stretch") => report.real_cables.is_some(),
+        _ => column.kind == ColumnKind::Flag || report.feasible(),
+    }
+}
+
 /// Why a record has zeros or a clamped f(v): the first that applies of P infeasible,
 /// Q infeasible, the winch lengths unsolved, speed above v_max (docs/SPEC.md section 11).
 #[derive(Debug, Clone, PartialEq)]
@@ -330,5 +354,45 @@ mod tests {
             let f_min = |r: &[f64; COLUMN_COUNT]| r[index_of("f_min").unwrap()];
             assert!(f_min(&soft) > 0.0 && f_min(&soft) < f_min(&stiff), "{model:?}");
         }
+    }
+
+    #[test]
+    fn only_the_quantities_that_exist_are_defined() {
+        let at = |name: &str| index_of(name).unwrap();
+        let evaluate = |model, position| {
+            let context = crate::StabilityContext::new(crate::Robot::default(), model).unwrap();
+            context.evaluate(&crate::PoseInput::at_rest(position), None).unwrap()
+        };
+        let inside = evaluate(crate::CableModel::Catenary, [30.0, 60.0, 14.0]);
+        assert!(defined(Some(&inside)).iter().all(|&d| d));
+        // Straight inextensible cables are rigid: no f_min, everything else there.
+        let rigid = defined(Some(&evaluate(crate::CableModel::Straight, [30.0, 60.0, 14.0])));
+        assert!(!rigid[at("f_min")] && rigid[at("T1")] && rigid[at("omega_d")]);
+        let outside = evaluate(crate::CableModel::Catenary, [50.0, 45.0, 22.99]);
+        let d = defined(Some(&outside));
+        for name in ["feasible", "stable", "speed_exceeded", "f_v"] {
+            assert!(d[at(name)], "{name}");
+        }
+        for name in [
+            "T1",
+            "TB4",
+            "sag_ratio2",
+            "L0_1",
+            "stretch3",
+            "omega_s",
+            "omega_d",
+            "R_sv",
+            "f_min",
+            "weakest_cable",
+            "residual",
+            "iterations",
+        ] {
+            assert!(!d[at(name)], "{name}");
+        }
+        let unevaluated = defined(None);
+        assert!(COLUMNS
+            .iter()
+            .zip(unevaluated)
+            .all(|(c, d)| d == (c.kind == ColumnKind::Flag)));
     }
 }

@@ -98,7 +98,9 @@ def cli_batch(rows, model="catenary", robot=None):
             capture_output=True,
         )
         with open(target) as f:
-            return [{k: v if k == "reason" else float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+            # An empty cell (a quantity that does not exist, docs/SPEC.md section 11)
+            # is the FMU's 0.
+            return [{k: v if k == "reason" else float(v or 0) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
 def close(a, b, relative=RELATIVE, absolute=1e-12):

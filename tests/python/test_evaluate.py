@@ -38,7 +38,9 @@ def assert_same_as_batch(result, rows):
     assert list(result) == [c[0] for c in cablestab.COLUMNS] + ["reason"]
     assert all(len(v) == len(rows) for v in result.values())
     for name, _, kind, _ in cablestab.COLUMNS:
-        written = [r[name] for r in rows]
+        # An empty cell (a quantity that does not exist, docs/SPEC.md section 11) is
+        # the arrays' 0.
+        written = [r[name] or "0" for r in rows]
         if kind == "real":
             expected = np.array([float(v) for v in written])
             assert result[name].dtype == np.float64

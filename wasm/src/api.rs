@@ -94,8 +94,29 @@ pub fn record_columns() -> Value {
 
 /// The pose record of a report: its values in the order of [`record_columns`]
 /// (docs/SPEC.md section 11).
+/// (null for a quantity that does not exist: `record::defined`).
 fn record_of(report: &PoseReport) -> Value {
-    record::values(Ok(report)).iter().map(|&v| finite_or_null(v)).collect()
+    let defined = record::defined(Some(report));
+    record::values(Ok(report))
+        .iter()
+        .zip(defined)
+        .map(|(&v, d)| if d { finite_or_null(v) } else { Value::Null })
+        .collect()
+}
+
+/// The most cells a side of a workspace map, the most samples of a study, the most
+/// poses of a trajectory: the page states them before it is asked.
+pub const GRID_CELLS: std::ops::RangeInclusive<usize> = 2..=1000;
+pub const SAMPLES: std::ops::RangeInclusive<usize> = 2..=100_000;
+pub const MAX_POSES: usize = 100_000;
+
+/// The limits of the page's inputs: `{grid: [min, max], samples: [min, max], poses}`.
+pub fn limits() -> Value {
+    json!({
+        "grid": [GRID_CELLS.start(), GRID_CELLS.end()],
+        "samples": [SAMPLES.start(), SAMPLES.end()],
+        "poses": MAX_POSES,
+    })
 }
 
 /// The paper's robot with every field filled in.
@@ -185,6 +206,8 @@ pub struct Trajectory {
     pub series: Vec<(String, Vec<f64>)>,
     /// Why each pose has zeros or a clamped f(v) ("" when nothing is).
     pub reasons: Vec<String>,
+    /// Per column, 1 where its quantity exists (`record::defined`), in the series' order.
+    pub defined: Vec<Vec<u8>>,
 }
 
 /// The study: named series and a JSON summary (tables, extremes, z_M).
@@ -368,9 +391,9 @@ impl Calculator {
     /// `cablestab batch`), and the reason of each pose ("" when none). A pose that cannot
     /// be evaluated (under a pulley) is a row of zeros with its reason, as in the batch.
     pub fn trajectory(&self, poses: &[PoseInput], model: &str) -> Result<Trajectory, ApiError> {
-        if poses.is_empty() || poses.len() > 100_000 {
+        if poses.is_empty() || poses.len() > MAX_POSES {
             return Err(ApiError {
-                message: format!("poses: need between 1 and 100000 poses, got {}", poses.len()),
+                message: format!("poses: need between 1 and {MAX_POSES} poses, got {}", poses.len()),
                 field: Some("poses".into()),
             });
         }
@@ -384,23 +407,36 @@ impl Calculator {
         let speed_max = self.robot.spec().speed_max;
         let mut warm = TrajectoryWarmStart::default();
         let mut series: Vec<Vec<f64>> = (0..COLUMN_COUNT).map(|_| Vec::with_capacity(poses.len())).collect();
+        let mut defined: Vec<Vec<u8>> = (0..COLUMN_COUNT).map(|_| Vec::with_capacity(poses.len())).collect();
         let mut reasons = Vec::with_capacity(poses.len());
         for pose in poses {
             let evaluation = context.evaluate_along(pose, &mut warm);
             for (column, value) in series.iter_mut().zip(record::values(evaluation.as_ref())) {
                 column.push(value);
             }
+            for (column, d) in defined.iter_mut().zip(record::defined(evaluation.as_ref().ok())) {
+                column.push(u8::from(d));
+            }
             reasons.push(record::reason(evaluation.as_ref(), speed_max).map_or_else(String::new, |r| r.to_string()));
         }
         let series = COLUMNS.iter().map(|c| c.name.to_string()).zip(series).collect();
-        Ok(Trajectory { series, reasons })
+        Ok(Trajectory {
+            series,
+            reasons,
+            defined,
+        })
     }
 
     /// The paper study: series by name, and a summary without the series.
     pub fn paper_study(&self, params: &StudyParameters) -> Result<Study, ApiError> {
-        if params.samples < 2 || params.samples > 100_000 {
+        if !SAMPLES.contains(&params.samples) {
             return Err(ApiError {
-                message: format!("samples: must be between 2 and 100000, got {}", params.samples),
+                message: format!(
+                    "samples: must be between {} and {}, got {}",
+                    SAMPLES.start(),
+                    SAMPLES.end(),
+                    params.samples
+                ),
                 field: Some("samples".into()),
             });
         }
@@ -444,13 +480,19 @@ impl Calculator {
     }
 }
 
-/// Grids of 2 to 1000 cells a side.
+/// Grids of [`GRID_CELLS`] cells a side; an error names the side at fault.
 pub fn check_grid_size(nx: usize, ny: usize) -> Result<(), ApiError> {
-    if !(2..=1000).contains(&nx) || !(2..=1000).contains(&ny) {
-        return Err(ApiError {
-            message: format!("grid: nx and ny must be between 2 and 1000, got {nx} x {ny}"),
-            field: Some("grid".into()),
-        });
+    for (name, n) in [("nx", nx), ("ny", ny)] {
+        if !GRID_CELLS.contains(&n) {
+            return Err(ApiError {
+                message: format!(
+                    "grid.{name}: must be between {} and {}, got {n}",
+                    GRID_CELLS.start(),
+                    GRID_CELLS.end()
+                ),
+                field: Some(format!("grid.{name}")),
+            });
+        }
     }
     Ok(())
 }

@@ -111,6 +111,14 @@ pub fn record_columns() -> Result<JsValue, JsValue> {
     to_js(&api::record_columns())
 }
 
+/// The limits of the page's inputs, stated before they are met: `{grid: [min, max]}`
+/// cells a side of a workspace map, `samples: [min, max]` of the study, `poses`, the
+/// most rows of a trajectory.
+#[wasm_bindgen(js_name = inputLimits)]
+pub fn input_limits() -> Result<JsValue, JsValue> {
+    to_js(&api::limits())
+}
+
 /// The paper's camera robot, every field filled in (docs/SPEC.md section 1).
 #[wasm_bindgen(js_name = defaultRobot)]
 pub fn default_robot() -> Result<JsValue, JsValue> {
@@ -200,7 +208,10 @@ impl Calculator {
 
     /// A trajectory: an array of poses, evaluated in order with warm starts. Returns
     /// one Float64Array per column of the pose record (`feasible`, `stable`, `T1`..,
-    /// `omega_d`, ...: see `recordColumns()`), and `reason`, an array of strings.
+    /// `omega_d`, ...: see `recordColumns()`), `reason`, an array of strings, and
+    /// `defined`, one Uint8Array per column: 1 where its quantity exists (a tension
+    /// where P is feasible, the index where it is defined), 0 where its value is a 0
+    /// that stands for nothing.
     pub fn trajectory(&self, poses: JsValue, model: &str) -> Result<JsValue, JsValue> {
         let poses: Vec<cablestab::PoseInput> = from_js(poses, "poses")?;
         let trajectory = self.inner.trajectory(&poses, model).map_err(js_error)?;
@@ -210,6 +221,11 @@ impl Calculator {
         }
         let reasons: Array = trajectory.reasons.iter().map(|r| JsValue::from_str(r)).collect();
         set(&out, "reason", &reasons.into());
+        let defined = Object::new();
+        for ((name, _), mask) in trajectory.series.iter().zip(&trajectory.defined) {
+            set(&defined, name, &js_sys::Uint8Array::from(&mask[..]).into());
+        }
+        set(&out, "defined", &defined.into());
         Ok(out.into())
     }
 

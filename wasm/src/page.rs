@@ -203,7 +203,7 @@ pub fn best_omega_s(context: &StabilityContext, height: f64, nx: usize, ny: usiz
 const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
 const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
 /// The most rows a page trajectory may have (as `Calculator::trajectory`).
-pub const MAX_ROWS: usize = 100_000;
+pub const MAX_ROWS: usize = crate::api::MAX_POSES;
 
 fn csv_error(message: String) -> ApiError {
     ApiError {
@@ -212,8 +212,32 @@ fn csv_error(message: String) -> ApiError {
     }
 }
 
-/// Parses a trajectory CSV in the `batch` input format: times and poses. Bad input
-/// names its line and column as the CLI does. `number` reads one cell (`None` when it
+/// The separator of a CSV file, read off its header: a comma, or a semicolon (the
+/// default of spreadsheets where the decimal mark is a comma) or a tab when the
+/// header holds one of them and no comma.
+fn separator(header: &str) -> char {
+    [';', '\t']
+        .into_iter()
+        .find(|&c| header.contains(c) && !header.contains(','))
+        .unwrap_or(',')
+}
+
+/// What a header without the needed columns holds, in a few words.
+fn found(headers: &[&str]) -> String {
+    let shown: Vec<&str> = headers.iter().take(13).copied().collect();
+    let more = if headers.len() > shown.len() { ", ..." } else { "" };
+    format!(
+        "found {} column{}: {}{more}",
+        headers.len(),
+        if headers.len() == 1 { "" } else { "s" },
+        shown.join(", ")
+    )
+}
+
+/// Parses a trajectory CSV in the `batch` input format: times and poses. Columns
+/// are separated by commas, semicolons or tabs ([`separator`]); with semicolons or
+/// tabs a decimal comma is read as a decimal point. Bad input names its line and
+/// column as the CLI does. `number` reads one cell (`None` when it
 /// is not a number): `str::parse` natively, JavaScript's `Number` in the browser, which
 /// keeps Rust's float parser out of the module (about 10 KB).
 pub fn parse_trajectory_csv(
@@ -225,14 +249,16 @@ pub fn parse_trajectory_csv(
     let (_, header) = lines
         .next()
         .ok_or_else(|| csv_error(format!("{name}: the file is empty")))?;
-    let headers: Vec<&str> = header.split(',').map(|h| h.trim().trim_matches('"')).collect();
+    let sep = separator(header);
+    let headers: Vec<&str> = header.split(sep).map(|h| h.trim().trim_matches('"')).collect();
     let index = |column: &str| headers.iter().position(|h| *h == column);
     let mut required = [0usize; 10];
     for (slot, column) in required.iter_mut().zip(REQUIRED) {
         *slot = index(column).ok_or_else(|| {
             csv_error(format!(
-                "{name}: missing column {column:?} (need {})",
-                REQUIRED.join(",")
+                "{name}: missing column {column:?} (need {}; {})",
+                REQUIRED.join(","),
+                found(&headers)
             ))
         })?;
     }
@@ -247,10 +273,20 @@ pub fn parse_trajectory_csv(
         if poses.len() == MAX_ROWS {
             return Err(csv_error(format!("{name}: more than {MAX_ROWS} poses")));
         }
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let cells: Vec<String> = line
+            .split(sep)
+            .map(|c| {
+                let c = c.trim().trim_matches('"');
+                if sep == ',' {
+                    c.to_string()
+                } else {
+                    c.replace(',', ".")
+                }
+            })
+            .collect();
         let line = index + 1;
         let field = |column: usize, label: &str| -> Result<f64, ApiError> {
-            let text = cells.get(column).copied().unwrap_or("");
+            let text = cells.get(column).map_or("", String::as_str);
             let value = number(text).ok_or_else(|| {
                 csv_error(format!(
                     "{name}: line {line}, column {label}: \"{text}\" is not a number"
@@ -428,6 +464,25 @@ mod tests {
             .unwrap_err()
             .message
             .contains("fex,fey,fez"));
+    }
+
+    #[test]
+    fn semicolon_and_tab_files_read_as_the_comma_file_and_an_unknown_one_says_what_it_holds() {
+        let comma = "t,x,y,z,vx,vy,vz,ax,ay,az\n0,30.5,40,12,0,0,0,0,0,0\n0.1,31,40,12,1.25,0,0,0,0,-0.5\n";
+        let want = parse_trajectory_csv_natively("p.csv", comma).unwrap();
+        let semicolon = comma.replace(',', ";").replace('.', ",");
+        assert_eq!(parse_trajectory_csv_natively("p.csv", &semicolon).unwrap(), want);
+        assert_eq!(
+            parse_trajectory_csv_natively("p.csv", &comma.replace(',', "\t")).unwrap(),
+            want
+        );
+        let pipes = comma.replace(',', "|");
+        let error = parse_trajectory_csv_natively("p.csv", &pipes).unwrap_err();
+        assert!(
+            error.message.ends_with("found 1 column: t|x|y|z|vx|vy|vz|ax|ay|az)"),
+            "{}",
+            error.message
+        );
     }
 
     #[test]

@@ -3,7 +3,7 @@
 // state lives in the URL hash, so a link reproduces the view. Each view is a module;
 // this file starts the core and wires the page.
 
-import init, { defaultRobot, validateRobot } from './pkg/cablestab_wasm.js';
+import init, { defaultRobot, inputLimits, validateRobot } from './pkg/cablestab_wasm.js';
 import { Heatmap } from './heatmap.js';
 import { View3D } from './view3d.js';
 import { $, $$, clearErrors, showError } from './fields.js';
@@ -12,16 +12,37 @@ import { clone, debounce, download, fmt } from './util.js';
 import { applyRobot, applyRobotForm, buildRobotForm, checkRobotForm } from './robot.js';
 import { buildPoseForm, computePose, poseFromSpiral, render3d, setPoseInputs } from './pose.js';
 import { buildStudyForm, computeGra, computeStudy } from './study.js';
-import { buildWorkspaceForm, computeWorkspace, keepScale, showQuantity, workerCount } from './workspace.js';
-import { buildCableForm, computeCable } from './cable.js';
+import { buildWorkspaceForm, computeWorkspace, keepScale, showQuantity, showSpiral, workerCount } from './workspace.js';
+import { buildCableForm, cableEdited, cableFromRobot, computeCable } from './cable.js';
 import { buildForwardForm, computeForward, forwardFromPose } from './forward.js';
-import { load as loadTrajectory, setupTrajectory } from './trajectory.js';
+import { exportInWorker, load as loadTrajectory, setupTrajectory } from './trajectory.js';
 import { axisLabels, resizePlots } from './plots.js';
-import { exportText } from './export.js';
+import { exportText, trajectoryHead } from './export.js';
 
 window.cablestab = { timings: app.timings, axisLabels, view3dLabels: () => app.view3d && app.view3d.placed, heatmapRange: () => app.heatmap && app.heatmap.range, export: (kind, format) => exportText(kind, format), loadTrajectory: (name, text) => loadTrajectory(name, text), workerCount, ready: false };
 
-function showView(view, focus = false) {
+/** One column (phone, narrow window): the robot panel folds away and views scroll into sight. */
+const narrow = () => window.matchMedia('(max-width: 980px)').matches;
+
+/** The robot panel open or folded (to a one-line summary). */
+export function foldRobot(open) {
+  $('#robot-toggle').setAttribute('aria-expanded', String(open));
+  $('#robot-body').hidden = !open;
+  const r = app.state.robot;
+  const xs = r.pulleys.map((b) => b[0]), ys = r.pulleys.map((b) => b[1]), zs = r.pulleys.map((b) => b[2]);
+  const short = (v) => String(Number(v.toPrecision(4)));
+  const span = (v) => short(Math.max(...v) - Math.min(...v));
+  const height = Math.min(...zs) === Math.max(...zs) ? short(zs[0]) : `${short(Math.min(...zs))}–${short(Math.max(...zs))}`;
+  $('#robot-summary').textContent = open ? '' : `pulleys ${span(xs)} × ${span(ys)} m at ${height} m · ρ ${short(r.cable_density)} kg/m · m_p ${short(r.end_effector_mass)} kg`;
+}
+
+/** What a download button saves, for its accessible name ("CSV of the pose record"). */
+const EXPORT_NAMES = {
+  robot: 'robot', pose: 'pose reports of both models', 'pose-record': 'pose record', study: 'study series', gra: 'grey relational degrees',
+  table3: 'Table 3', table4: 'Table 4', workspace: 'workspace map', trajectory: 'trajectory results', cable: 'single cable', 'cable-profile': 'cable profile',
+};
+
+function showView(view, focus = false, tapped = false) {
   const { state, results } = app;
   state.view = view;
   for (const b of $$('#tabs [role="tab"]')) {
@@ -35,8 +56,13 @@ function showView(view, focus = false) {
   if (view === 'study') { if (!results.study) computeStudy(); resizePlots(); }
   if (view === 'workspace') { app.heatmap.resize(); if (!results.workspace) computeWorkspace(); }
   if (view === 'trajectory') resizePlots();
-  if (view === 'cable') { computeCable(); resizePlots(); }
+  if (view === 'cable') { cableFromRobot(); computeCable(); resizePlots(); }
   writeHash();
+  if (tapped && narrow()) {
+    // Show what the tab opened where the eye is: the view's top under the tabs.
+    const top = $(`#view-${view}`).getBoundingClientRect().top;
+    if (top > window.innerHeight * 0.4 || top < 0) $(`#view-${view}`).scrollIntoView({ block: 'start' });
+  }
 }
 
 function recomputeActive() {
@@ -103,19 +129,40 @@ function wire() {
     else if (e.target.id === 'workspace-keep') keepScale();
     else computeWorkspace();
   });
-  $('#cable-form').addEventListener('input', computeCable);
+  $('#cable-form').addEventListener('input', () => { cableEdited(); computeCable(); });
+  $('#cable-from-pose').addEventListener('click', () => cableFromRobot(Number($('#cable-from').value)));
   $('#cable-form').addEventListener('change', (e) => { if (e.target.id === 'cable-given') computeCable(); });
   $('#view3d-model').addEventListener('change', (e) => { state.model3d = e.target.value; render3d(); writeHash(); });
   $('#view3d-reset').addEventListener('click', () => app.view3d.reset());
+  $('#workspace-spiral').addEventListener('change', showSpiral);
+  $('#robot-toggle').addEventListener('click', () => foldRobot($('#robot-body').hidden));
+  for (const link of $$('.skip-link')) {
+    link.addEventListener('click', (e) => {
+      // The robot's skip link opens a folded panel; both move the focus, not only the scroll.
+      e.preventDefault();
+      const target = $(link.getAttribute('href'));
+      if (target.id === 'robot-panel') foldRobot(true);
+      const view = `#view-${app.state.view}`;
+      const first = target.id === 'content' ? $(`${view} input[type="text"], ${view} input[type="file"], ${view} select`) : $('#robot-form input');
+      (first || target).focus();
+    });
+  }
   for (const b of $$('#tabs [role="tab"]')) {
-    b.addEventListener('click', () => showView(b.dataset.view));
+    b.addEventListener('click', () => showView(b.dataset.view, false, true));
     b.addEventListener('keydown', tabKeys);
   }
   for (const b of $$('[data-export]')) {
+    b.setAttribute('aria-label', `${b.textContent} of the ${EXPORT_NAMES[b.dataset.export]}`);
     b.addEventListener('click', () => {
       const { export: kind, format } = b.dataset;
+      const name = `cablestab-${kind}.${format}`;
+      if (kind === 'trajectory' && format === 'csv') {
+        // Built in the worker that holds the results; on the page only when it no longer does.
+        exportInWorker(trajectoryHead()).then((blob) => { const content = blob || exportText(kind, format); if (content) download(name, content, 'text/csv'); });
+        return;
+      }
       const text = exportText(kind, format);
-      if (text) download(`cablestab-${kind}.${format}`, text, format === 'json' ? 'application/json' : 'text/csv');
+      if (text) download(name, text, format === 'json' ? 'application/json' : 'text/csv');
     });
   }
   $('#copy-link').addEventListener('click', async () => {
@@ -131,6 +178,8 @@ async function main() {
   await init();
   app.timings.load = performance.now() - t0;
   app.paperRobot = defaultRobot();
+  app.paperValid = validateRobot(app.paperRobot);
+  $('#trajectory-limit').textContent = inputLimits().poses.toLocaleString('en').replace(/,/g, '\u202f');
   app.state = readHash();
   buildRobotForm();
   buildPoseForm();
@@ -141,10 +190,11 @@ async function main() {
   $('#zeta').value = String(app.state.zeta);
   $('#view3d-model').value = app.state.model3d;
   app.view3d = new View3D($('#view3d'), $('#view3d-legend'));
-  app.heatmap = new Heatmap($('#heatmap'), $('#heatmap-tip'));
+  app.heatmap = new Heatmap($('#heatmap'), $('#heatmap-tip'), $('#heatmap-live'));
   setupTrajectory();
   wire();
   applyRobot(app.state.robot) || $('#status').classList.add('bad');
+  foldRobot(!narrow());
   showView(VIEWS.includes(app.state.view) ? app.state.view : 'pose');
   $('#status').textContent = `core ready in ${fmt(app.timings.load, 3)} ms`;
   window.cablestab.ready = true;

@@ -3,8 +3,8 @@
 // A result the core cannot compute is an error beside its field, never a dash.
 
 import { solveCable } from './pkg/cablestab_wasm.js';
-import { $, clearErrors, fieldRow, showError, valueOf } from './fields.js';
-import { app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
+import { $, clearErrors, fieldRow, setValue, showError, valueOf } from './fields.js';
+import { DEFAULTS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { fmt } from './util.js';
 import { makePlot } from './plots.js';
 import { cell } from './pose.js';
@@ -24,9 +24,43 @@ const GIVEN = {
 export function buildCableForm() {
   const form = $('#cable-form');
   form.innerHTML = `<div class="field wide"><label for="cable-given">Known besides span and weight</label><select id="cable-given"><option value="horizontal_force">horizontal force H</option><option value="length">cable length L</option></select></div>`;
-  for (const [key, field, label, unit] of FIELDS) form.appendChild(fieldRow({ scope: 'cable', field, label, unit, value: app.state.cable[key], id: `cable-${key}` }));
+  for (const [key, field, label, unit] of FIELDS) form.appendChild(fieldRow({ scope: 'cable', field, label, unit, value: app.state.cable[key], id: `cable-${key}`, digits: 7 }));
+  form.insertAdjacentHTML('beforeend', `<div class="field wide"><label for="cable-from">Take a cable of the current pose</label><span class="from-pose"><select id="cable-from">${[1, 2, 3, 4].map((i) => `<option value="${i - 1}">cable ${i}</option>`).join('')}</select><button type="button" class="ghost" id="cable-from-pose">Take it</button></span></div>`);
   $('#cable-given').value = app.state.cable.given;
   cableLabel();
+  followsRobot = JSON.stringify(app.state.cable) === JSON.stringify(DEFAULTS.cable);
+}
+
+/** Whether the calculator still shows a cable the person did not choose (it then follows the robot). */
+let followsRobot = true;
+export const cableEdited = () => { followsRobot = false; };
+
+/**
+ * Starts the calculator from the user's robot: cable `index` of the current pose (by
+ * default its weakest), catenary model: its span, rise, weight per metre rho g and H.
+ * Without `index` only while the person has not set a cable, and not on the paper's
+ * robot, whose worked cable is the default.
+ */
+export function cableFromRobot(index = null) {
+  if (index === null && (!followsRobot || JSON.stringify(app.mapperRobot) === JSON.stringify(app.paperValid))) return;
+  const robot = app.calculator && app.calculator.robot();
+  const report = app.results.pose && app.results.pose.catenary;
+  if (!robot) return;
+  setValue($('#cable-weight'), robot.cable_density * robot.gravity);
+  if (report) {
+    const i = index ?? (report.stability.weakest_cable ?? 0);
+    const P = report.pose.position;
+    const B = robot.pulleys[i];
+    $('#cable-from').value = String(i);
+    setValue($('#cable-span'), Math.hypot(B[0] - P[0], B[1] - P[1]));
+    setValue($('#cable-rise'), B[2] - P[2]);
+    if (report.distribution) {
+      $('#cable-given').value = 'horizontal_force';
+      cableLabel();
+      setValue($('#cable-value'), report.distribution.cables[i].horizontal_force);
+    }
+  }
+  if (index !== null) { followsRobot = false; computeCable(); }
 }
 
 function cableLabel() {
@@ -56,7 +90,7 @@ export function computeCable() {
     if (given !== app.state.cable.given && app.results.cable) {
       // Switching between H and L: carry the current cable over, so it stays the same.
       values.value = given === 'length' ? app.results.cable.length : app.results.cable.horizontal_force;
-      $('#cable-value').value = String(values.value);
+      setValue($('#cable-value'), values.value);
     }
     values.given = given;
     cableLabel();

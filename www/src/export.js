@@ -4,7 +4,7 @@
 
 import { recordColumns } from './pkg/cablestab_wasm.js';
 import { MODELS, app } from './state.js';
-import { csv, toJson } from './util.js';
+import { csv, toJson, trajectoryRows } from './util.js';
 import { paper } from './study.js';
 
 const withUnit = (name, unit) => (unit && unit !== '1' ? `${name}_${unit.replace('/', '_per_').replace('²', '2')}` : name);
@@ -99,21 +99,24 @@ const EXPORTS = {
     },
   },
   'cable-profile': {
-    csv: (r) => header('single cable: profile (height above the low end)', { input: app.state.cable }) + csv(['s_m', 'height_m'], r.cable.profile),
+    csv: (r) => header('single cable: profile (height above the low end)', { input: app.state.cable }) + csv(['horizontal_distance_m', 'height_m'], r.cable.profile),
   },
   trajectory: {
     json: (r) => { const t = r.trajectory; return { file: t.name, model: t.model, t: t.t, series: t.series, binding: t.binding, gra: t.gra }; },
-    csv: (r) => {
+    csv: (r) => EXPORTS.trajectory.head(r) + trajectoryRows(r.trajectory, columns()),
+    /** The header lines and column names of the trajectory CSV (its rows: `trajectoryRows`). */
+    head: (r) => {
       const t = r.trajectory;
-      const cols = columns();
-      const rows = Array.from(t.t, (time, k) => [time, t.x[k], t.y[k], t.z[k], t.speed[k], ...cols.map((c) => t.series[c.name][k]), t.binding[k], t.series.reason[k]]);
-      return header('trajectory', { file: t.name, model: t.model, binding_codes: 'feasible=0, T_min=1, T_max=2, sag ratio=3, equilibrium=4, Q infeasible=5, unusable=6', robot: t.robot }) +
-        csv(['t_s', 'x_m', 'y_m', 'z_m', 'speed_m_per_s', ...cols.map((c) => withUnit(c.name, c.unit)), 'binding', 'reason'], rows);
+      return header('trajectory', { file: t.name, model: t.model, empty_cells: 'a quantity that does not exist at that pose (P infeasible, or the index undefined); see reason', binding_codes: 'feasible=0, T_min=1, T_max=2, sag ratio=3, equilibrium=4, Q infeasible=5, unusable=6', robot: t.robot }) +
+        csv(['t_s', 'x_m', 'y_m', 'z_m', 'speed_m_per_s', ...columns().map((c) => withUnit(c.name, c.unit)), 'binding', 'reason'], []);
     },
   },
 };
 
 const NEEDS = { pose: 'pose', 'pose-record': 'pose', study: 'study', gra: 'gra', table3: 'study', table4: 'study', workspace: 'workspace', cable: 'cable', 'cable-profile': 'cable', trajectory: 'trajectory' };
+
+/** The header lines and column names of the trajectory CSV, or '' without a trajectory. */
+export const trajectoryHead = () => (app.results.trajectory ? EXPORTS.trajectory.head(app.results) : '');
 
 /** The text of export `kind` in `format` ("json" or "csv"), or '' when there is nothing yet. */
 export function exportText(kind, format = 'json') {

@@ -3,7 +3,7 @@
 // slack and f_min out, and the pose in the 3D view. The core solves it (wasm
 // `Calculator.forward`); this file only reads the form and shows the result.
 
-import { $, clearErrors, fieldRow, showError, valueOf } from './fields.js';
+import { $, clearErrors, fieldRow, setValue, showError, valueOf } from './fields.js';
 import { app, errorField, errorMessage } from './state.js';
 import { fmt } from './util.js';
 import { cell, render3d } from './pose.js';
@@ -14,8 +14,8 @@ const FORCES = ['x', 'y', 'z'].map((axis, k) => [`forward-force-${axis}`, `forwa
 export function buildForwardForm() {
   const form = $('#forward-form');
   form.innerHTML = `<div class="field"><label for="forward-model">cables</label><select id="forward-model"><option value="catenary">catenary</option><option value="straight">straight</option></select></div>`;
-  for (const [id, field, label, html] of LENGTHS) form.appendChild(fieldRow({ scope: 'forward', field, label, unit: 'm', value: '', id }, html));
-  for (const [id, field, label, html] of FORCES) form.appendChild(fieldRow({ scope: 'forward', field, label, unit: 'N', value: 0, id }, html));
+  for (const [id, field, label, html] of LENGTHS) form.appendChild(fieldRow({ scope: 'forward', field, label, unit: 'm', value: '', id, digits: 7 }, html));
+  for (const [id, field, label, html] of FORCES) form.appendChild(fieldRow({ scope: 'forward', field, label, unit: 'N', value: 0, id, digits: 7 }, html));
 }
 
 /** "Lengths of this pose": the winch lengths the pose card shows, for the chosen model. */
@@ -25,8 +25,9 @@ export function forwardFromPose() {
     showError('forward', null, 'This pose is infeasible for these cables: it has no winch lengths to take.');
     return;
   }
-  report.real_cables.unstrained_lengths.forEach((l, i) => { $(`#${LENGTHS[i][0]}`).value = String(l); });
-  report.pose.external_force.forEach((f, k) => { $(`#${FORCES[k][0]}`).value = String(f); });
+  // Seven digits shown (0.1 mm at 1 km), the full lengths kept while the text is left as shown.
+  report.real_cables.unstrained_lengths.forEach((l, i) => setValue($(`#${LENGTHS[i][0]}`), l));
+  report.pose.external_force.forEach((f, k) => setValue($(`#${FORCES[k][0]}`), f));
   computeForward();
 }
 

@@ -8,17 +8,88 @@ import { fmt, rgb, viridis } from './util.js';
 const MARGIN = { left: 56, right: 120, top: 22, bottom: 44 };
 
 export class Heatmap {
-  constructor(canvas, tip) {
+  constructor(canvas, tip, live) {
     this.canvas = canvas;
     this.tip = tip;
+    this.live = live;
     this.grid = null;
+    this.cursor = null;
+    this.pointer = 'mouse';
+    canvas.addEventListener('pointerdown', (e) => { this.pointer = e.pointerType; });
     canvas.addEventListener('mousemove', (e) => this.hover(e));
     canvas.addEventListener('mouseleave', () => { this.tip.hidden = true; });
     canvas.addEventListener('click', (e) => {
       const cell = this.cellAt(e);
-      if (cell && this.onpick) this.onpick(cell);
+      if (!cell) return;
+      // On a touch screen the first tap shows the cell's values, a second one opens it.
+      if (this.pointer === 'touch' && this.tapped !== cell.k) { this.tapped = cell.k; this.hover(e); return; }
+      this.tapped = null;
+      if (this.onpick) this.onpick(cell);
     });
+    canvas.addEventListener('keydown', (e) => this.key(e));
+    canvas.addEventListener('focus', () => { if (this.grid && !this.cursor) this.moveTo(this.bestCell() ?? 0); });
     new ResizeObserver(() => this.resize()).observe(canvas);
+  }
+
+  /** The arrow keys move over the cells (Shift: 10 at a time), Home goes to the best, Enter opens. */
+  key(e) {
+    if (!this.grid) return;
+    const { nx, ny } = this.grid;
+    const c = this.cursor || { i: 0, j: 0 };
+    const step = e.shiftKey ? 10 : 1;
+    const moves = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, step], ArrowDown: [0, -step] };
+    if (moves[e.key]) {
+      e.preventDefault();
+      const i = Math.min(nx - 1, Math.max(0, c.i + moves[e.key][0]));
+      const j = Math.min(ny - 1, Math.max(0, c.j + moves[e.key][1]));
+      this.moveTo(j * nx + i);
+    } else if (e.key === 'Home') {
+      e.preventDefault();
+      const best = this.bestCell();
+      if (best !== null) this.moveTo(best);
+    } else if (e.key === 'Enter' || e.key === ' ') {
+      e.preventDefault();
+      if (this.cursor && this.onpick) this.onpick(this.cell(this.cursor.i, this.cursor.j));
+    }
+  }
+
+  /** Puts the keyboard cursor on cell `k` and reads its value out. */
+  moveTo(k) {
+    const { nx } = this.grid;
+    this.cursor = { i: k % nx, j: Math.floor(k / nx) };
+    this.draw();
+    const cell = this.cell(this.cursor.i, this.cursor.j);
+    const best = this.bestCell();
+    const text = `${this.describe(cell)}${best === k ? ', the most stable cell' : ''}`;
+    this.canvas.dataset.cursor = text;
+    if (this.live) this.live.textContent = text;
+  }
+
+  /** Cell (i, j): its coordinates and index. */
+  cell(i, j) {
+    const g = this.grid;
+    const x = g.x_range[0] + (i * (g.x_range[1] - g.x_range[0])) / (g.nx - 1);
+    const y = g.y_range[0] + (j * (g.y_range[1] - g.y_range[0])) / (g.ny - 1);
+    return { x, y, k: j * g.nx + i };
+  }
+
+  /** A cell in words: where it is and the value shown. */
+  describe({ x, y, k }) {
+    const q = this.quantity;
+    if (!this.known[Math.floor(k / this.grid.nx)]) return `x ${fmt(x, 4)} m, y ${fmt(y, 4)} m: not computed yet`;
+    const v = this.values[q.key][k];
+    const value = q.categories ? q.categories[v].label : this.feasible[k] ? `${q.short} ${fmt(v, 4)}${q.unit ? ` ${q.unit}` : ''}` : 'infeasible';
+    return `x ${fmt(x, 4)} m, y ${fmt(y, 4)} m: ${value}`;
+  }
+
+  /** The most stable feasible cell of an index, or null. */
+  bestCell() {
+    const q = this.quantity;
+    if (!this.grid || !q.best) return null;
+    const v = this.values[q.key];
+    let best = null;
+    for (let k = 0; k < v.length; k++) if (this.feasible[k] && (best === null || v[k] > v[best])) best = k;
+    return best;
   }
 
   resize() {
@@ -38,6 +109,8 @@ export class Heatmap {
    */
   start(grid, pulleys, marker, path, quantity) {
     this.grid = grid;
+    this.cursor = null;
+    this.tapped = null;
     this.pulleys = pulleys;
     this.marker = marker;
     this.path = path;
@@ -50,6 +123,13 @@ export class Heatmap {
     this.image = new ImageData(grid.nx, grid.ny);
     this.quantity = quantity;
     this.range = [Infinity, -Infinity];
+    this.draw();
+  }
+
+  /** Forgets the map: a blank canvas until the next `start`. */
+  clear() {
+    this.grid = null;
+    this.tip.hidden = true;
     this.draw();
   }
 
@@ -89,7 +169,9 @@ export class Heatmap {
     if (!this.grid) return;
     const { nx, ny } = this.grid;
     const data = this.image.data;
-    this.range = this.fixed || this.dataRange();
+    const [lo0, hi0] = this.dataRange();
+    // An index or a tension is read from 0: dark means near 0, not "lowest on this map".
+    this.range = this.fixed || (this.quantity.zero && hi0 >= lo0 ? [Math.min(0, lo0), hi0] : [lo0, hi0]);
     const [lo, hi] = this.range;
     const span = hi > lo ? hi - lo : 1;
     const q = this.quantity;
@@ -147,12 +229,14 @@ export class Heatmap {
     ctx.fillStyle = '#334155';
     ctx.font = `${11 * r}px system-ui, sans-serif`;
     ctx.textAlign = 'center';
-    for (const x of ticks(g.x_range)) {
+    // As many ticks as fit: x labels 56 px apart ("90" and "100" never run together), y labels 28 px.
+    const room = (px, gap) => Math.max(2, Math.floor(px / (gap * r)));
+    for (const x of ticks(g.x_range, room(box.w, 56))) {
       ctx.fillText(tickLabel(x), X(x), box.y + box.h + ch / 2 + 16 * r);
     }
     ctx.fillText('x (m)', box.x + box.w / 2, box.y + box.h + ch / 2 + 34 * r);
     ctx.textAlign = 'right';
-    for (const y of ticks(g.y_range)) ctx.fillText(tickLabel(y), box.x - cw / 2 - 6 * r, Y(y) + 4 * r);
+    for (const y of ticks(g.y_range, room(box.h, 28))) ctx.fillText(tickLabel(y), box.x - cw / 2 - 6 * r, Y(y) + 4 * r);
     ctx.save();
     ctx.translate(box.x - cw / 2 - 38 * r, box.y + box.h / 2);
     ctx.rotate(-Math.PI / 2);
@@ -179,8 +263,7 @@ export class Heatmap {
     // The best cell of an index.
     const q = this.quantity;
     const v = this.values[q.key];
-    let best = -1;
-    if (q.best) for (let k = 0; k < v.length; k++) if (this.feasible[k] && (best < 0 || v[k] > v[best])) best = k;
+    const best = this.bestCell() ?? -1;
     if (best >= 0) {
       const bx0 = g.x_range[0] + ((best % g.nx) * (g.x_range[1] - g.x_range[0])) / (g.nx - 1);
       const by0 = g.y_range[0] + (Math.floor(best / g.nx) * (g.y_range[1] - g.y_range[0])) / (g.ny - 1);
@@ -190,14 +273,26 @@ export class Heatmap {
       ctx.font = `600 ${11 * r}px system-ui, sans-serif`;
       const text = `max ${q.short} ${fmt(v[best], 4)} at (${fmt(bx0, 4)}, ${fmt(by0, 4)})`;
       const width = ctx.measureText(text).width;
-      // Beside the star, on whichever side keeps it inside the map.
-      const left = X(bx0) + 10 * r + width > box.x + box.w ? X(bx0) - 10 * r - width : X(bx0) + 10 * r;
-      ctx.fillText(text, Math.max(0, left), Y(by0) - 8 * r);
+      // Beside the star, on whichever side keeps it inside the map (never over the y ticks).
+      const right = X(bx0) + 10 * r + width <= box.x + box.w;
+      const left = right ? X(bx0) + 10 * r : Math.max(box.x + 2 * r, Math.min(X(bx0) - 10 * r - width, box.x + box.w - width));
+      const ty = Y(by0) - 8 * r < box.y + 12 * r ? Y(by0) + 18 * r : Y(by0) - 8 * r;
+      ctx.fillStyle = 'rgba(255, 255, 255, 0.8)';
+      ctx.fillRect(left - 2 * r, ty - 11 * r, width + 4 * r, 14 * r);
+      ctx.fillStyle = '#0f172a';
+      ctx.fillText(text, left, ty);
     }
     if (this.marker) {
       const [mx, my] = this.marker;
       ctx.strokeStyle = '#f59e0b'; ctx.lineWidth = 2.5 * r;
       ctx.strokeRect(X(mx) - 6 * r, Y(my) - 6 * r, 12 * r, 12 * r);
+    }
+    if (this.cursor) {
+      const c = this.cell(this.cursor.i, this.cursor.j);
+      ctx.strokeStyle = '#ffffff'; ctx.lineWidth = 3 * r;
+      ctx.strokeRect(X(c.x) - Math.max(cw, 6 * r) / 2 - 2 * r, Y(c.y) - Math.max(ch, 6 * r) / 2 - 2 * r, Math.max(cw, 6 * r) + 4 * r, Math.max(ch, 6 * r) + 4 * r);
+      ctx.strokeStyle = '#0f172a'; ctx.lineWidth = 1.5 * r;
+      ctx.strokeRect(X(c.x) - Math.max(cw, 6 * r) / 2 - 2 * r, Y(c.y) - Math.max(ch, 6 * r) / 2 - 2 * r, Math.max(cw, 6 * r) + 4 * r, Math.max(ch, 6 * r) + 4 * r);
     }
     if (q.categories) return this.drawCategories(box.x + box.w + cw / 2 + 14 * r, box.y, r);
     // Colour bar.
@@ -251,9 +346,7 @@ export class Heatmap {
     const i = Math.round(((px - box.x) / box.w) * (g.nx - 1));
     const j = Math.round(((box.y + box.h - py) / box.h) * (g.ny - 1));
     if (i < 0 || j < 0 || i >= g.nx || j >= g.ny || !this.known[j]) return null;
-    const x = g.x_range[0] + (i * (g.x_range[1] - g.x_range[0])) / (g.nx - 1);
-    const y = g.y_range[0] + (j * (g.y_range[1] - g.y_range[0])) / (g.ny - 1);
-    return { x, y, k: j * g.nx + i };
+    return this.cell(i, j);
   }
 
   hover(e) {
@@ -262,12 +355,12 @@ export class Heatmap {
     const { x, y, k } = cell;
     const rect = this.canvas.getBoundingClientRect();
     this.tip.hidden = false;
-    this.tip.style.left = `${e.clientX - rect.left + 14}px`;
+    const open = this.pointer === 'touch' ? 'tap again: open as pose' : 'click: open as pose';
+    this.tip.textContent = `${this.describe({ x, y, k })} · ${open}`;
+    // Beside the pointer, kept inside the map.
+    const left = Math.min(e.clientX - rect.left + 14, rect.width - this.tip.offsetWidth - 4);
+    this.tip.style.left = `${Math.max(0, left)}px`;
     this.tip.style.top = `${e.clientY - rect.top + 10}px`;
-    const q = this.quantity;
-    const v = this.values[q.key][k];
-    const value = q.categories ? q.categories[v].label : this.feasible[k] ? `${q.short} ${fmt(v, 5)}${q.unit ? ` ${q.unit}` : ''}` : 'infeasible';
-    this.tip.textContent = `x ${fmt(x, 4)}  y ${fmt(y, 4)}  ${value}  · click: open as pose`;
   }
 }
 
@@ -288,11 +381,13 @@ function tickLabel(v) {
   return Number.isInteger(rounded) ? String(rounded) : fmt(rounded, 3);
 }
 
-function ticks([a, b]) {
-  const raw = (b - a) / 8;
+/** Round tick values over [a, b], at most about `count` of them. */
+function ticks([a, b], count = 10) {
+  const raw = (b - a) / Math.min(10, count);
   const p = 10 ** Math.floor(Math.log10(raw));
   const m = raw / p;
-  const step = (m < 1.5 ? 1 : m < 3.5 ? 2 : m < 7.5 ? 5 : 10) * p;
+  // The smallest round step at least `raw`: never more than count + 1 ticks.
+  const step = (m <= 1 + 1e-9 ? 1 : m <= 2 + 1e-9 ? 2 : m <= 5 + 1e-9 ? 5 : 10) * p;
   const out = [];
   for (let v = Math.ceil(a / step) * step; v <= b + 1e-9; v += step) out.push(v);
   return out;

@@ -48,6 +48,50 @@ export function makePlot(key, el, { x, y, series }, data) {
   return plots[key];
 }
 
+/**
+ * Plot data `[xs, ...ys]` of series given as `{values, defined}` (typed arrays; a
+ * value whose `defined` is 0 is a gap, null). A long series keeps the samples that
+ * keep its lines as drawn: of each of `buckets` runs of x, the first and last sample
+ * and, per series, its lowest, its highest and its first gap.
+ */
+export function plotData(xs, series, buckets = 1500) {
+  const n = xs.length;
+  let keep;
+  if (n <= 4 * buckets) {
+    keep = Array.from({ length: n }, (_, k) => k);
+  } else {
+    keep = [];
+    const run = new Int32Array(2 + 3 * series.length);
+    for (let b = 0; b < buckets; b++) {
+      const from = Math.floor((b * n) / buckets);
+      const to = Math.floor(((b + 1) * n) / buckets);
+      let m = 0;
+      run[m++] = from;
+      run[m++] = to - 1;
+      for (const { values, defined } of series) {
+        let lo = -1, hi = -1, gap = -1;
+        for (let k = from; k < to; k++) {
+          if (!defined[k]) { if (gap < 0) gap = k; continue; }
+          if (lo < 0 || values[k] < values[lo]) lo = k;
+          if (hi < 0 || values[k] > values[hi]) hi = k;
+        }
+        if (lo >= 0) { run[m++] = lo; run[m++] = hi; }
+        if (gap >= 0) run[m++] = gap;
+      }
+      const sorted = run.subarray(0, m).sort();
+      for (let j = 0; j < m; j++) if (j === 0 || sorted[j] !== sorted[j - 1]) keep.push(sorted[j]);
+    }
+  }
+  const out = [new Float64Array(keep.length)];
+  for (let j = 0; j < keep.length; j++) out[0][j] = xs[keep[j]];
+  for (const { values, defined } of series) {
+    const y = new Array(keep.length);
+    for (let j = 0; j < keep.length; j++) y[j] = defined[keep[j]] ? values[keep[j]] : null;
+    out.push(y);
+  }
+  return out;
+}
+
 export function resizePlots() {
   for (const p of Object.values(plots)) if (p.root.parentElement.offsetParent) p.setSize({ width: width(p.root.parentElement), height: 260 });
 }

@@ -3,8 +3,8 @@
 // 3D view (which shows the forward-statics pose after a forward solve, until the pose
 // changes).
 
-import { spiralPose } from './pkg/cablestab_wasm.js';
-import { $, clearErrors, fieldError, numberInput, showError, valueOf } from './fields.js';
+import { recordColumns, spiralPose } from './pkg/cablestab_wasm.js';
+import { $, clearErrors, fieldError, numberInput, setValue, showError, valueOf } from './fields.js';
 import { MODELS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { CABLE_COLOURS, clone, fmt, inputText, readNumber } from './util.js';
 import { mappers } from './robot.js';
@@ -45,7 +45,7 @@ export function buildPoseForm() {
     row.innerHTML = `<span class="vlabel">${label} ${symbol} <span class="unit">(${unit})</span></span>`;
     let first = null;
     ['x', 'y', 'z'].forEach((axis, k) => {
-      const input = numberInput({ scope: 'pose', field: `pose.${key}.${axis}`, label: `${label} ${axis}`, unit, value: state.pose[key][k], id: `pose-${key}-${axis}` });
+      const input = numberInput({ scope: 'pose', field: `pose.${key}.${axis}`, label: `${label} ${axis}`, unit, value: state.pose[key][k], id: `pose-${key}-${axis}`, digits: 7 });
       input.setAttribute('aria-label', input.dataset.label);
       first = first || input;
       row.appendChild(input);
@@ -72,7 +72,7 @@ function readPoseForm() {
 export function setPoseInputs(pose) {
   for (const [key] of VECTORS) {
     const scale = Math.max(...pose[key].map(Math.abs));
-    ['x', 'y', 'z'].forEach((axis, k) => { $(`#pose-${key}-${axis}`).value = inputText(pose[key][k], scale); });
+    ['x', 'y', 'z'].forEach((axis, k) => setValue($(`#pose-${key}-${axis}`), Number(inputText(pose[key][k], scale))));
   }
 }
 
@@ -272,7 +272,7 @@ function renderBig(both) {
     return `<div class="big ${ok ? '' : 'bad'}"><div class="label">Ω<sub>d</sub> ${m}</div>
       <div class="value" data-key="${m}.omega_d.big" data-value="${s.omega_d}">${ok ? fmt(s.omega_d, 4) : 'no index'}</div>
       <div class="gauge" aria-hidden="true"><i style="width:${pct}%"></i></div>
-      <div class="label small">Ω<sub>s</sub> ${fmt(s.omega_s, 4)} · f(v) ${fmt(s.velocity_factor, 4)}</div>
+      <div class="label small">Ω<sub>s</sub> ${fmt(s.omega_s, 4)} · f(v) ${fmt(s.velocity_factor, 4)} · higher is more stable, 1 as at the top of the midline</div>${marginText(both[m], m)}
       <div class="label small winch">${winchText(both[m], m)}</div>
       <div class="why" data-why="${m}">${explain(both[m], m, margins[m])}</div></div>`;
   }).join('');
@@ -296,7 +296,45 @@ function renderMargins(both, margins) {
   $('#margins-table').innerHTML = `${html}</tbody>`;
 }
 
+/**
+ * Which cable model to design with, from the two models' tensions at this pose: the
+ * largest ratio of the catenary's T_P to the straight one's.
+ */
+function modelHint(both) {
+  const s = both.straight.distribution, c = both.catenary.distribution;
+  const rho = app.calculator.robot().cable_density;
+  if (!c) return s ? `Only the straight model finds tensions here: with the cables' own weight (ρ = ${fmt(rho, 4)} kg/m) this pose is out of reach. Design with the catenary model.` : '';
+  if (!s) return 'Only the catenary model finds tensions here. Design with the catenary model.';
+  let worst = { ratio: 1, cable: 1 };
+  c.cables.forEach((cc, i) => {
+    const ratio = cc.tension_effector / s.cables[i].tension_effector;
+    if (Math.abs(Math.log(ratio)) > Math.abs(Math.log(worst.ratio))) worst = { ratio, cable: i + 1 };
+  });
+  const off = Math.abs(worst.ratio - 1);
+  if (off < 0.05) return `The two models agree within ${fmt(100 * off, 2)} % here: the cables' own weight (ρ = ${fmt(rho, 4)} kg/m) is small against their tension, so the straight model is close; the catenary model stays the reference.`;
+  return `The models differ here: cable ${worst.cable}'s tension at P is ${fmt(worst.ratio, 3)} times the straight model's. The straight model ignores the cables' own weight (ρ = ${fmt(rho, 4)} kg/m), which a heavy or long cable carries; design with the catenary model. <a href="help.html#models">Which model fits which cable</a>.`;
+}
+
+let COLUMN_INDEX = null;
+/** A value of a report's pose record by column name, or undefined when the record has no such column. */
+function recordValue(report, name) {
+  COLUMN_INDEX = COLUMN_INDEX || new Map(recordColumns().map((c, i) => [c.name, i]));
+  return COLUMN_INDEX.has(name) ? report.record[COLUMN_INDEX.get(name)] : undefined;
+}
+
+/**
+ * The user's own minimum of the index and the margin to it, when the record carries
+ * them (columns `omega_min` and `margin`); nothing otherwise.
+ */
+function marginText(report, m) {
+  const minimum = recordValue(report, 'omega_min');
+  const margin = recordValue(report, 'margin');
+  if (minimum === undefined || minimum === null || margin === undefined || margin === null) return '';
+  return `<div class="label small margin">margin to your Ω<sub>min</sub> = ${fmt(minimum, 4)}: <span data-key="${m}.margin" data-value="${margin}" class="${margin < 0 ? 'warn' : 'okay'}">${fmt(margin, 4)}</span></div>`;
+}
+
 export function renderPose(both) {
+  $('#model-hint').innerHTML = modelHint(both);
   renderCables(both);
   renderStability(both);
   renderBig(both);

@@ -89,6 +89,12 @@ export function checkRobotForm() {
 }
 
 function robotError(e) {
+  // A folded robot panel opens: the message is beside its field.
+  if ($('#robot-body').hidden) {
+    $('#robot-body').hidden = false;
+    $('#robot-toggle').setAttribute('aria-expanded', 'true');
+    $('#robot-summary').textContent = '';
+  }
   showError('robot', errorField(e), errorMessage(e));
   document.body.classList.add('robot-invalid');
 }

@@ -1,7 +1,8 @@
 // The paper's study: the spiral under both models, Omega_d in four cases, eps, the
 // grey relational degrees with a zeta slider, and Tables 3 and 4 beside the paper's.
 
-import { graSequences, paperTables } from './pkg/cablestab_wasm.js';
+import { inputLimits, paperTables } from './pkg/cablestab_wasm.js';
+import { graOfVarying } from './gra.js';
 import { $, clearErrors, fieldRow, showError, valueOf } from './fields.js';
 import { MODELS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { CABLE_COLOURS, clone, fmt } from './util.js';
@@ -34,7 +35,8 @@ export function buildStudyForm() {
   const form = $('#study-form');
   form.innerHTML = '';
   for (const [path, field, label, unit, integer] of STUDY_FIELDS) {
-    form.appendChild(fieldRow({ scope: 'study', field, label, unit, value: getPath(app.state.study, path), id: `study-${path.replace(/\./g, '-')}`, integer }));
+    const range = integer ? inputLimits().samples : null;
+    form.appendChild(fieldRow({ scope: 'study', field, label, unit, value: getPath(app.state.study, path), id: `study-${path.replace(/\./g, '-')}`, integer, range }));
   }
 }
 
@@ -97,19 +99,27 @@ export function computeGra() {
   try {
     const factors = table4.map((r) => r.factor);
     const comparisons = [s.x, s.y, s.z, s.catenary_T1, s.catenary_T2, s.catenary_T3, s.catenary_T4, s.speed];
-    const r = graSequences(s.omega_d22, comparisons, { zeta });
-    app.results.gra = { zeta, factors, degrees: Array.from(r.degrees), ranks: Array.from(r.ranks) };
-    $('#gra-bars').innerHTML = graBars(factors, r, zeta === paper().zeta ? table4 : null) + `<div class="bar-note">bars: our degrees at ζ = ${zeta.toFixed(2)}${zeta === paper().zeta ? "; ticks: the paper's Table 4" : ''}</div>`;
+    const r = graOfVarying(s.omega_d22, comparisons, factors, zeta);
+    app.results.gra = r.factors ? { zeta, factors: r.factors, degrees: Array.from(r.degrees), ranks: Array.from(r.ranks), constant: r.constant } : null;
+    $('#gra-bars').innerHTML = graView(r, 'Ω<sub>d,22</sub>', zeta === paper().zeta ? table4 : null) + `<div class="bar-note">bars: our degrees at ζ = ${zeta.toFixed(2)}${zeta === paper().zeta ? "; ticks: the paper's Table 4" : ''}</div>`;
   } catch (e) {
     $('#gra-bars').innerHTML = `<div class="error shown">${errorMessage(e)}</div>`;
   }
+}
+
+/** The bars of `graOfVarying`'s result with a note on what was left out and why. */
+export function graView(r, referenceName, reference = null, prefix = 'gra') {
+  if (r.referenceConstant) return `<p class="hint" data-gra-note="reference">${referenceName} is the same at every sample (for example 0 throughout, above v<sub>max</sub>): there is no variation for the factors to explain, so there are no degrees.</p>`;
+  const note = r.constant.length ? `<p class="hint" data-gra-note="constant">Left out: ${r.constant.join(', ')}, the same at every sample, so ${r.constant.length > 1 ? 'they explain' : 'it explains'} none of the variation of ${referenceName}.</p>` : '';
+  return graBars(r.factors, r, reference, prefix) + note;
 }
 
 /** Bars of grey relational degrees (also used by the trajectory view). */
 export function graBars(factors, r, reference, prefix = 'gra') {
   const max = Math.max(...r.degrees);
   return factors.map((f, i) => {
-    const tick = reference ? `<i class="paper" style="left:${reference[i].degree * 100}%" title="paper ${reference[i].degree}"></i>` : '';
+    const ref = reference && reference.find((t) => t.factor === f);
+    const tick = ref ? `<i class="paper" style="left:${ref.degree * 100}%" title="paper ${ref.degree}"></i>` : '';
     return `<div class="bar-row ${r.ranks[i] === 1 ? 'top' : ''}"><span class="name">${f}</span>
       <div class="bar"><b style="width:${r.degrees[i] * 100}%; opacity:${0.45 + 0.55 * (r.degrees[i] / max)}"></b>${tick}</div>
       <span class="num" data-key="${prefix}.${f}" data-value="${r.degrees[i]}">${r.degrees[i].toFixed(4)}</span><span class="rank">#${r.ranks[i]}</span></div>`;

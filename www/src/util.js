@@ -33,19 +33,38 @@ export const viridis = (t) => ramp(VIRIDIS, t);
 export const tensionColour = (t) => ramp(TENSION, t);
 export const rgb = ([r, g, b]) => `rgb(${r},${g},${b})`;
 
-/** CSV text from a header and rows (numbers at full precision). */
+/** A CSV cell: numbers at full precision, null as an empty cell, text quoted when it must be. */
+function cell(v) {
+  if (v === null || v === undefined) return '';
+  const s = String(v);
+  return /[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+}
+
+/** CSV text from a header and rows (numbers at full precision, null as an empty cell). */
 export function csv(header, rows) {
-  const cell = (v) => {
-    if (v === null || v === undefined) return '';
-    const s = typeof v === 'number' ? String(v) : String(v);
-    return /[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
-  };
   return [header, ...rows].map((r) => r.map(cell).join(',')).join('\n') + '\n';
 }
 
-/** Offers `text` as a file download. */
-export function download(name, text, type) {
-  const blob = new Blob([text], { type });
+/**
+ * The rows of a trajectory's CSV, after its column names: t, x, y, z, speed, the pose
+ * record (`columns`, a cell left empty where its quantity does not exist), binding
+ * and reason. Used by the page and by the worker (large files).
+ */
+export function trajectoryRows(r, columns) {
+  const { series } = r;
+  const lines = new Array(r.t.length);
+  for (let k = 0; k < r.t.length; k++) {
+    const cells = [r.t[k], r.x[k], r.y[k], r.z[k], r.speed[k]];
+    for (const c of columns) cells.push(series.defined[c.name][k] ? series[c.name][k] : null);
+    cells.push(r.binding[k], series.reason[k]);
+    lines[k] = cells.map(cell).join(',');
+  }
+  return lines.length ? `${lines.join('\n')}\n` : '';
+}
+
+/** Offers `content` (text or a Blob) as a file download. */
+export function download(name, content, type) {
+  const blob = content instanceof Blob ? content : new Blob([content], { type });
   const a = document.createElement('a');
   a.href = URL.createObjectURL(blob);
   a.download = name;
@@ -97,7 +116,7 @@ export function debounce(fn, ms) {
  * comma is accepted when it cannot mean anything else ("2,5" = 2.5); "1,000.5" and
  * "1.000,5" are refused, since their reading depends on the country.
  */
-export function readNumber(text, { integer = false, optional = false } = {}) {
+export function readNumber(text, { integer = false, optional = false, range = null } = {}) {
   let t = String(text).trim().replace(/\u2212/g, '-');
   if (t === '') return optional ? { value: null } : { error: 'enter a number' };
   if (/^[+-]?\d*,\d+$/.test(t)) t = t.replace(',', '.');
@@ -106,6 +125,7 @@ export function readNumber(text, { integer = false, optional = false } = {}) {
   const value = Number(t);
   if (!Number.isFinite(value)) return { error: `${text} is too large` };
   if (integer && !Number.isInteger(value)) return { error: `must be a whole number, got ${text}` };
+  if (range && !(value >= range[0] && value <= range[1])) return { error: `must be between ${range[0]} and ${range[1]}, got ${value}` };
   return { value };
 }
 

@@ -1,9 +1,16 @@
 // Web Worker of the page: rows of the workspace map (each worker of the pool takes
-// every n-th row) and the evaluation of a loaded trajectory, so the page stays responsive.
+// every n-th row), the evaluation of a loaded trajectory in chunks with its progress,
+// and the CSV of those results, so the page stays responsive.
 
-import init, { Calculator, MapCalculator, parseTrajectoryCsv } from './pkg/cablestab_wasm.js';
+import init, { Calculator, MapCalculator, parseTrajectoryCsv, recordColumns } from './pkg/cablestab_wasm.js';
+import { trajectoryRows } from './util.js';
+import { graOfVarying } from './gra.js';
 
 const ready = init();
+/** Poses of one chunk, each chunk warm-started within itself: the chunks of `cablestab batch`. */
+const CHUNK = 1024;
+/** The last trajectory evaluated, kept for its export. */
+let last = null;
 
 function fail(id, error) {
   self.postMessage({ id, kind: 'error', message: String(error && error.message ? error.message : error), field: error && error.field });
@@ -23,20 +30,59 @@ function map({ id, robot, grid, model, speed, first, step }) {
   self.postMessage({ id, kind: 'done', elapsed: performance.now() - started });
 }
 
-function trajectory({ id, robot, name, text, model }) {
+/** Copies the chunk's series (and their masks) into the whole trajectory's. */
+function gather(into, part, offset, n) {
+  for (const name of Object.keys(part)) {
+    if (name === 'reason') into.reason.push(...part.reason);
+    else if (name === 'defined') for (const [k, mask] of Object.entries(part.defined)) into.defined[k].set(mask, offset);
+    else into[name].set(part[name], offset);
+  }
+  return n;
+}
+
+function trajectory({ id, robot, name, text, model, zeta, factors }) {
   const started = performance.now();
   const { t, poses, speed } = parseTrajectoryCsv(name, text);
+  const total = poses.length;
+  self.postMessage({ id, kind: 'progress', done: 0, total });
   const calculator = new Calculator(robot);
   const mapper = new MapCalculator(robot, model);
+  const names = recordColumns().map((c) => c.name);
+  const series = { reason: [], defined: {} };
+  for (const c of names) { series[c] = new Float64Array(total); series.defined[c] = new Uint8Array(total); }
+  const binding = new Uint8Array(total);
   try {
-    const series = calculator.trajectory(poses, model);
-    const binding = mapper.binding(poses);
-    const position = (k) => Float64Array.from(poses, (p) => p.position[k]);
-    self.postMessage({ id, kind: 'trajectory', t, x: position(0), y: position(1), z: position(2), speed, binding, series, count: poses.length, elapsed: performance.now() - started });
+    for (let a = 0; a < total; a += CHUNK) {
+      const chunk = poses.slice(a, Math.min(total, a + CHUNK));
+      gather(series, calculator.trajectory(chunk, model), a, chunk.length);
+      binding.set(mapper.binding(chunk), a);
+      self.postMessage({ id, kind: 'progress', done: a + chunk.length, total });
+    }
   } finally {
     calculator.free();
     mapper.free();
   }
+  const position = (k) => Float64Array.from(poses, (p) => p.position[k]);
+  const result = { t, x: position(0), y: position(1), z: position(2), speed, binding, series };
+  // The grey relational analysis of its factors against Omega_d, here rather than on the page.
+  let analysis = null;
+  try {
+    analysis = { zeta, ...graOfVarying(series.omega_d, [result.x, result.y, result.z, series.T1, series.T2, series.T3, series.T4, speed], factors, zeta) };
+  } catch {
+    analysis = null; // the page makes it again and shows its error
+  }
+  last = { id, result };
+  const buffers = [t, result.x, result.y, result.z, speed, binding, ...names.flatMap((c) => [series[c], series.defined[c]])].map((a) => a.buffer);
+  // The arrays go to the page (transferred, not copied); the worker keeps a copy for the export.
+  last.result = structuredClone(result);
+  self.postMessage({ id, kind: 'trajectory', ...result, analysis, count: total, elapsed: performance.now() - started }, buffers);
+}
+
+/** The CSV of the last trajectory: `head` (the page's header lines and column names) and its rows. */
+function exportTrajectory({ id, head, forId }) {
+  if (!last || last.id !== forId) throw new Error('the trajectory to export is no longer in the worker: load it again');
+  const text = head + trajectoryRows(last.result, recordColumns());
+  self.postMessage({ id, kind: 'export', blob: new Blob([text], { type: 'text/csv' }) });
 }
 
 self.onmessage = async (event) => {
@@ -45,6 +91,7 @@ self.onmessage = async (event) => {
     await ready;
     if (job.kind === 'map') map(job);
     else if (job.kind === 'trajectory') trajectory(job);
+    else if (job.kind === 'export-trajectory') exportTrajectory(job);
   } catch (error) {
     fail(job.id, error);
   }

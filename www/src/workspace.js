@@ -2,7 +2,7 @@
 // the largest tension and the binding constraint, computed by a pool of workers
 // (as many as the machine's cores), with a colour scale that can be kept.
 
-import { spiralPath } from './pkg/cablestab_wasm.js';
+import { inputLimits, spiralPath } from './pkg/cablestab_wasm.js';
 import { $, clearErrors, fieldRow, showError, valueOf } from './fields.js';
 import { app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { fmt } from './util.js';
@@ -28,18 +28,32 @@ const CATEGORIES = [
 export function quantities() {
   const categories = CATEGORIES.map(([key, short, label, rgb]) => ({ key, short, label, rgb }));
   return {
-    omega_s: { key: 'omega_s', label: 'Ωs, static index', short: 'Ωs', unit: '', best: true },
-    omega_d: { key: 'omega_d', label: 'Ωd at the speed given', short: 'Ωd', unit: '', best: true },
-    tension_max: { key: 'tension_max', label: 'largest cable tension', short: 'T max', unit: 'N' },
+    omega_s: { key: 'omega_s', label: 'Ωs, static index', short: 'Ωs', unit: '', best: true, zero: true },
+    omega_d: { key: 'omega_d', label: 'Ωd at the speed given', short: 'Ωd', unit: '', best: true, zero: true },
+    tension_max: { key: 'tension_max', label: 'largest cable tension', short: 'T max', unit: 'N', zero: true },
     binding: { key: 'binding', label: 'binding constraint', short: 'binding', unit: '', categories },
   };
+}
+
+/** The study's spiral in plan view: on the paper's robot (where the study is), or when asked. */
+export function studyPath() {
+  const paperRobot = JSON.stringify(app.mapperRobot) === JSON.stringify(app.paperValid);
+  if (!paperRobot && !$('#workspace-spiral').checked) return null;
+  try { return spiralPath(app.state.study, 121); } catch { return null; }
+}
+
+/** Draws (or hides) the spiral on the current map, without recomputing it. */
+export function showSpiral() {
+  app.heatmap.path = studyPath();
+  app.heatmap.draw();
 }
 
 export function buildWorkspaceForm() {
   const form = $('#workspace-form');
   form.innerHTML = '';
   for (const [key, field, label, unit, integer] of WORKSPACE_FIELDS) {
-    form.appendChild(fieldRow({ scope: 'grid', field, label, unit, value: app.state.workspace[key], id: `workspace-${key}`, integer }));
+    const range = integer ? inputLimits().grid : null;
+    form.appendChild(fieldRow({ scope: 'grid', field, label, unit, value: app.state.workspace[key], id: `workspace-${key}`, integer, range }));
   }
   const q = quantities();
   form.insertAdjacentHTML('beforeend', `<div class="field"><label for="workspace-model">Cable model</label><select id="workspace-model"><option value="catenary">catenary</option><option value="straight">straight</option></select></div>
@@ -81,6 +95,12 @@ export function computeWorkspace() {
     if (params.speed < 0) throw Object.assign(new Error(`speed: must be zero or more, got ${params.speed}`), { field: 'speed' });
     clearErrors('grid');
   } catch (e) {
+    // The map of other inputs would read as this one's: it goes, the inputs stay.
+    ++jobId;
+    heatmap.clear();
+    app.results.workspace = null;
+    $('#heatmap').dataset.state = 'error';
+    $('#workspace-status').textContent = '';
     showError('grid', errorField(e) || 'grid', errorMessage(e));
     return;
   }
@@ -89,8 +109,7 @@ export function computeWorkspace() {
   const id = ++jobId;
   const robot = calculator.robot();
   const q = quantities();
-  let path = null;
-  try { path = spiralPath(state.study, 121); } catch { path = null; }
+  const path = studyPath();
   if (!$('#workspace-keep').checked || heatmap.fixedKey !== params.quantity) heatmap.fixed = null;
   heatmap.start(grid, robot.pulleys, state.pose.position, path, q[params.quantity]);
   const canvas = $('#heatmap');

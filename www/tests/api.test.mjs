@@ -162,7 +162,17 @@ test('workspace grid: nx by ny cells over the frame, bad sizes refused', () => {
   const grid = calc.workspaceGrid(10, 21, 19);
   assert.equal(grid.nx, 21);
   assert.equal(grid.ny, 19);
-  thrown(() => calc.workspaceGrid(10, 1, 5));
+  // The side at fault is named, with the limits the page states up front.
+  const { grid: [lo, hi] } = api.inputLimits();
+  assert.deepEqual([lo, hi], [2, 1000]);
+  for (const [nx, ny, field] of [[1, 5, 'grid.nx'], [5, 0, 'grid.ny'], [1001, 5, 'grid.nx'], [2, 1000, null]]) {
+    if (field === null) { assert.equal(calc.workspaceGrid(10, nx, ny).ny, 1000); continue; }
+    const e = thrown(() => calc.workspaceGrid(10, nx, ny));
+    assert.equal(e.field, field);
+    assert.equal(e.message, `${field}: must be between 2 and 1000, got ${field === 'grid.nx' ? nx : ny}`);
+  }
+  assert.deepEqual(api.inputLimits().samples, [2, 100000]);
+  assert.equal(api.inputLimits().poses, 100000);
   calc.free();
 });
 
@@ -228,7 +238,13 @@ test('trajectory: the pose record of every case, zeros and reasons as in the bat
     { position: [0, 0, 10] },
   ];
   const r = calc.trajectory(poses, 'catenary');
-  assert.deepEqual(Object.keys(r).filter((k) => k !== 'reason'), columns.map((c) => c.name));
+  assert.deepEqual(Object.keys(r).filter((k) => k !== 'reason' && k !== 'defined'), columns.map((c) => c.name));
+  // Which quantities exist: the tensions where P is feasible, the index where it is stable.
+  assert.deepEqual(Object.keys(r.defined), columns.map((c) => c.name));
+  assert.deepEqual(Array.from(r.defined.T1), [1, 1, 1, 0, 0]);
+  assert.deepEqual(Array.from(r.defined.omega_d), [1, 0, 1, 0, 0]);
+  assert.deepEqual(Array.from(r.defined.feasible), [1, 1, 1, 1, 1]);
+  assert.deepEqual(Array.from(r.defined.f_v), [1, 1, 1, 1, 0]);
   assert.deepEqual(Array.from(r.feasible), [1, 1, 1, 0, 0]);
   assert.deepEqual(Array.from(r.stable), [1, 0, 1, 0, 0]);
   assert.deepEqual(Array.from(r.speed_exceeded), [0, 0, 1, 0, 0]);
@@ -318,6 +334,10 @@ test('map rows: Omega_d at a speed, largest tension, binding codes; trajectory C
   assert.equal(parsed.poses.length, 2);
   assert.deepEqual(Array.from(map.binding(parsed.poses)), [0, 0]);
   assert.match(thrown(() => parseTrajectoryCsv('p.csv', 't,x\n1,2\n')).message, /missing column "y"/);
+  // A spreadsheet's semicolons and decimal commas read as the comma file.
+  const excel = parseTrajectoryCsv('p.csv', csvText.replace(/,/g, ';').replace('0.1', '0,1'));
+  assert.deepEqual(Array.from(excel.t), Array.from(parsed.t));
+  assert.deepEqual(excel.poses, parsed.poses);
   map.free();
   calc.free();
 });
@@ -341,7 +361,8 @@ test('real cables: winch lengths and f_min in every pose, elastic robots, forwar
       const columns = recordColumns().map((c) => c.name);
       const record = both[model].record;
       close(record[columns.indexOf('L0_3')], real.unstrained_lengths[2], 1e-15);
-      assert.equal(record[columns.indexOf('f_min')], real.lowest_frequency ?? 0);
+      // A frequency that does not exist is null in the record, not 0.
+      assert.equal(record[columns.indexOf('f_min')], real.lowest_frequency);
     }
     const r = calc.trajectory([{ position }, { position: [50, 45, 30] }], 'catenary');
     assert.ok(r.L0_1[0] > 0 && r.f_min[0] > 0);

@@ -493,7 +493,13 @@ test('the pose card shows the winch lengths and f_min of `cablestab pose`; forwa
   await page.selectOption('#forward-model', 'catenary');
   await page.click('#forward-from-pose');
   await page.waitForSelector('[data-key="forward.position.2"]');
-  const lengths = await Promise.all([1, 2, 3, 4].map((i) => page.$eval(`#forward-length-${i}`, (e) => e.value)));
+  // Seven digits are shown; the full lengths, which the page solves with, are kept.
+  const shown = await Promise.all([1, 2, 3, 4].map((i) => page.$eval(`#forward-length-${i}`, (e) => e.value)));
+  for (const v of shown) {
+    assert.match(v, /^\d+(\.\d+)?$/);
+    assert.ok(v.replace(/\D/g, '').replace(/^0+/, '').length <= 7, `length shows ${v}`);
+  }
+  const lengths = await Promise.all([1, 2, 3, 4].map((i) => page.$eval(`#forward-length-${i}`, (e) => e.dataset.full ?? e.value)));
   const want = JSON.parse(cli(['forward', '--lengths', lengths.join(','), '--config', robotFile, '--json']));
   for (let k = 0; k < 3; k++) {
     const got = await page.$eval(`[data-key="forward.position.${k}"]`, (e) => Number(e.dataset.value));
@@ -609,6 +615,284 @@ test('a trajectory CSV evaluates in the worker and matches `cablestab batch`', a
   assert.equal(await page.$eval('[data-error="trajectory"]', (e) => e.textContent), '');
   assert.ok(!(await page.$eval('#view-trajectory [data-results]', (e) => e.classList.contains('stale'))));
   fs.rmSync(dir, { recursive: true, force: true });
+  assert.deepEqual(problems, []);
+});
+
+/** The serious and critical axe violations of the page as it is now. */
+async function axeSerious(p, label) {
+  const result = await new AxeBuilder({ page: p }).analyze();
+  return result.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${label}: ${v.id} (${v.impact}) ${v.nodes.length} nodes, ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`);
+}
+
+/** The text of the error slot of the input `selector`, once it has one. */
+async function errorAt(selector) {
+  const slot = await page.$eval(selector, (e) => `#err-${e.id}`);
+  await page.waitForFunction((s) => document.querySelector(s).textContent.length > 0, slot);
+  return page.$eval(slot, (e) => e.textContent);
+}
+
+/** The error text of `selector` once it reads `want` (or what it reads after 5 s, to fail on). */
+async function errorReads(selector, want) {
+  const slot = await page.$eval(selector, (e) => `#err-${e.id}`);
+  try {
+    await page.waitForFunction(([s, w]) => document.querySelector(s).textContent === w, [slot, want], { timeout: 5000 });
+  } catch { /* the assertion below says what it reads */ }
+  return page.$eval(slot, (e) => e.textContent);
+}
+
+async function errorCleared(selector) {
+  const slot = await page.$eval(selector, (e) => `#err-${e.id}`);
+  await page.waitForFunction((s) => document.querySelector(s).textContent === '', slot);
+}
+
+const invalidFields = () => page.$$eval('[aria-invalid="true"]', (es) => es.map((e) => e.dataset.field));
+
+test('each error sits on the field the person changed, in its label\'s words, and axe passes in the error states', async () => {
+  await page.setViewportSize({ width: 1280, height: 900 });
+  await page.click('#robot-reset');
+  await page.click('#tab-pose');
+  const violations = [];
+  // The maximum tension typed below the minimum: the message is on Maximum tension.
+  const max = '[data-field="robot.tension_max"]';
+  const min = '[data-field="robot.tension_min"]';
+  await fill(max, '5');
+  assert.equal(await errorAt(max), 'Maximum tension (N): must be above the minimum tension (10 N), got 5 N');
+  assert.deepEqual(await invalidFields(), ['robot.tension_max']);
+  assert.equal(await page.$eval(max, (e) => e.classList.contains('invalid') && e.getAttribute('aria-describedby')), await page.$eval(max, (e) => `err-${e.id}`));
+  assert.equal(await page.$eval(await page.$eval(min, (e) => `#err-${e.id}`), (e) => e.textContent), '');
+  await page.waitForFunction(() => document.body.classList.contains('robot-invalid'));
+  violations.push(...(await axeSerious(page, 'robot error')));
+  await shot('error-tension-max');
+  await fill(max, '10000');
+  await errorCleared(max);
+  // The minimum typed above the maximum: on Minimum tension, with no internal name.
+  await fill(min, '20000');
+  assert.equal(await errorAt(min), 'Minimum tension (N): must be below the maximum tension (10000 N), got 20000 N');
+  assert.deepEqual(await invalidFields(), ['robot.tension_min']);
+  await fill(min, '10');
+  await errorCleared(min);
+  // A value far out of scale: the limit in sensible digits, no section of the docs.
+  await fill('[data-field="robot.gravity"]', '9.800000000000001e30');
+  const gravity = await errorAt('[data-field="robot.gravity"]');
+  assert.match(gravity, /^Gravity \(m\/s²\): /);
+  assert.doesNotMatch(gravity, /docs|SPEC|\d{7,}/, gravity);
+  await fill('[data-field="robot.gravity"]', '9.8');
+  await errorCleared('[data-field="robot.gravity"]');
+  await page.waitForTimeout(300);
+  // A pose at the height of the pulleys: no matrices.
+  await fill('#pose-position-z', '23');
+  const high = await errorAt('#pose-position-x');
+  assert.doesNotMatch(high, /matrix|rank/, high);
+  await fill('#pose-position-z', '10');
+  await errorCleared('#pose-position-x');
+  // Study samples: -4 is whole, so the message says what is wrong with it.
+  await page.click('#tab-study');
+  await page.waitForFunction(() => window.cablestab.results.study !== null, null, { timeout: 10000 });
+  for (const [value, words] of [['-4', 'Samples: must be between 2 and 100000, got -4'], ['1', 'Samples: must be between 2 and 100000, got 1'], ['2.5', 'Samples: must be a whole number, got 2.5']]) {
+    await fill('#study-samples', value);
+    assert.equal(await errorReads('#study-samples', words), words);
+    assert.deepEqual(await invalidFields(), ['samples']);
+  }
+  violations.push(...(await axeSerious(page, 'study error')));
+  await fill('#study-samples', '1001');
+  await errorCleared('#study-samples');
+  // Workspace cells: the one field at fault, and the old map goes.
+  await page.click('#tab-workspace');
+  await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'done', null, { timeout: 60000 });
+  for (const [id, value, words] of [['#workspace-nx', '0', 'Cells in x: must be between 2 and 1000, got 0'], ['#workspace-ny', '1', 'Cells in y: must be between 2 and 1000, got 1'], ['#workspace-nx', '5000', 'Cells in x: must be between 2 and 1000, got 5000']]) {
+    await fill(id, value);
+    await page.$eval(id, (e) => e.dispatchEvent(new Event('change', { bubbles: true })));
+    assert.equal(await errorReads(id, words), words);
+    assert.deepEqual(await invalidFields(), [id === '#workspace-nx' ? 'grid.nx' : 'grid.ny']);
+    assert.equal(await page.$eval('#heatmap', (c) => c.dataset.state), 'error');
+    assert.equal(await page.evaluate(() => window.cablestab.export('workspace', 'csv')), '', 'no map of other inputs is kept');
+    await fill(id, id === '#workspace-nx' ? '201' : '181');
+  }
+  violations.push(...(await axeSerious(page, 'workspace error')));
+  await page.$eval('#workspace-nx', (e) => e.dispatchEvent(new Event('change', { bubbles: true })));
+  await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'done', null, { timeout: 60000 });
+  // Single cable: H far too small, said without the formula.
+  await page.click('#tab-cable');
+  await fill('#cable-value', '0.2');
+  const slack = await errorAt('#cable-value');
+  assert.match(slack, /^Horizontal force H \(N\): too small: the cable hangs too slack to compute \(H must be at least \d+(\.\d{1,5})? N\)$/);
+  violations.push(...(await axeSerious(page, 'cable error')));
+  await fill('#cable-value', '800');
+  await errorCleared('#cable-value');
+  assert.deepEqual(violations, []);
+  assert.deepEqual(problems, []);
+});
+
+test('a trajectory: a semicolon file reads as the comma file, constant factors are left out of the analysis and said so, gaps where infeasible', async () => {
+  await page.click('#tab-trajectory');
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-words-'));
+  const head = 't,x,y,z,vx,vy,vz,ax,ay,az';
+  // A straight line at constant speed and height: y, z and v are constant.
+  const line = Array.from({ length: 41 }, (_, k) => [k * 0.5, 30 + k, 45, 10, 2, 0, 0, 0, 0, 0]);
+  const comma = path.join(dir, 'line.csv');
+  fs.writeFileSync(comma, [head, ...line.map((r) => r.join(','))].join('\n') + '\n');
+  const semicolon = path.join(dir, 'line-excel.csv');
+  fs.writeFileSync(semicolon, [head.replace(/,/g, ';'), ...line.map((r) => r.map((v) => String(v).replace('.', ',')).join(';'))].join('\r\n') + '\r\n');
+  const series = () => page.evaluate(() => ({ name: window.cablestab.results.trajectory.name, T1: Array.from(window.cablestab.results.trajectory.series.T1), omega_d: Array.from(window.cablestab.results.trajectory.series.omega_d) }));
+  await page.setInputFiles('#trajectory-file', comma);
+  await page.waitForFunction(() => window.cablestab.results.trajectory?.name === 'line.csv', null, { timeout: 20000 });
+  const want = await series();
+  assert.equal(await page.$$eval('#traj-gra .error', (es) => es.length), 0);
+  const note = await page.$eval('#traj-gra [data-gra-note="constant"]', (e) => e.textContent);
+  assert.match(note, /^Left out: y, z, v, the same at every sample/);
+  assert.equal(await page.$$eval('#traj-gra [data-key^="traj-gra."]', (es) => es.length), 5);
+  await page.setInputFiles('#trajectory-file', semicolon);
+  await page.waitForFunction(() => window.cablestab.results.trajectory?.name === 'line-excel.csv', null, { timeout: 20000 });
+  const got = await series();
+  assert.deepEqual(got.T1, want.T1);
+  assert.deepEqual(got.omega_d, want.omega_d);
+  // Faster than v_max throughout: Omega_d is 0 everywhere, nothing to relate, said so.
+  const fast = path.join(dir, 'fast.csv');
+  fs.writeFileSync(fast, [head, ...line.map((r) => [r[0], r[1], 45, 10, 12, 0, 0, 0, 0, 0].join(','))].join('\n') + '\n');
+  await page.setInputFiles('#trajectory-file', fast);
+  await page.waitForFunction(() => window.cablestab.results.trajectory?.name === 'fast.csv', null, { timeout: 20000 });
+  assert.match(await page.$eval('#traj-gra [data-gra-note="reference"]', (e) => e.textContent), /the same at every sample/);
+  assert.equal(await page.$$eval('#traj-gra .error', (es) => es.length), 0);
+  // A separator it cannot read: what it found.
+  const pipes = path.join(dir, 'pipes.csv');
+  fs.writeFileSync(pipes, [head.replace(/,/g, '|'), ...line.map((r) => r.join('|'))].join('\n') + '\n');
+  await page.setInputFiles('#trajectory-file', pipes);
+  await page.waitForFunction(() => document.querySelector('[data-error="trajectory"]').textContent.length > 0);
+  assert.match(await page.$eval('[data-error="trajectory"]', (e) => e.textContent), /^pipes\.csv: missing column "t" \(need t,x,y,z,vx,vy,vz,ax,ay,az; found 1 column: t\|x\|y/);
+  // Poses above the pulleys: gaps in the plot and empty cells in the CSV, not T = 0 N.
+  const above = path.join(dir, 'above.csv');
+  fs.writeFileSync(above, [head, ...line.map((r, k) => [r[0], r[1], 45, k >= 10 && k < 20 ? 25 : 10, 0, 0, 0, 0, 0, 0].join(','))].join('\n') + '\n');
+  await page.setInputFiles('#trajectory-file', above);
+  await page.waitForFunction(() => window.cablestab.results.trajectory?.name === 'above.csv', null, { timeout: 20000 });
+  assert.match(await page.$eval('#traj-gaps', (e) => e.textContent), /^Gaps: 10 of 41 poses/);
+  const table = (await exported(page, 'trajectory', 'csv')).trim().split('\n').filter((l) => !l.startsWith('#'));
+  const columns = table[0].split(',');
+  const row = (k) => table[1 + k].split(',');
+  assert.equal(row(12)[columns.indexOf('feasible')], '0');
+  for (const name of ['T1_N', 'TB4_N', 'omega_d', 'omega_s', 'f_min_Hz']) assert.equal(row(12)[columns.indexOf(name)], '', `${name} of an infeasible pose`);
+  assert.ok(Number(row(5)[columns.indexOf('T1_N')]) > 0);
+  const cli = path.join(dir, 'above-cli.csv');
+  execFileSync(CLI, ['batch', '--input', above, '--output', cli]);
+  const batch = fs.readFileSync(cli, 'utf8').trim().split('\n');
+  const batchColumns = batch[0].split(',');
+  assert.equal(batch[13].split(',')[batchColumns.indexOf('T1')], '', 'cablestab batch leaves it empty too');
+  assert.equal(batch[13].split(',')[batchColumns.indexOf('feasible')], '0');
+  fs.rmSync(dir, { recursive: true, force: true });
+  assert.deepEqual(problems, []);
+});
+
+test('a large trajectory shows its limit, its progress and can be cancelled; its CSV is built in the worker', async () => {
+  await page.click('#tab-trajectory');
+  assert.match(await page.$eval('#view-trajectory .drop', (e) => e.textContent), /At most 100\u202f000 rows/);
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-large-'));
+  const n = 30000;
+  const rows = ['t,x,y,z,vx,vy,vz,ax,ay,az'];
+  for (let k = 0; k < n; k++) rows.push(`${k * 0.01},${25 + 50 * (k / n)},${30 + 30 * Math.sin(k / 500)},${k % 5000 < 100 ? 24 : 10},0.5,0.3,0,0,0,0`);
+  const large = path.join(dir, 'large.csv');
+  fs.writeFileSync(large, rows.join('\n') + '\n');
+  const before = await page.evaluate(() => window.cablestab.results.trajectory.name);
+  await page.setInputFiles('#trajectory-file', large);
+  await page.waitForFunction(() => Number(document.querySelector('#trajectory-progress').dataset.done || 0) > 0 && !document.querySelector('#trajectory-cancel').hidden, null, { timeout: 30000 });
+  assert.match(await page.$eval('#trajectory-status', (e) => e.textContent), /^evaluating large\.csv: \d+ of 30000 poses$/);
+  await page.click('#trajectory-cancel');
+  await page.waitForFunction(() => /cancelled/.test(document.querySelector('#trajectory-status').textContent));
+  assert.ok(await page.$eval('#trajectory-cancel', (b) => b.hidden));
+  assert.equal(await page.evaluate(() => window.cablestab.results.trajectory.name), before, 'the last results stay');
+  // Again, to the end, watching the main thread's long tasks.
+  await page.evaluate(() => {
+    window.longTasks = [];
+    new PerformanceObserver((list) => { for (const e of list.getEntries()) window.longTasks.push(e.duration); }).observe({ type: 'longtask' });
+  });
+  await page.setInputFiles('#trajectory-file', large);
+  await page.waitForFunction(() => window.cablestab.results.trajectory.name === 'large.csv', null, { timeout: 120000 });
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: 60000 }), page.click('[data-export="trajectory"][data-format="csv"]')]);
+  const text = fs.readFileSync(await download.path(), 'utf8');
+  const table = text.trim().split('\n').filter((l) => !l.startsWith('#'));
+  assert.equal(table.length, n + 1);
+  const columns = table[0].split(',');
+  const high = table[1 + 50].split(',');
+  assert.equal(high[columns.indexOf('feasible')], '0');
+  assert.equal(high[columns.indexOf('T1_N')], '');
+  await page.waitForTimeout(200);
+  const tasks = await page.evaluate(() => window.longTasks);
+  // A figure for BENCHMARKS.md, not an assertion: a timed test fails for reasons not the page's.
+  measured.trajectory_30000_longest_main_task_ms = Math.max(0, ...tasks);
+  measured.trajectory_30000_long_tasks = tasks.length;
+  measured.trajectory_30000_ms = await page.evaluate(() => window.cablestab.timings.trajectory);
+  measured.trajectory_30000_draw_parts_ms = await page.evaluate(() => window.cablestab.timings.trajectoryParts);
+  fs.rmSync(dir, { recursive: true, force: true });
+  assert.deepEqual(problems, []);
+});
+
+test('the keyboard reaches the map by a skip link and reads its cells aloud', async () => {
+  await page.setViewportSize({ width: 1280, height: 900 });
+  await page.click('#tab-workspace');
+  await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'done', null, { timeout: 60000 });
+  // From a fresh load of this view, as a keyboard user arrives.
+  await page.waitForFunction(() => location.hash.includes('view=workspace'));
+  await page.reload({ waitUntil: 'domcontentloaded' });
+  await ready(page);
+  await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'done', null, { timeout: 60000 });
+  await page.keyboard.press('Tab');
+  assert.equal(await page.evaluate(() => document.activeElement.textContent), 'Skip to the view');
+  await page.keyboard.press('Enter');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'workspace-height');
+  let presses = 0;
+  while ((await page.evaluate(() => document.activeElement.id)) !== 'heatmap' && presses < 30) { await page.keyboard.press('Tab'); presses += 1; }
+  measured.tab_presses_skip_link_to_map = presses;
+  assert.ok(presses <= 12, `${presses} Tab presses from the skip link to the map`);
+  await page.keyboard.press('Home');
+  await page.waitForFunction(() => /the most stable cell$/.test(document.querySelector('#heatmap-live').textContent));
+  const best = await page.$eval('#heatmap-live', (e) => e.textContent);
+  assert.match(best, /^x \d+(\.\d+)? m, y \d+(\.\d+)? m: Ωs 0\.\d+, the most stable cell$/);
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction((b) => document.querySelector('#heatmap-live').textContent !== b, best);
+  assert.match(await page.$eval('#heatmap-live', (e) => e.textContent), /^x \d+(\.\d+)? m, y \d+(\.\d+)? m: (Ωs \d|infeasible)/);
+  assert.equal(await page.$eval('#heatmap-live', (e) => e.getAttribute('aria-live')), 'polite');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => window.cablestab.state().view === 'pose');
+  // Download buttons say what they save; the focus ring of the file button shows.
+  const names = await page.$$eval('[data-export]', (bs) => bs.map((b) => b.getAttribute('aria-label')));
+  assert.equal(new Set(names).size, names.length, `download buttons share a name: ${names}`);
+  assert.ok(names.includes('CSV of the pose record') && names.includes('JSON of the robot'), names.join('; '));
+  await page.click('#tab-trajectory');
+  await page.focus('#trajectory-file');
+  assert.notEqual(await page.$eval('.file-button', (e) => getComputedStyle(e).outlineStyle), 'none');
+  assert.deepEqual(problems, []);
+});
+
+test('on a phone the robot panel folds away and a tab shows its view where the eye is', async () => {
+  const phone = await context.newPage();
+  watch(phone, 'phone');
+  await phone.setViewportSize({ width: 390, height: 844 });
+  await phone.goto(URL_BASE, { waitUntil: 'domcontentloaded', timeout: 60000 });
+  await ready(phone);
+  assert.ok(await phone.$eval('#robot-body', (e) => e.hidden), 'the robot panel is folded on a phone');
+  assert.match(await phone.$eval('#robot-summary', (e) => e.textContent), /^pulleys 100 × 90 m/);
+  for (const view of ['pose', 'study', 'workspace', 'trajectory', 'cable']) {
+    await phone.click(`#tab-${view}`);
+    await phone.waitForFunction((v) => window.cablestab.state().view === v, view);
+    await phone.waitForTimeout(100);
+    const top = await phone.$eval(`#view-${view}`, (e) => e.getBoundingClientRect().top);
+    measured[`phone_${view}_view_top_px`] = top;
+    assert.ok(top >= 0 && top < 844 * 0.4, `${view}: the view starts at ${top} px`);
+  }
+  // Unfolded, the robot panel pushes the view down: a tap still brings the view up.
+  await phone.click('#robot-toggle');
+  assert.ok(!(await phone.$eval('#robot-body', (e) => e.hidden)));
+  await phone.click('#tab-pose');
+  await phone.waitForTimeout(150);
+  const top = await phone.$eval('#view-pose', (e) => e.getBoundingClientRect().top);
+  assert.ok(top >= -1 && top < 844 * 0.4, `pose after unfolding: ${top} px`);
+  // Lengths and velocities show sensible digits and fit their fields.
+  await phone.click('#forward-from-pose');
+  await phone.waitForSelector('[data-key="forward.position.2"]');
+  for (const id of ['#forward-length-1', '#pose-velocity-y', '#pose-acceleration-x']) {
+    const [fits, value] = await phone.$eval(id, (e) => [e.scrollWidth <= e.clientWidth, e.value]);
+    assert.ok(fits, `${id} cuts off ${value}`);
+  }
+  assert.deepEqual(await axeSerious(phone, 'phone'), []);
+  await phone.close();
   assert.deepEqual(problems, []);
 });
 

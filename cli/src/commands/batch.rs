@@ -7,9 +7,11 @@
 //! bounded by the block, whatever the file's size.
 //!
 //! The output columns are the input columns, then the pose record of the core
-//! ([`cablestab::record::COLUMNS`]), then `reason`. A row that cannot be evaluated (a
-//! value that is not a number, a pose under a pulley) is kept as a row with zeros and
-//! its reason, unless `--strict` asks to stop at the first one. The output is written
+//! ([`cablestab::record::COLUMNS`]), then `reason`. A cell whose quantity does not
+//! exist ([`cablestab::record::defined`]: a tension where P is infeasible, the index
+//! where it is undefined) is left empty. A row that cannot be evaluated (a value that
+//! is not a number, a pose under a pulley) is kept as a row with its flags and its
+//! reason, unless `--strict` asks to stop at the first one. The output is written
 //! to a temporary file beside it and renamed at the end, so a failed run never leaves
 //! half a file.
 
@@ -223,19 +225,29 @@ fn run_chunk(
             _ => {}
         }
         push_inputs(&mut text, row, has_force);
-        let (values, why) = match &outcome {
+        let (values, defined, why) = match &outcome {
             Outcome::Report(report) => (
                 record::values(Ok(report)),
+                record::defined(Some(report)),
                 record::reason(Ok(report), speed_max).map(|r| r.to_string()),
             ),
             Outcome::Refused(error) => (
                 record::values(Err(error)),
+                record::defined(None),
                 record::reason(Err(error), speed_max).map(|r| r.to_string()),
             ),
-            Outcome::Unread(message) => (record::UNEVALUATED, Some(format!("not read: {message}"))),
+            Outcome::Unread(message) => (
+                record::UNEVALUATED,
+                record::defined(None),
+                Some(format!("not read: {message}")),
+            ),
         };
-        for (column, value) in COLUMNS.iter().zip(values) {
-            push_value(&mut text, column.kind, value);
+        for ((column, value), defined) in COLUMNS.iter().zip(values).zip(defined) {
+            if defined {
+                push_value(&mut text, column.kind, value);
+            } else {
+                text.push(',');
+            }
         }
         text.push(',');
         if let Some(why) = why {
