@@ -19,7 +19,7 @@ import { exportInWorker, load as loadTrajectory, setupTrajectory } from './traje
 import { axisLabels, resizePlots } from './plots.js';
 import { exportText, trajectoryHead } from './export.js';
 
-window.cablestab = { timings: app.timings, axisLabels, view3dLabels: () => app.view3d && app.view3d.placed, heatmapRange: () => app.heatmap && app.heatmap.range, export: (kind, format) => exportText(kind, format), loadTrajectory: (name, text) => loadTrajectory(name, text), workerCount, ready: false };
+window.cablestab = { timings: app.timings, axisLabels, view3dLabels: () => app.view3d && app.view3d.placed, heatmapRange: () => app.heatmap && app.heatmap.range, heatmapPath: () => app.heatmap && app.heatmap.path, export: (kind, format) => exportText(kind, format), loadTrajectory: (name, text) => loadTrajectory(name, text), workerCount, ready: false };
 
 /** One column (phone, narrow window): the robot panel folds away and views scroll into sight. */
 const narrow = () => window.matchMedia('(max-width: 980px)').matches;

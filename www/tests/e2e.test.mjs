@@ -824,6 +824,55 @@ test('a large trajectory shows its limit, its progress and can be cancelled; its
   assert.deepEqual(problems, []);
 });
 
+test("a designer's own robot: which model to design with, the single cable from its pose, no paper spiral, a colour bar from 0", async () => {
+  await page.setViewportSize({ width: 1280, height: 900 });
+  await page.click('#tab-pose');
+  const file = path.join(os.tmpdir(), 'cablestab-designer-robot.json');
+  fs.writeFileSync(file, JSON.stringify({ pulleys: [[0, 0, 25], [120, 0, 25], [120, 80, 25], [0, 80, 25]], cable_density: 2, end_effector_mass: 30 }));
+  await page.setInputFiles('#robot-file', file);
+  await page.waitForFunction(() => JSON.parse(window.cablestab.export('robot', 'json')).cable_density === 2);
+  await page.waitForFunction(() => /times the straight model's/.test(document.querySelector('#model-hint').textContent));
+  assert.match(await page.$eval('#model-hint', (e) => e.textContent), /design with the catenary model/);
+  assert.match(await page.$eval('#omega-meaning', (e) => e.textContent), /Higher is more stable/);
+  assert.equal(await page.$eval('#omega-meaning a', (e) => e.getAttribute('href')), 'help.html#omega');
+  const help = await context.newPage();
+  watch(help, 'help page');
+  await help.goto(`${URL_BASE}help.html#omega`, { waitUntil: 'domcontentloaded' });
+  assert.match(await help.$eval('#omega', (e) => e.textContent), /Ω/);
+  assert.deepEqual(await axeSerious(help, 'help'), []);
+  await help.close();
+  // The single cable starts from the pose's weakest cable of this robot.
+  const pose = JSON.parse(await exported(page, 'pose')).catenary;
+  const weakest = pose.stability.weakest_cable;
+  await page.click('#tab-cable');
+  await page.waitForSelector('[data-key="cable.sag"]');
+  const full = (id) => page.$eval(id, (e) => Number(e.dataset.full ?? e.value));
+  closeRel(await full('#cable-weight'), 2 * 9.8, 1e-12, 'w = rho g');
+  const P = pose.pose.position;
+  const B = [[0, 0, 25], [120, 0, 25], [120, 80, 25], [0, 80, 25]][weakest];
+  closeRel(await full('#cable-span'), Math.hypot(B[0] - P[0], B[1] - P[1]), 1e-12, 'span');
+  closeRel(await full('#cable-rise'), B[2] - P[2], 1e-12, 'rise');
+  // Solved from the pose's own H, it gives back the pose's tension of that cable.
+  const shown = await page.$eval('[data-key="cable.tension_effector"]', (e) => Number(e.dataset.value));
+  closeRel(shown, pose.distribution.cables[weakest].tension_effector, 1e-9, 'T_P of the single cable vs the pose');
+  await page.selectOption('#cable-from', String((weakest + 1) % 4));
+  await page.click('#cable-from-pose');
+  const other = (weakest + 1) % 4;
+  await page.waitForFunction((t) => Math.abs(Number(document.querySelector('[data-key="cable.tension_effector"]').dataset.value) - t) <= 1e-6 * t, pose.distribution.cables[other].tension_effector);
+  // The workspace: no paper spiral on this robot, unless asked; the colour bar from 0.
+  await page.click('#tab-workspace');
+  await page.waitForFunction(() => document.querySelector('#heatmap').dataset.state === 'done', null, { timeout: 60000 });
+  assert.equal(await page.evaluate(() => window.cablestab.heatmapPath()), null);
+  assert.equal((await page.evaluate(() => window.cablestab.heatmapRange()))[0], 0);
+  await page.check('#workspace-spiral');
+  assert.ok((await page.evaluate(() => window.cablestab.heatmapPath())).length > 1);
+  await page.uncheck('#workspace-spiral');
+  await shot('designer-workspace');
+  await page.click('#robot-reset');
+  await page.waitForFunction(() => JSON.parse(window.cablestab.export('robot', 'json')).cable_density === 0.188);
+  assert.deepEqual(problems, []);
+});
+
 test('the keyboard reaches the map by a skip link and reads its cells aloud', async () => {
   await page.setViewportSize({ width: 1280, height: 900 });
   await page.click('#tab-workspace');
