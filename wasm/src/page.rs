@@ -235,7 +235,7 @@ fn found(headers: &[&str]) -> String {
 }
 
 /// Parses a trajectory CSV in the `batch` input format: times and poses. Columns
-/// are separated by commas, semicolons or tabs ([`separator`]); with semicolons or
+/// are separated by commas, semicolons or tabs (read off the header); with semicolons or
 /// tabs a decimal comma is read as a decimal point. Bad input names its line and
 /// column as the CLI does. `number` reads one cell (`None` when it
 /// is not a number): `str::parse` natively, JavaScript's `Number` in the browser, which

@@ -28,21 +28,26 @@ export function buildCableForm() {
   form.insertAdjacentHTML('beforeend', `<div class="field wide"><label for="cable-from">Take a cable of the current pose</label><span class="from-pose"><select id="cable-from">${[1, 2, 3, 4].map((i) => `<option value="${i - 1}">cable ${i}</option>`).join('')}</select><button type="button" class="ghost" id="cable-from-pose">Take it</button></span></div>`);
   $('#cable-given').value = app.state.cable.given;
   cableLabel();
-  followsRobot = JSON.stringify(app.state.cable) === JSON.stringify(DEFAULTS.cable);
+  // A cable from a link is the person's, for the robot of that link.
+  editedFor = JSON.stringify(app.state.cable) === JSON.stringify(DEFAULTS.cable) ? null : JSON.stringify(app.mapperRobot);
 }
 
-/** Whether the calculator still shows a cable the person did not choose (it then follows the robot). */
-let followsRobot = true;
-export const cableEdited = () => { followsRobot = false; };
+/**
+ * The robot for which the person set the cable (null: they did not): the calculator
+ * follows the robot until they do, and again once the robot is another one.
+ */
+let editedFor = null;
+export const cableEdited = () => { editedFor = JSON.stringify(app.mapperRobot); };
 
 /**
  * Starts the calculator from the user's robot: cable `index` of the current pose (by
  * default its weakest), catenary model: its span, rise, weight per metre rho g and H.
- * Without `index` only while the person has not set a cable, and not on the paper's
- * robot, whose worked cable is the default.
+ * Without `index` only while the person has not set a cable for this robot, and not on
+ * the paper's robot, whose worked cable is the default.
  */
 export function cableFromRobot(index = null) {
-  if (index === null && (!followsRobot || JSON.stringify(app.mapperRobot) === JSON.stringify(app.paperValid))) return;
+  const robotNow = JSON.stringify(app.mapperRobot);
+  if (index === null && (editedFor === robotNow || robotNow === JSON.stringify(app.paperValid))) return;
   const robot = app.calculator && app.calculator.robot();
   const report = app.results.pose && app.results.pose.catenary;
   if (!robot) return;
@@ -60,7 +65,7 @@ export function cableFromRobot(index = null) {
       setValue($('#cable-value'), report.distribution.cables[i].horizontal_force);
     }
   }
-  if (index !== null) { followsRobot = false; computeCable(); }
+  if (index !== null) { editedFor = robotNow; computeCable(); }
 }
 
 function cableLabel() {

@@ -96,7 +96,9 @@ export function computePose() {
   if (!calculator) return;
   try {
     const pose = readPoseForm();
+    const solving = performance.now();
     const both = calculator.poseBoth(pose);
+    app.timings.poseSolve = performance.now() - solving;
     clearErrors('pose');
     app.show3d = 'pose';
     app.state.pose = pose;
@@ -196,19 +198,28 @@ function renderStability(both) {
     STABILITY_ROWS.map(([, get, , short]) => `<div class="frow"><span>${short}</span><div class="pair">${MODELS.map((m) => `<i class="${m}" style="width:${(Math.max(0, get(S(m)) || 0) / scale) * 100}%"></i>`).join('')}</div></div>`).join('');
 }
 
-/** The most stable cell of a coarse map at this height, per model (cached): what Omega_s could be here. */
+let referenceWorker = null;
+let referenceJob = 0;
+
+/**
+ * The most stable cell of a coarse map at this height, per model (cached): what
+ * Omega_s could be here. Its 1517 cells are solved in a worker, after the first
+ * numbers are on screen, and shown when they arrive.
+ */
 function bestAt(model, height) {
   const key = `${model}|${height}`;
   if (!app.bestCache.has(key)) {
-    // Computed after the first numbers are on screen (1517 cells), then shown.
     app.bestCache.set(key, undefined);
     const cache = app.bestCache;
-    setTimeout(() => {
-      let best = null;
-      try { best = mappers()[model].bestOmegaS(height, 41, 37); } catch { best = null; }
-      cache.set(key, best);
+    const id = ++referenceJob;
+    referenceWorker = referenceWorker || new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    referenceWorker.addEventListener('message', function answer(event) {
+      if (event.data.id !== id) return;
+      referenceWorker.removeEventListener('message', answer);
+      cache.set(key, event.data.kind === 'best' ? event.data.best : null);
       if (cache === app.bestCache && app.results.pose) renderBig(app.results.pose);
-    }, 0);
+    });
+    referenceWorker.postMessage({ kind: 'best', id, robot: app.mapperRobot, model, height, nx: 41, ny: 37 });
   }
   return app.bestCache.get(key);
 }
@@ -334,11 +345,20 @@ function marginText(report, m) {
 }
 
 export function renderPose(both) {
+  // How long each part takes (app.timings.poseParts, ms): figures, not checks.
+  const parts = {};
+  let t = performance.now();
+  const took = (name) => { const now = performance.now(); parts[name] = now - t; t = now; };
   $('#model-hint').innerHTML = modelHint(both);
   renderCables(both);
+  took('tables');
   renderStability(both);
+  took('stability');
   renderBig(both);
+  took('cards');
   render3d();
+  took('view3d');
+  app.timings.poseParts = parts;
 }
 
 export function render3d() {

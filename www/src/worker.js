@@ -78,6 +78,20 @@ function trajectory({ id, robot, name, text, model, zeta, factors }) {
   self.postMessage({ id, kind: 'trajectory', ...result, analysis, count: total, elapsed: performance.now() - started }, buffers);
 }
 
+/** The map calculators of the reference cells, per model, for the robot they were made for. */
+let references = { robot: null, models: new Map() };
+
+/** The most stable cell of an nx x ny map at `height` (the pose card's reference). */
+function best({ id, robot, model, height, nx, ny }) {
+  const key = JSON.stringify(robot);
+  if (references.robot !== key) {
+    for (const old of references.models.values()) old.free();
+    references = { robot: key, models: new Map() };
+  }
+  if (!references.models.has(model)) references.models.set(model, new MapCalculator(robot, model));
+  self.postMessage({ id, kind: 'best', best: references.models.get(model).bestOmegaS(height, nx, ny) });
+}
+
 /** The CSV of the last trajectory: `head` (the page's header lines and column names) and its rows. */
 function exportTrajectory({ id, head, forId }) {
   if (!last || last.id !== forId) throw new Error('the trajectory to export is no longer in the worker: load it again');
@@ -92,6 +106,7 @@ self.onmessage = async (event) => {
     if (job.kind === 'map') map(job);
     else if (job.kind === 'trajectory') trajectory(job);
     else if (job.kind === 'export-trajectory') exportTrajectory(job);
+    else if (job.kind === 'best') best(job);
   } catch (error) {
     fail(job.id, error);
   }
