@@ -759,6 +759,7 @@ test('a trajectory: a semicolon file reads as the comma file, constant factors a
   await page.setInputFiles('#trajectory-file', pipes);
   await page.waitForFunction(() => document.querySelector('[data-error="trajectory"]').textContent.length > 0);
   assert.match(await page.$eval('[data-error="trajectory"]', (e) => e.textContent), /^pipes\.csv: missing column "t" \(need t,x,y,z,vx,vy,vz,ax,ay,az; found 1 column: t\|x\|y/);
+  assert.deepEqual(await axeSerious(page, 'trajectory error'), []);
   // Poses above the pulleys: gaps in the plot and empty cells in the CSV, not T = 0 N.
   const above = path.join(dir, 'above.csv');
   fs.writeFileSync(above, [head, ...line.map((r, k) => [r[0], r[1], 45, k >= 10 && k < 20 ? 25 : 10, 0, 0, 0, 0, 0, 0].join(','))].join('\n') + '\n');
