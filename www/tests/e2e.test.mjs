@@ -715,7 +715,10 @@ test('each error sits on the field the person changed, in its label\'s words, an
   await page.click('#tab-cable');
   await fill('#cable-value', '0.2');
   const slack = await errorAt('#cable-value');
-  assert.match(slack, /^Horizontal force H \(N\): too small: the cable hangs too slack to compute \(H must be at least \d+(\.\d{1,5})? N\)$/);
+  const least = /^Horizontal force H \(N\): too small: the cable hangs too slack to compute \(H must be at least ([0-9.e-]+) N\)$/.exec(slack);
+  assert.ok(least, slack);
+  // At most 6 significant digits.
+  assert.ok(least[1].split('e')[0].replace(/[.-]/g, '').replace(/^0+/, '').length <= 6, slack);
   violations.push(...(await axeSerious(page, 'cable error')));
   await fill('#cable-value', '800');
   await errorCleared('#cable-value');
