@@ -475,8 +475,8 @@ fn no_text_speaks_of_a_tracker() {
     let mut found = Vec::new();
     for path in files(repo(), &extensions) {
         let place = relative(&path);
-        // xtask/ is not checked yet: its module docs still cite tracker numbers
-        if place.starts_with("xtask/") || place == "core/tests/tidy.rs" {
+        // This file holds the examples above.
+        if place == "core/tests/tidy.rs" {
             continue;
         }
         for (n, line) in read(&path).lines().enumerate() {

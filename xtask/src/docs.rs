@@ -1,4 +1,4 @@
-//! The README's FMU first steps, run as written (issue 14 section 2).
+//! The README's FMU first steps, run as written.
 //!
 //! The shell blocks of README.md that follow a `<!-- xtask-test: NAME -->` comment
 //! are run with bash from the workspace root: `fmu-install` (the virtual environment

@@ -1,4 +1,4 @@
-//! The Python package (issue 12).
+//! The Python package: its wheel (`cargo xtask python`) and its tests.
 //!
 //! `build` makes the manylinux2014 abi3 wheel into `target/wheels` (maturin with
 //! `--zig`, so the wheel runs on any glibc >= 2.17 and every Python >= 3.9).

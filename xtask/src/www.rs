@@ -27,7 +27,8 @@ use crate::shell::{self, cargo, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
-/// The core's opt-level as a TOML value (issue 9: 3, since wasm-opt -Oz keeps the module within 300 KB).
+/// The core's opt-level as a TOML value: "s", smaller than 3 and faster than the
+/// profile's "z" (docs/browser.md, the module's size).
 const CORE_OPT_LEVEL: &str = "\"s\"";
 const ADDRESS: &str = "127.0.0.1:8000";
 const CHROMIUM: &str = "/usr/bin/chromium";
@@ -179,7 +180,7 @@ fn bindings(wasm: &Path) -> Result<PathBuf, String> {
         fs::remove_dir_all(&pkg).map_err(|e| format!("removing {}: {e}", pkg.display()))?;
     }
     generate_bindings(wasm, &pkg)?;
-    optimise_wasm(&optimised)?; // issue 9
+    optimise_wasm(&optimised)?;
     fs::write(&source, &module).map_err(|e| format!("{}: {e}", source.display()))?;
     Ok(pkg)
 }
@@ -225,8 +226,9 @@ fn ensure_npm_packages() -> Result<(), String> {
     Ok(())
 }
 
-/// Issue 9: `wasm-opt -Oz` of npm `binaryen` (pinned by www/package-lock.json; version
-/// 132 keeps wasm-bindgen's externref table, Debian's 108 breaks it), in place.
+/// `wasm-opt -Oz` of npm `binaryen` (pinned by www/package-lock.json; version
+/// 132 keeps wasm-bindgen's externref table, Debian's 108 breaks it), in place: about
+/// 10 % off the module (docs/browser.md).
 /// `--low-memory-unused`: Rust's stack-first layout leaves the first KiB unused unless
 /// the 1 MiB stack is exhausted; `--zero-filled-memory`: the module's own memory starts
 /// zeroed. Together about 2 KB smaller.

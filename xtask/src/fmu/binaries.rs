@@ -1,5 +1,5 @@
 //! What the FMU binaries export and need, read from their ELF, PE and Mach-O headers
-//! with the `object` crate (issue 8): every FMI function is exported by every binary,
+//! with the `object` crate: every FMI function is exported by every binary,
 //! a Linux binary needs no glibc symbol version newer than 2.17, a Windows DLL
 //! imports only system DLLs. Also the universal (fat) Mach-O of FMI 2's `darwin64`.
 

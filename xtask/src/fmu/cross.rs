@@ -1,5 +1,5 @@
-//! Cross builds of the FMU library for every platform the FMUs carry (issue 8),
-//! with cargo-zigbuild and the zig toolchain from a pinned virtual environment under
+//! Cross builds of the FMU library for every platform the FMUs carry, with
+//! cargo-zigbuild and the zig toolchain from a pinned virtual environment under
 //! `target/zig-venv`.
 //!
 //! Each platform is built when the machine can (the Rust target installs with

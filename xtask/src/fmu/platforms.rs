@@ -1,4 +1,4 @@
-//! The platform tests of the FMUs (issue 8): every binary in each FMU exports every
+//! The platform tests of the FMUs: every binary in each FMU exports every
 //! FMI function of the standard headers, the Linux binaries need no glibc newer than
 //! 2.17, the Windows DLL imports only system DLLs; the Windows DLL steps the built-in
 //! spiral under wine (and the Linux aarch64 one under qemu-user) in the C harness of
