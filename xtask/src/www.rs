@@ -1,9 +1,9 @@
-//! Building, serving and testing the browser calculator (issue 4).
+//! Building, serving and testing the browser calculator.
 //!
 //! `build` compiles `cablestab-wasm` for `wasm32-unknown-unknown` with the
-//! size-optimised `release-wasm` profile, generates the `--target web` bindings
-//! in-process with `wasm-bindgen-cli-support` (pinned by Cargo.lock to the version of
-//! `wasm-bindgen`, so no CLI to install), and lays out `target/www`: the page sources of `www/src`, the
+//! size-optimised `release-wasm` profile, generates the `--target web` bindings with
+//! `xtask/bindgen` on `wasm-bindgen-cli-support` (pinned by Cargo.lock to the version
+//! of `wasm-bindgen`, so no CLI to install), and lays out `target/www`: the page sources of `www/src`, the
 //! bindings in `pkg/`, and the npm libraries (uPlot) copied from `www/node_modules`
 //! into `vendor/` (installed by `npm ci` from the committed lock file). The result is
 //! static files that any HTTP server can serve.
@@ -22,11 +22,13 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
+use crate::machine;
 use crate::shell::{self, cargo, root, run};
 
 const WASM_TARGET: &str = "wasm32-unknown-unknown";
 const PROFILE: &str = "release-wasm";
-/// The core's opt-level as a TOML value (issue 9: 3, since wasm-opt -Oz keeps the module within 300 KB).
+/// The core's opt-level as a TOML value: "s", smaller than 3 and faster than the
+/// profile's "z" (docs/browser.md, the module's size).
 const CORE_OPT_LEVEL: &str = "\"s\"";
 const ADDRESS: &str = "127.0.0.1:8000";
 const CHROMIUM: &str = "/usr/bin/chromium";
@@ -152,19 +154,7 @@ pub fn run_tests(cli: &Path) -> Result<(), String> {
 }
 
 fn ensure_wasm_target() -> Result<(), String> {
-    let installed = Command::new("rustup")
-        .args(["target", "list", "--installed"])
-        .output()
-        .map(|o| {
-            String::from_utf8_lossy(&o.stdout)
-                .lines()
-                .any(|l| l.trim() == WASM_TARGET)
-        })
-        .unwrap_or(false);
-    if installed {
-        return Ok(());
-    }
-    run(Command::new("rustup").args(["target", "add", WASM_TARGET]))
+    machine::rustup_add(&[WASM_TARGET])
 }
 
 /// The bindings of `wasm`, optimised (`target/www-pkg/pkg`): made again only when the
@@ -190,35 +180,31 @@ fn bindings(wasm: &Path) -> Result<PathBuf, String> {
         fs::remove_dir_all(&pkg).map_err(|e| format!("removing {}: {e}", pkg.display()))?;
     }
     generate_bindings(wasm, &pkg)?;
-    optimise_wasm(&optimised)?; // issue 9
+    optimise_wasm(&optimised)?;
     fs::write(&source, &module).map_err(|e| format!("{}: {e}", source.display()))?;
     Ok(pkg)
 }
 
-/// The JavaScript bindings of `wasm` into `out` (`--target web`), generated in-process
-/// by `wasm-bindgen-cli-support`, which xtask/Cargo.toml pins to the exact version of
-/// `wasm-bindgen` (the generator and the macro must agree). The options are those the
-/// CLI was run with: `--target web --no-typescript --remove-name-section
-/// --remove-producers-section`, with the CLI's default module path kept.
+/// The JavaScript bindings of `wasm` into `out`, made by the `xtask-bindgen` program
+/// (`xtask/bindgen`), built in xtask's profile only for the tasks that need it.
 fn generate_bindings(wasm: &Path, out: &Path) -> Result<(), String> {
     eprintln!(
         "xtask: generating the JavaScript bindings of {} into {}",
         wasm.display(),
         out.display()
     );
-    let start = std::time::Instant::now();
-    wasm_bindgen_cli_support::Bindgen::new()
-        .input_path(wasm)
-        .web(true)
-        .map_err(|e| format!("wasm-bindgen: {e}"))?
-        .typescript(false)
-        .omit_default_module_path(false)
-        .remove_name_section(true)
-        .remove_producers_section(true)
-        .generate(out)
-        .map_err(|e| format!("wasm-bindgen on {}: {e:#}", wasm.display()))?;
-    eprintln!("xtask: ok in {:.1} s: the bindings", start.elapsed().as_secs_f64());
-    Ok(())
+    let (wasm, out) = (wasm.display().to_string(), out.display().to_string());
+    cargo(&[
+        "run",
+        "--quiet",
+        "--profile",
+        "xtask",
+        "-p",
+        "xtask-bindgen",
+        "--",
+        &wasm,
+        &out,
+    ])
 }
 
 /// `npm ci` in www/ when node_modules is missing or older than the lock file.
@@ -240,8 +226,9 @@ fn ensure_npm_packages() -> Result<(), String> {
     Ok(())
 }
 
-/// Issue 9: `wasm-opt -Oz` of npm `binaryen` (pinned by www/package-lock.json; version
-/// 132 keeps wasm-bindgen's externref table, Debian's 108 breaks it), in place.
+/// `wasm-opt -Oz` of npm `binaryen` (pinned by www/package-lock.json; version
+/// 132 keeps wasm-bindgen's externref table, Debian's 108 breaks it), in place: about
+/// 10 % off the module (docs/browser.md).
 /// `--low-memory-unused`: Rust's stack-first layout leaves the first KiB unused unless
 /// the 1 MiB stack is exhausted; `--zero-filled-memory`: the module's own memory starts
 /// zeroed. Together about 2 KB smaller.
@@ -268,8 +255,7 @@ const WASM_FEATURES: [&str; 6] = [
 
 /// Debian's chromium for the end-to-end tests (Playwright cannot download a browser here).
 fn ensure_chromium() -> Result<(), String> {
-    let packages = shell::missing(&[(CHROMIUM, "chromium"), (CHROMIUM, "fonts-dejavu-core")]);
-    shell::apt_install(&packages, true)
+    machine::apt_install(&[(CHROMIUM, "chromium"), (CHROMIUM, "fonts-dejavu-core")], true)
 }
 
 fn copy_file(from: &Path, to: &Path) -> Result<(), String> {

@@ -1,5 +1,5 @@
-//! Cross builds of the FMU library for every platform the FMUs carry (issue 8),
-//! with cargo-zigbuild and the zig toolchain from a pinned virtual environment under
+//! Cross builds of the FMU library for every platform the FMUs carry, with
+//! cargo-zigbuild and the zig toolchain from a pinned virtual environment under
 //! `target/zig-venv`.
 //!
 //! Each platform is built when the machine can (the Rust target installs with
@@ -9,6 +9,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+use crate::machine;
 use crate::shell::{self, root, run};
 
 /// The pinned releases of the cross-linking tools (Python packages on PyPI).
@@ -171,31 +172,20 @@ fn zig_venv() -> Result<PathBuf, String> {
 /// The platforms whose Rust standard library is installed, after installing the
 /// missing ones in one `rustup target add` (each a download); the others with why.
 fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
-    let installed = || {
-        let listed = Command::new("rustup").args(["target", "list", "--installed"]).output();
-        let text = listed.map(|o| String::from_utf8_lossy(&o.stdout).into_owned());
-        let text = text.unwrap_or_default();
-        move |p: &Platform| text.lines().any(|l| l.trim() == p.rust_target)
-    };
-    let before = installed();
-    let missing: Vec<&str> = PLATFORMS.iter().filter(|p| !before(p)).map(|p| p.rust_target).collect();
-    let why = match missing.is_empty() {
-        true => String::new(),
-        false => run(Command::new("rustup").args(["target", "add"]).args(&missing))
-            .err()
-            .unwrap_or_default(),
-    };
-    let has = installed();
+    let targets: Vec<&str> = PLATFORMS.iter().map(|p| p.rust_target).collect();
+    let why = machine::rustup_add(&targets).err().unwrap_or_default();
+    let missing = machine::rustup_missing(&targets);
+    let has = |p: &Platform| !missing.contains(&p.rust_target);
     let (buildable, unavailable): (Vec<Platform>, Vec<Platform>) = PLATFORMS.iter().partition(|p| has(p));
     (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }
 
-/// Builds the libraries in release mode for every platform the machine can build: all
-/// of them in one cargo invocation, so that the single-threaded LTO of one platform
+/// Builds the libraries in cargo profile `profile` for every platform the machine can
+/// build: all of them in one cargo invocation, so that the single-threaded LTO of one platform
 /// overlaps the compiling of the others (five invocations one after the other left a
 /// core idle). When that invocation fails, each platform is built on its own to find
 /// the ones that cannot be built here.
-pub fn build_all() -> Builds {
+pub fn build_all(profile: &str) -> Builds {
     let mut builds = Builds::default();
     if std::env::var_os(NATIVE_ONLY).is_some() {
         builds.skipped = PLATFORMS
@@ -220,7 +210,7 @@ pub fn build_all() -> Builds {
     builds.skipped.extend(unavailable);
     let zigbuild = |platforms: &[Platform]| {
         let mut command = Command::new(bin.join("cargo-zigbuild"));
-        command.args(["zigbuild", "--release", "--lib"]);
+        command.args(["zigbuild", "--profile", profile, "--lib"]);
         for package in PACKAGES {
             command.args(["-p", package.name]);
         }
@@ -248,7 +238,7 @@ pub fn build_all() -> Builds {
             let path = root()
                 .join("target")
                 .join(platform.rust_target)
-                .join("release")
+                .join(profile)
                 .join(platform.library(package));
             Built {
                 platform,
