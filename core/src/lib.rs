@@ -12,6 +12,7 @@
 //! - [`gra`]: grey relational analysis (docs/SPEC.md 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (docs/SPEC.md 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
+//! - [`speed_limit`]: the largest safe speed at a pose along a direction (docs/SPEC.md 14);
 //! - [`forward`]: forward statics, the pose for given winch lengths (docs/SPEC.md 12);
 //! - [`stiffness`]: stiffness and natural frequencies with the winches locked (docs/SPEC.md 12);
 //! - [`winch`]: the unstrained lengths the winches pay out (docs/SPEC.md 12);
@@ -38,6 +39,7 @@ pub mod record;
 pub mod robot;
 pub mod sensitivity;
 pub mod single_cable;
+pub mod speed_limit;
 pub mod tension;
 
 pub use cable::{CableModel, CableSpan, CableState};

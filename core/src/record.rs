@@ -8,8 +8,8 @@
 //! two doors can disagree on what "feasible" means.
 //!
 //! The rule of the zeros (docs/SPEC.md section 11): when `feasible` is 0 every cable
-//! column, `residual` and `iterations` are 0; when `stable` is 0 `omega_s`, `omega_d`
-//! and the four factors are 0. `f_v` is defined by the speed alone and always given.
+//! column, `residual` and `iterations` are 0; when `stable` is 0 `omega_s`, `omega_d`,
+//! `margin`, `within_margin` and the four factors are 0. `f_v` is defined by the speed alone and always given.
 //! A pose that cannot be evaluated at all (for example directly under a pulley) has
 //! every column 0 ([`UNEVALUATED`]) and its error as the reason.
 
@@ -140,6 +140,7 @@ pub const COLUMNS: &[Column] = &columns! { @rows []
     Flag "stable", "1", LOAD, "1 when the stability index is defined (P and its midline point Q feasible)", |r| flag(r.stable());
     Flag "speed_exceeded", "1", VELOCITY, "1 when |v| > v_max (f(v) clamped at 0)", |r| flag(r.stability.flags.speed_exceeded);
     Flag "index_outside_unit", "1", ALL, "1 when Omega_s or Omega_d lies outside [0, 1]", |r| flag(r.stability.flags.index_outside_unit);
+    Flag "within_margin", "1", ALL, "1 when the index is defined, |v| <= v_max and Omega_d >= omega_min", |r| flag(r.stability.flags.within_margin);
     cables "T", "N", LOAD, "Tension at the end-effector T_P", cable.tension_effector;
     cables "TB", "N", LOAD, "Tension at the pulley T_B", cable.tension_pulley;
     cables "H", "N", LOAD, "Horizontal force H", cable.horizontal_force;
@@ -151,6 +152,7 @@ pub const COLUMNS: &[Column] = &columns! { @rows []
     Real "omega_s", "1", LOAD, "Static stability index Omega_s", |r| r.stability.omega_s;
     Real "f_v", "1", VELOCITY, "Velocity function f(v) = 1 - |v|^2 / v_max^2, clamped at 0", |r| r.stability.velocity_factor;
     Real "omega_d", "1", ALL, "Dynamic stability index Omega_d = Omega_s f(v)", |r| r.stability.omega_d;
+    Real "margin", "1", ALL, "Margin Omega_d - omega_min (0 when the index is undefined)", |r| r.stability.margin;
     Real "R_Th", "1", LOAD, "Horizontal tension factor T_P,min / T_Q,min", |r| r.stability.factors.tension_horizontal;
     Real "R_sh", "1", LOAD, "Horizontal position factor tan(gamma_P) / tan(gamma_Q)", |r| r.stability.factors.position_horizontal;
     Real "R_Tv", "1", LOAD, "Vertical tension factor T_Q,min / T_M,min", |r| r.stability.factors.tension_vertical;

@@ -161,6 +161,9 @@ pub struct RobotSpec {
     pub midline_top: Option<f64>,
     /// Axial stiffness EA of each cable, N; `None` means inextensible (docs/SPEC.md section 12).
     pub cable_stiffness: Option<f64>,
+    /// The least dynamic index Omega_d the user accepts, in [0, 1) (docs/SPEC.md
+    /// section 14.1); the default 0 accepts every stable pose below v_max.
+    pub omega_min: f64,
 }
 
 impl Default for RobotSpec {
@@ -183,6 +186,7 @@ impl Default for RobotSpec {
             weights: StabilityWeights::default(),
             midline_top: None,
             cable_stiffness: None,
+            omega_min: 0.0,
         }
     }
 }
@@ -208,7 +212,7 @@ impl From<Robot> for RobotSpec {
 
 impl Robot {
     /// Validates `spec`: finite numbers, positive mass, density, gravity, bounds and
-    /// speed, `0 < T_min < T_max`, `0 < r_max`, non-negative weights with
+    /// speed, `0 < T_min < T_max`, `0 < r_max`, `0 <= omega_min < 1`, non-negative weights with
     /// `p1 + p2 > 0` and `q1 + q2 > 0`, and four pulleys whose horizontal positions
     /// are distinct and not collinear (otherwise the structure matrix is rank-deficient
     /// everywhere).
@@ -281,6 +285,7 @@ impl Robot {
             positive("robot.cable_stiffness", ea)?;
             crate::elastic::check_available()?;
         }
+        check_margin(spec.omega_min)?;
         check_pulley_layout(&spec.pulleys)?;
         let size = horizontal_size(&spec.pulleys);
         at_most(
@@ -377,6 +382,18 @@ pub(crate) fn within_coordinates(field: &str, point: [f64; 3]) -> Result<(), Inp
         at_most_axis(field, axis, value.abs(), MAX_COORDINATE, "m in magnitude")?;
     }
     Ok(())
+}
+
+/// Refuses a margin `omega_min` outside [0, 1) (docs/SPEC.md section 14.1).
+fn check_margin(omega_min: f64) -> Result<(), InputError> {
+    finite("robot.omega_min", omega_min)?;
+    if (0.0..1.0).contains(&omega_min) {
+        return Ok(());
+    }
+    Err(InputError::invalid(
+        "robot.omega_min",
+        format!("must be in [0, 1) (the least Omega_d accepted), got {omega_min}"),
+    ))
 }
 
 /// Rejects coincident pulleys and pulleys whose horizontal positions lie on one line.

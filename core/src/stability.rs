@@ -57,6 +57,9 @@ pub struct StabilityFlags {
     pub speed_exceeded: bool,
     /// Omega_s or Omega_d lies outside [0, 1] (the paper's range holds only "generally").
     pub index_outside_unit: bool,
+    /// The pose keeps the user's margin (docs/SPEC.md section 14.1): the index is
+    /// defined, `|v| <= v_max` and `Omega_d >= omega_min`.
+    pub within_margin: bool,
 }
 
 /// The stability of one pose.
@@ -70,10 +73,32 @@ pub struct Stability {
     pub velocity_factor: f64,
     /// Dynamic index `Omega_d = Omega_s f(v)`.
     pub omega_d: f64,
+    /// `Omega_d - omega_min` (docs/SPEC.md section 14.1); 0 when the index is undefined.
+    pub margin: f64,
     /// Index (0-based) of the weakest cable at P, when feasible.
     pub weakest_cable: Option<usize>,
     /// Flags.
     pub flags: StabilityFlags,
+}
+
+impl Stability {
+    /// The index without the velocity function (the FMU's `velocity_influence = false`):
+    /// f(v) = 1, `Omega_d = Omega_s`, the margin against `omega_min` taken from it and
+    /// `within_margin` when the index is defined and the margin is not negative.
+    pub fn ignoring_velocity(self, omega_min: f64) -> Stability {
+        let stable = self.flags.stable;
+        let margin = if stable { self.omega_s - omega_min } else { 0.0 };
+        Stability {
+            velocity_factor: 1.0,
+            omega_d: self.omega_s,
+            margin,
+            flags: StabilityFlags {
+                within_margin: stable && margin >= 0.0,
+                ..self.flags
+            },
+            ..self
+        }
+    }
 }
 
 /// Everything the core says about one pose.
@@ -372,43 +397,7 @@ impl StabilityContext {
             },
             None => (None, None),
         };
-        let (velocity_factor, speed_exceeded) = velocity_factor(pose.speed(), self.robot.spec().speed_max);
-        let stability = match (&distribution, midline) {
-            (Some(d), Ok(q)) => {
-                let (p, q) = (WeakestCable::of(d), WeakestCable::of(q));
-                let m = self.top;
-                let factors = StabilityFactors {
-                    tension_horizontal: p.tension / q.tension,
-                    position_horizontal: p.chord_slope / q.chord_slope,
-                    tension_vertical: q.tension / m.tension,
-                    position_vertical: m.chord_slope / q.chord_slope,
-                };
-                let omega_s = static_index(&factors, &self.robot);
-                let omega_d = omega_s * velocity_factor;
-                let unit = 0.0..=1.0;
-                Stability {
-                    factors,
-                    omega_s,
-                    velocity_factor,
-                    omega_d,
-                    weakest_cable: Some(d.weakest_cable()),
-                    flags: StabilityFlags {
-                        stable: true,
-                        speed_exceeded,
-                        index_outside_unit: !unit.contains(&omega_s) || !unit.contains(&omega_d),
-                    },
-                }
-            }
-            _ => Stability {
-                velocity_factor,
-                flags: StabilityFlags {
-                    stable: false,
-                    speed_exceeded,
-                    index_outside_unit: false,
-                },
-                ..Stability::default()
-            },
-        };
+        let stability = self.stability_of(distribution.as_ref(), midline.as_ref().ok(), pose.speed());
         Ok(PoseReport {
             pose: *pose,
             model: self.model,
@@ -419,6 +408,58 @@ impl StabilityContext {
             real_cables,
             real_cables_failure,
         })
+    }
+}
+
+impl StabilityContext {
+    /// The index of a pose at `speed` from its distribution at P and at Q (docs/SPEC.md
+    /// section 4), with the margin of section 14.1: `margin = Omega_d - omega_min` and
+    /// `within_margin` when the index is defined, `|v| <= v_max` and the margin is not
+    /// negative. Everything is 0 (and false) but f(v) when P or Q is infeasible.
+    pub fn stability_of(
+        &self,
+        effector: Option<&TensionDistribution>,
+        midline: Option<&TensionDistribution>,
+        speed: f64,
+    ) -> Stability {
+        let spec = self.robot.spec();
+        let (velocity_factor, speed_exceeded) = velocity_factor(speed, spec.speed_max);
+        let (Some(d), Some(q)) = (effector, midline) else {
+            return Stability {
+                velocity_factor,
+                flags: StabilityFlags {
+                    speed_exceeded,
+                    ..StabilityFlags::default()
+                },
+                ..Stability::default()
+            };
+        };
+        let (p, q) = (WeakestCable::of(d), WeakestCable::of(q));
+        let m = self.top;
+        let factors = StabilityFactors {
+            tension_horizontal: p.tension / q.tension,
+            position_horizontal: p.chord_slope / q.chord_slope,
+            tension_vertical: q.tension / m.tension,
+            position_vertical: m.chord_slope / q.chord_slope,
+        };
+        let omega_s = static_index(&factors, &self.robot);
+        let omega_d = omega_s * velocity_factor;
+        let margin = omega_d - spec.omega_min;
+        let unit = 0.0..=1.0;
+        Stability {
+            factors,
+            omega_s,
+            velocity_factor,
+            omega_d,
+            margin,
+            weakest_cable: Some(d.weakest_cable()),
+            flags: StabilityFlags {
+                stable: true,
+                speed_exceeded,
+                index_outside_unit: !unit.contains(&omega_s) || !unit.contains(&omega_d),
+                within_margin: !speed_exceeded && margin >= 0.0,
+            },
+        }
     }
 }
 

@@ -2,7 +2,9 @@
 //! one height: Omega_s (the paper's), the lowest natural frequency f_min with the winches
 //! locked (docs/SPEC.md section 12.4) or the largest cable tension ([`MapQuantity`]).
 //!
-//! Every cell is a static pose (no velocity, acceleration or external force). The
+//! Every cell is a pose without acceleration or external force, at rest or moving with
+//! one velocity ([`MapMotion`]; the velocity enters the index through f(v) only), with
+//! Omega_d, the margin and, when asked, the speed limit (docs/SPEC.md section 14). The
 //! midline point Q is the same for the whole grid, so it is solved once. With the
 //! `parallel` feature, rows are computed on all cores (rayon).
 
@@ -13,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{finite, positive, InputError};
 use crate::pose::PoseInput;
 use crate::robot::Robot;
+use crate::speed_limit::{Motion, SpeedLimit};
 use crate::stability::StabilityContext;
 use crate::tension::{Infeasibility, TensionDistribution};
 
@@ -94,10 +97,21 @@ pub struct WorkspaceCell {
     pub x: f64,
     /// y, m.
     pub y: f64,
-    /// A feasible static distribution exists here (and at Q).
+    /// P has a distribution within the bounds.
     pub feasible: bool,
+    /// The index is defined: P and Q are feasible (the quantities below are 0 otherwise).
+    pub stable: bool,
+    /// Stable, `|v| <= v_max` and `Omega_d >= omega_min` (docs/SPEC.md section 14.1).
+    pub within_margin: bool,
     /// Omega_s (0 where infeasible).
     pub omega_s: f64,
+    /// Omega_d at the map's velocity (0 where infeasible).
+    pub omega_d: f64,
+    /// `Omega_d - omega_min` (0 where infeasible).
+    pub margin: f64,
+    /// The speed limit v* along the map's direction, m/s (docs/SPEC.md section 14.2;
+    /// 0 where not admissible at rest, and when the map was not asked for it).
+    pub speed_limit: f64,
     /// Lowest natural frequency f_min with the winches locked, Hz (0 where infeasible,
     /// and where it is not defined: straight inextensible cables hold P rigidly).
     pub f_min: f64,
@@ -116,11 +130,33 @@ pub enum MapQuantity {
     FMin,
     /// The largest cable tension, N.
     MaxTension,
+    /// The dynamic index Omega_d at the map's velocity (docs/SPEC.md section 4).
+    OmegaD,
+    /// The margin `Omega_d - omega_min` (docs/SPEC.md section 14.1).
+    Margin,
+    /// The speed limit v* along the map's direction, m/s (docs/SPEC.md section 14.2).
+    SpeedLimit,
+}
+
+/// How the cells of a map move (docs/SPEC.md section 14.3).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MapMotion {
+    /// The velocity of every cell, m/s (Omega_d, the margin).
+    pub velocity: [f64; 3],
+    /// The direction of the speed limit, computed only when given.
+    pub speed_limit_direction: Option<[f64; 3]>,
 }
 
 impl MapQuantity {
     /// Every quantity, in the order of the CLI's help.
-    pub const ALL: [MapQuantity; 3] = [MapQuantity::OmegaS, MapQuantity::FMin, MapQuantity::MaxTension];
+    pub const ALL: [MapQuantity; 6] = [
+        MapQuantity::OmegaS,
+        MapQuantity::FMin,
+        MapQuantity::MaxTension,
+        MapQuantity::OmegaD,
+        MapQuantity::Margin,
+        MapQuantity::SpeedLimit,
+    ];
 
     /// Its name in the doors (`omega_s`, `f_min`, `max_tension`).
     pub fn name(self) -> &'static str {
@@ -128,15 +164,19 @@ impl MapQuantity {
             MapQuantity::OmegaS => "omega_s",
             MapQuantity::FMin => "f_min",
             MapQuantity::MaxTension => "max_tension",
+            MapQuantity::OmegaD => "omega_d",
+            MapQuantity::Margin => "margin",
+            MapQuantity::SpeedLimit => "speed_limit",
         }
     }
 
     /// Its SI unit, `"1"` for the index.
     pub fn unit(self) -> &'static str {
         match self {
-            MapQuantity::OmegaS => "1",
+            MapQuantity::OmegaS | MapQuantity::OmegaD | MapQuantity::Margin => "1",
             MapQuantity::FMin => "Hz",
             MapQuantity::MaxTension => "N",
+            MapQuantity::SpeedLimit => "m/s",
         }
     }
 
@@ -146,6 +186,9 @@ impl MapQuantity {
             MapQuantity::OmegaS => cell.omega_s,
             MapQuantity::FMin => cell.f_min,
             MapQuantity::MaxTension => cell.max_tension,
+            MapQuantity::OmegaD => cell.omega_d,
+            MapQuantity::Margin => cell.margin,
+            MapQuantity::SpeedLimit => cell.speed_limit,
         }
     }
 }
@@ -157,7 +200,7 @@ impl FromStr for MapQuantity {
         MapQuantity::ALL.into_iter().find(|q| q.name() == text).ok_or_else(|| {
             InputError::invalid(
                 "quantity",
-                format!("must be omega_s, f_min or max_tension, got {text:?}"),
+                format!("must be omega_s, f_min, max_tension, omega_d, margin or speed_limit, got {text:?}"),
             )
         })
     }
@@ -176,41 +219,79 @@ fn row_with_midline(
     context: &StabilityContext,
     grid: &WorkspaceGrid,
     row: usize,
+    motion: &MapMotion,
     midline: &Result<TensionDistribution, Infeasibility>,
-) -> Vec<WorkspaceCell> {
+) -> Result<Vec<WorkspaceCell>, InputError> {
     let y = grid.y(row);
     let mut warm: Option<[f64; 4]> = None;
     (0..grid.nx)
         .map(|i| {
             let x = grid.x(i);
-            let pose = PoseInput::at_rest([x, y, grid.height]);
+            let pose = PoseInput {
+                velocity: motion.velocity,
+                ..PoseInput::at_rest([x, y, grid.height])
+            };
             // A cell directly under a pulley or otherwise degenerate is not usable:
             // it is shown as infeasible rather than failing the whole map.
-            match context.evaluate_given_midline(&pose, warm.as_ref(), midline) {
-                Ok(report) => {
-                    warm = report.distribution.as_ref().map(|d| d.horizontal_forces());
-                    let feasible = report.stable();
-                    let given = |value: Option<f64>| if feasible { value.unwrap_or(0.0) } else { 0.0 };
-                    WorkspaceCell {
-                        x,
-                        y,
-                        feasible,
-                        omega_s: report.stability.omega_s,
-                        f_min: given(report.lowest_frequency()),
-                        max_tension: given(report.largest_tension()),
+            let Ok(report) = context.evaluate_given_midline(&pose, warm.as_ref(), midline) else {
+                return Ok(WorkspaceCell::unusable(x, y));
+            };
+            let start = warm;
+            warm = report.distribution.as_ref().map(|d| d.horizontal_forces());
+            let stable = report.stable();
+            let given = |value: Option<f64>| if stable { value.unwrap_or(0.0) } else { 0.0 };
+            let speed_limit = match motion.speed_limit_direction {
+                Some(direction) if stable => {
+                    let limit = SpeedLimit::given_midline(
+                        context,
+                        pose.position,
+                        &Motion::along(direction),
+                        start.as_ref(),
+                        midline,
+                    );
+                    match limit {
+                        Ok(limit) => limit.speed,
+                        Err(crate::speed_limit::SpeedLimitError::Input(e)) => return Err(e),
+                        Err(_) => 0.0,
                     }
                 }
-                Err(_) => WorkspaceCell {
-                    x,
-                    y,
-                    feasible: false,
-                    omega_s: 0.0,
-                    f_min: 0.0,
-                    max_tension: 0.0,
-                },
-            }
+                _ => 0.0,
+            };
+            let s = &report.stability;
+            Ok(WorkspaceCell {
+                x,
+                y,
+                feasible: report.feasible(),
+                stable,
+                within_margin: s.flags.within_margin,
+                omega_s: s.omega_s,
+                omega_d: s.omega_d,
+                margin: s.margin,
+                speed_limit,
+                f_min: given(report.lowest_frequency()),
+                max_tension: given(report.largest_tension()),
+            })
         })
         .collect()
+}
+
+impl WorkspaceCell {
+    /// A cell that cannot be evaluated (under a pulley): every number 0.
+    fn unusable(x: f64, y: f64) -> Self {
+        WorkspaceCell {
+            x,
+            y,
+            feasible: false,
+            stable: false,
+            within_margin: false,
+            omega_s: 0.0,
+            omega_d: 0.0,
+            margin: 0.0,
+            speed_limit: 0.0,
+            f_min: 0.0,
+            max_tension: 0.0,
+        }
+    }
 }
 
 /// One row of the map (for progress reporting in a worker).
@@ -227,25 +308,48 @@ pub fn workspace_row(
         ));
     }
     let midline = context.midline_at(grid.height, None)?;
-    Ok(row_with_midline(context, grid, row, &midline))
+    row_with_midline(context, grid, row, &MapMotion::default(), &midline)
 }
 
-/// The whole map.
+/// The whole map, every cell at rest.
 pub fn workspace_map(context: &StabilityContext, grid: &WorkspaceGrid) -> Result<WorkspaceMap, InputError> {
+    workspace_map_moving(context, grid, &MapMotion::default())
+}
+
+/// The whole map with every cell moving as `motion` says (docs/SPEC.md section 14.3).
+pub fn workspace_map_moving(
+    context: &StabilityContext,
+    grid: &WorkspaceGrid,
+    motion: &MapMotion,
+) -> Result<WorkspaceMap, InputError> {
     grid.validate()?;
+    let pose = PoseInput {
+        velocity: motion.velocity,
+        ..PoseInput::default()
+    };
+    pose.validate()?;
+    if let Some(direction) = motion.speed_limit_direction {
+        crate::error::finite3("direction", direction)?;
+        if direction == [0.0; 3] {
+            return Err(InputError::invalid(
+                "direction",
+                "must not be zero (a direction of motion)",
+            ));
+        }
+    }
     let midline = context.midline_at(grid.height, None)?;
     #[cfg(feature = "parallel")]
     let rows: Vec<Vec<WorkspaceCell>> = {
         use rayon::prelude::*;
         (0..grid.ny)
             .into_par_iter()
-            .map(|j| row_with_midline(context, grid, j, &midline))
-            .collect()
+            .map(|j| row_with_midline(context, grid, j, motion, &midline))
+            .collect::<Result<_, _>>()?
     };
     #[cfg(not(feature = "parallel"))]
     let rows: Vec<Vec<WorkspaceCell>> = (0..grid.ny)
-        .map(|j| row_with_midline(context, grid, j, &midline))
-        .collect();
+        .map(|j| row_with_midline(context, grid, j, motion, &midline))
+        .collect::<Result<_, _>>()?;
     Ok(WorkspaceMap {
         grid: *grid,
         cells: rows.into_iter().flatten().collect(),
@@ -279,9 +383,11 @@ mod tests {
             };
             let record = values(Ok(&report));
             let column = |name: &str| record[index_of(name).unwrap()];
-            assert_eq!(cell.feasible, column("stable") == 1.0);
-            if !cell.feasible {
-                assert_eq!([cell.omega_s, cell.f_min, cell.max_tension], [0.0; 3]);
+            assert_eq!(cell.feasible, column("feasible") == 1.0);
+            assert_eq!(cell.stable, column("stable") == 1.0);
+            assert_eq!(cell.within_margin, column("within_margin") == 1.0);
+            if !cell.stable {
+                assert_eq!([cell.omega_s, cell.f_min, cell.max_tension, cell.margin], [0.0; 4]);
                 continue;
             }
             // The map's warm start differs from a cold solve: equal to round-off.
@@ -296,7 +402,8 @@ mod tests {
             assert!(cell.f_min > 0.0);
             for q in MapQuantity::ALL {
                 assert_eq!(q.name().parse::<MapQuantity>().unwrap(), q);
-                assert!(q.of(cell) > 0.0, "{q:?}");
+                // At rest the map computes no speed limit.
+                assert_eq!(q.of(cell) > 0.0, q != MapQuantity::SpeedLimit, "{q:?}");
             }
         }
     }

@@ -239,6 +239,7 @@ impl Model for PlantModel {
             },
             midline_top: if z_m == 0.0 { None } else { Some(z_m) },
             cable_stiffness: Some(v(vr::CABLE_STIFFNESS)),
+            ..RobotSpec::default()
         };
         let model = match v(vr::CABLE_MODEL) as i32 {
             1 => CableModel::Straight,
