@@ -18,6 +18,14 @@ pub struct RobotArgs {
     /// `cable_stiffness`; default: the file's, else inextensible).
     #[arg(long, allow_negative_numbers = true, value_name = "EA")]
     pub cable_stiffness: Option<f64>,
+    /// The least dynamic index Omega_d accepted, in [0, 1) (overrides the robot file's
+    /// `omega_min`; default: the file's, else 0). Omega_d = Omega_s f(v) compares the
+    /// weakest cable at P with the midline (Omega_s, about 0.04 to 0.1 for the paper's
+    /// robot at z = 10 m; higher is more stable) and falls with speed by
+    /// f(v) = 1 - v^2/v_max^2. A pose is within the margin when Omega_d >= omega_min;
+    /// choose it as a fraction of the Omega_s where the robot flies (docs/SPEC.md 14.1).
+    #[arg(long, allow_negative_numbers = true, value_name = "OMEGA")]
+    pub omega_min: Option<f64>,
 }
 
 /// The cable models by name; clap lists them in `--help` and in its error.
@@ -32,13 +40,21 @@ impl RobotArgs {
             None => Robot::default(),
             Some(path) => load_robot(path)?,
         };
-        match self.cable_stiffness {
-            None => Ok(robot),
+        let robot = match self.cable_stiffness {
+            None => robot,
             Some(ea) => Robot::new(RobotSpec {
                 cable_stiffness: Some(ea),
                 ..robot.spec().clone()
             })
-            .map_err(|e| format!("--cable-stiffness: {e}")),
+            .map_err(|e| format!("--cable-stiffness: {e}"))?,
+        };
+        match self.omega_min {
+            None => Ok(robot),
+            Some(omega_min) => Robot::new(RobotSpec {
+                omega_min,
+                ..robot.spec().clone()
+            })
+            .map_err(|e| format!("--omega-min: {e}")),
         }
     }
 }

@@ -77,6 +77,11 @@ impl Motion {
         })
     }
 
+    /// The unit direction u, checked (an error naming `direction`).
+    pub fn unit_direction(&self) -> Result<[f64; 3], InputError> {
+        unit("direction", self.direction)
+    }
+
     /// The unit direction and the curvature normal to it, checked.
     fn checked(&self) -> Result<([f64; 3], [f64; 3]), InputError> {
         let u = unit("direction", self.direction)?;

@@ -138,6 +138,26 @@ pub enum MapQuantity {
     SpeedLimit,
 }
 
+impl MapMotion {
+    /// Every cell moving at `speed` along `direction` (any non-zero vector), the speed
+    /// limit along it too.
+    pub fn with_speed(speed: f64, direction: [f64; 3]) -> Result<Self, InputError> {
+        finite("speed", speed)?;
+        if speed < 0.0 {
+            return Err(InputError::invalid(
+                "speed",
+                format!("must not be negative, got {speed}"),
+            ));
+        }
+        let motion = crate::speed_limit::Motion::along(direction);
+        let u = motion.unit_direction()?;
+        Ok(MapMotion {
+            velocity: u.map(|x| speed * x),
+            speed_limit_direction: Some(u),
+        })
+    }
+}
+
 /// How the cells of a map move (docs/SPEC.md section 14.3).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct MapMotion {

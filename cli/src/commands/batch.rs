@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
 use cablestab::record::{self, ColumnKind, COLUMNS};
+use cablestab::speed_limit::{self, Motion, SpeedLimit};
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::{InputError, PoseInput, StabilityContext};
 use rayon::prelude::*;
@@ -49,6 +50,13 @@ pub struct Args {
     /// Stop at the first row that cannot be evaluated instead of writing it with its reason.
     #[arg(long)]
     strict: bool,
+    /// Add the columns speed_limit (v*, m/s), speed_limit_binding (1 v_max, 2 margin, 3
+    /// T_min, 4 T_max, 5 sag limit, 6 equilibrium, 7 midline point Q; 0 not computed) and
+    /// speed_limit_cable (1..4, 0 none) before reason. Each row's path is its own motion:
+    /// the direction of its velocity, the tangential part of its acceleration and the
+    /// curvature its normal part gives (a_n / |v|^2); a row at rest has none (zeros).
+    #[arg(long)]
+    speed_limit: bool,
     /// Print a JSON summary instead of a table.
     #[arg(long)]
     json: bool,
@@ -77,12 +85,15 @@ impl Layout {
         Ok(Layout { required, force })
     }
 
-    fn header(&self) -> String {
+    fn header(&self, speed_limit: bool) -> String {
         let mut names: Vec<&str> = REQUIRED.to_vec();
         if self.force.is_some() {
             names.extend(OPTIONAL);
         }
         names.extend(COLUMNS.iter().map(|c| c.name));
+        if speed_limit {
+            names.extend(speed_limit::COLUMNS.iter().map(|c| c.0));
+        }
         names.push("reason");
         names.join(",")
     }
@@ -202,9 +213,10 @@ fn run_chunk(
     context: &StabilityContext,
     rows: &[Row],
     has_force: bool,
-    strict: bool,
+    options: &Args,
     name: &str,
 ) -> Result<(String, Tally), String> {
+    let strict = options.strict;
     let mut warm = TrajectoryWarmStart::default();
     let mut text = String::with_capacity(rows.len() * 640);
     let mut tally = Tally::default();
@@ -237,6 +249,24 @@ fn run_chunk(
         for (column, value) in COLUMNS.iter().zip(values) {
             push_value(&mut text, column.kind, value);
         }
+        let why = match (&row.parsed, options.speed_limit) {
+            (Ok((_, pose)), true) => {
+                let limit = speed_limit_of(context, pose);
+                let values = limit.as_ref().map_or([0.0; 3], SpeedLimit::values);
+                for (kind, value) in [ColumnKind::Real, ColumnKind::Count, ColumnKind::Count]
+                    .into_iter()
+                    .zip(values)
+                {
+                    push_value(&mut text, kind, value);
+                }
+                why.or_else(|| limit.err().map(|e| format!("speed limit not computed: {e}")))
+            }
+            (Err(_), true) => {
+                text.push_str(",0,0,0");
+                why
+            }
+            (_, false) => why,
+        };
         text.push(',');
         if let Some(why) = why {
             push_text(&mut text, &why);
@@ -245,6 +275,12 @@ fn run_chunk(
         tally.count(&outcome);
     }
     Ok((text, tally))
+}
+
+/// The speed limit along the row's own path ([`Motion::of_pose`]).
+fn speed_limit_of(context: &StabilityContext, pose: &PoseInput) -> Result<SpeedLimit, String> {
+    let motion = Motion::of_pose(pose).map_err(|e| e.to_string())?;
+    SpeedLimit::at(context, pose.position, &motion).map_err(|e| e.to_string())
 }
 
 /// The input columns of a row: its numbers, or its fields as written when unread.
@@ -329,7 +365,7 @@ fn stream(
     name: &str,
 ) -> Result<Tally, String> {
     let failed = |e: std::io::Error| format!("{}: {e}", args.output.display());
-    writeln!(out, "{}", layout.header()).map_err(failed)?;
+    writeln!(out, "{}", layout.header(args.speed_limit)).map_err(failed)?;
     let (blocks, read) = mpsc::sync_channel::<Result<Vec<Row>, String>>(1);
     let (texts, solved) = mpsc::sync_channel::<Vec<(String, Tally)>>(1);
     std::thread::scope(|scope| {
@@ -347,7 +383,7 @@ fn stream(
         for block in read {
             let chunks = block?
                 .par_chunks(CHUNK)
-                .map(|rows| run_chunk(context, rows, layout.force.is_some(), args.strict, name))
+                .map(|rows| run_chunk(context, rows, layout.force.is_some(), args, name))
                 .collect::<Result<Vec<_>, String>>()?;
             if texts.send(chunks).is_err() {
                 break; // the writer failed: its error is returned below

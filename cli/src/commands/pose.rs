@@ -1,6 +1,7 @@
 //! `cablestab pose`: one pose.
 
 use cablestab::sensitivity::DetailedReport;
+use cablestab::speed_limit::SpeedLimit;
 use cablestab::{PoseInput, PoseReport, StabilityContext};
 
 use crate::config::{to_json, RobotArgs};
@@ -47,6 +48,8 @@ pub struct Args {
     az: f64,
     #[command(flatten)]
     external_force: super::ExternalForceArgs,
+    #[command(flatten)]
+    path: super::PathArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -60,12 +63,29 @@ pub fn run(args: Args) -> Result<(), String> {
         acceleration: [args.ax, args.ay, args.az],
         external_force: args.external_force.vector(),
     };
+    let motion = args.path.motion(pose.external_force)?;
     let report = context.evaluate(&pose, None).map_err(|e| e.to_string())?;
+    let limit = match &motion {
+        Some(motion) => {
+            Some(SpeedLimit::at(&context, pose.position, motion).map_err(|e| super::speed_limit_message(&e))?)
+        }
+        None => None,
+    };
     if args.json {
         let detailed = DetailedReport::new(context.robot(), context.model(), &pose, &report);
-        out!("{}", to_json(&detailed)?);
+        let mut value = serde_json::to_value(&detailed).map_err(|e| format!("JSON output: {e}"))?;
+        if let (Some(limit), Some(object)) = (&limit, value.as_object_mut()) {
+            object.insert(
+                "speed_limit".into(),
+                serde_json::to_value(limit).map_err(|e| format!("JSON output: {e}"))?,
+            );
+        }
+        out!("{}", to_json(&value)?);
     } else {
         out_raw!("{}", table(&report, &context));
+        if let Some(limit) = &limit {
+            out!("{}", super::speed_limit_line(limit));
+        }
     }
     Ok(())
 }
@@ -143,6 +163,16 @@ fn table(report: &PoseReport, context: &StabilityContext) -> String {
             s.omega_s,
             s.velocity_factor,
             s.omega_d
+        );
+        out += &format!(
+            "margin {:.6} (omega_min {}){}\n",
+            s.margin,
+            context.robot().spec().omega_min,
+            if s.flags.within_margin {
+                ""
+            } else {
+                ", not within the margin"
+            }
         );
     }
     if s.flags.speed_exceeded {

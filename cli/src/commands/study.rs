@@ -30,6 +30,7 @@ pub fn run(args: Args) -> Result<(), String> {
         config: args.config.clone(),
         model: cablestab::CableModel::Catenary,
         cable_stiffness: None,
+        omega_min: None,
     }
     .robot()?;
     let parameters = StudyParameters {
