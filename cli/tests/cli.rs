@@ -165,19 +165,19 @@ fn map_shows_the_quantity_asked_for_in_its_csv() {
         let cells = lines
             .map(|l| {
                 let v: Vec<&str> = l.split(',').collect();
-                (v[2] == "1", v[3].parse::<f64>().unwrap())
+                (v[3] == "1", v[5].parse::<f64>().unwrap())
             })
             .collect();
         (header, cells)
     };
     let (header, omega) = column("omega_s", &[]);
-    assert_eq!(header, "x,y,feasible,omega_s");
+    assert_eq!(header, "x,y,feasible,stable,within_margin,omega_s");
     let (header, f_min) = column("f_min", &[]);
-    assert_eq!(header, "x,y,feasible,f_min");
+    assert_eq!(header, "x,y,feasible,stable,within_margin,f_min");
     let (_, tension) = column("max_tension", &[]);
     assert_eq!(omega.len(), 99);
     for ((o, f), t) in omega.iter().zip(&f_min).zip(&tension) {
-        // The same cells are feasible whatever is shown; each value is 0 exactly where not.
+        // The same cells are stable whatever is shown; each value is 0 exactly where not.
         assert!(o.0 == f.0 && f.0 == t.0);
         assert_eq!(f.1 > 0.0, f.0);
         assert_eq!(t.1 >= 10.0 && t.1 <= 10_000.0, t.0, "{t:?}");

@@ -21,6 +21,7 @@ use std::ffi::{c_char, c_int, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use cablestab::record::{self, COLUMN_COUNT};
+use cablestab::speed_limit::{Motion, SpeedLimit};
 use cablestab::{CableModel, PoseInput, Robot, StabilityContext};
 
 use crate::model::describe;
@@ -52,7 +53,7 @@ pub struct CablestabPose {
 
 /// Number of columns of the pose record (docs/SPEC.md section 11); the names are
 /// given by [`cablestab_column_name`].
-pub const CABLESTAB_RECORD_COLUMNS: usize = 47;
+pub const CABLESTAB_RECORD_COLUMNS: usize = 49;
 /// Capacity of [`CablestabRecord::reason`], bytes with the terminating NUL.
 pub const CABLESTAB_REASON_CAPACITY: usize = 256;
 const _: () = assert!(
@@ -175,6 +176,109 @@ pub unsafe extern "C" fn cablestab_solve(
         let reason = record::reason(evaluation.as_ref(), speed_max).map(|r| r.to_string());
         *record = CablestabRecord::new(record::values(evaluation.as_ref()), reason);
         evaluation.map(|_| 0).map_err(|e| describe(&e))
+    })
+}
+
+/// A path through a pose, for [`cablestab_speed_limit`] (docs/SPEC.md section 14.2).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CablestabPath {
+    /// Position P, m.
+    pub position: [f64; 3],
+    /// Direction of motion u (any non-zero vector).
+    pub direction: [f64; 3],
+    /// Tangential acceleration along u, m/s^2.
+    pub accel_along: f64,
+    /// Curvature vector of the path (towards the centre, 1/radius long), 1/m; zeros for
+    /// a straight line.
+    pub curvature: [f64; 3],
+    /// External force f_e, N.
+    pub external_force: [f64; 3],
+}
+
+/// The speed limit at a pose (docs/SPEC.md section 14.2).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CablestabSpeedLimit {
+    /// v*, m/s: every speed in [0, v*] is feasible, stable, within the margin and at
+    /// most v_max (0 when the pose is not even at rest).
+    pub speed: f64,
+    /// What binds above v*: 1 v_max, 2 margin, 3 T_min, 4 T_max, 5 sag limit, 6
+    /// equilibrium, 7 midline point Q infeasible.
+    pub binding: c_int,
+    /// The cable of the binding bound, 1..4 (0 when no cable binds).
+    pub cable: c_int,
+    /// 1 when the pose is admissible at rest.
+    pub admissible_at_rest: c_int,
+}
+
+/// The speed limit along `path` into `limit`: 0 when found, -1 on bad input or when the
+/// solver does not converge (see [`cablestab_last_error`]; `limit` then holds zeros).
+///
+/// # Safety
+/// `robot` must come from [`cablestab_robot_new`]; `path` and `limit` must be valid.
+#[no_mangle]
+pub unsafe extern "C" fn cablestab_speed_limit(
+    robot: *const CablestabRobot,
+    path: *const CablestabPath,
+    limit: *mut CablestabSpeedLimit,
+) -> c_int {
+    guard(-1, || {
+        // SAFETY: the caller passes valid pointers or null.
+        let (Some(robot), Some(path), Some(limit)) = (unsafe { robot.as_ref() }, unsafe { path.as_ref() }, unsafe {
+            limit.as_mut()
+        }) else {
+            return Err("robot, path and limit must not be NULL".into());
+        };
+        *limit = CablestabSpeedLimit::default();
+        let motion = Motion {
+            direction: path.direction,
+            acceleration: path.accel_along,
+            curvature: path.curvature,
+            external_force: path.external_force,
+        };
+        let found = SpeedLimit::at(&robot.context, path.position, &motion).map_err(|e| e.to_string())?;
+        let [speed, binding, cable] = found.values();
+        *limit = CablestabSpeedLimit {
+            speed,
+            binding: binding as c_int,
+            cable: cable as c_int,
+            admissible_at_rest: c_int::from(found.admissible_at_rest),
+        };
+        Ok(0)
+    })
+}
+
+/// The path a pose is on, into `path` (docs/SPEC.md section 14.2): its position and
+/// external force, the direction of its velocity, the tangential part of its
+/// acceleration and the curvature its normal part gives (`a_n / |v|^2`), as
+/// `cablestab batch --speed-limit` takes each row. 0 when done, -1 for a pose at rest
+/// (no direction) or a bad number (see [`cablestab_last_error`]).
+///
+/// # Safety
+/// `pose` and `path` must be valid.
+#[no_mangle]
+pub unsafe extern "C" fn cablestab_path_of_pose(pose: *const CablestabPose, path: *mut CablestabPath) -> c_int {
+    guard(-1, || {
+        // SAFETY: the caller passes valid pointers or null.
+        let (Some(pose), Some(path)) = (unsafe { pose.as_ref() }, unsafe { path.as_mut() }) else {
+            return Err("pose and path must not be NULL".into());
+        };
+        let input = PoseInput {
+            position: pose.position,
+            velocity: pose.velocity,
+            acceleration: pose.acceleration,
+            external_force: pose.external_force,
+        };
+        let motion = Motion::of_pose(&input).map_err(|e| e.to_string())?;
+        *path = CablestabPath {
+            position: pose.position,
+            direction: motion.direction,
+            accel_along: motion.acceleration,
+            curvature: motion.curvature,
+            external_force: motion.external_force,
+        };
+        Ok(0)
     })
 }
 

@@ -9,6 +9,7 @@ use cablestab::trajectory::Spiral;
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights};
 
 use cablestab::record::{self, COLUMN_COUNT};
+use cablestab::speed_limit::{Motion, SpeedLimit};
 
 use crate::variables::{vr, COUNT, FIRST_OUTPUT};
 
@@ -28,6 +29,8 @@ pub struct Setup {
     pub context: StabilityContext,
     /// Whether Omega_d includes the velocity function.
     pub velocity_influence: bool,
+    /// Whether the speed limit outputs are computed.
+    pub speed_limit: bool,
     /// Pose source.
     pub source: PoseSource,
     /// The parameter values this setup was built from (to tell when to rebuild).
@@ -45,6 +48,7 @@ pub fn fmu_name(field: &str) -> &'static str {
         return name;
     }
     match field {
+        "robot.omega_min" => "omega_min",
         f if f.starts_with("spiral") => "spiral_*",
         "pose.position.x" => "x",
         "pose.position.y" => "y",
@@ -62,12 +66,12 @@ pub fn describe(error: &InputError) -> String {
     format!("{}: {error}", fmu_name(error.field()))
 }
 
-/// The parameter values: the range `B1_x..spiral_a`, then `cable_stiffness` (added
-/// after the inputs).
+/// The parameter values: the range `B1_x..spiral_a`, then `cable_stiffness`,
+/// `omega_min` and `speed_limit_outputs` (added after the inputs).
 fn parameter_values(values: &[f64; COUNT]) -> impl Iterator<Item = &f64> {
     values[vr::B1_X as usize..=vr::SPIRAL_A as usize]
         .iter()
-        .chain(std::iter::once(&values[vr::CABLE_STIFFNESS as usize]))
+        .chain(&values[vr::CABLE_STIFFNESS as usize..=vr::SPEED_LIMIT_OUTPUTS as usize])
 }
 
 impl Setup {
@@ -104,6 +108,7 @@ impl Setup {
             } else {
                 Some(cable_stiffness)
             },
+            omega_min: v(vr::OMEGA_MIN),
         };
         let model = match v(vr::CABLE_MODEL) as i32 {
             1 => CableModel::Straight,
@@ -139,6 +144,7 @@ impl Setup {
         Ok(Setup {
             context,
             velocity_influence: v(vr::VELOCITY_INFLUENCE) != 0.0,
+            speed_limit: v(vr::SPEED_LIMIT_OUTPUTS) != 0.0,
             source,
             parameters: parameter_values(values).copied().collect(),
         })
@@ -206,12 +212,17 @@ pub fn compute(
     values[vr::POSE_X as usize] = pose.position[0];
     values[vr::POSE_Y as usize] = pose.position[1];
     values[vr::POSE_Z as usize] = pose.position[2];
-    let report = setup.context.evaluate_along(&pose, warm)?;
+    let mut report = setup.context.evaluate_along(&pose, warm)?;
+    if !setup.velocity_influence {
+        let omega_min = setup.context.robot().spec().omega_min;
+        report.stability = report.stability.ignoring_velocity(omega_min);
+    }
     let first = FIRST_OUTPUT as usize;
     values[first..first + COLUMN_COUNT].copy_from_slice(&record::values(Ok(&report)));
-    if !setup.velocity_influence {
-        values[vr::F_V as usize] = 1.0;
-        values[vr::OMEGA_D as usize] = values[vr::OMEGA_S as usize];
+    if setup.speed_limit {
+        let limit = speed_limit_values(&setup.context, &pose);
+        let at = vr::SPEED_LIMIT as usize;
+        values[at..at + 3].copy_from_slice(&limit);
     }
     if report.stable() {
         return Ok(Outcome::Feasible);
@@ -220,6 +231,16 @@ pub fn compute(
     Ok(Outcome::Infeasible(
         record::reason(Ok(&report), speed_max).map(|r| r.to_string()),
     ))
+}
+
+/// The speed limit along the pose's own path (docs/SPEC.md section 14.2): v*, the
+/// binding code and cable; zeros (code 0, "not computed") for a pose at rest, which has
+/// no direction, or when the limit cannot be found.
+pub fn speed_limit_values(context: &StabilityContext, pose: &PoseInput) -> [f64; 3] {
+    Motion::of_pose(pose)
+        .ok()
+        .and_then(|motion| SpeedLimit::at(context, pose.position, &motion).ok())
+        .map_or([0.0; 3], |limit| limit.values())
 }
 
 #[cfg(test)]

@@ -144,14 +144,43 @@ variables! {
 
     // After the inputs so that the value references of the older variables stay.
     CABLE_STIFFNESS = 47, "cable_stiffness", Parameter, Fixed, Real, N, Some(0.0), NONE, "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12)";
+    OMEGA_MIN = 48, "omega_min", Parameter, Fixed, Real, NONE, Some(0.0), NONE, "Least Omega_d accepted, in [0, 1): the margin is Omega_d - omega_min (docs/SPEC.md section 14.1)";
+    SPEED_LIMIT_OUTPUTS = 49, "speed_limit_outputs", Parameter, Fixed, Boolean, NONE, Some(0.0), NONE, "Compute the speed limit outputs at every evaluation (false: they stay 0 and cost nothing; docs/SPEC.md section 14.2)";
 
 }
 
 /// Value reference of the first output: the outputs are the core's pose record
-/// ([`cablestab::record::COLUMNS`], in its order), then `pose_x`, `pose_y`, `pose_z`.
-pub const FIRST_OUTPUT: u32 = vr_inputs::CABLE_STIFFNESS + 1;
+/// ([`cablestab::record::COLUMNS`], in its order), then `pose_x`, `pose_y`, `pose_z`,
+/// then the speed limit's three.
+pub const FIRST_OUTPUT: u32 = vr_inputs::SPEED_LIMIT_OUTPUTS + 1;
 /// Value reference of `pose_x` (after the record).
 const FIRST_POSE: u32 = FIRST_OUTPUT + COLUMN_COUNT as u32;
+/// Value reference of `speed_limit` (after the pose outputs).
+const FIRST_SPEED_LIMIT: u32 = FIRST_POSE + 3;
+/// The speed limit along the pose's own path (docs/SPEC.md section 14.2), computed when
+/// `speed_limit_outputs` is true: [`cablestab::speed_limit::COLUMNS`].
+const SPEED_LIMIT_OUTPUTS: [Variable; 3] = [
+    speed_limit_output(0, Some("m/s")),
+    speed_limit_output(1, NONE),
+    speed_limit_output(2, NONE),
+];
+
+const fn speed_limit_output(i: usize, unit: Option<&'static str>) -> Variable {
+    let (name, _, description) = cablestab::speed_limit::COLUMNS[i];
+    Variable {
+        name,
+        vr: FIRST_SPEED_LIMIT + i as u32,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        kind: Kind::Real,
+        unit,
+        start: None,
+        description,
+        depends: depends::ALL,
+        group: 0,
+        derivative_of: None,
+    }
+}
 /// The FMU's own outputs after the record: the pose actually used.
 const POSE_OUTPUTS: [Variable; 3] = [
     pose_output(
@@ -241,6 +270,11 @@ const fn all_variables() -> [Variable; COUNT] {
         all[i + k + p] = POSE_OUTPUTS[p];
         p += 1;
     }
+    let mut s = 0;
+    while s < SPEED_LIMIT_OUTPUTS.len() {
+        all[i + k + p + s] = SPEED_LIMIT_OUTPUTS[s];
+        s += 1;
+    }
     all
 }
 
@@ -277,7 +311,7 @@ const fn same(a: &str, b: &str) -> bool {
 /// Value references, named as in the table.
 pub mod vr {
     pub use super::vr_inputs::*;
-    use super::{output, FIRST_POSE};
+    use super::{output, FIRST_POSE, FIRST_SPEED_LIMIT};
 
     /// First cable tension at the end-effector (T2..T4 follow).
     pub const T1: u32 = output("T1");
@@ -297,10 +331,12 @@ pub mod vr {
     pub const POSE_Y: u32 = FIRST_POSE + 1;
     /// Position used, z.
     pub const POSE_Z: u32 = FIRST_POSE + 2;
+    /// The speed limit v* (its binding code and cable follow).
+    pub const SPEED_LIMIT: u32 = FIRST_SPEED_LIMIT;
 }
 
 /// Number of variables (and size of an instance's value array).
-pub const COUNT: usize = INPUTS.len() + COLUMN_COUNT + POSE_OUTPUTS.len();
+pub const COUNT: usize = INPUTS.len() + COLUMN_COUNT + POSE_OUTPUTS.len() + SPEED_LIMIT_OUTPUTS.len();
 
 /// The variable with value reference `vr`, if any.
 pub fn by_vr(vr: u32) -> Option<&'static Variable> {

@@ -12,6 +12,7 @@ use cablestab::gra::{self, Criterion, GraOptions};
 use cablestab::pose::cable_spans;
 use cablestab::record::{self, ColumnKind, COLUMNS, COLUMN_COUNT};
 use cablestab::single_cable::CableGiven;
+use cablestab::speed_limit::{Motion, SpeedLimit, SpeedLimitError};
 use cablestab::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
 use cablestab::study::{paper_study, StudyParameters};
 use cablestab::workspace::{workspace_row, WorkspaceGrid};
@@ -168,6 +169,21 @@ impl GridInput {
             y_range: self.y_range,
         }
     }
+}
+
+/// A pose and the path through it, for [`Calculator::speed_limit`]: missing
+/// `accel_along`, `curvature` and `external_force` are zero.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedLimitInput {
+    pub position: [f64; 3],
+    pub direction: [f64; 3],
+    #[serde(default)]
+    pub accel_along: f64,
+    #[serde(default)]
+    pub curvature: [f64; 3],
+    #[serde(default)]
+    pub external_force: [f64; 3],
 }
 
 /// One row of the workspace map.
@@ -352,15 +368,37 @@ impl Calculator {
             omega_s: cells
                 .iter()
                 .map(|c| {
-                    if c.feasible && c.omega_s.is_finite() {
+                    if c.stable && c.omega_s.is_finite() {
                         c.omega_s
                     } else {
                         0.0
                     }
                 })
                 .collect(),
-            feasible: cells.iter().map(|c| u8::from(c.feasible)).collect(),
+            feasible: cells.iter().map(|c| u8::from(c.stable)).collect(),
         })
+    }
+
+    /// The speed limit at a pose for one model (docs/SPEC.md section 14.2):
+    /// `{speed, admissible_at_rest, binding: {kind, constraints}, code, cable, text}` with
+    /// the binding's code and cable as the FMU gives them and `text` in words.
+    pub fn speed_limit(&self, input: &SpeedLimitInput, model: &str) -> Result<Value, ApiError> {
+        let motion = Motion {
+            direction: input.direction,
+            acceleration: input.accel_along,
+            curvature: input.curvature,
+            external_force: input.external_force,
+        };
+        let limit = SpeedLimit::at(self.context(model_of(model)?), input.position, &motion).map_err(|e| match e {
+            SpeedLimitError::Input(e) => ApiError::from(e),
+            other => ApiError::plain(other.to_string()),
+        })?;
+        let [_, code, cable] = limit.values();
+        let mut value = json_of(&limit)?;
+        value["code"] = json!(code);
+        value["cable"] = json!(cable);
+        value["text"] = json!(limit.binding.to_string());
+        Ok(value)
     }
 
     /// A pose sequence in order, each warm-started from the previous: one series per
@@ -628,6 +666,29 @@ mod tests {
             .pose(&PoseInput::at_rest([50.0, 45.0, 10.0]), "elastic")
             .unwrap_err();
         assert_eq!(error.field.as_deref(), Some("model"));
+    }
+
+    #[test]
+    fn the_speed_limit_is_the_cores_and_bad_directions_name_the_field() {
+        let calc = Calculator::new(RobotSpec {
+            omega_min: 0.02,
+            ..RobotSpec::default()
+        })
+        .unwrap();
+        let input: SpeedLimitInput =
+            serde_json::from_value(json!({"position": [40.0, 30.0, 10.0], "direction": [1.0, 1.0, 0.0]})).unwrap();
+        let got = calc.speed_limit(&input, "catenary").unwrap();
+        let context = calc.context(CableModel::Catenary);
+        let want = SpeedLimit::at(context, input.position, &Motion::along(input.direction)).unwrap();
+        assert_eq!(got["speed"], json!(want.speed));
+        assert_eq!(got["code"], json!(2.0));
+        assert_eq!(got["binding"]["kind"], json!("margin"));
+        let bad = SpeedLimitInput {
+            direction: [0.0; 3],
+            ..input
+        };
+        let error = calc.speed_limit(&bad, "straight").unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("direction"));
     }
 
     #[test]

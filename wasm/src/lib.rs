@@ -192,6 +192,17 @@ impl Calculator {
         to_js(&self.inner.forward(&input, model).map_err(js_error)?)
     }
 
+    /// The speed limit at a pose for one model (docs/SPEC.md section 14.2): `input` is
+    /// `{position, direction, accel_along, curvature, external_force}` (the last three
+    /// optional, zero); returns `{speed, admissible_at_rest, binding: {kind,
+    /// constraints}, code, cable, text}`. A zero or non-finite direction is an error
+    /// naming `direction`.
+    #[wasm_bindgen(js_name = speedLimit)]
+    pub fn speed_limit(&self, input: JsValue, model: &str) -> Result<JsValue, JsValue> {
+        let input: api::SpeedLimitInput = from_js(input, "speed limit")?;
+        to_js(&self.inner.speed_limit(&input, model).map_err(js_error)?)
+    }
+
     /// The workspace grid over the frame at `height` (`{height, nx, ny, x_range, y_range}`).
     #[wasm_bindgen(js_name = workspaceGrid)]
     pub fn workspace_grid(&self, height: f64, nx: usize, ny: usize) -> Result<JsValue, JsValue> {

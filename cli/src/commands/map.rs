@@ -54,7 +54,7 @@ pub struct Args {
     speed: Option<f64>,
     /// Direction of motion ux,uy,uz of --speed and of the speed limit (default: the
     /// velocity's).
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "UX,UY,UZ")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_name = "UX,UY,UZ")]
     direction: Option<Vec<f64>>,
     /// Directory for map.csv and map.svg.
     #[arg(long = "output", alias = "out", value_name = "DIR")]

@@ -49,7 +49,7 @@ pub struct PathArgs {
     /// Direction of motion ux,uy,uz (any non-zero vector): print the speed limit v*
     /// along it, the largest speed with every speed up to it feasible, stable,
     /// Omega_d >= omega_min and <= v_max, and what binds above it.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, value_name = "UX,UY,UZ")]
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_name = "UX,UY,UZ")]
     direction: Option<Vec<f64>>,
     /// Tangential acceleration along the direction, m/s^2 (with --direction).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, requires = "direction")]
@@ -59,7 +59,7 @@ pub struct PathArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         requires = "direction",
         value_name = "KX,KY,KZ"
     )]
