@@ -69,7 +69,7 @@ fn batch_speed_limit_equals_pose_direction_row_by_row() {
     // A spiral pose, a straight pass, a pose at rest (no direction), an infeasible one.
     std::fs::write(
         &input,
-        "t,x,y,z,vx,vy,vz,ax,ay,az\n0,28.5,20,10,0,6.283185,0,-3.947842,0,-0.2\n1,40,30,10,2,2,0,0,0,0\n2,40,30,10,0,0,0,0,0,0\n3,50,45,22.99,1,0,0,0,0,0\n",
+        "t,x,y,z,vx,vy,vz,ax,ay,az\n0,28.5,20,10,0,6.25,0,-3.9,0,-0.2\n1,40,30,10,2,2,0,0,0,0\n2,40,30,10,0,0,0,0,0,0\n3,50,45,22.99,1,0,0,0,0,0\n",
     )
     .unwrap();
     let output = dir.join("out.csv");
@@ -94,7 +94,7 @@ fn batch_speed_limit_equals_pose_direction_row_by_row() {
     let number = |row: &csv::StringRecord, name: &str| row[at(name)].parse::<f64>().unwrap();
     // Row by row: the pose door along the row's own path gives the same limit.
     let paths = [
-        ("28.5", "20", "10", [0.0, 6.283185, 0.0], [-3.947842, 0.0, -0.2]),
+        ("28.5", "20", "10", [0.0, 6.25, 0.0], [-3.9, 0.0, -0.2]),
         ("40", "30", "10", [2.0, 2.0, 0.0], [0.0; 3]),
     ];
     for (row, (x, y, z, v, a)) in rows.iter().zip(paths) {
