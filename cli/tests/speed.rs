@@ -126,7 +126,11 @@ fn batch_speed_limit_equals_pose_direction_row_by_row() {
         let limit: SpeedLimit = serde_json::from_value(value["speed_limit"].clone()).unwrap();
         // The direction passes through text and is normalised again: equal to round-off.
         let got = number(row, "speed_limit");
-        assert!((got - limit.speed).abs() <= 1e-12 * limit.speed, "{x},{y},{z}: {got} vs {}", limit.speed);
+        assert!(
+            (got - limit.speed).abs() <= 1e-12 * limit.speed,
+            "{x},{y},{z}: {got} vs {}",
+            limit.speed
+        );
         assert_eq!(number(row, "speed_limit_binding"), f64::from(limit.binding.code()));
         // The margin column is Omega_d - omega_min.
         assert!((number(row, "margin") - (number(row, "omega_d") - 0.02)).abs() < 1e-15);

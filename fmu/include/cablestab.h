@@ -24,7 +24,7 @@
  * Number of columns of the pose record (docs/SPEC.md section 11); the names are
  * given by [`cablestab_column_name`].
  */
-#define CABLESTAB_RECORD_COLUMNS 47
+#define CABLESTAB_RECORD_COLUMNS 49
 
 /**
  * Capacity of [`CablestabRecord::reason`], bytes with the terminating NUL.
@@ -77,6 +77,57 @@ typedef struct CablestabRecord {
   char reason[CABLESTAB_REASON_CAPACITY];
 } CablestabRecord;
 
+/**
+ * A path through a pose, for [`cablestab_speed_limit`] (docs/SPEC.md section 14.2).
+ */
+typedef struct CablestabPath {
+  /**
+   * Position P, m.
+   */
+  double position[3];
+  /**
+   * Direction of motion u (any non-zero vector).
+   */
+  double direction[3];
+  /**
+   * Tangential acceleration along u, m/s^2.
+   */
+  double accel_along;
+  /**
+   * Curvature vector of the path (towards the centre, 1/radius long), 1/m; zeros for
+   * a straight line.
+   */
+  double curvature[3];
+  /**
+   * External force f_e, N.
+   */
+  double external_force[3];
+} CablestabPath;
+
+/**
+ * The speed limit at a pose (docs/SPEC.md section 14.2).
+ */
+typedef struct CablestabSpeedLimit {
+  /**
+   * v*, m/s: every speed in [0, v*] is feasible, stable, within the margin and at
+   * most v_max (0 when the pose is not even at rest).
+   */
+  double speed;
+  /**
+   * What binds above v*: 1 v_max, 2 margin, 3 T_min, 4 T_max, 5 sag limit, 6
+   * equilibrium, 7 midline point Q infeasible.
+   */
+  int binding;
+  /**
+   * The cable of the binding bound, 1..4 (0 when no cable binds).
+   */
+  int cable;
+  /**
+   * 1 when the pose is admissible at rest.
+   */
+  int admissible_at_rest;
+} CablestabSpeedLimit;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -103,6 +154,29 @@ struct CablestabRobot *cablestab_robot_new(const char *robot_json, int model);
 int cablestab_solve(const struct CablestabRobot *robot,
                     const struct CablestabPose *pose,
                     struct CablestabRecord *record);
+
+/**
+ * The speed limit along `path` into `limit`: 0 when found, -1 on bad input or when the
+ * solver does not converge (see [`cablestab_last_error`]; `limit` then holds zeros).
+ *
+ * # Safety
+ * `robot` must come from [`cablestab_robot_new`]; `path` and `limit` must be valid.
+ */
+int cablestab_speed_limit(const struct CablestabRobot *robot,
+                          const struct CablestabPath *path,
+                          struct CablestabSpeedLimit *limit);
+
+/**
+ * The path a pose is on, into `path` (docs/SPEC.md section 14.2): its position and
+ * external force, the direction of its velocity, the tangential part of its
+ * acceleration and the curvature its normal part gives (`a_n / |v|^2`), as
+ * `cablestab batch --speed-limit` takes each row. 0 when done, -1 for a pose at rest
+ * (no direction) or a bad number (see [`cablestab_last_error`]).
+ *
+ * # Safety
+ * `pose` and `path` must be valid.
+ */
+int cablestab_path_of_pose(const struct CablestabPose *pose, struct CablestabPath *path);
 
 /**
  * The name of record column `index` (`"feasible"`, `"T1"`, ...), NULL past the end.

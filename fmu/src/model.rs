@@ -280,6 +280,55 @@ mod tests {
         }
     }
 
+    fn inputs_mode(speed_limit: bool, omega_min: f64) -> ([f64; COUNT], Setup) {
+        let mut values = start_values();
+        values[vr::TRAJECTORY_SOURCE as usize] = 0.0;
+        values[vr::SPEED_LIMIT_OUTPUTS as usize] = f64::from(u8::from(speed_limit));
+        values[vr::OMEGA_MIN as usize] = omega_min;
+        let setup = Setup::new(&values).unwrap();
+        (values, setup)
+    }
+
+    #[test]
+    fn the_speed_limit_outputs_are_computed_only_when_asked() {
+        let at = vr::SPEED_LIMIT as usize;
+        let (mut off, setup) = inputs_mode(false, 0.02);
+        compute(&setup, &mut off, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        assert_eq!(off[at..at + 3], [0.0; 3]);
+        let (mut on, setup) = inputs_mode(true, 0.02);
+        compute(&setup, &mut on, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        // The spiral's start pose along its own path: the core's limit, bit for bit.
+        let pose = setup.pose(&on, 0.0);
+        let motion = Motion::of_pose(&pose).unwrap();
+        let want = SpeedLimit::at(&setup.context, pose.position, &motion).unwrap();
+        assert_eq!(on[at..at + 3], want.values());
+        assert!(want.speed > 0.0 && want.speed < 10.0, "{want:?}");
+        // The record is the same either way.
+        assert_eq!(off[FIRST_OUTPUT as usize..at], on[FIRST_OUTPUT as usize..at]);
+    }
+
+    #[test]
+    fn the_margin_follows_omega_min_and_the_velocity_influence() {
+        let output = |name: &str| (FIRST_OUTPUT as usize) + record::index_of(name).unwrap();
+        let (mut values, setup) = inputs_mode(false, 0.02);
+        compute(&setup, &mut values, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        let margin = values[output("margin")];
+        assert_eq!(margin, values[vr::OMEGA_D as usize] - 0.02);
+        assert_eq!(values[output("within_margin")], f64::from(u8::from(margin >= 0.0)));
+        let (mut still, _) = inputs_mode(false, 0.02);
+        still[vr::VELOCITY_INFLUENCE as usize] = 0.0;
+        let setup = Setup::new(&still).unwrap();
+        compute(&setup, &mut still, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        assert_eq!(still[vr::OMEGA_D as usize], still[vr::OMEGA_S as usize]);
+        assert_eq!(still[output("margin")], still[vr::OMEGA_S as usize] - 0.02);
+        for bad in [-0.5, 1.0, f64::NAN] {
+            let mut values = start_values();
+            values[vr::OMEGA_MIN as usize] = bad;
+            let error = Setup::new(&values).unwrap_err();
+            assert!(error.0.starts_with("omega_min: "), "{bad}: {}", error.0);
+        }
+    }
+
     #[test]
     fn bad_parameter_names_the_variable() {
         let mut values = start_values();

@@ -78,13 +78,14 @@ int main(int argc, char **argv) {
     void (*free_instance)(Component) = (void (*)(Component))symbol(library, "fmi2FreeInstance");
 
     /* Value references of modelDescription.xml: trajectory_source 27, inputs 35..46,
-     * cable_stiffness 47, outputs 48..97 (the 47 columns of the pose record, then
-     * pose_x/y/z). */
+     * cable_stiffness 47, omega_min 48, speed_limit_outputs 49, outputs 50..104 (the 49
+     * columns of the pose record, pose_x/y/z, then the speed limit's three, 0 while
+     * speed_limit_outputs is false). */
     const unsigned source_vr = 27;
-    unsigned inputs[12], outputs[50];
+    unsigned inputs[12], outputs[55];
     for (int i = 0; i < 12; i++) inputs[i] = 35 + i;
-    for (int i = 0; i < 50; i++) outputs[i] = 48 + i;
-    double values[50];
+    for (int i = 0; i < 55; i++) outputs[i] = 50 + i;
+    double values[55];
     double *times = malloc(sizeof(double) * steps);
     const double h = 1e-3, w = 0.2 * 3.14159265358979323846;
     Callbacks callbacks = {0};

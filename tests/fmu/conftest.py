@@ -76,10 +76,10 @@ def spiral_signals(stop=10.0, step=0.01):
     return table
 
 
-def cli_batch(rows, model="catenary", robot=None):
+def cli_batch(rows, model="catenary", robot=None, extra=()):
     """Runs `cablestab batch` on rows (dicts with t and the INPUTS) and returns its
     output rows as dicts of floats; `robot` is a robot description as JSON text
-    (default: the paper's robot)."""
+    (default: the paper's robot), `extra` more options (`--speed-limit`)."""
     with tempfile.TemporaryDirectory() as tmp:
         source = pathlib.Path(tmp, "poses.csv")
         target = pathlib.Path(tmp, "results.csv")
@@ -93,7 +93,7 @@ def cli_batch(rows, model="catenary", robot=None):
             pathlib.Path(tmp, "robot.json").write_text(robot)
             config = ["--config", str(pathlib.Path(tmp, "robot.json"))]
         subprocess.run(
-            [str(CLI), "batch", "--input", str(source), "--output", str(target), "--model", model, *config],
+            [str(CLI), "batch", "--input", str(source), "--output", str(target), "--model", model, *config, *extra],
             check=True,
             capture_output=True,
         )

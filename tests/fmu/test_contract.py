@@ -466,9 +466,9 @@ def test_value_references_of_the_native_bench_harness(unzipped):
     _, md = unzipped[2]
     assert vrs(md, "trajectory_source") == [27]
     assert vrs(md, "x", "fez") == [35, 46]
-    assert vrs(md, "cable_stiffness") == [47]
+    assert vrs(md, "cable_stiffness", "omega_min", "speed_limit_outputs") == [47, 48, 49]
     outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
-    assert outputs == list(range(48, 98))
+    assert outputs == list(range(50, 105))
 
 
 def test_declared_dependencies_are_the_true_ones(unzipped):

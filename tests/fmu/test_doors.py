@@ -128,3 +128,67 @@ def test_fmu_emits_the_batch_record(unzipped, version, model, stiffness):
         got = dict(zip(SHARED, get_real(fmu, version, vrs(md, *SHARED))))
         assert_same_record(got, want[k], f"FMI {version}", what)
         fmu.freeInstance()
+
+
+# The speed limit along each pose's own path (docs/SPEC.md section 14.2): the moving
+# poses above, a tight turn where a bound binds, and a margin that binds on the spiral.
+SPEED_LIMIT = ["speed_limit", "speed_limit_binding", "speed_limit_cable"]
+SPEED_POSES = [
+    POSES[0][1],
+    [50, 45, 22.2, 1, 0, 0, 0, 0, -9, 0, 0, 0],
+    POSES[2][1],
+    POSES[3][1],
+    [30, 40, 12, 3, 0, 0, 0, 18, 0, 0, 0, 0],
+    [40, 30, 10, 0, 0, 0, 0, 0, 0, 0, 0, 0],
+]
+MARGIN = json.dumps({"omega_min": 0.02})
+
+
+def speed_reference(model):
+    rows = [{"t": 0.0, **dict(zip(INPUTS, values))} for values in SPEED_POSES]
+    return cli_batch(rows, model, MARGIN, extra=["--speed-limit"])
+
+
+def test_the_speed_poses_show_every_binding():
+    codes = [r["speed_limit_binding"] for r in speed_reference("catenary")]
+    # Margin on the spiral, Q infeasible (so at rest too), margin over v_max, a cable
+    # bound (the sag limit) in a turn of radius 0.5 m, not computed at rest.
+    assert codes == [2, 7, 2, 2, 5, 0], codes
+
+
+@pytest.mark.parametrize("model", ["catenary", "straight"])
+def test_c_abi_gives_the_batch_speed_limit(model):
+    want = speed_reference(model)
+    stdin = "".join(" ".join(repr(float(v)) for v in values) + "\n" for values in SPEED_POSES)
+    run = subprocess.run([str(PROGRAM), model, MARGIN, "speed-limit"], input=stdin, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    lines = [line for line in run.stdout.splitlines() if not line.startswith("#")]
+    got = list(csv.DictReader(io.StringIO("\n".join(lines))))
+    for k, (g, w) in enumerate(zip(got, want)):
+        for name in SPEED_LIMIT + ["margin", "within_margin"]:
+            assert float(g[name]) == w[name], f"pose {k}: {name} C {g[name]}, CLI {w[name]}"
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_fmu_gives_the_batch_speed_limit_only_when_asked(unzipped, version):
+    want = speed_reference("catenary")
+    for k, values in enumerate(SPEED_POSES):
+        for asked in [False, True]:
+            fmu, md, _ = slave(unzipped, version, name=f"speed{k}{asked}")
+            if version == 2:
+                fmu.setupExperiment(startTime=0.0)
+            fmu.enterInitializationMode()
+            integer = fmu.setInteger if version == 2 else fmu.setInt32
+            integer(vrs(md, "trajectory_source"), [0])
+            boolean = fmu.setBoolean
+            boolean(vrs(md, "speed_limit_outputs"), [asked])
+            set_real(fmu, version, vrs(md, *INPUTS), values)
+            set_real(fmu, version, vrs(md, "omega_min"), [0.02])
+            fmu.exitInitializationMode()
+            fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+            got = dict(zip(SPEED_LIMIT + ["margin"], get_real(fmu, version, vrs(md, *SPEED_LIMIT, "margin"))))
+            assert close(got["margin"], want[k]["margin"]), k
+            for name in SPEED_LIMIT:
+                expected = want[k][name] if asked else 0.0
+                assert got[name] == expected, f"FMI {version} pose {k} asked {asked}: {name} {got[name]}, CLI {expected}"
+            fmu.freeInstance()
