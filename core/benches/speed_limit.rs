@@ -1,0 +1,44 @@
+//! The speed limit at a pose (docs/SPEC.md section 14.2), measured with criterion on the
+//! paper's robot with catenary cables: along the spiral's own path (its curvature makes
+//! the load depend on the speed: the scan and the bisection solve P at each speed tried)
+//! and on a straight pass through the same poses (P solved once).
+
+use std::hint::black_box;
+
+use cablestab::speed_limit::{Motion, SpeedLimit};
+use cablestab::trajectory::Spiral;
+use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn poses() -> Vec<PoseInput> {
+    let spiral = Spiral::default();
+    (0..101).map(|k| spiral.pose(k as f64 * 0.1)).collect()
+}
+
+fn speed_limit(c: &mut Criterion) {
+    let robot = Robot::new(RobotSpec {
+        omega_min: 0.02,
+        ..RobotSpec::default()
+    })
+    .unwrap();
+    let context = StabilityContext::new(robot, CableModel::Catenary).unwrap();
+    let poses = poses();
+    let curved: Vec<Motion> = poses.iter().map(|p| Motion::of_pose(p).unwrap()).collect();
+    let straight: Vec<Motion> = curved.iter().map(|m| Motion::along(m.direction)).collect();
+    for (name, motions) in [("along the spiral's path", &curved), ("straight pass", &straight)] {
+        let mut k = 0;
+        c.bench_function(&format!("speed limit, {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) % poses.len();
+                SpeedLimit::at(&context, black_box(poses[k].position), &motions[k])
+            })
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20);
+    targets = speed_limit
+}
+criterion_main!(benches);
