@@ -278,6 +278,16 @@ impl SpeedLimit {
     }
 }
 
+/// An acceleration out of the limits of docs/SPEC.md 10.4 in the user's words: at rest
+/// it is the tangential acceleration's, at a speed the curvature's (its centripetal load).
+fn load_error(error: InputError, speed: f64) -> InputError {
+    if !error.field().starts_with("pose.acceleration") {
+        return error;
+    }
+    let field = if speed == 0.0 { "accel_along" } else { "curvature" };
+    InputError::invalid(field, format!("at {speed} m/s the load is out of range: {error}"))
+}
+
 /// Admissibility at one speed, with the solve at P carried from speed to speed.
 struct Probe<'a> {
     context: &'a StabilityContext,
@@ -328,7 +338,7 @@ impl Probe<'_> {
                 Ok(d)
             }
             Err(SolveError::Infeasible(why)) => Err(why),
-            Err(SolveError::Input(e)) => return Err(e.into()),
+            Err(SolveError::Input(e)) => return Err(load_error(e, v).into()),
             Err(error) => return Err(SpeedLimitError::NotConverged { speed: v, error }),
         };
         if self.curvature == [0.0; 3] {

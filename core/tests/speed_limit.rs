@@ -105,16 +105,20 @@ fn the_centripetal_load_closes_a_cable_bound() {
     }
 }
 
-/// The limits of `tight` and of each of `looser` (z_M fixed: it depends on the bounds).
-fn never_lower(tight: RobotSpec, looser: &[RobotSpec]) {
+/// The limits of `tight` and of each of `looser` (z_M fixed: it depends on the bounds);
+/// returns the bindings of `tight`, so that a caller can check the bound it loosens binds.
+fn never_lower(tight: RobotSpec, looser: &[RobotSpec]) -> Vec<Binding> {
     let fixed = |spec: &RobotSpec| RobotSpec {
         midline_top: Some(20.0),
         ..spec.clone()
     };
     let base = context(fixed(&tight), CableModel::Catenary);
+    let mut bindings = Vec::new();
     for position in [[30.0, 40.0, 12.0], [60.0, 50.0, 5.0], [20.0, 20.0, 15.0]] {
         for motion in [turning(), Motion::along([1.0, -1.0, 0.2])] {
-            let v0 = SpeedLimit::at(&base, position, &motion).unwrap().speed;
+            let limit = SpeedLimit::at(&base, position, &motion).unwrap();
+            let v0 = limit.speed;
+            bindings.push(limit.binding);
             for spec in looser {
                 let loose = context(fixed(spec), CableModel::Catenary);
                 let v1 = SpeedLimit::at(&loose, position, &motion).unwrap().speed;
@@ -122,6 +126,7 @@ fn never_lower(tight: RobotSpec, looser: &[RobotSpec]) {
             }
         }
     }
+    bindings
 }
 
 #[test]
@@ -131,7 +136,7 @@ fn loosening_a_bound_never_lowers_the_limit() {
         tension_max: 5000.0,
         ..RobotSpec::default()
     };
-    never_lower(
+    let bindings = never_lower(
         tight.clone(),
         &[
             RobotSpec {
@@ -148,12 +153,13 @@ fn loosening_a_bound_never_lowers_the_limit() {
             },
         ],
     );
+    assert!(bindings.iter().any(|b| matches!(b, Binding::Bounds(_))), "{bindings:?}");
     // The margin and v_max, with the index itself unchanged.
     let margin = RobotSpec {
         omega_min: 0.02,
         ..tight.clone()
     };
-    never_lower(
+    let bindings = never_lower(
         margin.clone(),
         &[
             RobotSpec {
@@ -166,6 +172,7 @@ fn loosening_a_bound_never_lowers_the_limit() {
             },
         ],
     );
+    assert!(bindings.contains(&Binding::Margin), "{bindings:?}");
 }
 
 #[test]
@@ -282,4 +289,15 @@ fn the_margin_columns_follow_omega_min() {
         .unwrap_err();
         assert_eq!(error.field(), "robot.omega_min", "{bad}");
     }
+}
+
+#[test]
+fn a_centripetal_load_past_the_limits_is_an_error_not_a_speed() {
+    let context = context(RobotSpec::default(), CableModel::Straight);
+    let motion = Motion {
+        curvature: [0.0, 1e300, 0.0],
+        ..Motion::along([1.0, 0.0, 0.0])
+    };
+    let error = SpeedLimit::at(&context, [40.0, 30.0, 10.0], &motion).unwrap_err();
+    assert!(error.to_string().starts_with("curvature"), "{error}");
 }

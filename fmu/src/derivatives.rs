@@ -10,9 +10,10 @@
 //!   At an active bound it is the derivative of the active branch (one-sided where the
 //!   bound would become inactive).
 //! - `pose_x, pose_y, pose_z`: exact (the identity on `x, y, z`).
-//! - `feasible`, `weakest_cable`, `residual`: 0 (piecewise constant, or rounding).
-//! - every other output (`L`, `sag`, `sag_ratio`, `omega_s`, `f_v`, `omega_d`, the
-//!   four factors): central differences of the unit's own evaluation, step
+//! - `feasible`, `weakest_cable`, `residual`, the other flags and the speed limit's
+//!   binding code and cable: 0 (piecewise constant, or rounding).
+//! - every other output (`L`, `sag`, `sag_ratio`, `omega_s`, `f_v`, `omega_d`, `margin`,
+//!   the four factors, `speed_limit`): central differences of the unit's own evaluation, step
 //!   `1e-6 max(1, |u|)` per input `u` (about 8 significant digits).
 //!
 //! With the built-in spiral (`trajectory_source = 1`) and at an infeasible pose no
@@ -41,11 +42,14 @@ enum Source {
 }
 
 /// Outputs that are piecewise constant (flags, counts) or rounding (the residual).
-const PIECEWISE_CONSTANT: [&str; 7] = [
+const PIECEWISE_CONSTANT: [&str; 10] = [
     "feasible",
     "stable",
     "speed_exceeded",
     "index_outside_unit",
+    "within_margin",
+    "speed_limit_binding",
+    "speed_limit_cable",
     "weakest_cable",
     "iterations",
     "residual",
