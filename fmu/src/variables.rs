@@ -143,7 +143,7 @@ variables! {
     FZ = 46, "fez", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, z";
 
     // After the inputs so that the value references of the older variables stay.
-    CABLE_STIFFNESS = 47, "cable_stiffness", Parameter, Fixed, Real, N, Some(0.0), NONE, "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12)";
+    CABLE_STIFFNESS = 47, "cable_stiffness", Parameter, Fixed, Real, N, Some(0.0), NONE, "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12); to drive the plant CableRobotPlant with L0_1..4, set the plant's EA here (its default is 1e6 N)";
     OMEGA_MIN = 48, "omega_min", Parameter, Fixed, Real, NONE, Some(0.0), NONE, "Least Omega_d accepted, in [0, 1): the margin is Omega_d - omega_min (docs/SPEC.md section 14.1)";
     SPEED_LIMIT_OUTPUTS = 49, "speed_limit_outputs", Parameter, Fixed, Boolean, NONE, Some(0.0), NONE, "Compute the speed limit outputs at every evaluation (false: they stay 0 and cost nothing; docs/SPEC.md section 14.2)";
 
