@@ -403,8 +403,8 @@ impl Calculator {
     }
 
     /// The speed limit at a pose for one model (docs/SPEC.md section 14.2):
-    /// `{speed, admissible_at_rest, binding: {kind, constraints}, code, cable, text}` with
-    /// the binding's code and cable as the FMU gives them and `text` in words.
+    /// `{speed, admissible_at_rest, code, cable, text}`: the binding's code and cable as
+    /// the FMU gives them and `text` in words.
     pub fn speed_limit(&self, input: &SpeedLimitInput, model: &str) -> Result<Value, ApiError> {
         let motion = Motion {
             direction: input.direction,
@@ -416,12 +416,15 @@ impl Calculator {
             SpeedLimitError::Input(e) => ApiError::from(e),
             other => ApiError::plain(other.to_string()),
         })?;
-        let [_, code, cable] = limit.values();
-        let mut value = json_of(&limit)?;
-        value["code"] = json!(code);
-        value["cable"] = json!(cable);
-        value["text"] = json!(limit.binding.to_string());
-        Ok(value)
+        // Built by hand, not by serde: the module's size budget (docs/browser.md).
+        let [speed, code, cable] = limit.values();
+        Ok(json!({
+            "speed": speed,
+            "admissible_at_rest": limit.admissible_at_rest,
+            "code": code,
+            "cable": cable,
+            "text": limit.binding.to_string(),
+        }))
     }
 
     /// A pose sequence in order, each warm-started from the previous: one series per
@@ -724,7 +727,7 @@ mod tests {
         let want = SpeedLimit::at(context, input.position, &Motion::along(input.direction)).unwrap();
         assert_eq!(got["speed"], json!(want.speed));
         assert_eq!(got["code"], json!(2.0));
-        assert_eq!(got["binding"]["kind"], json!("margin"));
+        assert_eq!(got["text"], json!(want.binding.to_string()));
         let bad = SpeedLimitInput {
             direction: [0.0; 3],
             ..input

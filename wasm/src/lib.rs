@@ -202,9 +202,9 @@ impl Calculator {
 
     /// The speed limit at a pose for one model (docs/SPEC.md section 14.2): `input` is
     /// `{position, direction, accel_along, curvature, external_force}` (the last three
-    /// optional, zero); returns `{speed, admissible_at_rest, binding: {kind,
-    /// constraints}, code, cable, text}`. A zero or non-finite direction is an error
-    /// naming `direction`.
+    /// optional, zero); returns `{speed, admissible_at_rest, code, cable, text}` (code:
+    /// 1 v_max, 2 margin, 3 T_min, 4 T_max, 5 sag limit, 6 equilibrium, 7 midline point
+    /// Q). A zero or non-finite direction is an error naming `direction`.
     #[wasm_bindgen(js_name = speedLimit)]
     pub fn speed_limit(&self, input: JsValue, model: &str) -> Result<JsValue, JsValue> {
         let input: api::SpeedLimitInput = from_js(input, "speed limit")?;
