@@ -192,21 +192,6 @@ impl GridInput {
     }
 }
 
-/// A pose and the path through it, for [`Calculator::speed_limit`]: missing
-/// `accel_along`, `curvature` and `external_force` are zero.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SpeedLimitInput {
-    pub position: [f64; 3],
-    pub direction: [f64; 3],
-    #[serde(default)]
-    pub accel_along: f64,
-    #[serde(default)]
-    pub curvature: [f64; 3],
-    #[serde(default)]
-    pub external_force: [f64; 3],
-}
-
 /// One row of the workspace map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
@@ -402,29 +387,30 @@ impl Calculator {
         })
     }
 
-    /// The speed limit at a pose for one model (docs/SPEC.md section 14.2):
-    /// `{speed, admissible_at_rest, code, cable, text}`: the binding's code and cable as
-    /// the FMU gives them and `text` in words.
-    pub fn speed_limit(&self, input: &SpeedLimitInput, model: &str) -> Result<Value, ApiError> {
-        let motion = Motion {
-            direction: input.direction,
-            acceleration: input.accel_along,
-            curvature: input.curvature,
-            external_force: input.external_force,
+    /// The speed limit at a pose for one model (docs/SPEC.md section 14.2): `values` is
+    /// `[x, y, z, ux, uy, uz, accel_along, kx, ky, kz]` (position, direction, tangential
+    /// acceleration, curvature vector; no external force). Plain numbers rather than an
+    /// object: deserialising one added 2.5 KB to the module (size budget: docs/browser.md).
+    pub fn speed_limit(&self, values: &[f64], model: &str) -> Result<SpeedLimit, ApiError> {
+        let Ok(v) = <[f64; 10]>::try_from(values) else {
+            return Err(ApiError {
+                message: format!(
+                    "speed limit: expected 10 numbers (x, y, z, ux, uy, uz, accel_along, kx, ky, kz), got {}",
+                    values.len()
+                ),
+                field: Some("speed limit".into()),
+            });
         };
-        let limit = SpeedLimit::at(self.context(model_of(model)?), input.position, &motion).map_err(|e| match e {
+        let motion = Motion {
+            direction: [v[3], v[4], v[5]],
+            acceleration: v[6],
+            curvature: [v[7], v[8], v[9]],
+            external_force: [0.0; 3],
+        };
+        SpeedLimit::at(self.context(model_of(model)?), [v[0], v[1], v[2]], &motion).map_err(|e| match e {
             SpeedLimitError::Input(e) => ApiError::from(e),
             other => ApiError::plain(other.to_string()),
-        })?;
-        // Built by hand, not by serde: the module's size budget (docs/browser.md).
-        let [speed, code, cable] = limit.values();
-        Ok(json!({
-            "speed": speed,
-            "admissible_at_rest": limit.admissible_at_rest,
-            "code": code,
-            "cable": cable,
-            "text": limit.binding.to_string(),
-        }))
+        })
     }
 
     /// A pose sequence in order, each warm-started from the previous: one series per
@@ -720,20 +706,17 @@ mod tests {
             ..RobotSpec::default()
         })
         .unwrap();
-        let input: SpeedLimitInput =
-            serde_json::from_value(json!({"position": [40.0, 30.0, 10.0], "direction": [1.0, 1.0, 0.0]})).unwrap();
-        let got = calc.speed_limit(&input, "catenary").unwrap();
+        let values = [40.0, 30.0, 10.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let got = calc.speed_limit(&values, "catenary").unwrap();
         let context = calc.context(CableModel::Catenary);
-        let want = SpeedLimit::at(context, input.position, &Motion::along(input.direction)).unwrap();
-        assert_eq!(got["speed"], json!(want.speed));
-        assert_eq!(got["code"], json!(2.0));
-        assert_eq!(got["text"], json!(want.binding.to_string()));
-        let bad = SpeedLimitInput {
-            direction: [0.0; 3],
-            ..input
-        };
+        let want = SpeedLimit::at(context, [40.0, 30.0, 10.0], &Motion::along([1.0, 1.0, 0.0])).unwrap();
+        assert_eq!(got, want);
+        assert_eq!(got.values()[1], 2.0);
+        let mut bad = values;
+        bad[3..6].fill(0.0);
         let error = calc.speed_limit(&bad, "straight").unwrap_err();
         assert_eq!(error.field.as_deref(), Some("direction"));
+        assert!(calc.speed_limit(&values[..9], "straight").is_err());
     }
 
     #[test]

@@ -200,15 +200,27 @@ impl Calculator {
         to_js(&self.inner.forward(&input, model).map_err(js_error)?)
     }
 
-    /// The speed limit at a pose for one model (docs/SPEC.md section 14.2): `input` is
-    /// `{position, direction, accel_along, curvature, external_force}` (the last three
-    /// optional, zero); returns `{speed, admissible_at_rest, code, cable, text}` (code:
-    /// 1 v_max, 2 margin, 3 T_min, 4 T_max, 5 sag limit, 6 equilibrium, 7 midline point
-    /// Q). A zero or non-finite direction is an error naming `direction`.
+    /// The speed limit at a pose for one model (docs/SPEC.md section 14.2): `values` is
+    /// `[x, y, z, ux, uy, uz, accel_along, kx, ky, kz]` (position m, direction, tangential
+    /// acceleration m/s^2, curvature vector 1/m towards the centre of the turn; zeros for a
+    /// straight pass); returns `{speed, admissible_at_rest, code, cable, text}` (code: 1
+    /// v_max, 2 margin, 3 T_min, 4 T_max, 5 sag limit, 6 equilibrium, 7 midline point Q;
+    /// cable 1..4 or 0). A zero or non-finite direction is an error naming `direction`.
     #[wasm_bindgen(js_name = speedLimit)]
-    pub fn speed_limit(&self, input: JsValue, model: &str) -> Result<JsValue, JsValue> {
-        let input: api::SpeedLimitInput = from_js(input, "speed limit")?;
-        to_js(&self.inner.speed_limit(&input, model).map_err(js_error)?)
+    pub fn speed_limit(&self, values: Vec<f64>, model: &str) -> Result<JsValue, JsValue> {
+        let limit = self.inner.speed_limit(&values, model).map_err(js_error)?;
+        let [speed, code, cable] = limit.values();
+        let out = Object::new();
+        set(&out, "speed", &JsValue::from_f64(speed));
+        set(
+            &out,
+            "admissible_at_rest",
+            &JsValue::from_bool(limit.admissible_at_rest),
+        );
+        set(&out, "code", &JsValue::from_f64(code));
+        set(&out, "cable", &JsValue::from_f64(cable));
+        set(&out, "text", &JsValue::from_str(&limit.binding.to_string()));
+        Ok(out.into())
     }
 
     /// The workspace grid over the frame at `height` (`{height, nx, ny, x_range, y_range}`).
