@@ -16,6 +16,7 @@ pub fn robot_parameter(field: &str) -> Option<&'static str> {
         "robot.speed_max" => "v_max",
         "robot.midline_top" => "z_M",
         "robot.cable_stiffness" => "cable_stiffness",
+        "robot.omega_min" => "omega_min",
         f if f.starts_with("robot.weights") => "p1, p2, q1, q2",
         f if f.starts_with("robot.pulleys") => "B1_x .. B4_z",
         _ => return None,

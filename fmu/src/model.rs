@@ -9,6 +9,7 @@ use cablestab::trajectory::Spiral;
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights};
 
 use cablestab::record::{self, COLUMN_COUNT};
+use cablestab::speed_limit::{Motion, SpeedLimit};
 
 use crate::variables::{vr, COUNT, FIRST_OUTPUT};
 
@@ -28,6 +29,8 @@ pub struct Setup {
     pub context: StabilityContext,
     /// Whether Omega_d includes the velocity function.
     pub velocity_influence: bool,
+    /// Whether the speed limit outputs are computed.
+    pub speed_limit: bool,
     /// Pose source.
     pub source: PoseSource,
     /// The parameter values this setup was built from (to tell when to rebuild).
@@ -62,12 +65,12 @@ pub fn describe(error: &InputError) -> String {
     format!("{}: {error}", fmu_name(error.field()))
 }
 
-/// The parameter values: the range `B1_x..spiral_a`, then `cable_stiffness` (added
-/// after the inputs).
+/// The parameter values: the range `B1_x..spiral_a`, then `cable_stiffness`,
+/// `omega_min` and `speed_limit_outputs` (added after the inputs).
 fn parameter_values(values: &[f64; COUNT]) -> impl Iterator<Item = &f64> {
     values[vr::B1_X as usize..=vr::SPIRAL_A as usize]
         .iter()
-        .chain(std::iter::once(&values[vr::CABLE_STIFFNESS as usize]))
+        .chain(&values[vr::CABLE_STIFFNESS as usize..=vr::SPEED_LIMIT_OUTPUTS as usize])
 }
 
 impl Setup {
@@ -104,6 +107,7 @@ impl Setup {
             } else {
                 Some(cable_stiffness)
             },
+            omega_min: v(vr::OMEGA_MIN),
         };
         let model = match v(vr::CABLE_MODEL) as i32 {
             1 => CableModel::Straight,
@@ -139,6 +143,7 @@ impl Setup {
         Ok(Setup {
             context,
             velocity_influence: v(vr::VELOCITY_INFLUENCE) != 0.0,
+            speed_limit: v(vr::SPEED_LIMIT_OUTPUTS) != 0.0,
             source,
             parameters: parameter_values(values).copied().collect(),
         })
@@ -206,12 +211,17 @@ pub fn compute(
     values[vr::POSE_X as usize] = pose.position[0];
     values[vr::POSE_Y as usize] = pose.position[1];
     values[vr::POSE_Z as usize] = pose.position[2];
-    let report = setup.context.evaluate_along(&pose, warm)?;
+    let mut report = setup.context.evaluate_along(&pose, warm)?;
+    if !setup.velocity_influence {
+        let omega_min = setup.context.robot().spec().omega_min;
+        report.stability = report.stability.ignoring_velocity(omega_min);
+    }
     let first = FIRST_OUTPUT as usize;
     values[first..first + COLUMN_COUNT].copy_from_slice(&record::values(Ok(&report)));
-    if !setup.velocity_influence {
-        values[vr::F_V as usize] = 1.0;
-        values[vr::OMEGA_D as usize] = values[vr::OMEGA_S as usize];
+    if setup.speed_limit {
+        let limit = speed_limit_values(&setup.context, &pose);
+        let at = vr::SPEED_LIMIT as usize;
+        values[at..at + 3].copy_from_slice(&limit);
     }
     if report.stable() {
         return Ok(Outcome::Feasible);
@@ -220,6 +230,16 @@ pub fn compute(
     Ok(Outcome::Infeasible(
         record::reason(Ok(&report), speed_max).map(|r| r.to_string()),
     ))
+}
+
+/// The speed limit along the pose's own path (docs/SPEC.md section 14.2): v*, the
+/// binding code and cable; zeros (code 0, "not computed") for a pose at rest, which has
+/// no direction, or when the limit cannot be found.
+pub fn speed_limit_values(context: &StabilityContext, pose: &PoseInput) -> [f64; 3] {
+    Motion::of_pose(pose)
+        .ok()
+        .and_then(|motion| SpeedLimit::at(context, pose.position, &motion).ok())
+        .map_or([0.0; 3], |limit| limit.values())
 }
 
 #[cfg(test)]
@@ -256,6 +276,55 @@ mod tests {
         for r in vr::T1..=vr::POSE_Z {
             let (x, y) = (a[r as usize], b[r as usize]);
             assert!((x - y).abs() <= 1e-9 * x.abs().max(1.0), "vr {r}: {x} vs {y}");
+        }
+    }
+
+    fn inputs_mode(speed_limit: bool, omega_min: f64) -> ([f64; COUNT], Setup) {
+        let mut values = start_values();
+        values[vr::TRAJECTORY_SOURCE as usize] = 0.0;
+        values[vr::SPEED_LIMIT_OUTPUTS as usize] = f64::from(u8::from(speed_limit));
+        values[vr::OMEGA_MIN as usize] = omega_min;
+        let setup = Setup::new(&values).unwrap();
+        (values, setup)
+    }
+
+    #[test]
+    fn the_speed_limit_outputs_are_computed_only_when_asked() {
+        let at = vr::SPEED_LIMIT as usize;
+        let (mut off, setup) = inputs_mode(false, 0.02);
+        compute(&setup, &mut off, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        assert_eq!(off[at..at + 3], [0.0; 3]);
+        let (mut on, setup) = inputs_mode(true, 0.02);
+        compute(&setup, &mut on, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        // The spiral's start pose along its own path: the core's limit, bit for bit.
+        let pose = setup.pose(&on, 0.0);
+        let motion = Motion::of_pose(&pose).unwrap();
+        let want = SpeedLimit::at(&setup.context, pose.position, &motion).unwrap();
+        assert_eq!(on[at..at + 3], want.values());
+        assert!(want.speed > 0.0 && want.speed < 10.0, "{want:?}");
+        // The record is the same either way.
+        assert_eq!(off[FIRST_OUTPUT as usize..at], on[FIRST_OUTPUT as usize..at]);
+    }
+
+    #[test]
+    fn the_margin_follows_omega_min_and_the_velocity_influence() {
+        let output = |name: &str| (FIRST_OUTPUT as usize) + record::index_of(name).unwrap();
+        let (mut values, setup) = inputs_mode(false, 0.02);
+        compute(&setup, &mut values, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        let margin = values[output("margin")];
+        assert_eq!(margin, values[vr::OMEGA_D as usize] - 0.02);
+        assert_eq!(values[output("within_margin")], f64::from(u8::from(margin >= 0.0)));
+        let (mut still, _) = inputs_mode(false, 0.02);
+        still[vr::VELOCITY_INFLUENCE as usize] = 0.0;
+        let setup = Setup::new(&still).unwrap();
+        compute(&setup, &mut still, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        assert_eq!(still[vr::OMEGA_D as usize], still[vr::OMEGA_S as usize]);
+        assert_eq!(still[output("margin")], still[vr::OMEGA_S as usize] - 0.02);
+        for bad in [-0.5, 1.0, f64::NAN] {
+            let mut values = start_values();
+            values[vr::OMEGA_MIN as usize] = bad;
+            let error = Setup::new(&values).unwrap_err();
+            assert!(error.0.starts_with("omega_min: "), "{bad}: {}", error.0);
         }
     }
 

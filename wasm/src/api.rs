@@ -12,6 +12,7 @@ use cablestab::gra::{self, Criterion, GraOptions};
 use cablestab::pose::cable_spans;
 use cablestab::record::{self, ColumnKind, COLUMNS, COLUMN_COUNT};
 use cablestab::single_cable::CableGiven;
+use cablestab::speed_limit::{Motion, SpeedLimit, SpeedLimitError};
 use cablestab::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
 use cablestab::study::{paper_study, StudyParameters};
 use cablestab::workspace::{workspace_row, WorkspaceGrid};
@@ -375,14 +376,40 @@ impl Calculator {
             omega_s: cells
                 .iter()
                 .map(|c| {
-                    if c.feasible && c.omega_s.is_finite() {
+                    if c.stable && c.omega_s.is_finite() {
                         c.omega_s
                     } else {
                         0.0
                     }
                 })
                 .collect(),
-            feasible: cells.iter().map(|c| u8::from(c.feasible)).collect(),
+            feasible: cells.iter().map(|c| u8::from(c.stable)).collect(),
+        })
+    }
+
+    /// The speed limit at a pose for one model (docs/SPEC.md section 14.2): `values` is
+    /// `[x, y, z, ux, uy, uz, accel_along, kx, ky, kz]` (position, direction, tangential
+    /// acceleration, curvature vector; no external force). Plain numbers rather than an
+    /// object: deserialising one added 2.5 KB to the module (size budget: docs/browser.md).
+    pub fn speed_limit(&self, values: &[f64], model: &str) -> Result<SpeedLimit, ApiError> {
+        let Ok(v) = <[f64; 10]>::try_from(values) else {
+            return Err(ApiError {
+                message: format!(
+                    "speed limit: expected 10 numbers (x, y, z, ux, uy, uz, accel_along, kx, ky, kz), got {}",
+                    values.len()
+                ),
+                field: Some("speed limit".into()),
+            });
+        };
+        let motion = Motion {
+            direction: [v[3], v[4], v[5]],
+            acceleration: v[6],
+            curvature: [v[7], v[8], v[9]],
+            external_force: [0.0; 3],
+        };
+        SpeedLimit::at(self.context(model_of(model)?), [v[0], v[1], v[2]], &motion).map_err(|e| match e {
+            SpeedLimitError::Input(e) => ApiError::from(e),
+            other => ApiError::plain(other.to_string()),
         })
     }
 
@@ -670,6 +697,26 @@ mod tests {
             .pose(&PoseInput::at_rest([50.0, 45.0, 10.0]), "elastic")
             .unwrap_err();
         assert_eq!(error.field.as_deref(), Some("model"));
+    }
+
+    #[test]
+    fn the_speed_limit_is_the_cores_and_bad_directions_name_the_field() {
+        let calc = Calculator::new(RobotSpec {
+            omega_min: 0.02,
+            ..RobotSpec::default()
+        })
+        .unwrap();
+        let values = [40.0, 30.0, 10.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let got = calc.speed_limit(&values, "catenary").unwrap();
+        let context = calc.context(CableModel::Catenary);
+        let want = SpeedLimit::at(context, [40.0, 30.0, 10.0], &Motion::along([1.0, 1.0, 0.0])).unwrap();
+        assert_eq!(got, want);
+        assert_eq!(got.values()[1], 2.0);
+        let mut bad = values;
+        bad[3..6].fill(0.0);
+        let error = calc.speed_limit(&bad, "straight").unwrap_err();
+        assert_eq!(error.field.as_deref(), Some("direction"));
+        assert!(calc.speed_limit(&values[..9], "straight").is_err());
     }
 
     #[test]
