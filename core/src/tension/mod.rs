@@ -11,6 +11,7 @@ mod active_face;
 mod catenary;
 mod constraint;
 mod faces;
+pub mod family;
 mod kkt;
 mod straight;
 
@@ -26,6 +27,7 @@ use crate::robot::Robot;
 use crate::vec3::{cross, dot};
 
 pub use constraint::Constraint;
+pub use family::EquilibriumFamily;
 
 /// A solved pose: the distribution that minimises the tension variance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
