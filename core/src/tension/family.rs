@@ -85,7 +85,11 @@ impl EquilibriumFamily {
                 vertical.iter().map(|v| v[0]).sum::<f64>() - problem.force[2],
                 problem.null.dot(&h) - lambda,
             );
-            let Some(step) = jacobian.lu().solve(&-residual).filter(|s| s.iter().all(|x| x.is_finite())) else {
+            let Some(step) = jacobian
+                .lu()
+                .solve(&-residual)
+                .filter(|s| s.iter().all(|x| x.is_finite()))
+            else {
                 break;
             };
             let fraction = (0..4).fold(1.0_f64, |f, i| {
