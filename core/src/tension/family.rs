@@ -144,7 +144,7 @@ mod tests {
         let robot = Robot::default();
         let pose = PoseInput {
             acceleration: [-3.947842, 0.0, -0.2],
-            velocity: [0.0, 6.283185, 0.0],
+            velocity: [0.0, std::f64::consts::TAU, 0.0],
             ..PoseInput::at_rest([28.5, 20.0, 10.0])
         };
         for model in CableModel::ALL {
