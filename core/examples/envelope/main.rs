@@ -214,10 +214,12 @@ fn walk_spiral(robot: &Robot, reading: Reading, times: &[f64]) -> Summary {
 }
 
 /// True when the core's min-variance distribution lies in the traced interval
-/// and keeps within its extremes (or both find the pose infeasible).
+/// and keeps within its extremes, or both find the pose infeasible.
 fn core_inside(robot: &Robot, pose: &PoseInput, trace: &Trace) -> bool {
-    let Ok(optimum) = tension_distribution(robot, CableModel::Catenary, pose, None) else {
-        return trace.feasible.is_empty();
+    let optimum = match tension_distribution(robot, CableModel::Catenary, pose, None) {
+        Ok(optimum) => optimum,
+        Err(SolveError::Infeasible(_)) => return trace.feasible.is_empty(),
+        Err(_) => return false,
     };
     let (first, last) = (&trace.feasible[0], &trace.feasible[trace.feasible.len() - 1]);
     let slack = 1e-9 * first.horizontal_forces().iter().fold(0.0_f64, |m, h| m.max(*h));
