@@ -152,4 +152,19 @@ fn the_trace_and_the_solver_agree_on_feasibility() {
             }
         }
     }
+    // A cable ten times too heavy: the feasible interval shrinks to nothing near
+    // t = 2.225 s (about 7 N of lambda wide at 2.2225 s, much less than one step).
+    let mut spec = Robot::default().spec().clone();
+    spec.cable_density *= spec.gravity;
+    let heavy = Robot::new(spec).unwrap();
+    for t in [2.0, 2.22, 2.2225, 2.224, 2.2245, 2.226, 2.23, 3.0] {
+        let pose = Spiral::default().pose(t);
+        let (trace, _) = traced(&heavy, &pose);
+        let solved = tension_distribution(&heavy, CableModel::Catenary, &pose, None);
+        assert_eq!(
+            !trace.feasible.is_empty(),
+            solved.is_ok(),
+            "heavy cable, t = {t}: {solved:?}"
+        );
+    }
 }

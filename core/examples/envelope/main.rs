@@ -153,6 +153,7 @@ struct Summary {
     bound_smallest: Option<(f64, f64)>,
     worst_residual: f64,
     infeasible: Vec<f64>,
+    /// The bounds that stop the trace at the first infeasible sample.
     stops: Vec<Violation>,
     arcs_over_one: usize,
     core_outside: usize,
@@ -179,15 +180,18 @@ fn walk_spiral(robot: &Robot, reading: Reading, times: &[f64]) -> Summary {
             "t = {t}: residual"
         );
         if trace.feasible.is_empty() {
+            if let Reading::Once = reading {
+                summary.core_outside += usize::from(!core_inside(robot, &pose, &trace));
+            }
             if summary.infeasible.is_empty() {
                 summary.before_infeasible = seed.clone().map(|s| (previous, s));
-            }
-            summary.infeasible.push(t);
-            for v in trace.stops.iter().flatten() {
-                if !summary.stops.contains(v) {
-                    summary.stops.push(*v);
+                for v in trace.stops.iter().flatten() {
+                    if !summary.stops.contains(v) {
+                        summary.stops.push(*v);
+                    }
                 }
             }
+            summary.infeasible.push(t);
             continue;
         }
         summary.arcs_over_one += usize::from(trace.arcs > 1);
@@ -221,6 +225,9 @@ fn core_inside(robot: &Robot, pose: &PoseInput, trace: &Trace) -> bool {
         Err(SolveError::Infeasible(_)) => return trace.feasible.is_empty(),
         Err(_) => return false,
     };
+    if trace.feasible.is_empty() {
+        return false;
+    }
     let (first, last) = (&trace.feasible[0], &trace.feasible[trace.feasible.len() - 1]);
     let slack = 1e-9 * first.horizontal_forces().iter().fold(0.0_f64, |m, h| m.max(*h));
     let ([_, t_b], _) = trace.largest().expect("feasible points");
@@ -265,7 +272,7 @@ fn report(name: &str, robot: &Robot, reading: Reading, times: &[f64]) {
     );
     if let Reading::Once = reading {
         println!(
-            "  samples where the min-variance solution is outside the traced interval: {}",
+            "  samples where the min-variance solution is outside the traced interval (or only one is feasible): {}",
             s.core_outside
         );
     }
@@ -279,7 +286,7 @@ fn report(name: &str, robot: &Robot, reading: Reading, times: &[f64]) {
             .collect();
         binding.sort();
         println!(
-            "  infeasible from t = {end:.3} s on{} (binding: {})",
+            "  infeasible from t = {end:.4} s on{} (binding at the first infeasible sample: {})",
             if later_feasible {
                 ", with feasible samples later"
             } else {

@@ -1,8 +1,9 @@
 //! The feasible part of one pose's family of equilibria, traced along lambda.
 //!
 //! From a point of the curve the trace walks both ways in lambda (steps that move
-//! every H by about 1 %), brackets every change of feasibility between two traced
-//! points and bisects it to 1e-12 of the step. Every H_i is monotone in lambda along
+//! every H by about 1 %, shorter where two infeasible points break no common bound,
+//! so that no feasible arc is stepped over), brackets every change of feasibility
+//! between two traced points and bisects it to 1e-12 of the step. Every H_i is monotone in lambda along
 //! the curve and every bound is monotone in its cable's H on the taut branch, so the
 //! feasible set is one interval and a walk may stop at the first point where a
 //! violated bound gets worse the way it walks; the trace checks the monotonicity
@@ -187,6 +188,19 @@ impl<C: Curve> Walk<'_, C> {
                 return Err(TraceError::NotMonotone);
             }
             let (was, is) = (self.feasible(&previous), self.feasible(&point));
+            // Between two infeasible points a bound broken at both stays broken
+            // between them (it is monotone in lambda); without one, a feasible arc
+            // narrower than the step may lie between: take a shorter step.
+            if !was && !is && step > 1e-12 * scale {
+                let before = violations(self.curve.bounds(), &previous);
+                if !violations(self.curve.bounds(), &point)
+                    .iter()
+                    .any(|v| before.contains(v))
+                {
+                    step *= 0.5;
+                    continue;
+                }
+            }
             if was && !is {
                 points.push(self.bisect(previous.clone(), point.clone())?);
             } else if !was && is {
