@@ -159,4 +159,30 @@ mod tests {
             assert!(family.keeps_bounds(&point));
         }
     }
+
+    #[test]
+    fn a_point_that_cannot_be_reached_is_an_error_not_a_guess() {
+        let robot = Robot::default();
+        let pose = PoseInput::at_rest([40.0, 30.0, 12.0]);
+        let start = tension_distribution(&robot, CableModel::Catenary, &pose, None)
+            .unwrap()
+            .horizontal_forces();
+        for model in CableModel::ALL {
+            let family = EquilibriumFamily::new(&robot, model, &pose).unwrap();
+            for lambda in [f64::NAN, f64::INFINITY, -f64::INFINITY] {
+                assert!(matches!(
+                    family.at(lambda, &start),
+                    Err(SolveError::NotConverged { .. })
+                ));
+            }
+        }
+        let family = EquilibriumFamily::new(&robot, CableModel::Catenary, &pose).unwrap();
+        // A lambda no positive forces reach, and starts outside H > 0.
+        assert!(family.at(1e300, &start).is_err());
+        for bad in [0.0, -1.0, 5e-324, f64::NAN] {
+            let mut h = start;
+            h[2] = bad;
+            assert!(matches!(family.at(0.0, &h), Err(SolveError::NotConverged { .. })));
+        }
+    }
 }
