@@ -12,6 +12,7 @@
 //! - [`gra`]: grey relational analysis (docs/SPEC.md 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (docs/SPEC.md 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
+//! - [`plan`]: the fastest safe time-parametrisation of a path (TOPP-RA, docs/SPEC.md 15);
 //! - [`forward`]: forward statics, the pose for given winch lengths (docs/SPEC.md 12);
 //! - [`stiffness`]: stiffness and natural frequencies with the winches locked (docs/SPEC.md 12);
 //! - [`winch`]: the unstrained lengths the winches pay out (docs/SPEC.md 12);
@@ -48,6 +49,7 @@ pub use tension::{
     solve_tensions, tension_distribution, Constraint, Infeasibility, SolveError, SolveOptions, TensionDistribution,
 };
 pub mod gra;
+pub mod plan;
 pub mod stability;
 pub mod stiffness;
 pub mod study;

@@ -1,0 +1,184 @@
+//! The admissible set of one grid point (docs/SPEC.md section 15.2): which
+//! `(x, u) = (s-dot^2, s-ddot)` the core accepts there, by evaluating the pose itself.
+
+use serde::{Deserialize, Serialize};
+
+use super::path::PathPoint;
+use super::PlanLimits;
+use crate::pose::{norm3, PoseInput};
+use crate::stability::StabilityContext;
+use crate::tension::{Constraint, Infeasibility, TensionDistribution};
+use crate::vec3::dot;
+
+/// What keeps a pose of the plan from being faster: the limit that fails just beyond it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Limit {
+    /// `|v| <= v_max`.
+    SpeedMax,
+    /// `|a| <= a_max`.
+    AccelerationMax,
+    /// `Omega_d >= omega_min`.
+    Margin,
+    /// A cable bound of the distribution at P (docs/SPEC.md section 3).
+    Cable {
+        /// The constraint that closes the feasible interval.
+        constraint: Constraint,
+    },
+    /// The index is undefined: Q, the midline point at P's height, is infeasible.
+    Unstable,
+    /// The tension solver did not converge (counted as a failure, never as a pass).
+    Solver,
+    /// A corner of a polyline: the end-effector stops there.
+    Corner,
+    /// The speed asked at the end of the path.
+    EndSpeed,
+}
+
+impl std::fmt::Display for Limit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Limit::SpeedMax => write!(f, "v_max"),
+            Limit::AccelerationMax => write!(f, "a_max"),
+            Limit::Margin => write!(f, "Omega_d >= omega_min"),
+            Limit::Cable { constraint } => write!(f, "{constraint}"),
+            Limit::Unstable => write!(f, "stability (Q infeasible)"),
+            Limit::Solver => write!(f, "solver did not converge"),
+            Limit::Corner => write!(f, "corner"),
+            Limit::EndSpeed => write!(f, "end speed"),
+        }
+    }
+}
+
+/// One grid point with what its evaluations share: the path geometry, Q's distribution
+/// (it depends on the height only) and the limits.
+pub(crate) struct GridPoint<'a> {
+    pub point: PathPoint,
+    context: &'a StabilityContext,
+    midline: Result<TensionDistribution, Infeasibility>,
+    limits: &'a PlanLimits,
+    /// `|P'|^2`.
+    tangent_squared: f64,
+    /// Local shrink factor of the admissible set (verification, section 15.4): a pair
+    /// is admitted only if it and `(x, u) / shrink` both are.
+    pub shrink: f64,
+}
+
+/// The outcome of one pose: admitted, or the limit that fails.
+pub(crate) type Verdict = Result<(), Limit>;
+
+impl<'a> GridPoint<'a> {
+    /// Prepares point `point`, solving Q once; `Err` when the core refuses the position
+    /// (under a pulley, rank-deficient).
+    pub fn new(
+        context: &'a StabilityContext,
+        limits: &'a PlanLimits,
+        point: PathPoint,
+        warm: Option<&[f64; 4]>,
+    ) -> Result<Self, crate::InputError> {
+        let midline = context.midline_at(point.position[2], warm)?;
+        Ok(GridPoint {
+            point,
+            context,
+            midline,
+            limits,
+            tangent_squared: dot(&point.tangent, &point.tangent),
+            shrink: 1.0,
+        })
+    }
+
+    /// Q's horizontal forces, the warm start of the next point's Q.
+    pub fn midline_forces(&self) -> Option<[f64; 4]> {
+        self.midline.as_ref().ok().map(TensionDistribution::horizontal_forces)
+    }
+
+    /// The largest x that `v_max` allows: `|P'|^2 x <= v_max^2`.
+    pub fn speed_bound(&self) -> f64 {
+        self.limits.v_max * self.limits.v_max / self.tangent_squared
+    }
+
+    /// The u-window of `|P' u + P'' x| <= a_max` at `x` (a quadratic in u), `None` when
+    /// the normal part alone exceeds a_max.
+    pub fn acceleration_window(&self, x: f64) -> Option<[f64; 2]> {
+        let (t, c) = (&self.point.tangent, &self.point.curvature);
+        // |t|^2 u^2 + 2 (t.c) x u + |c|^2 x^2 - a_max^2 <= 0.
+        let a = self.tangent_squared;
+        let b = dot(t, c) * x;
+        let rest = dot(c, c) * x * x - self.limits.a_max * self.limits.a_max;
+        let discriminant = b * b - a * rest;
+        if discriminant < 0.0 {
+            return None;
+        }
+        let root = discriminant.sqrt();
+        Some([(-b - root) / a, (-b + root) / a])
+    }
+
+    /// The pose at `(x, u)`: `v = P' sqrt(x)`, `a = P' u + P'' x`.
+    pub fn pose(&self, x: f64, u: f64) -> PoseInput {
+        pose_at(&self.point, x, u)
+    }
+
+    /// Whether `(x, u)` is admissible (with the shrink factor), and if not which limit
+    /// fails. `warm` is the horizontal forces at a nearby P, updated when P is solved.
+    pub fn check(&self, x: f64, u: f64, warm: &mut [f64; 4]) -> Verdict {
+        self.check_unshrunk(x, u, warm)?;
+        if self.shrink < 1.0 {
+            self.check_unshrunk(x / self.shrink, u / self.shrink, warm)?;
+        }
+        Ok(())
+    }
+
+    fn check_unshrunk(&self, x: f64, u: f64, warm: &mut [f64; 4]) -> Verdict {
+        let limits = self.limits;
+        if x < 0.0 || self.tangent_squared * x > limits.v_max * limits.v_max * (1.0 + 1e-12) {
+            return Err(Limit::SpeedMax);
+        }
+        let pose = self.pose(x, u);
+        if norm3(pose.acceleration) > limits.a_max * (1.0 + 1e-12) {
+            return Err(Limit::AccelerationMax);
+        }
+        evaluate(self.context, &pose, &self.midline, limits.omega_min, warm)
+    }
+}
+
+/// The pose at `(x, u)` of a path point.
+pub(crate) fn pose_at(point: &PathPoint, x: f64, u: f64) -> PoseInput {
+    let speed = x.max(0.0).sqrt();
+    let (t, c) = (point.tangent, point.curvature);
+    PoseInput {
+        position: point.position,
+        velocity: t.map(|t| t * speed),
+        acceleration: std::array::from_fn(|k| t[k] * u + c[k] * x),
+        external_force: [0.0; 3],
+    }
+}
+
+/// The core's verdict on a pose whose Q is solved: feasible at P, stable, and
+/// `Omega_d >= omega_min` (docs/SPEC.md sections 4 and 15.2).
+pub(crate) fn evaluate(
+    context: &StabilityContext,
+    pose: &PoseInput,
+    midline: &Result<TensionDistribution, Infeasibility>,
+    omega_min: f64,
+    warm: &mut [f64; 4],
+) -> Verdict {
+    let report = context
+        .evaluate_given_midline(pose, Some(warm), midline)
+        .map_err(|_| Limit::Solver)?;
+    let Some(distribution) = &report.distribution else {
+        let constraint = report
+            .infeasibility
+            .as_ref()
+            .and_then(|why| why.binding.first().copied())
+            .unwrap_or(Constraint::Equilibrium);
+        return Err(Limit::Cable { constraint });
+    };
+    *warm = distribution.horizontal_forces();
+    if !report.stable() {
+        return Err(Limit::Unstable);
+    }
+    if report.stability.omega_d < omega_min {
+        return Err(Limit::Margin);
+    }
+    Ok(())
+}

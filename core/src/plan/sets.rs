@@ -1,0 +1,285 @@
+//! The searches of one grid point (docs/SPEC.md section 15.3): the u-interval at a
+//! fixed x, the largest x with a non-empty interval (the limit curve), and the largest
+//! x from which the next point's controllable set can be reached.
+//!
+//! Every search brackets a boundary between a pair the core admitted and one it
+//! refused and bisects it; the answer is always the admitted end, so an inexact
+//! boundary makes the plan slower, never unsafe.
+
+use super::admissible::{GridPoint, Limit};
+
+/// Bisection steps are capped; each halves the bracket, so 200 reach any tolerance
+/// above the float spacing.
+const MAX_STEPS: usize = 200;
+
+/// An admitted pair `(x, u)` found by a search and the limit that fails just beyond it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Boundary {
+    pub x: f64,
+    pub u: f64,
+    pub limit: Limit,
+}
+
+/// The searches' shared state: the warm start and the evaluation count.
+pub(crate) struct Search {
+    pub warm: [f64; 4],
+    pub evaluations: usize,
+    /// Relative tolerance of every bisection.
+    pub tolerance: f64,
+}
+
+impl Search {
+    fn check(&mut self, point: &GridPoint, x: f64, u: f64) -> Result<(), Limit> {
+        self.evaluations += 1;
+        point.check(x, u, &mut self.warm)
+    }
+
+    /// Bisects between `good` (admitted) and `bad` (refused with `limit`) along
+    /// `pair(t)` for t in [good, bad], to `tolerance` in t; returns the admitted end
+    /// and the limit of the refused one.
+    pub fn bisect(
+        &mut self,
+        point: &GridPoint,
+        pair: impl Fn(f64) -> (f64, f64),
+        mut good: f64,
+        mut bad: f64,
+        mut limit: Limit,
+        tolerance: f64,
+    ) -> (f64, Limit) {
+        for _ in 0..MAX_STEPS {
+            if (bad - good).abs() <= tolerance {
+                break;
+            }
+            let middle = 0.5 * (good + bad);
+            let (x, u) = pair(middle);
+            match self.check(point, x, u) {
+                Ok(()) => good = middle,
+                Err(l) => {
+                    bad = middle;
+                    limit = l;
+                }
+            }
+        }
+        (good, limit)
+    }
+
+    /// Some admitted u at `x`: `hints` first, then points spread over the a_max window
+    /// (on a log scale around the first hint, then evenly). `None` when none is
+    /// admitted, which the callers treat as an empty interval (slower, never unsafe).
+    pub fn admitted_u(&mut self, point: &GridPoint, x: f64, hints: &[f64]) -> Option<f64> {
+        let [lo, hi] = point.acceleration_window(x)?;
+        let mut tried = 0;
+        let mut attempt = |search: &mut Self, u: f64| {
+            tried += 1;
+            let u = u.clamp(lo, hi);
+            search.check(point, x, u).is_ok().then_some(u)
+        };
+        for &u in hints {
+            if let Some(u) = attempt(self, u) {
+                return Some(u);
+            }
+        }
+        let centre = hints.first().copied().unwrap_or(0.0).clamp(lo, hi);
+        let width = hi - lo;
+        let mut step = width / 256.0;
+        while step < width {
+            for u in [centre - step, centre + step] {
+                if (lo..=hi).contains(&u) {
+                    if let Some(u) = attempt(self, u) {
+                        return Some(u);
+                    }
+                }
+            }
+            step *= 2.0;
+        }
+        (0..=8).find_map(|k| attempt(self, lo + width * k as f64 / 8.0))
+    }
+
+    /// The limit curve at a point: the largest x whose u-interval is not empty, below
+    /// `v_max` and the x where the curvature alone takes a_max, with an admitted u.
+    pub fn limit_curve(&mut self, point: &GridPoint, hint: f64) -> Boundary {
+        let speed = point.speed_bound();
+        // The normal part of P'' x alone must stay within a_max: the window at x exists.
+        let (mut top, mut top_limit) = (speed, Limit::SpeedMax);
+        if point.acceleration_window(top).is_none() {
+            let (mut good, mut bad) = (0.0, top);
+            for _ in 0..MAX_STEPS {
+                if bad - good <= 1e-12 * bad {
+                    break;
+                }
+                let middle = 0.5 * (good + bad);
+                if point.acceleration_window(middle).is_some() {
+                    good = middle;
+                } else {
+                    bad = middle;
+                }
+            }
+            top = good;
+            top_limit = Limit::AccelerationMax;
+        }
+        if let Some(u) = self.admitted_u(point, top, &[hint, 0.0]) {
+            return Boundary { x: top, u, limit: top_limit };
+        }
+        // Bisection on x between rest (admitted: checked before) and `top`.
+        let (mut good, mut good_u, mut bad) = (0.0, 0.0, top);
+        let mut limit = self.check(point, top, hint).err().unwrap_or(top_limit);
+        for _ in 0..MAX_STEPS {
+            if bad - good <= self.tolerance * bad {
+                break;
+            }
+            let middle = 0.5 * (good + bad);
+            match self.admitted_u(point, middle, &[good_u, hint]) {
+                Some(u) => {
+                    good = middle;
+                    good_u = u;
+                }
+                None => {
+                    bad = middle;
+                    limit = self.check(point, middle, good_u).err().unwrap_or(limit);
+                }
+            }
+        }
+        Boundary {
+            x: good,
+            u: good_u,
+            limit,
+        }
+    }
+
+    /// The largest x of this point's controllable set: admitted with a u that lands in
+    /// `[next_lo, next_hi]` at the next point, `step` away (`x' = x + 2 step u`).
+    /// `curve` is the limit curve, `estimate` a guess of the braking u. `None` when no
+    /// such x was found.
+    pub fn reach_top(
+        &mut self,
+        point: &GridPoint,
+        curve: Boundary,
+        next: [f64; 2],
+        step: f64,
+        estimate: f64,
+    ) -> Option<(Boundary, bool)> {
+        let [next_lo, next_hi] = next;
+        let land_hi = |x: f64| (next_hi - x) / (2.0 * step);
+        let land_lo = |x: f64| (next_lo - x) / (2.0 * step);
+        let (xm, um) = (curve.x, curve.u);
+        if (land_lo(xm)..=land_hi(xm)).contains(&um) {
+            return Some((curve, false));
+        }
+        if um < land_lo(xm) {
+            // Even the limit curve's u does not reach the next set: try its lower edge.
+            let u = land_lo(xm);
+            if self.check(point, xm, u).is_ok() {
+                return Some((Boundary { u, ..curve }, false));
+            }
+            return self.reach_top_by_intervals(point, curve, next, step);
+        }
+        // The limit curve would overshoot: brake. On the line u = land_hi(x) the
+        // admitted x form a band ending where braking meets its limit.
+        let on_line = |x: f64| (x, land_hi(x));
+        let bad_limit = match self.check(point, xm, land_hi(xm)) {
+            Ok(()) => return Some((Boundary { u: land_hi(xm), ..curve }, false)),
+            Err(limit) => limit,
+        };
+        let window = point.acceleration_window(xm).map_or(1.0, |[lo, hi]| hi - lo);
+        let guess = (next_hi - 2.0 * step * estimate).clamp(0.0, xm);
+        let mut inside = None;
+        for offset in [0.0, 1.0 / 64.0, -1.0 / 64.0, 1.0 / 8.0, -1.0 / 8.0, 0.5, 1.0] {
+            let x = (guess - 2.0 * step * window * offset).clamp(0.0, xm);
+            let (x, u) = on_line(x);
+            if self.check(point, x, u).is_ok() {
+                inside = Some(x);
+                break;
+            }
+        }
+        let inside = match inside {
+            Some(x) => x,
+            None => return self.reach_top_by_intervals(point, curve, next, step),
+        };
+        // Bracket the band's end from `inside` by doubling steps before bisecting.
+        let (mut good, mut bad, mut limit) = (inside, xm, bad_limit);
+        let mut stride = 2.0 * step * window / 256.0;
+        while good + stride < bad {
+            let (x, u) = on_line(good + stride);
+            match self.check(point, x, u) {
+                Ok(()) => good += stride,
+                Err(l) => {
+                    bad = good + stride;
+                    limit = l;
+                    break;
+                }
+            }
+            stride *= 2.0;
+        }
+        let tolerance = self.tolerance * 1e-2 * bad.max(f64::MIN_POSITIVE);
+        let (x, limit) = self.bisect(point, on_line, good, bad, limit, tolerance);
+        Some((Boundary { x, u: land_hi(x), limit }, true))
+    }
+
+    /// The smallest x of this point's controllable set, given its largest `top`:
+    /// 0 when rest lands in the next set, else the start of the band of admitted x on
+    /// the line `u = (next_lo - x) / (2 step)`; `top.x` itself when that band is not
+    /// found (a smaller set: slower, never unsafe).
+    pub fn reach_bottom(&mut self, point: &GridPoint, top: Boundary, next: [f64; 2], step: f64) -> f64 {
+        let land_lo = |x: f64| (next[0] - x) / (2.0 * step);
+        if next[0] <= 0.0 {
+            return 0.0;
+        }
+        let on_line = |x: f64| (x, land_lo(x));
+        let (x0, u0) = on_line(0.0);
+        if self.check(point, x0, u0).is_ok() {
+            return 0.0;
+        }
+        let window = point.acceleration_window(top.x).map_or(1.0, |[lo, hi]| hi - lo);
+        let guess = (next[0] - 2.0 * step * top.u).clamp(0.0, top.x);
+        let mut inside = None;
+        for offset in [0.0, 1.0 / 64.0, -1.0 / 64.0, 1.0 / 8.0, -1.0 / 8.0, 0.5, -0.5] {
+            let x = (guess + 2.0 * step * window * offset).clamp(0.0, top.x);
+            let (x, u) = on_line(x);
+            if self.check(point, x, u).is_ok() {
+                inside = Some(x);
+                break;
+            }
+        }
+        let Some(inside) = inside else { return top.x };
+        let tolerance = self.tolerance * 1e-2 * top.x.max(f64::MIN_POSITIVE);
+        self.bisect(point, on_line, inside, 0.0, Limit::AccelerationMax, tolerance).0
+    }
+
+    /// [`Self::reach_top`] by the intervals themselves: bisection on x of "the
+    /// interval at x meets the landing range", each test a full interval search.
+    fn reach_top_by_intervals(
+        &mut self,
+        point: &GridPoint,
+        curve: Boundary,
+        next: [f64; 2],
+        step: f64,
+    ) -> Option<(Boundary, bool)> {
+        let land = |x: f64| [(next[0] - x) / (2.0 * step), (next[1] - x) / (2.0 * step)];
+        let reach = |search: &mut Self, x: f64, hint: f64| -> Option<f64> {
+            let [lo, hi] = land(x);
+            let [wlo, whi] = point.acceleration_window(x)?;
+            let (lo, hi) = (lo.max(wlo), hi.min(whi));
+            if lo > hi {
+                return None;
+            }
+            search.admitted_u(point, x, &[hint.clamp(lo, hi), lo, hi]).filter(|u| (lo..=hi).contains(u))
+        };
+        let (mut good, mut good_u) = (0.0, reach(self, 0.0, 0.0)?);
+        let mut bad = curve.x;
+        let limit = curve.limit;
+        for _ in 0..MAX_STEPS {
+            if bad - good <= self.tolerance * bad {
+                break;
+            }
+            let middle = 0.5 * (good + bad);
+            match reach(self, middle, good_u) {
+                Some(u) => {
+                    good = middle;
+                    good_u = u;
+                }
+                None => bad = middle,
+            }
+        }
+        Some((Boundary { x: good, u: good_u, limit }, true))
+    }
+}
