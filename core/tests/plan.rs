@@ -11,7 +11,12 @@ fn context(model: CableModel) -> StabilityContext {
 }
 
 fn straight(context: &StabilityContext) -> Path {
-    Path::through(context.robot(), &[[30.0, 30.0, 10.0], [70.0, 50.0, 12.0]], Curve::Spline).unwrap()
+    Path::through(
+        context.robot(),
+        &[[30.0, 30.0, 10.0], [70.0, 50.0, 12.0]],
+        Curve::Spline,
+    )
+    .unwrap()
 }
 
 fn limits(context: &StabilityContext, v_max: f64, a_max: f64) -> PlanLimits {
@@ -40,18 +45,244 @@ fn a_straight_move_limited_by_v_max_and_a_max_is_the_trapezoid() {
         } else {
             2.0 * (distance / a).sqrt()
         };
-        println!("v {v} a {a}: {} s against {closed_form} s, {} evaluations", plan.duration, plan.evaluations);
+        println!(
+            "v {v} a {a}: {} s against {closed_form} s, {} evaluations",
+            plan.duration, plan.evaluations
+        );
         assert!(
             (plan.duration - closed_form).abs() <= 2e-3 * closed_form,
             "v_max {v}, a_max {a}: {} s against {closed_form} s",
             plan.duration
         );
         assert!(plan.duration >= closed_form * (1.0 - 1e-9));
-        for segment in plan.segments() {
-            assert!(
-                matches!(segment.binding.limit, Limit::SpeedMax | Limit::AccelerationMax | Limit::EndSpeed),
-                "{segment:?}"
-            );
+        let bindings: Vec<(Phase, Limit)> = plan
+            .segments()
+            .iter()
+            .map(|s| (s.binding.phase, s.binding.limit))
+            .collect();
+        let mut expected = vec![(Phase::Accelerating, Limit::AccelerationMax)];
+        if distance >= v * v / a {
+            expected.push((Phase::LimitCurve, Limit::SpeedMax));
         }
+        // Braking shorter than two grid intervals is the last interval's.
+        if v * v / (2.0 * a) > 2.0 * distance / 399.0 {
+            expected.push((Phase::Braking, Limit::AccelerationMax));
+        }
+        expected.push((Phase::LimitCurve, Limit::EndSpeed));
+        assert_eq!(bindings, expected, "v_max {v}, a_max {a}");
     }
+}
+
+/// The paper's spiral as a path (parameter: the spiral's own time).
+fn spiral() -> Path {
+    Path::spiral(Spiral::default(), 10.0).unwrap()
+}
+
+/// Whether a pose keeps every limit of the plan, by the core's own evaluation.
+fn keeps(context: &StabilityContext, limits: &PlanLimits, pose: &cablestab::PoseInput, slack: f64) -> bool {
+    let speed = pose.speed();
+    let acceleration = pose.acceleration.iter().map(|a| a * a).sum::<f64>().sqrt();
+    if speed > limits.v_max * (1.0 + 1e-9) || acceleration > limits.a_max * (1.0 + 1e-9) {
+        return false;
+    }
+    match context.evaluate(pose, None) {
+        Ok(report) => report.feasible() && report.stable() && report.stability.omega_d >= limits.omega_min - slack,
+        Err(_) => false,
+    }
+}
+
+fn spiral_limits(context: &StabilityContext) -> PlanLimits {
+    PlanLimits {
+        v_max: 9.0,
+        omega_min: 0.01,
+        ..PlanLimits::new(context, 5.0)
+    }
+}
+
+#[test]
+fn every_pose_on_a_grid_ten_times_finer_keeps_the_limits() {
+    let context = context(CableModel::Catenary);
+    let limits = spiral_limits(&context);
+    let plan = plan(&context, &spiral(), &limits, &options(120)).unwrap();
+    println!(
+        "spiral: {} s, {} evaluations, {} repairs",
+        plan.duration, plan.evaluations, plan.repairs
+    );
+    for segment in plan.segments() {
+        println!("{segment:?}");
+    }
+    let poses = plan.poses(10);
+    assert_eq!(poses.len(), 119 * 10 + 1);
+    for (t, pose) in &poses {
+        assert!(keeps(&context, &limits, pose, 1e-6), "t = {t}: {pose:?}");
+    }
+    // Times increase and end at the duration.
+    assert!(poses.windows(2).all(|w| w[1].0 > w[0].0));
+    assert!((poses.last().unwrap().0 - plan.duration).abs() <= 1e-9 * plan.duration);
+}
+
+/// Every segment where a limit binds: 1 % faster there (x and u times 1.01^2, a uniform
+/// time scaling of the segment) makes some pose fail.
+fn time_optimal(context: &StabilityContext, limits: &PlanLimits, plan: &Plan) {
+    // The limits are kept on the whole interval: its poses at 10 per interval.
+    let per = 10;
+    let poses = plan.poses(per);
+    let mut active = 0;
+    for segment in plan.segments() {
+        if matches!(segment.binding.limit, Limit::EndSpeed | Limit::Corner) {
+            continue;
+        }
+        active += 1;
+        let fails = (segment.points[0] * per..=segment.points[1] * per).any(|j| {
+            let mut pose = poses[j].1;
+            pose.velocity = pose.velocity.map(|v| v * 1.01);
+            pose.acceleration = pose.acceleration.map(|a| a * 1.01 * 1.01);
+            !keeps(context, limits, &pose, 0.0)
+        });
+        assert!(fails, "1 % faster keeps every limit on {segment:?}");
+    }
+    assert!(active > 0);
+}
+
+#[test]
+fn the_plan_is_time_optimal_for_its_grid() {
+    let context = context(CableModel::Catenary);
+    let limits = spiral_limits(&context);
+    time_optimal(
+        &context,
+        &limits,
+        &plan(&context, &spiral(), &limits, &options(120)).unwrap(),
+    );
+    let path = straight(&context);
+    let limits = limits_for_straight(&context);
+    time_optimal(
+        &context,
+        &limits,
+        &plan(&context, &path, &limits, &options(200)).unwrap(),
+    );
+}
+
+fn limits_for_straight(context: &StabilityContext) -> PlanLimits {
+    PlanLimits {
+        omega_min: 0.05,
+        ..limits(context, 8.0, 2.0)
+    }
+}
+
+#[test]
+fn loosening_a_bound_never_slows_the_plan() {
+    let context = context(CableModel::Catenary);
+    let base = spiral_limits(&context);
+    let path = spiral();
+    let duration =
+        |context: &StabilityContext, limits: &PlanLimits| plan(context, &path, limits, &options(80)).unwrap().duration;
+    let reference = duration(&context, &base);
+    let looser = [
+        PlanLimits { v_max: 10.0, ..base },
+        PlanLimits { a_max: 6.0, ..base },
+        PlanLimits {
+            omega_min: 0.005,
+            ..base
+        },
+        PlanLimits { omega_min: 0.0, ..base },
+    ];
+    for limits in looser {
+        let loose = duration(&context, &limits);
+        println!("{limits:?}: {loose} s against {reference} s");
+        assert!(
+            loose <= reference * (1.0 + 1e-4),
+            "{limits:?}: {loose} s against {reference} s"
+        );
+    }
+    // The robot's own bounds: a larger T_max, a smaller T_min, a larger r_max.
+    for change in [
+        |s: &mut cablestab::RobotSpec| s.tension_max *= 2.0,
+        |s: &mut cablestab::RobotSpec| s.tension_min /= 2.0,
+        |s: &mut cablestab::RobotSpec| s.sag_ratio_max *= 2.0,
+    ] {
+        let mut spec = Robot::default().spec().clone();
+        spec.midline_top = Some(context.midline_top());
+        change(&mut spec);
+        let loose_context = StabilityContext::new(Robot::new(spec).unwrap(), CableModel::Catenary).unwrap();
+        let loose = duration(&loose_context, &base);
+        assert!(loose <= reference * (1.0 + 1e-4), "{loose} s against {reference} s");
+    }
+}
+
+#[test]
+fn a_path_infeasible_at_rest_names_its_first_failing_point() {
+    let context = context(CableModel::Catenary);
+    let top = context.midline_top();
+    let path = Path::through(
+        context.robot(),
+        &[[50.0, 45.0, 10.0], [50.0, 45.0, top + 0.5]],
+        Curve::Polyline,
+    )
+    .unwrap();
+    let points = 101;
+    let error = plan(&context, &path, &PlanLimits::new(&context, 1.0), &options(points)).unwrap_err();
+    let PlanError::AtRest { point, s, position, .. } = &error else {
+        panic!("{error}")
+    };
+    let step = path.length() / (points - 1) as f64;
+    assert!(position[2] > top && position[2] - step <= top, "{error}");
+    assert_eq!(*point, (s / step).round() as usize + 1);
+    let message = error.to_string();
+    assert!(
+        message.contains(&format!("path point {point} of {points}")) && message.contains("at rest"),
+        "{message}"
+    );
+}
+
+#[test]
+fn bad_input_names_the_field() {
+    let context = context(CableModel::Catenary);
+    let path = straight(&context);
+    let field = |limits: PlanLimits, options: PlanOptions| match plan(&context, &path, &limits, &options) {
+        Err(PlanError::Input(e)) => e.field().to_string(),
+        other => panic!("{other:?}"),
+    };
+    let base = PlanLimits::new(&context, 1.0);
+    for a_max in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert_eq!(field(PlanLimits { a_max, ..base }, options(10)), "plan.a_max");
+    }
+    for omega_min in [-1e-300, 1.0, 2.0, f64::NAN] {
+        assert_eq!(field(PlanLimits { omega_min, ..base }, options(10)), "plan.omega_min");
+    }
+    for v_max in [0.0, 10.5, f64::NAN] {
+        assert_eq!(field(PlanLimits { v_max, ..base }, options(10)), "plan.v_max");
+    }
+    assert_eq!(
+        field(
+            PlanLimits {
+                start_speed: -1.0,
+                ..base
+            },
+            options(10)
+        ),
+        "plan.start_speed"
+    );
+    assert_eq!(
+        field(
+            PlanLimits {
+                end_speed: 11.0,
+                ..base
+            },
+            options(10)
+        ),
+        "plan.end_speed"
+    );
+    assert_eq!(
+        field(
+            PlanLimits {
+                jerk_max: Some(1.0),
+                ..base
+            },
+            options(10)
+        ),
+        "plan.jerk_max"
+    );
+    assert_eq!(field(base, options(1)), "plan.points");
+    // Subnormal and huge accelerations are accepted bounds.
+    assert!(plan(&context, &path, &PlanLimits { a_max: 1e300, ..base }, &options(10)).is_err());
 }

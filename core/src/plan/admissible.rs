@@ -62,6 +62,12 @@ pub(crate) struct GridPoint<'a> {
     /// Local shrink factor of the admissible set (verification, section 15.4): a pair
     /// is admitted only if it and `(x, u) / shrink` both are.
     pub shrink: f64,
+    /// Times the set was shrunk.
+    pub shrunk: u32,
+    /// The path between this point and the next, as the plan's check samples it,
+    /// with each sample's distance from this point: `|v| <= v_max` and `|a| <= a_max`
+    /// are closed forms, kept on the whole interval (`x` grows by `2 u ds`).
+    pub interval: Vec<(f64, PathPoint)>,
 }
 
 /// The outcome of one pose: admitted, or the limit that fails.
@@ -84,6 +90,8 @@ impl<'a> GridPoint<'a> {
             limits,
             tangent_squared: dot(&point.tangent, &point.tangent),
             shrink: 1.0,
+            shrunk: 0,
+            interval: Vec::new(),
         })
     }
 
@@ -136,6 +144,15 @@ impl<'a> GridPoint<'a> {
         let pose = self.pose(x, u);
         if norm3(pose.acceleration) > limits.a_max * (1.0 + 1e-12) {
             return Err(Limit::AccelerationMax);
+        }
+        for (ds, point) in &self.interval {
+            let later = pose_at(point, x + 2.0 * u * ds, u);
+            if norm3(later.acceleration) > limits.a_max * (1.0 + 1e-12) {
+                return Err(Limit::AccelerationMax);
+            }
+            if norm3(later.velocity) > limits.v_max * (1.0 + 1e-12) {
+                return Err(Limit::SpeedMax);
+            }
         }
         evaluate(self.context, &pose, &self.midline, limits.omega_min, warm)
     }

@@ -25,8 +25,8 @@ use thiserror::Error;
 use crate::error::{finite, positive, InputError};
 use crate::pose::{norm3, PoseInput};
 use crate::stability::StabilityContext;
-use admissible::{pose_at, GridPoint};
 pub use admissible::Limit;
+use admissible::{pose_at, GridPoint};
 pub use path::{Curve, Path, PathPoint};
 use sets::{Boundary, Search};
 
@@ -95,7 +95,10 @@ impl PlanLimits {
                 format!("must be in [0, 1), got {}", self.omega_min),
             ));
         }
-        for (field, speed) in [("plan.start_speed", self.start_speed), ("plan.end_speed", self.end_speed)] {
+        for (field, speed) in [
+            ("plan.start_speed", self.start_speed),
+            ("plan.end_speed", self.end_speed),
+        ] {
             finite(field, speed)?;
             if speed < 0.0 || speed > self.v_max {
                 return Err(InputError::invalid(
@@ -269,7 +272,11 @@ impl Plan {
     fn pose_within(&self, a: &GridSample, s: f64) -> (f64, PoseInput) {
         let x = (a.x + 2.0 * a.u * (s - a.s)).max(0.0);
         let denominator = a.x.sqrt() + x.sqrt();
-        let t = if s == a.s { a.t } else { a.t + 2.0 * (s - a.s) / denominator };
+        let t = if s == a.s {
+            a.t
+        } else {
+            a.t + 2.0 * (s - a.s) / denominator
+        };
         (t, pose_at(&self.path.at(s), x, a.u))
     }
 
@@ -303,7 +310,7 @@ pub enum PlanError {
     #[error(transparent)]
     Input(#[from] InputError),
     /// A point of the path that fails even at rest.
-    #[error("path point {point} of {points} (s = {s:.6}, at ({:.6}, {:.6}, {:.6}) m) fails at rest: {limit}", position[0], position[1], position[2])]
+    #[error("path point {point} of {points} (s = {s:.6}, at ({:.6}, {:.6}, {:.6}) m) fails at rest and at every speed tried: {limit}", position[0], position[1], position[2])]
     AtRest {
         /// The point (1-based).
         point: usize,
@@ -316,13 +323,13 @@ pub enum PlanError {
         /// Why.
         limit: Limit,
     },
-    /// The start speed is above what the path allows.
-    #[error("plan.start_speed: {speed} m/s is above the {allowed:.6} m/s from which the path can be kept")]
+    /// The start speed is outside the speeds from which the path can be kept.
+    #[error("plan.start_speed: {speed} m/s is outside [{:.6}, {:.6}] m/s, the speeds from which the path can be kept", allowed[0], allowed[1])]
     StartSpeed {
         /// The speed asked, m/s.
         speed: f64,
-        /// The largest allowed, m/s.
-        allowed: f64,
+        /// The allowed range, m/s.
+        allowed: [f64; 2],
     },
     /// The end speed is above the limit curve at the end.
     #[error("plan.end_speed: {speed} m/s is above the speed limit at the end of the path ({allowed:.6} m/s, {limit})")]
@@ -363,9 +370,7 @@ pub enum PlanError {
 /// The grid: `points` equally spaced parameters, with the path's corners added.
 fn grid(path: &Path, points: usize) -> Vec<f64> {
     let length = path.length();
-    let mut s: Vec<f64> = (0..points)
-        .map(|k| length * k as f64 / (points - 1) as f64)
-        .collect();
+    let mut s: Vec<f64> = (0..points).map(|k| length * k as f64 / (points - 1) as f64).collect();
     let spacing = length / (points - 1) as f64;
     for &corner in path.corners() {
         let k = s.partition_point(|&v| v < corner);
@@ -396,23 +401,37 @@ pub fn plan(
         evaluations: 0,
         tolerance: options.tolerance,
     };
-    let mut points = prepare(context, limits, path, &parameters, &mut search)?;
+    let (mut points, rest) = prepare(context, limits, path, &parameters, options, &mut search)?;
     let n = points.len();
     let mut curves: Vec<Option<Boundary>> = vec![None; n];
     for round in 0..=MAX_REPAIRS {
         for i in 0..n {
             if curves[i].is_none() {
                 curves[i] = Some(if corners[i] {
-                    Boundary { x: 0.0, u: 0.0, limit: Limit::Corner }
+                    Boundary {
+                        x: 0.0,
+                        u: 0.0,
+                        limit: Limit::Corner,
+                    }
                 } else {
                     let hint = if i > 0 { curves[i - 1].map_or(0.0, |c| c.u) } else { 0.0 };
-                    search.limit_curve(&points[i], hint)
+                    let seed = rest[i].is_ok().then_some(0.0);
+                    search.limit_curve(&points[i], hint, seed).ok_or_else(|| {
+                        let at = points[i].point;
+                        PlanError::AtRest {
+                            point: i + 1,
+                            points: n,
+                            s: at.s,
+                            position: at.position,
+                            limit: rest[i].err().unwrap_or(Limit::Solver),
+                        }
+                    })?
                 });
             }
         }
         let curve: Vec<Boundary> = curves.iter().map(|c| c.expect("computed above")).collect();
         let sets = backward(&points, &curve, limits, &parameters, &mut search)?;
-        let (x, u, bindings) = forward(&points, &sets, limits, &parameters, &mut search)?;
+        let (x, u, bindings) = forward(&points, &curve, &sets, limits, &parameters, &mut search)?;
         let failures = check_between(context, limits, path, &parameters, &x, &u, options, &mut search)?;
         if failures.is_empty() {
             return finish(path, points, &parameters, &x, &u, &curve, bindings, &search, round);
@@ -421,25 +440,32 @@ pub fn plan(
             let (i, limit) = failures[0];
             return Err(PlanError::NotVerified { point: i + 1, limit });
         }
-        for &(i, _) in &failures {
-            for j in [i, i + 1] {
-                points[j].shrink *= 0.97;
-                curves[j] = None;
-            }
+        // Shrinking a point by 0.25 % first and twice as much each time keeps the plan
+        // within a fraction of a percent of the grid's optimum where the check passes.
+        let mut shrunk: Vec<usize> = failures.iter().flat_map(|&(i, _)| [i, i + 1]).collect();
+        shrunk.dedup();
+        for j in shrunk {
+            let point = &mut points[j];
+            point.shrink *= 1.0 - 0.0025 * f64::from(1u32 << point.shrunk.min(8));
+            point.shrunk += 1;
+            curves[j] = None;
         }
     }
     unreachable!("the last round returns")
 }
 
-/// The grid points with Q solved, each checked at rest.
+/// The grid points with Q solved, and the verdict of each at rest.
+#[allow(clippy::type_complexity)]
 fn prepare<'a>(
     context: &'a StabilityContext,
     limits: &'a PlanLimits,
     path: &Path,
     parameters: &[f64],
+    options: &PlanOptions,
     search: &mut Search,
-) -> Result<Vec<GridPoint<'a>>, PlanError> {
+) -> Result<(Vec<GridPoint<'a>>, Vec<Result<(), Limit>>), PlanError> {
     let mut points = Vec::with_capacity(parameters.len());
+    let mut rest = Vec::with_capacity(parameters.len());
     let mut midline_warm: Option<[f64; 4]> = None;
     let mut first = true;
     for (k, &s) in parameters.iter().enumerate() {
@@ -462,10 +488,25 @@ fn prepare<'a>(
             first = false;
         }
         search.evaluations += 1;
-        point.check(0.0, 0.0, &mut search.warm).map_err(fail)?;
+        let verdict = point.check(0.0, 0.0, &mut search.warm);
+        // Q is the same at every speed: an unstable point fails at all of them.
+        if verdict == Err(Limit::Unstable) || (point.midline_forces().is_none()) {
+            return Err(fail(Limit::Unstable));
+        }
+        rest.push(verdict);
+        let mut point = point;
+        if let Some(&next) = parameters.get(k + 1) {
+            let per = options.check_per_interval;
+            point.interval = (1..=per)
+                .map(|j| {
+                    let ds = (next - s) * j as f64 / per as f64;
+                    (ds, path.at(s + ds))
+                })
+                .collect();
+        }
         points.push(point);
     }
-    Ok(points)
+    Ok((points, rest))
 }
 
 /// The controllable sets `K_i`, with the binding of each top (docs/SPEC.md 15.3).
@@ -479,7 +520,7 @@ fn backward(
     let n = points.len();
     let last = &points[n - 1];
     let end_x = limits.end_speed * limits.end_speed / norm3(last.point.tangent).powi(2);
-    if end_x > curve[n - 1].x {
+    if end_x > curve[n - 1].x || search.admitted_u(last, end_x, &[curve[n - 1].u, 0.0]).is_none() {
         return Err(PlanError::EndSpeed {
             speed: limits.end_speed,
             allowed: curve[n - 1].x.sqrt() * norm3(last.point.tangent),
@@ -491,22 +532,39 @@ fn backward(
         u: 0.0,
         limit: Limit::EndSpeed,
     };
-    let mut sets = vec![([end_x, end_x], end, Binding { phase: Phase::LimitCurve, limit: Limit::EndSpeed }); n];
+    let mut sets = vec![
+        (
+            [end_x, end_x],
+            end,
+            Binding {
+                phase: Phase::LimitCurve,
+                limit: Limit::EndSpeed
+            }
+        );
+        n
+    ];
     for i in (0..n - 1).rev() {
         let step = parameters[i + 1] - parameters[i];
         let next = sets[i + 1].0;
         let estimate = sets[i + 1].1.u;
-        let (top, braking) = search
-            .reach_top(&points[i], curve[i], next, step, estimate)
-            .ok_or(PlanError::Unreachable {
-                point: i + 1,
-                limit: curve[i].limit,
-            })?;
+        let (top, braking) =
+            search
+                .reach_top(&points[i], curve[i], next, step, estimate)
+                .ok_or(PlanError::Unreachable {
+                    point: i + 1,
+                    limit: curve[i].limit,
+                })?;
         let bottom = search.reach_bottom(&points[i], top, next, step).min(top.x);
         let binding = if braking {
-            Binding { phase: Phase::Braking, limit: top.limit }
+            Binding {
+                phase: Phase::Braking,
+                limit: top.limit,
+            }
         } else {
-            Binding { phase: Phase::LimitCurve, limit: top.limit }
+            Binding {
+                phase: Phase::LimitCurve,
+                limit: top.limit,
+            }
         };
         sets[i] = ([bottom, top.x], top, binding);
     }
@@ -518,6 +576,7 @@ fn backward(
 #[allow(clippy::type_complexity)]
 fn forward(
     points: &[GridPoint],
+    curve: &[Boundary],
     sets: &[([f64; 2], Boundary, Binding)],
     limits: &PlanLimits,
     parameters: &[f64],
@@ -530,7 +589,7 @@ fn forward(
     if start > hi0 * (1.0 + 1e-12) || start < lo0 * (1.0 - 1e-12) {
         return Err(PlanError::StartSpeed {
             speed: limits.start_speed,
-            allowed: hi0.sqrt() * tangent,
+            allowed: [lo0.sqrt() * tangent, hi0.sqrt() * tangent],
         });
     }
     let mut x = vec![0.0; n];
@@ -550,14 +609,23 @@ fn forward(
         let top_binding = if land_hi <= window[1] {
             sets[i + 1].2
         } else {
-            Binding { phase: Phase::Accelerating, limit: Limit::AccelerationMax }
+            Binding {
+                phase: Phase::Accelerating,
+                limit: Limit::AccelerationMax,
+            }
         };
         let (chosen, binding) = match search_top(search, point, x[i], bottom, top, sets[i].1, u[i.saturating_sub(1)]) {
             Ok(()) => (top, top_binding),
             Err(Some((inside, limit))) => {
                 let tolerance = search.tolerance * (window[1] - window[0]);
                 let (chosen, limit) = search.bisect(point, |v| (x[i], v), inside, top, limit, tolerance);
-                (chosen, Binding { phase: Phase::Accelerating, limit })
+                (
+                    chosen,
+                    Binding {
+                        phase: Phase::Accelerating,
+                        limit,
+                    },
+                )
             }
             Err(None) => {
                 return Err(PlanError::Unreachable {
@@ -567,7 +635,7 @@ fn forward(
             }
         };
         u[i] = chosen;
-        bindings[i] = binding;
+        bindings[i] = label(binding, x[i], curve[i], &sets[i + 1], x[i] + 2.0 * step * chosen);
         x[i + 1] = (x[i] + 2.0 * step * chosen).clamp(0.0, hi);
         if x[i] == 0.0 && x[i + 1] == 0.0 {
             return Err(PlanError::Stalled {
@@ -578,6 +646,23 @@ fn forward(
     }
     u[n - 1] = u[n - 2];
     Ok((x, u, bindings))
+}
+
+/// The binding of an interval from `x` to `next_x`: on the limit curve when `x` is
+/// within 1e-3 of it, braking when it lands on the top of a braking set, else what
+/// the forward step found.
+fn label(found: Binding, x: f64, curve: Boundary, next: &([f64; 2], Boundary, Binding), next_x: f64) -> Binding {
+    if curve.limit != Limit::Corner && x >= curve.x * (1.0 - 1e-3) && x > 0.0 {
+        return Binding {
+            phase: Phase::LimitCurve,
+            limit: curve.limit,
+        };
+    }
+    let (set, _, binding) = next;
+    if binding.phase == Phase::Braking && next_x >= set[1] * (1.0 - 1e-9) {
+        return *binding;
+    }
+    found
 }
 
 /// `Ok` when `top` is admitted at `x`; else an admitted u in `[bottom, top]` and the
@@ -596,22 +681,11 @@ fn search_top(
         Ok(()) => return Ok(()),
         Err(limit) => limit,
     };
-    if bottom > top {
-        return Err(None);
+    let hints = [set_top.u, previous, 0.0, bottom];
+    match search.admitted_within(point, x, [bottom, top], &hints) {
+        Some(u) => Err(Some((u, limit))),
+        None => Err(None),
     }
-    let mut hints = vec![previous, 0.0, bottom];
-    if (set_top.x - x).abs() <= 1e-9 * set_top.x.max(f64::MIN_POSITIVE) {
-        hints.insert(0, set_top.u);
-    }
-    hints.extend((1..8).map(|k| bottom + (top - bottom) * k as f64 / 8.0));
-    for hint in hints {
-        let hint = hint.clamp(bottom, top);
-        search.evaluations += 1;
-        if point.check(x, hint, &mut search.warm).is_ok() {
-            return Err(Some((hint, limit)));
-        }
-    }
-    Err(None)
 }
 
 /// Checks the plan between grid points: `check_per_interval` poses per interval, the
@@ -635,10 +709,11 @@ fn check_between(
         for k in 1..=per {
             let s = a + (b - a) * k as f64 / per as f64;
             let at = path.at(s);
-            let point = GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(|_| PlanError::Unreachable {
-                point: i + 1,
-                limit: Limit::Solver,
-            })?;
+            let point =
+                GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(|_| PlanError::Unreachable {
+                    point: i + 1,
+                    limit: Limit::Solver,
+                })?;
             midline_warm = point.midline_forces().or(midline_warm);
             let xs = (x[i] + 2.0 * u[i] * (s - a)).max(0.0);
             search.evaluations += 1;

@@ -144,7 +144,15 @@ impl Path {
             }
             Shape::Pieces { knots, values, second } => {
                 let k = knots.partition_point(|&knot| knot <= s).clamp(1, knots.len() - 1) - 1;
-                cubic_piece(knots[k], knots[k + 1], values[k], values[k + 1], second[k], second[k + 1], s)
+                cubic_piece(
+                    knots[k],
+                    knots[k + 1],
+                    values[k],
+                    values[k + 1],
+                    second[k],
+                    second[k + 1],
+                    s,
+                )
             }
         }
     }
@@ -162,8 +170,9 @@ fn cubic_piece(a: f64, b: f64, y0: [f64; 3], y1: [f64; 3], m0: [f64; 3], m1: [f6
     let big_a = (b - s) / h;
     let big_b = 1.0 - big_a;
     let point = |c: usize| {
-        let value =
-            big_a * y0[c] + big_b * y1[c] + ((big_a.powi(3) - big_a) * m0[c] + (big_b.powi(3) - big_b) * m1[c]) * h * h / 6.0;
+        let value = big_a * y0[c]
+            + big_b * y1[c]
+            + ((big_a.powi(3) - big_a) * m0[c] + (big_b.powi(3) - big_b) * m1[c]) * h * h / 6.0;
         let slope = (y1[c] - y0[c]) / h - (3.0 * big_a * big_a - 1.0) * h * m0[c] / 6.0
             + (3.0 * big_b * big_b - 1.0) * h * m1[c] / 6.0;
         let curvature = big_a * m0[c] + big_b * m1[c];
@@ -194,15 +203,15 @@ fn natural_spline_second_derivatives(knots: &[f64], values: &[[f64; 3]]) -> Vec<
     for k in 1..n - 1 {
         diagonal[k] = 2.0 * (h[k - 1] + h[k]);
         for c in 0..3 {
-            rhs[k][c] =
-                6.0 * ((values[k + 1][c] - values[k][c]) / h[k] - (values[k][c] - values[k - 1][c]) / h[k - 1]);
+            rhs[k][c] = 6.0 * ((values[k + 1][c] - values[k][c]) / h[k] - (values[k][c] - values[k - 1][c]) / h[k - 1]);
         }
     }
     for k in 2..n - 1 {
         let factor = h[k - 1] / diagonal[k - 1];
         diagonal[k] -= factor * h[k - 1];
-        for c in 0..3 {
-            rhs[k][c] -= factor * rhs[k - 1][c];
+        let previous = rhs[k - 1];
+        for (value, before) in rhs[k].iter_mut().zip(previous) {
+            *value -= factor * before;
         }
     }
     for k in (1..n - 1).rev() {
@@ -240,7 +249,10 @@ fn check_waypoints(robot: &Robot, waypoints: &[[f64; 3]]) -> Result<(), InputErr
     if waypoints.len() > MAX_WAYPOINTS {
         return Err(InputError::invalid(
             "path",
-            format!("has {} waypoints, at most {MAX_WAYPOINTS} are accepted", waypoints.len()),
+            format!(
+                "has {} waypoints, at most {MAX_WAYPOINTS} are accepted",
+                waypoints.len()
+            ),
         ));
     }
     for (k, point) in waypoints.iter().enumerate() {
@@ -257,7 +269,10 @@ fn check_waypoints(robot: &Robot, waypoints: &[[f64; 3]]) -> Result<(), InputErr
             }
         }
         if let Some(why) = outside_workspace(robot, *point) {
-            return Err(InputError::invalid(field, format!("{point:?} is outside the workspace: {why}")));
+            return Err(InputError::invalid(
+                field,
+                format!("{point:?} is outside the workspace: {why}"),
+            ));
         }
     }
     Ok(())
@@ -315,13 +330,20 @@ mod tests {
     #[test]
     fn the_spline_goes_through_its_waypoints_with_continuous_derivatives() {
         let robot = Robot::default();
-        let waypoints = [[20.0, 20.0, 10.0], [40.0, 30.0, 12.0], [60.0, 25.0, 8.0], [70.0, 60.0, 10.0]];
+        let waypoints = [
+            [20.0, 20.0, 10.0],
+            [40.0, 30.0, 12.0],
+            [60.0, 25.0, 8.0],
+            [70.0, 60.0, 10.0],
+        ];
         let path = Path::through(&robot, &waypoints, Curve::Spline).unwrap();
-        let Shape::Pieces { knots, .. } = &path.shape else { unreachable!() };
+        let Shape::Pieces { knots, .. } = &path.shape else {
+            unreachable!()
+        };
         for (k, &s) in knots.iter().enumerate() {
             let p = path.at(s);
-            for c in 0..3 {
-                assert!((p.position[c] - waypoints[k][c]).abs() < 1e-12);
+            for (value, expected) in p.position.iter().zip(waypoints[k]) {
+                assert!((value - expected).abs() < 1e-12);
             }
             if k > 0 && k + 1 < knots.len() {
                 let (before, after) = (path.at(s - 1e-7), path.at(s + 1e-7));
@@ -346,9 +368,15 @@ mod tests {
     fn a_polyline_stops_at_its_corners_only() {
         let robot = Robot::default();
         let straight = [[20.0, 20.0, 10.0], [30.0, 20.0, 10.0], [40.0, 20.0, 10.0]];
-        assert!(Path::through(&robot, &straight, Curve::Polyline).unwrap().corners().is_empty());
+        assert!(Path::through(&robot, &straight, Curve::Polyline)
+            .unwrap()
+            .corners()
+            .is_empty());
         let turn = [[20.0, 20.0, 10.0], [30.0, 20.0, 10.0], [30.0, 30.0, 10.0]];
-        assert_eq!(Path::through(&robot, &turn, Curve::Polyline).unwrap().corners(), &[10.0]);
+        assert_eq!(
+            Path::through(&robot, &turn, Curve::Polyline).unwrap().corners(),
+            &[10.0]
+        );
     }
 
     #[test]
@@ -359,7 +387,10 @@ mod tests {
         let e = field(&[[20.0, 20.0, 10.0], [20.0, 20.0, 10.0]]);
         assert_eq!(e.field(), "path[2]");
         assert!(e.to_string().contains("repeats"), "{e}");
-        assert_eq!(field(&[[20.0, 20.0, 10.0], [20.0, f64::NAN, 10.0]]).field(), "path[2].y");
+        assert_eq!(
+            field(&[[20.0, 20.0, 10.0], [20.0, f64::NAN, 10.0]]).field(),
+            "path[2].y"
+        );
         let e = field(&[[20.0, 20.0, 10.0], [120.0, 20.0, 10.0]]);
         assert!(e.field() == "path[2]" && e.to_string().contains("workspace"), "{e}");
         let e = field(&[[20.0, 20.0, 30.0], [21.0, 20.0, 10.0]]);

@@ -67,10 +67,16 @@ impl Search {
     /// (on a log scale around the first hint, then evenly). `None` when none is
     /// admitted, which the callers treat as an empty interval (slower, never unsafe).
     pub fn admitted_u(&mut self, point: &GridPoint, x: f64, hints: &[f64]) -> Option<f64> {
-        let [lo, hi] = point.acceleration_window(x)?;
-        let mut tried = 0;
-        let mut attempt = |search: &mut Self, u: f64| {
-            tried += 1;
+        let window = point.acceleration_window(x)?;
+        self.admitted_within(point, x, window, hints)
+    }
+
+    /// [`Self::admitted_u`] within `[lo, hi]`.
+    pub fn admitted_within(&mut self, point: &GridPoint, x: f64, [lo, hi]: [f64; 2], hints: &[f64]) -> Option<f64> {
+        if lo > hi {
+            return None;
+        }
+        let attempt = |search: &mut Self, u: f64| {
             let u = u.clamp(lo, hi);
             search.check(point, x, u).is_ok().then_some(u)
         };
@@ -97,7 +103,8 @@ impl Search {
 
     /// The limit curve at a point: the largest x whose u-interval is not empty, below
     /// `v_max` and the x where the curvature alone takes a_max, with an admitted u.
-    pub fn limit_curve(&mut self, point: &GridPoint, hint: f64) -> Boundary {
+    /// `seed` is an admitted u at rest, if any; `None` when no admitted x was found.
+    pub fn limit_curve(&mut self, point: &GridPoint, hint: f64, seed: Option<f64>) -> Option<Boundary> {
         let speed = point.speed_bound();
         // The normal part of P'' x alone must stay within a_max: the window at x exists.
         let (mut top, mut top_limit) = (speed, Limit::SpeedMax);
@@ -118,11 +125,26 @@ impl Search {
             top_limit = Limit::AccelerationMax;
         }
         if let Some(u) = self.admitted_u(point, top, &[hint, 0.0]) {
-            return Boundary { x: top, u, limit: top_limit };
+            return Some(Boundary {
+                x: top,
+                u,
+                limit: top_limit,
+            });
         }
-        // Bisection on x between rest (admitted: checked before) and `top`.
-        let (mut good, mut good_u, mut bad) = (0.0, 0.0, top);
         let mut limit = self.check(point, top, hint).err().unwrap_or(top_limit);
+        // A seed: rest when admitted, else the first admitted x of top / 2^k.
+        let (mut good, mut good_u) = match seed {
+            Some(u) => (0.0, u),
+            None => {
+                let found = (1..=30).find_map(|k| {
+                    let x = top * 0.5f64.powi(k);
+                    self.admitted_u(point, x, &[hint, 0.0]).map(|u| (x, u))
+                });
+                found?
+            }
+        };
+        // Bisection on x between the seed and `top`.
+        let mut bad = top;
         for _ in 0..MAX_STEPS {
             if bad - good <= self.tolerance * bad {
                 break;
@@ -139,11 +161,11 @@ impl Search {
                 }
             }
         }
-        Boundary {
+        Some(Boundary {
             x: good,
             u: good_u,
             limit,
-        }
+        })
     }
 
     /// The largest x of this point's controllable set: admitted with a u that lands in
@@ -177,7 +199,15 @@ impl Search {
         // admitted x form a band ending where braking meets its limit.
         let on_line = |x: f64| (x, land_hi(x));
         let bad_limit = match self.check(point, xm, land_hi(xm)) {
-            Ok(()) => return Some((Boundary { u: land_hi(xm), ..curve }, false)),
+            Ok(()) => {
+                return Some((
+                    Boundary {
+                        u: land_hi(xm),
+                        ..curve
+                    },
+                    false,
+                ))
+            }
             Err(limit) => limit,
         };
         let window = point.acceleration_window(xm).map_or(1.0, |[lo, hi]| hi - lo);
@@ -212,7 +242,14 @@ impl Search {
         }
         let tolerance = self.tolerance * 1e-2 * bad.max(f64::MIN_POSITIVE);
         let (x, limit) = self.bisect(point, on_line, good, bad, limit, tolerance);
-        Some((Boundary { x, u: land_hi(x), limit }, true))
+        Some((
+            Boundary {
+                x,
+                u: land_hi(x),
+                limit,
+            },
+            true,
+        ))
     }
 
     /// The smallest x of this point's controllable set, given its largest `top`:
@@ -221,8 +258,11 @@ impl Search {
     /// found (a smaller set: slower, never unsafe).
     pub fn reach_bottom(&mut self, point: &GridPoint, top: Boundary, next: [f64; 2], step: f64) -> f64 {
         let land_lo = |x: f64| (next[0] - x) / (2.0 * step);
-        if next[0] <= 0.0 {
+        if next[0] <= 0.0 && self.check(point, 0.0, 0.0).is_ok() {
             return 0.0;
+        }
+        if next[0] <= 0.0 {
+            return self.reach_bottom_by_intervals(point, top, next, step);
         }
         let on_line = |x: f64| (x, land_lo(x));
         let (x0, u0) = on_line(0.0);
@@ -240,9 +280,12 @@ impl Search {
                 break;
             }
         }
-        let Some(inside) = inside else { return top.x };
+        let Some(inside) = inside else {
+            return self.reach_bottom_by_intervals(point, top, next, step);
+        };
         let tolerance = self.tolerance * 1e-2 * top.x.max(f64::MIN_POSITIVE);
-        self.bisect(point, on_line, inside, 0.0, Limit::AccelerationMax, tolerance).0
+        self.bisect(point, on_line, inside, 0.0, Limit::AccelerationMax, tolerance)
+            .0
     }
 
     /// [`Self::reach_top`] by the intervals themselves: bisection on x of "the
@@ -262,9 +305,11 @@ impl Search {
             if lo > hi {
                 return None;
             }
-            search.admitted_u(point, x, &[hint.clamp(lo, hi), lo, hi]).filter(|u| (lo..=hi).contains(u))
+            search
+                .admitted_u(point, x, &[hint.clamp(lo, hi), lo, hi])
+                .filter(|u| (lo..=hi).contains(u))
         };
-        let (mut good, mut good_u) = (0.0, reach(self, 0.0, 0.0)?);
+        let (mut good, mut good_u) = (0.0, reach(self, 0.0, curve.u)?);
         let mut bad = curve.x;
         let limit = curve.limit;
         for _ in 0..MAX_STEPS {
@@ -280,6 +325,56 @@ impl Search {
                 None => bad = middle,
             }
         }
-        Some((Boundary { x: good, u: good_u, limit }, true))
+        Some((
+            Boundary {
+                x: good,
+                u: good_u,
+                limit,
+            },
+            true,
+        ))
+    }
+
+    /// An admitted u at `x` landing in `next` from `step` away, trying `hint` first.
+    fn landing_u(&mut self, point: &GridPoint, x: f64, next: [f64; 2], step: f64, hint: f64) -> Option<f64> {
+        let [wlo, whi] = point.acceleration_window(x)?;
+        let lo = ((next[0] - x) / (2.0 * step)).max(wlo);
+        let hi = ((next[1] - x) / (2.0 * step)).min(whi);
+        if lo > hi {
+            return None;
+        }
+        let candidates = [hint, lo, hi, 0.0]
+            .into_iter()
+            .chain((1..8).map(|k| lo + (hi - lo) * k as f64 / 8.0));
+        for u in candidates {
+            let u = u.clamp(lo, hi);
+            if self.check(point, x, u).is_ok() {
+                return Some(u);
+            }
+        }
+        None
+    }
+
+    /// The smallest x that lands in `next` by bisection on x between 0 and `top.x`,
+    /// each test a search for a landing u ([`Self::landing_u`]).
+    fn reach_bottom_by_intervals(&mut self, point: &GridPoint, top: Boundary, next: [f64; 2], step: f64) -> f64 {
+        if self.landing_u(point, 0.0, next, step, top.u).is_some() {
+            return 0.0;
+        }
+        let (mut bad, mut good, mut good_u) = (0.0, top.x, top.u);
+        for _ in 0..MAX_STEPS {
+            if good - bad <= self.tolerance * good {
+                break;
+            }
+            let middle = 0.5 * (good + bad);
+            match self.landing_u(point, middle, next, step, good_u) {
+                Some(u) => {
+                    good = middle;
+                    good_u = u;
+                }
+                None => bad = middle,
+            }
+        }
+        good
     }
 }
