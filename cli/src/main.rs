@@ -47,6 +47,8 @@ enum Command {
     Spiral(commands::spiral::Args),
     /// Forward statics: where the end-effector rests for given winch lengths.
     Forward(commands::forward::Args),
+    /// The fastest safe plan along a path: poses, speed profile, winch lengths.
+    Plan(commands::plan::Args),
 }
 
 /// Errors about a value the user gave (not about how the command is put together).
@@ -99,6 +101,7 @@ fn main() -> ExitCode {
         Command::Map(args) => commands::map::run(args),
         Command::Spiral(args) => commands::spiral::run(args),
         Command::Forward(args) => commands::forward::run(args),
+        Command::Plan(args) => commands::plan::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

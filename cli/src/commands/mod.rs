@@ -5,6 +5,7 @@ pub mod cable;
 pub mod forward;
 pub mod gra;
 pub mod map;
+pub mod plan;
 pub mod pose;
 pub mod spiral;
 pub mod study;

@@ -68,6 +68,8 @@ pub(crate) struct GridPoint<'a> {
     /// with each sample's distance from this point: `|v| <= v_max` and `|a| <= a_max`
     /// are closed forms, kept on the whole interval (`x` grows by `2 u ds`).
     pub interval: Vec<(f64, PathPoint)>,
+    /// Q at each sample of `interval`, for [`Self::check_interval`].
+    pub interval_midlines: Vec<Result<TensionDistribution, Infeasibility>>,
 }
 
 /// The outcome of one pose: admitted, or the limit that fails.
@@ -92,6 +94,7 @@ impl<'a> GridPoint<'a> {
             shrink: 1.0,
             shrunk: 0,
             interval: Vec::new(),
+            interval_midlines: Vec::new(),
         })
     }
 
@@ -132,6 +135,34 @@ impl<'a> GridPoint<'a> {
         self.check_unshrunk(x, u, warm)?;
         if self.shrink < 1.0 {
             self.check_unshrunk(x / self.shrink, u / self.shrink, warm)?;
+        }
+        Ok(())
+    }
+
+    /// Sets the samples of the interval to the next point, solving Q at each.
+    pub fn set_interval(&mut self, interval: Vec<(f64, PathPoint)>) -> Result<(), crate::InputError> {
+        let mut warm = self.midline_forces();
+        self.interval_midlines = Vec::with_capacity(interval.len());
+        for (_, point) in &interval {
+            let midline = self.context.midline_at(point.position[2], warm.as_ref())?;
+            warm = midline
+                .as_ref()
+                .ok()
+                .map(TensionDistribution::horizontal_forces)
+                .or(warm);
+            self.interval_midlines.push(midline);
+        }
+        self.interval = interval;
+        Ok(())
+    }
+
+    /// The core's verdict on the poses between this point and the next when the plan
+    /// leaves here with `(x, u)`: `x + 2 u ds` and `u` at each sample (docs/SPEC.md
+    /// section 15.4).
+    pub fn check_interval(&self, x: f64, u: f64, warm: &mut [f64; 4]) -> Verdict {
+        for ((ds, point), midline) in self.interval.iter().zip(&self.interval_midlines) {
+            let pose = pose_at(point, (x + 2.0 * u * ds).max(0.0), u);
+            evaluate(self.context, &pose, midline, self.limits.omega_min, warm)?;
         }
         Ok(())
     }

@@ -431,8 +431,7 @@ pub fn plan(
         }
         let curve: Vec<Boundary> = curves.iter().map(|c| c.expect("computed above")).collect();
         let sets = backward(&points, &curve, limits, &parameters, &mut search)?;
-        let (x, u, bindings) = forward(&points, &curve, &sets, limits, &parameters, &mut search)?;
-        let failures = check_between(context, limits, path, &parameters, &x, &u, options, &mut search)?;
+        let (x, u, bindings, failures) = forward(&points, &curve, &sets, limits, &parameters, &mut search)?;
         if failures.is_empty() {
             return finish(path, points, &parameters, &x, &u, &curve, bindings, &search, round);
         }
@@ -442,9 +441,7 @@ pub fn plan(
         }
         // Shrinking a point by 0.25 % first and twice as much each time keeps the plan
         // within a fraction of a percent of the grid's optimum where the check passes.
-        let mut shrunk: Vec<usize> = failures.iter().flat_map(|&(i, _)| [i, i + 1]).collect();
-        shrunk.dedup();
-        for j in shrunk {
+        for &(j, _) in &failures {
             let point = &mut points[j];
             point.shrink *= 1.0 - 0.0025 * f64::from(1u32 << point.shrunk.min(8));
             point.shrunk += 1;
@@ -497,12 +494,13 @@ fn prepare<'a>(
         let mut point = point;
         if let Some(&next) = parameters.get(k + 1) {
             let per = options.check_per_interval;
-            point.interval = (1..=per)
+            let interval = (1..=per)
                 .map(|j| {
                     let ds = (next - s) * j as f64 / per as f64;
                     (ds, path.at(s + ds))
                 })
                 .collect();
+            point.set_interval(interval).map_err(|_| fail(Limit::Solver))?;
         }
         points.push(point);
     }
@@ -581,8 +579,9 @@ fn forward(
     limits: &PlanLimits,
     parameters: &[f64],
     search: &mut Search,
-) -> Result<(Vec<f64>, Vec<f64>, Vec<Binding>), PlanError> {
+) -> Result<(Vec<f64>, Vec<f64>, Vec<Binding>, Vec<(usize, Limit)>), PlanError> {
     let n = points.len();
+    let mut failures = Vec::new();
     let tangent = norm3(points[0].point.tangent);
     let start = limits.start_speed * limits.start_speed / (tangent * tangent);
     let [lo0, hi0] = sets[0].0;
@@ -634,6 +633,39 @@ fn forward(
                 })
             }
         };
+        // The poses up to the next point must pass too: the largest u that keeps them.
+        let (chosen, binding) = match point.check_interval(x[i], chosen, &mut search.warm) {
+            Ok(()) => (chosen, binding),
+            Err(limit) => {
+                let keeps = |search: &mut Search, v: f64| {
+                    search.evaluations += 1;
+                    point.check(x[i], v, &mut search.warm).is_ok()
+                        && point.check_interval(x[i], v, &mut search.warm).is_ok()
+                };
+                if keeps(search, bottom) {
+                    let tolerance = search.tolerance * (window[1] - window[0]);
+                    let (mut good, mut bad) = (bottom, chosen);
+                    while bad - good > tolerance {
+                        let middle = 0.5 * (good + bad);
+                        if keeps(search, middle) {
+                            good = middle;
+                        } else {
+                            bad = middle;
+                        }
+                    }
+                    (
+                        good,
+                        Binding {
+                            phase: Phase::Accelerating,
+                            limit,
+                        },
+                    )
+                } else {
+                    failures.push((i, limit));
+                    (bottom, binding)
+                }
+            }
+        };
         u[i] = chosen;
         bindings[i] = label(binding, x[i], curve[i], &sets[i + 1], x[i] + 2.0 * step * chosen);
         x[i + 1] = (x[i] + 2.0 * step * chosen).clamp(0.0, hi);
@@ -645,7 +677,7 @@ fn forward(
         }
     }
     u[n - 1] = u[n - 2];
-    Ok((x, u, bindings))
+    Ok((x, u, bindings, failures))
 }
 
 /// The binding of an interval from `x` to `next_x`: on the limit curve when `x` is
@@ -688,44 +720,6 @@ fn search_top(
     }
 }
 
-/// Checks the plan between grid points: `check_per_interval` poses per interval, the
-/// interval's end included (with the interval's u); returns the failing intervals.
-#[allow(clippy::too_many_arguments)]
-fn check_between(
-    context: &StabilityContext,
-    limits: &PlanLimits,
-    path: &Path,
-    parameters: &[f64],
-    x: &[f64],
-    u: &[f64],
-    options: &PlanOptions,
-    search: &mut Search,
-) -> Result<Vec<(usize, Limit)>, PlanError> {
-    let mut failures = Vec::new();
-    let per = options.check_per_interval;
-    let mut midline_warm = None;
-    for i in 0..parameters.len() - 1 {
-        let (a, b) = (parameters[i], parameters[i + 1]);
-        for k in 1..=per {
-            let s = a + (b - a) * k as f64 / per as f64;
-            let at = path.at(s);
-            let point =
-                GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(|_| PlanError::Unreachable {
-                    point: i + 1,
-                    limit: Limit::Solver,
-                })?;
-            midline_warm = point.midline_forces().or(midline_warm);
-            let xs = (x[i] + 2.0 * u[i] * (s - a)).max(0.0);
-            search.evaluations += 1;
-            if let Err(limit) = point.check(xs, u[i], &mut search.warm) {
-                failures.push((i, limit));
-                break;
-            }
-        }
-    }
-    Ok(failures)
-}
-
 /// The plan from the last pass.
 #[allow(clippy::too_many_arguments)]
 fn finish(
@@ -765,4 +759,40 @@ fn finish(
         evaluations: search.evaluations,
         repairs,
     })
+}
+
+/// Why a plan's pose has no winch lengths.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("the pose at t = {time} s has no winch lengths: {reason}")]
+pub struct WinchError {
+    /// Time of the pose, s.
+    pub time: f64,
+    /// Why.
+    pub reason: String,
+}
+
+impl Plan {
+    /// The winch lengths `L0_1..L0_4` (unstrained, with the robot's EA; docs/SPEC.md
+    /// section 12.2) of [`Self::poses`], with their times: the table a plant is fed.
+    pub fn winch_lengths(
+        &self,
+        context: &StabilityContext,
+        per_interval: usize,
+    ) -> Result<Vec<(f64, [f64; 4])>, WinchError> {
+        let mut warm = crate::stability::TrajectoryWarmStart::default();
+        self.poses(per_interval)
+            .into_iter()
+            .map(|(time, pose)| {
+                let fail = |reason: String| WinchError { time, reason };
+                let report = context
+                    .evaluate_along(&pose, &mut warm)
+                    .map_err(|e| fail(e.to_string()))?;
+                match (&report.real_cables, &report.real_cables_failure) {
+                    (Some(cables), _) => Ok((time, cables.unstrained_lengths)),
+                    (None, Some(e)) => Err(fail(e.to_string())),
+                    (None, None) => Err(fail("the pose is infeasible".to_string())),
+                }
+            })
+            .collect()
+    }
 }
