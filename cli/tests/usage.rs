@@ -48,7 +48,7 @@ fn no_arguments_lists_the_commands() {
     let out = cablestab(&[]);
     assert_eq!(out.status.code(), Some(2));
     let help = String::from_utf8(out.stderr).unwrap();
-    for command in ["pose", "batch", "study", "gra", "cable", "map", "spiral"] {
+    for command in ["pose", "batch", "study", "gra", "cable", "map", "spiral", "plan"] {
         assert!(help.contains(&format!("\n  {command} ")), "{command} missing:\n{help}");
     }
 }

@@ -286,3 +286,40 @@ fn bad_input_names_the_field() {
     // Subnormal and huge accelerations are accepted bounds.
     assert!(plan(&context, &path, &PlanLimits { a_max: 1e300, ..base }, &options(10)).is_err());
 }
+
+/// The assumption of docs/SPEC.md section 15.2, sampled: at a fixed x the admitted u of
+/// a point form one interval (no gap), on the spiral (where points need their
+/// centripetal acceleration) and on a straight move with a margin.
+#[test]
+fn at_a_fixed_speed_the_admitted_accelerations_form_one_interval() {
+    let context = context(CableModel::Catenary);
+    let cases = [
+        (spiral(), spiral_limits(&context)),
+        (straight(&context), limits_for_straight(&context)),
+    ];
+    for (path, limits) in cases {
+        for k in 0..=8 {
+            let at = path.at(path.length() * k as f64 / 8.0);
+            let tangent = at.tangent.iter().map(|t| t * t).sum::<f64>().sqrt();
+            let x_top = (limits.v_max / tangent).powi(2);
+            for j in 0..=6 {
+                let x = x_top * j as f64 / 6.0;
+                let u_top = limits.a_max / tangent;
+                let admitted: Vec<bool> = (0..=120)
+                    .map(|m| {
+                        let u = -u_top + 2.0 * u_top * m as f64 / 120.0;
+                        let pose = cablestab::PoseInput {
+                            position: at.position,
+                            velocity: at.tangent.map(|t| t * x.sqrt()),
+                            acceleration: std::array::from_fn(|c| at.tangent[c] * u + at.curvature[c] * x),
+                            external_force: [0.0; 3],
+                        };
+                        keeps(&context, &limits, &pose, 0.0)
+                    })
+                    .collect();
+                let runs = admitted.windows(2).filter(|w| !w[0] && w[1]).count() + usize::from(admitted[0]);
+                assert!(runs <= 1, "s = {}, x = {x}: {runs} runs of admitted u", at.s);
+            }
+        }
+    }
+}
