@@ -130,8 +130,9 @@ impl<'a> GridPoint<'a> {
     }
 
     /// Whether `(x, u)` is admissible (with the shrink factor), and if not which limit
-    /// fails. `warm` is the horizontal forces at a nearby P, updated when P is solved.
-    pub fn check(&self, x: f64, u: f64, warm: &mut [f64; 4]) -> Verdict {
+    /// fails. `warm` is the horizontal forces at a nearby P (`None`: a cold start),
+    /// updated when P is solved.
+    pub fn check(&self, x: f64, u: f64, warm: &mut Option<[f64; 4]>) -> Verdict {
         self.check_unshrunk(x, u, warm)?;
         if self.shrink < 1.0 {
             self.check_unshrunk(x / self.shrink, u / self.shrink, warm)?;
@@ -159,7 +160,7 @@ impl<'a> GridPoint<'a> {
     /// The core's verdict on the poses between this point and the next when the plan
     /// leaves here with `(x, u)`: `x + 2 u ds` and `u` at each sample (docs/SPEC.md
     /// section 15.4).
-    pub fn check_interval(&self, x: f64, u: f64, warm: &mut [f64; 4]) -> Verdict {
+    pub fn check_interval(&self, x: f64, u: f64, warm: &mut Option<[f64; 4]>) -> Verdict {
         for ((ds, point), midline) in self.interval.iter().zip(&self.interval_midlines) {
             let pose = pose_at(point, (x + 2.0 * u * ds).max(0.0), u);
             evaluate(self.context, &pose, midline, self.limits.omega_min, warm)?;
@@ -167,7 +168,7 @@ impl<'a> GridPoint<'a> {
         Ok(())
     }
 
-    fn check_unshrunk(&self, x: f64, u: f64, warm: &mut [f64; 4]) -> Verdict {
+    fn check_unshrunk(&self, x: f64, u: f64, warm: &mut Option<[f64; 4]>) -> Verdict {
         let limits = self.limits;
         if x < 0.0 || self.tangent_squared * x > limits.v_max * limits.v_max * (1.0 + 1e-12) {
             return Err(Limit::SpeedMax);
@@ -208,10 +209,10 @@ pub(crate) fn evaluate(
     pose: &PoseInput,
     midline: &Result<TensionDistribution, Infeasibility>,
     omega_min: f64,
-    warm: &mut [f64; 4],
+    warm: &mut Option<[f64; 4]>,
 ) -> Verdict {
     let report = context
-        .evaluate_given_midline(pose, Some(warm), midline)
+        .evaluate_given_midline(pose, warm.as_ref(), midline)
         .map_err(|_| Limit::Solver)?;
     let Some(distribution) = &report.distribution else {
         let constraint = report
@@ -221,7 +222,7 @@ pub(crate) fn evaluate(
             .unwrap_or(Constraint::Equilibrium);
         return Err(Limit::Cable { constraint });
     };
-    *warm = distribution.horizontal_forces();
+    *warm = Some(distribution.horizontal_forces());
     if !report.stable() {
         return Err(Limit::Unstable);
     }

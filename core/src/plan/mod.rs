@@ -30,8 +30,9 @@ use admissible::{pose_at, GridPoint};
 pub use path::{Curve, Path, PathPoint};
 use sets::{Boundary, Search};
 
-/// Most grid points of a plan (docs/SPEC.md section 10.5).
-pub const MAX_POINTS: usize = crate::trajectory::MAX_SAMPLES;
+/// Most grid points of a plan (docs/SPEC.md section 15.1): each keeps its check poses
+/// with their Q, a few kB.
+pub const MAX_POINTS: usize = 100_000;
 /// Most rounds of shrinking after a failed check between grid points.
 pub const MAX_REPAIRS: usize = 12;
 
@@ -397,7 +398,7 @@ pub fn plan(
     let parameters = grid(path, options.points);
     let corners: Vec<bool> = parameters.iter().map(|s| path.corners().contains(s)).collect();
     let mut search = Search {
-        warm: [0.0; 4],
+        warm: None,
         evaluations: 0,
         tolerance: options.tolerance,
     };
@@ -464,7 +465,6 @@ fn prepare<'a>(
     let mut points = Vec::with_capacity(parameters.len());
     let mut rest = Vec::with_capacity(parameters.len());
     let mut midline_warm: Option<[f64; 4]> = None;
-    let mut first = true;
     for (k, &s) in parameters.iter().enumerate() {
         let at = path.at(s);
         let fail = |limit: Limit| PlanError::AtRest {
@@ -476,14 +476,6 @@ fn prepare<'a>(
         };
         let point = GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(|_| fail(Limit::Solver))?;
         midline_warm = point.midline_forces().or(midline_warm);
-        if first {
-            // The first pose starts the warm history from a cold solve.
-            let pose = PoseInput::at_rest(at.position);
-            if let Ok(d) = crate::tension_distribution(context.robot(), context.model(), &pose, None) {
-                search.warm = d.horizontal_forces();
-            }
-            first = false;
-        }
         search.evaluations += 1;
         let verdict = point.check(0.0, 0.0, &mut search.warm);
         // Q is the same at every speed: an unstable point fails at all of them.

@@ -22,7 +22,7 @@ pub(crate) struct Boundary {
 
 /// The searches' shared state: the warm start and the evaluation count.
 pub(crate) struct Search {
-    pub warm: [f64; 4],
+    pub warm: Option<[f64; 4]>,
     pub evaluations: usize,
     /// Relative tolerance of every bisection.
     pub tolerance: f64,
