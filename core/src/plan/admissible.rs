@@ -124,6 +124,47 @@ impl<'a> GridPoint<'a> {
         Some([(-b - root) / a, (-b + root) / a])
     }
 
+    /// The u that the closed forms of [`Self::check`] admit at `x`: `|a| <= a_max` here
+    /// and at each check pose (`|(t + 2 ds c) u + c x| <= a_max`, a quadratic in u),
+    /// `|v| <= v_max` at each check pose (`u <= (v_max^2 / |t|^2 - x) / (2 ds)`), with the
+    /// shrink factor; `None` when they admit none. A superset of the admitted u.
+    pub fn closed_form_window(&self, x: f64) -> Option<[f64; 2]> {
+        let window = self.closed_form_window_unshrunk(x)?;
+        if self.shrink >= 1.0 {
+            return Some(window);
+        }
+        let [lo, hi] = self.closed_form_window_unshrunk(x / self.shrink)?;
+        let (lo, hi) = (window[0].max(lo * self.shrink), window[1].min(hi * self.shrink));
+        (lo <= hi).then_some([lo, hi])
+    }
+
+    fn closed_form_window_unshrunk(&self, x: f64) -> Option<[f64; 2]> {
+        let limits = self.limits;
+        if x < 0.0 || self.tangent_squared * x > limits.v_max * limits.v_max {
+            return None;
+        }
+        let [mut lo, mut hi] = self.acceleration_window(x)?;
+        for (ds, point) in &self.interval {
+            let (t, c) = (&point.tangent, &point.curvature);
+            let slope: [f64; 3] = std::array::from_fn(|k| t[k] + 2.0 * ds * c[k]);
+            let a = dot(&slope, &slope);
+            let b = dot(&slope, c) * x;
+            let rest = dot(c, c) * x * x - limits.a_max * limits.a_max;
+            let discriminant = b * b - a * rest;
+            if discriminant < 0.0 || a <= 0.0 {
+                return None;
+            }
+            let root = discriminant.sqrt();
+            lo = lo.max((-b - root) / a);
+            hi = hi.min((-b + root) / a);
+            let speed = limits.v_max * limits.v_max / dot(t, t);
+            hi = hi.min((speed - x) / (2.0 * ds));
+        }
+        // A hair inside, so that the closed forms' rounding never refuses the ends.
+        let margin = 1e-9 * (hi - lo).abs().max(1e-300);
+        (lo <= hi).then_some([lo + margin.min(0.5 * (hi - lo)), hi - margin.min(0.5 * (hi - lo))])
+    }
+
     /// The pose at `(x, u)`: `v = P' sqrt(x)`, `a = P' u + P'' x`.
     pub fn pose(&self, x: f64, u: f64) -> PoseInput {
         pose_at(&self.point, x, u)

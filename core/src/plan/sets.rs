@@ -180,6 +180,9 @@ impl Search {
         step: f64,
         estimate: f64,
     ) -> Option<(Boundary, bool)> {
+        if let Some(found) = self.reach_top_by_closed_forms(point, curve, next, step) {
+            return Some(found);
+        }
         let [next_lo, next_hi] = next;
         let land_hi = |x: f64| (next_hi - x) / (2.0 * step);
         let land_lo = |x: f64| (next_lo - x) / (2.0 * step);
@@ -269,6 +272,9 @@ impl Search {
         if self.check(point, x0, u0).is_ok() {
             return 0.0;
         }
+        if let Some(x) = self.reach_bottom_by_closed_forms(point, top, next, step) {
+            return x;
+        }
         let window = point.acceleration_window(top.x).map_or(1.0, |[lo, hi]| hi - lo);
         let guess = (next[0] - 2.0 * step * top.u).clamp(0.0, top.x);
         let mut inside = None;
@@ -286,6 +292,62 @@ impl Search {
         let tolerance = self.tolerance * 1e-2 * top.x.max(f64::MIN_POSITIVE);
         self.bisect(point, on_line, inside, 0.0, Limit::AccelerationMax, tolerance)
             .0
+    }
+
+    /// [`Self::reach_top`] where only the closed forms (v_max, a_max) bind: the largest
+    /// x whose closed-form window meets the landing range, by bisection on the closed
+    /// forms alone, then one evaluation by the core. The closed forms admit a superset
+    /// of the admissible set, so an answer the core admits is the largest; `None` (and
+    /// the general search) when it does not.
+    fn reach_top_by_closed_forms(
+        &mut self,
+        point: &GridPoint,
+        curve: Boundary,
+        next: [f64; 2],
+        step: f64,
+    ) -> Option<(Boundary, bool)> {
+        let landing = |x: f64| -> Option<[f64; 2]> {
+            let [lo, hi] = point.closed_form_window(x)?;
+            let lo = lo.max((next[0] - x) / (2.0 * step));
+            let hi = hi.min((next[1] - x) / (2.0 * step));
+            (lo <= hi).then_some([lo, hi])
+        };
+        let top = point.speed_bound();
+        // A seed inside the landing range's x (an interval): rest, the limit curve, the
+        // next point's top.
+        let seed = [0.0, curve.x, next[1]]
+            .into_iter()
+            .find(|&x| x <= top && landing(x).is_some())?;
+        let (mut good, mut bad) = (seed, top);
+        if landing(top).is_some() {
+            good = top;
+        } else {
+            for _ in 0..MAX_STEPS {
+                if bad - good <= 1e-12 * bad {
+                    break;
+                }
+                let middle = 0.5 * (good + bad);
+                if landing(middle).is_some() {
+                    good = middle;
+                } else {
+                    bad = middle;
+                }
+            }
+        }
+        let [lo, hi] = landing(good)?;
+        let u = curve.u.clamp(lo, hi);
+        self.check(point, good, u).ok()?;
+        // On the closed forms' own limit curve, or braking.
+        let on_curve = point
+            .closed_form_window(good * (1.0 + 1e-9) + f64::MIN_POSITIVE)
+            .is_none()
+            || good == top;
+        let limit = if good == top {
+            Limit::SpeedMax
+        } else {
+            Limit::AccelerationMax
+        };
+        Some((Boundary { x: good, u, limit }, !on_curve))
     }
 
     /// [`Self::reach_top`] by the intervals themselves: bisection on x of "the
@@ -335,6 +397,40 @@ impl Search {
         ))
     }
 
+    /// [`Self::reach_bottom`] where only the closed forms bind: the smallest x whose
+    /// closed-form window meets the landing range (bisection between 0 and `top.x`),
+    /// then one evaluation by the core; `None` when it refuses.
+    fn reach_bottom_by_closed_forms(
+        &mut self,
+        point: &GridPoint,
+        top: Boundary,
+        next: [f64; 2],
+        step: f64,
+    ) -> Option<f64> {
+        let landing = |x: f64| -> Option<[f64; 2]> {
+            let [lo, hi] = point.closed_form_window(x)?;
+            let lo = lo.max((next[0] - x) / (2.0 * step));
+            let hi = hi.min((next[1] - x) / (2.0 * step));
+            (lo <= hi).then_some([lo, hi])
+        };
+        landing(top.x)?;
+        let (mut bad, mut good) = (0.0, top.x);
+        for _ in 0..MAX_STEPS {
+            if good - bad <= 1e-12 * good {
+                break;
+            }
+            let middle = 0.5 * (good + bad);
+            if landing(middle).is_some() {
+                good = middle;
+            } else {
+                bad = middle;
+            }
+        }
+        let [lo, hi] = landing(good)?;
+        let u = top.u.clamp(lo, hi);
+        self.check(point, good, u).ok().map(|()| good)
+    }
+
     /// An admitted u at `x` landing in `next` from `step` away, trying `hint` first.
     fn landing_u(&mut self, point: &GridPoint, x: f64, next: [f64; 2], step: f64, hint: f64) -> Option<f64> {
         let [wlo, whi] = point.acceleration_window(x)?;
@@ -345,7 +441,7 @@ impl Search {
         }
         let candidates = [hint, lo, hi, 0.0]
             .into_iter()
-            .chain((1..8).map(|k| lo + (hi - lo) * k as f64 / 8.0));
+            .chain((1..4).map(|k| lo + (hi - lo) * k as f64 / 4.0));
         for u in candidates {
             let u = u.clamp(lo, hi);
             if self.check(point, x, u).is_ok() {
@@ -361,9 +457,11 @@ impl Search {
         if self.landing_u(point, 0.0, next, step, top.u).is_some() {
             return 0.0;
         }
+        // The bottom only narrows the set (slower, never unsafe) and the forward pass
+        // keeps to the top: 1e-2 is enough.
         let (mut bad, mut good, mut good_u) = (0.0, top.x, top.u);
         for _ in 0..MAX_STEPS {
-            if good - bad <= self.tolerance * good {
+            if good - bad <= 1e-2 * good {
                 break;
             }
             let middle = 0.5 * (good + bad);
