@@ -283,8 +283,34 @@ fn bad_input_names_the_field() {
         "plan.jerk_max"
     );
     assert_eq!(field(base, options(1)), "plan.points");
-    // Subnormal and huge accelerations are accepted bounds.
-    assert!(plan(&context, &path, &PlanLimits { a_max: 1e300, ..base }, &options(10)).is_err());
+    // A point the core refuses (right under pulley 1) is named.
+    let under = Path::through(context.robot(), &[[0.0, 0.0, 10.0], [20.0, 20.0, 10.0]], Curve::Spline).unwrap();
+    match plan(&context, &under, &base, &options(10)) {
+        Err(e @ PlanError::PointRefused { point: 1, .. }) => {
+            assert!(e.to_string().contains("path point 1 of 10"), "{e}")
+        }
+        other => panic!("{other:?}"),
+    }
+    // A huge a_max is refused; with a subnormal one the first step of x = 2 ds u
+    // underflows, and the plan says it cannot leave rest, naming a_max.
+    assert_eq!(field(PlanLimits { a_max: 1e300, ..base }, options(10)), "plan.a_max");
+    let slow = plan(&context, &path, &PlanLimits { a_max: 1e-310, ..base }, &options(10)).unwrap_err();
+    assert_eq!(
+        slow,
+        PlanError::Stalled {
+            point: 1,
+            limit: Limit::AccelerationMax
+        }
+    );
+    assert!(slow.to_string().contains("cannot leave rest (a_max)"), "{slow}");
+    // A tiny but normal a_max plans a slow move: the trapezoid's 2 sqrt(D / a).
+    let crawl = plan(&context, &path, &PlanLimits { a_max: 1e-6, ..base }, &options(50)).unwrap();
+    let expected = 2.0 * (path.length() / 1e-6).sqrt();
+    assert!(
+        (crawl.duration - expected).abs() <= 1e-2 * expected,
+        "{} s against {expected} s",
+        crawl.duration
+    );
 }
 
 /// The assumption of docs/SPEC.md section 15.2, sampled: at a fixed x the admitted u of

@@ -324,6 +324,20 @@ pub enum PlanError {
         /// Why.
         limit: Limit,
     },
+    /// The core refuses a point of the path itself (for example under a pulley).
+    #[error("path point {point} of {points} (s = {s:.6}, at ({:.6}, {:.6}, {:.6}) m): {reason}", position[0], position[1], position[2])]
+    PointRefused {
+        /// The point (1-based).
+        point: usize,
+        /// Grid points.
+        points: usize,
+        /// Its path parameter.
+        s: f64,
+        /// Its position, m.
+        position: [f64; 3],
+        /// The core's message.
+        reason: String,
+    },
     /// The start speed is outside the speeds from which the path can be kept.
     #[error("plan.start_speed: {speed} m/s is outside [{:.6}, {:.6}] m/s, the speeds from which the path can be kept", allowed[0], allowed[1])]
     StartSpeed {
@@ -474,10 +488,23 @@ fn prepare<'a>(
             position: at.position,
             limit,
         };
-        let point = GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(|_| fail(Limit::Solver))?;
+        let refused = |e: InputError| PlanError::PointRefused {
+            point: k + 1,
+            points: parameters.len(),
+            s,
+            position: at.position,
+            reason: e.to_string(),
+        };
+        let point = GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(refused)?;
         midline_warm = point.midline_forces().or(midline_warm);
         search.evaluations += 1;
         let verdict = point.check(0.0, 0.0, &mut search.warm);
+        if verdict == Err(Limit::Solver) {
+            // Refused by the core, or not solved: its own message says which.
+            if let Err(e) = context.evaluate(&PoseInput::at_rest(at.position), None) {
+                return Err(refused(e));
+            }
+        }
         // Q is the same at every speed: an unstable point fails at all of them.
         if verdict == Err(Limit::Unstable) || (point.midline_forces().is_none()) {
             return Err(fail(Limit::Unstable));
@@ -492,7 +519,7 @@ fn prepare<'a>(
                     (ds, path.at(s + ds))
                 })
                 .collect();
-            point.set_interval(interval).map_err(|_| fail(Limit::Solver))?;
+            point.set_interval(interval).map_err(refused)?;
         }
         points.push(point);
     }
