@@ -349,3 +349,47 @@ fn at_a_fixed_speed_the_admitted_accelerations_form_one_interval() {
         }
     }
 }
+
+#[test]
+fn a_polyline_stops_at_its_corner_and_keeps_the_limits_between() {
+    let context = context(CableModel::Catenary);
+    let corner = [50.0, 30.0, 10.0];
+    let path = Path::through(
+        context.robot(),
+        &[[30.0, 30.0, 10.0], corner, [50.0, 50.0, 11.0]],
+        Curve::Polyline,
+    )
+    .unwrap();
+    let limits = limits_for_straight(&context);
+    let plan = plan(&context, &path, &limits, &options(61)).unwrap();
+    // The corner is a grid point, reached at rest, with a corner binding before it.
+    let at_corner = plan
+        .grid
+        .iter()
+        .find(|g| g.position == corner)
+        .expect("the corner is on the grid");
+    assert_eq!(at_corner.speed, 0.0);
+    assert!(
+        plan.grid.iter().filter(|g| g.speed == 0.0).count() == 3,
+        "start, corner, end"
+    );
+    assert!(plan.segments().iter().any(|s| s.binding.limit == Limit::Corner));
+    for (t, pose) in plan.poses(10) {
+        assert!(keeps(&context, &limits, &pose, 1e-6), "t = {t}: {pose:?}");
+    }
+    // Each leg is the trapezoid of its own length.
+    let leg = |d: f64| {
+        let (v, a) = (limits.v_max, limits.a_max);
+        if d >= v * v / a {
+            d / v + v / a
+        } else {
+            2.0 * (d / a).sqrt()
+        }
+    };
+    let expected = leg(20.0) + leg((400.0f64 + 1.0).sqrt());
+    assert!(
+        plan.duration >= expected * (1.0 - 1e-9),
+        "{} s against {expected} s",
+        plan.duration
+    );
+}
