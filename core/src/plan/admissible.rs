@@ -201,9 +201,11 @@ impl<'a> GridPoint<'a> {
     /// The core's verdict on the poses between this point and the next when the plan
     /// leaves here with `(x, u)`: `x + 2 u ds` and `u` at each sample (docs/SPEC.md
     /// section 15.4).
-    pub fn check_interval(&self, x: f64, u: f64, warm: &mut Option<[f64; 4]>) -> Verdict {
+    /// `evaluations` counts the poses evaluated.
+    pub fn check_interval(&self, x: f64, u: f64, warm: &mut Option<[f64; 4]>, evaluations: &mut usize) -> Verdict {
         for ((ds, point), midline) in self.interval.iter().zip(&self.interval_midlines) {
             let pose = pose_at(point, (x + 2.0 * u * ds).max(0.0), u);
+            *evaluations += 1;
             evaluate(self.context, &pose, midline, self.limits.omega_min, warm)?;
         }
         Ok(())

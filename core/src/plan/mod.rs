@@ -653,13 +653,15 @@ fn forward(
             }
         };
         // The poses up to the next point must pass too: the largest u that keeps them.
-        let (chosen, binding) = match point.check_interval(x[i], chosen, &mut search.warm) {
+        let (chosen, binding) = match point.check_interval(x[i], chosen, &mut search.warm, &mut search.evaluations) {
             Ok(()) => (chosen, binding),
             Err(limit) => {
                 let keeps = |search: &mut Search, v: f64| {
                     search.evaluations += 1;
                     point.check(x[i], v, &mut search.warm).is_ok()
-                        && point.check_interval(x[i], v, &mut search.warm).is_ok()
+                        && point
+                            .check_interval(x[i], v, &mut search.warm, &mut search.evaluations)
+                            .is_ok()
                 };
                 if keeps(search, bottom) {
                     let tolerance = search.tolerance * (window[1] - window[0]);
