@@ -623,8 +623,11 @@ fn forward(
             point: i + 1,
             limit: Limit::AccelerationMax,
         })?;
-        let (bottom, top) = (land_lo.max(window[0]), land_hi.min(window[1]));
-        let top_binding = if land_hi <= window[1] {
+        // The closed forms bound the admitted u (a superset): no pose is evaluated
+        // beyond them.
+        let bounds = point.closed_form_window(x[i]).unwrap_or(window);
+        let (bottom, top) = (land_lo.max(bounds[0]), land_hi.min(bounds[1]));
+        let top_binding = if land_hi <= bounds[1] {
             sets[i + 1].2
         } else {
             Binding {
