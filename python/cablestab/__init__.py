@@ -9,8 +9,10 @@ record (``cablestab.COLUMNS``), the same as ``cablestab batch`` writes.
 Functions (all SI units: m, m/s, m/s^2, N, kg):
 
 - ``Robot(**fields)``, ``Robot.from_file("robot.toml")``: the robot (paper's by default);
-- ``evaluate(robot, poses)``: the record of many poses, (N, 9) or (N, 12) arrays or a
-  DataFrame, on all cores;
+- ``evaluate(robot, poses, columns=...)``: the record of many poses, (N, 9) or (N, 12)
+  arrays or a DataFrame, on all cores, only the columns asked for;
+- ``evaluate_batches(robot, batches)``, ``evaluate_parquet(robot, source, target)``:
+  tables larger than memory, batch by batch, in constant memory;
 - ``pose(robot, x, y, z, ...)``: one pose;
 - ``workspace(robot, z)``: feasibility and Omega_s over the frame at height z;
 - ``paper_study()``, ``gra(data)``, ``cable(span, rise, weight, ...)``.
@@ -20,14 +22,25 @@ Bad input raises ``InputError`` (a ``ValueError``) whose ``field`` names the val
 
 from __future__ import annotations
 
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, Optional, Sequence
 
 import numpy as np
 
 from . import _core
 from ._core import CHUNK, COLUMNS, POSE_COLUMNS, InputError, Robot
+from ._frames import FORCE_COLUMNS, MOTION_COLUMNS, RobotLike
+from ._frames import column_names as _column_names
+from ._frames import input_error as _input_error
+from ._frames import inputs_of as _inputs_of
+from ._frames import is_frame as _is_frame
+from ._frames import number_kind as _number_kind
+from ._frames import pose_array as _pose_array
+from ._frames import records as _records
+from ._frames import with_inputs as _with_inputs
+from .batches import BATCH_ROWS, evaluate_batches, evaluate_parquet
 
 __all__ = [
+    "BATCH_ROWS",
     "CHUNK",
     "COLUMNS",
     "POSE_COLUMNS",
@@ -35,48 +48,14 @@ __all__ = [
     "Robot",
     "cable",
     "evaluate",
+    "evaluate_batches",
+    "evaluate_parquet",
     "gra",
     "paper_study",
     "pose",
     "workspace",
 ]
 
-RobotLike = Union[Robot, Mapping[str, Any], None]
-
-#: Positions, velocities and accelerations: the columns of an (N, 9) pose array.
-MOTION_COLUMNS: List[str] = POSE_COLUMNS[:9]
-#: The external force: the three more columns of an (N, 12) pose array.
-FORCE_COLUMNS: List[str] = POSE_COLUMNS[9:]
-
-
-def _input_error(field: str, message: str) -> InputError:
-    error = InputError(f"{field}: {message}")
-    error.field = field
-    return error
-
-
-def _is_frame(value: Any) -> bool:
-    return type(value).__name__ == "DataFrame" and hasattr(value, "columns")
-
-
-def _pose_array(poses: Any) -> np.ndarray:
-    """The poses as a float64 (N, 9|12) array; a DataFrame is read by column name."""
-    if _is_frame(poses):
-        missing = [c for c in MOTION_COLUMNS if c not in poses.columns]
-        if missing:
-            raise _input_error("poses", f"missing column(s) {', '.join(missing)} (need {', '.join(MOTION_COLUMNS)})")
-        forces = [c in poses.columns for c in FORCE_COLUMNS]
-        if any(forces) and not all(forces):
-            raise _input_error("poses", "give all of fex, fey, fez or none")
-        names = MOTION_COLUMNS + (FORCE_COLUMNS if all(forces) else [])
-        poses = poses[names]
-    try:
-        array = np.asarray(poses, dtype=np.float64)
-    except (TypeError, ValueError) as error:
-        raise _input_error("poses", f"not an array of numbers ({error})") from None
-    if array.ndim != 2:
-        raise _input_error("poses", f"expected a 2-D (N, 9) or (N, 12) array, got {array.ndim} dimension(s)")
-    return array
 
 
 def evaluate(
@@ -84,7 +63,9 @@ def evaluate(
     poses: Any,
     model: str = "catenary",
     *,
+    columns: Optional[Sequence[str]] = None,
     frame: bool = False,
+    keep_input: bool = True,
     threads: Optional[int] = None,
 ) -> Any:
     """The pose record of every pose (docs/SPEC.md section 10), on all cores.
@@ -95,30 +76,39 @@ def evaluate(
     poses : (N, 9) or (N, 12) array, or a pandas DataFrame
         Columns x, y, z [m], vx, vy, vz [m/s], ax, ay, az [m/s^2], and optionally the
         external force fex, fey, fez [N] (``POSE_COLUMNS``). A DataFrame is read by
-        these column names (other columns, such as ``t``, are ignored).
+        these column names (other columns, such as ``t``, are ignored by the core).
     model : "catenary" or "straight"
+    columns : names of ``COLUMNS`` and/or ``"reason"`` to compute and return, in
+        this order (default: every column, then ``reason``)
     frame : return a pandas DataFrame (with the index of a DataFrame input)
-    threads : number of threads (default: all cores)
+    keep_input : with ``frame=True``, put the input's columns first (all of a
+        DataFrame's, or ``POSE_COLUMNS`` of an array)
+    threads : at most this many threads (default: all cores; never more than the
+        cores or the chunks of ``CHUNK`` poses)
 
     Returns
     -------
-    dict of numpy arrays, one per column of ``COLUMNS`` (``feasible``, ``stable``,
-    ``T1``..``T4`` [N], ``omega_s``, ``omega_d``, ...: float64 for reals, bool for flags,
-    int64 for counts), and ``reason`` (str, "" where nothing is zeroed or clamped).
-    An infeasible pose has zeros and its reason, as ``cablestab batch`` writes it.
+    dict of numpy arrays, one per column asked for: float64 for reals (``T1``..``T4``
+    [N], ``omega_s``, ``omega_d``, ...), bool for flags (``feasible``, ``stable``,
+    ...), int64 for counts (``weakest_cable``, ``iterations``), and ``reason`` a
+    pandas Categorical of texts ("" where nothing is zeroed or clamped; without pandas
+    an object array of str). An infeasible pose has zeros and its reason, as
+    ``cablestab batch`` writes it.
 
     Poses run in chunks of ``CHUNK`` (1024), each warm-started along itself, so
     consecutive poses of a trajectory are fastest. Raises ``InputError`` for NaN or
-    infinity (``field`` like ``poses[3].vx``), a bad shape, robot or model.
-    The GIL is released while the core computes.
+    infinity (``field`` like ``poses[3].vx``), a missing value (NA), a column that is
+    not of real numbers (bool, complex, text), a bad shape, no rows, an unknown name
+    in ``columns``, a bad robot or model; ``MemoryError`` when the result does not fit
+    (``evaluate_batches`` and ``evaluate_parquet`` run in constant memory). The GIL
+    is released while the core computes.
     """
     index = poses.index if _is_frame(poses) else None
-    result = _core.evaluate(robot, _pose_array(poses), model, threads)
-    if frame:
-        import pandas as pd
-
-        return pd.DataFrame(result, index=index)
-    return result
+    array = _pose_array(poses)
+    result = _records(robot, array, model, threads, _column_names(columns))
+    if not frame:
+        return result
+    return _with_inputs(result, _inputs_of(poses, array), index, keep_input)
 
 
 def pose(
@@ -138,8 +128,9 @@ def pose(
     model: str = "catenary",
     detail: bool = False,
 ) -> Dict[str, Any]:
-    """One pose: position x, y, z [m], velocity vx, vy, vz [m/s], acceleration
-    ax, ay, az [m/s^2], external force fex, fey, fez [N].
+    """One pose of ``robot`` (a Robot, a dict of its fields, or None: the paper's):
+    position x, y, z [m], velocity vx, vy, vz [m/s], acceleration ax, ay, az
+    [m/s^2], external force fex, fey, fez [N]; ``model`` "catenary" or "straight".
 
     Returns the pose record as a dict of Python numbers (the columns of ``evaluate``
     and ``reason``), or with ``detail=True`` the whole report: the distribution at P
@@ -169,7 +160,7 @@ def _arrays(value: Any) -> Any:
 def paper_study(
     robot: RobotLike = None, accel: float = -0.2, duration: float = 10.0, samples: int = 1001
 ) -> Dict[str, Any]:
-    """The paper's study (docs/SPEC.md section 5).
+    """The paper's study (docs/SPEC.md section 5) of ``robot`` (None: the paper's).
 
     Both cable models along the spiral with vertical acceleration ``accel`` [m/s^2],
     over ``duration`` [s] in ``samples`` samples. Returns the data of ``cablestab study
@@ -209,9 +200,13 @@ def gra(
     if _is_frame(data):
         names = list(data.columns[1:]) if mode == "sequences" else list(data.index)
     try:
-        array = np.asarray(data, dtype=np.float64)
+        array = np.asarray(data)
+        if array.dtype.kind == "O":
+            array = array.astype(np.float64)
     except (TypeError, ValueError) as error:
         raise _input_error("data", f"not an array of numbers ({error})") from None
+    _number_kind("data", array.dtype, "the array")
+    array = array.astype(np.float64, copy=False)
     if array.ndim != 2:
         raise _input_error("data", f"expected a 2-D array, got {array.ndim} dimension(s)")
     result = _core.gra(array, mode, None if criteria is None else list(criteria), normalise, zeta, extremes,
@@ -241,7 +236,8 @@ def cable(
 
 
 def workspace(robot: RobotLike, z: float, nx: int = 101, ny: int = 91, model: str = "catenary") -> Dict[str, np.ndarray]:
-    """Feasibility and Omega_s of static poses over the frame at height ``z`` [m].
+    """Feasibility and Omega_s of static poses of ``robot`` over its frame at height
+    ``z`` [m], for cables of ``model`` "catenary" or "straight".
 
     An ``nx`` by ``ny`` grid over the pulleys' bounding box, as ``cablestab map``:
     returns ``x`` (nx,) and ``y`` (ny,) [m], ``feasible`` (ny, nx) bool (P and its

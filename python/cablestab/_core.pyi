@@ -33,7 +33,11 @@ def evaluate(
     poses: npt.NDArray[np.float64],
     model: str = "catenary",
     threads: Optional[int] = None,
-) -> Dict[str, np.ndarray]: ...
+    columns: Optional[Sequence[str]] = None,
+    first_row: Optional[int] = None,
+) -> Tuple[Dict[str, np.ndarray], List[str]]:
+    """The columns asked for (all by default) and `reason` as int32 codes into the
+    returned list of distinct reasons ("" first)."""
 def pose(
     robot: RobotLike,
     x: float,
@@ -52,8 +56,9 @@ def pose(
     detail: bool = False,
 ) -> Dict[str, Any]: ...
 def paper_study(
-    robot: RobotLike = None, accel: float = -0.2, duration: float = 10.0, samples: int = 1001
-) -> Dict[str, Any]: ...
+    robot: RobotLike = None, accel: float = -0.2, duration: float = 10.0, samples: Optional[int] = None
+) -> Dict[str, Any]:
+    """`samples` None means 1001."""
 def gra(
     data: npt.NDArray[np.float64],
     mode: str = "sequences",
@@ -71,5 +76,6 @@ def cable(
     length: Optional[float] = None,
 ) -> Dict[str, float]: ...
 def workspace(
-    robot: RobotLike, z: float, nx: int = 101, ny: int = 91, model: str = "catenary"
-) -> Dict[str, np.ndarray]: ...
+    robot: RobotLike, z: float, nx: Optional[int] = None, ny: Optional[int] = None, model: str = "catenary"
+) -> Dict[str, np.ndarray]:
+    """`nx`, `ny` None mean 101 and 91."""

@@ -65,3 +65,23 @@ pub fn to_python<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResu
     let json = serde_json::to_value(value).map_err(|e| input_error("result", e))?;
     pythonize::pythonize(py, &json).map_err(|e| input_error("result", e))
 }
+
+/// A whole number of at least `min` (a count, a size), refusing bools, floats and
+/// anything else with an `InputError` naming `field`.
+pub fn whole(field: &str, value: &Bound<'_, PyAny>, min: i64) -> PyResult<usize> {
+    use pyo3::types::{PyBool, PyInt};
+    let is_int = value.is_instance_of::<PyInt>() || value.hasattr("__index__")?;
+    if value.is_instance_of::<PyBool>() || value.get_type().name()?.to_string().starts_with("bool") || !is_int {
+        return Err(input_error(
+            field,
+            format!("must be a whole number, got {}", value.repr()?),
+        ));
+    }
+    let Ok(n) = value.extract::<i64>() else {
+        return Err(input_error(field, format!("is too large, got {}", value.repr()?)));
+    };
+    if n < min {
+        return Err(input_error(field, format!("must be at least {min}, got {n}")));
+    }
+    usize::try_from(n).map_err(|_| input_error(field, format!("is too large, got {n}")))
+}

@@ -7,6 +7,7 @@
 
 mod error;
 mod evaluate;
+mod records;
 mod robot;
 mod tools;
 

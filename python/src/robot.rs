@@ -14,15 +14,17 @@ use crate::error::{from_core, input_error, to_python};
 ///
 /// `Robot(spec=None, **fields)`: from a dict `spec` and/or keyword fields (keywords
 /// win); every field not given takes the paper's value (the camera robot of its
-/// Table 1). `Robot.from_file("robot.toml")` reads the CLI's `--config` file (TOML or
-/// JSON). Fields, SI units:
+/// Table 1). `Robot.from_file("robot.toml")` reads the CLI's `--config` file (a .toml
+/// or .json file). Fields, SI units:
 ///
 /// - `pulleys`: 4x3 pulley exit points B_1..B_4, m (base frame, z up);
 /// - `cable_density`: kg/m; `end_effector_mass`: kg;
 /// - `tension_min`, `tension_max`: tension bounds, N;
 /// - `sag_ratio_max`: sag-to-span limit (catenary model); `gravity`: m/s^2;
 /// - `speed_max`: v_max of f(v), m/s; `weights`: dict p1, p2, q1, q2 of Omega_s;
-/// - `midline_top`: z_M, m, or None to compute it.
+/// - `midline_top`: z_M, m, or None to compute it;
+/// - `cable_stiffness`: axial stiffness EA of each cable, N, or None for inextensible
+///   cables (docs/SPEC.md section 12).
 ///
 /// Raises `InputError` naming the field (`robot.tension_min`, `robot.pulleys[2].z`).
 #[pyclass(name = "Robot", module = "cablestab", frozen)]
@@ -46,6 +48,30 @@ fn plain<'py>(value: Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     }
 }
 
+/// Refuses a bool anywhere in `value` (Python would take `True` as 1), naming it as
+/// the core names its fields: `robot.pulleys[2].z` (1-based), `robot.weights.q1`.
+fn refuse_bools(field: &str, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+    use pyo3::types::{PyBool, PyList};
+    if value.is_instance_of::<PyBool>() {
+        return Err(input_error(field, format!("must be a number, got {}", value.repr()?)));
+    }
+    if let Ok(list) = value.cast::<PyList>() {
+        for (i, item) in list.iter().enumerate() {
+            let inner = if name == "pulleys" && field.contains('[') {
+                format!("{field}.{}", ["x", "y", "z"].get(i).unwrap_or(&"?"))
+            } else {
+                format!("{field}[{}]", i + 1)
+            };
+            refuse_bools(&inner, name, &item)?;
+        }
+    } else if let Ok(dict) = value.cast::<PyDict>() {
+        for (key, item) in dict.iter() {
+            refuse_bools(&format!("{field}.{key}"), name, &item)?;
+        }
+    }
+    Ok(())
+}
+
 /// The spec of `fields` over the paper's defaults; an unknown or mistyped field is
 /// named (serde alone would not say which one failed).
 fn spec_from(py: Python<'_>, fields: &Bound<'_, PyDict>) -> PyResult<RobotSpec> {
@@ -63,6 +89,7 @@ fn spec_from(py: Python<'_>, fields: &Bound<'_, PyDict>) -> PyResult<RobotSpec> 
             ));
         }
         let value = plain(value)?;
+        refuse_bools(&format!("robot.{name}"), &name, &value)?;
         let alone = defaults.copy()?;
         alone.set_item(&name, &value)?;
         if let Err(e) = depythonize::<RobotSpec>(alone.as_any()) {
@@ -73,11 +100,28 @@ fn spec_from(py: Python<'_>, fields: &Bound<'_, PyDict>) -> PyResult<RobotSpec> 
     depythonize::<RobotSpec>(merged.as_any()).map_err(|e| input_error("robot", e))
 }
 
-/// Reads a TOML or JSON file (by extension) as the CLI's `--config` does.
+/// Reads a TOML or JSON file (by extension, any other refused) as the CLI's
+/// `--config` does.
 fn spec_from_file(path: &PathBuf) -> PyResult<RobotSpec> {
     let shown = path.display().to_string();
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    if extension != "toml" && extension != "json" {
+        let got = if extension.is_empty() {
+            "no extension".to_string()
+        } else {
+            format!(".{extension}")
+        };
+        return Err(input_error(
+            &shown,
+            format!("a robot file must be a .toml or .json file, got {got}"),
+        ));
+    }
     let text = std::fs::read_to_string(path).map_err(|e| input_error(&shown, e))?;
-    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let is_json = extension == "json";
     if is_json {
         serde_json::from_str(&text).map_err(|e| input_error(&shown, e))
     } else {
@@ -94,7 +138,8 @@ impl PyRobot {
     /// units: `pulleys` (4x3, m), `cable_density` (kg/m), `end_effector_mass` (kg),
     /// `tension_min`, `tension_max` (N), `sag_ratio_max` (1), `gravity` (m/s^2),
     /// `speed_max` (m/s), `weights` (dict p1, p2, q1, q2), `midline_top` (m, or None
-    /// to compute z_M). Raises `InputError` naming the field.
+    /// to compute z_M), `cable_stiffness` (EA, N, or None for inextensible cables).
+    /// Raises `InputError` naming the field.
     #[new]
     #[pyo3(signature = (spec=None, **fields))]
     fn new(py: Python<'_>, spec: Option<&Bound<'_, PyDict>>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
@@ -109,8 +154,8 @@ impl PyRobot {
         Ok(PyRobot { robot })
     }
 
-    /// Robot.from_file(path): a robot from a TOML or JSON file (by extension), the
-    /// format of the CLI's `--config`.
+    /// Robot.from_file(path): a robot from a .toml or .json file (by extension; any
+    /// other is refused), the format of the CLI's `--config`.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
         let robot = Robot::new(spec_from_file(&path)?).map_err(from_core)?;

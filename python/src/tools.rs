@@ -11,24 +11,29 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::error::{from_core, from_gra, input_error, model, to_python};
+use crate::error::{from_core, from_gra, input_error, model, to_python, whole};
 use crate::robot::robot_arg;
 
-/// paper_study(robot=None, accel=-0.2, duration=10.0, samples=1001) -> dict
+/// paper_study(robot=None, accel=-0.2, duration=10.0, samples=None) -> dict
+///
+/// `samples` None means 1001.
 ///
 /// The paper's study (docs/SPEC.md section 5): both cable models along the spiral with
 /// vertical acceleration `accel` (m/s^2) over `duration` (s), Table 3, eps, Table 4.
 /// The dict is the JSON of `cablestab study paper --json`.
 #[pyfunction]
-#[pyo3(signature = (robot=None, accel=-0.2, duration=10.0, samples=1001))]
+// pyo3 writes a negative default as `...` in the text signature: spelt out here.
+#[pyo3(signature = (robot=None, accel=-0.2, duration=10.0, samples=None),
+       text_signature = "(robot=None, accel=-0.2, duration=10.0, samples=None)")]
 pub fn paper_study<'py>(
     py: Python<'py>,
     robot: Option<&Bound<'py, PyAny>>,
     accel: f64,
     duration: f64,
-    samples: usize,
+    samples: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let robot = robot_arg(robot)?;
+    let samples = samples.map_or(Ok(1001), |s| whole("samples", s, 0))?;
     let parameters = StudyParameters {
         spiral: Spiral {
             acceleration: accel,
@@ -168,22 +173,27 @@ pub fn cable<'py>(
     to_python(py, &state)
 }
 
-/// workspace(robot, z, nx=101, ny=91, model="catenary") -> dict
+/// workspace(robot, z, nx=None, ny=None, model="catenary") -> dict
+///
+/// `nx`, `ny` None mean 101 and 91.
 ///
 /// Static poses over the pulleys' bounding box at height `z` (m): `x` (nx,), `y`
 /// (ny,), `feasible` (ny, nx) bool (P and Q feasible) and `omega_s` (ny, nx), 0 where
 /// infeasible, as `cablestab map` computes them (rows on all cores).
 #[pyfunction]
-#[pyo3(signature = (robot, z, nx=101, ny=91, model="catenary"))]
+#[pyo3(signature = (robot, z, nx=None, ny=None, model="catenary"))]
 pub fn workspace<'py>(
     py: Python<'py>,
     robot: Option<&Bound<'py, PyAny>>,
     z: f64,
-    nx: usize,
-    ny: usize,
+    nx: Option<&Bound<'py, PyAny>>,
+    ny: Option<&Bound<'py, PyAny>>,
     model: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let robot = robot_arg(robot)?;
+    // Named as the core names the grid's fields (`grid.height`, `grid.nx`).
+    let nx = nx.map_or(Ok(101), |n| whole("grid.nx", n, 0))?;
+    let ny = ny.map_or(Ok(91), |n| whole("grid.ny", n, 0))?;
     let model = self::model(model)?;
     let grid = WorkspaceGrid::over_frame(&robot, z, nx, ny);
     let map = py.detach(|| {

@@ -107,3 +107,127 @@ def test_robot_round_trips_through_dict_and_pickle():
     assert cablestab.Robot(fields) == robot
     assert pickle.loads(pickle.dumps(robot)) == robot
     assert robot != cablestab.Robot()
+
+
+def test_wrong_dtypes_shapes_and_no_rows():
+    raises_field("poses", cablestab.evaluate, None, np.zeros((0, 9)))
+    raises_field("poses", cablestab.evaluate, None, np.zeros((0, 12)))
+    assert "complex" in raises_field("poses", cablestab.evaluate, None, np.zeros((2, 9), dtype=complex))
+    assert "bool" in raises_field("poses", cablestab.evaluate, None, np.ones((2, 9), dtype=bool))
+    raises_field("poses", cablestab.evaluate, None, [[1j] * 9])
+    raises_field("poses", cablestab.evaluate, None, np.zeros((2, 3, 9)))
+    raises_field("data", cablestab.gra, np.ones((4, 3), dtype=complex))
+    # Integers are numbers: they are taken as float64.
+    ints = cablestab.evaluate(None, np.array([[28, 20, 10, 0, 0, 0, 0, 0, 0]]), columns=["T1"])
+    assert ints["T1"][0] == cablestab.evaluate(None, np.array([[28.0, 20, 10, 0, 0, 0, 0, 0, 0]]),
+                                               columns=["T1"])["T1"][0]
+
+
+def test_dataframe_columns_of_the_wrong_kind_are_named():
+    import pandas as pd
+
+    frame = pd.DataFrame(np.tile([28.0, 20.0, 10.0, 0, 0, 0, 0, 0, 0], (4, 1)), columns=cablestab.MOTION_COLUMNS)
+    nullable = frame.astype("Int64")
+    assert cablestab.evaluate(None, nullable, columns=["T1"])["T1"][0] == cablestab.evaluate(
+        None, frame.astype(int), columns=["T1"])["T1"][0]
+    nullable.loc[2, "vz"] = pd.NA
+    assert "NA" in raises_field("poses[2].vz", cablestab.evaluate, None, nullable)
+    floats = frame.astype("Float64")
+    floats.loc[1, "x"] = pd.NA
+    raises_field("poses[1].x", cablestab.evaluate, None, floats)
+    raises_field("poses.y", cablestab.evaluate, None, frame.assign(y="20"))
+    raises_field("poses.ax", cablestab.evaluate, None, frame.assign(ax=True))
+    raises_field("poses.z", cablestab.evaluate, None, frame.assign(z=1j))
+    raises_field("poses", cablestab.evaluate, None, frame.iloc[:0])
+
+
+def test_unknown_or_repeated_columns_are_refused():
+    poses = np.tile([28.5, 20.0, 10.0, 0, 0, 0, 0, 0, 0], (2, 1))
+    assert "T9" in raises_field("columns", cablestab.evaluate, None, poses, columns=["T1", "T9"])
+    raises_field("columns", cablestab.evaluate, None, poses, columns=["T1", "T1"])
+    raises_field("columns", cablestab.evaluate, None, poses, columns=[])
+    raises_field("columns", cablestab.evaluate, None, poses, columns="T1")
+    raises_field("columns", cablestab.evaluate, None, poses, columns=[1])
+
+
+@pytest.mark.parametrize("value", [-1, 0, True, 2.0, "2", 10**30])
+def test_bad_thread_counts_name_threads(value):
+    raises_field("threads", cablestab.evaluate, None, np.zeros((1, 9)), threads=value)
+
+
+def test_bad_grid_and_sample_counts_name_their_field():
+    raises_field("grid.nx", cablestab.workspace, None, 10.0, nx=-1)
+    raises_field("grid.ny", cablestab.workspace, None, 10.0, ny=True)
+    raises_field("grid.nx", cablestab.workspace, None, 10.0, nx=10**30)
+    raises_field("samples", cablestab.paper_study, samples=-1)
+    raises_field("samples", cablestab.paper_study, samples=2.5)
+
+
+def test_bools_are_not_numbers_in_a_robot():
+    raises_field("robot.end_effector_mass", cablestab.Robot, end_effector_mass=True)
+    raises_field("robot.midline_top", cablestab.Robot, midline_top=np.bool_(False))
+    pulleys = [[0.0, 0.0, 23.0], [100.0, 0.0, 23.0], [100.0, 90.0, True], [0.0, 90.0, 23.0]]
+    raises_field("robot.pulleys[3].z", cablestab.Robot, pulleys=pulleys)
+    raises_field("robot.weights.q2", cablestab.Robot, weights={"p1": 0.5, "p2": 0.5, "q1": 0.5, "q2": True})
+    raises_field("robot.cable_stiffness", cablestab.Robot, cable_stiffness=1e5j)
+
+
+def test_a_robot_file_needs_a_toml_or_json_extension(tmp_path):
+    assert "no extension" in raises_field("/dev/null", cablestab.Robot.from_file, "/dev/null")
+    other = tmp_path / "robot.yaml"
+    other.write_text("end_effector_mass: 5\n")
+    assert ".yaml" in raises_field(str(other), cablestab.Robot.from_file, other)
+    upper = tmp_path / "robot.TOML"
+    upper.write_text("end_effector_mass = 5.0\n")
+    assert cablestab.Robot.from_file(upper).to_dict()["end_effector_mass"] == 5.0
+
+
+def test_a_result_too_large_for_memory_is_a_memory_error_not_a_crash():
+    """10 million rows under a 1.5 GiB address space: the result (about 3.7 GB) cannot
+    be allocated, and Python gets a MemoryError instead of an abort. The poses are a
+    broadcast view, so they take no memory themselves."""
+    import subprocess
+    import sys
+
+    code = """
+import resource, numpy as np, cablestab
+limit = 1536 * 2**20
+resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+poses = np.broadcast_to(np.array([28.5, 20.0, 10.0, 0, 0, 0, 0, 0, 0]), (10**7, 9))
+try:
+    cablestab.evaluate(None, poses)
+except MemoryError as error:
+    print("MemoryError:", error)
+small = cablestab.evaluate(None, poses[:5000], columns=["T1"])
+print("after", small["T1"].shape)
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "MemoryError: evaluate: the result of 10000000 poses" in done.stdout
+    assert "after (5000,)" in done.stdout
+
+
+def test_many_threads_asked_for_are_bounded_by_the_cores(spiral):
+    """threads=10**6 runs on at most the machine's cores: the process never holds more
+    threads than before plus the cores (sampled while the core computes)."""
+    import os
+    import threading
+
+    _, poses, _ = spiral
+    many = np.tile(poses, (4, 1))
+
+    def count():
+        return len(os.listdir("/proc/self/task"))
+
+    before = count()
+    seen = []
+    worker = threading.Thread(target=lambda: seen.append(cablestab.evaluate(None, many, threads=10**6)))
+    worker.start()
+    peak = 0
+    while worker.is_alive():
+        peak = max(peak, count())
+    worker.join()
+    assert seen, "evaluate did not return"
+    assert peak <= before + 1 + (os.cpu_count() or 1) + 1, (before, peak)
+    serial = cablestab.evaluate(None, many, threads=1)
+    assert np.array_equal(seen[0]["T1"], serial["T1"])
