@@ -118,7 +118,9 @@ def evaluate_parquet(
     rows = 0
     writer = None
     try:
-        source_file = pq.ParquetFile(source)
+        # pyarrow's pre-buffering keeps every column chunk read so far: memory that
+        # grows with the file (2 million rows held 190 MB). Without it, a batch at a time.
+        source_file = pq.ParquetFile(source, pre_buffer=False)
         for frame in evaluate_batches(robot, source_file.iter_batches(batch_size=batch_rows), model,
                                       columns=columns, keep_input=keep_input, threads=threads):
             table = pa.Table.from_pandas(frame, preserve_index=False)

@@ -57,6 +57,9 @@ fn selection(names: Option<Vec<String>>) -> PyResult<(Vec<usize>, bool)> {
     let mut reason = false;
     for name in &names {
         if name == "reason" {
+            if reason {
+                return Err(input_error("columns", "\"reason\" is asked for twice"));
+            }
             reason = true;
             continue;
         }

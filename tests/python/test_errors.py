@@ -145,6 +145,7 @@ def test_unknown_or_repeated_columns_are_refused():
     poses = np.tile([28.5, 20.0, 10.0, 0, 0, 0, 0, 0, 0], (2, 1))
     assert "T9" in raises_field("columns", cablestab.evaluate, None, poses, columns=["T1", "T9"])
     raises_field("columns", cablestab.evaluate, None, poses, columns=["T1", "T1"])
+    raises_field("columns", cablestab.evaluate, None, poses, columns=["reason", "T1", "reason"])
     raises_field("columns", cablestab.evaluate, None, poses, columns=[])
     raises_field("columns", cablestab.evaluate, None, poses, columns="T1")
     raises_field("columns", cablestab.evaluate, None, poses, columns=[1])

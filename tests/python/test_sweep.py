@@ -78,7 +78,7 @@ def test_a_real_scheduler_with_worker_processes_gives_the_serial_bits():
 
 @pytest.mark.parametrize("spec,field", [
     ({"grid": {"mass": [1.0]}}, "sweep.grid.mass"),
-    ({"grid": {"omega_min": [0.1]}}, "sweep.grid.omega_min"),
+    ({"grid": {"weights.p9": [0.1]}}, "sweep.grid.weights.p9"),
     ({"grid": {"tension_min": 5.0}}, "sweep.grid.tension_min"),
     ({"grid": {"tension_min": []}}, "sweep.grid.tension_min"),
     ({"grids": {}}, "sweep.grids"),
