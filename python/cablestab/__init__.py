@@ -15,7 +15,8 @@ Functions (all SI units: m, m/s, m/s^2, N, kg):
   tables larger than memory, batch by batch, in constant memory;
 - ``pose(robot, x, y, z, ...)``: one pose;
 - ``winch_lengths(robot, poses, times)``: L0_1..L0_4 and their rates along a
-  trajectory; ``write_fmu_input(table, path)``: the plant FMU's input file;
+  trajectory; ``write_fmu_input(table, path)``: the plant FMU's input file; ``simulate(robot,
+  lengths)``: the plant FMU's dynamics driven by those lengths;
 - ``workspace(robot, z)``: feasibility and Omega_s over the frame at height z;
 - ``paper_study()``, ``gra(data)``, ``cable(span, rise, weight, ...)``.
 
@@ -40,6 +41,7 @@ from ._frames import pose_array as _pose_array
 from ._frames import records as _records
 from ._frames import with_inputs as _with_inputs
 from .batches import BATCH_ROWS, evaluate_batches, evaluate_parquet
+from .plant import simulate
 from .winch import winch_lengths, write_fmu_input
 
 __all__ = [
@@ -56,6 +58,7 @@ __all__ = [
     "gra",
     "paper_study",
     "pose",
+    "simulate",
     "winch_lengths",
     "workspace",
     "write_fmu_input",

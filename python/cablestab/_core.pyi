@@ -79,3 +79,14 @@ def workspace(
     robot: RobotLike, z: float, nx: Optional[int] = None, ny: Optional[int] = None, model: str = "catenary"
 ) -> Dict[str, np.ndarray]:
     """`nx`, `ny` None mean 101 and 91."""
+def simulate(
+    robot: RobotLike,
+    times: npt.NDArray[np.float64],
+    lengths: npt.NDArray[np.float64],
+    model: str = "catenary",
+    damping: float = 1.0,
+    axial_damping_ratio: float = 0.0,
+    tolerance: float = 1e-9,
+    position: Optional[Sequence[float]] = None,
+    velocity: Optional[Sequence[float]] = None,
+) -> Dict[str, np.ndarray]: ...

@@ -7,6 +7,7 @@
 
 mod error;
 mod evaluate;
+mod plant;
 mod records;
 mod robot;
 mod tools;
@@ -47,5 +48,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tools::gra, m)?)?;
     m.add_function(wrap_pyfunction!(tools::cable, m)?)?;
     m.add_function(wrap_pyfunction!(tools::workspace, m)?)?;
+    m.add_function(wrap_pyfunction!(plant::simulate, m)?)?;
     Ok(())
 }
