@@ -186,7 +186,8 @@ def test_a_robot_file_needs_a_toml_or_json_extension(tmp_path):
 def test_a_result_too_large_for_memory_is_a_memory_error_not_a_crash():
     """10 million rows under a 1.5 GiB address space: the result (about 3.7 GB) cannot
     be allocated, and Python gets a MemoryError instead of an abort. The poses are a
-    broadcast view, so they take no memory themselves."""
+    broadcast view, so they take no memory themselves; two threads keep the threads'
+    own address space small on a machine with many cores."""
     import subprocess
     import sys
 
@@ -196,10 +197,10 @@ limit = 1536 * 2**20
 resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
 poses = np.broadcast_to(np.array([28.5, 20.0, 10.0, 0, 0, 0, 0, 0, 0]), (10**7, 9))
 try:
-    cablestab.evaluate(None, poses)
+    cablestab.evaluate(None, poses, threads=2)
 except MemoryError as error:
     print("MemoryError:", error)
-small = cablestab.evaluate(None, poses[:5000], columns=["T1"])
+small = cablestab.evaluate(None, poses[:5000], columns=["T1"], threads=2)
 print("after", small["T1"].shape)
 """
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
