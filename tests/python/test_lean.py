@@ -145,3 +145,12 @@ def test_a_bad_row_leaves_no_parquet_half_written(tmp_path):
         cablestab.evaluate_parquet(None, source, target, columns=["T9"])
     assert error.value.field == "columns"
     assert list(tmp_path.iterdir()) == [source]
+
+
+def test_without_pandas_the_reasons_are_an_object_array_of_the_same_texts(monkeypatch):
+    poses = mixed_poses(500, seed=4)
+    with_pandas = cablestab.evaluate(None, poses, columns=["reason"])["reason"]
+    monkeypatch.setitem(__import__("sys").modules, "pandas", None)
+    plain = cablestab.evaluate(None, poses, columns=["reason"])["reason"]
+    assert isinstance(plain, np.ndarray) and plain.dtype == object
+    assert list(plain) == list(with_pandas)
