@@ -105,7 +105,7 @@ fn bad_input_names_the_field_and_writes_nothing() {
     run(
         &good,
         &["--a-max", "1", "--omega-min", "1"],
-        "--omega-min: must be in [0, 1)",
+        "--omega-min: robot.omega_min: must be in [0, 1)",
     );
     run(&good, &["--a-max", "1", "--omega-min", "-0.1"], "--omega-min");
     run(&good, &["--a-max", "NaN"], "--a-max");

@@ -41,9 +41,6 @@ pub struct Args {
     /// Largest speed |v|, m/s (default: the robot's speed_max).
     #[arg(long, allow_negative_numbers = true)]
     v_max: Option<f64>,
-    /// Least Omega_d accepted along the plan, in [0, 1).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    omega_min: f64,
     /// Speed at the start, m/s.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     start_speed: f64,
@@ -107,7 +104,6 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     let limits = PlanLimits {
         v_max: args.v_max.unwrap_or(context.robot().spec().speed_max),
-        omega_min: args.omega_min,
         start_speed: args.start_speed,
         end_speed: args.end_speed,
         ..PlanLimits::new(&context, args.a_max)

@@ -54,14 +54,14 @@ pub struct PlanLimits {
 }
 
 impl PlanLimits {
-    /// Limits for `context`'s robot: `v_max` its `speed_max`, `omega_min` 0, starting
-    /// and ending at rest.
+    /// Limits for `context`'s robot: `v_max` its `speed_max`, `omega_min` its
+    /// `omega_min` (the margin, docs/SPEC.md 14.1), starting and ending at rest.
     pub fn new(context: &StabilityContext, a_max: f64) -> Self {
         PlanLimits {
             v_max: context.robot().spec().speed_max,
             a_max,
             jerk_max: None,
-            omega_min: 0.0,
+            omega_min: context.robot().spec().omega_min,
             start_speed: 0.0,
             end_speed: 0.0,
         }
