@@ -26,7 +26,7 @@ use crate::error::{from_core, input_error, to_python};
 /// - `cable_stiffness`: axial stiffness EA of each cable, N, or None for inextensible
 ///   cables (docs/SPEC.md section 12).
 ///
-/// Raises `InputError` naming the field (`robot.tension_min`, `robot.pulleys[1].z`).
+/// Raises `InputError` naming the field (`robot.tension_min`, `robot.pulleys[0].z`).
 #[pyclass(name = "Robot", module = "cablestab", frozen)]
 #[derive(Clone)]
 pub struct PyRobot {
@@ -49,7 +49,7 @@ fn plain<'py>(value: Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
 }
 
 /// Refuses a bool anywhere in `value` (Python would take `True` as 1), naming it as
-/// the core names its fields: `robot.pulleys[2].z` (1-based), `robot.weights.q1`.
+/// the core names its fields: `robot.pulleys[2].z` (counted from 0), `robot.weights.q1`.
 fn refuse_bools(field: &str, name: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
     use pyo3::types::{PyBool, PyList};
     if value.is_instance_of::<PyBool>() {
@@ -60,7 +60,7 @@ fn refuse_bools(field: &str, name: &str, value: &Bound<'_, PyAny>) -> PyResult<(
             let inner = if name == "pulleys" && field.contains('[') {
                 format!("{field}.{}", ["x", "y", "z"].get(i).unwrap_or(&"?"))
             } else {
-                format!("{field}[{}]", i + 1)
+                format!("{field}[{i}]")
             };
             refuse_bools(&inner, name, &item)?;
         }

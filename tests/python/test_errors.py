@@ -168,7 +168,7 @@ def test_bools_are_not_numbers_in_a_robot():
     raises_field("robot.end_effector_mass", cablestab.Robot, end_effector_mass=True)
     raises_field("robot.midline_top", cablestab.Robot, midline_top=np.bool_(False))
     pulleys = [[0.0, 0.0, 23.0], [100.0, 0.0, 23.0], [100.0, 90.0, True], [0.0, 90.0, 23.0]]
-    raises_field("robot.pulleys[3].z", cablestab.Robot, pulleys=pulleys)
+    raises_field("robot.pulleys[2].z", cablestab.Robot, pulleys=pulleys)
     raises_field("robot.weights.q2", cablestab.Robot, weights={"p1": 0.5, "p2": 0.5, "q1": 0.5, "q2": True})
     raises_field("robot.cable_stiffness", cablestab.Robot, cable_stiffness=1e5j)
 
