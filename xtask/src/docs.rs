@@ -10,6 +10,7 @@
 use std::path::Path;
 use std::process::Command;
 
+use crate::fmu;
 use crate::shell::{root, run};
 
 const README: &str = "README.md";
@@ -38,9 +39,12 @@ fn run_block(name: &str, preamble: &str) -> Result<(), String> {
     let readme = std::fs::read_to_string(root().join(README)).map_err(|e| format!("{README}: {e}"))?;
     let block = tested_block(&readme, name)?;
     eprintln!("xtask: running the {README} block `{name}`:\n{block}");
+    // `cargo xtask fmu` in the block packs the binaries the FMU suite has just built
+    // and tested, instead of building the shipped profile for five platforms again.
     run(Command::new("bash")
         .args(["-euo", "pipefail", "-c"])
-        .arg(format!("{preamble}{block}")))
+        .arg(format!("{preamble}{block}"))
+        .env(fmu::PROFILE_VARIABLE, fmu::TESTED))
     .map_err(|e| format!("{README} block `{name}`: {e}"))
 }
 

@@ -42,12 +42,25 @@ const HEADER: &str = "fmu/include/cablestab.h";
 const SHIPPED: &str = "release";
 /// The cargo profile of the FMUs the tests build: the same code without LTO and with
 /// parallel codegen, about half the CPU (BENCHMARKS.md, the test suite). No fast-math in
-/// either, so every platform computes the same numbers as the shipped build.
-const TESTED: &str = "fmu-test";
+/// either; inlining moves only the last bits (docs/fmu.md, Platforms).
+pub const TESTED: &str = "fmu-test";
+/// Set to [`TESTED`] in the environment, `cargo xtask fmu` packs the tests' build
+/// instead of building the shipped profile: the suite runs the README's commands so,
+/// on the binaries it has just tested.
+pub const PROFILE_VARIABLE: &str = "CABLESTAB_FMU_PROFILE";
 
 /// Builds the FMUs and the header; returns the FMU paths.
 pub fn build() -> Result<Vec<PathBuf>, String> {
-    let (fmus, _) = build_fmus(SHIPPED)?;
+    let profile = match std::env::var(PROFILE_VARIABLE) {
+        Ok(profile) if profile == TESTED => TESTED,
+        Ok(other) => {
+            return Err(format!(
+                "{PROFILE_VARIABLE}={other}: the only other profile is {TESTED}"
+            ))
+        }
+        Err(_) => SHIPPED,
+    };
+    let (fmus, _) = build_fmus(profile)?;
     let header = root().join(HEADER);
     let generated = generate_header()?;
     // Rewritten only when it changes: a new modification time of a file in fmu/ makes
