@@ -38,6 +38,7 @@ from ._frames import inputs_of as _inputs_of
 from ._frames import is_frame as _is_frame
 from ._frames import number_kind as _number_kind
 from ._frames import pose_array as _pose_array
+from ._frames import real as _real
 from ._frames import records as _records
 from ._frames import with_inputs as _with_inputs
 from .batches import BATCH_ROWS, evaluate_batches, evaluate_parquet
@@ -146,7 +147,8 @@ def pose(
     ``length``, ``sag``, ...), the stability factors and indices, the flags; the same
     as ``cablestab pose --json``. Raises ``InputError`` (e.g. a pose under a pulley).
     """
-    return _core.pose(robot, x, y, z, vx, vy, vz, ax, ay, az, fex, fey, fez, model, detail)
+    values = [_real(name, value) for name, value in zip(POSE_COLUMNS, (x, y, z, vx, vy, vz, ax, ay, az, fex, fey, fez))]
+    return _core.pose(robot, *values, model, detail)
 
 
 def _arrays(value: Any) -> Any:
@@ -178,7 +180,7 @@ def paper_study(
     ``min``, ``max``), ``sensitivity`` (Table 4 for zeta 0.5 and 0.6), ``midline_top``
     [m] for straight and catenary.
     """
-    return _arrays(_core.paper_study(robot, accel, duration, samples))
+    return _arrays(_core.paper_study(robot, _real("accel", accel), _real("duration", duration), samples))
 
 
 def gra(
@@ -240,7 +242,9 @@ def cable(
     ``tension_pulley`` [N], ``vertical_force_effector`` [N], ``slope_effector``,
     ``slope_pulley``, ``chord_slope``, ``length`` [m], ``sag`` [m], ``sag_ratio``.
     """
-    return _core.cable(span, rise, weight, horizontal_force, length)
+    optional = lambda name, value: None if value is None else _real(name, value)
+    return _core.cable(_real("span", span), _real("rise", rise), _real("weight", weight),
+                       optional("horizontal_force", horizontal_force), optional("length", length))
 
 
 def workspace(robot: RobotLike, z: float, nx: int = 101, ny: int = 91, model: str = "catenary") -> Dict[str, np.ndarray]:
@@ -252,4 +256,4 @@ def workspace(robot: RobotLike, z: float, nx: int = 101, ny: int = 91, model: st
     midline point Q feasible) and ``omega_s`` (ny, nx), 0 where infeasible. Rows run
     on all cores.
     """
-    return _core.workspace(robot, z, nx, ny, model)
+    return _core.workspace(robot, _real("z", z), nx, ny, model)

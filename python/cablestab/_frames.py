@@ -25,6 +25,15 @@ def input_error(field: str, message: str) -> InputError:
     return error
 
 
+def real(field: str, value: Any) -> float:
+    """A scalar argument as a float; a bool, a complex number, text or anything else
+    that is not a real number is an `InputError` naming `field` (Python would take
+    `True` as 1, and the core's conversion would raise a bare TypeError)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise input_error(field, f"must be a real number, got {value!r}")
+    return float(value)
+
+
 def is_frame(value: Any) -> bool:
     return type(value).__name__ == "DataFrame" and hasattr(value, "columns")
 

@@ -450,7 +450,7 @@ test('a low or zero Omega_d says why in its card, with margins and a reference; 
   const table = text.trim().split('\n').filter((l) => !l.startsWith('#'));
   assert.equal(table.length, 3);
   const columns = table[0].split(',');
-  assert.deepEqual(columns.slice(0, 6), ['model', 'feasible', 'stable', 'speed_exceeded', 'index_outside_unit', 'T1_N']);
+  assert.deepEqual(columns.slice(0, 7), ['model', 'feasible', 'stable', 'speed_exceeded', 'index_outside_unit', 'within_margin', 'T1_N']);
   const catenary = table[2].split(',');
   closeRel(Number(catenary[columns.indexOf('omega_d')]), report.stability.omega_d, 1e-15, 'omega_d in the CSV');
   await shot('pose-why');
@@ -593,8 +593,8 @@ test('a trajectory CSV evaluates in the worker and matches `cablestab batch`', a
   const exportedCsv = await exported(page, 'trajectory', 'csv');
   const table = exportedCsv.trim().split('\n').filter((l) => !l.startsWith('#'));
   assert.equal(table.length, 202);
-  assert.match(table[0], /^t_s,x_m,y_m,z_m,speed_m_per_s,feasible,stable,speed_exceeded,index_outside_unit,T1_N,/);
-  assert.match(table[0], /,omega_d,.*,binding,reason$/);
+  assert.match(table[0], /^t_s,x_m,y_m,z_m,speed_m_per_s,feasible,stable,speed_exceeded,index_outside_unit,within_margin,T1_N,/);
+  assert.match(table[0], /,omega_d,margin,.*,binding,reason$/);
   assert.match(exportedCsv, /^# cablestab trajectory\n# file: poses.csv\n# model: catenary\n/);
   await shot('trajectory');
   // A bad file: its line and column, and the last good results stay (dimmed).
