@@ -139,10 +139,10 @@ variables! {
     STABLE = 70, "stable", Output, Continuous, Real, NONE, None, INPUTS, NONE, None, "1 when omega_d is defined (P and its midline point have feasible distributions), else 0";
     F_MIN = 71, "f_min", Output, Continuous, Real, Some("Hz"), None, LENGTHS, NONE, None, "Lowest natural frequency with the winches locked (0 when the stiffness is not positive definite)";
     ENERGY = 72, "energy", Output, Continuous, Real, Some("J"), None, LENGTHS, NONE, None, "Mechanical energy: kinetic + gravity + the cables' strain energy and weight (conserved without damping)";
-    INDICATOR1 = 73, "event_indicator1", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 1: its sign changes when the cable goes slack or taut (docs/SPEC.md 13.2)";
-    INDICATOR2 = 74, "event_indicator2", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 2";
-    INDICATOR3 = 75, "event_indicator3", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 3";
-    INDICATOR4 = 76, "event_indicator4", Local, Continuous, Real, NONE, None, INPUTS, NONE, None, "Event indicator of cable 4";
+    INDICATOR1 = 73, "event_indicator1", Local, Continuous, Real, NONE, None, NONE, NONE, None, "Event indicator of cable 1: its sign changes when the cable goes slack or taut (docs/SPEC.md 13.2)";
+    INDICATOR2 = 74, "event_indicator2", Local, Continuous, Real, NONE, None, NONE, NONE, None, "Event indicator of cable 2";
+    INDICATOR3 = 75, "event_indicator3", Local, Continuous, Real, NONE, None, NONE, NONE, None, "Event indicator of cable 3";
+    INDICATOR4 = 76, "event_indicator4", Local, Continuous, Real, NONE, None, NONE, NONE, None, "Event indicator of cable 4";
 }
 
 /// The continuous states: position, then velocity.
