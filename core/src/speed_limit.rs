@@ -18,6 +18,7 @@ use crate::error::{finite, finite3, InputError};
 use crate::pose::PoseInput;
 use crate::stability::StabilityContext;
 use crate::tension::{solve_tensions, Constraint, Infeasibility, SolveError, SolveOptions, TensionDistribution};
+use crate::vec3::dot;
 
 /// Equal steps of the scan over [0, v_max] (docs/SPEC.md section 14.2). A window of
 /// inadmissible speeds narrower than v_max / 32 between two admissible steps can escape
@@ -65,7 +66,7 @@ impl Motion {
         finite3("pose.acceleration", pose.acceleration)?;
         let u = unit("pose.velocity", pose.velocity)?;
         let speed = crate::pose::norm3(pose.velocity);
-        let along = dot(pose.acceleration, u);
+        let along = dot(&pose.acceleration, &u);
         let normal: [f64; 3] = std::array::from_fn(|i| (pose.acceleration[i] - along * u[i]) / (speed * speed));
         finite3("pose.acceleration", normal)
             .map_err(|_| InputError::invalid("pose.velocity", "too slow to give the path's curvature"))?;
@@ -87,13 +88,9 @@ impl Motion {
         let u = unit("direction", self.direction)?;
         finite("accel_along", self.acceleration)?;
         finite3("curvature", self.curvature)?;
-        let along = dot(self.curvature, u);
+        let along = dot(&self.curvature, &u);
         Ok((u, std::array::from_fn(|i| self.curvature[i] - along * u[i])))
     }
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// `v / |v|`, scaled first so that neither 1e300 nor subnormal components overflow.

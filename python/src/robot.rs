@@ -24,7 +24,8 @@ use crate::error::{from_core, input_error, to_python};
 /// - `speed_max`: v_max of f(v), m/s; `weights`: dict p1, p2, q1, q2 of Omega_s;
 /// - `midline_top`: z_M, m, or None to compute it;
 /// - `cable_stiffness`: axial stiffness EA of each cable, N, or None for inextensible
-///   cables (docs/SPEC.md section 12).
+///   cables (docs/SPEC.md section 12);
+/// - `omega_min`: the least Omega_d accepted, in [0, 1), default 0 (docs/SPEC.md 14.1).
 ///
 /// Raises `InputError` naming the field (`robot.tension_min`, `robot.pulleys[0].z`).
 #[pyclass(name = "Robot", module = "cablestab", frozen)]
@@ -138,8 +139,9 @@ impl PyRobot {
     /// units: `pulleys` (4x3, m), `cable_density` (kg/m), `end_effector_mass` (kg),
     /// `tension_min`, `tension_max` (N), `sag_ratio_max` (1), `gravity` (m/s^2),
     /// `speed_max` (m/s), `weights` (dict p1, p2, q1, q2), `midline_top` (m, or None
-    /// to compute z_M), `cable_stiffness` (EA, N, or None for inextensible cables).
-    /// Raises `InputError` naming the field.
+    /// to compute z_M), `cable_stiffness` (EA, N, or None for inextensible cables),
+    /// `omega_min` (the least Omega_d accepted, in [0, 1)). Raises `InputError` naming
+    /// the field.
     #[new]
     #[pyo3(signature = (spec=None, **fields))]
     fn new(py: Python<'_>, spec: Option<&Bound<'_, PyDict>>, fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {

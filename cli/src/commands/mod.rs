@@ -116,3 +116,14 @@ pub fn speed_limit_line(limit: &cablestab::speed_limit::SpeedLimit) -> String {
         format!("speed limit 0 m/s: not admissible even at rest ({})", limit.binding)
     }
 }
+
+/// A row of `batch`'s input columns `t,x,y,z,vx,vy,vz,ax,ay,az` for `pose` at time `t`
+/// (the files `spiral` and `plan` write), each number in Rust's shortest round-trip form.
+pub(crate) fn pose_row(t: f64, pose: &cablestab::PoseInput) -> Vec<String> {
+    std::iter::once(t)
+        .chain(pose.position)
+        .chain(pose.velocity)
+        .chain(pose.acceleration)
+        .map(|v| v.to_string())
+        .collect()
+}

@@ -197,13 +197,7 @@ fn write_outputs(
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut poses = String::from("t,x,y,z,vx,vy,vz,ax,ay,az\n");
     for (t, p) in plan.poses(per_interval) {
-        let row: Vec<String> = std::iter::once(t)
-            .chain(p.position)
-            .chain(p.velocity)
-            .chain(p.acceleration)
-            .map(|v| v.to_string())
-            .collect();
-        poses += &row.join(",");
+        poses += &super::pose_row(t, &p).join(",");
         poses.push('\n');
     }
     let mut profile = String::from("s,t,x,y,z,speed,speed_limit,phase,limit\n");

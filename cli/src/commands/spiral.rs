@@ -24,14 +24,9 @@ pub fn run(args: Args) -> Result<(), String> {
         .write_record(["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"])
         .map_err(|e| e.to_string())?;
     for t in times {
-        let p = spiral.pose(t);
-        let row: Vec<String> = std::iter::once(t)
-            .chain(p.position)
-            .chain(p.velocity)
-            .chain(p.acceleration)
-            .map(|v| v.to_string())
-            .collect();
-        writer.write_record(&row).map_err(|e| e.to_string())?;
+        writer
+            .write_record(super::pose_row(t, &spiral.pose(t)))
+            .map_err(|e| e.to_string())?;
     }
     writer.flush().map_err(|e| e.to_string())?;
     out!(
