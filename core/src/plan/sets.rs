@@ -12,6 +12,42 @@ use super::admissible::{GridPoint, Limit};
 /// above the float spacing.
 const MAX_STEPS: usize = 200;
 
+/// The admitted end of a bisection between `good` (admitted, with its witness) and `bad`
+/// (refused), either the larger: halves the bracket until `close(good, bad)` or after
+/// [`MAX_STEPS`] halvings. `admit(t, witness)` gives the witness of an admitted `t` (an
+/// admitted u, or `()`), seeded with the last admitted one. Returns the admitted end and
+/// its witness: a point that was tested, never the middle of the last bracket.
+fn last_admitted<W>(
+    (mut good, mut witness): (f64, W),
+    mut bad: f64,
+    close: impl Fn(f64, f64) -> bool,
+    mut admit: impl FnMut(f64, &W) -> Option<W>,
+) -> (f64, W) {
+    for _ in 0..MAX_STEPS {
+        if close(good, bad) {
+            break;
+        }
+        let middle = 0.5 * (good + bad);
+        match admit(middle, &witness) {
+            Some(admitted) => {
+                good = middle;
+                witness = admitted;
+            }
+            None => bad = middle,
+        }
+    }
+    (good, witness)
+}
+
+/// The accelerations u at `x` that the closed forms (v_max, a_max) admit and that land
+/// in `next` from `step` away: `x + 2 step u` within `next`.
+fn closed_form_landing(point: &GridPoint, x: f64, next: [f64; 2], step: f64) -> Option<[f64; 2]> {
+    let [lo, hi] = point.closed_form_window(x)?;
+    let lo = lo.max((next[0] - x) / (2.0 * step));
+    let hi = hi.min((next[1] - x) / (2.0 * step));
+    (lo <= hi).then_some([lo, hi])
+}
+
 /// An admitted pair `(x, u)` found by a search and the limit that fails just beyond it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Boundary {
@@ -109,19 +145,8 @@ impl Search {
         // The normal part of P'' x alone must stay within a_max: the window at x exists.
         let (mut top, mut top_limit) = (speed, Limit::SpeedMax);
         if point.acceleration_window(top).is_none() {
-            let (mut good, mut bad) = (0.0, top);
-            for _ in 0..MAX_STEPS {
-                if bad - good <= 1e-12 * bad {
-                    break;
-                }
-                let middle = 0.5 * (good + bad);
-                if point.acceleration_window(middle).is_some() {
-                    good = middle;
-                } else {
-                    bad = middle;
-                }
-            }
-            top = good;
+            let within = |x: f64, _: &()| point.acceleration_window(x).map(|_| ());
+            (top, ()) = last_admitted((0.0, ()), top, |good, bad| bad - good <= 1e-12 * bad, within);
             top_limit = Limit::AccelerationMax;
         }
         if let Some(u) = self.admitted_u(point, top, &[hint, 0.0]) {
@@ -133,7 +158,7 @@ impl Search {
         }
         let mut limit = self.check(point, top, hint).err().unwrap_or(top_limit);
         // A seed: rest when admitted, else the first admitted x of top / 2^k.
-        let (mut good, mut good_u) = match seed {
+        let (good, good_u) = match seed {
             Some(u) => (0.0, u),
             None => {
                 let found = (1..=30).find_map(|k| {
@@ -144,23 +169,19 @@ impl Search {
             }
         };
         // Bisection on x between the seed and `top`.
-        let mut bad = top;
-        for _ in 0..MAX_STEPS {
-            if bad - good <= self.tolerance * bad {
-                break;
-            }
-            let middle = 0.5 * (good + bad);
-            match self.admitted_u(point, middle, &[good_u, hint]) {
-                Some(u) => {
-                    good = middle;
-                    good_u = u;
+        let tolerance = self.tolerance;
+        let (good, good_u) = last_admitted(
+            (good, good_u),
+            top,
+            |good, bad| bad - good <= tolerance * bad,
+            |x, &u| {
+                let admitted = self.admitted_u(point, x, &[u, hint]);
+                if admitted.is_none() {
+                    limit = self.check(point, x, u).err().unwrap_or(limit);
                 }
-                None => {
-                    bad = middle;
-                    limit = self.check(point, middle, good_u).err().unwrap_or(limit);
-                }
-            }
-        }
+                admitted
+            },
+        );
         Some(Boundary {
             x: good,
             u: good_u,
@@ -306,34 +327,19 @@ impl Search {
         next: [f64; 2],
         step: f64,
     ) -> Option<(Boundary, bool)> {
-        let landing = |x: f64| -> Option<[f64; 2]> {
-            let [lo, hi] = point.closed_form_window(x)?;
-            let lo = lo.max((next[0] - x) / (2.0 * step));
-            let hi = hi.min((next[1] - x) / (2.0 * step));
-            (lo <= hi).then_some([lo, hi])
-        };
+        let landing = |x: f64| closed_form_landing(point, x, next, step);
         let top = point.speed_bound();
         // A seed inside the landing range's x (an interval): rest, the limit curve, the
         // next point's top.
         let seed = [0.0, curve.x, next[1]]
             .into_iter()
             .find(|&x| x <= top && landing(x).is_some())?;
-        let (mut good, mut bad) = (seed, top);
-        if landing(top).is_some() {
-            good = top;
+        let good = if landing(top).is_some() {
+            top
         } else {
-            for _ in 0..MAX_STEPS {
-                if bad - good <= 1e-12 * bad {
-                    break;
-                }
-                let middle = 0.5 * (good + bad);
-                if landing(middle).is_some() {
-                    good = middle;
-                } else {
-                    bad = middle;
-                }
-            }
-        }
+            let lands = |x: f64, _: &()| landing(x).map(|_| ());
+            last_admitted((seed, ()), top, |good, bad| bad - good <= 1e-12 * bad, lands).0
+        };
         let [lo, hi] = landing(good)?;
         let u = curve.u.clamp(lo, hi);
         self.check(point, good, u).ok()?;
@@ -371,22 +377,15 @@ impl Search {
                 .admitted_u(point, x, &[hint.clamp(lo, hi), lo, hi])
                 .filter(|u| (lo..=hi).contains(u))
         };
-        let (mut good, mut good_u) = (0.0, reach(self, 0.0, curve.u)?);
-        let mut bad = curve.x;
+        let start = (0.0, reach(self, 0.0, curve.u)?);
         let limit = curve.limit;
-        for _ in 0..MAX_STEPS {
-            if bad - good <= self.tolerance * bad {
-                break;
-            }
-            let middle = 0.5 * (good + bad);
-            match reach(self, middle, good_u) {
-                Some(u) => {
-                    good = middle;
-                    good_u = u;
-                }
-                None => bad = middle,
-            }
-        }
+        let tolerance = self.tolerance;
+        let (good, good_u) = last_admitted(
+            start,
+            curve.x,
+            |good, bad| bad - good <= tolerance * bad,
+            |x, &u| reach(self, x, u),
+        );
         Some((
             Boundary {
                 x: good,
@@ -407,25 +406,10 @@ impl Search {
         next: [f64; 2],
         step: f64,
     ) -> Option<f64> {
-        let landing = |x: f64| -> Option<[f64; 2]> {
-            let [lo, hi] = point.closed_form_window(x)?;
-            let lo = lo.max((next[0] - x) / (2.0 * step));
-            let hi = hi.min((next[1] - x) / (2.0 * step));
-            (lo <= hi).then_some([lo, hi])
-        };
+        let landing = |x: f64| closed_form_landing(point, x, next, step);
         landing(top.x)?;
-        let (mut bad, mut good) = (0.0, top.x);
-        for _ in 0..MAX_STEPS {
-            if good - bad <= 1e-12 * good {
-                break;
-            }
-            let middle = 0.5 * (good + bad);
-            if landing(middle).is_some() {
-                good = middle;
-            } else {
-                bad = middle;
-            }
-        }
+        let lands = |x: f64, _: &()| landing(x).map(|_| ());
+        let (good, ()) = last_admitted((top.x, ()), 0.0, |good, bad| good - bad <= 1e-12 * good, lands);
         let [lo, hi] = landing(good)?;
         let u = top.u.clamp(lo, hi);
         self.check(point, good, u).ok().map(|()| good)
@@ -459,20 +443,7 @@ impl Search {
         }
         // The bottom only narrows the set (slower, never unsafe) and the forward pass
         // keeps to the top: 1e-2 is enough.
-        let (mut bad, mut good, mut good_u) = (0.0, top.x, top.u);
-        for _ in 0..MAX_STEPS {
-            if good - bad <= 1e-2 * good {
-                break;
-            }
-            let middle = 0.5 * (good + bad);
-            match self.landing_u(point, middle, next, step, good_u) {
-                Some(u) => {
-                    good = middle;
-                    good_u = u;
-                }
-                None => bad = middle,
-            }
-        }
-        good
+        let lands = |x: f64, &u: &f64| self.landing_u(point, x, next, step, u);
+        last_admitted((top.x, top.u), 0.0, |good, bad| good - bad <= 1e-2 * good, lands).0
     }
 }
