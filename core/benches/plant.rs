@@ -6,7 +6,6 @@ use std::hint::black_box;
 
 use cablestab::plant::{Plant, PlantInput, PlantSpec, PlantState};
 use cablestab::trajectory::Spiral;
-use cablestab::winch::winch_lengths;
 use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -36,7 +35,7 @@ fn plant(model: CableModel) -> Plant {
 fn lengths(context: &StabilityContext, pose: &PoseInput) -> PlantInput {
     let report = context.evaluate(pose, None).unwrap();
     PlantInput {
-        unstrained_lengths: winch_lengths(context.robot(), &report).unwrap().unstrained,
+        unstrained_lengths: report.real_cables.unwrap().unstrained_lengths,
         external_force: [0.0; 3],
     }
 }

@@ -7,7 +7,6 @@
 //! the inverse solution's lengths. Run once with 0 repeats and subtract the set-up.
 use cablestab::plant::{Plant, PlantInput, PlantSpec, PlantState};
 use cablestab::trajectory::Spiral;
-use cablestab::winch::winch_lengths;
 use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
 
 const STEP: f64 = 1e-3;
@@ -30,9 +29,12 @@ fn main() {
     .unwrap();
     let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
     let lengths = |pose: &PoseInput| PlantInput {
-        unstrained_lengths: winch_lengths(&robot, &context.evaluate(pose, None).unwrap())
+        unstrained_lengths: context
+            .evaluate(pose, None)
             .unwrap()
-            .unstrained,
+            .real_cables
+            .unwrap()
+            .unstrained_lengths,
         external_force: [0.0; 3],
     };
     match mode.as_str() {

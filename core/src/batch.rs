@@ -7,9 +7,10 @@
 //! under a pulley, a non-finite number) becomes a row of [`record::UNEVALUATED`] zeros
 //! with its reason, as in every door.
 
+use crate::evaluation::StabilityContext;
 use crate::pose::PoseInput;
 use crate::record::{self, COLUMN_COUNT};
-use crate::stability::{StabilityContext, TrajectoryWarmStart};
+use crate::stability::TrajectoryWarmStart;
 
 /// Poses of one warm-started run, the same in every door that evaluates many poses
 /// (`cablestab batch`, Python's `evaluate`), so that they give the same bits. A cold

@@ -9,6 +9,8 @@
 //! - [`elastic`]: Irvine's elastic catenary of one cable (docs/SPEC.md 12);
 //! - [`tension`]: the exact min-variance tension distribution (docs/SPEC.md 3);
 //! - [`stability`]: the stability index (docs/SPEC.md 4);
+//! - [`evaluation`]: one whole pose, its distributions, index and real cables, in one
+//!   [`PoseReport`] (docs/SPEC.md 4, 11);
 //! - [`gra`]: grey relational analysis (docs/SPEC.md 6);
 //! - [`trajectory`] and [`study`]: the paper's spiral study (docs/SPEC.md 5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
@@ -32,6 +34,7 @@ pub mod batch;
 pub mod cable;
 pub mod elastic;
 pub mod error;
+pub mod evaluation;
 pub mod forward;
 #[cfg(feature = "elastic")]
 pub mod plant;
@@ -63,4 +66,5 @@ mod vec3;
 pub mod winch;
 pub mod workspace;
 
-pub use stability::{PoseReport, Stability, StabilityContext, StabilityFactors, StabilityFlags};
+pub use evaluation::{PoseReport, StabilityContext};
+pub use stability::{Stability, StabilityFactors, StabilityFlags};

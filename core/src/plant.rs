@@ -15,10 +15,11 @@ use thiserror::Error;
 
 use crate::cable::CableModel;
 use crate::error::{finite, finite3, positive, InputError};
+use crate::evaluation::StabilityContext;
 use crate::forward::{forward_statics, ForwardError, ForwardInput};
 use crate::pose::{PoseInput, MAX_SPEED};
 use crate::robot::{at_most, at_most_axis, within_coordinates, Robot, MAX_COORDINATE, MAX_FORCE};
-use crate::stability::{StabilityContext, TrajectoryWarmStart};
+use crate::stability::TrajectoryWarmStart;
 use crate::stiffness::Stiffness;
 
 mod cables;

@@ -1,7 +1,7 @@
 //! What real cables add to a pose report (docs/SPEC.md section 12.5): the winch
 //! lengths, the stretches and the lowest natural frequency, computed in one pass from
 //! a solved distribution. Every pose report carries them
-//! ([`crate::stability::PoseReport::real_cables`]).
+//! ([`crate::evaluation::PoseReport::real_cables`]).
 
 use serde::{Deserialize, Serialize};
 

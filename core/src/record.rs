@@ -18,7 +18,7 @@ use std::fmt;
 use crate::cable::CableState;
 use crate::elastic::ElasticError;
 use crate::error::InputError;
-use crate::stability::PoseReport;
+use crate::evaluation::PoseReport;
 use crate::tension::Infeasibility;
 
 /// Which inputs of a pose a column depends on (a bit set).

@@ -433,14 +433,14 @@ mod tests {
 pub struct DetailedReport<'a> {
     /// The report.
     #[serde(flatten)]
-    pub report: &'a crate::stability::PoseReport,
+    pub report: &'a crate::evaluation::PoseReport,
     /// dT_P, dT_B and dH with respect to x, y, z, ax, ay, az, fex, fey, fez.
     pub sensitivity: Option<TensionSensitivity>,
 }
 
 impl<'a> DetailedReport<'a> {
     /// The report of `pose` with the Jacobian of its distribution.
-    pub fn new(robot: &Robot, model: CableModel, pose: &PoseInput, report: &'a crate::stability::PoseReport) -> Self {
+    pub fn new(robot: &Robot, model: CableModel, pose: &PoseInput, report: &'a crate::evaluation::PoseReport) -> Self {
         let sensitivity = report
             .distribution
             .as_ref()

@@ -15,8 +15,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::error::{finite, finite3, InputError};
+use crate::evaluation::StabilityContext;
 use crate::pose::PoseInput;
-use crate::stability::StabilityContext;
 use crate::tension::{solve_tensions, Constraint, Infeasibility, SolveError, SolveOptions, TensionDistribution};
 use crate::vec3::dot;
 

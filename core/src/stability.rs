@@ -17,17 +17,13 @@
 use serde::{Deserialize, Serialize};
 
 use crate::cable::CableModel;
-use crate::elastic::ElasticError;
 use crate::error::InputError;
 use crate::pose::PoseInput;
-use crate::real_cables::{real_cables, RealCables};
 use crate::robot::Robot;
-use crate::tension::{
-    solve_tensions, tension_distribution, Infeasibility, SolveError, SolveOptions, TensionDistribution,
-};
+use crate::tension::{solve_tensions, SolveError, SolveOptions, TensionDistribution};
 
 /// Trajectory samples skip the lambda interval (see [`SolveOptions`]).
-const TRAJECTORY: SolveOptions = SolveOptions { lambda_interval: false };
+pub(crate) const TRAJECTORY: SolveOptions = SolveOptions { lambda_interval: false };
 
 /// Bisection tolerance on z_M, m (docs/SPEC.md section 4: 1 mm, or 8 ulps of the
 /// height where those are coarser, section 10.4).
@@ -101,62 +97,6 @@ impl Stability {
     }
 }
 
-/// Everything the core says about one pose.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PoseReport {
-    /// The pose evaluated.
-    pub pose: PoseInput,
-    /// The cable model used.
-    pub model: CableModel,
-    /// The tension distribution at P, when feasible.
-    pub distribution: Option<TensionDistribution>,
-    /// Why P has no distribution, when infeasible.
-    pub infeasibility: Option<Infeasibility>,
-    /// Why Q, the midline point at P's height, has no distribution, when infeasible
-    /// (the index is then 0 even if P is feasible).
-    pub midline_infeasibility: Option<Infeasibility>,
-    /// The stability index.
-    pub stability: Stability,
-    /// Winch lengths, stretches and f_min at P (docs/SPEC.md section 12.5), when P is
-    /// feasible and they could be computed.
-    pub real_cables: Option<RealCables>,
-    /// Why a feasible P has no real-cable outputs (a per-cable elastic solve failed);
-    /// the pose record gives it as the reason (docs/SPEC.md section 11).
-    #[serde(skip)]
-    pub real_cables_failure: Option<ElasticError>,
-}
-
-impl PoseReport {
-    /// True when P has a feasible distribution (`feasible` of docs/SPEC.md section 4).
-    pub fn feasible(&self) -> bool {
-        self.distribution.is_some()
-    }
-
-    /// True when the stability index is defined (`stable` of docs/SPEC.md section 4):
-    /// P and its midline point Q are both feasible.
-    pub fn stable(&self) -> bool {
-        self.stability.flags.stable
-    }
-
-    /// The lowest natural frequency f_min with the winches locked, Hz (docs/SPEC.md
-    /// section 12.4), when P is feasible and its stiffness positive definite.
-    pub fn lowest_frequency(&self) -> Option<f64> {
-        self.real_cables.as_ref()?.lowest_frequency
-    }
-
-    /// The largest tension of the four cables at either end, `max_i max(T_P,i, T_B,i)`,
-    /// N, when P is feasible.
-    pub fn largest_tension(&self) -> Option<f64> {
-        let cables = &self.distribution.as_ref()?.cables;
-        Some(
-            cables
-                .iter()
-                .map(|c| c.tension_effector.max(c.tension_pulley))
-                .fold(0.0, f64::max),
-        )
-    }
-}
-
 /// The weakest cable of a solved pose: its tension `T_P` and chord slope `c/l`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WeakestCable {
@@ -167,7 +107,8 @@ pub struct WeakestCable {
 }
 
 impl WeakestCable {
-    fn of(distribution: &TensionDistribution) -> Self {
+    /// The weakest cable of `distribution`.
+    pub fn of(distribution: &TensionDistribution) -> Self {
         let cable = distribution.cables[distribution.weakest_cable()];
         WeakestCable {
             tension: cable.tension_effector,
@@ -261,211 +202,56 @@ pub fn predicted_start(last: Option<[f64; 4]>, recent: &[Option<[f64; 4]>; 3]) -
     Some(if plausible(linear, latest) { linear } else { *latest })
 }
 
-/// A robot and cable model with the top of the midline M solved once (z_M cached).
-#[derive(Debug, Clone)]
-pub struct StabilityContext {
-    robot: Robot,
-    model: CableModel,
-    midline_top: f64,
+/// The index of a pose at `speed` from its distribution at P and at Q and the weakest
+/// cable `top` at M (docs/SPEC.md
+/// section 4), with the margin of section 14.1: `margin = Omega_d - omega_min` and
+/// `within_margin` when the index is defined, `|v| <= v_max` and the margin is not
+/// negative. Everything is 0 (and false) but f(v) when P or Q is infeasible.
+pub fn index_of(
+    robot: &Robot,
     top: WeakestCable,
-}
-
-impl StabilityContext {
-    /// Prepares the index for `robot` and `model`: takes z_M from the robot, or
-    /// computes it as the highest midline point with a feasible static distribution
-    /// (bisection to 1 mm).
-    pub fn new(robot: Robot, model: CableModel) -> Result<Self, InputError> {
-        let midline_top = match robot.spec().midline_top {
-            Some(z) => z,
-            None => highest_feasible_midline_point(&robot, model)?,
-        };
-        let [xc, yc] = robot.midline();
-        let top = match tension_distribution(&robot, model, &PoseInput::at_rest([xc, yc, midline_top]), None) {
-            Ok(distribution) => WeakestCable::of(&distribution),
-            Err(SolveError::Input(e)) => {
-                return Err(InputError::invalid(
-                    "robot.midline_top",
-                    format!("cannot be solved: {e}"),
-                ))
-            }
-            Err(e @ SolveError::NotConverged { .. }) => {
-                return Err(InputError::invalid(
-                    "robot.midline_top",
-                    format!("solver did not converge: {e}"),
-                ))
-            }
-            Err(SolveError::Infeasible(why)) => {
-                return Err(InputError::invalid(
-                    "robot.midline_top",
-                    format!("z_M = {midline_top} m has no feasible static distribution ({why})"),
-                ))
-            }
-        };
-        Ok(StabilityContext {
-            robot,
-            model,
-            midline_top,
-            top,
-        })
-    }
-
-    /// The robot.
-    pub fn robot(&self) -> &Robot {
-        &self.robot
-    }
-
-    /// The cable model.
-    pub fn model(&self) -> CableModel {
-        self.model
-    }
-
-    /// Height z_M of the top of the midline, m.
-    pub fn midline_top(&self) -> f64 {
-        self.midline_top
-    }
-
-    /// The weakest cable at M.
-    pub fn top(&self) -> WeakestCable {
-        self.top
-    }
-
-    /// Evaluates one pose; `warm_start` is the horizontal forces at a nearby P.
-    pub fn evaluate(&self, pose: &PoseInput, warm_start: Option<&[f64; 4]>) -> Result<PoseReport, InputError> {
-        let mut warm = TrajectoryWarmStart {
-            effector: warm_start.copied(),
-            ..TrajectoryWarmStart::default()
-        };
-        self.evaluate_along(pose, &mut warm)
-    }
-
-    /// Evaluates one sample of a trajectory, starting P and Q from the forces predicted
-    /// by the previous samples ([`TrajectoryWarmStart::effector_start`]) and updating
-    /// `warm` for the next.
-    pub fn evaluate_along(&self, pose: &PoseInput, warm: &mut TrajectoryWarmStart) -> Result<PoseReport, InputError> {
-        // A sample that fails is recorded as infeasible: the next start then does not
-        // extrapolate across it.
-        let midline = pose
-            .validate()
-            .and_then(|()| self.midline_at(pose.position[2], warm.midline_start().as_ref()));
-        let q = midline.as_ref().ok().and_then(|q| q.as_ref().ok());
-        warm.record_midline(q.map(TensionDistribution::horizontal_forces));
-        let report = midline.and_then(|q| self.evaluate_given_midline(pose, warm.effector_start().as_ref(), &q));
-        let p = report.as_ref().ok().and_then(|r| r.distribution.as_ref());
-        warm.record_effector(p.map(TensionDistribution::horizontal_forces));
-        report
-    }
-
-    /// The static distribution at Q = (x_c, y_c, z), or why Q is infeasible.
-    pub fn midline_at(
-        &self,
-        height: f64,
-        warm_start: Option<&[f64; 4]>,
-    ) -> Result<Result<TensionDistribution, Infeasibility>, InputError> {
-        let [xc, yc] = self.robot.midline();
-        let pose = PoseInput::at_rest([xc, yc, height]);
-        match solve_tensions(&self.robot, self.model, &pose, warm_start, TRAJECTORY) {
-            Ok(d) => Ok(Ok(d)),
-            Err(SolveError::Infeasible(why)) => Ok(Err(why)),
-            Err(SolveError::Input(e)) => Err(e),
-            Err(e @ SolveError::NotConverged { .. }) => Err(not_converged(e)),
-        }
-    }
-
-    /// Evaluates a pose whose midline point Q is already solved ([`Self::midline_at`]).
-    pub fn evaluate_given_midline(
-        &self,
-        pose: &PoseInput,
-        warm_start: Option<&[f64; 4]>,
-        midline: &Result<TensionDistribution, Infeasibility>,
-    ) -> Result<PoseReport, InputError> {
-        // A single pose reports the lambda interval; trajectory samples skip it.
-        let options = if warm_start.is_some() {
-            TRAJECTORY
-        } else {
-            SolveOptions::default()
-        };
-        let (distribution, infeasibility) = match solve_tensions(&self.robot, self.model, pose, warm_start, options) {
-            Ok(d) => (Some(d), None),
-            Err(SolveError::Infeasible(why)) => (None, Some(why)),
-            Err(SolveError::Input(e)) => return Err(e),
-            Err(e @ SolveError::NotConverged { .. }) => return Err(not_converged(e)),
-        };
-        let (real_cables, real_cables_failure) = match &distribution {
-            Some(d) => match real_cables(&self.robot, pose.position, d) {
-                Ok(cables) => (Some(cables), None),
-                Err(e) => (None, Some(e)),
-            },
-            None => (None, None),
-        };
-        let stability = self.stability_of(distribution.as_ref(), midline.as_ref().ok(), pose.speed());
-        Ok(PoseReport {
-            pose: *pose,
-            model: self.model,
-            distribution,
-            infeasibility,
-            midline_infeasibility: midline.as_ref().err().cloned(),
-            stability,
-            real_cables,
-            real_cables_failure,
-        })
-    }
-}
-
-impl StabilityContext {
-    /// The index of a pose at `speed` from its distribution at P and at Q (docs/SPEC.md
-    /// section 4), with the margin of section 14.1: `margin = Omega_d - omega_min` and
-    /// `within_margin` when the index is defined, `|v| <= v_max` and the margin is not
-    /// negative. Everything is 0 (and false) but f(v) when P or Q is infeasible.
-    pub fn stability_of(
-        &self,
-        effector: Option<&TensionDistribution>,
-        midline: Option<&TensionDistribution>,
-        speed: f64,
-    ) -> Stability {
-        let spec = self.robot.spec();
-        let (velocity_factor, speed_exceeded) = velocity_factor(speed, spec.speed_max);
-        let (Some(d), Some(q)) = (effector, midline) else {
-            return Stability {
-                velocity_factor,
-                flags: StabilityFlags {
-                    speed_exceeded,
-                    ..StabilityFlags::default()
-                },
-                ..Stability::default()
-            };
-        };
-        let (p, q) = (WeakestCable::of(d), WeakestCable::of(q));
-        let m = self.top;
-        let factors = StabilityFactors {
-            tension_horizontal: p.tension / q.tension,
-            position_horizontal: p.chord_slope / q.chord_slope,
-            tension_vertical: q.tension / m.tension,
-            position_vertical: m.chord_slope / q.chord_slope,
-        };
-        let omega_s = static_index(&factors, &self.robot);
-        let omega_d = omega_s * velocity_factor;
-        let margin = omega_d - spec.omega_min;
-        let unit = 0.0..=1.0;
-        Stability {
-            factors,
-            omega_s,
+    effector: Option<&TensionDistribution>,
+    midline: Option<&TensionDistribution>,
+    speed: f64,
+) -> Stability {
+    let spec = robot.spec();
+    let (velocity_factor, speed_exceeded) = velocity_factor(speed, spec.speed_max);
+    let (Some(d), Some(q)) = (effector, midline) else {
+        return Stability {
             velocity_factor,
-            omega_d,
-            margin,
-            weakest_cable: Some(d.weakest_cable()),
             flags: StabilityFlags {
-                stable: true,
                 speed_exceeded,
-                index_outside_unit: !unit.contains(&omega_s) || !unit.contains(&omega_d),
-                within_margin: !speed_exceeded && margin >= 0.0,
+                ..StabilityFlags::default()
             },
-        }
+            ..Stability::default()
+        };
+    };
+    let (p, q) = (WeakestCable::of(d), WeakestCable::of(q));
+    let m = top;
+    let factors = StabilityFactors {
+        tension_horizontal: p.tension / q.tension,
+        position_horizontal: p.chord_slope / q.chord_slope,
+        tension_vertical: q.tension / m.tension,
+        position_vertical: m.chord_slope / q.chord_slope,
+    };
+    let omega_s = static_index(&factors, robot);
+    let omega_d = omega_s * velocity_factor;
+    let margin = omega_d - spec.omega_min;
+    let unit = 0.0..=1.0;
+    Stability {
+        factors,
+        omega_s,
+        velocity_factor,
+        omega_d,
+        margin,
+        weakest_cable: Some(d.weakest_cable()),
+        flags: StabilityFlags {
+            stable: true,
+            speed_exceeded,
+            index_outside_unit: !unit.contains(&omega_s) || !unit.contains(&omega_d),
+            within_margin: !speed_exceeded && margin >= 0.0,
+        },
     }
-}
-
-/// A pose the solver could not answer, until the pose record reports it as a reason.
-fn not_converged(error: SolveError) -> InputError {
-    InputError::invalid("pose", format!("solver did not converge: {error}"))
 }
 
 /// `Omega_s = (p1 R_Th + p2 R_sh)(q1 R_Tv + q2 R_sv)`.
@@ -540,6 +326,7 @@ pub fn highest_feasible_midline_point(robot: &Robot, model: CableModel) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::evaluation::StabilityContext;
     use crate::trajectory::Spiral;
 
     #[test]

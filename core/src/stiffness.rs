@@ -18,8 +18,8 @@ use crate::cable::{CableModel, CableSpan};
 use crate::elastic::{in_plane_stiffness, CableMaterial, ElasticState};
 use crate::pose::cable_spans;
 use crate::robot::Robot;
-use crate::stability::PoseReport;
 use crate::symmetric3::symmetric_eigen;
+use crate::tension::TensionDistribution;
 use crate::winch::cable_states;
 
 /// The stiffness of one catenary cable (elastic or not) on P, 3x3, symmetric
@@ -142,18 +142,18 @@ pub fn stiffness_matrix(
     Some(k)
 }
 
-/// The stiffness at a solved pose, winches locked at the pose's winch lengths; `None`
-/// when P is infeasible, for straight inextensible cables (rigid), or when an elastic
+/// The stiffness at P = `position` of a distribution solved there, winches locked at its
+/// winch lengths; `None` for straight inextensible cables (rigid) or when an elastic
 /// solve fails.
-pub fn pose_stiffness(robot: &Robot, report: &PoseReport) -> Option<Stiffness> {
-    let distribution = report.distribution.as_ref()?;
-    let spans = cable_spans(robot, report.pose.position).ok()?;
+pub fn pose_stiffness(robot: &Robot, position: [f64; 3], distribution: &TensionDistribution) -> Option<Stiffness> {
+    let spans = cable_spans(robot, position).ok()?;
     let states = cable_states(robot, &spans, distribution).ok()?;
-    let k = stiffness_matrix(robot, report.model, &spans, &states)?;
+    let k = stiffness_matrix(robot, distribution.model, &spans, &states)?;
     Some(Stiffness::new(k, robot.spec().end_effector_mass))
 }
 
-/// The natural frequencies of the end-effector at a solved pose, Hz, ascending.
-pub fn natural_frequencies(robot: &Robot, report: &PoseReport) -> Option<[f64; 3]> {
-    pose_stiffness(robot, report)?.frequencies
+/// The natural frequencies of the end-effector at a solved pose, Hz, ascending
+/// ([`pose_stiffness`]).
+pub fn natural_frequencies(robot: &Robot, position: [f64; 3], distribution: &TensionDistribution) -> Option<[f64; 3]> {
+    pose_stiffness(robot, position, distribution)?.frequencies
 }

@@ -6,9 +6,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::cable::CableModel;
 use crate::error::InputError;
+use crate::evaluation::{PoseReport, StabilityContext};
 use crate::gra::{self, GraOptions};
 use crate::robot::Robot;
-use crate::stability::{PoseReport, StabilityContext};
 use crate::trajectory::{evaluate_trajectory, sample_times, Spiral};
 
 /// The paper's Table 3: catenary and straight ranges, in the paper's (swapped)

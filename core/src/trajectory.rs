@@ -13,7 +13,8 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// Largest accepted duration, s, and magnitude of every spiral parameter: with
 /// these bounds every pose of the spiral is finite (section 10.5).
 pub const MAX_TRAJECTORY_PARAMETER: f64 = MAX_COORDINATE;
-use crate::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
+use crate::evaluation::{PoseReport, StabilityContext};
+use crate::stability::TrajectoryWarmStart;
 
 /// The paper's spatial spiral, Eq. 26:
 /// `x = R cos(w t) + x_0`, `y = R sin(w t) + y_0`, `z = v_0 t + a t^2 / 2 + z_0`,

@@ -7,7 +7,6 @@ use crate::cable::{CableModel, CableSpan, CableState};
 use crate::elastic::{solve_for_force, CableMaterial, ElasticError, ElasticState};
 use crate::pose::cable_spans;
 use crate::robot::Robot;
-use crate::stability::PoseReport;
 use crate::tension::TensionDistribution;
 
 /// The four winch lengths of a pose.
@@ -94,13 +93,6 @@ pub fn winch_lengths_of(
         unstrained: states.map(|s| s.unstrained_length),
         stretch: states.map(|s| s.stretch),
     })
-}
-
-/// The winch lengths of a pose report, `None` when P is infeasible (the rule of the
-/// zeros of docs/SPEC.md section 11) or an elastic solve fails.
-pub fn winch_lengths(robot: &Robot, report: &PoseReport) -> Option<WinchLengths> {
-    let distribution = report.distribution.as_ref()?;
-    winch_lengths_of(robot, report.pose.position, distribution).ok()
 }
 
 #[cfg(test)]

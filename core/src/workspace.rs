@@ -13,10 +13,10 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, positive, InputError};
+use crate::evaluation::StabilityContext;
 use crate::pose::PoseInput;
 use crate::robot::Robot;
 use crate::speed_limit::{Motion, SpeedLimit};
-use crate::stability::StabilityContext;
 use crate::tension::{Infeasibility, TensionDistribution};
 
 /// Most cells of a map (docs/SPEC.md section 10.5), the same as the most samples

@@ -3,7 +3,7 @@
 
 use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::plant::{Plant, PlantError, PlantInput, PlantSpec, PlantState};
-use cablestab::winch::{winch_lengths, winch_lengths_of};
+use cablestab::winch::winch_lengths_of;
 use cablestab::{
     solve_tensions, CableModel, PoseInput, Robot, RobotSpec, SolveOptions, StabilityContext, TensionDistribution,
 };
@@ -34,9 +34,9 @@ fn plant(robot: &Robot, model: CableModel, damping: f64, zeta: f64) -> Plant {
 fn inverse(robot: &Robot, model: CableModel, position: [f64; 3]) -> (TensionDistribution, PlantInput) {
     let context = StabilityContext::new(robot.clone(), model).unwrap();
     let report = context.evaluate(&PoseInput::at_rest(position), None).unwrap();
-    let lengths = winch_lengths(robot, &report).expect("a feasible pose");
+    let lengths = report.real_cables.expect("a feasible pose");
     let input = PlantInput {
-        unstrained_lengths: lengths.unstrained,
+        unstrained_lengths: lengths.unstrained_lengths,
         external_force: [0.0; 3],
     };
     (report.distribution.unwrap(), input)

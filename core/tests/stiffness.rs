@@ -141,7 +141,7 @@ fn frequencies_are_the_square_roots_of_the_eigenvalues_over_the_mass() {
     let robot = robot(Some(1e6), 0.188);
     let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
     let report = context.evaluate(&PoseInput::at_rest([30.0, 60.0, 14.0]), None).unwrap();
-    let stiffness = pose_stiffness(&robot, &report).unwrap();
+    let stiffness = pose_stiffness(&robot, report.pose.position, report.distribution.as_ref().unwrap()).unwrap();
     let mass = robot.spec().end_effector_mass;
     let frequencies = stiffness.frequencies.unwrap();
     for (k, frequency) in frequencies.iter().enumerate() {
@@ -181,7 +181,12 @@ fn straight_inextensible_cables_are_rigid_and_the_others_are_not() {
         let robot = robot(ea, 0.188);
         let context = StabilityContext::new(robot.clone(), model).unwrap();
         let report = context.evaluate(&pose, None).unwrap();
-        assert_eq!(pose_stiffness(&robot, &report).is_none(), rigid, "{model:?} {ea:?}");
+        let d = report.distribution.as_ref().unwrap();
+        assert_eq!(
+            pose_stiffness(&robot, pose.position, d).is_none(),
+            rigid,
+            "{model:?} {ea:?}"
+        );
     }
     // The winch lengths exist for every one of them.
     let robot = robot(None, 0.188);
@@ -195,10 +200,11 @@ fn the_real_cable_outputs_of_a_report_agree_with_their_parts() {
     let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
     let report = context.evaluate(&PoseInput::at_rest([30.0, 60.0, 14.0]), None).unwrap();
     let real = report.real_cables.unwrap();
-    let lengths = cablestab::winch::winch_lengths(&robot, &report).unwrap();
+    let (position, d) = (report.pose.position, report.distribution.as_ref().unwrap());
+    let lengths = winch_lengths_of(&robot, position, d).unwrap();
     assert_eq!(real.unstrained_lengths, lengths.unstrained);
     assert_eq!(real.stretches, lengths.stretch);
-    let frequencies = cablestab::stiffness::natural_frequencies(&robot, &report).unwrap();
+    let frequencies = cablestab::stiffness::natural_frequencies(&robot, position, d).unwrap();
     assert_eq!(real.lowest_frequency, Some(frequencies[0]));
     // An infeasible pose has none (the rule of the zeros).
     let outside = context

@@ -47,8 +47,8 @@ fn relative(path: &Path) -> String {
 // ---- the core's modules form a DAG ----
 
 /// The core's top-level module of each file (`tension/catenary.rs` is `tension`) and
-/// the top-level modules its `use crate::` lines name, test modules left out (a test
-/// may use any module).
+/// the top-level modules its `use crate::` lines and its paths `crate::name::` in code
+/// name, comments and test modules left out (a test may use any module).
 fn core_graph() -> BTreeMap<String, BTreeSet<String>> {
     let src = repo().join("core/src");
     let modules: BTreeSet<String> = files(&src, &[".rs"])
@@ -69,18 +69,24 @@ fn core_graph() -> BTreeMap<String, BTreeSet<String>> {
             let line = line.trim_start();
             let line = line.strip_prefix("pub ").unwrap_or(line);
             let line = line.strip_prefix("pub(crate) ").unwrap_or(line);
+            let mut add = |name: String| {
+                if name != from && modules.contains(&name) {
+                    graph.get_mut(&from).expect("a module").insert(name);
+                }
+            };
             let Some(used) = line.strip_prefix("use crate::") else {
+                if !line.starts_with("//") {
+                    inline_paths(line).into_iter().for_each(&mut add);
+                }
                 continue;
             };
             let mut statement = used.to_string();
             while !statement.contains(';') {
                 statement.push_str(lines.next().unwrap_or(";"));
             }
-            for name in used_modules(statement.split(';').next().unwrap_or_default()) {
-                if name != from && modules.contains(&name) {
-                    graph.get_mut(&from).expect("a module").insert(name);
-                }
-            }
+            used_modules(statement.split(';').next().unwrap_or_default())
+                .into_iter()
+                .for_each(add);
         }
     }
     graph
@@ -90,6 +96,17 @@ fn top_module(src: &Path, path: &Path) -> String {
     let rel = path.strip_prefix(src).expect("under src");
     let first = rel.components().next().expect("a file").as_os_str().to_string_lossy();
     first.trim_end_matches(".rs").to_string()
+}
+
+/// The module of each path `crate::name::` written in a line of code (`name`).
+fn inline_paths(line: &str) -> Vec<String> {
+    line.split("crate::")
+        .skip(1)
+        .filter_map(|rest| {
+            let name: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            rest[name.len()..].starts_with("::").then_some(name)
+        })
+        .collect()
 }
 
 /// The first path segment of each tree of `use crate::{a::X, b}` (`a`, `b`).
@@ -179,14 +196,8 @@ fn cycles(graph: &BTreeMap<String, BTreeSet<String>>) -> Vec<BTreeSet<String>> {
     walk.out
 }
 
-/// The one cycle the core has today: `stability` evaluates the whole pose with the real
-/// cables, which need the stiffness and the winch lengths, and both of those read the
-/// pose's report, `stability::PoseReport`. Moving the report and its pipeline into a
-/// module of their own removes it; the test then says to empty this list.
-const KNOWN_CYCLE: [&str; 4] = ["real_cables", "stability", "stiffness", "winch"];
-
 #[test]
-fn the_core_modules_form_a_dag_but_for_the_known_cycle() {
+fn the_core_modules_form_a_dag() {
     let graph = core_graph();
     assert!(
         graph["tension"].contains("cable"),
@@ -196,18 +207,16 @@ fn the_core_modules_form_a_dag_but_for_the_known_cycle() {
         graph["symmetric3"].contains("vec3"),
         "and `use crate::{{..}}` trees: {graph:?}"
     );
-    let known: BTreeSet<String> = KNOWN_CYCLE.iter().map(|s| s.to_string()).collect();
-    let found = cycles(&graph);
-    for cycle in &found {
-        assert!(
-            cycle == &known,
-            "a cycle among the core's modules: {cycle:?} (edges: {:?})",
-            cycle.iter().map(|m| (m, &graph[m])).collect::<Vec<_>>()
-        );
-    }
     assert!(
-        found.contains(&known),
-        "the known cycle {known:?} is gone or smaller: remove it from KNOWN_CYCLE (found {found:?})"
+        graph["robot"].contains("elastic"),
+        "and paths `crate::name::` in code: {graph:?}"
+    );
+    let found = cycles(&graph);
+    let edges = |cycle: &BTreeSet<String>| cycle.iter().map(|m| (m.clone(), graph[m].clone())).collect::<Vec<_>>();
+    assert!(
+        found.is_empty(),
+        "cycles among the core's modules: {:?}",
+        found.iter().map(edges).collect::<Vec<_>>()
     );
 }
 
@@ -226,6 +235,10 @@ fn the_cycle_finder_finds_cycles_and_only_them() {
     assert_eq!(found, vec![["a", "b", "c"].iter().map(|s| s.to_string()).collect()]);
     assert_eq!(used_modules("{a::X, b, c::{d, e}}"), ["a", "b", "c"]);
     assert_eq!(used_modules("tension::{Constraint, SolveError}"), ["tension"]);
+    assert_eq!(
+        inline_paths("let m = crate::winch::material(crate::x, crate::y::Z);"),
+        ["winch", "y"]
+    );
 }
 
 // ---- fmi knows nothing of robots ----

@@ -7,13 +7,14 @@
 use std::collections::BTreeMap;
 
 use cablestab::cable::catenary_profile;
+use cablestab::evaluation::{PoseReport, StabilityContext};
 use cablestab::forward::{forward_statics, ForwardError, ForwardInput};
 use cablestab::gra::{self, Criterion, GraOptions};
 use cablestab::pose::cable_spans;
 use cablestab::record::{self, ColumnKind, COLUMNS, COLUMN_COUNT};
 use cablestab::single_cable::CableGiven;
 use cablestab::speed_limit::{Motion, SpeedLimit, SpeedLimitError};
-use cablestab::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
+use cablestab::stability::TrajectoryWarmStart;
 use cablestab::study::{paper_study, StudyParameters};
 use cablestab::workspace::{workspace_row, WorkspaceGrid};
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec};

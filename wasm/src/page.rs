@@ -4,8 +4,8 @@
 //! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,
 //! tested natively like [`crate::api`].
 
+use cablestab::evaluation::{PoseReport, StabilityContext};
 use cablestab::single_cable::CableGiven;
-use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4, PAPER_ZETAS};
 use cablestab::tension::Constraint;
 use cablestab::trajectory::{sample_times, Spiral};

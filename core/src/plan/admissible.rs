@@ -5,8 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use super::path::PathPoint;
 use super::PlanLimits;
+use crate::evaluation::StabilityContext;
 use crate::pose::{norm3, PoseInput};
-use crate::stability::StabilityContext;
 use crate::tension::{Constraint, Infeasibility, TensionDistribution};
 use crate::vec3::dot;
 

@@ -23,8 +23,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::error::{finite, positive, InputError};
+use crate::evaluation::StabilityContext;
 use crate::pose::{norm3, PoseInput};
-use crate::stability::StabilityContext;
 pub use admissible::Limit;
 use admissible::{pose_at, GridPoint};
 pub use path::{Curve, Path, PathPoint};
