@@ -9,9 +9,9 @@ use std::hint::black_box;
 
 use cablestab::cable::catenary_ends;
 use cablestab::pose::cable_spans;
-use cablestab::stability::TrajectoryWarmStart;
 use cablestab::study::{paper_study, StudyParameters};
 use cablestab::trajectory::Spiral;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -11,8 +11,8 @@
 use cablestab::cable::catenary_ends;
 use cablestab::pose::cable_spans;
 use cablestab::real_cables::real_cables;
-use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
 

@@ -7,8 +7,8 @@
 //! where the tensions differ by more than 1e-9 relative are printed. With `predicted`
 //! each start is `TrajectoryWarmStart::effector_start` of the samples before (the
 //! extrapolation of docs/SPEC.md 10.5) instead of the previous sample's forces.
-use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, TensionDistribution};
 
 /// A fixed linear congruential sequence in [0, 1): the same robots and spirals every run.

@@ -10,7 +10,7 @@
 use crate::evaluation::StabilityContext;
 use crate::pose::PoseInput;
 use crate::record::{self, COLUMN_COUNT};
-use crate::stability::TrajectoryWarmStart;
+use crate::trajectory::TrajectoryWarmStart;
 
 /// Poses of one warm-started run, the same in every door that evaluates many poses
 /// (`cablestab batch`, Python's `evaluate`), so that they give the same bits. A cold

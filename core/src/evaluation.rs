@@ -11,9 +11,7 @@ use crate::error::InputError;
 use crate::pose::PoseInput;
 use crate::real_cables::{real_cables, RealCables};
 use crate::robot::Robot;
-use crate::stability::{
-    highest_feasible_midline_point, index_of, Stability, TrajectoryWarmStart, WeakestCable, TRAJECTORY,
-};
+use crate::stability::{highest_feasible_midline_point, index_of, Stability, WeakestCable, TRAJECTORY};
 use crate::tension::{
     solve_tensions, tension_distribution, Infeasibility, SolveError, SolveOptions, TensionDistribution,
 };
@@ -144,28 +142,9 @@ impl StabilityContext {
 
     /// Evaluates one pose; `warm_start` is the horizontal forces at a nearby P.
     pub fn evaluate(&self, pose: &PoseInput, warm_start: Option<&[f64; 4]>) -> Result<PoseReport, InputError> {
-        let mut warm = TrajectoryWarmStart {
-            effector: warm_start.copied(),
-            ..TrajectoryWarmStart::default()
-        };
-        self.evaluate_along(pose, &mut warm)
-    }
-
-    /// Evaluates one sample of a trajectory, starting P and Q from the forces predicted
-    /// by the previous samples ([`TrajectoryWarmStart::effector_start`]) and updating
-    /// `warm` for the next.
-    pub fn evaluate_along(&self, pose: &PoseInput, warm: &mut TrajectoryWarmStart) -> Result<PoseReport, InputError> {
-        // A sample that fails is recorded as infeasible: the next start then does not
-        // extrapolate across it.
-        let midline = pose
-            .validate()
-            .and_then(|()| self.midline_at(pose.position[2], warm.midline_start().as_ref()));
-        let q = midline.as_ref().ok().and_then(|q| q.as_ref().ok());
-        warm.record_midline(q.map(TensionDistribution::horizontal_forces));
-        let report = midline.and_then(|q| self.evaluate_given_midline(pose, warm.effector_start().as_ref(), &q));
-        let p = report.as_ref().ok().and_then(|r| r.distribution.as_ref());
-        warm.record_effector(p.map(TensionDistribution::horizontal_forces));
-        report
+        pose.validate()?;
+        let midline = self.midline_at(pose.position[2], None)?;
+        self.evaluate_given_midline(pose, warm_start, &midline)
     }
 
     /// The static distribution at Q = (x_c, y_c, z), or why Q is infeasible.

@@ -19,8 +19,8 @@ use crate::evaluation::StabilityContext;
 use crate::forward::{forward_statics, ForwardError, ForwardInput};
 use crate::pose::{PoseInput, MAX_SPEED};
 use crate::robot::{at_most, at_most_axis, within_coordinates, Robot, MAX_COORDINATE, MAX_FORCE};
-use crate::stability::TrajectoryWarmStart;
 use crate::stiffness::Stiffness;
+use crate::trajectory::TrajectoryWarmStart;
 
 mod cables;
 mod dynamics;

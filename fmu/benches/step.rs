@@ -13,8 +13,8 @@ use std::ffi::{c_void, CString};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::{CableModel, Robot, StabilityContext};
 use cablestab_fmu::description::{token, FmiVersion};
 use cablestab_fmu::fmi2::{self, CallbackFunctions};

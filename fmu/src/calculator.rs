@@ -5,7 +5,7 @@
 //! The unit has no continuous states and no events: every output is an algebraic
 //! function of the pose, so Co-Simulation and Model Exchange give the same numbers.
 
-use cablestab::stability::TrajectoryWarmStart;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab_fmi::instance::{Logger, Status};
 use cablestab_fmi::{read_f64s, write_f64s, Model, ModelInfo};
 

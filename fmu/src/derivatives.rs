@@ -20,7 +20,7 @@
 //! output depends on the inputs locally: every derivative is 0.
 
 use cablestab::sensitivity::{tension_sensitivity, TensionSensitivity};
-use cablestab::stability::TrajectoryWarmStart;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::{solve_tensions, SolveOptions};
 
 use crate::model::{compute, PoseSource, Setup};

@@ -4,8 +4,8 @@
 //! writes every output; the FMI layers ([`crate::fmi2`], [`crate::fmi3`]) only move
 //! values and manage the call sequence.
 
-use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights};
 
 use cablestab::record::{self, COLUMN_COUNT};

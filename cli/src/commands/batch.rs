@@ -22,7 +22,7 @@ use std::sync::mpsc;
 
 use cablestab::record::{self, ColumnKind, COLUMNS};
 use cablestab::speed_limit::{self, Motion, SpeedLimit};
-use cablestab::stability::TrajectoryWarmStart;
+use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::{InputError, PoseInput, StabilityContext};
 use rayon::prelude::*;
 

@@ -803,7 +803,7 @@ impl Plan {
         context: &StabilityContext,
         per_interval: usize,
     ) -> Result<Vec<(f64, [f64; 4])>, WinchError> {
-        let mut warm = crate::stability::TrajectoryWarmStart::default();
+        let mut warm = crate::trajectory::TrajectoryWarmStart::default();
         self.poses(per_interval)
             .into_iter()
             .map(|(time, pose)| {

@@ -1,11 +1,17 @@
 //! Trajectories: the paper's spiral (docs/SPEC.md section 5) and evaluation of a pose
-//! sequence with warm starts.
+//! sequence with warm starts (`warm_start.rs`: the start of each sample predicted from
+//! the last three, section 10.5).
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, positive, InputError};
+use crate::evaluation::{PoseReport, StabilityContext};
 use crate::pose::PoseInput;
 use crate::robot::{at_most, MAX_COORDINATE};
+
+mod warm_start;
+
+pub use warm_start::{predicted_start, TrajectoryWarmStart};
 
 /// Most samples of a trajectory or study (docs/SPEC.md section 10.5): ten million
 /// poses of the study hold about 2 GB of results.
@@ -13,8 +19,6 @@ pub const MAX_SAMPLES: usize = 10_000_000;
 /// Largest accepted duration, s, and magnitude of every spiral parameter: with
 /// these bounds every pose of the spiral is finite (section 10.5).
 pub const MAX_TRAJECTORY_PARAMETER: f64 = MAX_COORDINATE;
-use crate::evaluation::{PoseReport, StabilityContext};
-use crate::stability::TrajectoryWarmStart;
 
 /// The paper's spatial spiral, Eq. 26:
 /// `x = R cos(w t) + x_0`, `y = R sin(w t) + y_0`, `z = v_0 t + a t^2 / 2 + z_0`,
