@@ -10,7 +10,7 @@ use cablestab::pose::cable_spans;
 use cablestab::real_cables::real_cables;
 use cablestab::stiffness::{stiffness_matrix, Stiffness};
 use cablestab::trajectory::Spiral;
-use cablestab::winch::{cable_states, winch_lengths_of};
+use cablestab::winch::cable_states;
 use cablestab::{solve_tensions, tension_distribution, CableModel, PoseInput, Robot, RobotSpec, SolveOptions};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -67,7 +67,8 @@ fn inverse(c: &mut Criterion) {
         c.bench_function(&format!("{name} winch lengths of a solved pose"), |b| {
             b.iter(|| {
                 k = (k + 1) % poses.len();
-                winch_lengths_of(&robot, poses[k].position, black_box(&distributions[k]))
+                let spans = cable_spans(&robot, poses[k].position).unwrap();
+                cable_states(&robot, &spans, black_box(&distributions[k]))
             })
         });
         c.bench_function(
@@ -90,7 +91,7 @@ fn forward(c: &mut Criterion) {
             .map(|p| {
                 let d = tension_distribution(&robot, CableModel::Catenary, p, None).unwrap();
                 ForwardInput {
-                    lengths: winch_lengths_of(&robot, p.position, &d).unwrap().unstrained,
+                    lengths: real_cables(&robot, p.position, &d).unwrap().unstrained_lengths,
                     external_force: [0.0; 3],
                     guess: None,
                 }

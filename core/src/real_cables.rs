@@ -25,7 +25,9 @@ pub struct RealCables {
     pub lowest_frequency: Option<f64>,
 }
 
-/// The real-cable outputs of a distribution solved at `position`.
+/// The real-cable outputs of a distribution solved at `position`: the winch lengths and
+/// stretches of [`cable_states`] and f_min of their stiffness
+/// ([`Stiffness::lowest_frequency_of`]).
 pub fn real_cables(
     robot: &Robot,
     position: [f64; 3],

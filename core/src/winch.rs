@@ -1,22 +1,11 @@
-//! Winch lengths: the unstrained length each winch pays out at a solved pose
-//! (inverse kinematics with sag and stretch, docs/SPEC.md section 12.2).
-
-use serde::{Deserialize, Serialize};
+//! The cables of a solved pose as elastic states: the unstrained length each winch
+//! pays out and the stretch (inverse kinematics with sag and stretch, docs/SPEC.md
+//! section 12.2); [`crate::real_cables::real_cables`] gives them with f_min.
 
 use crate::cable::{CableModel, CableSpan, CableState};
 use crate::elastic::{solve_for_force, CableMaterial, ElasticError, ElasticState};
-use crate::pose::cable_spans;
 use crate::robot::Robot;
 use crate::tension::TensionDistribution;
-
-/// The four winch lengths of a pose.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct WinchLengths {
-    /// Unstrained lengths `L0_i`, m: what winch i must command.
-    pub unstrained: [f64; 4],
-    /// Stretches `L_i - L0_i`, m (0 for inextensible cables).
-    pub stretch: [f64; 4],
-}
 
 /// The cable material of a robot for a cable model: the straight model is massless.
 pub fn material(robot: &Robot, model: CableModel) -> CableMaterial {
@@ -81,23 +70,10 @@ fn solved_state(material: &CableMaterial, model: CableModel, cable: &CableState)
     })
 }
 
-/// The winch lengths of a distribution solved at `position` (see [`cable_states`]).
-pub fn winch_lengths_of(
-    robot: &Robot,
-    position: [f64; 3],
-    distribution: &TensionDistribution,
-) -> Result<WinchLengths, ElasticError> {
-    let spans = cable_spans(robot, position)?;
-    let states = cable_states(robot, &spans, distribution)?;
-    Ok(WinchLengths {
-        unstrained: states.map(|s| s.unstrained_length),
-        stretch: states.map(|s| s.stretch),
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::pose::cable_spans;
     use crate::robot::RobotSpec;
     use crate::trajectory::Spiral;
 

@@ -4,7 +4,7 @@
 
 use cablestab::cable::{CableSpan, CableState};
 use cablestab::elastic::{elastic_sag, irvine_spans, solve_for_force, solve_for_length, CableMaterial};
-use cablestab::winch::winch_lengths_of;
+use cablestab::real_cables::real_cables;
 use cablestab::{tension_distribution, CableModel, PoseInput, Robot, RobotSpec};
 use proptest::prelude::*;
 
@@ -213,10 +213,15 @@ fn the_elastic_distribution_balances_the_load_and_tends_to_the_inextensible_one(
     let robot = elastic_robot(Some(2e5));
     let soft = tension_distribution(&robot, CableModel::Catenary, &pose, None).unwrap();
     assert!(soft.residual < 1e-9, "residual {}", soft.residual);
-    let lengths = winch_lengths_of(&robot, pose.position, &soft).unwrap();
+    let lengths = real_cables(&robot, pose.position, &soft).unwrap();
     for i in 0..4 {
-        assert!(lengths.stretch[i] > 0.0);
-        assert!(relative(lengths.unstrained[i] + lengths.stretch[i], soft.cables[i].length) < 1e-12);
+        assert!(lengths.stretches[i] > 0.0);
+        assert!(
+            relative(
+                lengths.unstrained_lengths[i] + lengths.stretches[i],
+                soft.cables[i].length
+            ) < 1e-12
+        );
         assert!(soft.cables[i].tension_pulley > soft.cables[i].tension_effector);
     }
 }
@@ -227,10 +232,10 @@ fn an_inextensible_winch_pays_out_the_arc_length() {
     let robot = Robot::default();
     for model in CableModel::ALL {
         let d = tension_distribution(&robot, model, &pose, None).unwrap();
-        let lengths = winch_lengths_of(&robot, pose.position, &d).unwrap();
+        let lengths = real_cables(&robot, pose.position, &d).unwrap();
         for i in 0..4 {
-            assert_eq!(lengths.unstrained[i], d.cables[i].length);
-            assert_eq!(lengths.stretch[i], 0.0);
+            assert_eq!(lengths.unstrained_lengths[i], d.cables[i].length);
+            assert_eq!(lengths.stretches[i], 0.0);
         }
     }
 }
@@ -241,10 +246,15 @@ fn a_straight_elastic_winch_pays_out_the_chord_less_its_stretch() {
     let ea = 1e5;
     let robot = elastic_robot(Some(ea));
     let d = tension_distribution(&robot, CableModel::Straight, &pose, None).unwrap();
-    let lengths = winch_lengths_of(&robot, pose.position, &d).unwrap();
+    let lengths = real_cables(&robot, pose.position, &d).unwrap();
     for i in 0..4 {
         let c = d.cables[i];
-        assert!(relative(lengths.unstrained[i] * (1.0 + c.tension_effector / ea), c.length) < 1e-14);
+        assert!(
+            relative(
+                lengths.unstrained_lengths[i] * (1.0 + c.tension_effector / ea),
+                c.length
+            ) < 1e-14
+        );
     }
 }
 

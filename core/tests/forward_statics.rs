@@ -3,7 +3,7 @@
 //! cables; bad input and lengths with no equilibrium.
 
 use cablestab::forward::{forward_statics, ForwardError, ForwardInput};
-use cablestab::winch::winch_lengths_of;
+use cablestab::real_cables::real_cables;
 use cablestab::{tension_distribution, CableModel, InputError, PoseInput, Robot, RobotSpec, TensionDistribution};
 use proptest::prelude::*;
 
@@ -26,9 +26,9 @@ fn round_trip(
     pose: &PoseInput,
 ) -> Option<(TensionDistribution, cablestab::forward::ForwardSolution)> {
     let distribution = tension_distribution(robot, model, pose, None).ok()?;
-    let lengths = winch_lengths_of(robot, pose.position, &distribution).unwrap();
+    let lengths = real_cables(robot, pose.position, &distribution).unwrap();
     let input = ForwardInput {
-        lengths: lengths.unstrained,
+        lengths: lengths.unstrained_lengths,
         external_force: pose.external_force,
         guess: None,
     };
@@ -85,7 +85,7 @@ fn four_inextensible_straight_cables_of_generic_lengths_leave_one_slack() {
     let robot = Robot::default();
     let pose = PoseInput::at_rest([40.0, 35.0, 12.0]);
     let d = tension_distribution(&robot, CableModel::Straight, &pose, None).unwrap();
-    let mut lengths = winch_lengths_of(&robot, pose.position, &d).unwrap().unstrained;
+    let mut lengths = real_cables(&robot, pose.position, &d).unwrap().unstrained_lengths;
     lengths[2] += 0.5;
     let input = ForwardInput {
         lengths,
@@ -110,7 +110,7 @@ fn a_long_straight_elastic_cable_goes_slack_and_the_pose_rests_on_the_others() {
     let robot = robot(Some(1e6));
     let pose = PoseInput::at_rest([40.0, 35.0, 12.0]);
     let d = tension_distribution(&robot, CableModel::Straight, &pose, None).unwrap();
-    let mut lengths = winch_lengths_of(&robot, pose.position, &d).unwrap().unstrained;
+    let mut lengths = real_cables(&robot, pose.position, &d).unwrap().unstrained_lengths;
     lengths[0] += 2.0;
     let input = ForwardInput {
         lengths,
@@ -133,7 +133,7 @@ fn a_guess_is_used_and_gives_the_same_pose() {
     let robot = robot(Some(2e6));
     let pose = PoseInput::at_rest([60.0, 30.0, 14.0]);
     let d = tension_distribution(&robot, CableModel::Catenary, &pose, None).unwrap();
-    let lengths = winch_lengths_of(&robot, pose.position, &d).unwrap().unstrained;
+    let lengths = real_cables(&robot, pose.position, &d).unwrap().unstrained_lengths;
     let input = ForwardInput {
         lengths,
         external_force: [0.0; 3],

@@ -3,7 +3,7 @@
 
 use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::plant::{Plant, PlantError, PlantInput, PlantSpec, PlantState};
-use cablestab::winch::winch_lengths_of;
+use cablestab::real_cables::real_cables;
 use cablestab::{
     solve_tensions, CableModel, PoseInput, Robot, RobotSpec, SolveOptions, StabilityContext, TensionDistribution,
 };
@@ -535,9 +535,9 @@ fn feed_forward_along_the_spiral_follows_it() {
                 let distribution = solve_tensions(&robot, model, pose, warm.as_ref(), TRAJECTORY).unwrap();
                 warm = Some(distribution.horizontal_forces());
                 PlantInput {
-                    unstrained_lengths: winch_lengths_of(&robot, pose.position, &distribution)
+                    unstrained_lengths: real_cables(&robot, pose.position, &distribution)
                         .unwrap()
-                        .unstrained,
+                        .unstrained_lengths,
                     external_force: [0.0; 3],
                 }
             })

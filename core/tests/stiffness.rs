@@ -6,10 +6,11 @@ use cablestab::cable::CableSpan;
 use cablestab::elastic::{solve_for_length, CableMaterial};
 use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::pose::cable_spans;
+use cablestab::real_cables::real_cables;
 use cablestab::stiffness::{
     catenary_cable_stiffness, pose_stiffness, stiffness_matrix, straight_cable_stiffness, Stiffness,
 };
-use cablestab::winch::{cable_states, winch_lengths_of};
+use cablestab::winch::cable_states;
 use cablestab::{tension_distribution, CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
@@ -191,7 +192,7 @@ fn straight_inextensible_cables_are_rigid_and_the_others_are_not() {
     // The winch lengths exist for every one of them.
     let robot = robot(None, 0.188);
     let d = tension_distribution(&robot, CableModel::Straight, &pose, None).unwrap();
-    assert!(winch_lengths_of(&robot, pose.position, &d).is_ok());
+    assert!(real_cables(&robot, pose.position, &d).is_ok());
 }
 
 #[test]
@@ -201,9 +202,9 @@ fn the_real_cable_outputs_of_a_report_agree_with_their_parts() {
     let report = context.evaluate(&PoseInput::at_rest([30.0, 60.0, 14.0]), None).unwrap();
     let real = report.real_cables.unwrap();
     let (position, d) = (report.pose.position, report.distribution.as_ref().unwrap());
-    let lengths = winch_lengths_of(&robot, position, d).unwrap();
-    assert_eq!(real.unstrained_lengths, lengths.unstrained);
-    assert_eq!(real.stretches, lengths.stretch);
+    let states = cable_states(&robot, &cable_spans(&robot, position).unwrap(), d).unwrap();
+    assert_eq!(real.unstrained_lengths, states.map(|s| s.unstrained_length));
+    assert_eq!(real.stretches, states.map(|s| s.stretch));
     let frequencies = cablestab::stiffness::natural_frequencies(&robot, position, d).unwrap();
     assert_eq!(real.lowest_frequency, Some(frequencies[0]));
     // An infeasible pose has none (the rule of the zeros).

@@ -5,8 +5,8 @@
 //! input table) and the benchmark; the plant driven by these lengths follows the
 //! spiral (docs/fmu.md, "Closed-loop co-simulation").
 
+use cablestab::real_cables::real_cables;
 use cablestab::trajectory::Spiral;
-use cablestab::winch::winch_lengths_of;
 use cablestab::{solve_tensions, CableModel, Robot, RobotSpec, SolveOptions};
 
 use crate::variables::{vr, VARIABLES};
@@ -47,10 +47,10 @@ pub fn spiral_lengths(step: f64, stop: f64) -> Result<Vec<Sample>, String> {
                 .map_err(|e| format!("t = {time} s: {e}"))?;
             warm = Some(distribution.cables.map(|c| c.horizontal_force));
             let lengths =
-                winch_lengths_of(&robot, pose.position, &distribution).map_err(|e| format!("t = {time} s: {e}"))?;
+                real_cables(&robot, pose.position, &distribution).map_err(|e| format!("t = {time} s: {e}"))?;
             Ok(Sample {
                 time,
-                lengths: lengths.unstrained,
+                lengths: lengths.unstrained_lengths,
                 position: pose.position,
                 velocity: pose.velocity,
             })

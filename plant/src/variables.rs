@@ -156,7 +156,7 @@ pub const EVENT_INDICATORS: [u32; 4] = [vr::INDICATOR1, vr::INDICATOR2, vr::INDI
 mod tests {
     use super::*;
 
-    use cablestab::winch::winch_lengths_of;
+    use cablestab::real_cables::real_cables;
     use cablestab::{solve_tensions, CableModel, PoseInput, Robot, RobotSpec, SolveOptions};
 
     #[test]
@@ -175,8 +175,8 @@ mod tests {
         };
         let options = SolveOptions { lambda_interval: false };
         let distribution = solve_tensions(&robot, CableModel::Catenary, &pose, None, options).unwrap();
-        let lengths = winch_lengths_of(&robot, pose.position, &distribution).unwrap();
-        for (i, (&table, core)) in START_LENGTHS.iter().zip(lengths.unstrained).enumerate() {
+        let lengths = real_cables(&robot, pose.position, &distribution).unwrap();
+        for (i, (&table, core)) in START_LENGTHS.iter().zip(lengths.unstrained_lengths).enumerate() {
             assert!(
                 (table - core).abs() <= 1e-9,
                 "L0_{}: table {table}, core {core:?}",
