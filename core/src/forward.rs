@@ -25,7 +25,7 @@ use crate::pose::{cable_spans, PoseInput};
 use crate::robot::{at_most, at_most_axis, Robot, MAX_COORDINATE, MAX_FORCE};
 use crate::stiffness::{straight_chord_stiffness, Stiffness};
 use crate::tension::{tension_distribution, RESIDUAL_TOLERANCE};
-use crate::winch::{cable_states, material};
+use crate::winch::cable_states;
 
 const MAX_ITERATIONS: u32 = 100;
 /// Position step (relative to the robot size) at which Newton stops.
@@ -210,7 +210,7 @@ fn solve(
     input: &ForwardInput,
     load: Vector3<f64>,
 ) -> Result<ForwardSolution, ForwardError> {
-    let material = material(robot, model);
+    let material = robot.cable_material(model);
     if model == CableModel::Straight && material.stiffness.is_none() {
         return rigid::solve(robot, &input.lengths, load);
     }

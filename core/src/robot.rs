@@ -3,6 +3,8 @@
 use serde::de::{self, value::MapAccessDeserializer, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize, Serializer};
 
+use crate::cable::CableModel;
+use crate::elastic::CableMaterial;
 use crate::error::{finite, finite3, positive, InputError};
 
 /// Largest accepted coordinate of a pulley or of the end-effector, m
@@ -341,6 +343,19 @@ impl Robot {
     /// Weight per metre of cable, `w = rho g` (docs/SPEC.md section 2), N/m.
     pub fn cable_weight_per_length(&self) -> f64 {
         self.spec.cable_density * self.spec.gravity
+    }
+
+    /// The material of this robot's cables for `model` (docs/SPEC.md sections 2 and
+    /// 12.1): weight per metre `w = rho g` ([`Self::cable_weight_per_length`]), 0 for the
+    /// massless straight model, and the axial stiffness EA.
+    pub fn cable_material(&self, model: CableModel) -> CableMaterial {
+        CableMaterial {
+            weight: match model {
+                CableModel::Straight => 0.0,
+                CableModel::Catenary => self.cable_weight_per_length(),
+            },
+            stiffness: self.spec.cable_stiffness,
+        }
     }
 
     /// Centroid (x_c, y_c) of the pulleys' horizontal positions: the vertical midline

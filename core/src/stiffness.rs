@@ -128,7 +128,7 @@ pub fn stiffness_matrix(
     spans: &[CableSpan; 4],
     states: &[ElasticState; 4],
 ) -> Option<Matrix3<f64>> {
-    let material = crate::winch::material(robot, model);
+    let material = robot.cable_material(model);
     let mut k = Matrix3::zeros();
     for (span, state) in spans.iter().zip(states) {
         k += match model {

@@ -7,17 +7,6 @@ use crate::elastic::{solve_for_force, CableMaterial, ElasticError, ElasticState}
 use crate::robot::Robot;
 use crate::tension::TensionDistribution;
 
-/// The cable material of a robot for a cable model: the straight model is massless.
-pub fn material(robot: &Robot, model: CableModel) -> CableMaterial {
-    CableMaterial {
-        weight: match model {
-            CableModel::Straight => 0.0,
-            CableModel::Catenary => robot.cable_weight_per_length(),
-        },
-        stiffness: robot.spec().cable_stiffness,
-    }
-}
-
 /// The four cables of a distribution as elastic states: for each cable its `H_i` and
 /// span give `V_P,i` and `L0_i` from Irvine's equations (straight elastic:
 /// `L0 = |B - P| / (1 + T / EA)`; inextensible: `L0` = arc length, stretch 0). A
@@ -28,7 +17,7 @@ pub fn cable_states(
     spans: &[CableSpan; 4],
     distribution: &TensionDistribution,
 ) -> Result<[ElasticState; 4], ElasticError> {
-    let material = material(robot, distribution.model);
+    let material = robot.cable_material(distribution.model);
     let state = |i: usize| {
         let cable = &distribution.cables[i];
         match solved_state(&material, distribution.model, cable) {
@@ -85,7 +74,7 @@ mod tests {
             let d = crate::tension_distribution(robot, model, &pose, None).unwrap();
             let spans = cable_spans(robot, pose.position).unwrap();
             let read = cable_states(robot, &spans, &d).unwrap();
-            let material = material(robot, model);
+            let material = robot.cable_material(model);
             for i in 0..4 {
                 let solved = solve_for_force(&material, &spans[i], d.cables[i].horizontal_force, i).unwrap();
                 let close = |a: f64, b: f64| (a - b).abs() <= tolerance * b.abs().max(1e-300);

@@ -26,7 +26,7 @@ fn robot(ea: Option<f64>, density: f64) -> Robot {
 
 /// Net catenary force on P at `position` with the unstrained lengths fixed.
 fn cable_force(robot: &Robot, lengths: &[f64; 4], position: [f64; 3]) -> Vector3<f64> {
-    let material = cablestab::winch::material(robot, CableModel::Catenary);
+    let material = robot.cable_material(CableModel::Catenary);
     let spans = cable_spans(robot, position).unwrap();
     let mut force = Vector3::zeros();
     for (i, span) in spans.iter().enumerate() {

@@ -236,7 +236,7 @@ fn the_cycle_finder_finds_cycles_and_only_them() {
     assert_eq!(used_modules("{a::X, b, c::{d, e}}"), ["a", "b", "c"]);
     assert_eq!(used_modules("tension::{Constraint, SolveError}"), ["tension"]);
     assert_eq!(
-        inline_paths("let m = crate::winch::material(crate::x, crate::y::Z);"),
+        inline_paths("let m = crate::winch::cable_states(crate::x, crate::y::Z);"),
         ["winch", "y"]
     );
 }

@@ -85,7 +85,7 @@ impl Cables {
     pub fn new(robot: &Robot, model: CableModel, stiffness: f64) -> Self {
         Cables {
             model,
-            material: crate::winch::material(robot, model),
+            material: robot.cable_material(model),
             stiffness,
             pulleys: std::array::from_fn(|i| robot.pulley(i)),
             min_horizontal: 1e-9 * robot.size(),

@@ -163,10 +163,7 @@ impl Problem {
             force: Vector3::from(pose.required_force(robot)),
             null,
             chord_matrix,
-            material: CableMaterial {
-                weight: robot.cable_weight_per_length(),
-                stiffness: spec.cable_stiffness,
-            },
+            material: robot.cable_material(CableModel::Catenary),
             tension_min: spec.tension_min,
             tension_max: spec.tension_max,
             sag_ratio_max: spec.sag_ratio_max,
