@@ -12,16 +12,19 @@
 //! - [`evaluation`]: one whole pose, its distributions, index and real cables, in one
 //!   [`PoseReport`] (docs/SPEC.md 4, 11);
 //! - [`gra`]: grey relational analysis (docs/SPEC.md 6);
-//! - [`trajectory`] and [`study`]: the paper's spiral study (docs/SPEC.md 5);
+//! - [`trajectory`] and [`study`]: the paper's spiral study (docs/SPEC.md 5), the warm
+//!   starts along a trajectory (docs/SPEC.md 10.5);
 //! - [`workspace`]: feasibility and Omega_s over a grid;
 //! - [`speed_limit`]: the largest safe speed at a pose along a direction (docs/SPEC.md 14);
 //! - [`plan`]: the fastest safe time-parametrisation of a path (TOPP-RA, docs/SPEC.md 15);
 //! - [`forward`]: forward statics, the pose for given winch lengths (docs/SPEC.md 12);
 //! - [`stiffness`]: stiffness and natural frequencies with the winches locked (docs/SPEC.md 12);
-//! - [`winch`]: the unstrained lengths the winches pay out (docs/SPEC.md 12);
+//! - [`winch`]: the cables of a solved pose as elastic states, the unstrained lengths the
+//!   winches pay out (docs/SPEC.md 12);
 //! - `plant` (feature `elastic`): the robot as a dynamic system, driven by winch
 //!   lengths, for closed-loop co-simulation (docs/SPEC.md 13);
-//! - [`real_cables`]: winch lengths, stretches and f_min of a solved pose (docs/SPEC.md 12);
+//! - [`real_cables`]: winch lengths, stretches and f_min of a solved pose, one type and
+//!   one function (docs/SPEC.md 12);
 //! - [`record`]: the pose record, the one table of outputs every door derives from;
 //!   [`batch`] the records of many poses in parallel warm-started chunks;
 //! - [`unit_names`]: the FMU parameter names of the robot's fields.
