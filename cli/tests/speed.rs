@@ -3,7 +3,7 @@
 
 mod common;
 use cablestab::speed_limit::{Motion, SpeedLimit};
-use cablestab::{CableModel, Robot, RobotSpec, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, Robot, RobotSpec};
 use common::{cablestab, fails_with, scratch};
 
 fn json_of(args: &[&str]) -> serde_json::Value {
@@ -35,7 +35,7 @@ fn pose_direction_gives_the_cores_speed_limit() {
         ..RobotSpec::default()
     })
     .unwrap();
-    let context = StabilityContext::new(robot, CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot, CableModel::Catenary).unwrap();
     let motion = Motion {
         curvature: [0.0, 2.0, 0.0],
         ..Motion::along([1.0, 0.0, 0.0])
@@ -195,7 +195,7 @@ fn maps_at_a_speed_count_the_cells_within_the_margin() {
         ..RobotSpec::default()
     })
     .unwrap();
-    let context = StabilityContext::new(robot, CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot, CableModel::Catenary).unwrap();
     for c in cells.iter().filter(|c| c["stable"].as_bool().unwrap()) {
         let p = [c["x"].as_f64().unwrap(), c["y"].as_f64().unwrap(), 10.0];
         let want = SpeedLimit::at(&context, p, &Motion::along([0.0, 1.0, 0.0]))

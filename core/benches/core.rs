@@ -13,7 +13,7 @@ use cablestab::study::{paper_study, StudyParameters};
 use cablestab::trajectory::Spiral;
 use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
-use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
+use cablestab::{solve_tensions, tension_distribution, CableModel, PoseEvaluator, Robot, SolveOptions};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn poses() -> Vec<cablestab::PoseInput> {
@@ -103,7 +103,7 @@ fn floor(c: &mut Criterion) {
 
 fn stability_sample(c: &mut Criterion) {
     let poses = poses();
-    let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(Robot::default(), CableModel::Catenary).unwrap();
     let mut warm = TrajectoryWarmStart::default();
     let mut k = 0;
     c.bench_function("catenary trajectory sample with stability (P, Q, M)", |b| {
@@ -132,7 +132,7 @@ fn study(c: &mut Criterion) {
 /// The browser's default map: 201 x 181 cells at z = 10 m, catenary, all cores.
 fn map(c: &mut Criterion) {
     let robot = Robot::default();
-    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot.clone(), CableModel::Catenary).unwrap();
     let grid = WorkspaceGrid::over_frame(&robot, 10.0, 201, 181);
     let mut group = c.benchmark_group("workspace map");
     group.sample_size(10);

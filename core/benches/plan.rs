@@ -6,11 +6,11 @@ use std::hint::black_box;
 
 use cablestab::plan::{plan, Path, PlanLimits, PlanOptions};
 use cablestab::trajectory::Spiral;
-use cablestab::{CableModel, Robot, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, Robot};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn spiral_plan(c: &mut Criterion) {
-    let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(Robot::default(), CableModel::Catenary).unwrap();
     let path = Path::spiral(Spiral::default(), 10.0).unwrap();
     let limits = PlanLimits {
         v_max: 9.0,

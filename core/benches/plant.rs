@@ -6,7 +6,7 @@ use std::hint::black_box;
 
 use cablestab::plant::{Plant, PlantInput, PlantSpec, PlantState};
 use cablestab::trajectory::Spiral;
-use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const EA: f64 = 1e6;
@@ -32,7 +32,7 @@ fn plant(model: CableModel) -> Plant {
 }
 
 /// The winch lengths holding `pose` (its velocity and acceleration included).
-fn lengths(context: &StabilityContext, pose: &PoseInput) -> PlantInput {
+fn lengths(context: &PoseEvaluator, pose: &PoseInput) -> PlantInput {
     let report = context.evaluate(pose, None).unwrap();
     PlantInput {
         unstrained_lengths: report.real_cables.unwrap().unstrained_lengths,
@@ -42,7 +42,7 @@ fn lengths(context: &StabilityContext, pose: &PoseInput) -> PlantInput {
 
 /// 2 s of a swing at 1 ms steps, from 0.3 m beside the rest pose at (40, 50, 10) m.
 fn swing(model: CableModel) -> (PlantInput, Vec<PlantState>) {
-    let context = StabilityContext::new(robot(), model).unwrap();
+    let context = PoseEvaluator::new(robot(), model).unwrap();
     let input = lengths(&context, &PoseInput::at_rest([40.0, 50.0, 10.0]));
     let mut plant = plant(model);
     let mut states = vec![PlantState {
@@ -89,7 +89,7 @@ fn spiral(c: &mut Criterion) {
     let spiral = Spiral::default();
     let mut group = c.benchmark_group("plant catenary: 10 s of the spiral");
     group.sample_size(10);
-    let context = StabilityContext::new(robot(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot(), CableModel::Catenary).unwrap();
     let inputs: Vec<PlantInput> = (0..=10_000)
         .map(|k| lengths(&context, &spiral.pose(k as f64 * STEP)))
         .collect();

@@ -7,7 +7,7 @@ use std::hint::black_box;
 
 use cablestab::speed_limit::{Motion, SpeedLimit};
 use cablestab::trajectory::Spiral;
-use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn poses() -> Vec<PoseInput> {
@@ -21,7 +21,7 @@ fn speed_limit(c: &mut Criterion) {
         ..RobotSpec::default()
     })
     .unwrap();
-    let context = StabilityContext::new(robot, CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot, CableModel::Catenary).unwrap();
     let poses = poses();
     let curved: Vec<Motion> = poses.iter().map(|p| Motion::of_pose(p).unwrap()).collect();
     let straight: Vec<Motion> = curved.iter().map(|m| Motion::along(m.direction)).collect();

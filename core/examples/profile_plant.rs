@@ -7,7 +7,7 @@
 //! the inverse solution's lengths. Run once with 0 repeats and subtract the set-up.
 use cablestab::plant::{Plant, PlantInput, PlantSpec, PlantState};
 use cablestab::trajectory::Spiral;
-use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec};
 
 const STEP: f64 = 1e-3;
 const TOLERANCE: f64 = 1e-6;
@@ -27,7 +27,7 @@ fn main() {
         axial_damping_ratio: 0.02,
     })
     .unwrap();
-    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot.clone(), CableModel::Catenary).unwrap();
     let lengths = |pose: &PoseInput| PlantInput {
         unstrained_lengths: context
             .evaluate(pose, None)

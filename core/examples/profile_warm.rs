@@ -14,7 +14,7 @@ use cablestab::real_cables::real_cables;
 use cablestab::trajectory::Spiral;
 use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
-use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, SolveOptions, StabilityContext};
+use cablestab::{solve_tensions, tension_distribution, CableModel, PoseEvaluator, Robot, SolveOptions};
 
 fn main() {
     let robot = Robot::default();
@@ -28,7 +28,7 @@ fn main() {
                 .horizontal_forces()
         })
         .collect();
-    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot.clone(), CableModel::Catenary).unwrap();
     let repeats: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1);
     let mode = std::env::args().nth(2).unwrap_or_else(|| "warm".to_string());
     let options = SolveOptions { lambda_interval: false };

@@ -7,7 +7,7 @@
 //! under a pulley, a non-finite number) becomes a row of [`record::UNEVALUATED`] zeros
 //! with its reason, as in every door.
 
-use crate::evaluation::StabilityContext;
+use crate::evaluation::PoseEvaluator;
 use crate::pose::PoseInput;
 use crate::record::{self, COLUMN_COUNT};
 use crate::trajectory::TrajectoryWarmStart;
@@ -21,7 +21,7 @@ pub const CHUNK: usize = 1024;
 /// `row(i, values, reason)` the record of pose `i` ([`record::values`]) and its reason
 /// ([`record::reason`]) as text, `None` when nothing is zeroed or clamped.
 pub fn run_warm(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     poses: &[PoseInput],
     mut row: impl FnMut(usize, [f64; COLUMN_COUNT], Option<String>),
 ) {
@@ -46,7 +46,7 @@ pub struct Records {
 
 /// The records of `poses`: chunks of [`CHUNK`] poses run in parallel (with the
 /// `parallel` feature, on rayon's current pool), each a [`run_warm`].
-pub fn records(context: &StabilityContext, poses: &[PoseInput]) -> Records {
+pub fn records(context: &PoseEvaluator, poses: &[PoseInput]) -> Records {
     let n = poses.len();
     let mut columns = vec![vec![0.0; n]; COLUMN_COUNT];
     let mut reasons = vec![None; n];
@@ -86,7 +86,7 @@ mod tests {
 
     #[test]
     fn chunks_are_warm_runs_in_input_order_and_bad_poses_keep_their_row() {
-        let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+        let context = PoseEvaluator::new(Robot::default(), CableModel::Catenary).unwrap();
         let spiral = Spiral::default();
         let mut poses: Vec<PoseInput> = (0..CHUNK + 10).map(|k| spiral.pose(k as f64 * 1e-3)).collect();
         poses[3].velocity[1] = f64::NAN;

@@ -1,5 +1,5 @@
 //! The evaluation of one whole pose (docs/SPEC.md sections 4, 11 and 12.5): a robot and
-//! cable model with z_M solved once ([`StabilityContext`]), the tension distributions
+//! cable model with z_M solved once ([`PoseEvaluator`]), the tension distributions
 //! at P and at its midline point Q, the stability index of [`crate::stability`] and the
 //! real-cable outputs of [`crate::real_cables`], gathered in one [`PoseReport`].
 
@@ -74,14 +74,14 @@ impl PoseReport {
 
 /// A robot and cable model with the top of the midline M solved once (z_M cached).
 #[derive(Debug, Clone)]
-pub struct StabilityContext {
+pub struct PoseEvaluator {
     robot: Robot,
     model: CableModel,
     midline_top: f64,
     top: WeakestCable,
 }
 
-impl StabilityContext {
+impl PoseEvaluator {
     /// Prepares the index for `robot` and `model`: takes z_M from the robot, or
     /// computes it as the highest midline point with a feasible static distribution
     /// (bisection to 1 mm).
@@ -112,7 +112,7 @@ impl StabilityContext {
                 ))
             }
         };
-        Ok(StabilityContext {
+        Ok(PoseEvaluator {
             robot,
             model,
             midline_top,
@@ -203,7 +203,7 @@ impl StabilityContext {
     }
 }
 
-impl StabilityContext {
+impl PoseEvaluator {
     /// The index of a pose at `speed` from its distribution at P and at Q
     /// ([`index_of`] with this robot's weakest cable at M, docs/SPEC.md sections 4
     /// and 14.1).

@@ -69,5 +69,5 @@ mod vec3;
 pub mod winch;
 pub mod workspace;
 
-pub use evaluation::{PoseReport, StabilityContext};
+pub use evaluation::{PoseEvaluator, PoseReport};
 pub use stability::{Stability, StabilityFactors, StabilityFlags};

@@ -15,7 +15,7 @@ use thiserror::Error;
 
 use crate::cable::CableModel;
 use crate::error::{finite, finite3, positive, InputError};
-use crate::evaluation::StabilityContext;
+use crate::evaluation::PoseEvaluator;
 use crate::forward::{forward_statics, ForwardError, ForwardInput};
 use crate::pose::{PoseInput, MAX_SPEED};
 use crate::robot::{at_most, at_most_axis, within_coordinates, Robot, MAX_COORDINATE, MAX_FORCE};
@@ -148,7 +148,7 @@ pub enum PlantError {
 pub struct Plant {
     spec: PlantSpec,
     cables: Cables,
-    stability: StabilityContext,
+    stability: PoseEvaluator,
     warm: [Warm; 4],
     stability_warm: TrajectoryWarmStart,
     substep: Option<f64>,
@@ -166,7 +166,7 @@ impl Plant {
         };
         non_negative("plant.damping", spec.damping)?;
         non_negative("plant.axial_damping_ratio", spec.axial_damping_ratio)?;
-        let stability = StabilityContext::new(spec.robot.clone(), spec.model)?;
+        let stability = PoseEvaluator::new(spec.robot.clone(), spec.model)?;
         Ok(Plant {
             cables: Cables::new(&spec.robot, spec.model, stiffness),
             spec,

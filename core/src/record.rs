@@ -292,7 +292,7 @@ mod tests {
     }
 
     fn record_at(robot: crate::Robot, model: crate::CableModel, position: [f64; 3]) -> [f64; COLUMN_COUNT] {
-        let context = crate::StabilityContext::new(robot, model).unwrap();
+        let context = crate::PoseEvaluator::new(robot, model).unwrap();
         let report = context.evaluate(&crate::PoseInput::at_rest(position), None).unwrap();
         values(Ok(&report))
     }
@@ -362,7 +362,7 @@ mod tests {
     fn only_the_quantities_that_exist_are_defined() {
         let at = |name: &str| index_of(name).unwrap();
         let evaluate = |model, position| {
-            let context = crate::StabilityContext::new(crate::Robot::default(), model).unwrap();
+            let context = crate::PoseEvaluator::new(crate::Robot::default(), model).unwrap();
             context.evaluate(&crate::PoseInput::at_rest(position), None).unwrap()
         };
         let inside = evaluate(crate::CableModel::Catenary, [30.0, 60.0, 14.0]);

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::error::{finite, finite3, InputError};
-use crate::evaluation::StabilityContext;
+use crate::evaluation::PoseEvaluator;
 use crate::pose::PoseInput;
 use crate::tension::{solve_tensions, Constraint, Infeasibility, SolveError, SolveOptions, TensionDistribution};
 use crate::vec3::dot;
@@ -220,16 +220,16 @@ pub const COLUMNS: [(&str, &str, &str); 3] = [
 impl SpeedLimit {
     /// v* at `position` for `motion` (docs/SPEC.md section 14.2), solving the midline
     /// point Q at P's height first: [`SpeedLimit::given_midline`] with no warm start.
-    pub fn at(context: &StabilityContext, position: [f64; 3], motion: &Motion) -> Result<Self, SpeedLimitError> {
+    pub fn at(context: &PoseEvaluator, position: [f64; 3], motion: &Motion) -> Result<Self, SpeedLimitError> {
         let midline = context.midline_at(position[2], None)?;
         Self::given_midline(context, position, motion, None, &midline)
     }
 
-    /// v* with Q already solved ([`StabilityContext::midline_at`]); `warm_start` is the
+    /// v* with Q already solved ([`PoseEvaluator::midline_at`]); `warm_start` is the
     /// horizontal forces at a nearby P (without one the first solve at P is the full
     /// search of docs/SPEC.md section 10.3, as for a single pose).
     pub fn given_midline(
-        context: &StabilityContext,
+        context: &PoseEvaluator,
         position: [f64; 3],
         motion: &Motion,
         warm_start: Option<&[f64; 4]>,
@@ -287,7 +287,7 @@ fn load_error(error: InputError, speed: f64) -> InputError {
 
 /// Admissibility at one speed, with the solve at P carried from speed to speed.
 struct Probe<'a> {
-    context: &'a StabilityContext,
+    context: &'a PoseEvaluator,
     position: [f64; 3],
     direction: [f64; 3],
     curvature: [f64; 3],

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::cable::CableModel;
 use crate::error::InputError;
-use crate::evaluation::{PoseReport, StabilityContext};
+use crate::evaluation::{PoseEvaluator, PoseReport};
 use crate::gra::{self, GraOptions};
 use crate::robot::Robot;
 use crate::trajectory::{evaluate_trajectory, sample_times, Spiral};
@@ -137,7 +137,7 @@ pub fn paper_study(robot: &Robot, parameters: &StudyParameters) -> Result<PaperS
     let mut tensions = Vec::with_capacity(2);
     let mut midline_top = [0.0; 2];
     for (m, model) in CableModel::ALL.into_iter().enumerate() {
-        let context = StabilityContext::new(robot.clone(), model)?;
+        let context = PoseEvaluator::new(robot.clone(), model)?;
         midline_top[m] = context.midline_top();
         let reports = evaluate_trajectory(&context, &poses)?;
         let mut series = Vec::with_capacity(reports.len());

@@ -13,7 +13,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, positive, InputError};
-use crate::evaluation::StabilityContext;
+use crate::evaluation::PoseEvaluator;
 use crate::pose::PoseInput;
 use crate::robot::Robot;
 use crate::speed_limit::{Motion, SpeedLimit};
@@ -236,7 +236,7 @@ pub struct WorkspaceMap {
 }
 
 fn row_with_midline(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     grid: &WorkspaceGrid,
     row: usize,
     motion: &MapMotion,
@@ -316,7 +316,7 @@ impl WorkspaceCell {
 
 /// One row of the map (for progress reporting in a worker).
 pub fn workspace_row(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     grid: &WorkspaceGrid,
     row: usize,
 ) -> Result<Vec<WorkspaceCell>, InputError> {
@@ -332,13 +332,13 @@ pub fn workspace_row(
 }
 
 /// The whole map, every cell at rest.
-pub fn workspace_map(context: &StabilityContext, grid: &WorkspaceGrid) -> Result<WorkspaceMap, InputError> {
+pub fn workspace_map(context: &PoseEvaluator, grid: &WorkspaceGrid) -> Result<WorkspaceMap, InputError> {
     workspace_map_moving(context, grid, &MapMotion::default())
 }
 
 /// The whole map with every cell moving as `motion` says (docs/SPEC.md section 14.3).
 pub fn workspace_map_moving(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     grid: &WorkspaceGrid,
     motion: &MapMotion,
 ) -> Result<WorkspaceMap, InputError> {
@@ -382,10 +382,10 @@ mod tests {
     use crate::record::{index_of, values};
     use crate::CableModel;
 
-    fn map(model: CableModel) -> (StabilityContext, WorkspaceMap) {
+    fn map(model: CableModel) -> (PoseEvaluator, WorkspaceMap) {
         let robot = Robot::default();
         let grid = WorkspaceGrid::over_frame(&robot, 10.0, 11, 10);
-        let context = StabilityContext::new(robot, model).unwrap();
+        let context = PoseEvaluator::new(robot, model).unwrap();
         let map = workspace_map(&context, &grid).unwrap();
         (context, map)
     }

@@ -1,8 +1,6 @@
 //! Every bad input of the core issue gives an error naming the field, or a flag.
 
-use cablestab::{
-    tension_distribution, CableModel, InputError, PoseInput, Robot, RobotSpec, SolveError, StabilityContext,
-};
+use cablestab::{tension_distribution, CableModel, InputError, PoseEvaluator, PoseInput, Robot, RobotSpec, SolveError};
 
 fn field_of(spec: RobotSpec) -> String {
     Robot::new(spec).expect_err("must be rejected").field().to_string()
@@ -149,7 +147,7 @@ fn bad_poses_are_errors() {
 
 #[test]
 fn speed_above_v_max_is_flagged_not_hidden() {
-    let context = StabilityContext::new(Robot::default(), CableModel::Straight).unwrap();
+    let context = PoseEvaluator::new(Robot::default(), CableModel::Straight).unwrap();
     let pose = PoseInput {
         velocity: [12.0, 0.0, 0.0],
         ..PoseInput::at_rest([50.0, 40.0, 10.0])
@@ -163,7 +161,7 @@ fn speed_above_v_max_is_flagged_not_hidden() {
 
 #[test]
 fn infeasible_pose_has_zero_stability_and_no_nan() {
-    let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(Robot::default(), CableModel::Catenary).unwrap();
     let report = context
         .evaluate(&PoseInput::at_rest([130.0, 45.0, 10.0]), None)
         .unwrap();
@@ -179,6 +177,6 @@ fn a_given_midline_top_must_be_feasible() {
         midline_top: Some(22.9),
         ..RobotSpec::default()
     };
-    let err = StabilityContext::new(Robot::new(spec).unwrap(), CableModel::Straight).unwrap_err();
+    let err = PoseEvaluator::new(Robot::new(spec).unwrap(), CableModel::Straight).unwrap_err();
     assert_eq!(err.field(), "robot.midline_top");
 }

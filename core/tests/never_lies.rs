@@ -258,7 +258,7 @@ fn robot_files_with_wrong_array_lengths_are_refused() {
 fn a_map_has_a_documented_cell_limit() {
     use cablestab::workspace::{workspace_map, WorkspaceGrid};
     let robot = Robot::default();
-    let context = cablestab::StabilityContext::new(robot.clone(), CableModel::Straight).unwrap();
+    let context = cablestab::PoseEvaluator::new(robot.clone(), CableModel::Straight).unwrap();
     let grid = WorkspaceGrid::over_frame(&robot, 10.0, 10_000, 10_000);
     assert_eq!(workspace_map(&context, &grid).unwrap_err().field(), "grid");
 }

@@ -2,7 +2,7 @@
 //! a panic and never a NaN.
 
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
-use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec};
 use proptest::prelude::*;
 
 fn finite_report(report: &cablestab::PoseReport) -> bool {
@@ -66,7 +66,7 @@ proptest! {
         };
         let Ok(robot) = Robot::new(spec) else { return Ok(()) };
         let model = if catenary { CableModel::Catenary } else { CableModel::Straight };
-        let Ok(context) = StabilityContext::new(robot, model) else { return Ok(()) };
+        let Ok(context) = PoseEvaluator::new(robot, model) else { return Ok(()) };
         prop_assert!(context.midline_top().is_finite());
         let pose = PoseInput {
             position: [fx * width, fy * depth, fz * height],
@@ -84,7 +84,7 @@ proptest! {
 fn workspace_map_has_the_right_cells_and_no_nan() {
     let robot = Robot::default();
     let grid = WorkspaceGrid::over_frame(&robot, 10.0, 21, 19);
-    let context = StabilityContext::new(robot, CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot, CableModel::Catenary).unwrap();
     let map = workspace_map(&context, &grid).unwrap();
     assert_eq!(map.cells.len(), 21 * 19);
     assert!(map.cells.iter().all(|c| c.omega_s.is_finite()));

@@ -4,13 +4,13 @@
 
 use cablestab::plan::{plan, Curve, Limit, Path, Phase, Plan, PlanError, PlanLimits, PlanOptions};
 use cablestab::trajectory::Spiral;
-use cablestab::{CableModel, Robot, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, Robot};
 
-fn context(model: CableModel) -> StabilityContext {
-    StabilityContext::new(Robot::default(), model).unwrap()
+fn context(model: CableModel) -> PoseEvaluator {
+    PoseEvaluator::new(Robot::default(), model).unwrap()
 }
 
-fn straight(context: &StabilityContext) -> Path {
+fn straight(context: &PoseEvaluator) -> Path {
     Path::through(
         context.robot(),
         &[[30.0, 30.0, 10.0], [70.0, 50.0, 12.0]],
@@ -19,7 +19,7 @@ fn straight(context: &StabilityContext) -> Path {
     .unwrap()
 }
 
-fn limits(context: &StabilityContext, v_max: f64, a_max: f64) -> PlanLimits {
+fn limits(context: &PoseEvaluator, v_max: f64, a_max: f64) -> PlanLimits {
     PlanLimits {
         v_max,
         ..PlanLimits::new(context, a_max)
@@ -79,7 +79,7 @@ fn spiral() -> Path {
 }
 
 /// Whether a pose keeps every limit of the plan, by the core's own evaluation.
-fn keeps(context: &StabilityContext, limits: &PlanLimits, pose: &cablestab::PoseInput, slack: f64) -> bool {
+fn keeps(context: &PoseEvaluator, limits: &PlanLimits, pose: &cablestab::PoseInput, slack: f64) -> bool {
     let speed = pose.speed();
     let acceleration = pose.acceleration.iter().map(|a| a * a).sum::<f64>().sqrt();
     if speed > limits.v_max * (1.0 + 1e-9) || acceleration > limits.a_max * (1.0 + 1e-9) {
@@ -91,7 +91,7 @@ fn keeps(context: &StabilityContext, limits: &PlanLimits, pose: &cablestab::Pose
     }
 }
 
-fn spiral_limits(context: &StabilityContext) -> PlanLimits {
+fn spiral_limits(context: &PoseEvaluator) -> PlanLimits {
     PlanLimits {
         v_max: 9.0,
         omega_min: 0.01,
@@ -123,7 +123,7 @@ fn every_pose_on_a_grid_ten_times_finer_keeps_the_limits() {
 
 /// Every segment where a limit binds: 1 % faster there (x and u times 1.01^2, a uniform
 /// time scaling of the segment) makes some pose fail.
-fn time_optimal(context: &StabilityContext, limits: &PlanLimits, plan: &Plan) {
+fn time_optimal(context: &PoseEvaluator, limits: &PlanLimits, plan: &Plan) {
     // The limits are kept on the whole interval: its poses at 10 per interval.
     let per = 10;
     let poses = plan.poses(per);
@@ -162,7 +162,7 @@ fn the_plan_is_time_optimal_for_its_grid() {
     );
 }
 
-fn limits_for_straight(context: &StabilityContext) -> PlanLimits {
+fn limits_for_straight(context: &PoseEvaluator) -> PlanLimits {
     PlanLimits {
         omega_min: 0.05,
         ..limits(context, 8.0, 2.0)
@@ -175,7 +175,7 @@ fn loosening_a_bound_never_slows_the_plan() {
     let base = spiral_limits(&context);
     let path = spiral();
     let duration =
-        |context: &StabilityContext, limits: &PlanLimits| plan(context, &path, limits, &options(80)).unwrap().duration;
+        |context: &PoseEvaluator, limits: &PlanLimits| plan(context, &path, limits, &options(80)).unwrap().duration;
     let reference = duration(&context, &base);
     let looser = [
         PlanLimits { v_max: 10.0, ..base },
@@ -203,7 +203,7 @@ fn loosening_a_bound_never_slows_the_plan() {
         let mut spec = Robot::default().spec().clone();
         spec.midline_top = Some(context.midline_top());
         change(&mut spec);
-        let loose_context = StabilityContext::new(Robot::new(spec).unwrap(), CableModel::Catenary).unwrap();
+        let loose_context = PoseEvaluator::new(Robot::new(spec).unwrap(), CableModel::Catenary).unwrap();
         let loose = duration(&loose_context, &base);
         assert!(loose <= reference * (1.0 + 1e-4), "{loose} s against {reference} s");
     }

@@ -5,7 +5,7 @@ use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::plant::{Plant, PlantError, PlantInput, PlantSpec, PlantState};
 use cablestab::real_cables::real_cables;
 use cablestab::{
-    solve_tensions, CableModel, PoseInput, Robot, RobotSpec, SolveOptions, StabilityContext, TensionDistribution,
+    solve_tensions, CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec, SolveOptions, TensionDistribution,
 };
 
 const EA: f64 = 1e6;
@@ -32,7 +32,7 @@ fn plant(robot: &Robot, model: CableModel, damping: f64, zeta: f64) -> Plant {
 /// The inverse solution at rest at `position`: its distribution and winch lengths
 /// (docs/SPEC.md 12.2).
 fn inverse(robot: &Robot, model: CableModel, position: [f64; 3]) -> (TensionDistribution, PlantInput) {
-    let context = StabilityContext::new(robot.clone(), model).unwrap();
+    let context = PoseEvaluator::new(robot.clone(), model).unwrap();
     let report = context.evaluate(&PoseInput::at_rest(position), None).unwrap();
     let lengths = report.real_cables.expect("a feasible pose");
     let input = PlantInput {

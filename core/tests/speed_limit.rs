@@ -2,12 +2,12 @@
 //! the pose evaluated as a single pose (the full search) just below and just above v*.
 
 use cablestab::speed_limit::{Binding, Motion, SpeedLimit};
-use cablestab::{CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec};
 
 const EPS: f64 = 1e-6;
 
-fn context(spec: RobotSpec, model: CableModel) -> StabilityContext {
-    StabilityContext::new(Robot::new(spec).unwrap(), model).unwrap()
+fn context(spec: RobotSpec, model: CableModel) -> PoseEvaluator {
+    PoseEvaluator::new(Robot::new(spec).unwrap(), model).unwrap()
 }
 
 /// The pose at speed `v` along `motion`, written out here rather than taken from the
@@ -24,12 +24,12 @@ fn pose_at(position: [f64; 3], motion: &Motion, v: f64) -> PoseInput {
 }
 
 /// Admissible as a single pose says: stable, within the margin (which includes v <= v_max).
-fn admissible(context: &StabilityContext, position: [f64; 3], motion: &Motion, v: f64) -> bool {
+fn admissible(context: &PoseEvaluator, position: [f64; 3], motion: &Motion, v: f64) -> bool {
     let report = context.evaluate(&pose_at(position, motion, v), None).unwrap();
     report.stable() && report.stability.flags.within_margin
 }
 
-fn check_limit(context: &StabilityContext, position: [f64; 3], motion: &Motion) -> SpeedLimit {
+fn check_limit(context: &PoseEvaluator, position: [f64; 3], motion: &Motion) -> SpeedLimit {
     let limit = SpeedLimit::at(context, position, motion).unwrap();
     let v = limit.speed;
     assert!(limit.admissible_at_rest);

@@ -11,7 +11,7 @@ use cablestab::stiffness::{
     catenary_cable_stiffness, pose_stiffness, stiffness_matrix, straight_cable_stiffness, Stiffness,
 };
 use cablestab::winch::cable_states;
-use cablestab::{tension_distribution, CableModel, PoseInput, Robot, RobotSpec, StabilityContext};
+use cablestab::{tension_distribution, CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec};
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 
@@ -140,7 +140,7 @@ fn a_weightless_elastic_catenary_has_the_classical_straight_stiffness() {
 #[test]
 fn frequencies_are_the_square_roots_of_the_eigenvalues_over_the_mass() {
     let robot = robot(Some(1e6), 0.188);
-    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot.clone(), CableModel::Catenary).unwrap();
     let report = context.evaluate(&PoseInput::at_rest([30.0, 60.0, 14.0]), None).unwrap();
     let stiffness = pose_stiffness(&robot, report.pose.position, report.distribution.as_ref().unwrap()).unwrap();
     let mass = robot.spec().end_effector_mass;
@@ -180,7 +180,7 @@ fn straight_inextensible_cables_are_rigid_and_the_others_are_not() {
         (CableModel::Catenary, None, false),
     ] {
         let robot = robot(ea, 0.188);
-        let context = StabilityContext::new(robot.clone(), model).unwrap();
+        let context = PoseEvaluator::new(robot.clone(), model).unwrap();
         let report = context.evaluate(&pose, None).unwrap();
         let d = report.distribution.as_ref().unwrap();
         assert_eq!(
@@ -198,7 +198,7 @@ fn straight_inextensible_cables_are_rigid_and_the_others_are_not() {
 #[test]
 fn the_real_cable_outputs_of_a_report_agree_with_their_parts() {
     let robot = robot(Some(1e6), 0.188);
-    let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+    let context = PoseEvaluator::new(robot.clone(), CableModel::Catenary).unwrap();
     let report = context.evaluate(&PoseInput::at_rest([30.0, 60.0, 14.0]), None).unwrap();
     let real = report.real_cables.unwrap();
     let (position, d) = (report.pose.position, report.distribution.as_ref().unwrap());

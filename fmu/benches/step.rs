@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use cablestab::trajectory::Spiral;
 use cablestab::trajectory::TrajectoryWarmStart;
-use cablestab::{CableModel, Robot, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, Robot};
 use cablestab_fmu::description::{token, FmiVersion};
 use cablestab_fmu::fmi2::{self, CallbackFunctions};
 use cablestab_fmu::fmi3;
@@ -108,7 +108,7 @@ fn bench(c: &mut Criterion) {
 
     // The core alone on the same samples: what the FMU layers add is the difference.
     c.bench_function("core evaluate_along/spiral (baseline)", |b| {
-        let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+        let context = PoseEvaluator::new(Robot::default(), CableModel::Catenary).unwrap();
         let spiral = Spiral::default();
         let mut warm = TrajectoryWarmStart::default();
         let mut t = 0.0;

@@ -22,7 +22,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use cablestab::record::{self, COLUMN_COUNT};
 use cablestab::speed_limit::{Motion, SpeedLimit};
-use cablestab::{CableModel, PoseInput, Robot, StabilityContext};
+use cablestab::{CableModel, PoseEvaluator, PoseInput, Robot};
 
 use crate::model::describe;
 
@@ -33,7 +33,7 @@ pub const CABLESTAB_CATENARY: c_int = 2;
 
 /// An opaque robot: the validated description, the cable model and z_M.
 pub struct CablestabRobot {
-    context: StabilityContext,
+    context: PoseEvaluator,
 }
 
 /// One pose: position (m), velocity (m/s), acceleration (m/s^2) and external force
@@ -141,7 +141,7 @@ pub unsafe extern "C" fn cablestab_robot_new(robot_json: *const c_char, model: c
             CABLESTAB_CATENARY => CableModel::Catenary,
             other => return Err(format!("model: must be 1 (straight) or 2 (catenary), got {other}")),
         };
-        let context = StabilityContext::new(robot, model).map_err(|e| e.to_string())?;
+        let context = PoseEvaluator::new(robot, model).map_err(|e| e.to_string())?;
         Ok(Box::into_raw(Box::new(CablestabRobot { context })))
     })
 }

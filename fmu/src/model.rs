@@ -6,7 +6,7 @@
 
 use cablestab::trajectory::Spiral;
 use cablestab::trajectory::TrajectoryWarmStart;
-use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights};
+use cablestab::{CableModel, InputError, PoseEvaluator, PoseInput, Robot, RobotSpec, StabilityWeights};
 
 use cablestab::record::{self, COLUMN_COUNT};
 use cablestab::speed_limit::{Motion, SpeedLimit};
@@ -26,7 +26,7 @@ pub enum PoseSource {
 #[derive(Debug, Clone)]
 pub struct Setup {
     /// Robot, cable model and z_M.
-    pub context: StabilityContext,
+    pub context: PoseEvaluator,
     /// Whether Omega_d includes the velocity function.
     pub velocity_influence: bool,
     /// Whether the speed limit outputs are computed.
@@ -139,7 +139,7 @@ impl Setup {
             }
         };
         let robot = Robot::new(spec).map_err(|e| ParameterError(describe(&e)))?;
-        let context = StabilityContext::new(robot, model).map_err(|e| ParameterError(describe(&e)))?;
+        let context = PoseEvaluator::new(robot, model).map_err(|e| ParameterError(describe(&e)))?;
         Ok(Setup {
             context,
             velocity_influence: v(vr::VELOCITY_INFLUENCE) != 0.0,
@@ -235,7 +235,7 @@ pub fn compute(
 /// The speed limit along the pose's own path (docs/SPEC.md section 14.2): v*, the
 /// binding code and cable; zeros (code 0, "not computed") for a pose at rest, which has
 /// no direction, or when the limit cannot be found.
-pub fn speed_limit_values(context: &StabilityContext, pose: &PoseInput) -> [f64; 3] {
+pub fn speed_limit_values(context: &PoseEvaluator, pose: &PoseInput) -> [f64; 3] {
     Motion::of_pose(pose)
         .ok()
         .and_then(|motion| SpeedLimit::at(context, pose.position, &motion).ok())

@@ -5,7 +5,7 @@
 use cablestab::batch::CHUNK;
 use cablestab::record::{self, ColumnKind, COLUMNS};
 use cablestab::sensitivity::DetailedReport;
-use cablestab::{PoseInput, Robot, StabilityContext};
+use cablestab::{PoseEvaluator, PoseInput, Robot};
 use numpy::ndarray::ArrayView2;
 use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyMemoryError;
@@ -120,8 +120,8 @@ fn lean_dict<'py>(py: Python<'py>, lean: Lean) -> PyResult<(Bound<'py, PyDict>, 
     Ok((dict, lean.reasons))
 }
 
-fn context(robot: Robot, model_name: &str) -> PyResult<StabilityContext> {
-    StabilityContext::new(robot, model(model_name)?).map_err(from_core)
+fn context(robot: Robot, model_name: &str) -> PyResult<PoseEvaluator> {
+    PoseEvaluator::new(robot, model(model_name)?).map_err(from_core)
 }
 
 /// evaluate(robot, poses, model="catenary", threads=None, columns=None, first_row=None)

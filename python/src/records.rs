@@ -12,7 +12,7 @@ use std::collections::HashMap;
 
 use cablestab::batch::{run_warm, CHUNK};
 use cablestab::record::{ColumnKind, COLUMNS};
-use cablestab::{PoseInput, StabilityContext};
+use cablestab::{PoseEvaluator, PoseInput};
 use numpy::ndarray::ArrayView2;
 
 /// The values of one column, in its type.
@@ -160,7 +160,7 @@ pub fn pose_at(view: &ArrayView2<'_, f64>, i: usize) -> PoseInput {
 /// One chunk: its rows `start..start + n` of `view`, warm-started along themselves,
 /// into its pieces; returns the chunk's own table of reasons (its codes index it).
 fn run_chunk(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     view: &ArrayView2<'_, f64>,
     (start, n): (usize, usize),
     columns: &[usize],
@@ -195,7 +195,7 @@ fn run_chunk(
 /// (indices into [`COLUMNS`]) and the reasons if `reasons`; chunks run in parallel on
 /// rayon's current pool.
 pub fn evaluate(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     view: &ArrayView2<'_, f64>,
     first_row: usize,
     columns: &[usize],

@@ -6,7 +6,7 @@ use cablestab::single_cable::{solve_cable, CableGiven};
 use cablestab::study::StudyParameters;
 use cablestab::trajectory::Spiral;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
-use cablestab::StabilityContext;
+use cablestab::PoseEvaluator;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -197,7 +197,7 @@ pub fn workspace<'py>(
     let model = self::model(model)?;
     let grid = WorkspaceGrid::over_frame(&robot, z, nx, ny);
     let map = py.detach(|| {
-        let context = StabilityContext::new(robot, model)?;
+        let context = PoseEvaluator::new(robot, model)?;
         workspace_map(&context, &grid)
     });
     let map = map.map_err(from_core)?;

@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 
 use cablestab::cable::catenary_profile;
-use cablestab::evaluation::{PoseReport, StabilityContext};
+use cablestab::evaluation::{PoseEvaluator, PoseReport};
 use cablestab::forward::{forward_statics, ForwardError, ForwardInput};
 use cablestab::gra::{self, Criterion, GraOptions};
 use cablestab::pose::cable_spans;
@@ -243,19 +243,19 @@ pub fn gra_decision_matrix(
     Ok((result.degrees, result.ranks))
 }
 
-/// A validated robot with a stability context per cable model.
+/// A validated robot with a pose evaluator per cable model.
 pub struct Calculator {
     robot: Robot,
-    straight: StabilityContext,
-    catenary: StabilityContext,
+    straight: PoseEvaluator,
+    catenary: PoseEvaluator,
 }
 
 impl Calculator {
     pub fn new(spec: RobotSpec) -> Result<Self, ApiError> {
         let robot = Robot::new(spec)?;
         Ok(Calculator {
-            straight: StabilityContext::new(robot.clone(), CableModel::Straight)?,
-            catenary: StabilityContext::new(robot.clone(), CableModel::Catenary)?,
+            straight: PoseEvaluator::new(robot.clone(), CableModel::Straight)?,
+            catenary: PoseEvaluator::new(robot.clone(), CableModel::Catenary)?,
             robot,
         })
     }
@@ -268,7 +268,7 @@ impl Calculator {
         json_of(&self.robot).unwrap_or(Value::Null)
     }
 
-    fn context(&self, model: CableModel) -> &StabilityContext {
+    fn context(&self, model: CableModel) -> &PoseEvaluator {
         match model {
             CableModel::Straight => &self.straight,
             CableModel::Catenary => &self.catenary,

@@ -144,7 +144,7 @@ pub fn solve_cable(span: f64, rise: f64, weight: f64, given: JsValue, points: us
     to_js(&api::solve_cable(span, rise, weight, given, points).map_err(js_error)?)
 }
 
-/// A robot with the stability contexts of both cable models (z_M computed once).
+/// A robot with the pose evaluators of both cable models (z_M computed once).
 #[wasm_bindgen]
 pub struct Calculator {
     inner: api::Calculator,
@@ -354,7 +354,7 @@ pub fn parse_trajectory_csv(name: &str, text: &str) -> Result<JsValue, JsValue> 
 /// The workspace map's quantities for one model, built once per worker.
 #[wasm_bindgen]
 pub struct MapCalculator {
-    context: cablestab::StabilityContext,
+    context: cablestab::PoseEvaluator,
 }
 
 #[wasm_bindgen]
@@ -365,7 +365,7 @@ impl MapCalculator {
         let spec: cablestab::RobotSpec = from_js(robot, "robot")?;
         let robot = cablestab::Robot::new(spec).map_err(|e| js_error(e.into()))?;
         let model: cablestab::CableModel = model.parse().map_err(|e: cablestab::InputError| js_error(e.into()))?;
-        let context = cablestab::StabilityContext::new(robot, model).map_err(|e| js_error(e.into()))?;
+        let context = cablestab::PoseEvaluator::new(robot, model).map_err(|e| js_error(e.into()))?;
         Ok(MapCalculator { context })
     }
 

@@ -4,7 +4,7 @@
 //! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,
 //! tested natively like [`crate::api`].
 
-use cablestab::evaluation::{PoseReport, StabilityContext};
+use cablestab::evaluation::{PoseEvaluator, PoseReport};
 use cablestab::single_cable::CableGiven;
 use cablestab::study::{StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4, PAPER_ZETAS};
 use cablestab::tension::Constraint;
@@ -74,7 +74,7 @@ pub fn binding_code(report: &PoseReport) -> u8 {
 }
 
 /// The [`binding_code`] of each pose of a trajectory (warm-started in order).
-pub fn binding_codes(context: &StabilityContext, poses: &[PoseInput]) -> Result<Vec<u8>, ApiError> {
+pub fn binding_codes(context: &PoseEvaluator, poses: &[PoseInput]) -> Result<Vec<u8>, ApiError> {
     let reports = cablestab::trajectory::evaluate_trajectory(context, poses)?;
     Ok(reports.iter().map(binding_code).collect())
 }
@@ -95,7 +95,7 @@ pub struct MapRow {
 
 /// Row `row` of the map over `grid` for cells moving at `speed` (m/s), each cell
 /// warm-started from its left neighbour as the core's own map does.
-pub fn map_row(context: &StabilityContext, grid: &WorkspaceGrid, row: usize, speed: f64) -> Result<MapRow, ApiError> {
+pub fn map_row(context: &PoseEvaluator, grid: &WorkspaceGrid, row: usize, speed: f64) -> Result<MapRow, ApiError> {
     crate::api::check_grid_size(grid.nx, grid.ny)?;
     let ranges = [grid.x_range, grid.y_range].concat();
     if !grid.height.is_finite() || ranges.iter().any(|v| !v.is_finite()) {
@@ -181,7 +181,7 @@ pub fn cable_margins(
 /// The most stable feasible cell of an `nx` x `ny` grid over the frame at `height`:
 /// `{omega_s, x, y}`, or null when no cell is feasible (a reference for one pose's
 /// Omega_s).
-pub fn best_omega_s(context: &StabilityContext, height: f64, nx: usize, ny: usize) -> Result<Value, ApiError> {
+pub fn best_omega_s(context: &PoseEvaluator, height: f64, nx: usize, ny: usize) -> Result<Value, ApiError> {
     crate::api::check_grid_size(nx, ny)?;
     let grid = WorkspaceGrid::over_frame(context.robot(), height, nx, ny);
     let mut best: Option<(f64, f64, f64)> = None;
@@ -426,7 +426,7 @@ mod tests {
     fn map_rows_at_rest_agree_with_the_cores_map() {
         let calc = Calculator::new(RobotSpec::default()).unwrap();
         let grid = WorkspaceGrid::over_frame(calc.robot(), 10.0, 21, 9);
-        let context = StabilityContext::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
+        let context = PoseEvaluator::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
         for row in [0, 4, 8] {
             let ours = map_row(&context, &grid, row, 0.0).unwrap();
             let core = cablestab::workspace::workspace_row(&context, &grid, row).unwrap();
@@ -503,7 +503,7 @@ mod tests {
         assert_eq!(margins[0], cables[0].tension_pulley / spec.tension_max);
         assert_eq!(margins[4], spec.tension_min / cables[1].tension_effector);
         assert_eq!(margins[11], cables[3].sag_ratio / spec.sag_ratio_max);
-        let context = StabilityContext::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
+        let context = PoseEvaluator::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
         let best = best_omega_s(&context, 10.0, 21, 19).unwrap();
         assert!(best["omega_s"].as_f64().unwrap() > 0.0);
     }

@@ -23,7 +23,7 @@ use std::sync::mpsc;
 use cablestab::record::{self, ColumnKind, COLUMNS};
 use cablestab::speed_limit::{self, Motion, SpeedLimit};
 use cablestab::trajectory::TrajectoryWarmStart;
-use cablestab::{InputError, PoseInput, StabilityContext};
+use cablestab::{InputError, PoseEvaluator, PoseInput};
 use rayon::prelude::*;
 
 use crate::config::RobotArgs;
@@ -212,7 +212,7 @@ enum Outcome<'a> {
 
 /// Solves and formats one chunk, warm-started row to row.
 fn run_chunk(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     rows: &[Row],
     has_force: bool,
     options: &Args,
@@ -290,7 +290,7 @@ fn run_chunk(
 }
 
 /// The speed limit along the row's own path ([`Motion::of_pose`]).
-fn speed_limit_of(context: &StabilityContext, pose: &PoseInput) -> Result<SpeedLimit, String> {
+fn speed_limit_of(context: &PoseEvaluator, pose: &PoseInput) -> Result<SpeedLimit, String> {
     let motion = Motion::of_pose(pose).map_err(|e| e.to_string())?;
     SpeedLimit::at(context, pose.position, &motion).map_err(|e| e.to_string())
 }
@@ -333,7 +333,7 @@ fn check_distinct(input: &Path, output: &Path) -> Result<(), String> {
 
 pub fn run(args: Args) -> Result<(), String> {
     check_distinct(&args.input, &args.output)?;
-    let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
+    let context = PoseEvaluator::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
     let name = args.input.display().to_string();
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -369,7 +369,7 @@ pub fn run(args: Args) -> Result<(), String> {
 /// and a writer thread writes the previous one. Bounded channels keep at most a few
 /// blocks in memory. Returns the totals.
 fn stream(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     reader: &mut csv::Reader<File>,
     layout: &Layout,
     out: &mut (impl Write + Send),
@@ -445,7 +445,7 @@ fn temporary_path(output: &Path) -> PathBuf {
     output.with_file_name(name)
 }
 
-fn summarise(args: &Args, context: &StabilityContext, tally: &Tally) {
+fn summarise(args: &Args, context: &PoseEvaluator, tally: &Tally) {
     if args.json {
         out!(
             "{}",

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use cablestab::workspace::{workspace_map_moving, MapMotion, MapQuantity, WorkspaceGrid};
-use cablestab::StabilityContext;
+use cablestab::PoseEvaluator;
 
 use crate::config::{to_json, write_file, RobotArgs};
 use crate::plots;
@@ -126,7 +126,7 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     let motion = motion(&args)?;
     let grid = WorkspaceGrid::over_frame(&robot, args.z, args.nx, args.ny);
-    let context = StabilityContext::new(robot, args.robot.model).map_err(|e| e.to_string())?;
+    let context = PoseEvaluator::new(robot, args.robot.model).map_err(|e| e.to_string())?;
     let map = workspace_map_moving(&context, &grid, &motion).map_err(|e| match e.field() {
         f if f.starts_with("pose.velocity") => format!("--vx, --vy, --vz: {e}"),
         f if f.starts_with("direction") => format!("--direction: {e}"),

@@ -11,7 +11,7 @@ use std::path::{Path as FsPath, PathBuf};
 
 use cablestab::plan::{plan, Curve, Path, Plan, PlanLimits, PlanOptions};
 use cablestab::trajectory::Spiral;
-use cablestab::StabilityContext;
+use cablestab::PoseEvaluator;
 
 use crate::config::{to_json, RobotArgs};
 use crate::plots::{self, Series};
@@ -93,7 +93,7 @@ fn read_waypoints(file: &FsPath) -> Result<Vec<[f64; 3]>, String> {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
+    let context = PoseEvaluator::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
     let path = match &args.path {
         Some(file) => {
             let curve: Curve = args.curve.parse().map_err(|e: cablestab::InputError| e.to_string())?;
@@ -189,7 +189,7 @@ fn summarise(args: &Args, plan: &Plan) {
 /// Writes the four outputs beside their names, then renames them all.
 fn write_outputs(
     dir: &FsPath,
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     plan: &Plan,
     limits: &PlanLimits,
     per_interval: usize,

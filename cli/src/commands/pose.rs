@@ -2,7 +2,7 @@
 
 use cablestab::sensitivity::DetailedReport;
 use cablestab::speed_limit::SpeedLimit;
-use cablestab::{PoseInput, PoseReport, StabilityContext};
+use cablestab::{PoseEvaluator, PoseInput, PoseReport};
 
 use crate::config::{to_json, RobotArgs};
 
@@ -56,7 +56,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let context = StabilityContext::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
+    let context = PoseEvaluator::new(args.robot.robot()?, args.robot.model).map_err(|e| e.to_string())?;
     let pose = PoseInput {
         position: [args.x, args.y, args.z],
         velocity: [args.vx, args.vy, args.vz],
@@ -90,7 +90,7 @@ pub fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
-fn table(report: &PoseReport, context: &StabilityContext) -> String {
+fn table(report: &PoseReport, context: &PoseEvaluator) -> String {
     let midline_top = context.midline_top();
     // Straight inextensible cables hold P rigidly: no stiffness, no f_min (SPEC 12.4).
     let rigid = report.model == cablestab::CableModel::Straight && context.robot().spec().cable_stiffness.is_none();

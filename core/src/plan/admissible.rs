@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::path::PathPoint;
 use super::PlanLimits;
-use crate::evaluation::StabilityContext;
+use crate::evaluation::PoseEvaluator;
 use crate::pose::{norm3, PoseInput};
 use crate::tension::{Constraint, Infeasibility, TensionDistribution};
 use crate::vec3::dot;
@@ -54,7 +54,7 @@ impl std::fmt::Display for Limit {
 /// (it depends on the height only) and the limits.
 pub(crate) struct GridPoint<'a> {
     pub point: PathPoint,
-    context: &'a StabilityContext,
+    context: &'a PoseEvaluator,
     midline: Result<TensionDistribution, Infeasibility>,
     limits: &'a PlanLimits,
     /// `|P'|^2`.
@@ -79,7 +79,7 @@ impl<'a> GridPoint<'a> {
     /// Prepares point `point`, solving Q once; `Err` when the core refuses the position
     /// (under a pulley, rank-deficient).
     pub fn new(
-        context: &'a StabilityContext,
+        context: &'a PoseEvaluator,
         limits: &'a PlanLimits,
         point: PathPoint,
         warm: Option<&[f64; 4]>,
@@ -248,7 +248,7 @@ pub(crate) fn pose_at(point: &PathPoint, x: f64, u: f64) -> PoseInput {
 /// The core's verdict on a pose whose Q is solved: feasible at P, stable, and
 /// `Omega_d >= omega_min` (docs/SPEC.md sections 4 and 15.2).
 pub(crate) fn evaluate(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     pose: &PoseInput,
     midline: &Result<TensionDistribution, Infeasibility>,
     omega_min: f64,

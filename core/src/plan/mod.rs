@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::error::{finite, positive, InputError};
-use crate::evaluation::StabilityContext;
+use crate::evaluation::PoseEvaluator;
 use crate::pose::{norm3, PoseInput};
 pub use admissible::Limit;
 use admissible::{pose_at, GridPoint};
@@ -56,7 +56,7 @@ pub struct PlanLimits {
 impl PlanLimits {
     /// Limits for `context`'s robot: `v_max` its `speed_max`, `omega_min` its
     /// `omega_min` (the margin, docs/SPEC.md 14.1), starting and ending at rest.
-    pub fn new(context: &StabilityContext, a_max: f64) -> Self {
+    pub fn new(context: &PoseEvaluator, a_max: f64) -> Self {
         PlanLimits {
             v_max: context.robot().spec().speed_max,
             a_max,
@@ -68,7 +68,7 @@ impl PlanLimits {
     }
 
     /// Checks every bound, naming the field (`plan.a_max`, ...).
-    pub fn validate(&self, context: &StabilityContext) -> Result<(), InputError> {
+    pub fn validate(&self, context: &PoseEvaluator) -> Result<(), InputError> {
         let speed_max = context.robot().spec().speed_max;
         positive("plan.v_max", self.v_max)?;
         if self.v_max > speed_max {
@@ -402,7 +402,7 @@ fn grid(path: &Path, points: usize) -> Vec<f64> {
 
 /// The fastest plan along `path` within `limits` (docs/SPEC.md section 15).
 pub fn plan(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     path: &Path,
     limits: &PlanLimits,
     options: &PlanOptions,
@@ -469,7 +469,7 @@ pub fn plan(
 /// The grid points with Q solved, and the verdict of each at rest.
 #[allow(clippy::type_complexity)]
 fn prepare<'a>(
-    context: &'a StabilityContext,
+    context: &'a PoseEvaluator,
     limits: &'a PlanLimits,
     path: &Path,
     parameters: &[f64],
@@ -800,7 +800,7 @@ impl Plan {
     /// section 12.2) of [`Self::poses`], with their times: the table a plant is fed.
     pub fn winch_lengths(
         &self,
-        context: &StabilityContext,
+        context: &PoseEvaluator,
         per_interval: usize,
     ) -> Result<Vec<(f64, [f64; 4])>, WinchError> {
         let mut warm = crate::trajectory::TrajectoryWarmStart::default();

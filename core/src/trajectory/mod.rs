@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{finite, positive, InputError};
-use crate::evaluation::{PoseReport, StabilityContext};
+use crate::evaluation::{PoseEvaluator, PoseReport};
 use crate::pose::PoseInput;
 use crate::robot::{at_most, MAX_COORDINATE};
 
@@ -106,7 +106,7 @@ pub fn sample_times(duration: f64, samples: usize) -> Result<Vec<f64>, InputErro
 }
 
 /// Evaluates a pose sequence in order, each sample warm-started from the previous.
-pub fn evaluate_trajectory(context: &StabilityContext, poses: &[PoseInput]) -> Result<Vec<PoseReport>, InputError> {
+pub fn evaluate_trajectory(context: &PoseEvaluator, poses: &[PoseInput]) -> Result<Vec<PoseReport>, InputError> {
     let mut warm = TrajectoryWarmStart::default();
     poses
         .iter()

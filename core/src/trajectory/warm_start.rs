@@ -3,7 +3,7 @@
 //! evaluation of one sample of a trajectory from that start.
 
 use crate::error::InputError;
-use crate::evaluation::{PoseReport, StabilityContext};
+use crate::evaluation::{PoseEvaluator, PoseReport};
 use crate::pose::PoseInput;
 use crate::tension::TensionDistribution;
 
@@ -93,7 +93,7 @@ pub fn predicted_start(last: Option<[f64; 4]>, recent: &[Option<[f64; 4]>; 3]) -
 }
 
 /// The evaluation of a trajectory's samples, one after the other.
-impl StabilityContext {
+impl PoseEvaluator {
     /// Evaluates one sample of a trajectory, starting P and Q from the forces predicted
     /// by the previous samples ([`TrajectoryWarmStart::effector_start`]) and updating
     /// `warm` for the next.
@@ -161,7 +161,7 @@ mod tests {
 
     #[test]
     fn predicted_starts_reach_the_same_distributions_in_fewer_iterations() {
-        let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+        let context = PoseEvaluator::new(Robot::default(), CableModel::Catenary).unwrap();
         let spiral = Spiral::default();
         let (mut predicted, mut last_only) = (TrajectoryWarmStart::default(), TrajectoryWarmStart::default());
         let (mut iterations, mut iterations_last_only) = (0, 0);
