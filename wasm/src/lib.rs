@@ -12,6 +12,7 @@
 
 pub mod api;
 pub mod page;
+pub mod plan;
 
 use js_sys::{Array, Float64Array, Object, Reflect, Uint32Array};
 use serde::Serialize;
@@ -349,6 +350,18 @@ pub fn parse_trajectory_csv(name: &str, text: &str) -> Result<JsValue, JsValue> 
         &to_js(&serde_json::to_value(poses).map_err(|e| js_error(ApiError::plain(e.to_string())))?)?,
     );
     Ok(out.into())
+}
+
+/// The fastest safe plan along a path (docs/SPEC.md section 15), as `cablestab plan`
+/// makes it: `input` as [`plan::PlanInput`] (`{path_csv, name, curve, model, a_max,
+/// v_max, omega_min, start_speed, end_speed, points, per_interval}`; `path_csv` null
+/// for the paper's spiral); returns what [`plan::plan_path`] describes. Bad input
+/// throws a message naming its field (`plan.a_max`, `path[3]`).
+#[wasm_bindgen(js_name = planPath)]
+pub fn plan_path(robot: JsValue, input: JsValue) -> Result<JsValue, JsValue> {
+    let spec: cablestab::RobotSpec = from_js(robot, "robot")?;
+    let input: plan::PlanInput = from_js(input, "plan")?;
+    to_js(&plan::plan_path(spec, &input).map_err(js_error)?)
 }
 
 /// The workspace map's quantities for one model, built once per worker.
