@@ -141,8 +141,8 @@ fn path_of(robot: &Robot, input: &PlanInput) -> Result<Path, ApiError> {
 
 /// The plan of `input` for `spec`: `{duration, length, points, evaluations, repairs,
 /// limits, grid: {s, t, x, y, z, speed, speed_limit, segment}, segments: [{s, t, points,
-/// phase, limit, kind, cable, text}], plan_csv, profile_csv, winches_csv,
-/// winches_error}`. `segment` gives each grid point the segment of the interval that
+/// phase, limit, kind, cable, text}], poses (one a grid point), plan_csv, profile_csv,
+/// winches_csv, winches_error}`. `segment` gives each grid point the segment of the interval that
 /// starts there; `cable` is 1..4 where a cable bound binds, else 0.
 pub fn plan_path(spec: RobotSpec, input: &PlanInput) -> Result<Value, ApiError> {
     let robot = Robot::new(spec).map_err(ApiError::from)?;
@@ -185,6 +185,8 @@ fn plan_json(
     per_interval: usize,
 ) -> Result<Value, ApiError> {
     let segments = plan.segments();
+    // One pose per grid point, for the 3D view.
+    let plan_poses = plan.poses(1);
     let mut segment_of = vec![0usize; plan.grid.len()];
     for (k, segment) in segments.iter().enumerate() {
         for slot in &mut segment_of[segment.points[0]..=segment.points[1]] {
@@ -207,6 +209,7 @@ fn plan_json(
         "segment": segment_of,
     });
     let segments: Vec<Value> = segments.iter().map(segment_json).collect();
+    let poses: Vec<&cablestab::PoseInput> = plan_poses.iter().map(|(_, p)| p).collect();
     let (winches, winches_error) = match winches_csv(context, plan, per_interval) {
         Ok(text) => (Value::String(text), Value::Null),
         Err(message) => (Value::Null, Value::String(message)),
@@ -220,11 +223,16 @@ fn plan_json(
         "limits": limits,
         "grid": grid,
         "segments": segments,
+        "poses": json_poses(&poses)?,
         "plan_csv": plan_csv(plan, per_interval),
         "profile_csv": profile_csv(plan),
         "winches_csv": winches,
         "winches_error": winches_error,
     }))
+}
+
+fn json_poses(poses: &[&cablestab::PoseInput]) -> Result<Value, ApiError> {
+    serde_json::to_value(poses).map_err(|e| ApiError::plain(format!("internal: {e}")))
 }
 
 fn segment_json(segment: &cablestab::plan::Segment) -> Value {
@@ -339,6 +347,7 @@ mod tests {
         assert!((t - duration).abs() <= 1e-9 * duration, "{t} vs {duration}");
         let segment = out["grid"]["segment"].as_array().unwrap();
         assert_eq!(segment.len(), 40);
+        assert_eq!(out["poses"].as_array().unwrap().len(), 40);
         assert!(out["segments"].as_array().unwrap().len() >= 2);
     }
 

@@ -1,5 +1,5 @@
 // The browser calculator: the cablestab core (WebAssembly) behind a robot form and
-// five views (pose, paper study, workspace, trajectory, single cable). The whole
+// six views (pose, paper study, workspace, trajectory, plan, single cable). The whole
 // state lives in the URL hash, so a link reproduces the view. Each view is a module;
 // this file starts the core and wires the page.
 
@@ -17,6 +17,7 @@ import { buildCableForm, cableEdited, cableFromRobot, computeCable } from './cab
 import { buildForwardForm, computeForward, forwardFromPose } from './forward.js';
 import { exportInWorker, load as loadTrajectory, setupTrajectory } from './trajectory.js';
 import { axisLabels, resizePlots } from './plots.js';
+import { buildPlanCard, runPlan, showPlan, wirePlanExports } from './plan.js';
 import { exportText, trajectoryHead } from './export.js';
 
 window.cablestab = { timings: app.timings, axisLabels, view3dLabels: () => app.view3d && app.view3d.placed, heatmapRange: () => app.heatmap && app.heatmap.range, heatmapPath: () => app.heatmap && app.heatmap.path, export: (kind, format) => exportText(kind, format), loadTrajectory: (name, text) => loadTrajectory(name, text), workerCount, ready: false };
@@ -56,6 +57,7 @@ function showView(view, focus = false, tapped = false) {
   if (view === 'study') { if (!results.study) computeStudy(); resizePlots(); }
   if (view === 'workspace') { app.heatmap.resize(); if (!results.workspace) computeWorkspace(); }
   if (view === 'trajectory') resizePlots();
+  if (view === 'plan') { showPlan(); resizePlots(); }
   if (view === 'cable') { cableFromRobot(); computeCable(); resizePlots(); }
   writeHash();
   if (tapped && narrow()) {
@@ -71,6 +73,7 @@ function recomputeActive() {
   if (view === 'study') computeStudy();
   if (view === 'workspace') computeWorkspace();
   if (view === 'cable') computeCable();
+  if (view === 'plan') runPlan();
 }
 
 /** The ARIA tabs pattern: arrow keys, Home and End move between the tabs. */
@@ -192,7 +195,9 @@ async function main() {
   app.view3d = new View3D($('#view3d'), $('#view3d-legend'));
   app.heatmap = new Heatmap($('#heatmap'), $('#heatmap-tip'), $('#heatmap-live'));
   setupTrajectory();
+  buildPlanCard();
   wire();
+  wirePlanExports();
   applyRobot(app.state.robot) || $('#status').classList.add('bad');
   foldRobot(!narrow());
   showView(VIEWS.includes(app.state.view) ? app.state.view : 'pose');

@@ -4,7 +4,7 @@
 import { clone, debounce, diff, merge } from './util.js';
 
 export const MODELS = ['straight', 'catenary'];
-export const VIEWS = ['pose', 'study', 'workspace', 'trajectory', 'cable'];
+export const VIEWS = ['pose', 'study', 'workspace', 'trajectory', 'plan', 'cable'];
 const KEYS = ['robot', 'pose', 'study', 'workspace', 'cable'];
 
 export const DEFAULTS = {
@@ -23,7 +23,7 @@ export const app = {
   paperRobot: null,
   state: null,
   calculator: null,
-  results: { pose: null, study: null, gra: null, workspace: null, cable: null, trajectory: null },
+  results: { pose: null, study: null, gra: null, workspace: null, cable: null, trajectory: null, plan: null },
   timings: { load: null, firstNumbers: null, study: [], studyRender: [], workspace: null, trajectory: null },
 };
 

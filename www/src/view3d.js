@@ -167,6 +167,8 @@ export class View3D {
         line(a, b, rgb(tensionColour((t - lo) / span)), 3.2);
       }
     });
+    // What a card draws over the scene with the same projection (the Plan card's path).
+    if (this.overlay) this.overlay({ ctx, project, ratio });
     const labels = new Labels(ctx, ratio, W, H);
     (s.cables || []).forEach((cable, i) => {
       const anchor = project(cable.points[Math.floor(cable.points.length * 0.55)]);

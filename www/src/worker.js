@@ -1,8 +1,8 @@
 // Web Worker of the page: rows of the workspace map (each worker of the pool takes
 // every n-th row), the evaluation of a loaded trajectory in chunks with its progress,
-// and the CSV of those results, so the page stays responsive.
+// the CSV of those results, and the Plan card's plan, so the page stays responsive.
 
-import init, { Calculator, MapCalculator, parseTrajectoryCsv, recordColumns } from './pkg/cablestab_wasm.js';
+import init, { Calculator, MapCalculator, parseTrajectoryCsv, planPath, recordColumns } from './pkg/cablestab_wasm.js';
 import { trajectoryRows } from './util.js';
 import { graOfVarying } from './gra.js';
 
@@ -99,6 +99,13 @@ function exportTrajectory({ id, head, forId }) {
   self.postMessage({ id, kind: 'export', blob: new Blob([text], { type: 'text/csv' }) });
 }
 
+/** The fastest safe plan along a path (the Plan card), off the page's thread. */
+function plan({ id, robot, input }) {
+  const started = performance.now();
+  const result = planPath(robot, input);
+  self.postMessage({ id, kind: 'plan', result, elapsed: performance.now() - started });
+}
+
 self.onmessage = async (event) => {
   const job = event.data;
   try {
@@ -107,6 +114,7 @@ self.onmessage = async (event) => {
     else if (job.kind === 'trajectory') trajectory(job);
     else if (job.kind === 'export-trajectory') exportTrajectory(job);
     else if (job.kind === 'best') best(job);
+    else if (job.kind === 'plan') plan(job);
   } catch (error) {
     fail(job.id, error);
   }

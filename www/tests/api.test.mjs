@@ -376,3 +376,107 @@ test('real cables: winch lengths and f_min in every pose, elastic robots, forwar
   assert.equal(thrown(() => new Calculator({ ...defaultRobot(), cable_stiffness: -5 })).field, 'robot.cable_stiffness');
   calc.free();
 });
+
+/** `cablestab plan ... --output DIR --json`: the summary and the files it writes. */
+function cliPlan(args) {
+  const cli = process.env.CABLESTAB_CLI ?? path.join(root, 'target/debug/cablestab');
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-plan-'));
+  const summary = JSON.parse(execFileSync(cli, ['plan', ...args, '--output', dir, '--json'], { encoding: 'utf8' }));
+  const read = (name) => fs.readFileSync(path.join(dir, name), 'utf8');
+  const files = { plan: read('plan.csv'), profile: read('profile.csv'), winches: read('winches.csv') };
+  fs.rmSync(dir, { recursive: true });
+  return { summary, files };
+}
+
+/** The rows of a CSV text as numbers (text cells kept as text). */
+const table = (text) => text.trim().split('\n').map((l) => l.split(',').map((c) => (Number.isNaN(Number(c)) ? c : Number(c))));
+
+/** Two CSV texts with the same header, rows and text cells, and numbers within `rel`. */
+function sameTable(got, want, rel, what) {
+  const [a, b] = [table(got), table(want)];
+  assert.deepEqual(a[0], b[0], `${what}: header`);
+  assert.equal(a.length, b.length, `${what}: rows`);
+  for (let r = 1; r < a.length; r++) {
+    for (let c = 0; c < a[r].length; c++) {
+      const [x, y] = [a[r][c], b[r][c]];
+      if (typeof y === 'string') assert.equal(x, y, `${what}: row ${r}, column ${b[0][c]}`);
+      else assert.ok(Math.abs(x - y) <= rel * Math.abs(y) + 1e-12, `${what}: row ${r}, column ${b[0][c]}: page ${x}, CLI ${y}`);
+    }
+  }
+}
+
+test('planPath: the same plan as `cablestab plan`, waypoints and spiral, duration, profile and files', () => {
+  const { planPath } = api;
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-path-'));
+  const waypoints = 'x,y,z\n30,30,10\n50,45,12\n70,40,10\n';
+  const file = path.join(dir, 'path.csv');
+  fs.writeFileSync(file, waypoints);
+  const cases = [
+    [['--path', file, '--a-max', '2', '--points', '60'], { path_csv: waypoints, a_max: 2, points: 60 }],
+    [['--path', file, '--curve', 'polyline', '--a-max', '1.5', '--v-max', '3', '--points', '50'], { path_csv: waypoints, curve: 'polyline', a_max: 1.5, v_max: 3, points: 50 }],
+    [['--spiral', '--a-max', '5', '--points', '80'], { path_csv: null, a_max: 5, points: 80 }],
+  ];
+  for (const [args, input] of cases) {
+    const cli = cliPlan(args);
+    const page = planPath(defaultRobot(), input);
+    assertNoNaN(page.grid);
+    close(page.duration, cli.summary.duration, 1e-9);
+    assert.equal(page.points, cli.summary.points);
+    const binding = ({ phase, limit }) => [phase.replace('_', ' '), limit.kind === 'cable' ? limit.constraint.kind : limit.kind, limit.kind === 'cable' && limit.constraint.cable !== undefined ? limit.constraint.cable + 1 : 0];
+    assert.deepEqual(page.segments.map((s) => [s.phase, s.kind, s.cable]), cli.summary.segments.map((s) => binding(s.binding)));
+    assert.deepEqual(page.segments.map((s) => s.points), cli.summary.segments.map((s) => s.points));
+    sameTable(page.profile_csv, cli.files.profile, 1e-9, `${args.join(' ')}: profile`);
+    sameTable(page.plan_csv, cli.files.plan, 1e-9, `${args.join(' ')}: plan.csv`);
+    sameTable(page.winches_csv, cli.files.winches, 1e-9, `${args.join(' ')}: winches.csv`);
+    assert.equal(page.grid.speed[0], 0);
+    assert.ok(page.grid.speed.every((v, k) => v <= page.grid.speed_limit[k] * (1 + 1e-9) && v <= page.limits.v_max * (1 + 1e-12)));
+    assert.equal(page.poses.length, page.points);
+  }
+  fs.rmSync(dir, { recursive: true });
+});
+
+test('planPath: bad input names its field, and the CLI refuses it for the same reason', () => {
+  const { planPath } = api;
+  const line = 'x,y,z\n30,30,10\n70,60,10\n';
+  const bad = [
+    [{ path_csv: 'x,y,z\n30,30,10\n', a_max: 1 }, 'path', /at least 2 waypoints/],
+    [{ path_csv: 'x,y,z\n30,30,10\n30,30,10\n', a_max: 1 }, 'path[2]', /repeats waypoint 1/],
+    [{ path_csv: 'x,y,z\n30,30,10\nNaN,30,10\n', a_max: 1 }, 'path[2].x', /finite/],
+    [{ path_csv: 'x,y,z\n30,30,10\n300,30,10\n', a_max: 1 }, 'path[2]', /outside the workspace/],
+    [{ path_csv: 'x,y,z\n30,30,10\n50,45,40\n', a_max: 1 }, 'path[2]', /not below the lowest pulley/],
+    [{ path_csv: line, a_max: 0 }, 'plan.a_max', /must be positive/],
+    [{ path_csv: line, a_max: -2 }, 'plan.a_max', /must be positive/],
+    [{ path_csv: line }, 'plan.a_max', /required/],
+    [{ path_csv: line, a_max: 1, omega_min: 1 }, 'plan.omega_min', /\[0, 1\)/],
+    [{ path_csv: line, a_max: 1, omega_min: -0.1 }, 'plan.omega_min', /\[0, 1\)/],
+    [{ path_csv: line, a_max: 1, v_max: 1e300 }, 'plan.v_max', /speed_max/],
+    [{ path_csv: line, a_max: 1, curve: 'bezier' }, 'plan.curve', /polyline or spline/],
+    [{ path_csv: 'x,y\n1,2\n', a_max: 1 }, 'path', /missing column "z"/],
+    [{ path_csv: line, a_max: 1, speed: 3 }, 'plan.speed', /unknown field/],
+  ];
+  for (const [input, field, message] of bad) {
+    const e = thrown(() => planPath(defaultRobot(), { points: 20, ...input }));
+    assert.equal(e.field, field, `${JSON.stringify(input)}: ${e.message}`);
+    assert.match(e.message, message);
+  }
+  // Door against door: the CLI's message for the same path ends with the same reason.
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-badpath-'));
+  const file = path.join(dir, 'path.csv');
+  fs.writeFileSync(file, 'x,y,z\n30,30,10\n300,30,10\n');
+  const cli = process.env.CABLESTAB_CLI ?? path.join(root, 'target/debug/cablestab');
+  let stderr = '';
+  try { execFileSync(cli, ['plan', '--path', file, '--a-max', '1'], { encoding: 'utf8', stdio: 'pipe' }); } catch (e) { stderr = e.stderr; }
+  fs.rmSync(dir, { recursive: true });
+  const page = thrown(() => planPath(defaultRobot(), { path_csv: 'x,y,z\n30,30,10\n300,30,10\n', a_max: 1 }));
+  assert.ok(stderr.includes(page.message), `CLI: ${stderr} page: ${page.message}`);
+});
+
+test('planPath: loosening a_max or v_max never makes the plan slower; a larger omega_min never faster', () => {
+  const { planPath } = api;
+  const path_csv = 'x,y,z\n30,30,10\n50,45,12\n70,40,10\n';
+  const duration = (extra) => planPath(defaultRobot(), { path_csv, points: 40, a_max: 1, ...extra }).duration;
+  const base = duration({});
+  assert.ok(duration({ a_max: 2 }) <= base);
+  assert.ok(duration({ v_max: 2 }) >= base);
+  assert.ok(duration({ omega_min: 0.5 }) >= duration({ omega_min: 0 }));
+});
