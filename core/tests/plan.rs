@@ -393,3 +393,40 @@ fn a_polyline_stops_at_its_corner_and_keeps_the_limits_between() {
         plan.duration
     );
 }
+
+#[test]
+fn a_corner_between_grid_points_is_reached_at_rest() {
+    // The corner falls between the equally spaced grid points and is added to the grid;
+    // the closed forms (v_max, a_max) alone would let the plan through it at v_max.
+    let context = context(CableModel::Catenary);
+    let corner = [50.0, 45.0, 12.0];
+    let path = Path::through(
+        context.robot(),
+        &[[30.0, 30.0, 10.0], corner, [70.0, 40.0, 10.0]],
+        Curve::Polyline,
+    )
+    .unwrap();
+    let limits = PlanLimits {
+        v_max: 3.0,
+        ..limits(&context, 3.0, 1.5)
+    };
+    let plan = plan(&context, &path, &limits, &options(50)).unwrap();
+    let at_corner = plan
+        .grid
+        .iter()
+        .find(|g| g.position == corner)
+        .expect("the corner is on the grid");
+    assert_eq!(at_corner.speed, 0.0);
+    for g in &plan.grid {
+        assert!(
+            g.speed <= g.speed_limit * (1.0 + 1e-3),
+            "s = {}: {} above {}",
+            g.s,
+            g.speed,
+            g.speed_limit
+        );
+    }
+    for (t, pose) in plan.poses(10) {
+        assert!(keeps(&context, &limits, &pose, 1e-6), "t = {t}: {pose:?}");
+    }
+}

@@ -327,6 +327,11 @@ impl Search {
         next: [f64; 2],
         step: f64,
     ) -> Option<(Boundary, bool)> {
+        // A corner's pose passes at any speed the closed forms allow, but the
+        // end-effector stops there: its limit curve (x = 0) is the set's top.
+        if curve.limit == Limit::Corner {
+            return None;
+        }
         let landing = |x: f64| closed_form_landing(point, x, next, step);
         let top = point.speed_bound();
         // A seed inside the landing range's x (an interval): rest, the limit curve, the
