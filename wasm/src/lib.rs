@@ -329,6 +329,12 @@ pub fn paper_tables() -> Result<JsValue, JsValue> {
     to_js(&page::paper_tables())
 }
 
+/// A CSV cell read as JavaScript's unary + reads it (`None`: empty or NaN).
+fn js_number(cell: &str) -> Option<f64> {
+    let value = JsValue::from_str(cell).unchecked_into_f64();
+    (!cell.is_empty() && !value.is_nan()).then_some(value)
+}
+
 /// Parses a trajectory CSV in the CLI's `batch` input format (`t,x,y,z,vx,vy,vz,ax,ay,az`
 /// and optionally `fex,fey,fez`): `{t, speed: Float64Array, poses: [...]}`; bad input
 /// names its line and column.
@@ -361,7 +367,7 @@ pub fn parse_trajectory_csv(name: &str, text: &str) -> Result<JsValue, JsValue> 
 pub fn plan_path(robot: JsValue, input: JsValue) -> Result<JsValue, JsValue> {
     let spec: cablestab::RobotSpec = from_js(robot, "robot")?;
     let input: plan::PlanInput = from_js(input, "plan")?;
-    to_js(&plan::plan_path(spec, &input).map_err(js_error)?)
+    to_js(&plan::plan_path(spec, &input, &js_number).map_err(js_error)?)
 }
 
 /// The workspace map's quantities for one model, built once per worker.

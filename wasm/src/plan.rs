@@ -68,8 +68,13 @@ fn path_error(message: String) -> ApiError {
 }
 
 /// The waypoints of CSV text with columns x, y, z in any order (comma-separated, or by
-/// semicolons or tabs with decimal commas); a message names the line and column.
-pub fn parse_waypoints(name: &str, text: &str) -> Result<Vec<[f64; 3]>, ApiError> {
+/// semicolons or tabs with decimal commas), each cell read by `number` (`None`: not a
+/// number); a message names the line and column.
+pub fn parse_waypoints(
+    name: &str,
+    text: &str,
+    number: &dyn Fn(&str) -> Option<f64>,
+) -> Result<Vec<[f64; 3]>, ApiError> {
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (_, header) = lines.next().ok_or_else(|| {
         path_error(format!(
@@ -99,7 +104,7 @@ pub fn parse_waypoints(name: &str, text: &str) -> Result<Vec<[f64; 3]>, ApiError
             } else {
                 cell.replace(',', ".")
             };
-            *slot = text.parse::<f64>().map_err(|_| {
+            *slot = number(&text).ok_or_else(|| {
                 path_error(format!(
                     "{name}: line {}, column {axis}: {cell:?} is not a number",
                     index + 1
@@ -128,11 +133,11 @@ fn plan_error(error: PlanError) -> ApiError {
 }
 
 /// The path of `input`: its waypoints through the robot's workspace, or the spiral.
-fn path_of(robot: &Robot, input: &PlanInput) -> Result<Path, ApiError> {
+fn path_of(robot: &Robot, input: &PlanInput, number: &dyn Fn(&str) -> Option<f64>) -> Result<Path, ApiError> {
     match &input.path_csv {
         Some(text) => {
             let curve: Curve = input.curve.parse().map_err(ApiError::from)?;
-            let waypoints = parse_waypoints(&input.name, text)?;
+            let waypoints = parse_waypoints(&input.name, text, number)?;
             Path::through(robot, &waypoints, curve).map_err(ApiError::from)
         }
         None => Path::spiral(Spiral::default(), SPIRAL_DURATION).map_err(ApiError::from),
@@ -143,8 +148,10 @@ fn path_of(robot: &Robot, input: &PlanInput) -> Result<Path, ApiError> {
 /// limits, grid: {s, t, x, y, z, speed, speed_limit, segment}, segments: [{s, t, points,
 /// phase, limit, kind, cable, text}], poses (one a grid point), plan_csv, profile_csv,
 /// winches_csv, winches_error}`. `segment` gives each grid point the segment of the interval that
-/// starts there; `cable` is 1..4 where a cable bound binds, else 0.
-pub fn plan_path(spec: RobotSpec, input: &PlanInput) -> Result<Value, ApiError> {
+/// starts there; `cable` is 1..4 where a cable bound binds, else 0. `number` reads a
+/// cell of `path_csv` (the page passes JavaScript's `Number`, which keeps Rust's float
+/// parser out of the module).
+pub fn plan_path(spec: RobotSpec, input: &PlanInput, number: &dyn Fn(&str) -> Option<f64>) -> Result<Value, ApiError> {
     let robot = Robot::new(spec).map_err(ApiError::from)?;
     let model: cablestab::CableModel = input.model.parse().map_err(ApiError::from)?;
     let a_max = input.a_max.ok_or_else(|| ApiError {
@@ -160,7 +167,7 @@ pub fn plan_path(spec: RobotSpec, input: &PlanInput) -> Result<Value, ApiError> 
             field: Some("plan.per_interval".into()),
         });
     }
-    let path = path_of(&robot, input)?;
+    let path = path_of(&robot, input, number)?;
     let context = StabilityContext::new(robot, model).map_err(ApiError::from)?;
     let defaults = PlanLimits::new(&context, a_max);
     let limits = PlanLimits {
@@ -320,6 +327,15 @@ pub fn winches_csv(context: &StabilityContext, plan: &Plan, per_interval: usize)
 mod tests {
     use super::*;
 
+    /// Rust's parser, as the CLI reads its `--path` file.
+    fn number(cell: &str) -> Option<f64> {
+        cell.parse().ok()
+    }
+
+    fn plan_path(spec: RobotSpec, input: &PlanInput) -> Result<Value, ApiError> {
+        super::plan_path(spec, input, &number)
+    }
+
     fn input(csv: Option<&str>, a_max: f64) -> PlanInput {
         PlanInput {
             path_csv: csv.map(str::to_string),
@@ -393,9 +409,9 @@ mod tests {
 
     #[test]
     fn semicolons_and_decimal_commas_read_as_commas() {
-        let a = parse_waypoints("p", "x;y;z\n30,5;30;10\n70;60;10,25\n").unwrap();
+        let a = parse_waypoints("p", "x;y;z\n30,5;30;10\n70;60;10,25\n", &number).unwrap();
         assert_eq!(a, vec![[30.5, 30.0, 10.0], [70.0, 60.0, 10.25]]);
-        let b = parse_waypoints("p", "z,x,y\n10,30.5,30\n10.25,70,60\n").unwrap();
+        let b = parse_waypoints("p", "z,x,y\n10,30.5,30\n10.25,70,60\n", &number).unwrap();
         assert_eq!(a, b);
     }
 }

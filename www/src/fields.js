@@ -166,10 +166,11 @@ function fromEditedField(scope, field, message) {
  * Shows `message` (the core's, `field: reason`) in the user's words at the field it
  * names within `scope`, outlining only that field; elsewhere in the scope's slot.
  */
-export function showError(scope, field, message, prefix = '') {
+export function showError(scope, field, message, prefix = '', toEdited = true) {
   clearErrors(scope);
-  // A file's error is the file's, not the last field typed.
-  const moved = prefix ? null : fromEditedField(scope, field, message);
+  // A file's error is the file's, not the last field typed; `toEdited` false keeps
+  // every error at the field it names.
+  const moved = prefix || !toEdited ? null : fromEditedField(scope, field, message);
   if (moved) ({ field, message } = moved);
   const inputs = field ? $$(`[data-scope="${scope}"][data-field]`).filter((i) => matches(i.dataset.field, field)) : [];
   let text = plainWords(message, scope);

@@ -122,7 +122,8 @@ function addPoint([x, y]) {
   try { z = valueOf(inputs.height); } catch (e) { showError('plan', e.field, e.message); return; }
   const area = $('#plan-waypoints');
   let text = area.value.trimEnd();
-  if (!/(^|\n)\s*[^\n]*\bx\b[^\n]*\by\b/.test(text.split('\n')[0] || '')) text = `x,y,z${text ? `\n${text}` : ''}`;
+  const head = (text.split('\n')[0] || '').split(/[,;\t]/).map((c) => c.trim());
+  if (!head.includes('x')) text = `x,y,z${text ? `\n${text}` : ''}`;
   const round = (v) => String(Math.round(v * 10) / 10);
   area.value = `${text}\n${round(x)},${round(y)},${round(z)}\n`;
   fileName = null;
@@ -285,7 +286,7 @@ export function runPlan() {
   if (!app.calculator) return;
   clearErrors('plan');
   let input;
-  try { input = readForm(); } catch (e) { showError('plan', e.field, e.message); return; }
+  try { input = readForm(); } catch (e) { showError('plan', e.field, e.message, '', false); return; }
   if (worker && pending) { worker.terminate(); worker = null; } // a plan under way gives way to the new one
   worker = worker || new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
   const id = ++jobId;
@@ -301,7 +302,7 @@ export function runPlan() {
     if (m.kind === 'error') {
       const [field, message] = shownError(m.field, m.message);
       $('#plan-status').textContent = 'no plan: see the message below';
-      showError('plan', field, message);
+      showError('plan', field, message, '', false);
       return;
     }
     app.results.plan = { ...m.result, model: input.model, spiral: input.path_csv === null, elapsed: m.elapsed };
@@ -325,7 +326,7 @@ function renderPlan() {
       { label: 'v_max', stroke: '#64748b', width: 1.2, dash: [2, 4] },
     ],
   }, [r.grid.s, r.grid.speed, r.grid.speed_limit, vmax]);
-  const rows = r.segments.map((s) => `<tr><td>${fmt(s.t[0], 4)}</td><td>${fmt(s.t[1], 4)}</td><td>${fmt(s.s[0], 4)}</td><td>${fmt(s.s[1], 4)}</td><td><b style="background:${(LIMITS[s.kind] || ['#000'])[0]}" aria-hidden="true"></b> ${s.phase}: ${s.limit}</td></tr>`);
+  const rows = r.segments.map((s) => `<tr><td>${fmt(s.t[0], 4)}</td><td>${fmt(s.t[1], 4)}</td><td>${fmt(s.s[0], 4)}</td><td>${fmt(s.s[1], 4)}</td><td><i class="swatch" style="background:${(LIMITS[s.kind] || ['#000'])[0]}" aria-hidden="true"></i> ${s.phase}: ${s.limit}</td></tr>`);
   $('#plan-segments').innerHTML = `<caption class="visually-hidden">What binds on each segment</caption><thead><tr><th scope="col">t from (s)</th><th scope="col">t to (s)</th><th scope="col">s from</th><th scope="col">s to</th><th scope="col">what binds</th></tr></thead><tbody>${rows.join('')}</tbody>`;
   const kinds = [...new Set(r.segments.map((s) => s.kind))];
   $('#plan-legend').innerHTML = kinds.map((k) => `<span><b style="background:${(LIMITS[k] || ['#000'])[0]}"></b>${(LIMITS[k] || [0, k])[1]}</span>`).join('') + '<span class="sub">thick: on the limit curve (the speed is the largest admitted there); thin: accelerating or braking</span>';

@@ -429,7 +429,8 @@ test('planPath: the same plan as `cablestab plan`, waypoints and spiral, duratio
     sameTable(page.plan_csv, cli.files.plan, 1e-9, `${args.join(' ')}: plan.csv`);
     sameTable(page.winches_csv, cli.files.winches, 1e-9, `${args.join(' ')}: winches.csv`);
     assert.equal(page.grid.speed[0], 0);
-    assert.ok(page.grid.speed.every((v, k) => v <= page.grid.speed_limit[k] * (1 + 1e-9) && v <= page.limits.v_max * (1 + 1e-12)));
+    // The limit curve is found to the boundary searches' relative tolerance (1e-4).
+    page.grid.speed.forEach((v, k) => assert.ok(v <= page.grid.speed_limit[k] * (1 + 1e-4) && v <= page.limits.v_max * (1 + 1e-12), `grid point ${k}: ${v} m/s, limit ${page.grid.speed_limit[k]}`));
     assert.equal(page.poses.length, page.points);
   }
   fs.rmSync(dir, { recursive: true });
@@ -441,7 +442,8 @@ test('planPath: bad input names its field, and the CLI refuses it for the same r
   const bad = [
     [{ path_csv: 'x,y,z\n30,30,10\n', a_max: 1 }, 'path', /at least 2 waypoints/],
     [{ path_csv: 'x,y,z\n30,30,10\n30,30,10\n', a_max: 1 }, 'path[2]', /repeats waypoint 1/],
-    [{ path_csv: 'x,y,z\n30,30,10\nNaN,30,10\n', a_max: 1 }, 'path[2].x', /finite/],
+    [{ path_csv: 'x,y,z\n30,30,10\nNaN,30,10\n', a_max: 1 }, 'path', /^path: line 3, column x: "NaN" is not a number$/],
+    [{ path_csv: 'x,y,z\n30,30,10\n40,Infinity,10\n', a_max: 1 }, 'path[2].y', /finite/],
     [{ path_csv: 'x,y,z\n30,30,10\n300,30,10\n', a_max: 1 }, 'path[2]', /outside the workspace/],
     [{ path_csv: 'x,y,z\n30,30,10\n50,45,40\n', a_max: 1 }, 'path[2]', /not below the lowest pulley/],
     [{ path_csv: line, a_max: 0 }, 'plan.a_max', /must be positive/],
@@ -478,5 +480,13 @@ test('planPath: loosening a_max or v_max never makes the plan slower; a larger o
   const base = duration({});
   assert.ok(duration({ a_max: 2 }) <= base);
   assert.ok(duration({ v_max: 2 }) >= base);
-  assert.ok(duration({ omega_min: 0.5 }) >= duration({ omega_min: 0 }));
+  // A larger margin: never faster, until the path fails at rest (named).
+  let last = 0;
+  for (const omega_min of [0, 0.05, 0.08, 0.09, 0.095, 0.1]) {
+    let d;
+    try { d = duration({ omega_min }); } catch (e) { assert.equal(e.field, 'path'); assert.match(e.message, /fails at rest .*Omega_d >= omega_min/); last = Infinity; continue; }
+    assert.ok(d >= last, `omega_min ${omega_min}: ${d} s after ${last} s`);
+    last = d;
+  }
+  assert.equal(last, Infinity, 'omega_min 0.1 fails at the first point');
 });

@@ -99,9 +99,11 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   measured.wasm_bytes = wasm;
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
-  // The module's size budget (docs/browser.md): 395 065 bytes measured with forward
-  // statics, the real-cable outputs of every pose and the speed limit, plus 4 KiB.
-  assert.ok(wasm <= 395065 + 4096, `wasm module is ${wasm} bytes`);
+  // The module's size budget (docs/browser.md): 463 209 bytes measured with forward
+  // statics, the real-cable outputs of every pose, the speed limit and the plan, plus
+  // 4 KiB. The plan (`planPath`: the core's TOPP-RA planner, its path and the plan's
+  // files) raised it from 395 067 bytes: +68 142.
+  assert.ok(wasm <= 463209 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
   // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.
   assert.equal(cells, 2 * 4 * 11);
@@ -922,7 +924,7 @@ test('on a phone the robot panel folds away and a tab shows its view where the e
   await ready(phone);
   assert.ok(await phone.$eval('#robot-body', (e) => e.hidden), 'the robot panel is folded on a phone');
   assert.match(await phone.$eval('#robot-summary', (e) => e.textContent), /^pulleys 100 × 90 m/);
-  for (const view of ['pose', 'study', 'workspace', 'trajectory', 'cable']) {
+  for (const view of ['pose', 'study', 'workspace', 'trajectory', 'plan', 'cable']) {
     await phone.click(`#tab-${view}`);
     await phone.waitForFunction((v) => window.cablestab.state().view === v, view);
     await phone.waitForTimeout(100);
@@ -949,10 +951,96 @@ test('on a phone the robot panel folds away and a tab shows its view where the e
   assert.deepEqual(problems, []);
 });
 
+/** `cablestab plan ARGS --json` and the plan.csv it writes. */
+function cliPlan(args) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-plan-'));
+  const summary = JSON.parse(cli(['plan', ...args, '--output', dir, '--json']));
+  const poses = fs.readFileSync(path.join(dir, 'plan.csv'), 'utf8');
+  fs.rmSync(dir, { recursive: true, force: true });
+  return { summary, poses };
+}
+
+test('the Plan card: the spiral and drawn waypoints give the plan of `cablestab plan`, in the worker; bad input at its field', async () => {
+  await page.click('#robot-reset');
+  await page.click('#tab-plan');
+  await page.waitForFunction(() => window.cablestab.results.plan !== null, null, { timeout: 60000 });
+  const spiral = cliPlan(['--spiral', '--a-max', '2']);
+  closeRel(await page.evaluate(() => window.cablestab.results.plan.duration), spiral.summary.duration, 1e-9, 'spiral plan duration');
+  assert.match(await page.$eval('#plan-summary', (e) => e.textContent), /^duration \d/);
+  assert.deepEqual(await page.evaluate(() => window.cablestab.axisLabels('plan-speed')), ["path parameter s (the spiral's time) (s)", 'speed |v| (m/s)']);
+  // Waypoints: typed, then two more drawn by clicks and one by the keyboard.
+  await page.selectOption('#plan-source', 'waypoints');
+  await fill('#plan-waypoints', 'x,y,z\n30,30,10\n');
+  const box = await page.$eval('#plan-draw', (c) => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; });
+  await page.mouse.click(box[0] + box[2] * 0.55, box[1] + box[3] * 0.4);
+  await page.mouse.click(box[0] + box[2] * 0.7, box[1] + box[3] * 0.5);
+  await page.focus('#plan-draw');
+  for (let k = 0; k < 8; k++) await page.keyboard.press('Shift+ArrowLeft');
+  await page.keyboard.press('Enter');
+  const text = await page.$eval('#plan-waypoints', (e) => e.value);
+  assert.equal(text.trim().split('\n').length, 5, text);
+  assert.match(await page.$eval('#plan-draw-live', (e) => e.textContent), /^waypoint 4 added at x /);
+  await page.evaluate(() => {
+    window.longTasks = [];
+    new PerformanceObserver((list) => { for (const e of list.getEntries()) window.longTasks.push(e.duration); }).observe({ type: 'longtask' });
+  });
+  const before = await page.evaluate(() => window.cablestab.results.plan);
+  await page.click('#plan-run');
+  await page.waitForFunction((d) => window.cablestab.results.plan.duration !== d, before.duration, { timeout: 60000 });
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'cablestab-drawn-'));
+  const file = path.join(dir, 'path.csv');
+  fs.writeFileSync(file, text);
+  const drawn = cliPlan(['--path', file, '--a-max', '2']);
+  const got = await page.evaluate(() => window.cablestab.results.plan);
+  closeRel(got.duration, drawn.summary.duration, 1e-9, 'drawn plan duration');
+  assert.equal(got.segments.length, drawn.summary.segments.length);
+  // The exported plan is the CLI's plan.csv.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#plan-export-poses')]);
+  assert.equal(download.suggestedFilename(), 'plan.csv');
+  const rows = (t) => t.trim().split('\n').map((l) => l.split(','));
+  const [mine, theirs] = [rows(fs.readFileSync(await download.path(), 'utf8')), rows(drawn.poses)];
+  assert.deepEqual(mine[0], theirs[0]);
+  assert.equal(mine.length, theirs.length);
+  for (const k of [1, 57, mine.length - 1]) mine[k].forEach((v, c) => closeRel(Number(v), Number(theirs[k][c]), 1e-9, `plan.csv row ${k}, ${theirs[0][c]}`));
+  const [winches] = await Promise.all([page.waitForEvent('download'), page.click('#plan-export-winches')]);
+  assert.match(fs.readFileSync(await winches.path(), 'utf8'), /^time,L0_1,L0_2,L0_3,L0_4\n0,/);
+  await page.waitForTimeout(200);
+  const tasks = await page.evaluate(() => window.longTasks);
+  measured.plan_drawn_longest_main_task_ms = Math.max(0, ...tasks);
+  measured.plan_drawn_ms = got.elapsed;
+  await shot('plan');
+  // Bad input: at its field, in its label's words; nothing typed is lost.
+  await fill('#plan-a-max', '0');
+  await page.click('#plan-run');
+  assert.match(await errorAt('#plan-a-max'), /^Largest acceleration a_max \(m\/s²\): must be positive/);
+  assert.equal(await page.$eval('#plan-waypoints', (e) => e.value), text);
+  await fill('#plan-a-max', '2');
+  await fill('#plan-omega-min', '1');
+  await page.click('#plan-run');
+  assert.match(await errorAt('#plan-omega-min'), /^Least Ω_d accepted, ω_min: must be in \[0, 1\), got 1/);
+  await fill('#plan-omega-min', '');
+  const repeated = 'x,y,z\n30,30,10\n30,30,10\n';
+  await fill('#plan-waypoints', repeated);
+  await page.click('#plan-run');
+  assert.match(await errorAt('#plan-waypoints'), /^Waypoints: waypoint 2 \(line 3\): repeats waypoint 1/);
+  assert.ok(await page.$eval('#view-plan [data-results]', (e) => e.classList.contains('stale')));
+  assert.equal(await page.$eval('#plan-waypoints', (e) => e.getAttribute('aria-invalid')), 'true');
+  await fill('#plan-waypoints', 'x,y,z\n30,30,10\n300,30,10\n');
+  await page.click('#plan-run');
+  assert.match(await errorAt('#plan-waypoints'), /waypoint 2 \(line 3\): .*outside the workspace/);
+  assert.deepEqual(await axeSerious(page, 'plan with an error'), []);
+  await fill('#plan-waypoints', text);
+  await page.click('#plan-run');
+  await errorCleared('#plan-waypoints');
+  await page.waitForFunction(() => !document.querySelector('#view-plan [data-results]').classList.contains('stale'), null, { timeout: 60000 });
+  fs.rmSync(dir, { recursive: true, force: true });
+  assert.deepEqual(problems, []);
+});
+
 test('every tab passes axe-core with no serious or critical violation', async () => {
   await page.setViewportSize({ width: 1280, height: 900 });
   const found = [];
-  for (const view of ['pose', 'study', 'workspace', 'trajectory', 'cable']) {
+  for (const view of ['pose', 'study', 'workspace', 'trajectory', 'plan', 'cable']) {
     await page.click(`#tab-${view}`);
     await page.waitForFunction((v) => window.cablestab.state().view === v, view);
     await page.waitForTimeout(200);
@@ -971,7 +1059,7 @@ test('every tab passes axe-core with no serious or critical violation', async ()
 test('no horizontal scroll at 390, 768, 1280 and 1920 px; screenshots of every view', async () => {
   for (const width of [390, 768, 1280, 1920]) {
     await page.setViewportSize({ width, height: width < 800 ? 844 : 1000 });
-    for (const view of ['pose', 'study', 'workspace', 'trajectory', 'cable']) {
+    for (const view of ['pose', 'study', 'workspace', 'trajectory', 'plan', 'cable']) {
       await page.click(`#tab-${view}`);
       await page.waitForFunction((v) => window.cablestab.state().view === v, view);
       await page.waitForTimeout(250);
