@@ -76,6 +76,7 @@ export function buildPlanCard() {
   new ResizeObserver(() => drawPlanView()).observe(draw);
   view3d = new View3D($('#plan-view3d'), $('#plan-view3d-legend'));
   view3d.overlay = drawPathIn3d;
+  if (window.cablestab) window.cablestab.planToScreen = (p) => drawing().toScreen(p);
   sourceChanged();
 }
 
@@ -172,14 +173,22 @@ function drawing() {
   const ratio = window.devicePixelRatio || 1;
   const W = canvas.width, H = canvas.height, pad = 28 * ratio;
   const scale = Math.min((W - 2 * pad) / Math.max(box[1] - box[0], 1e-9), (H - 2 * pad) / Math.max(box[3] - box[2], 1e-9));
-  const toCanvas = ([x, y]) => [pad + (x - box[0]) * scale, H - pad - (y - box[2]) * scale];
+  // The site centred in the canvas.
+  const left = (W - (box[1] - box[0]) * scale) / 2, bottom = H - (H - (box[3] - box[2]) * scale) / 2;
+  const toCanvas = ([x, y]) => [left + (x - box[0]) * scale, bottom - (y - box[2]) * scale];
   const toSite = (e) => {
     const r = canvas.getBoundingClientRect();
     const px = ((e.clientX - r.left) * W) / r.width, py = ((e.clientY - r.top) * H) / r.height;
-    const x = box[0] + (px - pad) / scale, y = box[2] + (H - pad - py) / scale;
+    const x = box[0] + (px - left) / scale, y = box[2] + (bottom - py) / scale;
     return x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3] ? [x, y] : null;
   };
-  return { canvas, robot, box, ratio, toCanvas, toSite };
+  /** Where the site's point [x, y] is on the screen (CSS pixels), for tests and tools. */
+  const toScreen = (p) => {
+    const r = canvas.getBoundingClientRect();
+    const [px, py] = toCanvas(p);
+    return [r.left + (px * r.width) / W, r.top + (py * r.height) / H];
+  };
+  return { canvas, robot, box, ratio, toCanvas, toSite, toScreen };
 }
 
 /** The site in plan view: the pulleys' footprint, the waypoints, the last plan's path. */

@@ -971,14 +971,21 @@ test('the Plan card: the spiral and drawn waypoints give the plan of `cablestab 
   // Waypoints: typed, then two more drawn by clicks and one by the keyboard.
   await page.selectOption('#plan-source', 'waypoints');
   await fill('#plan-waypoints', 'x,y,z\n30,30,10\n');
-  const box = await page.$eval('#plan-draw', (c) => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.width, r.height]; });
-  await page.mouse.click(box[0] + box[2] * 0.55, box[1] + box[3] * 0.4);
-  await page.mouse.click(box[0] + box[2] * 0.7, box[1] + box[3] * 0.5);
+  for (const p of [[50, 45], [70, 40]]) {
+    const [x, y] = await page.evaluate((q) => window.cablestab.planToScreen(q), p);
+    await page.mouse.click(x, y);
+  }
   await page.focus('#plan-draw');
-  for (let k = 0; k < 8; k++) await page.keyboard.press('Shift+ArrowLeft');
+  // The cursor starts at the site's middle (50, 45): 4 x 5 m to the left, 2 x 1 m down.
+  for (let k = 0; k < 4; k++) await page.keyboard.press('Shift+ArrowLeft');
+  for (let k = 0; k < 2; k++) await page.keyboard.press('ArrowDown');
   await page.keyboard.press('Enter');
   const text = await page.$eval('#plan-waypoints', (e) => e.value);
-  assert.equal(text.trim().split('\n').length, 5, text);
+  const lines = text.trim().split('\n');
+  assert.equal(lines.length, 5, text);
+  assert.equal(lines[4], '30,43,10');
+  const near = (line, [x, y]) => { const [a, b, z] = line.split(',').map(Number); return Math.abs(a - x) <= 0.2 && Math.abs(b - y) <= 0.2 && z === 10; };
+  assert.ok(near(lines[2], [50, 45]) && near(lines[3], [70, 40]), text);
   assert.match(await page.$eval('#plan-draw-live', (e) => e.textContent), /^waypoint 4 added at x /);
   await page.evaluate(() => {
     window.longTasks = [];
