@@ -13,15 +13,15 @@ import { makePlot } from './plots.js';
 /** Colours of what binds (the core's limit kinds). */
 const LIMITS = {
   speed_max: ['#0891b2', 'v_max'],
-  acceleration_max: ['#64748b', 'a_max'],
+  acceleration_max: ['#16a34a', 'a_max'],
   margin: ['#f59e0b', 'Ω_d ≥ ω_min (the margin)'],
-  tension_min: ['#2563eb', 'T_min of a cable'],
+  tension_min: ['#1d4ed8', 'T_min of a cable'],
   tension_max: ['#dc2626', 'T_max of a cable'],
   sag_ratio: ['#9333ea', 'sag ratio r_max of a cable'],
-  equilibrium: ['#111827', 'equilibrium'],
+  equilibrium: ['#6b7280', 'equilibrium'],
   unstable: ['#be185d', 'stability (Q infeasible)'],
-  solver: ['#6b7280', 'solver did not converge'],
-  corner: ['#16a34a', 'a corner (stop)'],
+  solver: ['#78716c', 'solver did not converge'],
+  corner: ['#111827', 'a corner (stop)'],
   end_speed: ['#a16207', 'the end speed'],
 };
 const EXAMPLE = 'x,y,z\n30,30,10\n50,45,12\n70,40,10\n';
@@ -374,7 +374,7 @@ function drawPathIn3d({ ctx, project, ratio }) {
   pathSegments(r, (a, b, colour, thick) => {
     const p = project(a), q = project(b);
     ctx.strokeStyle = colour;
-    ctx.lineWidth = (thick ? 4.5 : 2) * ratio;
+    ctx.lineWidth = (thick ? 6 : 3) * ratio;
     ctx.beginPath(); ctx.moveTo(p[0], p[1]); ctx.lineTo(q[0], q[1]); ctx.stroke();
   });
 }
