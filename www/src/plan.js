@@ -63,6 +63,7 @@ export function buildPlanCard() {
       fileName = file.name;
       $('#plan-source').value = 'waypoints';
       sourceChanged();
+      runPlan();
     }
     e.target.value = '';
   });
@@ -73,6 +74,8 @@ export function buildPlanCard() {
     if (p) addPoint(p);
   });
   draw.addEventListener('keydown', drawKeys);
+  draw.addEventListener('focus', () => drawPlanView());
+  draw.addEventListener('blur', () => drawPlanView());
   new ResizeObserver(() => drawPlanView()).observe(draw);
   view3d = new View3D($('#plan-view3d'), $('#plan-view3d-legend'));
   view3d.overlay = drawPathIn3d;
@@ -146,7 +149,7 @@ function removeLast() {
 function drawKeys(e) {
   const d = drawing();
   if (!d.box) return;
-  if (!cursor) cursor = [(d.box[0] + d.box[1]) / 2, (d.box[2] + d.box[3]) / 2];
+  if (!cursor) drawPlanView();
   const step = e.shiftKey ? 5 : 1;
   const move = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, step], ArrowDown: [0, -step] }[e.key];
   if (move) {
@@ -194,6 +197,8 @@ function drawing() {
 /** The site in plan view: the pulleys' footprint, the waypoints, the last plan's path. */
 function drawPlanView() {
   const d = drawing();
+  // The keyboard's cursor starts at the middle of the site.
+  if (!cursor && d.box) cursor = [(d.box[0] + d.box[1]) / 2, (d.box[2] + d.box[3]) / 2];
   const { canvas } = d;
   const ratio = window.devicePixelRatio || 1;
   const w = Math.round(Math.max(200, canvas.clientWidth) * ratio);
