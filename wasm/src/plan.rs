@@ -5,7 +5,7 @@
 
 use cablestab::plan::{plan, Curve, Path, Plan, PlanError, PlanLimits, PlanOptions};
 use cablestab::trajectory::Spiral;
-use cablestab::{Robot, RobotSpec, StabilityContext};
+use cablestab::{Robot, RobotSpec, PoseEvaluator};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
@@ -168,7 +168,7 @@ pub fn plan_path(spec: RobotSpec, input: &PlanInput, number: &dyn Fn(&str) -> Op
         });
     }
     let path = path_of(&robot, input, number)?;
-    let context = StabilityContext::new(robot, model).map_err(ApiError::from)?;
+    let context = PoseEvaluator::new(robot, model).map_err(ApiError::from)?;
     let defaults = PlanLimits::new(&context, a_max);
     let limits = PlanLimits {
         v_max: input.v_max.unwrap_or(defaults.v_max),
@@ -186,7 +186,7 @@ pub fn plan_path(spec: RobotSpec, input: &PlanInput, number: &dyn Fn(&str) -> Op
 }
 
 fn plan_json(
-    context: &StabilityContext,
+    context: &PoseEvaluator,
     plan: &Plan,
     limits: &PlanLimits,
     per_interval: usize,
@@ -312,7 +312,7 @@ pub fn profile_csv(plan: &Plan) -> String {
 }
 
 /// The winch lengths `time,L0_1..L0_4`, an fmpy input file (`cablestab plan`'s winches.csv).
-pub fn winches_csv(context: &StabilityContext, plan: &Plan, per_interval: usize) -> Result<String, String> {
+pub fn winches_csv(context: &PoseEvaluator, plan: &Plan, per_interval: usize) -> Result<String, String> {
     let mut text = String::from("time,L0_1,L0_2,L0_3,L0_4\n");
     for (t, lengths) in plan
         .winch_lengths(context, per_interval)
