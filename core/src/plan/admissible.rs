@@ -7,6 +7,7 @@ use super::path::PathPoint;
 use super::PlanLimits;
 use crate::pose::{norm3, PoseInput};
 use crate::stability::StabilityContext;
+use super::verdict::evaluate;
 use crate::tension::{Constraint, Infeasibility, TensionDistribution};
 use crate::vec3::dot;
 
@@ -243,34 +244,4 @@ pub(crate) fn pose_at(point: &PathPoint, x: f64, u: f64) -> PoseInput {
         acceleration: std::array::from_fn(|k| t[k] * u + c[k] * x),
         external_force: [0.0; 3],
     }
-}
-
-/// The core's verdict on a pose whose Q is solved: feasible at P, stable, and
-/// `Omega_d >= omega_min` (docs/SPEC.md sections 4 and 15.2).
-pub(crate) fn evaluate(
-    context: &StabilityContext,
-    pose: &PoseInput,
-    midline: &Result<TensionDistribution, Infeasibility>,
-    omega_min: f64,
-    warm: &mut Option<[f64; 4]>,
-) -> Verdict {
-    let report = context
-        .evaluate_given_midline(pose, warm.as_ref(), midline)
-        .map_err(|_| Limit::Solver)?;
-    let Some(distribution) = &report.distribution else {
-        let constraint = report
-            .infeasibility
-            .as_ref()
-            .and_then(|why| why.binding.first().copied())
-            .unwrap_or(Constraint::Equilibrium);
-        return Err(Limit::Cable { constraint });
-    };
-    *warm = Some(distribution.horizontal_forces());
-    if !report.stable() {
-        return Err(Limit::Unstable);
-    }
-    if report.stability.omega_d < omega_min {
-        return Err(Limit::Margin);
-    }
-    Ok(())
 }

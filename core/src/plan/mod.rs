@@ -18,6 +18,7 @@
 pub mod admissible;
 pub mod path;
 mod sets;
+mod verdict;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
