@@ -4,10 +4,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::path::PathPoint;
+use super::verdict::evaluate;
 use super::PlanLimits;
 use crate::pose::{norm3, PoseInput};
 use crate::stability::StabilityContext;
-use super::verdict::evaluate;
 use crate::tension::{Constraint, Infeasibility, TensionDistribution};
 use crate::vec3::dot;
 
@@ -71,6 +71,10 @@ pub(crate) struct GridPoint<'a> {
     pub interval: Vec<(f64, PathPoint)>,
     /// Q at each sample of `interval`, for [`Self::check_interval`].
     pub interval_midlines: Vec<Result<TensionDistribution, Infeasibility>>,
+    /// The verdict at rest, `(x, u) = (0, 0)`, with P's forces there when P is
+    /// feasible, once [`Self::remember_rest`] has it: the searches ask for rest
+    /// again and again (every shrink factor gives the same pose).
+    rest: Option<(Verdict, Option<[f64; 4]>)>,
 }
 
 /// The outcome of one pose: admitted, or the limit that fails.
@@ -96,6 +100,7 @@ impl<'a> GridPoint<'a> {
             shrunk: 0,
             interval: Vec::new(),
             interval_midlines: Vec::new(),
+            rest: None,
         })
     }
 
@@ -182,6 +187,14 @@ impl<'a> GridPoint<'a> {
         Ok(())
     }
 
+    /// Keeps the verdict at rest (from [`Self::check`] at `(0, 0)`) and `warm` as it
+    /// left it, P's forces when P was feasible: later checks at rest give both back
+    /// without solving again.
+    pub fn remember_rest(&mut self, verdict: Verdict, warm: Option<[f64; 4]>) {
+        let feasible = matches!(verdict, Ok(()) | Err(Limit::Margin | Limit::Unstable));
+        self.rest = Some((verdict, warm.filter(|_| feasible)));
+    }
+
     /// Sets the samples of the interval to the next point, solving Q at each.
     pub fn set_interval(&mut self, interval: Vec<(f64, PathPoint)>) -> Result<(), crate::InputError> {
         let mut warm = self.midline_forces();
@@ -229,6 +242,10 @@ impl<'a> GridPoint<'a> {
             if norm3(later.velocity) > limits.v_max * (1.0 + 1e-12) {
                 return Err(Limit::SpeedMax);
             }
+        }
+        if let (true, Some((verdict, forces))) = (x == 0.0 && u == 0.0, self.rest) {
+            *warm = forces.or(*warm);
+            return verdict;
         }
         evaluate(self.context, &pose, &self.midline, limits.omega_min, warm)
     }

@@ -512,6 +512,7 @@ fn prepare<'a>(
         }
         rest.push(verdict);
         let mut point = point;
+        point.remember_rest(verdict, search.warm);
         if let Some(&next) = parameters.get(k + 1) {
             let per = options.check_per_interval;
             let interval = (1..=per)
@@ -572,7 +573,10 @@ fn backward(
                     point: i + 1,
                     limit: curve[i].limit,
                 })?;
-        let bottom = search.reach_bottom(&points[i], top, next, step).min(top.x);
+        // The bottoms of the next two sets, extrapolated: where this one's is looked for.
+        let after = sets.get(i + 2).map_or(next[0], |set| set.0[0]);
+        let hint = if after > 0.0 { 2.0 * next[0] - after } else { next[0] };
+        let bottom = search.reach_bottom(&points[i], top, next, step, hint).min(top.x);
         let binding = if braking {
             Binding {
                 phase: Phase::Braking,

@@ -279,8 +279,10 @@ impl Search {
     /// The smallest x of this point's controllable set, given its largest `top`:
     /// 0 when rest lands in the next set, else the start of the band of admitted x on
     /// the line `u = (next_lo - x) / (2 step)`; `top.x` itself when that band is not
-    /// found (a smaller set: slower, never unsafe).
-    pub fn reach_bottom(&mut self, point: &GridPoint, top: Boundary, next: [f64; 2], step: f64) -> f64 {
+    /// found (a smaller set: slower, never unsafe). `hint` is a guess of that start
+    /// (the neighbours' bottoms extrapolated): the band's end is bracketed from it
+    /// first ([`Self::bracket_bottom`]).
+    pub fn reach_bottom(&mut self, point: &GridPoint, top: Boundary, next: [f64; 2], step: f64, hint: f64) -> f64 {
         let land_lo = |x: f64| (next[0] - x) / (2.0 * step);
         if next[0] <= 0.0 && self.check(point, 0.0, 0.0).is_ok() {
             return 0.0;
@@ -296,6 +298,12 @@ impl Search {
         if let Some(x) = self.reach_bottom_by_closed_forms(point, top, next, step) {
             return x;
         }
+        let tolerance = self.tolerance * 1e-2 * top.x.max(f64::MIN_POSITIVE);
+        if let Some((good, bad)) = self.bracket_bottom(point, on_line, hint, top.x, tolerance) {
+            return self
+                .bisect(point, on_line, good, bad, Limit::AccelerationMax, tolerance)
+                .0;
+        }
         let window = point.acceleration_window(top.x).map_or(1.0, |[lo, hi]| hi - lo);
         let guess = (next[0] - 2.0 * step * top.u).clamp(0.0, top.x);
         let mut inside = None;
@@ -310,9 +318,51 @@ impl Search {
         let Some(inside) = inside else {
             return self.reach_bottom_by_intervals(point, top, next, step);
         };
-        let tolerance = self.tolerance * 1e-2 * top.x.max(f64::MIN_POSITIVE);
         self.bisect(point, on_line, inside, 0.0, Limit::AccelerationMax, tolerance)
             .0
+    }
+
+    /// A bracket `(good, bad)` of the start of the band of admitted x on `on_line`
+    /// (good admitted, bad refused or 0, good > bad) from `hint` in `(0, top)`: steps of
+    /// 8 `tolerance` from it, doubling, down from an admitted hint or up from a refused
+    /// one, at most 24 of them (up to 1.3e8 `tolerance` away). `None` when the hint is
+    /// outside `(0, top)` or no bracket was found that way.
+    fn bracket_bottom(
+        &mut self,
+        point: &GridPoint,
+        on_line: impl Fn(f64) -> (f64, f64),
+        hint: f64,
+        top: f64,
+        tolerance: f64,
+    ) -> Option<(f64, f64)> {
+        if !(hint > 0.0 && hint < top) {
+            return None;
+        }
+        // Rest on the line was refused before the bracket is looked for.
+        let admitted = |search: &mut Self, x: f64| {
+            let (x, u) = on_line(x);
+            x > 0.0 && search.check(point, x, u).is_ok()
+        };
+        let going_down = admitted(self, hint);
+        let (mut from, mut stride) = (hint, 8.0 * tolerance);
+        for _ in 0..24 {
+            let to = if going_down {
+                (from - stride).max(0.0)
+            } else {
+                (from + stride).min(top)
+            };
+            if to == from {
+                return None;
+            }
+            match (going_down, admitted(self, to)) {
+                (true, false) => return Some((from, to)),
+                (false, true) => return Some((to, from)),
+                _ => {}
+            }
+            from = to;
+            stride *= 2.0;
+        }
+        None
     }
 
     /// [`Self::reach_top`] where only the closed forms (v_max, a_max) bind: the largest
