@@ -75,6 +75,39 @@ pub(crate) struct GridPoint<'a> {
     /// feasible, once [`Self::remember_rest`] has it: the searches ask for rest
     /// again and again (every shrink factor gives the same pose).
     rest: Option<(Verdict, Option<[f64; 4]>)>,
+    /// The parts of the closed forms at each sample of `interval` that depend on
+    /// neither x nor u, for [`Self::closed_form_window`].
+    interval_forms: Vec<SampleForms>,
+}
+
+/// The closed forms of a check pose `ds` past its grid point, reached with `(x, u)`
+/// (velocity `t sqrt(x + 2 u ds)`, acceleration `(t + 2 ds c) u + c x`): the parts that
+/// depend on neither x nor u.
+#[derive(Debug, Clone, Copy)]
+struct SampleForms {
+    ds: f64,
+    /// `|t + 2 ds c|^2`.
+    slope_squared: f64,
+    /// `(t + 2 ds c) . c`.
+    slope_curvature: f64,
+    /// `|c|^2`.
+    curvature_squared: f64,
+    /// `v_max^2 / |t|^2`.
+    speed_bound: f64,
+}
+
+impl SampleForms {
+    fn new(ds: f64, point: &PathPoint, v_max: f64) -> Self {
+        let (t, c) = (&point.tangent, &point.curvature);
+        let slope: [f64; 3] = std::array::from_fn(|k| t[k] + 2.0 * ds * c[k]);
+        SampleForms {
+            ds,
+            slope_squared: dot(&slope, &slope),
+            slope_curvature: dot(&slope, c),
+            curvature_squared: dot(c, c),
+            speed_bound: v_max * v_max / dot(t, t),
+        }
+    }
 }
 
 /// The outcome of one pose: admitted, or the limit that fails.
@@ -101,6 +134,7 @@ impl<'a> GridPoint<'a> {
             interval: Vec::new(),
             interval_midlines: Vec::new(),
             rest: None,
+            interval_forms: Vec::new(),
         })
     }
 
@@ -150,12 +184,10 @@ impl<'a> GridPoint<'a> {
             return None;
         }
         let [mut lo, mut hi] = self.acceleration_window(x)?;
-        for (ds, point) in &self.interval {
-            let (t, c) = (&point.tangent, &point.curvature);
-            let slope: [f64; 3] = std::array::from_fn(|k| t[k] + 2.0 * ds * c[k]);
-            let a = dot(&slope, &slope);
-            let b = dot(&slope, c) * x;
-            let rest = dot(c, c) * x * x - limits.a_max * limits.a_max;
+        for form in &self.interval_forms {
+            let a = form.slope_squared;
+            let b = form.slope_curvature * x;
+            let rest = form.curvature_squared * x * x - limits.a_max * limits.a_max;
             let discriminant = b * b - a * rest;
             if discriminant < 0.0 || a <= 0.0 {
                 return None;
@@ -163,8 +195,7 @@ impl<'a> GridPoint<'a> {
             let root = discriminant.sqrt();
             lo = lo.max((-b - root) / a);
             hi = hi.min((-b + root) / a);
-            let speed = limits.v_max * limits.v_max / dot(t, t);
-            hi = hi.min((speed - x) / (2.0 * ds));
+            hi = hi.min((form.speed_bound - x) / (2.0 * form.ds));
         }
         // A hair inside, so that the closed forms' rounding never refuses the ends.
         let margin = 1e-9 * (hi - lo).abs().max(1e-300);
@@ -208,6 +239,11 @@ impl<'a> GridPoint<'a> {
                 .or(warm);
             self.interval_midlines.push(midline);
         }
+        let v_max = self.limits.v_max;
+        self.interval_forms = interval
+            .iter()
+            .map(|(ds, point)| SampleForms::new(*ds, point, v_max))
+            .collect();
         self.interval = interval;
         Ok(())
     }
