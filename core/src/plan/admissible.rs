@@ -7,7 +7,7 @@ use super::path::PathPoint;
 use super::verdict::evaluate;
 use super::PlanLimits;
 use crate::pose::{norm3, PoseInput};
-use crate::stability::StabilityContext;
+use crate::stability::{StabilityContext, TrajectoryWarmStart};
 use crate::tension::{Constraint, Infeasibility, TensionDistribution};
 use crate::vec3::dot;
 
@@ -222,21 +222,20 @@ impl<'a> GridPoint<'a> {
     /// left it, P's forces when P was feasible: later checks at rest give both back
     /// without solving again.
     pub fn remember_rest(&mut self, verdict: Verdict, warm: Option<[f64; 4]>) {
-        let feasible = matches!(verdict, Ok(()) | Err(Limit::Margin | Limit::Unstable));
-        self.rest = Some((verdict, warm.filter(|_| feasible)));
+        self.rest = Some((verdict, warm.filter(|_| feasible_at_p(verdict))));
     }
 
     /// Sets the samples of the interval to the next point, solving Q at each.
     pub fn set_interval(&mut self, interval: Vec<(f64, PathPoint)>) -> Result<(), crate::InputError> {
-        let mut warm = self.midline_forces();
+        // Equally spaced heights: each Q starts from the forces the last ones predict.
+        let mut along = TrajectoryWarmStart::default();
+        along.record_midline(self.midline_forces());
         self.interval_midlines = Vec::with_capacity(interval.len());
         for (_, point) in &interval {
-            let midline = self.context.midline_at(point.position[2], warm.as_ref())?;
-            warm = midline
-                .as_ref()
-                .ok()
-                .map(TensionDistribution::horizontal_forces)
-                .or(warm);
+            let midline = self
+                .context
+                .midline_at(point.position[2], along.midline_start().as_ref())?;
+            along.record_midline(midline.as_ref().ok().map(TensionDistribution::horizontal_forces));
             self.interval_midlines.push(midline);
         }
         let v_max = self.limits.v_max;
@@ -252,11 +251,23 @@ impl<'a> GridPoint<'a> {
     /// leaves here with `(x, u)`: `x + 2 u ds` and `u` at each sample (docs/SPEC.md
     /// section 15.4).
     /// `evaluations` counts the poses evaluated.
+    /// The poses are equally spaced samples of one motion: each starts from the forces
+    /// the last ones predict ([`TrajectoryWarmStart::effector_start`], docs/SPEC.md
+    /// section 10.5), the first from `warm`.
     pub fn check_interval(&self, x: f64, u: f64, warm: &mut Option<[f64; 4]>, evaluations: &mut usize) -> Verdict {
+        let mut along = TrajectoryWarmStart {
+            effector: *warm,
+            ..TrajectoryWarmStart::default()
+        };
         for ((ds, point), midline) in self.interval.iter().zip(&self.interval_midlines) {
             let pose = pose_at(point, (x + 2.0 * u * ds).max(0.0), u);
             *evaluations += 1;
-            evaluate(self.context, &pose, midline, self.limits.omega_min, warm)?;
+            let mut start = along.effector_start();
+            let verdict = evaluate(self.context, &pose, midline, self.limits.omega_min, &mut start);
+            let solved = start.filter(|_| feasible_at_p(verdict));
+            along.record_effector(solved);
+            *warm = solved.or(*warm);
+            verdict?;
         }
         Ok(())
     }
@@ -285,6 +296,12 @@ impl<'a> GridPoint<'a> {
         }
         evaluate(self.context, &pose, &self.midline, limits.omega_min, warm)
     }
+}
+
+/// True when a verdict says that P has a feasible distribution (the evaluation then
+/// left P's forces as the warm start).
+fn feasible_at_p(verdict: Verdict) -> bool {
+    matches!(verdict, Ok(()) | Err(Limit::Margin | Limit::Unstable))
 }
 
 /// The pose at `(x, u)` of a path point.

@@ -25,7 +25,7 @@ use thiserror::Error;
 
 use crate::error::{finite, positive, InputError};
 use crate::pose::{norm3, PoseInput};
-use crate::stability::StabilityContext;
+use crate::stability::{StabilityContext, TrajectoryWarmStart};
 pub use admissible::Limit;
 use admissible::{pose_at, GridPoint};
 pub use path::{Curve, Path, PathPoint};
@@ -479,7 +479,8 @@ fn prepare<'a>(
 ) -> Result<(Vec<GridPoint<'a>>, Vec<Result<(), Limit>>), PlanError> {
     let mut points = Vec::with_capacity(parameters.len());
     let mut rest = Vec::with_capacity(parameters.len());
-    let mut midline_warm: Option<[f64; 4]> = None;
+    // Q along the grid, each from the forces the last ones predict (docs/SPEC.md 10.5).
+    let mut midlines = TrajectoryWarmStart::default();
     for (k, &s) in parameters.iter().enumerate() {
         let at = path.at(s);
         let fail = |limit: Limit| PlanError::AtRest {
@@ -496,8 +497,8 @@ fn prepare<'a>(
             position: at.position,
             reason: e.to_string(),
         };
-        let point = GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(refused)?;
-        midline_warm = point.midline_forces().or(midline_warm);
+        let point = GridPoint::new(context, limits, at, midlines.midline_start().as_ref()).map_err(refused)?;
+        midlines.record_midline(point.midline_forces());
         search.evaluations += 1;
         let verdict = point.check(0.0, 0.0, &mut search.warm);
         if verdict == Err(Limit::Solver) {
@@ -808,7 +809,7 @@ impl Plan {
         context: &StabilityContext,
         per_interval: usize,
     ) -> Result<Vec<(f64, [f64; 4])>, WinchError> {
-        let mut warm = crate::stability::TrajectoryWarmStart::default();
+        let mut warm = TrajectoryWarmStart::default();
         self.poses(per_interval)
             .into_iter()
             .map(|(time, pose)| {
