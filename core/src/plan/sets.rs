@@ -280,8 +280,10 @@ impl Search {
     /// 0 when rest lands in the next set, else the start of the band of admitted x on
     /// the line `u = (next_lo - x) / (2 step)`; `top.x` itself when that band is not
     /// found (a smaller set: slower, never unsafe). `hint` is a guess of that start
-    /// (the neighbours' bottoms extrapolated): the band's end is bracketed from it
-    /// first ([`Self::bracket_bottom`]).
+    /// (the neighbours' bottoms extrapolated): the start of the band that holds the
+    /// hint is bracketed from it first ([`Self::bracket_bottom`]) and bisected to the
+    /// tolerance; rest on the line, the closed forms' bottom and a band found from
+    /// guesses spread over the line come only when that fails.
     pub fn reach_bottom(&mut self, point: &GridPoint, top: Boundary, next: [f64; 2], step: f64, hint: f64) -> f64 {
         let land_lo = |x: f64| (next[0] - x) / (2.0 * step);
         if next[0] <= 0.0 && self.check(point, 0.0, 0.0).is_ok() {
@@ -291,18 +293,18 @@ impl Search {
             return self.reach_bottom_by_intervals(point, top, next, step);
         }
         let on_line = |x: f64| (x, land_lo(x));
+        let tolerance = self.tolerance * 1e-2 * top.x.max(f64::MIN_POSITIVE);
+        if let Some((good, bad)) = self.bracket_bottom(point, on_line, hint, top.x, tolerance) {
+            return self
+                .bisect(point, on_line, good, bad, Limit::AccelerationMax, tolerance)
+                .0;
+        }
         let (x0, u0) = on_line(0.0);
         if self.check(point, x0, u0).is_ok() {
             return 0.0;
         }
         if let Some(x) = self.reach_bottom_by_closed_forms(point, top, next, step) {
             return x;
-        }
-        let tolerance = self.tolerance * 1e-2 * top.x.max(f64::MIN_POSITIVE);
-        if let Some((good, bad)) = self.bracket_bottom(point, on_line, hint, top.x, tolerance) {
-            return self
-                .bisect(point, on_line, good, bad, Limit::AccelerationMax, tolerance)
-                .0;
         }
         let window = point.acceleration_window(top.x).map_or(1.0, |[lo, hi]| hi - lo);
         let guess = (next[0] - 2.0 * step * top.u).clamp(0.0, top.x);
@@ -338,10 +340,9 @@ impl Search {
         if !(hint > 0.0 && hint < top) {
             return None;
         }
-        // Rest on the line was refused before the bracket is looked for.
         let admitted = |search: &mut Self, x: f64| {
             let (x, u) = on_line(x);
-            x > 0.0 && search.check(point, x, u).is_ok()
+            search.check(point, x, u).is_ok()
         };
         let going_down = admitted(self, hint);
         let (mut from, mut stride) = (hint, 8.0 * tolerance);
@@ -355,6 +356,8 @@ impl Search {
                 return None;
             }
             match (going_down, admitted(self, to)) {
+                // The band reaches x = 0: no bracket (rest on the line is the answer).
+                (true, true) if to == 0.0 => return None,
                 (true, false) => return Some((from, to)),
                 (false, true) => return Some((to, from)),
                 _ => {}
