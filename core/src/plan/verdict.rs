@@ -47,3 +47,69 @@ pub(crate) fn evaluate(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::admissible::pose_at;
+    use crate::plan::Path;
+    use crate::trajectory::Spiral;
+    use crate::{CableModel, Robot};
+
+    /// The verdict the pose report gives: what the plan read before `evaluate`.
+    fn from_report(
+        context: &StabilityContext,
+        pose: &PoseInput,
+        midline: &Result<TensionDistribution, Infeasibility>,
+        omega_min: f64,
+        warm: &mut Option<[f64; 4]>,
+    ) -> Verdict {
+        let report = context
+            .evaluate_given_midline(pose, warm.as_ref(), midline)
+            .map_err(|_| Limit::Solver)?;
+        let Some(distribution) = &report.distribution else {
+            let why = report.infeasibility.expect("an infeasible P says why");
+            return Err(Limit::Cable {
+                constraint: why.binding.first().copied().unwrap_or(Constraint::Equilibrium),
+            });
+        };
+        *warm = Some(distribution.horizontal_forces());
+        if !report.stable() {
+            return Err(Limit::Unstable);
+        }
+        if report.stability.omega_d < omega_min {
+            return Err(Limit::Margin);
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn the_verdict_and_the_warm_start_are_the_pose_reports() {
+        let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+        let path = Path::spiral(Spiral::default(), 10.0).unwrap();
+        let (mut admitted, mut cable, mut margin) = (0, 0, 0);
+        for (k, omega_min) in (0..12).flat_map(|k| [(k, 0.01), (k, 0.3)]) {
+            let point = path.at(path.length() * k as f64 / 11.0);
+            let midline = context.midline_at(point.position[2], None).unwrap();
+            // A cold start first, then each pose from the one before, as a search does.
+            let (mut ours, mut theirs) = (None, None);
+            for x in [0.0, 0.05, 0.3, 1.0, 1.26] {
+                for u in [-3.0, -0.5, 0.0, 0.5, 3.0] {
+                    let pose = pose_at(&point, x, u);
+                    let verdict = evaluate(&context, &pose, &midline, omega_min, &mut ours);
+                    let expected = from_report(&context, &pose, &midline, omega_min, &mut theirs);
+                    assert_eq!(verdict, expected, "s index {k}, x {x}, u {u}");
+                    assert_eq!(ours, theirs, "s index {k}, x {x}, u {u}: the warm start");
+                    match verdict {
+                        Ok(()) => admitted += 1,
+                        Err(Limit::Cable { .. }) => cable += 1,
+                        Err(Limit::Margin) => margin += 1,
+                        Err(_) => {}
+                    }
+                }
+            }
+        }
+        // Every outcome the plan sees on this path was compared.
+        assert!(admitted > 0 && cable > 0 && margin > 0, "{admitted} {cable} {margin}");
+    }
+}
