@@ -4,10 +4,12 @@
 use serde::{Deserialize, Serialize};
 
 use super::path::PathPoint;
+use super::verdict::evaluate;
 use super::PlanLimits;
 use crate::evaluation::PoseEvaluator;
 use crate::pose::{norm3, PoseInput};
 use crate::tension::{Constraint, Infeasibility, TensionDistribution};
+use crate::trajectory::TrajectoryWarmStart;
 use crate::vec3::dot;
 
 /// What keeps a pose of the plan from being faster: the limit that fails just beyond it.
@@ -70,6 +72,43 @@ pub(crate) struct GridPoint<'a> {
     pub interval: Vec<(f64, PathPoint)>,
     /// Q at each sample of `interval`, for [`Self::check_interval`].
     pub interval_midlines: Vec<Result<TensionDistribution, Infeasibility>>,
+    /// The verdict at rest, `(x, u) = (0, 0)`, with P's forces there when P is
+    /// feasible, once [`Self::remember_rest`] has it: the searches ask for rest
+    /// again and again (every shrink factor gives the same pose).
+    rest: Option<(Verdict, Option<[f64; 4]>)>,
+    /// The parts of the closed forms at each sample of `interval` that depend on
+    /// neither x nor u, for [`Self::closed_form_window`].
+    interval_forms: Vec<SampleForms>,
+}
+
+/// The closed forms of a check pose `ds` past its grid point, reached with `(x, u)`
+/// (velocity `t sqrt(x + 2 u ds)`, acceleration `(t + 2 ds c) u + c x`): the parts that
+/// depend on neither x nor u.
+#[derive(Debug, Clone, Copy)]
+struct SampleForms {
+    ds: f64,
+    /// `|t + 2 ds c|^2`.
+    slope_squared: f64,
+    /// `(t + 2 ds c) . c`.
+    slope_curvature: f64,
+    /// `|c|^2`.
+    curvature_squared: f64,
+    /// `v_max^2 / |t|^2`.
+    speed_bound: f64,
+}
+
+impl SampleForms {
+    fn new(ds: f64, point: &PathPoint, v_max: f64) -> Self {
+        let (t, c) = (&point.tangent, &point.curvature);
+        let slope: [f64; 3] = std::array::from_fn(|k| t[k] + 2.0 * ds * c[k]);
+        SampleForms {
+            ds,
+            slope_squared: dot(&slope, &slope),
+            slope_curvature: dot(&slope, c),
+            curvature_squared: dot(c, c),
+            speed_bound: v_max * v_max / dot(t, t),
+        }
+    }
 }
 
 /// The outcome of one pose: admitted, or the limit that fails.
@@ -95,6 +134,8 @@ impl<'a> GridPoint<'a> {
             shrunk: 0,
             interval: Vec::new(),
             interval_midlines: Vec::new(),
+            rest: None,
+            interval_forms: Vec::new(),
         })
     }
 
@@ -144,12 +185,10 @@ impl<'a> GridPoint<'a> {
             return None;
         }
         let [mut lo, mut hi] = self.acceleration_window(x)?;
-        for (ds, point) in &self.interval {
-            let (t, c) = (&point.tangent, &point.curvature);
-            let slope: [f64; 3] = std::array::from_fn(|k| t[k] + 2.0 * ds * c[k]);
-            let a = dot(&slope, &slope);
-            let b = dot(&slope, c) * x;
-            let rest = dot(c, c) * x * x - limits.a_max * limits.a_max;
+        for form in &self.interval_forms {
+            let a = form.slope_squared;
+            let b = form.slope_curvature * x;
+            let rest = form.curvature_squared * x * x - limits.a_max * limits.a_max;
             let discriminant = b * b - a * rest;
             if discriminant < 0.0 || a <= 0.0 {
                 return None;
@@ -157,8 +196,7 @@ impl<'a> GridPoint<'a> {
             let root = discriminant.sqrt();
             lo = lo.max((-b - root) / a);
             hi = hi.min((-b + root) / a);
-            let speed = limits.v_max * limits.v_max / dot(t, t);
-            hi = hi.min((speed - x) / (2.0 * ds));
+            hi = hi.min((form.speed_bound - x) / (2.0 * form.ds));
         }
         // A hair inside, so that the closed forms' rounding never refuses the ends.
         let margin = 1e-9 * (hi - lo).abs().max(1e-300);
@@ -181,19 +219,31 @@ impl<'a> GridPoint<'a> {
         Ok(())
     }
 
+    /// Keeps the verdict at rest (from [`Self::check`] at `(0, 0)`) and `warm` as it
+    /// left it, P's forces when P was feasible: later checks at rest give both back
+    /// without solving again.
+    pub fn remember_rest(&mut self, verdict: Verdict, warm: Option<[f64; 4]>) {
+        self.rest = Some((verdict, warm.filter(|_| feasible_at_p(verdict))));
+    }
+
     /// Sets the samples of the interval to the next point, solving Q at each.
     pub fn set_interval(&mut self, interval: Vec<(f64, PathPoint)>) -> Result<(), crate::InputError> {
-        let mut warm = self.midline_forces();
+        // Equally spaced heights: each Q starts from the forces the last ones predict.
+        let mut along = TrajectoryWarmStart::default();
+        along.record_midline(self.midline_forces());
         self.interval_midlines = Vec::with_capacity(interval.len());
         for (_, point) in &interval {
-            let midline = self.context.midline_at(point.position[2], warm.as_ref())?;
-            warm = midline
-                .as_ref()
-                .ok()
-                .map(TensionDistribution::horizontal_forces)
-                .or(warm);
+            let midline = self
+                .context
+                .midline_at(point.position[2], along.midline_start().as_ref())?;
+            along.record_midline(midline.as_ref().ok().map(TensionDistribution::horizontal_forces));
             self.interval_midlines.push(midline);
         }
+        let v_max = self.limits.v_max;
+        self.interval_forms = interval
+            .iter()
+            .map(|(ds, point)| SampleForms::new(*ds, point, v_max))
+            .collect();
         self.interval = interval;
         Ok(())
     }
@@ -202,11 +252,23 @@ impl<'a> GridPoint<'a> {
     /// leaves here with `(x, u)`: `x + 2 u ds` and `u` at each sample (docs/SPEC.md
     /// section 15.4).
     /// `evaluations` counts the poses evaluated.
+    /// The poses are equally spaced samples of one motion: each starts from the forces
+    /// the last ones predict ([`TrajectoryWarmStart::effector_start`], docs/SPEC.md
+    /// section 10.5), the first from `warm`.
     pub fn check_interval(&self, x: f64, u: f64, warm: &mut Option<[f64; 4]>, evaluations: &mut usize) -> Verdict {
+        let mut along = TrajectoryWarmStart {
+            effector: *warm,
+            ..TrajectoryWarmStart::default()
+        };
         for ((ds, point), midline) in self.interval.iter().zip(&self.interval_midlines) {
             let pose = pose_at(point, (x + 2.0 * u * ds).max(0.0), u);
             *evaluations += 1;
-            evaluate(self.context, &pose, midline, self.limits.omega_min, warm)?;
+            let mut start = along.effector_start();
+            let verdict = evaluate(self.context, &pose, midline, self.limits.omega_min, &mut start);
+            let solved = start.filter(|_| feasible_at_p(verdict));
+            along.record_effector(solved);
+            *warm = solved.or(*warm);
+            verdict?;
         }
         Ok(())
     }
@@ -229,8 +291,18 @@ impl<'a> GridPoint<'a> {
                 return Err(Limit::SpeedMax);
             }
         }
+        if let (true, Some((verdict, forces))) = (x == 0.0 && u == 0.0, self.rest) {
+            *warm = forces.or(*warm);
+            return verdict;
+        }
         evaluate(self.context, &pose, &self.midline, limits.omega_min, warm)
     }
+}
+
+/// True when a verdict says that P has a feasible distribution (the evaluation then
+/// left P's forces as the warm start).
+fn feasible_at_p(verdict: Verdict) -> bool {
+    matches!(verdict, Ok(()) | Err(Limit::Margin | Limit::Unstable))
 }
 
 /// The pose at `(x, u)` of a path point.
@@ -243,34 +315,4 @@ pub(crate) fn pose_at(point: &PathPoint, x: f64, u: f64) -> PoseInput {
         acceleration: std::array::from_fn(|k| t[k] * u + c[k] * x),
         external_force: [0.0; 3],
     }
-}
-
-/// The core's verdict on a pose whose Q is solved: feasible at P, stable, and
-/// `Omega_d >= omega_min` (docs/SPEC.md sections 4 and 15.2).
-pub(crate) fn evaluate(
-    context: &PoseEvaluator,
-    pose: &PoseInput,
-    midline: &Result<TensionDistribution, Infeasibility>,
-    omega_min: f64,
-    warm: &mut Option<[f64; 4]>,
-) -> Verdict {
-    let report = context
-        .evaluate_given_midline(pose, warm.as_ref(), midline)
-        .map_err(|_| Limit::Solver)?;
-    let Some(distribution) = &report.distribution else {
-        let constraint = report
-            .infeasibility
-            .as_ref()
-            .and_then(|why| why.binding.first().copied())
-            .unwrap_or(Constraint::Equilibrium);
-        return Err(Limit::Cable { constraint });
-    };
-    *warm = Some(distribution.horizontal_forces());
-    if !report.stable() {
-        return Err(Limit::Unstable);
-    }
-    if report.stability.omega_d < omega_min {
-        return Err(Limit::Margin);
-    }
-    Ok(())
 }

@@ -18,6 +18,7 @@
 pub mod admissible;
 pub mod path;
 mod sets;
+mod verdict;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -25,6 +26,7 @@ use thiserror::Error;
 use crate::error::{finite, positive, InputError};
 use crate::evaluation::PoseEvaluator;
 use crate::pose::{norm3, PoseInput};
+use crate::trajectory::TrajectoryWarmStart;
 pub use admissible::Limit;
 use admissible::{pose_at, GridPoint};
 pub use path::{Curve, Path, PathPoint};
@@ -478,7 +480,8 @@ fn prepare<'a>(
 ) -> Result<(Vec<GridPoint<'a>>, Vec<Result<(), Limit>>), PlanError> {
     let mut points = Vec::with_capacity(parameters.len());
     let mut rest = Vec::with_capacity(parameters.len());
-    let mut midline_warm: Option<[f64; 4]> = None;
+    // Q along the grid, each from the forces the last ones predict (docs/SPEC.md 10.5).
+    let mut midlines = TrajectoryWarmStart::default();
     for (k, &s) in parameters.iter().enumerate() {
         let at = path.at(s);
         let fail = |limit: Limit| PlanError::AtRest {
@@ -495,8 +498,8 @@ fn prepare<'a>(
             position: at.position,
             reason: e.to_string(),
         };
-        let point = GridPoint::new(context, limits, at, midline_warm.as_ref()).map_err(refused)?;
-        midline_warm = point.midline_forces().or(midline_warm);
+        let point = GridPoint::new(context, limits, at, midlines.midline_start().as_ref()).map_err(refused)?;
+        midlines.record_midline(point.midline_forces());
         search.evaluations += 1;
         let verdict = point.check(0.0, 0.0, &mut search.warm);
         if verdict == Err(Limit::Solver) {
@@ -511,6 +514,7 @@ fn prepare<'a>(
         }
         rest.push(verdict);
         let mut point = point;
+        point.remember_rest(verdict, search.warm);
         if let Some(&next) = parameters.get(k + 1) {
             let per = options.check_per_interval;
             let interval = (1..=per)
@@ -571,7 +575,10 @@ fn backward(
                     point: i + 1,
                     limit: curve[i].limit,
                 })?;
-        let bottom = search.reach_bottom(&points[i], top, next, step).min(top.x);
+        // The bottoms of the next two sets, extrapolated: where this one's is looked for.
+        let after = sets.get(i + 2).map_or(next[0], |set| set.0[0]);
+        let hint = if after > 0.0 { 2.0 * next[0] - after } else { next[0] };
+        let bottom = search.reach_bottom(&points[i], top, next, step, hint).min(top.x);
         let binding = if braking {
             Binding {
                 phase: Phase::Braking,
@@ -803,7 +810,7 @@ impl Plan {
         context: &PoseEvaluator,
         per_interval: usize,
     ) -> Result<Vec<(f64, [f64; 4])>, WinchError> {
-        let mut warm = crate::trajectory::TrajectoryWarmStart::default();
+        let mut warm = TrajectoryWarmStart::default();
         self.poses(per_interval)
             .into_iter()
             .map(|(time, pose)| {
