@@ -195,11 +195,22 @@ impl Plant {
 
     /// [`Self::derivatives`] with every output: tensions, sags, slack flags, forces, the
     /// stability index of the pose `(P, v, a, f_e)` and f_min (docs/SPEC.md 13.4).
+    /// The cables are solved from copies of their warm starts: reading the outputs never
+    /// changes the bits of the next [`Self::step`] (docs/SPEC.md 13.5).
     pub fn evaluate(&mut self, state: &PlantState, input: &PlantInput) -> Result<PlantEvaluation, PlantError> {
         validate_state(state)?;
         validate_input(input)?;
         let position = Vector3::from(state.position);
-        let d = self.dynamics(&position, &Vector3::from(state.velocity), input)?;
+        let mut warm = self.warm;
+        let d = dynamics(
+            &self.spec,
+            &self.cables,
+            &mut warm,
+            &position,
+            &Vector3::from(state.velocity),
+            input,
+            None,
+        )?;
         let mut cables = [PlantCable::default(); 4];
         let mut stiffness = Matrix3::zeros();
         for (i, cable) in d.cables.iter().enumerate() {
@@ -235,7 +246,8 @@ impl Plant {
 
     /// The mechanical energy (docs/SPEC.md 13.3), J: `m_p |v|^2 / 2 + m_p g z +
     /// sum_i U_i`, `U_i` cable i's strain energy plus its weight times the height of its
-    /// centre of gravity. Conserved without damping and with the inputs held.
+    /// centre of gravity. Conserved without damping and with the inputs held. Like
+    /// [`Self::evaluate`], it leaves the warm starts of the steps as they are.
     pub fn energy(&mut self, state: &PlantState, input: &PlantInput) -> Result<f64, PlantError> {
         validate_state(state)?;
         validate_input(input)?;
@@ -246,7 +258,8 @@ impl Plant {
             + spec.end_effector_mass * spec.gravity * position[2];
         for i in 0..4 {
             let l0 = input.unstrained_lengths[i];
-            let cable = self.cables.at(i, &position, l0, &mut self.warm[i], false)?;
+            let mut warm = self.warm[i];
+            let cable = self.cables.at(i, &position, l0, &mut warm, false)?;
             energy += self.cables.potential(i, &position, &cable, l0)?;
         }
         Ok(energy)

@@ -232,3 +232,29 @@ def test_the_plant_follows_the_spiral_fed_forward(fmu):
     predicted = damping * speed / (mass * (2 * np.pi * f_min.min()) ** 2)
     assert 0.5 * predicted < with_damping < 2.0 * predicted, (with_damping, predicted)
     assert errors[0.0][0] < 0.01
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_reading_the_outputs_never_changes_the_motion(version):
+    """The outputs are solved from copies of the steps' warm starts (docs/SPEC.md 13.4):
+    a master that reads every output after every step and one that reads none get the
+    same bits of the state."""
+    from fmpy import extract
+
+    from plant import Plant
+
+    fmu = PLANT2 if version == 2 else PLANT3
+    directory = extract(str(fmu))
+    lengths = start_values(fmu, LENGTHS)
+    finals = []
+    for reading in (True, False):
+        plant = Plant((directory, read_model_description(directory)), version, start={"x0": 29.0})
+        for k in range(200):
+            plant.set(LENGTHS, lengths + 0.002 * np.sin(0.05 * k) * np.array([1.0, -1.0, 1.0, -1.0]))
+            plant.step(0.005)
+            if reading:
+                plant.get(TENSIONS + ["energy", "omega_d", "f_min", "sag1"])
+        finals.append(plant.get(POSITION + VELOCITY))
+        plant.free()
+    assert finals[0].tolist() == finals[1].tolist()
+    assert abs(finals[0][0] - START[0]) > 1e-6  # it moved
