@@ -17,7 +17,11 @@ Functions (all SI units: m, m/s, m/s^2, N, kg):
 - ``winch_lengths(robot, poses, times)``: L0_1..L0_4 and their rates along a
   trajectory; ``write_fmu_input(table, path)``: the plant FMU's input file; ``simulate(robot,
   lengths)``: the plant FMU's dynamics driven by those lengths;
-- ``workspace(robot, z)``: feasibility and Omega_s over the frame at height z;
+- ``speed_limit(robot, poses, directions)``: the speed limit v* at every pose and what
+  binds, as ``cablestab batch --speed-limit``;
+- ``plan(robot, path, a_max)``: the fastest safe plan along a path, as ``cablestab plan``;
+- ``workspace(robot, z, quantity=..., velocity=...)``: a map over the frame at height z,
+  as ``cablestab map``;
 - ``paper_study()``, ``gra(data)``, ``cable(span, rise, weight, ...)``.
 
 Bad input raises ``InputError`` (a ``ValueError``) whose ``field`` names the value at fault.
@@ -43,10 +47,12 @@ from ._frames import records as _records
 from ._frames import with_inputs as _with_inputs
 from .batches import BATCH_ROWS, evaluate_batches, evaluate_parquet
 from .plant import simulate
+from .safe import BINDINGS, plan, speed_limit
 from .winch import winch_lengths, write_fmu_input
 
 __all__ = [
     "BATCH_ROWS",
+    "BINDINGS",
     "CHUNK",
     "COLUMNS",
     "POSE_COLUMNS",
@@ -58,8 +64,10 @@ __all__ = [
     "evaluate_parquet",
     "gra",
     "paper_study",
+    "plan",
     "pose",
     "simulate",
+    "speed_limit",
     "winch_lengths",
     "workspace",
     "write_fmu_input",
@@ -247,13 +255,47 @@ def cable(
                        optional("horizontal_force", horizontal_force), optional("length", length))
 
 
-def workspace(robot: RobotLike, z: float, nx: int = 101, ny: int = 91, model: str = "catenary") -> Dict[str, np.ndarray]:
-    """Feasibility and Omega_s of static poses of ``robot`` over its frame at height
-    ``z`` [m], for cables of ``model`` "catenary" or "straight".
+def workspace(
+    robot: RobotLike,
+    z: float,
+    nx: int = 101,
+    ny: int = 91,
+    model: str = "catenary",
+    *,
+    quantity: str = "omega_s",
+    velocity: Optional[Sequence[float]] = None,
+    speed: Optional[float] = None,
+    direction: Optional[Sequence[float]] = None,
+) -> Dict[str, np.ndarray]:
+    """A map of poses of ``robot`` over its frame at height ``z`` [m], for cables of
+    ``model`` "catenary" or "straight", as ``cablestab map``, bit for bit.
 
-    An ``nx`` by ``ny`` grid over the pulleys' bounding box, as ``cablestab map``:
-    returns ``x`` (nx,) and ``y`` (ny,) [m], ``feasible`` (ny, nx) bool (P and its
-    midline point Q feasible) and ``omega_s`` (ny, nx), 0 where infeasible. Rows run
-    on all cores.
+    An ``nx`` by ``ny`` grid over the pulleys' bounding box, every cell at rest or
+    moving with ``velocity`` (vx, vy, vz) [m/s], or at ``speed`` [m/s] along
+    ``direction`` (ux, uy, uz, any length). ``quantity`` is one of "omega_s" (the
+    static index), "f_min" (the lowest natural frequency, Hz), "max_tension" (N),
+    "omega_d" (the dynamic index at the velocity), "margin" (Omega_d - omega_min) or
+    "speed_limit" (v* [m/s] along ``direction``, else along the velocity).
+
+    Returns ``x`` (nx,) and ``y`` (ny,) [m], and (ny, nx) arrays: ``feasible`` (P and
+    its midline point Q feasible), ``stable``, ``within_margin`` (bool),
+    ``omega_s`` and the ``quantity`` (0 where infeasible). Rows run on all cores.
+    Raises ``InputError`` for an unknown quantity, a velocity out of range, a zero
+    direction, speed without direction or with velocity, and "speed_limit" with
+    neither a direction nor a velocity.
     """
-    return _core.workspace(robot, _real("z", z), nx, ny, model)
+    three = lambda name, value: None if value is None else [_real(f"{name}[{i}]", v) for i, v in
+                                                             enumerate(_vector(name, value))]
+    return _core.workspace(robot, _real("z", z), nx, ny, model, quantity, three("velocity", velocity),
+                           None if speed is None else _real("speed", speed), three("direction", direction))
+
+
+def _vector(name: str, value: Any) -> list:
+    """A 3-vector argument as a list of 3, or an ``InputError`` naming ``name``."""
+    try:
+        items = list(value)
+    except TypeError:
+        raise _input_error(name, f"expected 3 numbers, got {value!r}") from None
+    if len(items) != 3:
+        raise _input_error(name, f"expected 3 numbers, got {len(items)}")
+    return items

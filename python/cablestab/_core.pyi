@@ -76,9 +76,44 @@ def cable(
     length: Optional[float] = None,
 ) -> Dict[str, float]: ...
 def workspace(
-    robot: RobotLike, z: float, nx: Optional[int] = None, ny: Optional[int] = None, model: str = "catenary"
+    robot: RobotLike,
+    z: float,
+    nx: Optional[int] = None,
+    ny: Optional[int] = None,
+    model: str = "catenary",
+    quantity: str = "omega_s",
+    velocity: Optional[Sequence[float]] = None,
+    speed: Optional[float] = None,
+    direction: Optional[Sequence[float]] = None,
 ) -> Dict[str, np.ndarray]:
     """`nx`, `ny` None mean 101 and 91."""
+def speed_limit(
+    robot: RobotLike,
+    poses: npt.NDArray[np.float64],
+    directions: Optional[npt.NDArray[np.float64]] = None,
+    accelerations: Optional[npt.NDArray[np.float64]] = None,
+    curvatures: Optional[npt.NDArray[np.float64]] = None,
+    model: str = "catenary",
+    threads: Optional[int] = None,
+) -> Tuple[Dict[str, np.ndarray], List[str]]:
+    """`speed_limit`, `speed_limit_binding`, `speed_limit_cable` and `binding` as int32
+    codes into the returned list of texts."""
+def plan(
+    robot: RobotLike,
+    path: Optional[npt.NDArray[np.float64]],
+    a_max: float,
+    v_max: Optional[float] = None,
+    start_speed: float = 0.0,
+    end_speed: float = 0.0,
+    points: Optional[int] = None,
+    per_interval: Optional[int] = None,
+    curve: str = "spline",
+    model: str = "catenary",
+    omega_min: Optional[float] = None,
+    cable_stiffness: Optional[float] = None,
+    winches: bool = True,
+) -> Dict[str, Any]:
+    """`path` None is the paper's spiral; `points` None means 200, `per_interval` None 1."""
 def simulate(
     robot: RobotLike,
     times: npt.NDArray[np.float64],

@@ -83,13 +83,13 @@ fn selection(names: Option<Vec<String>>) -> PyResult<(Vec<usize>, bool)> {
 
 /// Threads for `chunks` chunks when `threads` are asked for: never more than the
 /// machine's cores or the chunks (the result does not depend on the number).
-fn pool_size(threads: usize, chunks: usize) -> usize {
+pub(crate) fn pool_size(threads: usize, chunks: usize) -> usize {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     threads.min(cores).min(chunks.max(1))
 }
 
 /// Runs `work` on a pool of `threads` threads, or on rayon's global pool (all cores).
-fn on_threads<T: Send>(threads: Option<usize>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
+pub(crate) fn on_threads<T: Send>(threads: Option<usize>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
     match threads {
         None => Ok(work()),
         Some(n) => {

@@ -7,9 +7,11 @@
 
 mod error;
 mod evaluate;
+mod plan;
 mod plant;
 mod records;
 mod robot;
+mod speed;
 mod tools;
 
 use cablestab::record::{ColumnKind, COLUMNS};
@@ -49,5 +51,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tools::cable, m)?)?;
     m.add_function(wrap_pyfunction!(tools::workspace, m)?)?;
     m.add_function(wrap_pyfunction!(plant::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(speed::speed_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     Ok(())
 }

@@ -1,12 +1,13 @@
 //! The paper study, grey relational analysis, the single-cable calculator and the
-//! workspace map: the core's functions with Python arguments (docs/SPEC.md 5, 6, 7).
+//! workspace map: the core's functions with Python arguments (docs/SPEC.md 5, 6, 7,
+//! 14.3).
 
 use cablestab::gra::{self as core_gra, Criterion, Extremes, GraOptions, Normalisation};
 use cablestab::single_cable::{solve_cable, CableGiven};
 use cablestab::study::StudyParameters;
 use cablestab::trajectory::Spiral;
-use cablestab::workspace::{workspace_map, WorkspaceGrid};
-use cablestab::StabilityContext;
+use cablestab::workspace::{workspace_map_moving, MapMotion, MapQuantity, WorkspaceCell, WorkspaceGrid, WorkspaceMap};
+use cablestab::{CableModel, StabilityContext};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -173,15 +174,86 @@ pub fn cable<'py>(
     to_python(py, &state)
 }
 
-/// workspace(robot, z, nx=None, ny=None, model="catenary") -> dict
+/// The cells' motion as `cablestab map` takes it: `velocity`, or `speed` along
+/// `direction`; the speed limit's direction (`direction`, else the velocity's) only for
+/// the quantity `speed_limit`.
+fn map_motion(
+    quantity: MapQuantity,
+    velocity: Option<[f64; 3]>,
+    speed: Option<f64>,
+    direction: Option<[f64; 3]>,
+) -> PyResult<MapMotion> {
+    let mut motion = match (speed, direction) {
+        (Some(_), _) if velocity.is_some() => {
+            return Err(input_error("speed", "give velocity or speed with direction, not both"))
+        }
+        (Some(_), None) => return Err(input_error("direction", "give the direction of speed")),
+        (Some(speed), Some(direction)) => MapMotion::with_speed(speed, direction).map_err(from_core)?,
+        (None, _) => MapMotion {
+            velocity: velocity.unwrap_or([0.0; 3]),
+            speed_limit_direction: direction,
+        },
+    };
+    if quantity != MapQuantity::SpeedLimit {
+        motion.speed_limit_direction = None;
+    } else if motion.speed_limit_direction.is_none() {
+        if motion.velocity == [0.0; 3] {
+            return Err(input_error(
+                "direction",
+                "the quantity speed_limit needs a direction of motion: give direction or a velocity",
+            ));
+        }
+        motion.speed_limit_direction = Some(motion.velocity);
+    }
+    Ok(motion)
+}
+
+/// The core's `pose.velocity` (`.x`) as the keyword `velocity` (`[0]`).
+fn velocity_error(error: cablestab::InputError) -> PyErr {
+    let Some(rest) = error.field().strip_prefix("pose.velocity") else {
+        return from_core(error);
+    };
+    let field = match rest {
+        ".x" => "velocity[0]",
+        ".y" => "velocity[1]",
+        ".z" => "velocity[2]",
+        _ => "velocity",
+    };
+    let text = error.to_string();
+    input_error(
+        field,
+        text.strip_prefix(&format!("{}: ", error.field())).unwrap_or(&text),
+    )
+}
+
+/// A grid of `(ny, nx)` values from the cells, row by row.
+fn cells_2d<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    map: &WorkspaceMap,
+    value: impl Fn(&WorkspaceCell) -> T,
+) -> PyResult<Bound<'py, PyArray2<T>>> {
+    let rows: Vec<Vec<T>> = map
+        .cells
+        .chunks(map.grid.nx)
+        .map(|r| r.iter().map(&value).collect())
+        .collect();
+    PyArray2::from_vec2(py, &rows).map_err(|e| input_error("grid", e))
+}
+
+/// workspace(robot, z, nx=None, ny=None, model="catenary", quantity="omega_s",
+///           velocity=None, speed=None, direction=None) -> dict
 ///
 /// `nx`, `ny` None mean 101 and 91.
 ///
-/// Static poses over the pulleys' bounding box at height `z` (m): `x` (nx,), `y`
-/// (ny,), `feasible` (ny, nx) bool (P and Q feasible) and `omega_s` (ny, nx), 0 where
-/// infeasible, as `cablestab map` computes them (rows on all cores).
+/// Poses over the pulleys' bounding box at height `z` (m), at rest or moving with
+/// `velocity` (m/s), or `speed` (m/s) along `direction`, as `cablestab map` computes
+/// them (rows on all cores): `x` (nx,), `y` (ny,), `feasible`, `stable` and
+/// `within_margin` (ny, nx) bool, `omega_s` (ny, nx), and the `quantity` (omega_s,
+/// f_min, max_tension, omega_d, margin or speed_limit; 0 where infeasible).
 #[pyfunction]
-#[pyo3(signature = (robot, z, nx=None, ny=None, model="catenary"))]
+#[pyo3(signature = (robot, z, nx=None, ny=None, model="catenary", quantity="omega_s",
+                    velocity=None, speed=None, direction=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn workspace<'py>(
     py: Python<'py>,
     robot: Option<&Bound<'py, PyAny>>,
@@ -189,40 +261,40 @@ pub fn workspace<'py>(
     nx: Option<&Bound<'py, PyAny>>,
     ny: Option<&Bound<'py, PyAny>>,
     model: &str,
+    quantity: &str,
+    velocity: Option<[f64; 3]>,
+    speed: Option<f64>,
+    direction: Option<[f64; 3]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let robot = robot_arg(robot)?;
     // Named as the core names the grid's fields (`grid.height`, `grid.nx`).
     let nx = nx.map_or(Ok(101), |n| whole("grid.nx", n, 0))?;
     let ny = ny.map_or(Ok(91), |n| whole("grid.ny", n, 0))?;
     let model = self::model(model)?;
+    let quantity: MapQuantity = quantity.parse().map_err(from_core)?;
+    if quantity == MapQuantity::FMin && model == CableModel::Straight && robot.spec().cable_stiffness.is_none() {
+        return Err(input_error(
+            "quantity",
+            "f_min: straight inextensible cables hold the end-effector rigidly and have no natural \
+             frequency; give the robot a cable_stiffness or use model=\"catenary\"",
+        ));
+    }
+    let motion = map_motion(quantity, velocity, speed, direction)?;
     let grid = WorkspaceGrid::over_frame(&robot, z, nx, ny);
     let map = py.detach(|| {
         let context = StabilityContext::new(robot, model)?;
-        workspace_map(&context, &grid)
+        workspace_map_moving(&context, &grid, &motion)
     });
-    let map = map.map_err(from_core)?;
+    let map = map.map_err(velocity_error)?;
     let dict = PyDict::new(py);
     let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x(i)).collect();
     let ys: Vec<f64> = (0..grid.ny).map(|j| grid.y(j)).collect();
-    let feasible: Vec<Vec<bool>> = map
-        .cells
-        .chunks(grid.nx)
-        .map(|r| r.iter().map(|c| c.feasible).collect())
-        .collect();
-    let omega: Vec<Vec<f64>> = map
-        .cells
-        .chunks(grid.nx)
-        .map(|r| r.iter().map(|c| c.omega_s).collect())
-        .collect();
     dict.set_item("x", PyArray1::from_vec(py, xs))?;
     dict.set_item("y", PyArray1::from_vec(py, ys))?;
-    dict.set_item(
-        "feasible",
-        PyArray2::from_vec2(py, &feasible).map_err(|e| input_error("grid", e))?,
-    )?;
-    dict.set_item(
-        "omega_s",
-        PyArray2::from_vec2(py, &omega).map_err(|e| input_error("grid", e))?,
-    )?;
+    dict.set_item("feasible", cells_2d(py, &map, |c| c.feasible)?)?;
+    dict.set_item("stable", cells_2d(py, &map, |c| c.stable)?)?;
+    dict.set_item("within_margin", cells_2d(py, &map, |c| c.within_margin)?)?;
+    dict.set_item("omega_s", cells_2d(py, &map, |c| c.omega_s)?)?;
+    dict.set_item(quantity.name(), cells_2d(py, &map, |c| quantity.of(c))?)?;
     Ok(dict)
 }

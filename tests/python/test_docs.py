@@ -52,3 +52,26 @@ def test_the_robot_fields_are_listed_in_the_docs_and_in_help():
     text = pydoc.render_doc(cablestab.Robot, renderer=pydoc.plaintext)
     for field in fields:
         assert f"`{field}`" in text, field
+
+
+def test_the_map_quantities_listed_are_the_ones_workspace_takes():
+    listed = names_in(paragraph("`workspace` takes `cablestab map`'s quantities"))
+    quantities = {"omega_s", "f_min", "max_tension", "omega_d", "margin", "speed_limit"}
+    assert quantities <= listed
+    for quantity in quantities:
+        velocity = [1.0, 0.0, 0.0] if quantity == "speed_limit" else None
+        assert quantity in cablestab.workspace(None, 10.0, 3, 3, quantity=quantity, velocity=velocity)
+
+
+def test_the_plan_keywords_listed_are_its_signature():
+    import inspect
+
+    listed = names_in(paragraph("`plan` makes the fastest safe plan"))
+    keywords = set(inspect.signature(cablestab.plan).parameters) - {"robot", "path"}
+    assert keywords <= listed, sorted(keywords - listed)
+
+
+def test_the_speed_limit_columns_listed_are_the_ones_it_returns():
+    listed = names_in(paragraph("`speed_limit` gives v*"))
+    result = cablestab.speed_limit(None, [[40.0, 30.0, 10.0]], [1.0, 0.0, 0.0], binding=True)
+    assert set(result) <= listed, sorted(set(result) - listed)
