@@ -124,4 +124,5 @@ def simulate(
     tolerance: float = 1e-9,
     position: Optional[Sequence[float]] = None,
     velocity: Optional[Sequence[float]] = None,
+    guess: Optional[Sequence[float]] = None,
 ) -> Dict[str, np.ndarray]: ...

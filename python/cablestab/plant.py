@@ -23,6 +23,7 @@ def simulate(
     tolerance: float = 1e-9,
     position: Optional[Sequence[float]] = None,
     velocity: Optional[Sequence[float]] = None,
+    guess: Optional[Sequence[float]] = None,
 ) -> Any:
     """Drives the plant of ``robot`` (its ``cable_stiffness`` is required) with the
     winch ``lengths``: a DataFrame with ``time`` and ``L0_1``..``L0_4`` (as
@@ -31,8 +32,11 @@ def simulate(
     One Co-Simulation step per pair of samples, each sample's lengths held over its
     step, as an FMU importer feeds the plant FMU; the plant FMU's defaults for
     ``model``, ``damping`` [N s/m], ``axial_damping_ratio`` and ``tolerance`` [m].
-    The plant starts at rest on the first lengths, or at ``position`` [m] with
-    ``velocity`` [m/s] (to start on a moving trajectory). Returns a DataFrame: ``time``,
+    The plant starts at rest on the first lengths (forward statics, Newton from
+    ``guess`` [m] when given: the plant FMU's ``start_at_rest`` starts from its x0, y0,
+    z0, default 28.5, 20, 10), or at ``position`` [m] with ``velocity`` [m/s] (to
+    start on a moving trajectory). Driven by the same lengths at the same steps, it
+    gives the plant FMU's Co-Simulation outputs bit for bit. Returns a DataFrame: ``time``,
     ``x, y, z``, ``vx, vy, vz``, the tensions ``T1..T4`` (end-effector) and
     ``TB1..TB4`` (pulley) [N], ``slack1..slack4``, ``events`` (cables going slack or
     taut inside the step that ends at the row) and ``energy`` [J]. Raises
@@ -58,5 +62,7 @@ def simulate(
         raise input_error("lengths", f"expected (N, 4) lengths and (N,) times, got {table.shape} and {stamps.shape}")
     start = None if position is None else [float(v) for v in position]
     speed = None if velocity is None else [float(v) for v in velocity]
-    result = _core.simulate(robot, stamps, table, model, damping, axial_damping_ratio, tolerance, start, speed)
+    first = None if guess is None else [float(v) for v in guess]
+    result = _core.simulate(robot, stamps, table, model, damping, axial_damping_ratio, tolerance, start, speed,
+                            first)
     return pd.DataFrame(result)

@@ -18,17 +18,26 @@ fn at_row(k: usize, error: PlantError) -> PyErr {
     }
 }
 
-/// The start state: at rest on the first lengths (forward statics), or `position`
-/// with `velocity` (zero when not given).
+/// The start state: at rest on the first lengths (forward statics from `guess`, as
+/// the plant FMU's `start_at_rest` from x0, y0, z0), or `position` with `velocity`
+/// (zero when not given).
 fn start_state(
     plant: &mut Plant,
     first: &PlantInput,
     position: Option<[f64; 3]>,
     velocity: Option<[f64; 3]>,
+    guess: Option<[f64; 3]>,
 ) -> PyResult<PlantState> {
     match position {
         None if velocity.is_some() => Err(input_error("velocity", "give the start position with it")),
-        None => plant.rest_state(first, None).map_err(|e| at_row(0, e)),
+        None => plant.rest_state(first, guess).map_err(|e| match e {
+            PlantError::Input(e) if e.field() == "plant.guess" => input_error("guess", e),
+            e => at_row(0, e),
+        }),
+        Some(_) if guess.is_some() => Err(input_error(
+            "guess",
+            "a guess of the rest state is for a start at rest, not with a start position",
+        )),
         Some(position) => Ok(PlantState {
             position,
             velocity: velocity.unwrap_or([0.0; 3]),
@@ -60,18 +69,19 @@ fn row(plant: &mut Plant, state: PlantState, input: &PlantInput, events: u32, k:
 }
 
 /// simulate(robot, times, lengths, model="catenary", damping=1.0,
-///          axial_damping_ratio=0.0, tolerance=1e-9, position=None, velocity=None)
+///          axial_damping_ratio=0.0, tolerance=1e-9, position=None, velocity=None,
+///          guess=None)
 ///     -> dict of arrays
 ///
 /// The plant (docs/SPEC.md section 13) from `position`/`velocity` (default: at rest on
-/// the first lengths), one step from each time of `times` (N,) to the next, the winch
+/// the first lengths, forward statics from `guess`), one step from each time of `times` (N,) to the next, the winch
 /// lengths `lengths` (N, 4) of the step's start held over it, as an FMU importer feeds
 /// the plant FMU. Rows: `x, y, z` (m), `vx, vy, vz` (m/s), `T1..T4`, `TB1..TB4` (N),
 /// `slack1..slack4`, `events` (slack/taut events inside the step ending there) and
 /// `energy` (J).
 #[pyfunction]
 #[pyo3(signature = (robot, times, lengths, model="catenary", damping=1.0, axial_damping_ratio=0.0,
-                    tolerance=1e-9, position=None, velocity=None))]
+                    tolerance=1e-9, position=None, velocity=None, guess=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -84,6 +94,7 @@ pub fn simulate<'py>(
     tolerance: f64,
     position: Option<[f64; 3]>,
     velocity: Option<[f64; 3]>,
+    guess: Option<[f64; 3]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let robot = robot_arg(robot)?;
     let model: CableModel = self::model(model)?;
@@ -115,7 +126,7 @@ pub fn simulate<'py>(
     };
     let rows = py.detach(|| -> PyResult<Vec<Row>> {
         let mut plant = Plant::new(spec).map_err(from_core)?;
-        let mut state = start_state(&mut plant, &inputs[0], position, velocity)?;
+        let mut state = start_state(&mut plant, &inputs[0], position, velocity, guess)?;
         let mut rows = vec![row(&mut plant, state, &inputs[0], 0, 0)?];
         for k in 1..inputs.len() {
             let dt = times[k] - times[k - 1];

@@ -34,6 +34,10 @@ pub enum Task {
     /// The page's tests in Node and headless Chromium (the part of `test` that runs
     /// beside the Rust checks)
     TestWww,
+    /// The Python package's tests: installed from ./python in the dev profile, against
+    /// the dev CLI and the plant FMU around its dev library (the part of `test` that runs
+    /// after the Rust checks)
+    TestPython,
     /// Only build what the page's tests need (the page, the dev CLI, Chromium)
     BuildWww,
     /// Build target/fmu/CableRobot.fmu, CableRobotPlant.fmu (FMI 2.0) and their -fmi3.fmu
@@ -69,6 +73,7 @@ impl Task {
             Task::Test => suite::test(),
             Task::TestFmu => suite::test_fmu(),
             Task::TestWww => www::test(),
+            Task::TestPython => python::test(),
             Task::BuildWww => www::build_for_tests().map(|_| ()),
             Task::Fmu => fmu::build().map(|_| ()),
             Task::Www => www::build(),

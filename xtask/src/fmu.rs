@@ -143,6 +143,29 @@ fn build_fmus(profile: &str) -> Result<(Vec<PathBuf>, Builds), String> {
     Ok((fmus, builds))
 }
 
+/// The plant's FMUs (FMI 2.0 and 3.0) around this machine's library of the dev profile
+/// (`target/debug`, built by the caller), written into `target/python-fmu`: the Python
+/// tests step them beside the package, which they install in the same profile.
+pub fn dev_plant() -> Result<Vec<PathBuf>, String> {
+    let platform = cross::LINUX_X86_64;
+    let path = root().join("target/debug").join(platform.library(cross::PLANT));
+    let builds = Builds {
+        built: vec![Built {
+            platform,
+            package: cross::PLANT,
+            path,
+        }],
+        ..Builds::default()
+    };
+    let out_dir = root().join("target/python-fmu");
+    std::fs::create_dir_all(&out_dir).map_err(|e| format!("{}: {e}", out_dir.display()))?;
+    let (package, info) = models()[1];
+    [FmiVersion::Fmi2, FmiVersion::Fmi3]
+        .into_iter()
+        .map(|version| write_fmu(&out_dir, package, info, version, &builds))
+        .collect()
+}
+
 /// Writes `<identifier>.fmu` (FMI 2.0) or `<identifier>-fmi3.fmu` into `out_dir`.
 fn write_fmu(
     out_dir: &Path,

@@ -5,21 +5,25 @@
 //!
 //! `test` installs the pinned tools into a virtual environment under
 //! `target/python-venv`, installs the package from `python/` as a user would
-//! (`pip install ./python`, but in the dev profile), and runs the pytest suite of
-//! `tests/python` against the dev CLI ([`shell::test_programs`]).
+//! (`pip install ./python`, but in the dev profile), packs the plant FMU around its
+//! dev library ([`fmu::dev_plant`]) and runs the pytest suite of `tests/python` against
+//! the dev CLI ([`shell::test_programs`]) and that FMU.
 
 use std::path::PathBuf;
 use std::process::Command;
 
+use crate::fmu;
 use crate::shell::{self, root, run};
 
 /// Exact versions the tests and the sweep example are written against.
-const PINNED: [&str; 9] = [
+const PINNED: [&str; 10] = [
     "maturin==1.16.0",
     "numpy==2.4.6",
     "pandas==3.1.2",
     "pyarrow==26.0.1",
     "dask[distributed]==2026.11.0",
+    // The plant FMU stepped beside `simulate` (the FMU tests' release).
+    "fmpy==0.3.32",
     "distributed==2026.11.0",
     "matplotlib==3.11.2",
     "pytest==9.2.0",
@@ -71,8 +75,23 @@ pub fn test() -> Result<(), String> {
         .env("MATURIN_PEP517_ARGS", "--profile dev")
         .env("PATH", path_with(&python)))?;
     let programs = shell::test_programs()?;
+    // The plant FMU's library in the dev profile, as `cargo test --workspace` left it.
+    shell::cargo(&[
+        "build",
+        "--workspace",
+        "--exclude",
+        "xtask",
+        "--exclude",
+        "xtask-bindgen",
+        "--lib",
+    ])?;
+    let plants = fmu::dev_plant()?;
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])
         .env("CABLESTAB_CLI", programs.cli)
+        .env(
+            "CABLESTAB_PLANT_FMUS",
+            std::env::join_paths(&plants).map_err(|e| e.to_string())?,
+        )
         .env("CABLESTAB_ROOT", root()))
 }
