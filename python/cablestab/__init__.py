@@ -44,6 +44,7 @@ from ._frames import number_kind as _number_kind
 from ._frames import pose_array as _pose_array
 from ._frames import real as _real
 from ._frames import records as _records
+from ._frames import text as _text
 from ._frames import with_inputs as _with_inputs
 from .batches import BATCH_ROWS, evaluate_batches, evaluate_parquet
 from .plant import simulate
@@ -286,7 +287,8 @@ def workspace(
     """
     three = lambda name, value: None if value is None else [_real(f"{name}[{i}]", v) for i, v in
                                                              enumerate(_vector(name, value))]
-    return _core.workspace(robot, _real("z", z), nx, ny, model, quantity, three("velocity", velocity),
+    return _core.workspace(robot, _real("z", z), nx, ny, _text("model", model), _text("quantity", quantity),
+                           three("velocity", velocity),
                            None if speed is None else _real("speed", speed), three("direction", direction))
 
 

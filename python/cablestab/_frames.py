@@ -34,6 +34,14 @@ def real(field: str, value: Any) -> float:
     return float(value)
 
 
+def text(field: str, value: Any) -> str:
+    """A named choice (a model, a quantity, a curve) as a str, or an `InputError`
+    naming `field` (the core's conversion would raise a bare TypeError)."""
+    if not isinstance(value, str):
+        raise input_error(field, f"must be a name (a str), got {value!r}")
+    return value
+
+
 def is_frame(value: Any) -> bool:
     return type(value).__name__ == "DataFrame" and hasattr(value, "columns")
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import _core
 from ._frames import FORCE_COLUMNS, MOTION_COLUMNS, RobotLike, frame_column, input_error, is_frame, number_kind
-from ._frames import pose_array, real, reasons
+from ._frames import pose_array, real, reasons, text
 
 #: What binds above v*, by ``speed_limit_binding`` (0: not computed).
 BINDINGS = ["not computed", "v_max", "margin", "T_min", "T_max", "sag limit", "equilibrium", "midline point Q"]
@@ -120,7 +120,7 @@ def speed_limit(
         d = _numbers("directions", directions, [(rows, 3), (3,)])
         a = None if accelerations is None else _numbers("accelerations", accelerations, [(rows,), ()])
         k = None if curvatures is None else _numbers("curvatures", curvatures, [(rows, 3), (3,)])
-    result, table = _core.speed_limit(robot, array, d, a, k, model, threads)
+    result, table = _core.speed_limit(robot, array, d, a, k, text("model", model), threads)
     if not binding:
         return result["speed_limit"]
     result["binding"] = reasons(result["binding"], table)
@@ -204,8 +204,8 @@ def plan(
         if waypoints.ndim != 2 or waypoints.shape[1] != 3:
             raise input_error("path", f"expected an (N, 3) array of x, y, z waypoints, got {waypoints.shape}")
     result = _core.plan(robot, waypoints, checked["a_max"], checked.get("v_max"), checked["start_speed"],
-                        checked["end_speed"], points, per_interval, curve, model, checked.get("omega_min"),
-                        checked.get("cable_stiffness"), bool(winches))
+                        checked["end_speed"], points, per_interval, text("curve", curve), text("model", model),
+                        checked.get("omega_min"), checked.get("cable_stiffness"), bool(winches))
     poses = pd.DataFrame(result["poses"])
     profile = pd.DataFrame(result["profile"])
     for name in ("phase", "limit"):

@@ -189,6 +189,7 @@ BAD_PLANS = [
     ({"per_interval": 0}, "per_interval"),
     ({"curve": "bezier"}, "curve"),
     ({"model": "rope"}, "model"),
+    ({"curve": 1}, "curve"),
     ({"a_max": True}, "a_max"),
     ({"path": [[20.0, 20.0, 10.0]]}, "path"),
     ({"path": [[20.0, 20.0, 10.0], [20.0, 20.0, 10.0]]}, "path[1]"),
@@ -232,6 +233,7 @@ BAD_LIMITS = [
     ({"curvatures": [0.0, 0.0, 0.1]}, "curvatures"),
     ({"directions": [True, False, False]}, "directions"),
     ({"model": "rope"}, "model"),
+    ({"model": None}, "model"),
     ({"threads": 0}, "threads"),
 ]
 
@@ -247,6 +249,9 @@ def test_bad_speed_limits_name_their_field(change, field):
 
 BAD_MAPS = [
     ({"quantity": "speed"}, "quantity"),
+    ({"quantity": 3}, "quantity"),
+    ({"speed": True, "direction": [1, 0, 0]}, "speed"),
+    ({"velocity": "abc"}, "velocity[0]"),
     ({"quantity": "speed_limit"}, "direction"),
     ({"velocity": [np.nan, 0.0, 0.0]}, "velocity[0]"),
     ({"velocity": [1e30, 0.0, 0.0]}, "velocity[0]"),
