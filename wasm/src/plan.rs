@@ -5,7 +5,7 @@
 
 use cablestab::plan::{plan, Curve, Path, Plan, PlanError, PlanLimits, PlanOptions};
 use cablestab::trajectory::Spiral;
-use cablestab::{Robot, RobotSpec, PoseEvaluator};
+use cablestab::{PoseEvaluator, Robot, RobotSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
