@@ -29,6 +29,7 @@
 #![warn(missing_docs)]
 
 pub mod batch;
+pub mod binding;
 pub mod cable;
 pub mod elastic;
 pub mod error;

@@ -12,6 +12,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
+use crate::binding::BindingConstraint;
 use crate::error::{finite, positive, InputError};
 use crate::pose::PoseInput;
 use crate::robot::Robot;
@@ -117,6 +118,8 @@ pub struct WorkspaceCell {
     pub f_min: f64,
     /// Largest cable tension `max_i max(T_P,i, T_B,i)`, N (0 where infeasible).
     pub max_tension: f64,
+    /// What stops the cell from having an index ([`BindingConstraint::Defined`] where it has one).
+    pub binding: BindingConstraint,
 }
 
 /// What a workspace map shows (`cablestab map --quantity`).
@@ -254,6 +257,7 @@ fn row_with_midline(
             // A cell directly under a pulley or otherwise degenerate is not usable:
             // it is shown as infeasible rather than failing the whole map.
             let Ok(report) = context.evaluate_given_midline(&pose, warm.as_ref(), midline) else {
+                warm = None;
                 return Ok(WorkspaceCell::unusable(x, y));
             };
             let start = warm;
@@ -290,6 +294,7 @@ fn row_with_midline(
                 speed_limit,
                 f_min: given(report.lowest_frequency()),
                 max_tension: given(report.largest_tension()),
+                binding: BindingConstraint::of(Ok(&report)),
             })
         })
         .collect()
@@ -310,17 +315,29 @@ impl WorkspaceCell {
             speed_limit: 0.0,
             f_min: 0.0,
             max_tension: 0.0,
+            binding: BindingConstraint::Unevaluated,
         }
     }
 }
 
-/// One row of the map (for progress reporting in a worker).
+/// One row of the map at rest (for progress reporting in a worker).
 pub fn workspace_row(
     context: &StabilityContext,
     grid: &WorkspaceGrid,
     row: usize,
 ) -> Result<Vec<WorkspaceCell>, InputError> {
-    grid.validate()?;
+    workspace_row_moving(context, grid, row, &MapMotion::default())
+}
+
+/// Row `row` of the map with every cell moving as `motion` says: the cells of that row
+/// of [`workspace_map_moving`], each warm-started from its left neighbour.
+pub fn workspace_row_moving(
+    context: &StabilityContext,
+    grid: &WorkspaceGrid,
+    row: usize,
+    motion: &MapMotion,
+) -> Result<Vec<WorkspaceCell>, InputError> {
+    check(grid, motion)?;
     if row >= grid.ny {
         return Err(InputError::invalid(
             "row",
@@ -328,20 +345,11 @@ pub fn workspace_row(
         ));
     }
     let midline = context.midline_at(grid.height, None)?;
-    row_with_midline(context, grid, row, &MapMotion::default(), &midline)
+    row_with_midline(context, grid, row, motion, &midline)
 }
 
-/// The whole map, every cell at rest.
-pub fn workspace_map(context: &StabilityContext, grid: &WorkspaceGrid) -> Result<WorkspaceMap, InputError> {
-    workspace_map_moving(context, grid, &MapMotion::default())
-}
-
-/// The whole map with every cell moving as `motion` says (docs/SPEC.md section 14.3).
-pub fn workspace_map_moving(
-    context: &StabilityContext,
-    grid: &WorkspaceGrid,
-    motion: &MapMotion,
-) -> Result<WorkspaceMap, InputError> {
+/// The grid and the motion, checked before any cell is solved.
+fn check(grid: &WorkspaceGrid, motion: &MapMotion) -> Result<(), InputError> {
     grid.validate()?;
     let pose = PoseInput {
         velocity: motion.velocity,
@@ -357,6 +365,21 @@ pub fn workspace_map_moving(
             ));
         }
     }
+    Ok(())
+}
+
+/// The whole map, every cell at rest.
+pub fn workspace_map(context: &StabilityContext, grid: &WorkspaceGrid) -> Result<WorkspaceMap, InputError> {
+    workspace_map_moving(context, grid, &MapMotion::default())
+}
+
+/// The whole map with every cell moving as `motion` says (docs/SPEC.md section 14.3).
+pub fn workspace_map_moving(
+    context: &StabilityContext,
+    grid: &WorkspaceGrid,
+    motion: &MapMotion,
+) -> Result<WorkspaceMap, InputError> {
+    check(grid, motion)?;
     let midline = context.midline_at(grid.height, None)?;
     #[cfg(feature = "parallel")]
     let rows: Vec<Vec<WorkspaceCell>> = {
@@ -374,6 +397,21 @@ pub fn workspace_map_moving(
         grid: *grid,
         cells: rows.into_iter().flatten().collect(),
     })
+}
+
+/// The most stable cell of `grid` at rest: the stable cell of largest Omega_s
+/// (docs/SPEC.md section 4), the first in row-major order among equal ones; `None`
+/// when no cell is stable. A reference for one pose's Omega_s at the grid's height.
+pub fn most_stable_cell(context: &StabilityContext, grid: &WorkspaceGrid) -> Result<Option<WorkspaceCell>, InputError> {
+    let map = workspace_map(context, grid)?;
+    Ok(map
+        .cells
+        .into_iter()
+        .filter(|c| c.stable)
+        .fold(None, |best: Option<WorkspaceCell>, c| match best {
+            Some(b) if b.omega_s >= c.omega_s => Some(b),
+            _ => Some(c),
+        }))
 }
 
 #[cfg(test)]
@@ -426,6 +464,58 @@ mod tests {
                 assert_eq!(q.of(cell) > 0.0, q != MapQuantity::SpeedLimit, "{q:?}");
             }
         }
+    }
+
+    #[test]
+    fn a_row_at_a_velocity_is_that_row_of_the_map() {
+        let robot = Robot::default();
+        let grid = WorkspaceGrid::over_frame(&robot, 10.0, 11, 10);
+        let context = StabilityContext::new(robot, CableModel::Catenary).unwrap();
+        let motion = MapMotion::with_speed(3.0, [1.0, 1.0, 0.0]).unwrap();
+        let map = workspace_map_moving(&context, &grid, &motion).unwrap();
+        for row in [0, 4, 9] {
+            let cells = workspace_row_moving(&context, &grid, row, &motion).unwrap();
+            assert_eq!(cells[..], map.cells[row * grid.nx..(row + 1) * grid.nx]);
+        }
+        let stable = map.cells.iter().filter(|c| c.stable).count();
+        assert!(stable > 0);
+        // Faster than v_max: every index 0, no cell within the margin, still stable.
+        let fast = MapMotion::with_speed(11.0, [0.0, 1.0, 0.0]).unwrap();
+        let cells = workspace_row_moving(&context, &grid, 4, &fast).unwrap();
+        assert!(cells.iter().any(|c| c.stable && c.omega_s > 0.0));
+        assert!(cells.iter().all(|c| c.omega_d == 0.0 && !c.within_margin));
+        assert_eq!(
+            workspace_row_moving(&context, &grid, 10, &motion).unwrap_err().field(),
+            "row"
+        );
+        let bad = MapMotion {
+            velocity: [f64::NAN, 0.0, 0.0],
+            speed_limit_direction: None,
+        };
+        assert!(workspace_row_moving(&context, &grid, 0, &bad)
+            .unwrap_err()
+            .field()
+            .starts_with("pose.velocity"));
+    }
+
+    #[test]
+    fn the_most_stable_cell_is_the_largest_omega_s_and_a_finer_grid_never_loses_it() {
+        let robot = Robot::default();
+        let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+        let coarse = WorkspaceGrid::over_frame(&robot, 10.0, 11, 10);
+        let best = most_stable_cell(&context, &coarse).unwrap().unwrap();
+        let map = workspace_map(&context, &coarse).unwrap();
+        assert!(best.stable);
+        assert!(map.cells.iter().filter(|c| c.stable).all(|c| c.omega_s <= best.omega_s));
+        assert!(map.cells.contains(&best));
+        // The finer grid holds every node of the coarse one: its best is not lower
+        // (equal up to the round-off of other warm starts).
+        let fine = WorkspaceGrid::over_frame(&robot, 10.0, 21, 19);
+        let finer = most_stable_cell(&context, &fine).unwrap().unwrap();
+        assert!(finer.omega_s >= best.omega_s * (1.0 - 1e-12), "{finer:?} vs {best:?}");
+        // Above the lowest pulley no cell is stable.
+        let high = WorkspaceGrid::over_frame(&robot, 30.0, 5, 5);
+        assert_eq!(most_stable_cell(&context, &high).unwrap(), None);
     }
 
     #[test]
