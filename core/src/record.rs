@@ -18,6 +18,7 @@ use std::fmt;
 use crate::cable::CableState;
 use crate::elastic::ElasticError;
 use crate::error::InputError;
+use crate::sensitivity::{Jacobian, TensionSensitivity};
 use crate::stability::PoseReport;
 use crate::tension::Infeasibility;
 
@@ -57,6 +58,35 @@ pub enum ColumnKind {
     Real,
 }
 
+/// How a door gets a column's derivative with respect to the pose inputs (the FMU's
+/// directional and adjoint derivatives, docs/fmu.md "Derivatives").
+#[derive(Clone, Copy)]
+pub enum Derivative {
+    /// Exact: row `cable` of one Jacobian of the tension sensitivity (the
+    /// implicit-function theorem on the optimality system, [`crate::sensitivity`]);
+    /// 0 in the velocity (a point mass).
+    Exact {
+        /// The Jacobian: end-effector tensions, pulley tensions or horizontal forces.
+        rows: fn(&TensionSensitivity) -> &Jacobian,
+        /// The cable (0-based).
+        cable: usize,
+    },
+    /// 0: the column is piecewise constant (a flag, a count) or rounding (the residual).
+    Zero,
+    /// Central differences of the evaluation.
+    Differences,
+}
+
+impl fmt::Debug for Derivative {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Derivative::Exact { cable, .. } => write!(f, "Exact {{ cable: {cable} }}"),
+            Derivative::Zero => f.write_str("Zero"),
+            Derivative::Differences => f.write_str("Differences"),
+        }
+    }
+}
+
 /// One column of the pose record.
 #[derive(Clone, Copy)]
 pub struct Column {
@@ -72,6 +102,8 @@ pub struct Column {
     pub depends: Inputs,
     /// Its value in a report, following the rule of the zeros.
     pub value: fn(&PoseReport) -> f64,
+    /// Where its derivative in the pose inputs comes from.
+    pub derivative: Derivative,
 }
 
 impl fmt::Debug for Column {
@@ -111,58 +143,63 @@ fn winch(report: &PoseReport, i: usize) -> Option<Winch> {
 }
 
 /// Builds [`COLUMNS`]: `cables` rows become four columns (`T1`..`T4`), read as
-/// `source(report, i).field` (`cable` or `winch`), the others one.
+/// `source(report, i).field` (`cable` or `winch`), the others one. A `cables` row's
+/// derivative is `Exact` (the sensitivity's Jacobian of the same field name) or
+/// `Differences`; a single row's is `Zero` or `Differences`.
 macro_rules! columns {
     (@rows [$($done:tt)*]) => { [$($done)*] };
-    (@rows [$($done:tt)*] cables $name:literal, $unit:literal, $deps:ident, $desc:literal, $source:ident . $field:ident; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] cables $name:literal, $unit:literal, $deps:ident, $deriv:ident, $desc:literal, $source:ident . $field:ident; $($rest:tt)*) => {
         columns!(@rows [$($done)*
-            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "1", 0),
-            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "2", 1),
-            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "3", 2),
-            columns!(@cable $name, $unit, $deps, $desc, $source, $field, "4", 3),
+            columns!(@cable $name, $unit, $deps, $deriv, $desc, $source, $field, "1", 0),
+            columns!(@cable $name, $unit, $deps, $deriv, $desc, $source, $field, "2", 1),
+            columns!(@cable $name, $unit, $deps, $deriv, $desc, $source, $field, "3", 2),
+            columns!(@cable $name, $unit, $deps, $deriv, $desc, $source, $field, "4", 3),
         ] $($rest)*)
     };
-    (@rows [$($done:tt)*] $kind:ident $name:literal, $unit:literal, $deps:ident, $desc:literal, $value:expr; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] $kind:ident $name:literal, $unit:literal, $deps:ident, $deriv:ident, $desc:literal, $value:expr; $($rest:tt)*) => {
         columns!(@rows [$($done)*
             Column { name: $name, unit: $unit, description: $desc, kind: ColumnKind::$kind,
-                     depends: Inputs::$deps, value: $value },
+                     depends: Inputs::$deps, value: $value, derivative: Derivative::$deriv },
         ] $($rest)*)
     };
-    (@cable $name:literal, $unit:literal, $deps:ident, $desc:literal, $source:ident, $field:ident, $n:literal, $i:literal) => {
+    (@cable $name:literal, $unit:literal, $deps:ident, $deriv:ident, $desc:literal, $source:ident, $field:ident, $n:literal, $i:literal) => {
         Column { name: concat!($name, $n), unit: $unit, description: concat!($desc, " of cable ", $n),
-                 kind: ColumnKind::Real, depends: Inputs::$deps, value: |r| $source(r, $i).map_or(0.0, |c| c.$field) }
+                 kind: ColumnKind::Real, depends: Inputs::$deps, value: |r| $source(r, $i).map_or(0.0, |c| c.$field),
+                 derivative: columns!(@derivative $deriv, $field, $i) }
     };
+    (@derivative Exact, $field:ident, $i:literal) => { Derivative::Exact { rows: |s| &s.$field, cable: $i } };
+    (@derivative Differences, $field:ident, $i:literal) => { Derivative::Differences };
 }
 
 /// The pose record, in its order (docs/SPEC.md section 11).
 pub const COLUMNS: &[Column] = &columns! { @rows []
-    Flag "feasible", "1", LOAD, "1 when a tension distribution within the bounds exists at P", |r| flag(r.feasible());
-    Flag "stable", "1", LOAD, "1 when the stability index is defined (P and its midline point Q feasible)", |r| flag(r.stable());
-    Flag "speed_exceeded", "1", VELOCITY, "1 when |v| > v_max (f(v) clamped at 0)", |r| flag(r.stability.flags.speed_exceeded);
-    Flag "index_outside_unit", "1", ALL, "1 when Omega_s or Omega_d lies outside [0, 1]", |r| flag(r.stability.flags.index_outside_unit);
-    Flag "within_margin", "1", ALL, "1 when the index is defined, |v| <= v_max and Omega_d >= omega_min", |r| flag(r.stability.flags.within_margin);
-    cables "T", "N", LOAD, "Tension at the end-effector T_P", cable.tension_effector;
-    cables "TB", "N", LOAD, "Tension at the pulley T_B", cable.tension_pulley;
-    cables "H", "N", LOAD, "Horizontal force H", cable.horizontal_force;
-    cables "L", "m", LOAD, "Length L", cable.length;
-    cables "sag", "m", LOAD, "Sag d (largest vertical gap to the chord)", cable.sag;
-    cables "sag_ratio", "1", LOAD, "Sag-to-span ratio d / l", cable.sag_ratio;
-    cables "L0_", "m", LOAD, "Unstrained length L0 the winch pays out", winch.unstrained_length;
-    cables "stretch", "m", LOAD, "Stretch L - L0", winch.stretch;
-    Real "omega_s", "1", LOAD, "Static stability index Omega_s", |r| r.stability.omega_s;
-    Real "f_v", "1", VELOCITY, "Velocity function f(v) = 1 - |v|^2 / v_max^2, clamped at 0", |r| r.stability.velocity_factor;
-    Real "omega_d", "1", ALL, "Dynamic stability index Omega_d = Omega_s f(v)", |r| r.stability.omega_d;
-    Real "margin", "1", ALL, "Margin Omega_d - omega_min (0 when the index is undefined)", |r| r.stability.margin;
-    Real "R_Th", "1", LOAD, "Horizontal tension factor T_P,min / T_Q,min", |r| r.stability.factors.tension_horizontal;
-    Real "R_sh", "1", LOAD, "Horizontal position factor tan(gamma_P) / tan(gamma_Q)", |r| r.stability.factors.position_horizontal;
-    Real "R_Tv", "1", LOAD, "Vertical tension factor T_Q,min / T_M,min", |r| r.stability.factors.tension_vertical;
-    Real "R_sv", "1", LOAD, "Vertical position factor tan(gamma_M) / tan(gamma_Q)", |r| r.stability.factors.position_vertical;
-    Real "f_min", "Hz", LOAD, "Lowest natural frequency with the winches locked (0 when undefined: straight inextensible cables are rigid, or K is not positive definite)",
+    Flag "feasible", "1", LOAD, Zero, "1 when a tension distribution within the bounds exists at P", |r| flag(r.feasible());
+    Flag "stable", "1", LOAD, Zero, "1 when the stability index is defined (P and its midline point Q feasible)", |r| flag(r.stable());
+    Flag "speed_exceeded", "1", VELOCITY, Zero, "1 when |v| > v_max (f(v) clamped at 0)", |r| flag(r.stability.flags.speed_exceeded);
+    Flag "index_outside_unit", "1", ALL, Zero, "1 when Omega_s or Omega_d lies outside [0, 1]", |r| flag(r.stability.flags.index_outside_unit);
+    Flag "within_margin", "1", ALL, Zero, "1 when the index is defined, |v| <= v_max and Omega_d >= omega_min", |r| flag(r.stability.flags.within_margin);
+    cables "T", "N", LOAD, Exact, "Tension at the end-effector T_P", cable.tension_effector;
+    cables "TB", "N", LOAD, Exact, "Tension at the pulley T_B", cable.tension_pulley;
+    cables "H", "N", LOAD, Exact, "Horizontal force H", cable.horizontal_force;
+    cables "L", "m", LOAD, Differences, "Length L", cable.length;
+    cables "sag", "m", LOAD, Differences, "Sag d (largest vertical gap to the chord)", cable.sag;
+    cables "sag_ratio", "1", LOAD, Differences, "Sag-to-span ratio d / l", cable.sag_ratio;
+    cables "L0_", "m", LOAD, Differences, "Unstrained length L0 the winch pays out", winch.unstrained_length;
+    cables "stretch", "m", LOAD, Differences, "Stretch L - L0", winch.stretch;
+    Real "omega_s", "1", LOAD, Differences, "Static stability index Omega_s", |r| r.stability.omega_s;
+    Real "f_v", "1", VELOCITY, Differences, "Velocity function f(v) = 1 - |v|^2 / v_max^2, clamped at 0", |r| r.stability.velocity_factor;
+    Real "omega_d", "1", ALL, Differences, "Dynamic stability index Omega_d = Omega_s f(v)", |r| r.stability.omega_d;
+    Real "margin", "1", ALL, Differences, "Margin Omega_d - omega_min (0 when the index is undefined)", |r| r.stability.margin;
+    Real "R_Th", "1", LOAD, Differences, "Horizontal tension factor T_P,min / T_Q,min", |r| r.stability.factors.tension_horizontal;
+    Real "R_sh", "1", LOAD, Differences, "Horizontal position factor tan(gamma_P) / tan(gamma_Q)", |r| r.stability.factors.position_horizontal;
+    Real "R_Tv", "1", LOAD, Differences, "Vertical tension factor T_Q,min / T_M,min", |r| r.stability.factors.tension_vertical;
+    Real "R_sv", "1", LOAD, Differences, "Vertical position factor tan(gamma_M) / tan(gamma_Q)", |r| r.stability.factors.position_vertical;
+    Real "f_min", "Hz", LOAD, Differences, "Lowest natural frequency with the winches locked (0 when undefined: straight inextensible cables are rigid, or K is not positive definite)",
         |r| r.lowest_frequency().unwrap_or(0.0);
-    Count "weakest_cable", "1", LOAD, "Cable with the smallest tension at P, 1..4 (0 when infeasible)",
+    Count "weakest_cable", "1", LOAD, Zero, "Cable with the smallest tension at P, 1..4 (0 when infeasible)",
         |r| r.distribution.as_ref().map_or(0.0, |d| (d.weakest_cable() + 1) as f64);
-    Real "residual", "1", LOAD, "Relative equilibrium residual of the distribution at P", |r| r.distribution.as_ref().map_or(0.0, |d| d.residual);
-    Count "iterations", "1", LOAD, "Newton iterations of the distribution at P", |r| r.distribution.as_ref().map_or(0.0, |d| f64::from(d.iterations));
+    Real "residual", "1", LOAD, Zero, "Relative equilibrium residual of the distribution at P", |r| r.distribution.as_ref().map_or(0.0, |d| d.residual);
+    Count "iterations", "1", LOAD, Zero, "Newton iterations of the distribution at P", |r| r.distribution.as_ref().map_or(0.0, |d| f64::from(d.iterations));
 };
 
 /// Number of columns of the record.
@@ -289,6 +326,43 @@ mod tests {
         assert_eq!(at("f_min"), at("R_sv") + 1);
         assert_eq!(COLUMNS[at("L0_2")].unit, "m");
         assert_eq!(COLUMNS[at("f_min")].unit, "Hz");
+    }
+
+    #[test]
+    fn without_the_velocity_influence_every_output_ignores_the_speed() {
+        let robot = crate::Robot::default();
+        let speed_max = robot.spec().speed_max;
+        let omega_min = robot.spec().omega_min;
+        let applied = crate::StabilityContext::new(robot, crate::CableModel::Catenary).unwrap();
+        let ignored = applied.clone().without_velocity_influence();
+        assert!(applied.velocity_influence() && !ignored.velocity_influence());
+        let pose = crate::PoseInput {
+            velocity: [0.0, 2.0 * speed_max, 0.0],
+            ..crate::PoseInput::at_rest([50.0, 45.0, 10.0])
+        };
+        let at = |name: &str| index_of(name).unwrap();
+        let clamped = applied.evaluate(&pose, None).unwrap();
+        let record = values(Ok(&clamped));
+        assert_eq!(
+            [record[at("f_v")], record[at("speed_exceeded")], record[at("omega_d")]],
+            [0.0, 1.0, 0.0]
+        );
+        assert!(matches!(
+            reason(Ok(&clamped), speed_max),
+            Some(Reason::SpeedExceeded { .. })
+        ));
+        let report = ignored.evaluate(&pose, None).unwrap();
+        let record = values(Ok(&report));
+        assert_eq!(record[at("f_v")], 1.0);
+        assert_eq!(record[at("speed_exceeded")], 0.0);
+        assert_eq!(record[at("omega_d")], record[at("omega_s")]);
+        assert_eq!(record[at("margin")], record[at("omega_s")] - omega_min);
+        assert_eq!(record[at("within_margin")], flag(record[at("margin")] >= 0.0));
+        let unit = (0.0..=1.0).contains(&record[at("omega_s")]);
+        assert_eq!(record[at("index_outside_unit")], flag(!unit));
+        assert_eq!(reason(Ok(&report), speed_max), None);
+        // The tensions do not see the option.
+        assert_eq!(record[at("T1")], values(Ok(&clamped))[at("T1")]);
     }
 
     fn record_at(robot: crate::Robot, model: crate::CableModel, position: [f64; 3]) -> [f64; COLUMN_COUNT] {

@@ -81,26 +81,6 @@ pub struct Stability {
     pub flags: StabilityFlags,
 }
 
-impl Stability {
-    /// The index without the velocity function (the FMU's `velocity_influence = false`):
-    /// f(v) = 1, `Omega_d = Omega_s`, the margin against `omega_min` taken from it and
-    /// `within_margin` when the index is defined and the margin is not negative.
-    pub fn ignoring_velocity(self, omega_min: f64) -> Stability {
-        let stable = self.flags.stable;
-        let margin = if stable { self.omega_s - omega_min } else { 0.0 };
-        Stability {
-            velocity_factor: 1.0,
-            omega_d: self.omega_s,
-            margin,
-            flags: StabilityFlags {
-                within_margin: stable && margin >= 0.0,
-                ..self.flags
-            },
-            ..self
-        }
-    }
-}
-
 /// Everything the core says about one pose.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PoseReport {
@@ -268,6 +248,7 @@ pub struct StabilityContext {
     model: CableModel,
     midline_top: f64,
     top: WeakestCable,
+    velocity_influence: bool,
 }
 
 impl StabilityContext {
@@ -306,7 +287,25 @@ impl StabilityContext {
             model,
             midline_top,
             top,
+            velocity_influence: true,
         })
+    }
+
+    /// The same context with the velocity function left out of every index it forms
+    /// (the FMU's `velocity_influence = false`): f(v) = 1 and `Omega_d = Omega_s` at every
+    /// speed, so `speed_exceeded` is never set, the margin is `Omega_s - omega_min`,
+    /// `within_margin` ignores v_max and no reason speaks of the speed. Every output
+    /// that reads the index (the record, the speed limit) follows.
+    pub fn without_velocity_influence(self) -> Self {
+        StabilityContext {
+            velocity_influence: false,
+            ..self
+        }
+    }
+
+    /// Whether f(v) enters the index ([`Self::without_velocity_influence`]).
+    pub fn velocity_influence(&self) -> bool {
+        self.velocity_influence
     }
 
     /// The robot.
@@ -423,7 +422,11 @@ impl StabilityContext {
         speed: f64,
     ) -> Stability {
         let spec = self.robot.spec();
-        let (velocity_factor, speed_exceeded) = velocity_factor(speed, spec.speed_max);
+        let (velocity_factor, speed_exceeded) = if self.velocity_influence {
+            velocity_factor(speed, spec.speed_max)
+        } else {
+            (1.0, false)
+        };
         let (Some(d), Some(q)) = (effector, midline) else {
             return Stability {
                 velocity_factor,

@@ -12,6 +12,9 @@
 //! - `pose_x, pose_y, pose_z`: exact (the identity on `x, y, z`).
 //! - `feasible`, `weakest_cable`, `residual`, the other flags and the speed limit's
 //!   binding code and cable: 0 (piecewise constant, or rounding).
+//!
+//! Which is which for the record's outputs is an attribute of each column
+//! (`record::COLUMNS`, `Column::derivative`), not read off the outputs' names.
 //! - every other output (`L`, `sag`, `sag_ratio`, `omega_s`, `f_v`, `omega_d`, `margin`,
 //!   the four factors, `speed_limit`): central differences of the unit's own evaluation, step
 //!   `1e-6 max(1, |u|)` per input `u` (about 8 significant digits).
@@ -19,12 +22,13 @@
 //! With the built-in spiral (`trajectory_source = 1`) and at an infeasible pose no
 //! output depends on the inputs locally: every derivative is 0.
 
-use cablestab::sensitivity::{tension_sensitivity, TensionSensitivity};
+use cablestab::record::{Derivative, COLUMNS};
+use cablestab::sensitivity::{tension_sensitivity, Jacobian, TensionSensitivity};
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::{solve_tensions, SolveOptions};
 
 use crate::model::{compute, PoseSource, Setup};
-use crate::variables::{by_name, by_vr, vr, Causality, COUNT};
+use crate::variables::{by_name, by_vr, vr, Causality, COUNT, FIRST_OUTPUT};
 
 /// Relative step of the central differences.
 const STEP: f64 = 1e-6;
@@ -32,7 +36,7 @@ const STEP: f64 = 1e-6;
 /// Where an output's derivative comes from.
 enum Source {
     /// A row of the core's Jacobian: which one, and the cable.
-    Exact(fn(&TensionSensitivity) -> &[[f64; 9]; 4], usize),
+    Exact(fn(&TensionSensitivity) -> &Jacobian, usize),
     /// `pose_x..pose_z`: the identity on input `x + axis`.
     Position(u32),
     /// Piecewise constant or rounding: 0.
@@ -41,42 +45,27 @@ enum Source {
     Differences,
 }
 
-/// Outputs that are piecewise constant (flags, counts) or rounding (the residual).
-const PIECEWISE_CONSTANT: [&str; 10] = [
-    "feasible",
-    "stable",
-    "speed_exceeded",
-    "index_outside_unit",
-    "within_margin",
-    "speed_limit_binding",
-    "speed_limit_cable",
-    "weakest_cable",
-    "iterations",
-    "residual",
-];
-
-/// The cable of `name` when it is `prefix` followed by 1..4.
-fn cable_of(name: &str, prefix: &str) -> Option<usize> {
-    let digit = name.strip_prefix(prefix)?.parse::<usize>().ok()?;
-    (1..=4).contains(&digit).then(|| digit - 1)
-}
-
-/// Where the derivative of `output` comes from, by the output's name (the names of
-/// the CLI's batch columns).
+/// Where the derivative of `output` comes from: the record column's
+/// [`record::Derivative`] for the record's outputs; the identity for `pose_x..pose_z`;
+/// for the speed limit's outputs, differences of v* and 0 for its binding code and
+/// cable (piecewise constant).
 fn source(output: u32) -> Source {
-    let name = by_vr(output).map_or("", |v| v.name);
-    if let Some(i) = cable_of(name, "TB") {
-        Source::Exact(|s| &s.tension_pulley, i)
-    } else if let Some(i) = cable_of(name, "T") {
-        Source::Exact(|s| &s.tension_effector, i)
-    } else if let Some(i) = cable_of(name, "H") {
-        Source::Exact(|s| &s.horizontal_force, i)
-    } else if (vr::POSE_X..=vr::POSE_Z).contains(&output) {
+    let record = (output >= FIRST_OUTPUT)
+        .then(|| COLUMNS.get((output - FIRST_OUTPUT) as usize))
+        .flatten();
+    if let Some(column) = record {
+        return match column.derivative {
+            Derivative::Exact { rows, cable } => Source::Exact(rows, cable),
+            Derivative::Zero => Source::Zero,
+            Derivative::Differences => Source::Differences,
+        };
+    }
+    if (vr::POSE_X..=vr::POSE_Z).contains(&output) {
         Source::Position(output - vr::POSE_X)
-    } else if PIECEWISE_CONSTANT.contains(&name) {
-        Source::Zero
-    } else {
+    } else if output == vr::SPEED_LIMIT {
         Source::Differences
+    } else {
+        Source::Zero
     }
 }
 
@@ -221,6 +210,25 @@ mod tests {
         assert_eq!(j[4 * knowns.len()], 0.0); // pose_y by x
         assert_eq!(j[4 * knowns.len() + 1], 0.0); // pose_y by z
         assert_eq!(j[2], 0.0); // T1 by vy: exactly 0
+    }
+
+    #[test]
+    fn every_output_has_the_source_of_its_record_column() {
+        use cablestab::record::ColumnKind;
+        for (i, column) in COLUMNS.iter().enumerate() {
+            let source = source(FIRST_OUTPUT + i as u32);
+            match column.kind {
+                ColumnKind::Flag | ColumnKind::Count => assert!(matches!(source, Source::Zero), "{}", column.name),
+                ColumnKind::Real => {}
+            }
+        }
+        assert!(matches!(source(output("TB3") as u32), Source::Exact(_, 2)));
+        assert!(matches!(source(output("T1") as u32), Source::Exact(_, 0)));
+        assert!(matches!(source(output("sag_ratio2") as u32), Source::Differences));
+        assert!(matches!(source(output("residual") as u32), Source::Zero));
+        assert!(matches!(source(vr::POSE_Y), Source::Position(1)));
+        assert!(matches!(source(vr::SPEED_LIMIT), Source::Differences));
+        assert!(matches!(source(vr::SPEED_LIMIT + 1), Source::Zero));
     }
 
     #[test]

@@ -25,10 +25,9 @@ pub enum PoseSource {
 /// Everything the parameters fix: the solved robot (z_M cached) and the options.
 #[derive(Debug, Clone)]
 pub struct Setup {
-    /// Robot, cable model and z_M.
+    /// Robot, cable model and z_M, and whether Omega_d includes the velocity function
+    /// (`velocity_influence`: [`StabilityContext::without_velocity_influence`]).
     pub context: StabilityContext,
-    /// Whether Omega_d includes the velocity function.
-    pub velocity_influence: bool,
     /// Whether the speed limit outputs are computed.
     pub speed_limit: bool,
     /// Pose source.
@@ -140,9 +139,13 @@ impl Setup {
         };
         let robot = Robot::new(spec).map_err(|e| ParameterError(describe(&e)))?;
         let context = StabilityContext::new(robot, model).map_err(|e| ParameterError(describe(&e)))?;
+        let context = if v(vr::VELOCITY_INFLUENCE) != 0.0 {
+            context
+        } else {
+            context.without_velocity_influence()
+        };
         Ok(Setup {
             context,
-            velocity_influence: v(vr::VELOCITY_INFLUENCE) != 0.0,
             speed_limit: v(vr::SPEED_LIMIT_OUTPUTS) != 0.0,
             source,
             parameters: parameter_values(values).copied().collect(),
@@ -211,11 +214,7 @@ pub fn compute(
     values[vr::POSE_X as usize] = pose.position[0];
     values[vr::POSE_Y as usize] = pose.position[1];
     values[vr::POSE_Z as usize] = pose.position[2];
-    let mut report = setup.context.evaluate_along(&pose, warm)?;
-    if !setup.velocity_influence {
-        let omega_min = setup.context.robot().spec().omega_min;
-        report.stability = report.stability.ignoring_velocity(omega_min);
-    }
+    let report = setup.context.evaluate_along(&pose, warm)?;
     let first = FIRST_OUTPUT as usize;
     values[first..first + COLUMN_COUNT].copy_from_slice(&record::values(Ok(&report)));
     if setup.speed_limit {
@@ -320,6 +319,29 @@ mod tests {
         compute(&setup, &mut still, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
         assert_eq!(still[vr::OMEGA_D as usize], still[vr::OMEGA_S as usize]);
         assert_eq!(still[output("margin")], still[vr::OMEGA_S as usize] - 0.02);
+        // Faster than v_max: with the velocity influence every output agrees that the
+        // index ignores the speed (no clamped f(v), no flag, no reason of the speed).
+        let mut fast = still;
+        fast[vr::VX as usize] = 3.0 * setup.context.robot().spec().speed_max;
+        let outcome = compute(&setup, &mut fast, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        assert_eq!(outcome, Outcome::Feasible);
+        assert_eq!(fast[output("f_v")], 1.0);
+        assert_eq!(fast[output("speed_exceeded")], 0.0);
+        assert_eq!(fast[vr::OMEGA_D as usize], fast[vr::OMEGA_S as usize]);
+        assert_eq!(
+            fast[output("within_margin")],
+            f64::from(u8::from(fast[output("margin")] >= 0.0))
+        );
+        let report = setup.context.evaluate(&setup.pose(&fast, 0.0), None).unwrap();
+        assert_eq!(
+            record::reason(Ok(&report), setup.context.robot().spec().speed_max),
+            None
+        );
+        // With it, the same pose is clamped, flagged and explained.
+        let (mut clamped, applied) = inputs_mode(false, 0.02);
+        clamped[vr::VX as usize] = fast[vr::VX as usize];
+        compute(&applied, &mut clamped, 0.0, &mut TrajectoryWarmStart::default()).unwrap();
+        assert_eq!([clamped[output("f_v")], clamped[output("speed_exceeded")]], [0.0, 1.0]);
         for bad in [-0.5, 1.0, f64::NAN] {
             let mut values = start_values();
             values[vr::OMEGA_MIN as usize] = bad;
