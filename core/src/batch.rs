@@ -7,9 +7,10 @@
 //! under a pulley, a non-finite number) becomes a row of [`record::UNEVALUATED`] zeros
 //! with its reason, as in every door.
 
+use crate::error::InputError;
 use crate::pose::PoseInput;
 use crate::record::{self, COLUMN_COUNT};
-use crate::stability::{StabilityContext, TrajectoryWarmStart};
+use crate::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
 
 /// Poses of one warm-started run, the same in every door that evaluates many poses
 /// (`cablestab batch`, Python's `evaluate`), so that they give the same bits. A cold
@@ -24,13 +25,25 @@ pub fn run_warm(
     poses: &[PoseInput],
     mut row: impl FnMut(usize, [f64; COLUMN_COUNT], Option<String>),
 ) {
-    let mut warm = TrajectoryWarmStart::default();
     let speed_max = context.robot().spec().speed_max;
-    for (i, pose) in poses.iter().enumerate() {
-        let evaluation = context.evaluate_along(pose, &mut warm);
-        let evaluation = evaluation.as_ref();
+    evaluate_warm(context, poses, |i, evaluation| {
         let why = record::reason(evaluation, speed_max).map(|r| r.to_string());
         row(i, record::values(evaluation), why);
+    });
+}
+
+/// Evaluates `poses` in order, each warm-started from the one before (the warm start
+/// of [`run_warm`]), and hands `each(i, evaluation)` the report of pose `i` or why it
+/// could not be evaluated: for a door that reads more off one solve than the record.
+pub fn evaluate_warm(
+    context: &StabilityContext,
+    poses: &[PoseInput],
+    mut each: impl FnMut(usize, Result<&PoseReport, &InputError>),
+) {
+    let mut warm = TrajectoryWarmStart::default();
+    for (i, pose) in poses.iter().enumerate() {
+        let evaluation = context.evaluate_along(pose, &mut warm);
+        each(i, evaluation.as_ref());
     }
 }
 

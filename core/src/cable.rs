@@ -434,10 +434,65 @@ pub fn catenary_profile(span: &CableSpan, weight: f64, horizontal_force: f64, po
         .collect()
 }
 
+/// The tension along a cable at the stations of [`catenary_profile`] (`points`
+/// evenly spaced horizontal distances from P to B), N: on the catenary
+/// `T(s) = H cosh(w s / H + alpha - 2 beta)` (docs/SPEC.md section 2: `T_P` at `s = 0`,
+/// `T_B` at `s = l`); on a straight cable the constant `T = H |B - P| / l`.
+pub fn tension_profile(
+    model: CableModel,
+    span: &CableSpan,
+    weight: f64,
+    horizontal_force: f64,
+    points: usize,
+) -> Vec<f64> {
+    let last = points.max(2) - 1;
+    match model {
+        CableModel::Straight => vec![CableState::straight(span, horizontal_force).tension_effector; last + 1],
+        CableModel::Catenary => {
+            let (beta, alpha, _) = catenary_angles(span, weight, horizontal_force);
+            let start = alpha - 2.0 * beta;
+            let scale = horizontal_force / weight;
+            (0..=last)
+                .map(|i| {
+                    let s = span.horizontal * i as f64 / last as f64;
+                    horizontal_force * sinh_cosh(s / scale + start).1
+                })
+                .collect()
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use num_dual::{Dual2_64, DualNum};
+
+    #[test]
+    fn the_tension_profile_runs_from_t_p_to_t_b_and_is_h_sqrt_one_plus_slope_squared() {
+        let span = CableSpan {
+            horizontal: 80.0,
+            vertical: 13.0,
+            direction: [1.0, 0.0],
+        };
+        let (w, h) = (0.188 * 9.8, 900.0);
+        let state = CableState::catenary(&span, w, h);
+        let t = tension_profile(CableModel::Catenary, &span, w, h, 41);
+        assert_eq!(t.len(), 41);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
+        assert!(
+            close(t[0], state.tension_effector) && close(t[40], state.tension_pulley),
+            "{t:?}"
+        );
+        // Independently: the slope of the profile z(s) at each station, T = H sqrt(1 + z'^2).
+        let profile = catenary_profile(&span, w, h, 41);
+        for k in 1..40 {
+            let slope = (profile[k + 1][1] - profile[k - 1][1]) / (profile[k + 1][0] - profile[k - 1][0]);
+            let want = h * (1.0 + slope * slope).sqrt();
+            assert!((t[k] - want).abs() <= 1e-5 * want, "station {k}: {} vs {want}", t[k]);
+        }
+        let straight = tension_profile(CableModel::Straight, &span, w, h, 3);
+        assert_eq!(straight, vec![CableState::straight(&span, h).tension_effector; 3]);
+    }
 
     #[test]
     fn fast_hyperbolic_functions_match_the_standard_library() {

@@ -353,6 +353,13 @@ impl Robot {
         ]
     }
 
+    /// Whether the cables can hold the end-effector up at height `z` at all: only
+    /// below the lowest pulley (docs/SPEC.md section 3; at or above it a cable would have
+    /// to push).
+    pub fn below_lowest_pulley(&self, z: f64) -> bool {
+        z < self.lowest_pulley_height()
+    }
+
     /// Lowest pulley height: above it the cables cannot hold the end-effector up.
     pub fn lowest_pulley_height(&self) -> f64 {
         self.spec.pulleys.iter().map(|b| b[2]).fold(f64::INFINITY, f64::min)

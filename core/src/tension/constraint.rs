@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use super::SolveError;
 use crate::cable::{catenary_end_derivatives, catenary_sag, CableSpan, CableState};
 use crate::elastic::{force_curve, CableMaterial};
+use crate::robot::RobotSpec;
 
 /// A constraint that can close the feasible interval. Cable indices are 0-based;
 /// messages number cables from 1 as the paper does.
@@ -242,4 +243,124 @@ fn increasing_root(f: &dyn Fn(f64) -> (f64, f64), guess: f64, floor: f64) -> Res
         ITERATIONS,
         f64::INFINITY,
     ))
+}
+/// How close one cable is to the bounds of docs/SPEC.md section 3, as ratios that are
+/// 1 at the bound and above 1 beyond it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BoundRatios {
+    /// `T_B / T_max` (the tension at the upper end over its bound).
+    pub tension_max: f64,
+    /// `T_min / T_P` (the bound over the tension at the lower end).
+    pub tension_min: f64,
+    /// `(d/l) / r_max`.
+    pub sag_ratio: f64,
+}
+
+/// Which bound a [`BoundRatios`] is closest to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    /// `T_B <= T_max`.
+    TensionMax,
+    /// `T_P >= T_min`.
+    TensionMin,
+    /// `d/l <= r_max`.
+    SagRatio,
+}
+
+impl BoundRatios {
+    /// A cable of the robot: `T_B / T_max`, `T_min / T_P`, `(d/l) / r_max`.
+    pub fn of_robot_cable(spec: &RobotSpec, cable: &CableState) -> Self {
+        BoundRatios {
+            tension_max: cable.tension_pulley / spec.tension_max,
+            tension_min: spec.tension_min / cable.tension_effector,
+            sag_ratio: cable.sag_ratio / spec.sag_ratio_max,
+        }
+    }
+
+    /// A cable on its own (the single-cable calculator, docs/SPEC.md section 7), either
+    /// end of which may be the higher: of its two end tensions, the larger over `T_max`
+    /// and `T_min` over the smaller; `(d/l) / r_max`.
+    pub fn of_free_cable(spec: &RobotSpec, end_tensions: [f64; 2], sag_ratio: f64) -> Self {
+        let [a, b] = end_tensions;
+        BoundRatios {
+            tension_max: a.max(b) / spec.tension_max,
+            tension_min: spec.tension_min / a.min(b),
+            sag_ratio: sag_ratio / spec.sag_ratio_max,
+        }
+    }
+
+    /// The closest bound and its ratio: the largest ratio, the first of `T_max`,
+    /// `T_min`, sag ratio among equal ones.
+    pub fn closest(&self) -> (Bound, f64) {
+        [(Bound::TensionMin, self.tension_min), (Bound::SagRatio, self.sag_ratio)]
+            .into_iter()
+            .fold((Bound::TensionMax, self.tension_max), |best, next| {
+                if next.1 > best.1 {
+                    next
+                } else {
+                    best
+                }
+            })
+    }
+
+    /// Whether every bound holds (every ratio at most 1).
+    pub fn within(&self) -> bool {
+        self.tension_max <= 1.0 && self.tension_min <= 1.0 && self.sag_ratio <= 1.0
+    }
+}
+
+/// The cable closest to its bounds among `cables` (0-based), with its bound and ratio:
+/// the largest ratio of [`BoundRatios::of_robot_cable`], the first cable among equal ones.
+pub fn closest_bound(spec: &RobotSpec, cables: &[CableState; 4]) -> (usize, Bound, f64) {
+    (0..4)
+        .map(|i| {
+            let (bound, ratio) = BoundRatios::of_robot_cable(spec, &cables[i]).closest();
+            (i, bound, ratio)
+        })
+        .fold((0, Bound::TensionMax, f64::NEG_INFINITY), |best, next| {
+            if next.2 > best.2 {
+                next
+            } else {
+                best
+            }
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{CableModel, PoseInput, Robot, StabilityContext};
+
+    #[test]
+    fn bound_ratios_are_one_at_each_bound_and_the_closest_is_the_largest() {
+        let robot = Robot::default();
+        let spec = robot.spec();
+        let context = StabilityContext::new(robot.clone(), CableModel::Catenary).unwrap();
+        let report = context.evaluate(&PoseInput::at_rest([50.0, 45.0, 10.0]), None).unwrap();
+        let cables = report.distribution.unwrap().cables;
+        let r = BoundRatios::of_robot_cable(spec, &cables[0]);
+        assert_eq!(r.tension_max, cables[0].tension_pulley / spec.tension_max);
+        assert_eq!(r.tension_min, spec.tension_min / cables[0].tension_effector);
+        assert_eq!(r.sag_ratio, cables[0].sag_ratio / spec.sag_ratio_max);
+        assert!(r.within());
+        let (cable, bound, ratio) = closest_bound(spec, &cables);
+        for c in &cables {
+            let all = BoundRatios::of_robot_cable(spec, c);
+            assert!(all.tension_max <= ratio && all.tension_min <= ratio && all.sag_ratio <= ratio);
+        }
+        assert_eq!(
+            BoundRatios::of_robot_cable(spec, &cables[cable]).closest(),
+            (bound, ratio)
+        );
+        // A free cable: at T_min, at T_max, past r_max; its ends in either order.
+        let at = BoundRatios::of_free_cable(spec, [spec.tension_max, spec.tension_min], spec.sag_ratio_max);
+        assert_eq!([at.tension_max, at.tension_min, at.sag_ratio], [1.0; 3]);
+        assert!(at.within());
+        let past = BoundRatios::of_free_cable(spec, [spec.tension_min, spec.tension_max], 2.0 * spec.sag_ratio_max);
+        assert_eq!(past.closest(), (Bound::SagRatio, 2.0));
+        assert!(!past.within());
+        // Ties: the first of T_max, T_min, sag ratio.
+        assert_eq!(at.closest().0, Bound::TensionMax);
+    }
 }

@@ -26,7 +26,7 @@ use crate::pose::{cable_spans, PoseInput};
 use crate::robot::Robot;
 use crate::vec3::{cross, dot};
 
-pub use constraint::Constraint;
+pub use constraint::{closest_bound, Bound, BoundRatios, Constraint};
 pub use family::EquilibriumFamily;
 
 /// A solved pose: the distribution that minimises the tension variance.
