@@ -6,16 +6,19 @@
 
 use std::collections::BTreeMap;
 
-use cablestab::cable::catenary_profile;
+use cablestab::batch::evaluate_warm;
+use cablestab::binding::BindingConstraint;
+use cablestab::cable::{catenary_profile, tension_profile};
 use cablestab::forward::{forward_statics, ForwardError, ForwardInput};
 use cablestab::gra::{self, Criterion, GraOptions};
 use cablestab::pose::cable_spans;
 use cablestab::record::{self, ColumnKind, COLUMNS, COLUMN_COUNT};
 use cablestab::single_cable::CableGiven;
 use cablestab::speed_limit::{Motion, SpeedLimit, SpeedLimitError};
-use cablestab::stability::{PoseReport, StabilityContext, TrajectoryWarmStart};
+use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{paper_study, StudyParameters};
-use cablestab::workspace::{workspace_row, WorkspaceGrid};
+use cablestab::tension::{closest_bound, BoundRatios};
+use cablestab::workspace::{workspace_row, workspace_row_moving, MapMotion, WorkspaceCell, WorkspaceGrid};
 use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -209,6 +212,8 @@ pub struct Trajectory {
     pub reasons: Vec<String>,
     /// Per column, 1 where its quantity exists (`record::defined`), in the series' order.
     pub defined: Vec<Vec<u8>>,
+    /// The binding-constraint code of each pose (`cablestab::binding::BindingConstraint`).
+    pub binding: Vec<u8>,
 }
 
 /// The study: named series and a JSON summary (tables, extremes, z_M).
@@ -297,7 +302,46 @@ impl Calculator {
         value["reason"] = record::reason(Ok(&report), self.robot.spec().speed_max)
             .map_or(Value::Null, |r| Value::String(r.to_string()));
         value["profiles"] = self.profiles(pose, &report, model)?;
+        value["tensions"] = self.tensions(pose, &report, model)?;
+        value["bounds"] = bounds_of(self.robot.spec(), &report);
+        value["below_lowest_pulley"] = json!(self.robot.below_lowest_pulley(pose.position[2]));
+        value["lowest_pulley"] = json!(self.robot.lowest_pulley_height());
+        value["spans"] = json_of(&cable_spans(&self.robot, pose.position)?)?;
+        value["cable_weight"] = json!(self.robot.cable_weight_per_length());
         Ok(value)
+    }
+
+    /// The tension at each point of `profiles`, per cable (the core's
+    /// `cable::tension_profile`); null where P is infeasible.
+    fn tensions(&self, pose: &PoseInput, report: &PoseReport, model: CableModel) -> Result<Value, ApiError> {
+        let Some(distribution) = &report.distribution else {
+            return Ok(Value::Null);
+        };
+        self.tension_curves(
+            pose.position,
+            model,
+            distribution.cables.map(|c| Some(c.horizontal_force)),
+        )
+    }
+
+    /// The tension along each cable at the points of [`Self::curves`]; 0 along a slack
+    /// cable (`None`).
+    fn tension_curves(
+        &self,
+        position: [f64; 3],
+        model: CableModel,
+        forces: [Option<f64>; 4],
+    ) -> Result<Value, ApiError> {
+        let spans = cable_spans(&self.robot, position)?;
+        let weight = self.robot.cable_weight_per_length();
+        let curves: Vec<Vec<f64>> = (0..4)
+            .map(|i| match (model, forces[i]) {
+                (CableModel::Catenary, Some(h)) => tension_profile(model, &spans[i], weight, h, PROFILE_POINTS),
+                (CableModel::Straight, Some(h)) => tension_profile(model, &spans[i], weight, h, 2),
+                (_, None) => vec![0.0; 2],
+            })
+            .collect();
+        json_of(&curves)
     }
 
     pub fn pose_both(&self, pose: &PoseInput) -> Result<Value, ApiError> {
@@ -325,7 +369,7 @@ impl Calculator {
             .map(|i| {
                 let span = &spans[i];
                 let points = match (model, forces[i]) {
-                    (CableModel::Catenary, Some(h)) => catenary_profile(span, weight, h, 33),
+                    (CableModel::Catenary, Some(h)) => catenary_profile(span, weight, h, PROFILE_POINTS),
                     _ => vec![[0.0, 0.0], [span.horizontal, span.vertical]],
                 };
                 points
@@ -349,6 +393,7 @@ impl Calculator {
         let forces = solution.cables.map(|c| c.taut.then_some(c.horizontal_force));
         let mut value = json_of(&solution)?;
         value["profiles"] = self.curves(solution.position, model, forces)?;
+        value["tensions"] = self.tension_curves(solution.position, model, forces)?;
         Ok(value)
     }
 
@@ -432,25 +477,26 @@ impl Calculator {
         }
         let context = self.context(model_of(model)?);
         let speed_max = self.robot.spec().speed_max;
-        let mut warm = TrajectoryWarmStart::default();
         let mut series: Vec<Vec<f64>> = (0..COLUMN_COUNT).map(|_| Vec::with_capacity(poses.len())).collect();
         let mut defined: Vec<Vec<u8>> = (0..COLUMN_COUNT).map(|_| Vec::with_capacity(poses.len())).collect();
         let mut reasons = Vec::with_capacity(poses.len());
-        for pose in poses {
-            let evaluation = context.evaluate_along(pose, &mut warm);
-            for (column, value) in series.iter_mut().zip(record::values(evaluation.as_ref())) {
+        let mut binding = Vec::with_capacity(poses.len());
+        evaluate_warm(context, poses, |_, evaluation| {
+            for (column, value) in series.iter_mut().zip(record::values(evaluation)) {
                 column.push(value);
             }
-            for (column, d) in defined.iter_mut().zip(record::defined(evaluation.as_ref().ok())) {
+            for (column, d) in defined.iter_mut().zip(record::defined(evaluation.ok())) {
                 column.push(u8::from(d));
             }
-            reasons.push(record::reason(evaluation.as_ref(), speed_max).map_or_else(String::new, |r| r.to_string()));
-        }
+            reasons.push(record::reason(evaluation, speed_max).map_or_else(String::new, |r| r.to_string()));
+            binding.push(BindingConstraint::of(evaluation).code());
+        });
         let series = COLUMNS.iter().map(|c| c.name.to_string()).zip(series).collect();
         Ok(Trajectory {
             series,
             reasons,
             defined,
+            binding,
         })
     }
 
@@ -505,6 +551,96 @@ impl Calculator {
         }
         Ok(Study { series, summary })
     }
+}
+
+/// The motion of a map's cells from the page: `[vx, vy, vz]` m/s, or `[speed, ux, uy,
+/// uz]` (the core's `MapMotion::with_speed`); with `speed_limit`, the speed limit along
+/// the velocity's direction (a velocity of zero has none: an error).
+pub fn map_motion(values: &[f64], speed_limit: bool) -> Result<MapMotion, ApiError> {
+    let mut motion = match *values {
+        [vx, vy, vz] => MapMotion {
+            velocity: [vx, vy, vz],
+            speed_limit_direction: None,
+        },
+        [speed, ux, uy, uz] => MapMotion::with_speed(speed, [ux, uy, uz])?,
+        _ => {
+            return Err(ApiError {
+                message: format!(
+                    "motion: expected 3 numbers (vx, vy, vz) or 4 (speed, ux, uy, uz), got {}",
+                    values.len()
+                ),
+                field: Some("motion".into()),
+            })
+        }
+    };
+    motion.speed_limit_direction = None;
+    if speed_limit {
+        if motion.velocity == [0.0; 3] {
+            return Err(ApiError {
+                message: "motion: the speed limit needs a direction of motion: give a velocity or a direction".into(),
+                field: Some("motion".into()),
+            });
+        }
+        motion.speed_limit_direction = Some(motion.velocity);
+    }
+    Ok(motion)
+}
+
+/// Row `row` of the map over `grid` for cells moving as `motion` says: the core's
+/// `workspace_row_moving`, with the page's grid limits.
+pub fn map_row(
+    context: &StabilityContext,
+    grid: &GridInput,
+    row: usize,
+    motion: &MapMotion,
+) -> Result<Vec<WorkspaceCell>, ApiError> {
+    check_grid_size(grid.nx, grid.ny)?;
+    Ok(workspace_row_moving(context, &grid.grid(), row, motion)?)
+}
+
+/// The most stable cell of an `nx` x `ny` grid over the frame at `height` (the core's
+/// `most_stable_cell`): `{omega_s, x, y}`, or null when no cell is stable.
+pub fn most_stable_cell(context: &StabilityContext, height: f64, nx: usize, ny: usize) -> Result<Value, ApiError> {
+    check_grid_size(nx, ny)?;
+    let grid = WorkspaceGrid::over_frame(context.robot(), height, nx, ny);
+    let best = cablestab::workspace::most_stable_cell(context, &grid)?;
+    Ok(best.map_or(Value::Null, |c| json!({"omega_s": c.omega_s, "x": c.x, "y": c.y})))
+}
+
+/// Points of a catenary's drawn profile, and of its tensions.
+const PROFILE_POINTS: usize = 33;
+
+/// How close each cable of a feasible pose is to its bounds (the core's
+/// `BoundRatios` and `closest_bound`): `{cables: [{tension_max, tension_min, sag_ratio,
+/// closest}], closest: {cable, bound, ratio}}` (cable 0-based), null where infeasible.
+fn bounds_of(spec: &RobotSpec, report: &PoseReport) -> Value {
+    let Some(distribution) = &report.distribution else {
+        return Value::Null;
+    };
+    let cables: Vec<Value> = distribution
+        .cables
+        .iter()
+        .map(|c| {
+            let ratios = BoundRatios::of_robot_cable(spec, c);
+            let mut value = serde_json::to_value(ratios).unwrap_or(Value::Null);
+            value["closest"] = serde_json::to_value(ratios.closest().0).unwrap_or(Value::Null);
+            value
+        })
+        .collect();
+    let (cable, bound, ratio) = closest_bound(spec, &distribution.cables);
+    json!({"cables": cables, "closest": {"cable": cable, "bound": bound, "ratio": finite_or_null(ratio)}})
+}
+
+/// The single-cable calculator's cable against the bounds of `spec` (the core's
+/// `BoundRatios::of_free_cable`): the three ratios and whether each bound holds.
+pub fn free_cable_bounds(spec: &RobotSpec, end_tensions: [f64; 2], sag_ratio: f64) -> Value {
+    let r = BoundRatios::of_free_cable(spec, end_tensions, sag_ratio);
+    json!({
+        "tension_max": finite_or_null(r.tension_max), "tension_min": finite_or_null(r.tension_min),
+        "sag_ratio": finite_or_null(r.sag_ratio),
+        "holds": {"tension_max": r.tension_max <= 1.0, "tension_min": r.tension_min <= 1.0, "sag_ratio": r.sag_ratio <= 1.0},
+        "within": r.within(),
+    })
 }
 
 /// Grids of [`GRID_CELLS`] cells a side; an error names the side at fault.
@@ -765,6 +901,81 @@ mod tests {
         let t = single.distribution.unwrap().cables[2].tension_effector;
         assert!((map["T3"][7] - t).abs() <= 1e-9 * t);
         assert!(calc.trajectory(&[], "catenary").is_err());
+    }
+
+    #[test]
+    fn a_trajectory_has_the_binding_code_of_each_record_from_the_same_solve() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let poses = [
+            PoseInput::at_rest([50.0, 45.0, 10.0]),
+            PoseInput::at_rest([1.0, 1.0, 10.0]),
+            PoseInput::at_rest([0.0, 0.0, 20.0]),
+        ];
+        let trajectory = calc.trajectory(&poses, "catenary").unwrap();
+        let stable = &trajectory.series[record::index_of("stable").unwrap()].1;
+        for (code, stable) in trajectory.binding.iter().zip(stable) {
+            assert_eq!(*code == 0, *stable == 1.0);
+        }
+        assert_eq!(trajectory.binding[2], BindingConstraint::Unevaluated.code());
+    }
+
+    #[test]
+    fn a_map_row_is_the_cores_row_at_the_motion_given_either_way() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let context = calc.context(CableModel::Catenary);
+        let grid = GridInput {
+            height: 10.0,
+            nx: 11,
+            ny: 10,
+            x_range: [0.0, 100.0],
+            y_range: [0.0, 90.0],
+        };
+        let by_velocity = map_motion(&[3.0, 4.0, 0.0], true).unwrap();
+        let by_speed = map_motion(&[5.0, 0.6, 0.8, 0.0], true).unwrap();
+        let close = |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-15);
+        assert!(close(by_velocity.velocity, by_speed.velocity));
+        let row = map_row(context, &grid, 4, &by_velocity).unwrap();
+        let core = workspace_row_moving(context, &grid.grid(), 4, &by_velocity).unwrap();
+        assert_eq!(row, core);
+        assert!(row.iter().any(|c| c.speed_limit > 0.0));
+        let still = map_motion(&[0.0, 0.0, 0.0], false).unwrap();
+        assert_eq!(still.speed_limit_direction, None);
+        for bad in [&[1.0, 2.0][..], &[0.0, 0.0, 0.0]] {
+            assert_eq!(map_motion(bad, true).unwrap_err().field.as_deref(), Some("motion"));
+        }
+        assert_eq!(
+            map_motion(&[-1.0, 1.0, 0.0, 0.0], false).unwrap_err().field.as_deref(),
+            Some("speed")
+        );
+        let best = most_stable_cell(context, 10.0, 11, 10).unwrap();
+        assert!(best["omega_s"].as_f64().unwrap() > 0.0);
+        assert_eq!(
+            most_stable_cell(context, 10.0, 1, 10).unwrap_err().field.as_deref(),
+            Some("grid.nx")
+        );
+    }
+
+    #[test]
+    fn a_pose_has_its_bounds_and_tensions_along_its_profiles() {
+        let calc = Calculator::new(RobotSpec::default()).unwrap();
+        let value = calc.pose(&PoseInput::at_rest([50.0, 45.0, 10.0]), "catenary").unwrap();
+        let cables = value["distribution"]["cables"].as_array().unwrap();
+        let t_b = cables[1]["tension_pulley"].as_f64().unwrap();
+        let spec = calc.robot().spec();
+        assert_eq!(
+            value["bounds"]["cables"][1]["tension_max"].as_f64().unwrap(),
+            t_b / spec.tension_max
+        );
+        assert_eq!(value["below_lowest_pulley"], json!(true));
+        let tensions = value["tensions"][1].as_array().unwrap();
+        assert_eq!(tensions.len(), value["profiles"][1].as_array().unwrap().len());
+        assert!((tensions.last().unwrap().as_f64().unwrap() - t_b).abs() <= 1e-9 * t_b);
+        let high = calc.pose(&PoseInput::at_rest([50.0, 45.0, 30.0]), "catenary").unwrap();
+        assert_eq!(high["below_lowest_pulley"], json!(false));
+        assert_eq!(high["bounds"], Value::Null);
+        let free = free_cable_bounds(spec, [spec.tension_max * 2.0, spec.tension_min], 0.0);
+        assert_eq!(free["holds"]["tension_max"], json!(false));
+        assert_eq!(free["within"], json!(false));
     }
 
     #[test]

@@ -18,6 +18,10 @@ use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 use api::ApiError;
+use cablestab::workspace::WorkspaceCell;
+
+/// How a map row's series reads a cell.
+type CellValue<T> = fn(&WorkspaceCell) -> T;
 
 fn js_error(error: ApiError) -> JsValue {
     let js = js_sys::Error::new(&error.message);
@@ -144,6 +148,25 @@ pub fn solve_cable(span: f64, rise: f64, weight: f64, given: JsValue, points: us
     to_js(&api::solve_cable(span, rise, weight, given, points).map_err(js_error)?)
 }
 
+/// How the single-cable calculator's cable `cable` (the object `solveCable` returns)
+/// keeps the bounds of `robot` (the core's `BoundRatios::of_free_cable`): `{tension_max,
+/// tension_min, sag_ratio, holds: {tension_max, tension_min, sag_ratio}, within}`, each
+/// ratio 1 at its bound.
+#[wasm_bindgen(js_name = cableBounds)]
+pub fn cable_bounds(
+    robot: JsValue,
+    tension_effector: f64,
+    tension_pulley: f64,
+    sag_ratio: f64,
+) -> Result<JsValue, JsValue> {
+    let spec: cablestab::RobotSpec = from_js(robot, "robot")?;
+    to_js(&api::free_cable_bounds(
+        &spec,
+        [tension_effector, tension_pulley],
+        sag_ratio,
+    ))
+}
+
 /// A robot with the stability contexts of both cable models (z_M computed once).
 #[wasm_bindgen]
 pub struct Calculator {
@@ -249,6 +272,11 @@ impl Calculator {
             set(&defined, name, &js_sys::Uint8Array::from(&mask[..]).into());
         }
         set(&out, "defined", &defined.into());
+        set(
+            &out,
+            "binding",
+            &js_sys::Uint8Array::from(&trajectory.binding[..]).into(),
+        );
         Ok(out.into())
     }
 
@@ -369,58 +397,49 @@ impl MapCalculator {
         Ok(MapCalculator { context })
     }
 
-    /// Row `row` of `grid` for cells moving at `speed` m/s: Float64Arrays `x`,
-    /// `omega_s`, `omega_d`, `tension_max` (0 where infeasible) and Uint8Arrays
-    /// `binding` (codes of `page::binding_code`: 0 feasible, 1 T_min, 2 T_max, 3 sag ratio, 4 no
-    /// equilibrium, 5 Q infeasible, 6 not evaluable) and `feasible`.
-    pub fn row(&self, grid: JsValue, row: usize, speed: f64) -> Result<JsValue, JsValue> {
+    /// Row `row` of `grid` (the core's `workspace_row_moving`): every cell moving with
+    /// `motion`, `[vx, vy, vz]` m/s or `[speed, ux, uy, uz]` (a speed along a direction),
+    /// and with `speed_limit` the speed limit along the velocity's direction. Float64Arrays
+    /// `x`, `omega_s`, `omega_d`, `margin`, `speed_limit`, `tension_max` (0 where the index
+    /// is undefined) and Uint8Arrays `binding` (the core's `BindingConstraint` codes: 0
+    /// defined, 1 T_min, 2 T_max, 3 sag ratio, 4 no equilibrium, 5 Q infeasible, 6 not
+    /// evaluable), `feasible` (P), `stable` (the index defined) and `within_margin`.
+    pub fn row(&self, grid: JsValue, row: usize, motion: Vec<f64>, speed_limit: bool) -> Result<JsValue, JsValue> {
         let grid: api::GridInput = from_js(grid, "grid")?;
-        let r = page::map_row(&self.context, &grid.grid(), row, speed).map_err(js_error)?;
+        let motion = api::map_motion(&motion, speed_limit).map_err(js_error)?;
+        let cells = api::map_row(&self.context, &grid, row, &motion).map_err(js_error)?;
         let out = Object::new();
-        set(&out, "y", &JsValue::from_f64(r.y));
-        for (name, values) in [
-            ("x", &r.x),
-            ("omega_s", &r.omega_s),
-            ("omega_d", &r.omega_d),
-            ("tension_max", &r.tension_max),
-        ] {
-            set(&out, name, &float64(values, name)?.into());
+        set(&out, "y", &JsValue::from_f64(cells.first().map_or(f64::NAN, |c| c.y)));
+        let reals: [(&str, CellValue<f64>); 6] = [
+            ("x", |c| c.x),
+            ("omega_s", |c| c.omega_s),
+            ("omega_d", |c| c.omega_d),
+            ("margin", |c| c.margin),
+            ("speed_limit", |c| c.speed_limit),
+            ("tension_max", |c| c.max_tension),
+        ];
+        for (name, value) in reals {
+            let values: Vec<f64> = cells.iter().map(value).collect();
+            set(&out, name, &float64(&values, name)?.into());
         }
-        set(&out, "binding", &js_sys::Uint8Array::from(&r.binding[..]).into());
-        set(&out, "feasible", &js_sys::Uint8Array::from(&r.feasible[..]).into());
+        let flags: [(&str, CellValue<u8>); 4] = [
+            ("binding", |c| c.binding.code()),
+            ("feasible", |c| u8::from(c.feasible)),
+            ("stable", |c| u8::from(c.stable)),
+            ("within_margin", |c| u8::from(c.within_margin)),
+        ];
+        for (name, value) in flags {
+            let values: Vec<u8> = cells.iter().map(value).collect();
+            set(&out, name, &js_sys::Uint8Array::from(&values[..]).into());
+        }
         Ok(out.into())
     }
 
-    /// The most stable feasible cell of an `nx` x `ny` grid over the frame at `height`:
-    /// `{omega_s, x, y}` or null (a reference for one pose's Omega_s).
+    /// The most stable cell of an `nx` x `ny` grid over the frame at `height` (the
+    /// core's `most_stable_cell`): `{omega_s, x, y}` or null (a reference for one pose's
+    /// Omega_s).
     #[wasm_bindgen(js_name = bestOmegaS)]
     pub fn best_omega_s(&self, height: f64, nx: usize, ny: usize) -> Result<JsValue, JsValue> {
-        to_js(&page::best_omega_s(&self.context, height, nx, ny).map_err(js_error)?)
-    }
-
-    /// How close each cable is to its bounds, from the cables' `T_P`, `T_B` and `d/l`:
-    /// a Float64Array of `T_B/T_max, T_min/T_P, (d/l)/r_max` per cable (1 = at the bound).
-    #[wasm_bindgen(js_name = cableMargins)]
-    pub fn cable_margins(
-        &self,
-        tension_effector: Vec<f64>,
-        tension_pulley: Vec<f64>,
-        sag_ratio: Vec<f64>,
-    ) -> Result<Float64Array, JsValue> {
-        let margins = page::cable_margins(
-            self.context.robot().spec(),
-            &tension_effector,
-            &tension_pulley,
-            &sag_ratio,
-        );
-        float64(&margins, "margins")
-    }
-
-    /// The binding-constraint code (as in `row`) of each pose of a
-    /// trajectory, evaluated in order with warm starts.
-    pub fn binding(&self, poses: JsValue) -> Result<js_sys::Uint8Array, JsValue> {
-        let poses: Vec<cablestab::PoseInput> = from_js(poses, "poses")?;
-        let codes = page::binding_codes(&self.context, &poses).map_err(js_error)?;
-        Ok(js_sys::Uint8Array::from(&codes[..]))
+        to_js(&api::most_stable_cell(&self.context, height, nx, ny).map_err(js_error)?)
     }
 }

@@ -1,16 +1,13 @@
 //! What the page's views need beyond the pose and study reports: the
-//! spiral's poses, the paper's reference tables, the workspace map's quantities, a
-//! trajectory CSV in the CLI's `batch` input format, and the single-cable calculator
-//! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,
+//! spiral's poses, the paper's reference tables, a trajectory CSV in the CLI's `batch`
+//! input format, and the single-cable calculator checked for results that cannot be
+//! computed. Plain Rust on `serde_json::Value`,
 //! tested natively like [`crate::api`].
 
 use cablestab::single_cable::CableGiven;
-use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4, PAPER_ZETAS};
-use cablestab::tension::Constraint;
 use cablestab::trajectory::{sample_times, Spiral};
-use cablestab::workspace::WorkspaceGrid;
-use cablestab::{CableState, PoseInput, RobotSpec};
+use cablestab::{CableState, PoseInput};
 use serde_json::{json, Value};
 
 use crate::api::ApiError;
@@ -48,155 +45,6 @@ pub fn paper_tables() -> Value {
         "zetas": PAPER_ZETAS,
         "epsilon_min": PAPER_EPSILON_MIN,
     })
-}
-
-fn constraint_code(constraint: &Constraint) -> u8 {
-    match constraint {
-        Constraint::TensionMin { .. } => 1,
-        Constraint::TensionMax { .. } => 2,
-        Constraint::SagRatio { .. } => 3,
-        Constraint::Equilibrium => 4,
-    }
-}
-
-/// Why a report has no index, as a code of the binding-constraint map: 0 feasible
-/// (index defined), 1 T_min, 2 T_max, 3 sag ratio (the first binding constraint at P),
-/// 4 no equilibrium, 5 the midline point Q infeasible; [`map_row`] uses 6 for a cell
-/// that cannot be evaluated (under a pulley). The page words the codes.
-pub fn binding_code(report: &PoseReport) -> u8 {
-    if let Some(why) = &report.infeasibility {
-        return why.binding.first().map_or(4, constraint_code);
-    }
-    if report.midline_infeasibility.is_some() {
-        return 5;
-    }
-    0
-}
-
-/// The [`binding_code`] of each pose of a trajectory (warm-started in order).
-pub fn binding_codes(context: &StabilityContext, poses: &[PoseInput]) -> Result<Vec<u8>, ApiError> {
-    let reports = cablestab::trajectory::evaluate_trajectory(context, poses)?;
-    Ok(reports.iter().map(binding_code).collect())
-}
-
-/// One row of the workspace map with every quantity the page can show.
-#[derive(Debug, Clone, PartialEq)]
-pub struct MapRow {
-    pub y: f64,
-    pub x: Vec<f64>,
-    pub omega_s: Vec<f64>,
-    /// Omega_d at the map's speed (the velocity's direction does not enter the index).
-    pub omega_d: Vec<f64>,
-    /// Largest tension of the four cables (at either end), N; 0 where infeasible.
-    pub tension_max: Vec<f64>,
-    pub binding: Vec<u8>,
-    pub feasible: Vec<u8>,
-}
-
-/// Row `row` of the map over `grid` for cells moving at `speed` (m/s), each cell
-/// warm-started from its left neighbour as the core's own map does.
-pub fn map_row(context: &StabilityContext, grid: &WorkspaceGrid, row: usize, speed: f64) -> Result<MapRow, ApiError> {
-    crate::api::check_grid_size(grid.nx, grid.ny)?;
-    let ranges = [grid.x_range, grid.y_range].concat();
-    if !grid.height.is_finite() || ranges.iter().any(|v| !v.is_finite()) {
-        return Err(ApiError {
-            message: format!("grid.height: must be a finite number, got {}", grid.height),
-            field: Some("grid.height".into()),
-        });
-    }
-    if !(speed.is_finite() && speed >= 0.0) {
-        return Err(ApiError {
-            message: format!("speed: must be a finite number, zero or more, got {speed}"),
-            field: Some("speed".into()),
-        });
-    }
-    if row >= grid.ny {
-        return Err(ApiError::plain(format!(
-            "row: must be below ny = {}, got {row}",
-            grid.ny
-        )));
-    }
-    let midline = context.midline_at(grid.height, None)?;
-    let y = grid.y(row);
-    let mut out = MapRow {
-        y,
-        x: Vec::with_capacity(grid.nx),
-        omega_s: Vec::with_capacity(grid.nx),
-        omega_d: Vec::with_capacity(grid.nx),
-        tension_max: Vec::with_capacity(grid.nx),
-        binding: Vec::with_capacity(grid.nx),
-        feasible: Vec::with_capacity(grid.nx),
-    };
-    let mut warm: Option<[f64; 4]> = None;
-    for i in 0..grid.nx {
-        let x = grid.x(i);
-        let pose = PoseInput {
-            velocity: [speed, 0.0, 0.0],
-            ..PoseInput::at_rest([x, y, grid.height])
-        };
-        out.x.push(x);
-        match context.evaluate_given_midline(&pose, warm.as_ref(), &midline) {
-            Ok(report) => {
-                warm = report.distribution.as_ref().map(|d| d.horizontal_forces());
-                let usable = report.stable();
-                let finite = |v: f64| if usable && v.is_finite() { v } else { 0.0 };
-                out.omega_s.push(finite(report.stability.omega_s));
-                out.omega_d.push(finite(report.stability.omega_d));
-                out.tension_max.push(report.largest_tension().unwrap_or(0.0));
-                out.binding.push(binding_code(&report));
-                out.feasible.push(u8::from(usable));
-            }
-            Err(_) => {
-                warm = None;
-                out.omega_s.push(0.0);
-                out.omega_d.push(0.0);
-                out.tension_max.push(0.0);
-                out.binding.push(6);
-                out.feasible.push(0);
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// How close each cable of a feasible pose is to its bounds (docs/SPEC.md section 3): per
-/// cable the pulley-end tension over T_max, T_min over the effector-end tension, and
-/// the sag ratio over r_max (1 = at the bound), as 3 numbers per cable in that order.
-/// Takes the cables' `T_P`, `T_B` and `d/l` (plain numbers: no deserialiser of a whole
-/// cable state in the module).
-pub fn cable_margins(
-    spec: &RobotSpec,
-    tension_effector: &[f64],
-    tension_pulley: &[f64],
-    sag_ratio: &[f64],
-) -> Vec<f64> {
-    tension_effector
-        .iter()
-        .zip(tension_pulley)
-        .zip(sag_ratio)
-        .flat_map(|((t_p, t_b), r)| [t_b / spec.tension_max, spec.tension_min / t_p, r / spec.sag_ratio_max])
-        .collect()
-}
-
-/// The most stable feasible cell of an `nx` x `ny` grid over the frame at `height`:
-/// `{omega_s, x, y}`, or null when no cell is feasible (a reference for one pose's
-/// Omega_s).
-pub fn best_omega_s(context: &StabilityContext, height: f64, nx: usize, ny: usize) -> Result<Value, ApiError> {
-    crate::api::check_grid_size(nx, ny)?;
-    let grid = WorkspaceGrid::over_frame(context.robot(), height, nx, ny);
-    let mut best: Option<(f64, f64, f64)> = None;
-    for row in 0..ny {
-        let r = map_row(context, &grid, row, 0.0)?;
-        for i in 0..nx {
-            if r.feasible[i] == 1 && best.is_none_or(|b| r.omega_s[i] > b.0) {
-                best = Some((r.omega_s[i], r.x[i], r.y));
-            }
-        }
-    }
-    Ok(best.map_or(
-        Value::Null,
-        |(omega_s, x, y)| json!({"omega_s": omega_s, "x": x, "y": y}),
-    ))
 }
 
 /// Columns of the CLI's `batch` input (`cablestab batch --input`).
@@ -382,8 +230,6 @@ pub fn check_cable(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::api::Calculator;
-    use cablestab::RobotSpec;
 
     #[test]
     fn spiral_pose_is_the_cores_and_refuses_infinite_time() {
@@ -420,28 +266,6 @@ mod tests {
         assert_eq!(tables["table4"].as_array().unwrap().len(), 8);
         assert_eq!(tables["table4"][1]["factor"], json!("y"));
         assert_eq!(tables["table3"][0]["max"], json!(5100.0));
-    }
-
-    #[test]
-    fn map_rows_at_rest_agree_with_the_cores_map() {
-        let calc = Calculator::new(RobotSpec::default()).unwrap();
-        let grid = WorkspaceGrid::over_frame(calc.robot(), 10.0, 21, 9);
-        let context = StabilityContext::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
-        for row in [0, 4, 8] {
-            let ours = map_row(&context, &grid, row, 0.0).unwrap();
-            let core = cablestab::workspace::workspace_row(&context, &grid, row).unwrap();
-            for (i, cell) in core.iter().enumerate() {
-                assert_eq!(ours.feasible[i] == 1, cell.feasible, "row {row} cell {i}");
-                assert_eq!(ours.omega_s[i], cell.omega_s, "row {row} cell {i}");
-                assert_eq!(ours.omega_d[i], cell.omega_s);
-                assert_eq!(ours.binding[i] == 0, cell.feasible);
-            }
-        }
-        // Above v_max, f(v) = 0 and so is Omega_d, while Omega_s stays.
-        let fast = map_row(&context, &grid, 4, 11.0).unwrap();
-        assert!(fast.omega_s.iter().any(|&v| v > 0.0));
-        assert!(fast.omega_d.iter().all(|&v| v == 0.0));
-        assert!(map_row(&context, &grid, 4, -1.0).is_err());
     }
 
     fn parse_trajectory_csv_natively(name: &str, text: &str) -> Result<(Vec<f64>, Vec<PoseInput>), ApiError> {
@@ -483,29 +307,6 @@ mod tests {
             "{}",
             error.message
         );
-    }
-
-    #[test]
-    fn margins_are_ratios_to_the_bounds_and_the_best_cell_is_a_reference() {
-        let calc = Calculator::new(RobotSpec::default()).unwrap();
-        let pose = PoseInput::at_rest([50.0, 45.0, 10.0]);
-        let report = calc.report(&pose, cablestab::CableModel::Catenary).unwrap();
-        let cables = report.distribution.unwrap().cables;
-        let column = |f: fn(&CableState) -> f64| cables.iter().map(f).collect::<Vec<_>>();
-        let margins = cable_margins(
-            calc.robot().spec(),
-            &column(|c| c.tension_effector),
-            &column(|c| c.tension_pulley),
-            &column(|c| c.sag_ratio),
-        );
-        let spec = calc.robot().spec();
-        assert_eq!(margins.len(), 12);
-        assert_eq!(margins[0], cables[0].tension_pulley / spec.tension_max);
-        assert_eq!(margins[4], spec.tension_min / cables[1].tension_effector);
-        assert_eq!(margins[11], cables[3].sag_ratio / spec.sag_ratio_max);
-        let context = StabilityContext::new(calc.robot().clone(), cablestab::CableModel::Catenary).unwrap();
-        let best = best_omega_s(&context, 10.0, 21, 19).unwrap();
-        assert!(best["omega_s"].as_f64().unwrap() > 0.0);
     }
 
     #[test]

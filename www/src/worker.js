@@ -16,13 +16,16 @@ function fail(id, error) {
   self.postMessage({ id, kind: 'error', message: String(error && error.message ? error.message : error), field: error && error.field });
 }
 
-function map({ id, robot, grid, model, speed, first, step }) {
+/** The series of a map row (the core's cells), transferred to the page. */
+const ROW_SERIES = ['x', 'omega_s', 'omega_d', 'margin', 'speed_limit', 'tension_max', 'binding', 'feasible', 'stable', 'within_margin'];
+
+function map({ id, robot, grid, model, velocity, speedLimit, first, step }) {
   const started = performance.now();
   const calculator = new MapCalculator(robot, model);
   try {
     for (let row = first; row < grid.ny; row += step) {
-      const r = calculator.row(grid, row, speed);
-      self.postMessage({ id, kind: 'row', row, ...r }, [r.x.buffer, r.omega_s.buffer, r.omega_d.buffer, r.tension_max.buffer, r.binding.buffer, r.feasible.buffer]);
+      const r = calculator.row(grid, row, velocity, speedLimit);
+      self.postMessage({ id, kind: 'row', row, ...r }, ROW_SERIES.map((k) => r[k].buffer));
     }
   } finally {
     calculator.free();
@@ -34,6 +37,7 @@ function map({ id, robot, grid, model, speed, first, step }) {
 function gather(into, part, offset, n) {
   for (const name of Object.keys(part)) {
     if (name === 'reason') into.reason.push(...part.reason);
+    else if (name === 'binding') into.binding.set(part.binding, offset);
     else if (name === 'defined') for (const [k, mask] of Object.entries(part.defined)) into.defined[k].set(mask, offset);
     else into[name].set(part[name], offset);
   }
@@ -46,22 +50,21 @@ function trajectory({ id, robot, name, text, model, zeta, factors }) {
   const total = poses.length;
   self.postMessage({ id, kind: 'progress', done: 0, total });
   const calculator = new Calculator(robot);
-  const mapper = new MapCalculator(robot, model);
   const names = recordColumns().map((c) => c.name);
-  const series = { reason: [], defined: {} };
-  for (const c of names) { series[c] = new Float64Array(total); series.defined[c] = new Uint8Array(total); }
   const binding = new Uint8Array(total);
+  const series = { reason: [], defined: {}, binding };
+  for (const c of names) { series[c] = new Float64Array(total); series.defined[c] = new Uint8Array(total); }
   try {
+    // One solve per pose: its record and its binding-constraint code together.
     for (let a = 0; a < total; a += CHUNK) {
       const chunk = poses.slice(a, Math.min(total, a + CHUNK));
       gather(series, calculator.trajectory(chunk, model), a, chunk.length);
-      binding.set(mapper.binding(chunk), a);
       self.postMessage({ id, kind: 'progress', done: a + chunk.length, total });
     }
   } finally {
     calculator.free();
-    mapper.free();
   }
+  delete series.binding;
   const position = (k) => Float64Array.from(poses, (p) => p.position[k]);
   const result = { t, x: position(0), y: position(1), z: position(2), speed, binding, series };
   // The grey relational analysis of its factors against Omega_d, here rather than on the page.

@@ -238,7 +238,10 @@ test('trajectory: the pose record of every case, zeros and reasons as in the bat
     { position: [0, 0, 10] },
   ];
   const r = calc.trajectory(poses, 'catenary');
-  assert.deepEqual(Object.keys(r).filter((k) => k !== 'reason' && k !== 'defined'), columns.map((c) => c.name));
+  assert.deepEqual(Object.keys(r).filter((k) => !['reason', 'defined', 'binding'].includes(k)), columns.map((c) => c.name));
+  // The binding-constraint code of each pose, from the same solve: 0 where the index is defined, 6 under a pulley.
+  assert.deepEqual(Array.from(r.binding, (code) => code === 0), Array.from(r.stable, (s) => s === 1));
+  assert.equal(r.binding[4], 6);
   // Which quantities exist: the tensions where P is feasible, the index where it is stable.
   assert.deepEqual(Object.keys(r.defined), columns.map((c) => c.name));
   assert.deepEqual(Array.from(r.defined.T1), [1, 1, 1, 0, 0]);
@@ -318,7 +321,7 @@ test('map rows: Omega_d at a speed, largest tension, binding codes; trajectory C
   const calc = new Calc(defaultRobot());
   const grid = calc.workspaceGrid(10, 21, 9);
   const map = new MapCalculator(defaultRobot(), 'catenary');
-  const row = map.row(grid, 4, 5);
+  const row = map.row(grid, 4, [5, 0, 0], false);
   // The map's cells are the static poses of the pose door.
   row.x.forEach((x, i) => {
     if (i % 5) return;
@@ -327,17 +330,62 @@ test('map rows: Omega_d at a speed, largest tension, binding codes; trajectory C
   });
   assert.ok(row.omega_d.every((v, i) => v <= row.omega_s[i]));
   assert.ok(row.tension_max.some((v) => v > 0));
-  assert.ok(row.binding.every((code, i) => (code === 0) === (row.feasible[i] === 1)));
+  assert.ok(row.binding.every((code, i) => (code === 0) === (row.stable[i] === 1)));
+  assert.ok(row.speed_limit.every((v) => v === 0), 'no speed limit unless asked');
+  // A speed along a direction is the velocity it makes.
+  const along = map.row(grid, 4, [5, 1, 0, 0], false);
+  assert.deepEqual(Array.from(along.omega_d), Array.from(row.omega_d));
+  assert.equal(thrown(() => map.row(grid, 4, [0, 0, 0], true)).field, 'motion');
+  assert.equal(thrown(() => map.row(grid, 4, [1, 2], false)).field, 'motion');
+  assert.equal(thrown(() => map.row(grid, 4, [-1, 1, 0, 0], false)).field, 'speed');
   const csvText = 't,x,y,z,vx,vy,vz,ax,ay,az\n0,30,40,12,0,0,0,0,0,0\n0.1,31,40,12,3,4,0,0,0,0\n';
   const parsed = parseTrajectoryCsv('p.csv', csvText);
   assert.deepEqual(Array.from(parsed.speed), [0, 5]);
   assert.equal(parsed.poses.length, 2);
-  assert.deepEqual(Array.from(map.binding(parsed.poses)), [0, 0]);
+  assert.deepEqual(Array.from(calc.trajectory(parsed.poses, 'catenary').binding), [0, 0]);
   assert.match(thrown(() => parseTrajectoryCsv('p.csv', 't,x\n1,2\n')).message, /missing column "y"/);
   // A spreadsheet's semicolons and decimal commas read as the comma file.
   const excel = parseTrajectoryCsv('p.csv', csvText.replace(/,/g, ';').replace('0.1', '0,1'));
   assert.deepEqual(Array.from(excel.t), Array.from(parsed.t));
   assert.deepEqual(excel.poses, parsed.poses);
+  map.free();
+  calc.free();
+});
+
+test('the map at a velocity: the page counts and cells are the CLI map of the same grid', () => {
+  const { MapCalculator, Calculator: Calc } = api;
+  const cli = process.env.CABLESTAB_CLI ?? path.join(root, 'target/debug/cablestab');
+  const calc = new Calc(defaultRobot());
+  const grid = calc.workspaceGrid(10, 21, 9);
+  const map = new MapCalculator(defaultRobot(), 'catenary');
+  for (const [args, motion] of [
+    [['--vx', '3', '--vy', '4', '--vz', '0'], [3, 4, 0]],
+    [['--speed', '6', '--direction', '0,1,0'], [6, 0, 1, 0]],
+  ]) {
+    for (const quantity of ['omega_d', 'margin', 'speed_limit']) {
+      const common = ['map', '--z', '10', '--nx', '21', '--ny', '9', '--quantity', quantity, ...args];
+      const want = JSON.parse(execFileSync(cli, [...common, '--json'], { encoding: 'utf8' })).cells;
+      const summary = execFileSync(cli, common, { encoding: 'utf8' });
+      const counts = { feasible: 0, stable: 0, within_margin: 0 };
+      for (let j = 0; j < grid.ny; j++) {
+        const row = map.row(grid, j, motion, quantity === 'speed_limit');
+        for (let i = 0; i < grid.nx; i++) {
+          const cell = want[j * grid.nx + i];
+          const where = `${quantity} ${args.join(' ')} cell (${i}, ${j})`;
+          for (const flag of ['feasible', 'stable', 'within_margin']) {
+            assert.equal(row[flag][i] === 1, cell[flag], `${where}: ${flag}`);
+            counts[flag] += row[flag][i];
+          }
+          for (const name of ['omega_s', 'omega_d', 'margin', 'speed_limit']) {
+            assert.ok(Math.abs(row[name][i] - cell[name]) <= 1e-9 * Math.abs(cell[name]) + 1e-12, `${where}: ${name} wasm ${row[name][i]}, CLI ${cell[name]}`);
+          }
+        }
+      }
+      const [, feasible, stable, within] = summary.match(/: (\d+) feasible .*, (\d+) stable, (\d+) within the margin/);
+      assert.deepEqual([counts.feasible, counts.stable, counts.within_margin], [feasible, stable, within].map(Number), summary);
+      assert.ok(counts.stable > 0 && counts.within_margin < counts.stable + 1);
+    }
+  }
   map.free();
   calc.free();
 });
