@@ -487,3 +487,95 @@ fn no_text_speaks_of_a_tracker() {
     }
     assert!(found.is_empty(), "tracker numbers in the tree: {found:#?}");
 }
+
+// ---- no door evaluates a formula ----
+
+/// The functions a formula of the science is made of: roots, powers, exponentials and
+/// hyperbolic functions, as Rust methods (`.sqrt(`) and JavaScript's `Math.` (and `**`).
+const FORMULA_CALLS: [&str; 12] = [
+    "sqrt", "cbrt", "hypot", "powi", "powf", "pow", "exp", "exp_m1", "cosh", "sinh", "tanh", "asinh",
+];
+
+/// The doors: every crate but the core, and the page's scripts.
+const DOORS: [&str; 6] = ["wasm/src", "www/src", "fmu/src", "plant/src", "cli/src", "python/src"];
+
+/// Lines that may: drawing, not science (a round tick step `10 ** k` of a scale, the
+/// zoom of the 3D view), and the paper's default pose of the page, the spiral's
+/// velocity and acceleration at t = 0 (docs/SPEC.md section 5), until the page reads its
+/// defaults from the core. As `path: trimmed line`.
+const FORMULA_ALLOWED: [&str; 4] = [
+    "www/src/heatmap.js: const p = 10 ** Math.floor(Math.log10(raw));",
+    "www/src/view3d.js: const p = 10 ** Math.floor(Math.log10(raw));",
+    "www/src/view3d.js: this.zoom = Math.min(4, Math.max(0.4, this.zoom * Math.exp(-e.deltaY * 0.001)));",
+    "www/src/state.js: pose: { position: [28.5, 20, 10], velocity: [0, 2 * Math.PI, 0], acceleration: [-0.4 * Math.PI ** 2, 0, -0.2], external_force: [0, 0, 0] },",
+];
+
+/// `line` without its `//` comment and its string literals (a description may name
+/// a formula; only code evaluates one).
+fn code_of(line: &str) -> String {
+    let mut code = String::new();
+    let mut quote: Option<char> = None;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match quote {
+            Some(q) => {
+                if c == '\\' {
+                    chars.next();
+                } else if c == q {
+                    quote = None;
+                }
+            }
+            None if c == '/' && chars.peek() == Some(&'/') => break,
+            None if c == '"' || c == '`' || (c == '\'' && !code.ends_with(|p: char| p.is_alphanumeric())) => {
+                quote = Some(c)
+            }
+            None => code.push(c),
+        }
+    }
+    code
+}
+
+/// Whether a line of code calls one of [`FORMULA_CALLS`] or (JavaScript's `**`) raises to
+/// a power.
+fn evaluates_a_formula(line: &str) -> bool {
+    let code = code_of(line);
+    let trimmed = code.trim_start();
+    if trimmed.starts_with("///") || trimmed.starts_with("//!") || trimmed.starts_with('*') || trimmed.starts_with("/*")
+    {
+        return false;
+    }
+    let javascript_power = code.contains("**") && !code.contains("(**") && !code.contains(", **");
+    javascript_power
+        || FORMULA_CALLS
+            .iter()
+            .any(|f| code.contains(&format!(".{f}(")) || code.contains(&format!("::{f}(")))
+}
+
+#[test]
+fn no_door_evaluates_a_formula() {
+    assert!(evaluates_a_formula("let t = h * (1.0 + s * s).sqrt();"));
+    assert!(evaluates_a_formula("const t = cable.H * Math.sqrt(1 + slope * slope);"));
+    assert!(evaluates_a_formula("const p = 2 ** k;"));
+    assert!(evaluates_a_formula("let y = f64::cosh(x);"));
+    assert!(!evaluates_a_formula("\"dashpot 2 zeta sqrt(k m_p) along each chord\";"));
+    assert!(!evaluates_a_formula("// T = H sqrt(1 + slope^2): Math.sqrt(..)"));
+    assert!(!evaluates_a_formula("/** A cell: `Math.hypot(dx, dy)` in words. */"));
+    assert!(!evaluates_a_formula("let within = ratio <= 1.0; // it's fine"));
+    assert!(!evaluates_a_formula("#[pyo3(signature = (spec=None, **fields))]"));
+    let mut found = Vec::new();
+    for door in DOORS {
+        for path in files(&repo().join(door), &[".rs", ".js"]) {
+            let place = relative(&path);
+            for (n, line) in read(&path).lines().enumerate() {
+                let at = format!("{place}: {}", line.trim());
+                if evaluates_a_formula(line) && !FORMULA_ALLOWED.contains(&at.as_str()) {
+                    found.push(format!("{place}:{}: {}", n + 1, line.trim()));
+                }
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "a door evaluates a formula (call the core instead): {found:#?}"
+    );
+}

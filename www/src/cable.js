@@ -2,7 +2,7 @@
 // cable's state, its profile against the chord, and checks against the robot's limits.
 // A result the core cannot compute is an error beside its field, never a dash.
 
-import { solveCable } from './pkg/cablestab_wasm.js';
+import { cableBounds, solveCable } from './pkg/cablestab_wasm.js';
 import { $, clearErrors, fieldRow, setValue, showError, valueOf } from './fields.js';
 import { DEFAULTS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { fmt } from './util.js';
@@ -51,14 +51,14 @@ export function cableFromRobot(index = null) {
   const robot = app.calculator && app.calculator.robot();
   const report = app.results.pose && app.results.pose.catenary;
   if (!robot) return;
-  setValue($('#cable-weight'), robot.cable_density * robot.gravity);
+  if (report) setValue($('#cable-weight'), report.cable_weight);
   if (report) {
     const i = index ?? (report.stability.weakest_cable ?? 0);
-    const P = report.pose.position;
-    const B = robot.pulleys[i];
+    // The core's span of cable i at the pose: horizontal distance and rise from P to B_i.
+    const span = report.spans[i];
     $('#cable-from').value = String(i);
-    setValue($('#cable-span'), Math.hypot(B[0] - P[0], B[1] - P[1]));
-    setValue($('#cable-rise'), B[2] - P[2]);
+    setValue($('#cable-span'), span.horizontal);
+    setValue($('#cable-rise'), span.vertical);
     if (report.distribution) {
       $('#cable-given').value = 'horizontal_force';
       cableLabel();
@@ -82,8 +82,7 @@ const ROWS = [
 ];
 
 /** A check that passes only with a finite value on the right side of its limit. */
-function check(value, ok, text) {
-  const pass = Number.isFinite(value) && ok(value);
+function check(pass, text) {
   return `<div class="${pass ? 'okay' : 'warn'}">${pass ? '✓' : '✗'} ${text}</div>`;
 }
 
@@ -105,12 +104,14 @@ export function computeCable() {
     app.results.cable = r;
     $('#cable-result').innerHTML = `<thead><tr><th scope="col">quantity</th><th scope="col">value</th><th scope="col">unit</th></tr></thead><tbody>${ROWS.map(([k, label, unit]) => `<tr><th scope="row">${label}</th>${cell(r[k], `cable.${k}`, 7)}<td class="unit">${unit}</td></tr>`).join('')}</tbody>`;
     const robot = app.state.robot;
+    // The core's checks of this cable against the robot's bounds (ratios 1 at the bound).
+    const b = cableBounds(robot, r.tension_effector, r.tension_pulley, r.sag_ratio);
     const high = Math.max(r.tension_effector, r.tension_pulley);
     const low = Math.min(r.tension_effector, r.tension_pulley);
     $('#cable-checks').innerHTML = `<div class="sub">against the robot's limits</div>` +
-      check(r.sag_ratio, (v) => v <= robot.sag_ratio_max, `sag ratio ${fmt(r.sag_ratio, 4)} ${r.sag_ratio <= robot.sag_ratio_max ? '≤' : '>'} r_max = ${robot.sag_ratio_max}`) +
-      check(high, (v) => v <= robot.tension_max, `largest tension ${fmt(high, 5)} N ${high <= robot.tension_max ? '≤' : '>'} T_max = ${robot.tension_max} N`) +
-      check(low, (v) => v >= robot.tension_min, `smallest tension ${fmt(low, 5)} N ${low >= robot.tension_min ? '≥' : '<'} T_min = ${robot.tension_min} N`);
+      check(b.holds.sag_ratio, `sag ratio ${fmt(r.sag_ratio, 4)} ${b.holds.sag_ratio ? '≤' : '>'} r_max = ${robot.sag_ratio_max}`) +
+      check(b.holds.tension_max, `largest tension ${fmt(high, 5)} N ${b.holds.tension_max ? '≤' : '>'} T_max = ${robot.tension_max} N`) +
+      check(b.holds.tension_min, `smallest tension ${fmt(low, 5)} N ${b.holds.tension_min ? '≥' : '<'} T_min = ${robot.tension_min} N`);
     const xs = r.profile.map((p) => p[0]);
     const zs = r.profile.map((p) => p[1]);
     const chord = xs.map((x) => (values.rise * x) / values.span);

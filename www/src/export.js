@@ -29,6 +29,9 @@ function stripProfiles(report) {
   return rest;
 }
 
+/** The map's velocity [vx, vy, vz], m/s. */
+const velocityOf = (params) => [params.vx, params.vy, params.vz];
+
 const EXPORTS = {
   robot: { json: () => robot() },
   pose: {
@@ -78,16 +81,17 @@ const EXPORTS = {
           const k = j * grid.nx + i;
           const [x, y] = [w.xs[i], w.ys[j]];
           const f = w.feasible[k] === 1;
-          out.push([x, y, f ? 1 : 0, f ? w.values.omega_s[k] : null, f ? w.values.omega_d[k] : null, f ? w.values.tension_max[k] : null, w.values.binding[k]]);
+          const limit = f && w.speedLimit ? w.values.speed_limit[k] : null;
+          out.push([x, y, f ? 1 : 0, f ? w.values.omega_s[k] : null, f ? w.values.omega_d[k] : null, f ? w.values.tension_max[k] : null, w.values.binding[k], f ? w.values.margin[k] : null, w.flags.within_margin[k], limit]);
         }
       }
       return out;
     },
-    json: (r) => ({ grid: r.workspace.grid, model: r.workspace.params.model, speed: r.workspace.params.speed, robot: r.workspace.robot, cells: EXPORTS.workspace.rows(r.workspace).map(([x, y, feasible, omega_s, omega_d, tension_max, binding]) => ({ x, y, feasible: feasible === 1, omega_s, omega_d, tension_max, binding })) }),
+    json: (r) => ({ grid: r.workspace.grid, model: r.workspace.params.model, velocity: velocityOf(r.workspace.params), counts: r.workspace.counts, robot: r.workspace.robot, cells: EXPORTS.workspace.rows(r.workspace).map(([x, y, feasible, omega_s, omega_d, tension_max, binding, margin, within, speed_limit]) => ({ x, y, feasible: feasible === 1, omega_s, omega_d, tension_max, binding, margin, within_margin: within === 1, speed_limit })) }),
     csv: (r) => {
       const w = r.workspace;
-      return header('workspace map', { height_m: String(w.grid.height), model: w.params.model, speed_m_per_s: String(w.params.speed), grid: w.grid, binding_codes: 'feasible=0, T_min=1, T_max=2, sag ratio=3, equilibrium=4, Q infeasible=5, unusable=6', robot: w.robot }) +
-        csv(['x_m', 'y_m', 'feasible', 'omega_s', 'omega_d', 'tension_max_N', 'binding'], EXPORTS.workspace.rows(w));
+      return header('workspace map', { height_m: String(w.grid.height), model: w.params.model, velocity_m_per_s: velocityOf(w.params), grid: w.grid, binding_codes: 'feasible=0, T_min=1, T_max=2, sag ratio=3, equilibrium=4, Q infeasible=5, unusable=6', robot: w.robot }) +
+        csv(['x_m', 'y_m', 'feasible', 'omega_s', 'omega_d', 'tension_max_N', 'binding', 'margin', 'within_margin', 'speed_limit_m_per_s'], EXPORTS.workspace.rows(w));
     },
   },
   cable: {

@@ -115,8 +115,10 @@ export class Heatmap {
     this.marker = marker;
     this.path = path;
     const n = grid.nx * grid.ny;
-    this.values = { omega_s: new Float64Array(n), omega_d: new Float64Array(n), tension_max: new Float64Array(n), binding: new Uint8Array(n) };
+    this.values = { omega_s: new Float64Array(n), omega_d: new Float64Array(n), margin: new Float64Array(n), speed_limit: new Float64Array(n), tension_max: new Float64Array(n), binding: new Uint8Array(n) };
+    // Where the index is defined (the values exist), and the core's other flags per cell.
     this.feasible = new Uint8Array(n);
+    this.flags = { feasible: new Uint8Array(n), within_margin: new Uint8Array(n) };
     this.known = new Uint8Array(grid.ny);
     this.xs = null;
     this.ys = new Float64Array(grid.ny);
@@ -137,7 +139,8 @@ export class Heatmap {
   setRow(row, data) {
     const { nx } = this.grid;
     for (const key of Object.keys(this.values)) this.values[key].set(data[key], row * nx);
-    this.feasible.set(data.feasible, row * nx);
+    this.feasible.set(data.stable, row * nx);
+    for (const key of Object.keys(this.flags)) this.flags[key].set(data[key], row * nx);
     this.known[row] = 1;
     // The core's cell coordinates, kept for exports.
     this.xs = this.xs || Float64Array.from(data.x);

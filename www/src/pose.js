@@ -7,7 +7,6 @@ import { recordColumns, spiralPose } from './pkg/cablestab_wasm.js';
 import { $, clearErrors, fieldError, numberInput, setValue, showError, valueOf } from './fields.js';
 import { MODELS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { CABLE_COLOURS, clone, fmt, inputText, readNumber } from './util.js';
-import { mappers } from './robot.js';
 
 export const VECTORS = [
   ['position', 'Position', 'P', 'm'],
@@ -227,17 +226,15 @@ function bestAt(model, height) {
 const LIMIT_TEXT = { tension_max: 'T_B / T_max', tension_min: 'T_min / T_P', sag_ratio: '(d/l) / r_max' };
 
 /** Why Omega_d is what it is, in the card: the core's reason, else the closest bound and a reference. */
-function explain(report, m, margins) {
+function explain(report, m) {
   const s = report.stability;
   const lines = [];
   if (report.reason) lines.push(`<b>Why:</b> ${escapeHtml(report.reason)}`);
   const P = report.pose.position;
-  const lowest = Math.min(...app.calculator.robot().pulleys.map((b) => b[2]));
-  if (!report.distribution && P[2] >= lowest) lines.push(`P is at or above the lowest pulley (z = ${fmt(P[2], 4)} m ≥ ${fmt(lowest, 4)} m): the cables cannot hold it up.`);
-  if (margins) {
-    let worst = { value: -Infinity };
-    margins.forEach((c, i) => { const v = c[c.limit]; if (v > worst.value) worst = { value: v, cable: i + 1, limit: c.limit }; });
-    lines.push(`Closest bound: cable ${worst.cable}, ${LIMIT_TEXT[worst.limit]} = ${fmt(worst.value, 3)}${s.weakest_cable === null ? '' : `; weakest cable ${s.weakest_cable + 1}`}.`);
+  if (!report.distribution && !report.below_lowest_pulley) lines.push(`P is at or above the lowest pulley (z = ${fmt(P[2], 4)} m ≥ ${fmt(report.lowest_pulley, 4)} m): the cables cannot hold it up.`);
+  if (report.bounds) {
+    const worst = report.bounds.closest;
+    lines.push(`Closest bound: cable ${worst.cable + 1}, ${LIMIT_TEXT[worst.bound]} = ${fmt(worst.ratio, 3)}${s.weakest_cable === null ? '' : `; weakest cable ${s.weakest_cable + 1}`}.`);
   }
   if (s.flags.speed_exceeded) lines.push(`|v| is above v<sub>max</sub> = ${app.calculator.robot().speed_max} m/s, so f(v) = 0 and Ω<sub>d</sub> = 0.`);
   const best = bestAt(m, P[2]);
@@ -260,20 +257,11 @@ function winchText(report, m) {
 const escapeHtml = (t) => t.replace(/[&<>]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;' }[c]));
 
 function renderBig(both) {
-  if (!app.mappers) {
-    // The first numbers first; margins and reference a moment later.
-    setTimeout(() => { mappers(); if (app.results.pose) renderBig(app.results.pose); }, 0);
-  }
+  // The core's ratios of each cable to its bounds and its closest bound (null where infeasible).
   const margins = {};
   for (const m of MODELS) {
-    const d = both[m].distribution;
-    if (!d || !app.mappers) { margins[m] = null; continue; }
-    const flat = app.mappers[m].cableMargins(d.cables.map((c) => c.tension_effector), d.cables.map((c) => c.tension_pulley), d.cables.map((c) => c.sag_ratio));
-    margins[m] = [0, 1, 2, 3].map((i) => {
-      const row = { tension_max: flat[3 * i], tension_min: flat[3 * i + 1], sag_ratio: flat[3 * i + 2] };
-      row.limit = Object.keys(row).reduce((a, b) => (row[b] > row[a] ? b : a));
-      return row;
-    });
+    const b = both[m].bounds;
+    margins[m] = b ? b.cables.map((c) => ({ tension_max: c.tension_max, tension_min: c.tension_min, sag_ratio: c.sag_ratio, limit: c.closest })) : null;
   }
   app.results.margins = margins;
   $('#big-numbers').innerHTML = MODELS.map((m) => {
@@ -285,7 +273,7 @@ function renderBig(both) {
       <div class="gauge" aria-hidden="true"><i style="width:${pct}%"></i></div>
       <div class="label small">Ω<sub>s</sub> ${fmt(s.omega_s, 4)} · f(v) ${fmt(s.velocity_factor, 4)} · higher is more stable, 1 as at the top of the midline</div>${marginText(both[m], m)}
       <div class="label small winch">${winchText(both[m], m)}</div>
-      <div class="why" data-why="${m}">${explain(both[m], m, margins[m])}</div></div>`;
+      <div class="why" data-why="${m}">${explain(both[m], m)}</div></div>`;
   }).join('');
   renderMargins(both, margins);
 }
@@ -373,7 +361,7 @@ export function render3d() {
   let cables = null;
   let range = [0, 1];
   if (report.distribution && report.profiles) {
-    cables = report.profiles.map((points, i) => ({ points, H: report.distribution.cables[i].horizontal_force }));
+    cables = report.profiles.map((points, i) => ({ points, tensions: report.tensions[i] }));
     const all = report.distribution.cables.flatMap((c) => [c.tension_effector, c.tension_pulley]);
     range = [Math.min(...all), Math.max(...all)];
   }
@@ -384,7 +372,7 @@ export function render3d() {
 function renderForward3d() {
   const { results, calculator, view3d } = app;
   const f = results.forward;
-  const cables = f.profiles.map((points, i) => ({ points, H: f.cables[i].horizontal_force }));
+  const cables = f.profiles.map((points, i) => ({ points, tensions: f.tensions[i] }));
   const all = f.cables.flatMap((c) => [c.tension_effector, c.tension_pulley]);
   view3d.setScene({ pulleys: calculator.robot().pulleys, midline: app.midline.centre, position: f.position, cables, tensionRange: [Math.min(...all), Math.max(...all)] });
 }

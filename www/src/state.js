@@ -12,7 +12,7 @@ export const DEFAULTS = {
   pose: { position: [28.5, 20, 10], velocity: [0, 2 * Math.PI, 0], acceleration: [-0.4 * Math.PI ** 2, 0, -0.2], external_force: [0, 0, 0] },
   study: { spiral: { radius: 10, angular_speed: 0.2 * Math.PI, centre: [18.5, 20], start_height: 10, start_speed: 0, acceleration: -0.2 }, duration: 10, samples: 1001 },
   zeta: 0.5,
-  workspace: { height: 10, nx: 201, ny: 181, model: 'catenary', quantity: 'omega_s', speed: 0, keepScale: false },
+  workspace: { height: 10, nx: 201, ny: 181, model: 'catenary', quantity: 'omega_s', vx: 0, vy: 0, vz: 0, keepScale: false },
   cable: { span: 100, rise: 13, weight: 0.188 * 9.8, given: 'horizontal_force', value: 800 },
   trajectory: { model: 'catenary' },
   model3d: 'catenary',

@@ -79,7 +79,7 @@ export class View3D {
     this.draw();
   }
 
-  /** scene: {pulleys: [[x,y,z]x4], midline: [x_c, y_c], position: [x,y,z], cables: [{points: [[x,y,z]...], H, T_P, T_B}] | null, tensionRange: [lo, hi]} */
+  /** scene: {pulleys: [[x,y,z]x4], midline: [x_c, y_c], position: [x,y,z], cables: [{points: [[x,y,z]...], tensions: [N at each point]}] | null, tensionRange: [lo, hi]} */
   setScene(scene) {
     this.scene = scene;
     this.draw();
@@ -154,16 +154,15 @@ export class View3D {
     ctx.beginPath();
     ctx.ellipse(shadow[0], shadow[1], 7 * ratio, 3 * ratio, 0, 0, 2 * Math.PI);
     ctx.fill();
-    // Cables, segment by segment, coloured by the local tension H sqrt(1 + slope^2).
+    // Cables, segment by segment, coloured by the core's tension along each (the mean of a
+    // segment's ends; a straight cable's two points carry its one tension).
     const [lo, hi] = s.tensionRange || [0, 1];
     const span = Math.max(hi - lo, 1e-9);
     (s.cables || []).forEach((cable, i) => {
       const pts = cable.points;
       for (let k = 0; k + 1 < pts.length; k++) {
         const a = pts[k], b = pts[k + 1];
-        const horizontal = Math.hypot(b[0] - a[0], b[1] - a[1]);
-        const slope = (b[2] - a[2]) / Math.max(horizontal, 1e-12);
-        const t = cable.H * Math.sqrt(1 + slope * slope);
+        const t = 0.5 * (cable.tensions[k] + cable.tensions[k + 1]);
         line(a, b, rgb(tensionColour((t - lo) / span)), 3.2);
       }
     });

@@ -1,5 +1,6 @@
-// The workspace view: maps over x-y at one height of Omega_s, Omega_d at a speed,
-// the largest tension and the binding constraint, computed by a pool of workers
+// The workspace view: maps over x-y at one height of Omega_s, and at a velocity of
+// Omega_d, the margin and the speed limit, the largest tension and the binding
+// constraint (the core's map rows, as `cablestab map`), computed by a pool of workers
 // (as many as the machine's cores), with a colour scale that can be kept.
 
 import { inputLimits, spiralPath } from './pkg/cablestab_wasm.js';
@@ -11,7 +12,9 @@ export const WORKSPACE_FIELDS = [
   ['height', 'grid.height', 'Height z', 'm'],
   ['nx', 'grid.nx', 'Cells in x', '', true],
   ['ny', 'grid.ny', 'Cells in y', '', true],
-  ['speed', 'speed', 'Speed for Ωd', 'm/s'],
+  ['vx', 'motion', 'Velocity x', 'm/s'],
+  ['vy', 'motion', 'Velocity y', 'm/s'],
+  ['vz', 'motion', 'Velocity z', 'm/s'],
 ];
 
 /** The binding-constraint categories, by the code the module gives each cell. */
@@ -29,7 +32,9 @@ export function quantities() {
   const categories = CATEGORIES.map(([key, short, label, rgb]) => ({ key, short, label, rgb }));
   return {
     omega_s: { key: 'omega_s', label: 'Ωs, static index', short: 'Ωs', unit: '', best: true, zero: true },
-    omega_d: { key: 'omega_d', label: 'Ωd at the speed given', short: 'Ωd', unit: '', best: true, zero: true },
+    omega_d: { key: 'omega_d', label: 'Ωd at the velocity given', short: 'Ωd', unit: '', best: true, zero: true },
+    margin: { key: 'margin', label: 'margin Ωd − ω_min at the velocity', short: 'margin', unit: '', best: true },
+    speed_limit: { key: 'speed_limit', label: 'speed limit v* along the velocity', short: 'v*', unit: 'm/s', best: true, zero: true, needsSpeedLimit: true },
     tension_max: { key: 'tension_max', label: 'largest cable tension', short: 'T max', unit: 'N', zero: true },
     binding: { key: 'binding', label: 'binding constraint', short: 'binding', unit: '', categories },
   };
@@ -92,7 +97,9 @@ export function computeWorkspace() {
   try {
     params = readWorkspaceForm();
     grid = calculator.workspaceGrid(params.height, params.nx, params.ny);
-    if (params.speed < 0) throw Object.assign(new Error(`speed: must be zero or more, got ${params.speed}`), { field: 'speed' });
+    if (params.quantity === 'speed_limit' && params.vx === 0 && params.vy === 0 && params.vz === 0) {
+      throw Object.assign(new Error('motion: the speed limit needs a direction of motion: give a velocity'), { field: 'motion' });
+    }
     clearErrors('grid');
   } catch (e) {
     // The map of other inputs would read as this one's: it goes, the inputs stay.
@@ -142,7 +149,7 @@ export function computeWorkspace() {
         showError('grid', msg.field || 'grid', msg.message);
       }
     };
-    worker.postMessage({ kind: 'map', id, robot, grid, model: params.model, speed: params.speed, first: k, step: team.length });
+    worker.postMessage({ kind: 'map', id, robot, grid, model: params.model, velocity: [params.vx, params.vy, params.vz], speedLimit: params.quantity === 'speed_limit', first: k, step: team.length });
   });
 }
 
@@ -150,17 +157,21 @@ function done(params, grid, started, workerMs, count) {
   const { heatmap } = app;
   const wall = performance.now() - started;
   const cells = grid.nx * grid.ny;
-  let feasible = 0;
-  for (let k = 0; k < cells; k++) feasible += heatmap.feasible[k];
+  // The counts of `cablestab map`: P feasible, the index defined, within the margin.
+  let feasible = 0, stable = 0, within = 0;
+  for (let k = 0; k < cells; k++) { feasible += heatmap.flags.feasible[k]; stable += heatmap.feasible[k]; within += heatmap.flags.within_margin[k]; }
   if ($('#workspace-keep').checked && !heatmap.fixed) { heatmap.fixed = heatmap.dataRange(); heatmap.fixedKey = params.quantity; }
   heatmap.paint();
   app.timings.workspace = { worker: workerMs, wall, cells, workers: count };
-  app.results.workspace = { grid, params: { ...params }, robot: app.calculator.robot(), values: heatmap.values, feasible: heatmap.feasible, xs: heatmap.xs, ys: heatmap.ys };
+  app.results.workspace = { grid, params: { ...params }, robot: app.calculator.robot(), values: heatmap.values, feasible: heatmap.feasible, flags: heatmap.flags, speedLimit: params.quantity === 'speed_limit', counts: { feasible, stable, within }, xs: heatmap.xs, ys: heatmap.ys };
   const canvas = $('#heatmap');
   canvas.dataset.state = 'done';
   canvas.dataset.cells = String(cells);
   canvas.dataset.feasible = String(feasible);
-  $('#workspace-status').textContent = `${params.nx} × ${params.ny} = ${cells} cells (${feasible} feasible) in ${fmt(wall / 1000, 3)} s on ${count} worker${count > 1 ? 's' : ''}`;
+  canvas.dataset.stable = String(stable);
+  canvas.dataset.within = String(within);
+  const percent = (n) => fmt((100 * n) / cells, 3);
+  $('#workspace-status').textContent = `${params.nx} × ${params.ny} = ${cells} cells: ${feasible} feasible (${percent(feasible)} %), ${stable} stable, ${within} within the margin (${percent(within)} %), in ${fmt(wall / 1000, 3)} s on ${count} worker${count > 1 ? 's' : ''}`;
 }
 
 /** Another quantity of the same map: no recompute. */
@@ -169,6 +180,11 @@ export function showQuantity() {
   state.workspace.quantity = $('#workspace-quantity').value;
   writeHash();
   if (!heatmap.grid) return;
+  // The speed limit is computed only when it is shown: a map without it is made again.
+  if (quantities()[state.workspace.quantity].needsSpeedLimit && !(app.results.workspace && app.results.workspace.speedLimit)) {
+    computeWorkspace();
+    return;
+  }
   heatmap.fixed = $('#workspace-keep').checked && heatmap.fixedKey === state.workspace.quantity ? heatmap.fixed : null;
   heatmap.setQuantity(quantities()[state.workspace.quantity], heatmap.fixed);
   if ($('#workspace-keep').checked) keepScale();

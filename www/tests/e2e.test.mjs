@@ -284,7 +284,11 @@ test('the workspace map finishes in the worker with the right cell count', async
   assert.match(head, /# robot: \{.*"pulleys"/);
   const rows = lines.filter((l) => !l.startsWith('#'));
   assert.equal(rows.length, cells + 1);
-  assert.equal(rows[0], 'x_m,y_m,feasible,omega_s,omega_d,tension_max_N,binding');
+  assert.equal(rows[0], 'x_m,y_m,feasible,omega_s,omega_d,tension_max_N,binding,margin,within_margin,speed_limit_m_per_s');
+  // The counts of `cablestab map`: feasible, stable, within the margin.
+  const [stable, within] = await page.$eval('#heatmap', (c) => [Number(c.dataset.stable), Number(c.dataset.within)]);
+  assert.ok(within <= stable && stable <= feasible && stable > 0, `${feasible} feasible, ${stable} stable, ${within} within`);
+  assert.match(await page.$eval('#workspace-status', (e) => e.textContent), / feasible \(.*%\), \d+ stable, \d+ within the margin/);
   // Other quantities of the same map: no recompute; the binding map is categorical.
   await page.selectOption('#workspace-quantity', 'binding');
   await page.waitForFunction(() => location.hash.includes('binding'));
