@@ -255,7 +255,8 @@ fn row_with_midline(
                 ..PoseInput::at_rest([x, y, grid.height])
             };
             // A cell directly under a pulley or otherwise degenerate is not usable:
-            // it is shown as infeasible rather than failing the whole map.
+            // it is shown as infeasible rather than failing the whole map, and the next
+            // cell starts cold.
             let Ok(report) = context.evaluate_given_midline(&pose, warm.as_ref(), midline) else {
                 warm = None;
                 return Ok(WorkspaceCell::unusable(x, y));

@@ -32,9 +32,9 @@ export function quantities() {
   const categories = CATEGORIES.map(([key, short, label, rgb]) => ({ key, short, label, rgb }));
   return {
     omega_s: { key: 'omega_s', label: 'Ωs, static index', short: 'Ωs', unit: '', best: true, zero: true },
-    omega_d: { key: 'omega_d', label: 'Ωd at the velocity given', short: 'Ωd', unit: '', best: true, zero: true },
-    margin: { key: 'margin', label: 'margin Ωd − ω_min at the velocity', short: 'margin', unit: '', best: true },
-    speed_limit: { key: 'speed_limit', label: 'speed limit v* along the velocity', short: 'v*', unit: 'm/s', best: true, zero: true, needsSpeedLimit: true },
+    omega_d: { key: 'omega_d', label: 'Ωd at the velocity', short: 'Ωd', unit: '', best: true, zero: true },
+    margin: { key: 'margin', label: 'margin Ωd − ωmin', short: 'margin', unit: '', best: true },
+    speed_limit: { key: 'speed_limit', label: 'speed limit v*', short: 'v*', unit: 'm/s', best: true, zero: true, needsSpeedLimit: true },
     tension_max: { key: 'tension_max', label: 'largest cable tension', short: 'T max', unit: 'N', zero: true },
     binding: { key: 'binding', label: 'binding constraint', short: 'binding', unit: '', categories },
   };
