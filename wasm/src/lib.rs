@@ -148,10 +148,10 @@ pub fn solve_cable(span: f64, rise: f64, weight: f64, given: JsValue, points: us
     to_js(&api::solve_cable(span, rise, weight, given, points).map_err(js_error)?)
 }
 
-/// How the single-cable calculator's cable `cable` (the object `solveCable` returns)
-/// keeps the bounds of `robot` (the core's `BoundRatios::of_free_cable`): `{tension_max,
-/// tension_min, sag_ratio, holds: {tension_max, tension_min, sag_ratio}, within}`, each
-/// ratio 1 at its bound.
+/// How a cable of the single-cable calculator (its end tensions and sag ratio, as
+/// `solveCable` gives them) keeps the bounds of `robot` (the core's
+/// `BoundRatios::of_free_cable`): `{tension_max, tension_min, sag_ratio, holds:
+/// {tension_max, tension_min, sag_ratio}, within}`, each ratio 1 at its bound.
 #[wasm_bindgen(js_name = cableBounds)]
 pub fn cable_bounds(
     robot: JsValue,
