@@ -635,10 +635,11 @@ fn bounds_of(spec: &RobotSpec, report: &PoseReport) -> Value {
 /// `BoundRatios::of_free_cable`): the three ratios and whether each bound holds.
 pub fn free_cable_bounds(spec: &RobotSpec, end_tensions: [f64; 2], sag_ratio: f64) -> Value {
     let r = BoundRatios::of_free_cable(spec, end_tensions, sag_ratio);
+    let holds = r.holds();
     json!({
         "tension_max": finite_or_null(r.tension_max), "tension_min": finite_or_null(r.tension_min),
         "sag_ratio": finite_or_null(r.sag_ratio),
-        "holds": {"tension_max": r.tension_max <= 1.0, "tension_min": r.tension_min <= 1.0, "sag_ratio": r.sag_ratio <= 1.0},
+        "holds": {"tension_max": holds[0], "tension_min": holds[1], "sag_ratio": holds[2]},
         "within": r.within(),
     })
 }

@@ -282,10 +282,12 @@ impl BoundRatios {
     /// end of which may be the higher: of its two end tensions, the larger over `T_max`
     /// and `T_min` over the smaller; `(d/l) / r_max`.
     pub fn of_free_cable(spec: &RobotSpec, end_tensions: [f64; 2], sag_ratio: f64) -> Self {
+        // A comparison, not f64::max: a tension that is not a number stays one.
         let [a, b] = end_tensions;
+        let (low, high) = if a <= b { (a, b) } else { (b, a) };
         BoundRatios {
-            tension_max: a.max(b) / spec.tension_max,
-            tension_min: spec.tension_min / a.min(b),
+            tension_max: high / spec.tension_max,
+            tension_min: spec.tension_min / low,
             sag_ratio: sag_ratio / spec.sag_ratio_max,
         }
     }
@@ -304,9 +306,15 @@ impl BoundRatios {
             })
     }
 
-    /// Whether every bound holds (every ratio at most 1).
+    /// Whether each bound holds (its ratio at most 1), in the order `T_max`, `T_min`,
+    /// sag ratio; a ratio that is not a number holds no bound.
+    pub fn holds(&self) -> [bool; 3] {
+        [self.tension_max, self.tension_min, self.sag_ratio].map(|r| r <= 1.0)
+    }
+
+    /// Whether every bound holds.
     pub fn within(&self) -> bool {
-        self.tension_max <= 1.0 && self.tension_min <= 1.0 && self.sag_ratio <= 1.0
+        self.holds().iter().all(|&h| h)
     }
 }
 
@@ -360,6 +368,11 @@ mod tests {
         let past = BoundRatios::of_free_cable(spec, [spec.tension_min, spec.tension_max], 2.0 * spec.sag_ratio_max);
         assert_eq!(past.closest(), (Bound::SagRatio, 2.0));
         assert!(!past.within());
+        assert_eq!(past.holds(), [true, true, false]);
+        assert_eq!(
+            BoundRatios::of_free_cable(spec, [f64::NAN, 1.0], 0.0).holds(),
+            [false, false, true]
+        );
         // Ties: the first of T_max, T_min, sag ratio.
         assert_eq!(at.closest().0, Bound::TensionMax);
     }
