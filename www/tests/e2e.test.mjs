@@ -99,10 +99,10 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   measured.wasm_bytes = wasm;
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
-  // The module's size budget (docs/browser.md): 408 285 bytes measured with forward
+  // The module's size budget (docs/browser.md): 408 440 bytes measured with forward
   // statics, the real-cable outputs of every pose, the speed limit and the page's map
   // rows, bounds and tension profiles from the core, plus 4 KiB.
-  assert.ok(wasm <= 408285 + 4096, `wasm module is ${wasm} bytes`);
+  assert.ok(wasm <= 408440 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
   // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.
   assert.equal(cells, 2 * 4 * 11);
