@@ -79,6 +79,7 @@ pub struct PoseEvaluator {
     model: CableModel,
     midline_top: f64,
     top: WeakestCable,
+    velocity_influence: bool,
 }
 
 impl PoseEvaluator {
@@ -117,7 +118,25 @@ impl PoseEvaluator {
             model,
             midline_top,
             top,
+            velocity_influence: true,
         })
+    }
+
+    /// The same evaluator with the velocity function left out of every index it forms
+    /// (the FMU's `velocity_influence = false`): f(v) = 1 and `Omega_d = Omega_s` at every
+    /// speed, so `speed_exceeded` is never set, the margin is `Omega_s - omega_min`,
+    /// `within_margin` ignores v_max and no reason speaks of the speed. Every output
+    /// that reads the index (the record, the speed limit) follows.
+    pub fn without_velocity_influence(self) -> Self {
+        PoseEvaluator {
+            velocity_influence: false,
+            ..self
+        }
+    }
+
+    /// Whether f(v) enters the index ([`Self::without_velocity_influence`]).
+    pub fn velocity_influence(&self) -> bool {
+        self.velocity_influence
     }
 
     /// The robot.
@@ -213,7 +232,7 @@ impl PoseEvaluator {
         midline: Option<&TensionDistribution>,
         speed: f64,
     ) -> Stability {
-        index_of(&self.robot, self.top, effector, midline, speed)
+        index_of(&self.robot, self.top, effector, midline, speed, self.velocity_influence)
     }
 }
 

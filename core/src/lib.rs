@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod batch;
+pub mod binding;
 pub mod cable;
 pub mod elastic;
 pub mod error;

@@ -77,26 +77,6 @@ pub struct Stability {
     pub flags: StabilityFlags,
 }
 
-impl Stability {
-    /// The index without the velocity function (the FMU's `velocity_influence = false`):
-    /// f(v) = 1, `Omega_d = Omega_s`, the margin against `omega_min` taken from it and
-    /// `within_margin` when the index is defined and the margin is not negative.
-    pub fn ignoring_velocity(self, omega_min: f64) -> Stability {
-        let stable = self.flags.stable;
-        let margin = if stable { self.omega_s - omega_min } else { 0.0 };
-        Stability {
-            velocity_factor: 1.0,
-            omega_d: self.omega_s,
-            margin,
-            flags: StabilityFlags {
-                within_margin: stable && margin >= 0.0,
-                ..self.flags
-            },
-            ..self
-        }
-    }
-}
-
 /// The weakest cable of a solved pose: its tension `T_P` and chord slope `c/l`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WeakestCable {
@@ -121,16 +101,22 @@ impl WeakestCable {
 /// cable `top` at M (docs/SPEC.md
 /// section 4), with the margin of section 14.1: `margin = Omega_d - omega_min` and
 /// `within_margin` when the index is defined, `|v| <= v_max` and the margin is not
-/// negative. Everything is 0 (and false) but f(v) when P or Q is infeasible.
+/// negative. Everything is 0 (and false) but f(v) when P or Q is infeasible. Without
+/// `velocity_influence`, f(v) = 1 at every speed and `speed_exceeded` is never set.
 pub fn index_of(
     robot: &Robot,
     top: WeakestCable,
     effector: Option<&TensionDistribution>,
     midline: Option<&TensionDistribution>,
     speed: f64,
+    velocity_influence: bool,
 ) -> Stability {
     let spec = robot.spec();
-    let (velocity_factor, speed_exceeded) = velocity_factor(speed, spec.speed_max);
+    let (velocity_factor, speed_exceeded) = if velocity_influence {
+        velocity_factor(speed, spec.speed_max)
+    } else {
+        (1.0, false)
+    };
     let (Some(d), Some(q)) = (effector, midline) else {
         return Stability {
             velocity_factor,

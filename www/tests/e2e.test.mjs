@@ -99,11 +99,12 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   measured.wasm_bytes = wasm;
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
-  // The module's size budget (docs/browser.md): 463 209 bytes measured with forward
-  // statics, the real-cable outputs of every pose, the speed limit and the plan, plus
-  // 4 KiB. The plan (`planPath`: the core's TOPP-RA planner, its path and the plan's
-  // files) raised it from 395 067 bytes: +68 142.
-  assert.ok(wasm <= 463209 + 4096, `wasm module is ${wasm} bytes`);
+  // The module's size budget (docs/browser.md): 479 303 bytes measured with forward
+  // statics, the real-cable outputs of every pose, the speed limit, the page's map
+  // rows, bounds and tension profiles from the core (+13 375 bytes) and the plan
+  // (`planPath`: the core's TOPP-RA planner, its path and the plan's files, +68 142),
+  // plus 4 KiB.
+  assert.ok(wasm <= 479303 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
   // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.
   assert.equal(cells, 2 * 4 * 11);
@@ -286,7 +287,11 @@ test('the workspace map finishes in the worker with the right cell count', async
   assert.match(head, /# robot: \{.*"pulleys"/);
   const rows = lines.filter((l) => !l.startsWith('#'));
   assert.equal(rows.length, cells + 1);
-  assert.equal(rows[0], 'x_m,y_m,feasible,omega_s,omega_d,tension_max_N,binding');
+  assert.equal(rows[0], 'x_m,y_m,feasible,omega_s,omega_d,tension_max_N,binding,margin,within_margin,speed_limit_m_per_s');
+  // The counts of `cablestab map`: feasible, stable, within the margin.
+  const [stable, within] = await page.$eval('#heatmap', (c) => [Number(c.dataset.stable), Number(c.dataset.within)]);
+  assert.ok(within <= stable && stable <= feasible && stable > 0, `${feasible} feasible, ${stable} stable, ${within} within`);
+  assert.match(await page.$eval('#workspace-status', (e) => e.textContent), / feasible \(.*%\), \d+ stable, \d+ within the margin/);
   // Other quantities of the same map: no recompute; the binding map is categorical.
   await page.selectOption('#workspace-quantity', 'binding');
   await page.waitForFunction(() => location.hash.includes('binding'));
