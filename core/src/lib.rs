@@ -22,7 +22,8 @@
 //! - [`real_cables`]: winch lengths, stretches and f_min of a solved pose (docs/SPEC.md 12);
 //! - [`record`]: the pose record, the one table of outputs every door derives from;
 //!   [`batch`] the records of many poses in parallel warm-started chunks;
-//! - [`unit_names`]: the FMU parameter names of the robot's fields.
+//! - [`robot_fields`] and [`pose_columns`]: the one tables of the inputs, a robot's
+//!   numbers and a pose's, that every door derives its parameters and columns from.
 //!
 //! The crate does no I/O; every door (CLI, FMU, browser) only translates.
 
@@ -36,9 +37,11 @@ pub mod forward;
 #[cfg(feature = "elastic")]
 pub mod plant;
 pub mod pose;
+pub mod pose_columns;
 pub mod real_cables;
 pub mod record;
 pub mod robot;
+pub mod robot_fields;
 pub mod sensitivity;
 pub mod single_cable;
 pub mod speed_limit;
@@ -58,7 +61,6 @@ pub mod stiffness;
 pub mod study;
 mod symmetric3;
 pub mod trajectory;
-pub mod unit_names;
 mod vec3;
 pub mod winch;
 pub mod workspace;

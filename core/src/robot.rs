@@ -112,14 +112,19 @@ fn four_points<'de, D: Deserializer<'de>>(deserializer: D) -> Result<[[f64; 3]; 
     deserializer.deserialize_seq(Points)
 }
 
+impl StabilityWeights {
+    /// The weights of docs/SPEC.md section 1: 0.5 each.
+    pub const PAPER: StabilityWeights = StabilityWeights {
+        p1: 0.5,
+        p2: 0.5,
+        q1: 0.5,
+        q2: 0.5,
+    };
+}
+
 impl Default for StabilityWeights {
     fn default() -> Self {
-        StabilityWeights {
-            p1: 0.5,
-            p2: 0.5,
-            q1: 0.5,
-            q2: 0.5,
-        }
+        StabilityWeights::PAPER
     }
 }
 
@@ -172,28 +177,34 @@ pub struct RobotSpec {
     pub omega_min: f64,
 }
 
+impl RobotSpec {
+    /// The paper's camera robot (docs/SPEC.md section 1, paper Table 1): the default
+    /// of every door, a constant so that the FMUs' start values are read off it.
+    pub const PAPER: RobotSpec = RobotSpec {
+        pulleys: [
+            [0.0, 0.0, 23.0],
+            [100.0, 0.0, 23.0],
+            [100.0, 90.0, 23.0],
+            [0.0, 90.0, 23.0],
+        ],
+        cable_density: 0.188,
+        end_effector_mass: 50.0,
+        tension_min: 10.0,
+        tension_max: 10_000.0,
+        sag_ratio_max: 0.10,
+        gravity: 9.8,
+        speed_max: 10.0,
+        weights: StabilityWeights::PAPER,
+        midline_top: None,
+        cable_stiffness: None,
+        omega_min: 0.0,
+    };
+}
+
 impl Default for RobotSpec {
-    /// The paper's camera robot (docs/SPEC.md section 1, paper Table 1).
+    /// [`RobotSpec::PAPER`].
     fn default() -> Self {
-        RobotSpec {
-            pulleys: [
-                [0.0, 0.0, 23.0],
-                [100.0, 0.0, 23.0],
-                [100.0, 90.0, 23.0],
-                [0.0, 90.0, 23.0],
-            ],
-            cable_density: 0.188,
-            end_effector_mass: 50.0,
-            tension_min: 10.0,
-            tension_max: 10_000.0,
-            sag_ratio_max: 0.10,
-            gravity: 9.8,
-            speed_max: 10.0,
-            weights: StabilityWeights::default(),
-            midline_top: None,
-            cable_stiffness: None,
-            omega_min: 0.0,
-        }
+        RobotSpec::PAPER
     }
 }
 

@@ -4,14 +4,15 @@
 //! writes every output; the FMI layers ([`crate::fmi2`], [`crate::fmi3`]) only move
 //! values and manage the call sequence.
 
+use cablestab::robot_fields::{self, robot_parameter};
 use cablestab::stability::TrajectoryWarmStart;
 use cablestab::trajectory::Spiral;
-use cablestab::{CableModel, InputError, PoseInput, Robot, RobotSpec, StabilityContext, StabilityWeights};
+use cablestab::{pose_columns, CableModel, InputError, PoseInput, Robot, StabilityContext};
 
 use cablestab::record::{self, COLUMN_COUNT};
 use cablestab::speed_limit::{Motion, SpeedLimit};
 
-use crate::variables::{vr, COUNT, FIRST_OUTPUT};
+use crate::variables::{vr, Causality, COUNT, FIRST_OUTPUT, VARIABLES};
 
 /// Where the pose comes from (parameter `trajectory_source`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,22 +42,17 @@ pub struct Setup {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParameterError(pub String);
 
-/// The FMU variable behind a field name of the core's errors, so that a message
-/// names what the user of the FMU can change.
-pub fn fmu_name(field: &str) -> &'static str {
-    if let Some(name) = cablestab::unit_names::robot_parameter(field) {
-        return name;
+/// The FMU variable(s) behind a field name of the core's errors, so that a message
+/// names what the user of the FMU can change: a robot field's parameters, a pose
+/// field's inputs (`pose.velocity` -> `vx, vy, vz`).
+pub fn fmu_name(field: &str) -> String {
+    if let Some(names) = robot_parameter(field).or_else(|| pose_columns::columns_under(field)) {
+        return names;
     }
-    match field {
-        f if f.starts_with("spiral") => "spiral_*",
-        "pose.position.x" => "x",
-        "pose.position.y" => "y",
-        "pose.position.z" => "z",
-        f if f.starts_with("pose.position") => "x, y, z",
-        f if f.starts_with("pose.velocity") => "vx, vy, vz",
-        f if f.starts_with("pose.acceleration") => "ax, ay, az",
-        f if f.starts_with("pose.external_force") => "fex, fey, fez",
-        _ => "parameters",
+    if field.starts_with("spiral") {
+        "spiral_*".into()
+    } else {
+        "parameters".into()
     }
 }
 
@@ -78,37 +74,12 @@ impl Setup {
     /// and computes z_M when `z_M = 0`.
     pub fn new(values: &[f64; COUNT]) -> Result<Setup, ParameterError> {
         let v = |r: u32| values[r as usize];
-        let pulleys = std::array::from_fn(|i| {
-            let first = vr::B1_X + 3 * i as u32;
-            [v(first), v(first + 1), v(first + 2)]
-        });
-        let z_m = v(vr::Z_M);
-        let cable_stiffness = v(vr::CABLE_STIFFNESS);
-        let spec = RobotSpec {
-            pulleys,
-            cable_density: v(vr::RHO),
-            end_effector_mass: v(vr::MASS),
-            tension_min: v(vr::T_MIN),
-            tension_max: v(vr::T_MAX),
-            sag_ratio_max: v(vr::R_MAX),
-            gravity: v(vr::GRAVITY),
-            speed_max: v(vr::V_MAX),
-            weights: StabilityWeights {
-                p1: v(vr::P1),
-                p2: v(vr::P2),
-                q1: v(vr::Q1),
-                q2: v(vr::Q2),
-            },
-            midline_top: if z_m == 0.0 { None } else { Some(z_m) },
-            // 0 is the FMU's "absent" (inextensible); anything else goes to the core,
-            // which refuses what is not a positive finite EA.
-            cable_stiffness: if cable_stiffness == 0.0 {
-                None
-            } else {
-                Some(cable_stiffness)
-            },
-            omega_min: v(vr::OMEGA_MIN),
-        };
+        let spec = robot_fields::spec_of_parameters(
+            VARIABLES
+                .iter()
+                .filter(|p| p.causality == Causality::Parameter)
+                .map(|p| (p.name, v(p.vr))),
+        );
         let model = match v(vr::CABLE_MODEL) as i32 {
             1 => CableModel::Straight,
             2 => CableModel::Catenary,
@@ -164,15 +135,8 @@ impl Setup {
     pub fn pose(&self, values: &[f64; COUNT], time: f64) -> PoseInput {
         match self.source {
             PoseSource::Spiral(spiral) => spiral.pose(time),
-            PoseSource::Inputs => {
-                let v = |r: u32| values[r as usize];
-                PoseInput {
-                    position: [v(vr::X), v(vr::Y), v(vr::Z)],
-                    velocity: [v(vr::VX), v(vr::VY), v(vr::VZ)],
-                    acceleration: [v(vr::AX), v(vr::AY), v(vr::AZ)],
-                    external_force: [v(vr::FX), v(vr::FY), v(vr::FZ)],
-                }
-            }
+            // The inputs x..fez are the pose columns, in their order.
+            PoseSource::Inputs => pose_columns::pose_of(&values[vr::X as usize..=vr::FZ as usize]),
         }
     }
 }

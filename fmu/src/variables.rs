@@ -12,7 +12,9 @@
 //! Value references are the table indices (checked by a unit test), which lets an
 //! instance keep all values in one flat array indexed by value reference.
 
+use cablestab::pose_columns::POSE_COLUMNS;
 use cablestab::record::{Inputs, COLUMNS, COLUMN_COUNT};
+use cablestab::robot_fields::{robot_field, same};
 
 pub use cablestab_fmi::variables::{Causality, Depends, Kind, Variability, Variable};
 
@@ -58,95 +60,155 @@ const fn input_group(vr: u32) -> u64 {
 }
 
 macro_rules! variables {
-    ($( $ident:ident = $vr:literal, $name:literal, $caus:ident, $var:ident, $kind:ident,
-        $unit:expr, $start:expr, $deps:ident, $desc:literal; )*) => {
+    ($( $ident:ident = $vr:literal => $make:expr; )*) => {
         /// Value references of the parameters and inputs, named as in the table.
         pub mod vr_inputs {
-            $( #[doc = $desc] pub const $ident: u32 = $vr; )*
+            $( #[doc = concat!("`", stringify!($make), "`")] pub const $ident: u32 = $vr; )*
         }
         /// Time, parameters and inputs, in value-reference order.
         const INPUTS: &[Variable] = &[
-            $( Variable {
-                name: $name,
-                vr: $vr,
-                causality: Causality::$caus,
-                variability: Variability::$var,
-                kind: Kind::$kind,
-                unit: $unit,
-                start: $start,
-                description: $desc,
-                depends: depends::$deps,
-                group: input_group($vr),
-                derivative_of: None,
-            }, )*
+            $( Variable { vr: $vr, group: input_group($vr), ..$make }, )*
         ];
     };
 }
 
 const M: Option<&str> = Some("m");
-const N: Option<&str> = Some("N");
 const NONE: Option<&str> = None;
 /// The paper's spiral at t = 0 (docs/SPEC.md section 5): P = (28.5, 20, 10) m,
 /// v = (0, R w, 0), a = (-R w^2, 0, a_z).
 const SPIRAL_SPEED: f64 = 10.0 * 0.2 * std::f64::consts::PI;
 const SPIRAL_CENTRIPETAL: f64 = -10.0 * 0.2 * std::f64::consts::PI * 0.2 * std::f64::consts::PI;
 
+/// The unit of a table's unit string: none for a pure number (`"1"`).
+const fn unit(unit: &'static str) -> Option<&'static str> {
+    if same(unit, "1") {
+        NONE
+    } else {
+        Some(unit)
+    }
+}
+
+/// A fixed parameter of the unit's own (value reference and group set by the table).
+const fn parameter(
+    name: &'static str,
+    kind: Kind,
+    unit: Option<&'static str>,
+    start: f64,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr: 0,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        kind,
+        unit,
+        start: Some(start),
+        description,
+        depends: depends::NONE,
+        group: 0,
+        derivative_of: None,
+    }
+}
+
+/// The parameter of a robot field ([`cablestab::robot_fields::ROBOT_FIELDS`]): its name, unit, description
+/// and the paper's value as the start.
+const fn robot(field: &str) -> Variable {
+    let row = robot_field(field);
+    parameter(row.parameter, Kind::Real, unit(row.unit), row.default, row.description)
+}
+
+/// [`robot`], described for this unit.
+const fn robot_described(field: &str, description: &'static str) -> Variable {
+    Variable {
+        description,
+        ..robot(field)
+    }
+}
+
+/// The input of a pose column ([`POSE_COLUMNS`]), starting at `start`.
+const fn pose(name: &str, start: f64) -> Variable {
+    let mut i = 0;
+    while !same(POSE_COLUMNS[i].name, name) {
+        i += 1;
+    }
+    let column = &POSE_COLUMNS[i];
+    Variable {
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        ..parameter(column.name, Kind::Real, unit(column.unit), start, column.description)
+    }
+}
+
+const TIME: Variable = Variable {
+    name: "time",
+    vr: 0,
+    causality: Causality::Independent,
+    variability: Variability::Continuous,
+    kind: Kind::Real,
+    unit: Some("s"),
+    start: None,
+    description: "Simulation time",
+    depends: depends::NONE,
+    group: 0,
+    derivative_of: None,
+};
+
 variables! {
-    TIME = 0, "time", Independent, Continuous, Real, Some("s"), None, NONE, "Simulation time";
+    TIME = 0 => TIME;
 
-    B1_X = 1, "B1_x", Parameter, Fixed, Real, M, Some(0.0), NONE, "Pulley exit point B1, x";
-    B1_Y = 2, "B1_y", Parameter, Fixed, Real, M, Some(0.0), NONE, "Pulley exit point B1, y";
-    B1_Z = 3, "B1_z", Parameter, Fixed, Real, M, Some(23.0), NONE, "Pulley exit point B1, z";
-    B2_X = 4, "B2_x", Parameter, Fixed, Real, M, Some(100.0), NONE, "Pulley exit point B2, x";
-    B2_Y = 5, "B2_y", Parameter, Fixed, Real, M, Some(0.0), NONE, "Pulley exit point B2, y";
-    B2_Z = 6, "B2_z", Parameter, Fixed, Real, M, Some(23.0), NONE, "Pulley exit point B2, z";
-    B3_X = 7, "B3_x", Parameter, Fixed, Real, M, Some(100.0), NONE, "Pulley exit point B3, x";
-    B3_Y = 8, "B3_y", Parameter, Fixed, Real, M, Some(90.0), NONE, "Pulley exit point B3, y";
-    B3_Z = 9, "B3_z", Parameter, Fixed, Real, M, Some(23.0), NONE, "Pulley exit point B3, z";
-    B4_X = 10, "B4_x", Parameter, Fixed, Real, M, Some(0.0), NONE, "Pulley exit point B4, x";
-    B4_Y = 11, "B4_y", Parameter, Fixed, Real, M, Some(90.0), NONE, "Pulley exit point B4, y";
-    B4_Z = 12, "B4_z", Parameter, Fixed, Real, M, Some(23.0), NONE, "Pulley exit point B4, z";
-    RHO = 13, "rho", Parameter, Fixed, Real, Some("kg/m"), Some(0.188), NONE, "Cable linear density";
-    MASS = 14, "m_p", Parameter, Fixed, Real, Some("kg"), Some(50.0), NONE, "End-effector mass";
-    T_MIN = 15, "T_min", Parameter, Fixed, Real, N, Some(10.0), NONE, "Lower tension bound (at the end-effector)";
-    T_MAX = 16, "T_max", Parameter, Fixed, Real, N, Some(10000.0), NONE, "Upper tension bound (at both ends)";
-    R_MAX = 17, "r_max", Parameter, Fixed, Real, NONE, Some(0.1), NONE, "Sag-to-span limit (catenary only)";
-    GRAVITY = 18, "g", Parameter, Fixed, Real, Some("m/s2"), Some(9.8), NONE, "Gravitational acceleration";
-    V_MAX = 19, "v_max", Parameter, Fixed, Real, Some("m/s"), Some(10.0), NONE, "Maximum extreme speed of the velocity function f(v)";
-    P1 = 20, "p1", Parameter, Fixed, Real, NONE, Some(0.5), NONE, "Weight of R_Th in the stability index";
-    P2 = 21, "p2", Parameter, Fixed, Real, NONE, Some(0.5), NONE, "Weight of R_sh in the stability index";
-    Q1 = 22, "q1", Parameter, Fixed, Real, NONE, Some(0.5), NONE, "Weight of R_Tv in the stability index";
-    Q2 = 23, "q2", Parameter, Fixed, Real, NONE, Some(0.5), NONE, "Weight of R_sv in the stability index";
-    Z_M = 24, "z_M", Parameter, Fixed, Real, M, Some(0.0), NONE, "Top of the vertical midline; 0 = computed (highest statically feasible midline point)";
-    CABLE_MODEL = 25, "cable_model", Parameter, Fixed, Integer, NONE, Some(2.0), NONE, "Cable model: 1 straight, 2 catenary";
-    VELOCITY_INFLUENCE = 26, "velocity_influence", Parameter, Fixed, Boolean, NONE, Some(1.0), NONE, "Apply the velocity function: Omega_d = Omega_s f(v) (false: Omega_d = Omega_s)";
-    TRAJECTORY_SOURCE = 27, "trajectory_source", Parameter, Fixed, Integer, NONE, Some(1.0), NONE, "Pose source: 0 the inputs, 1 the built-in spiral of the paper";
-    SPIRAL_RADIUS = 28, "spiral_R", Parameter, Fixed, Real, M, Some(10.0), NONE, "Spiral radius R";
-    SPIRAL_OMEGA = 29, "spiral_omega", Parameter, Fixed, Real, Some("rad/s"), Some(0.2 * std::f64::consts::PI), NONE, "Spiral angular speed w";
-    SPIRAL_XC = 30, "spiral_xc", Parameter, Fixed, Real, M, Some(18.5), NONE, "Spiral centre, x";
-    SPIRAL_YC = 31, "spiral_yc", Parameter, Fixed, Real, M, Some(20.0), NONE, "Spiral centre, y";
-    SPIRAL_Z0 = 32, "spiral_z0", Parameter, Fixed, Real, M, Some(10.0), NONE, "Spiral start height";
-    SPIRAL_V0 = 33, "spiral_v0", Parameter, Fixed, Real, Some("m/s"), Some(0.0), NONE, "Spiral initial vertical speed v0";
-    SPIRAL_A = 34, "spiral_a", Parameter, Fixed, Real, Some("m/s2"), Some(-0.2), NONE, "Spiral vertical acceleration a";
+    B1_X = 1 => robot("robot.pulleys[0].x");
+    B1_Y = 2 => robot("robot.pulleys[0].y");
+    B1_Z = 3 => robot("robot.pulleys[0].z");
+    B2_X = 4 => robot("robot.pulleys[1].x");
+    B2_Y = 5 => robot("robot.pulleys[1].y");
+    B2_Z = 6 => robot("robot.pulleys[1].z");
+    B3_X = 7 => robot("robot.pulleys[2].x");
+    B3_Y = 8 => robot("robot.pulleys[2].y");
+    B3_Z = 9 => robot("robot.pulleys[2].z");
+    B4_X = 10 => robot("robot.pulleys[3].x");
+    B4_Y = 11 => robot("robot.pulleys[3].y");
+    B4_Z = 12 => robot("robot.pulleys[3].z");
+    RHO = 13 => robot("robot.cable_density");
+    MASS = 14 => robot("robot.end_effector_mass");
+    T_MIN = 15 => robot("robot.tension_min");
+    T_MAX = 16 => robot("robot.tension_max");
+    R_MAX = 17 => robot("robot.sag_ratio_max");
+    GRAVITY = 18 => robot("robot.gravity");
+    V_MAX = 19 => robot("robot.speed_max");
+    P1 = 20 => robot("robot.weights.p1");
+    P2 = 21 => robot("robot.weights.p2");
+    Q1 = 22 => robot("robot.weights.q1");
+    Q2 = 23 => robot("robot.weights.q2");
+    Z_M = 24 => robot("robot.midline_top");
+    CABLE_MODEL = 25 => parameter("cable_model", Kind::Integer, NONE, 2.0, "Cable model: 1 straight, 2 catenary");
+    VELOCITY_INFLUENCE = 26 => parameter("velocity_influence", Kind::Boolean, NONE, 1.0, "Apply the velocity function: Omega_d = Omega_s f(v) (false: Omega_d = Omega_s)");
+    TRAJECTORY_SOURCE = 27 => parameter("trajectory_source", Kind::Integer, NONE, 1.0, "Pose source: 0 the inputs, 1 the built-in spiral of the paper");
+    SPIRAL_RADIUS = 28 => parameter("spiral_R", Kind::Real, M, 10.0, "Spiral radius R");
+    SPIRAL_OMEGA = 29 => parameter("spiral_omega", Kind::Real, Some("rad/s"), 0.2 * std::f64::consts::PI, "Spiral angular speed w");
+    SPIRAL_XC = 30 => parameter("spiral_xc", Kind::Real, M, 18.5, "Spiral centre, x");
+    SPIRAL_YC = 31 => parameter("spiral_yc", Kind::Real, M, 20.0, "Spiral centre, y");
+    SPIRAL_Z0 = 32 => parameter("spiral_z0", Kind::Real, M, 10.0, "Spiral start height");
+    SPIRAL_V0 = 33 => parameter("spiral_v0", Kind::Real, Some("m/s"), 0.0, "Spiral initial vertical speed v0");
+    SPIRAL_A = 34 => parameter("spiral_a", Kind::Real, Some("m/s2"), -0.2, "Spiral vertical acceleration a");
 
-    X = 35, "x", Input, Continuous, Real, M, Some(28.5), NONE, "End-effector position, x";
-    Y = 36, "y", Input, Continuous, Real, M, Some(20.0), NONE, "End-effector position, y";
-    Z = 37, "z", Input, Continuous, Real, M, Some(10.0), NONE, "End-effector position, z";
-    VX = 38, "vx", Input, Continuous, Real, Some("m/s"), Some(0.0), NONE, "End-effector velocity, x";
-    VY = 39, "vy", Input, Continuous, Real, Some("m/s"), Some(SPIRAL_SPEED), NONE, "End-effector velocity, y";
-    VZ = 40, "vz", Input, Continuous, Real, Some("m/s"), Some(0.0), NONE, "End-effector velocity, z";
-    AX = 41, "ax", Input, Continuous, Real, Some("m/s2"), Some(SPIRAL_CENTRIPETAL), NONE, "End-effector acceleration, x";
-    AY = 42, "ay", Input, Continuous, Real, Some("m/s2"), Some(0.0), NONE, "End-effector acceleration, y";
-    AZ = 43, "az", Input, Continuous, Real, Some("m/s2"), Some(-0.2), NONE, "End-effector acceleration, z";
-    FX = 44, "fex", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, x";
-    FY = 45, "fey", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, y";
-    FZ = 46, "fez", Input, Continuous, Real, N, Some(0.0), NONE, "External force on the end-effector, z";
+    X = 35 => pose("x", 28.5);
+    Y = 36 => pose("y", 20.0);
+    Z = 37 => pose("z", 10.0);
+    VX = 38 => pose("vx", 0.0);
+    VY = 39 => pose("vy", SPIRAL_SPEED);
+    VZ = 40 => pose("vz", 0.0);
+    AX = 41 => pose("ax", SPIRAL_CENTRIPETAL);
+    AY = 42 => pose("ay", 0.0);
+    AZ = 43 => pose("az", -0.2);
+    FX = 44 => pose("fex", 0.0);
+    FY = 45 => pose("fey", 0.0);
+    FZ = 46 => pose("fez", 0.0);
 
     // After the inputs so that the value references of the older variables stay.
-    CABLE_STIFFNESS = 47, "cable_stiffness", Parameter, Fixed, Real, N, Some(0.0), NONE, "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12); to drive the plant CableRobotPlant with L0_1..4, set the plant's EA here (its default is 1e6 N)";
-    OMEGA_MIN = 48, "omega_min", Parameter, Fixed, Real, NONE, Some(0.0), NONE, "Least Omega_d accepted, in [0, 1): the margin is Omega_d - omega_min (docs/SPEC.md section 14.1)";
-    SPEED_LIMIT_OUTPUTS = 49, "speed_limit_outputs", Parameter, Fixed, Boolean, NONE, Some(0.0), NONE, "Compute the speed limit outputs at every evaluation (false: they stay 0 and cost nothing; docs/SPEC.md section 14.2)";
-
+    CABLE_STIFFNESS = 47 => robot_described("robot.cable_stiffness", "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12); to drive the plant CableRobotPlant with L0_1..4, set the plant's EA here (its default is 1e6 N)");
+    OMEGA_MIN = 48 => robot("robot.omega_min");
+    SPEED_LIMIT_OUTPUTS = 49 => parameter("speed_limit_outputs", Kind::Boolean, NONE, 0.0, "Compute the speed limit outputs at every evaluation (false: they stay 0 and cost nothing; docs/SPEC.md section 14.2)");
 }
 
 /// Value reference of the first output: the outputs are the core's pose record
@@ -232,18 +294,13 @@ const fn depends_of(inputs: Inputs) -> Depends {
 /// change with the continuous inputs.
 const fn record_output(i: usize) -> Variable {
     let column = &COLUMNS[i];
-    let unit = if column.unit.len() == 1 && column.unit.as_bytes()[0] == b'1' {
-        NONE
-    } else {
-        Some(column.unit)
-    };
     Variable {
         name: column.name,
         vr: FIRST_OUTPUT + i as u32,
         causality: Causality::Output,
         variability: Variability::Continuous,
         kind: Kind::Real,
-        unit,
+        unit: unit(column.unit),
         start: None,
         description: column.description,
         depends: depends_of(column.depends),
@@ -291,21 +348,6 @@ const fn output(name: &str) -> u32 {
         i += 1;
     }
     panic!("no such record column")
-}
-
-const fn same(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
 }
 
 /// Value references, named as in the table.
@@ -367,6 +409,22 @@ mod tests {
         for (i, v) in VARIABLES.iter().enumerate() {
             assert_eq!(v.vr as usize, i, "{}", v.name);
             assert_eq!(by_name(v.name).map(|w| w.vr), Some(v.vr), "duplicate name {}", v.name);
+        }
+    }
+
+    #[test]
+    fn the_robot_and_the_pose_are_the_cores_tables() {
+        use cablestab::pose_columns::POSE_COLUMNS;
+        use cablestab::robot_fields::{by_parameter, ROBOT_FIELDS};
+        let robot: Vec<&str> = VARIABLES
+            .iter()
+            .filter(|v| by_parameter(v.name).is_some())
+            .map(|v| v.name)
+            .collect();
+        let table: Vec<&str> = ROBOT_FIELDS.iter().map(|r| r.parameter).collect();
+        assert_eq!(robot, table);
+        for (column, v) in POSE_COLUMNS.iter().zip(&VARIABLES[vr::X as usize..=vr::FZ as usize]) {
+            assert_eq!((v.name, v.causality), (column.name, Causality::Input));
         }
     }
 

@@ -4,10 +4,10 @@
 //! computes (docs/SPEC.md section 13); this module only translates.
 
 use cablestab::plant::{Plant, PlantError, PlantEvaluation, PlantInput, PlantSpec, PlantState};
-use cablestab::unit_names::robot_parameter;
-use cablestab::{CableModel, InputError, Robot, RobotSpec, StabilityWeights};
+use cablestab::robot_fields::{robot_parameter, spec_of_parameters};
+use cablestab::{CableModel, InputError, Robot};
 use cablestab_fmi::instance::{Logger, Status};
-use cablestab_fmi::variables::parameter_bits;
+use cablestab_fmi::variables::{parameter_bits, Causality};
 use cablestab_fmi::{Model, ModelInfo};
 
 use crate::variables::{vr, DERIVATIVES, EVENT_INDICATORS, STATES, VARIABLES};
@@ -36,11 +36,11 @@ pub struct Saved {
 }
 
 /// The FMU variable behind a field name of the core's errors.
-pub fn fmu_name(field: &str) -> &'static str {
-    if let Some(name) = robot_parameter(field) {
-        return name;
+pub fn fmu_name(field: &str) -> String {
+    if let Some(names) = robot_parameter(field) {
+        return names;
     }
-    match field {
+    let name = match field {
         "plant.damping" => "damping",
         "plant.axial_damping_ratio" => "axial_damping_ratio",
         "plant.tolerance" => "tolerance",
@@ -50,7 +50,8 @@ pub fn fmu_name(field: &str) -> &'static str {
         f if f.starts_with("plant.unstrained_lengths") => "L0_1 .. L0_4",
         f if f.starts_with("plant.external_force") => "fex, fey, fez",
         _ => "parameters",
-    }
+    };
+    name.into()
 }
 
 /// One line for the log: the FMU variable(s), then the core's message.
@@ -221,27 +222,13 @@ impl Model for PlantModel {
 
     fn build(values: &[f64]) -> Result<Self, String> {
         let v = |r: u32| values[r as usize];
-        let pulleys = std::array::from_fn(|i| triple(values, vr::B1_X + 3 * i as u32));
-        let z_m = v(vr::Z_M);
-        let spec = RobotSpec {
-            pulleys,
-            cable_density: v(vr::RHO),
-            end_effector_mass: v(vr::MASS),
-            tension_min: v(vr::T_MIN),
-            tension_max: v(vr::T_MAX),
-            sag_ratio_max: v(vr::R_MAX),
-            gravity: v(vr::GRAVITY),
-            speed_max: v(vr::V_MAX),
-            weights: StabilityWeights {
-                p1: v(vr::P1),
-                p2: v(vr::P2),
-                q1: v(vr::Q1),
-                q2: v(vr::Q2),
-            },
-            midline_top: if z_m == 0.0 { None } else { Some(z_m) },
-            cable_stiffness: Some(v(vr::CABLE_STIFFNESS)),
-            ..RobotSpec::default()
-        };
+        // The robot parameters; omega_min, not one of the plant's, keeps the paper's.
+        let spec = spec_of_parameters(
+            VARIABLES
+                .iter()
+                .filter(|p| p.causality == Causality::Parameter)
+                .map(|p| (p.name, v(p.vr))),
+        );
         let model = match v(vr::CABLE_MODEL) as i32 {
             1 => CableModel::Straight,
             2 => CableModel::Catenary,
