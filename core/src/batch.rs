@@ -8,13 +8,57 @@
 //! with its reason, as in every door.
 
 use crate::pose::PoseInput;
-use crate::record::{self, COLUMN_COUNT};
+use crate::record::{self, Reason, COLUMN_COUNT};
 use crate::stability::{StabilityContext, TrajectoryWarmStart};
 
 /// Poses of one warm-started run, the same in every door that evaluates many poses
 /// (`cablestab batch`, Python's `evaluate`), so that they give the same bits. A cold
 /// start costs about two warm rows, so longer chunks gain nothing measurable.
 pub const CHUNK: usize = 1024;
+
+/// What a run gives for one pose: its record ([`record::values`]), which cells hold
+/// a quantity that exists ([`record::defined`]) and why it has zeros or a clamped
+/// f(v) ([`record::reason`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row<'a> {
+    /// The record, in the order of [`record::COLUMNS`].
+    pub values: [f64; COLUMN_COUNT],
+    /// Per column, whether its quantity exists (CSV doors leave the others empty).
+    pub defined: [bool; COLUMN_COUNT],
+    /// Why the record has zeros or a clamped f(v); `None`: nothing.
+    pub reason: Option<Reason<'a>>,
+}
+
+/// Evaluates the poses of `items` in order, each warm-started from the pose before,
+/// and hands `row(i, row)` the [`Row`] of item `i`, or `None` for an item without a
+/// pose (`pose` gives `None`: a door's row that could not be read; the warm start
+/// carries over it). Stops at the first error `row` returns and returns it.
+pub fn run_warm_each<T, E>(
+    context: &StabilityContext,
+    items: &[T],
+    pose: impl Fn(&T) -> Option<&PoseInput>,
+    mut row: impl FnMut(usize, Option<Row<'_>>) -> Result<(), E>,
+) -> Result<(), E> {
+    let mut warm = TrajectoryWarmStart::default();
+    let speed_max = context.robot().spec().speed_max;
+    for (i, item) in items.iter().enumerate() {
+        let Some(pose) = pose(item) else {
+            row(i, None)?;
+            continue;
+        };
+        let evaluation = context.evaluate_along(pose, &mut warm);
+        let evaluation = evaluation.as_ref();
+        row(
+            i,
+            Some(Row {
+                values: record::values(evaluation),
+                defined: record::defined(evaluation.ok()),
+                reason: record::reason(evaluation, speed_max),
+            }),
+        )?;
+    }
+    Ok(())
+}
 
 /// Evaluates `poses` in order, each warm-started from the one before, and hands
 /// `row(i, values, reason)` the record of pose `i` ([`record::values`]) and its reason
@@ -24,14 +68,33 @@ pub fn run_warm(
     poses: &[PoseInput],
     mut row: impl FnMut(usize, [f64; COLUMN_COUNT], Option<String>),
 ) {
-    let mut warm = TrajectoryWarmStart::default();
-    let speed_max = context.robot().spec().speed_max;
-    for (i, pose) in poses.iter().enumerate() {
-        let evaluation = context.evaluate_along(pose, &mut warm);
-        let evaluation = evaluation.as_ref();
-        let why = record::reason(evaluation, speed_max).map(|r| r.to_string());
-        row(i, record::values(evaluation), why);
+    let done: Result<(), std::convert::Infallible> = run_warm_each(
+        context,
+        poses,
+        |p: &PoseInput| Some(p),
+        |i, r| {
+            // Every item is a pose, so every row is there.
+            if let Some(r) = r {
+                row(i, r.values, r.reason.map(|why| why.to_string()));
+            }
+            Ok(())
+        },
+    );
+    let Ok(()) = done;
+}
+
+/// `run(chunk)` for each chunk of [`CHUNK`] items, in parallel (with the `parallel`
+/// feature, on rayon's current pool); the results in the order of the chunks. A door
+/// that streams many poses runs each block of its input through here, each chunk a
+/// [`run_warm_each`], and gets the bits of [`records`].
+pub fn map_chunks<T: Sync, R: Send>(items: &[T], run: impl Fn(&[T]) -> R + Sync + Send) -> Vec<R> {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        items.par_chunks(CHUNK).map(run).collect()
     }
+    #[cfg(not(feature = "parallel"))]
+    items.chunks(CHUNK).map(run).collect()
 }
 
 /// The records of many poses, column by column.
@@ -105,5 +168,58 @@ mod tests {
         assert_eq!(got.columns[feasible][3], 0.0);
         assert!(got.reasons[3].as_deref().unwrap().contains("pose.velocity.y"));
         assert_eq!(got.columns[feasible][4], 1.0);
+    }
+
+    #[test]
+    fn items_without_a_pose_are_skipped_by_the_warm_start_and_an_error_stops_the_run() {
+        let context = StabilityContext::new(Robot::default(), CableModel::Catenary).unwrap();
+        let spiral = Spiral::default();
+        let poses: Vec<PoseInput> = (0..40).map(|k| spiral.pose(k as f64 * 0.05)).collect();
+        let mut plain = Vec::new();
+        run_warm(&context, &poses, |_, values, why| plain.push((values, why)));
+        // The same poses with a gap after each: the gaps give `None` and the
+        // poses the bits of the run without gaps.
+        let items: Vec<Option<PoseInput>> = poses.iter().flat_map(|&p| [Some(p), None]).collect();
+        let mut got = Vec::new();
+        let done: Result<(), ()> = run_warm_each(&context, &items, Option::as_ref, |i, row| {
+            assert_eq!(row.is_none(), items[i].is_none());
+            if let Some(row) = row {
+                assert_eq!(
+                    row.defined,
+                    record::defined(context.evaluate(&poses[i / 2], None).ok().as_ref())
+                );
+                got.push((row.values, row.reason.map(|r| r.to_string())));
+            }
+            Ok(())
+        });
+        assert_eq!(done, Ok(()));
+        assert_eq!(got.len(), plain.len());
+        for ((a, why_a), (b, why_b)) in got.iter().zip(&plain) {
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+            assert_eq!(why_a, why_b);
+        }
+        let mut seen = 0;
+        let stopped = run_warm_each(
+            &context,
+            &poses,
+            |p: &PoseInput| Some(p),
+            |i, _| {
+                seen += 1;
+                if i == 2 {
+                    Err(i)
+                } else {
+                    Ok(())
+                }
+            },
+        );
+        assert_eq!((stopped, seen), (Err(2), 3));
+    }
+
+    #[test]
+    fn chunks_are_mapped_in_order() {
+        let items: Vec<usize> = (0..3 * CHUNK + 7).collect();
+        let firsts = map_chunks(&items, |chunk| (chunk[0], chunk.len()));
+        assert_eq!(firsts, [(0, CHUNK), (CHUNK, CHUNK), (2 * CHUNK, CHUNK), (3 * CHUNK, 7)]);
+        assert!(map_chunks(&[] as &[usize], |c| c.len()).is_empty());
     }
 }

@@ -83,6 +83,17 @@ pub const POSE_COLUMNS: [PoseColumn; 12] = {
     all
 };
 
+/// The names of [`POSE_COLUMNS`], in order.
+pub const NAMES: [&str; 12] = {
+    let mut names = [""; 12];
+    let mut i = 0;
+    while i < 12 {
+        names[i] = POSE_COLUMNS[i].name;
+        i += 1;
+    }
+    names
+};
+
 /// The columns every pose file has: position, velocity, acceleration.
 pub const MOTION: &[PoseColumn] = POSE_COLUMNS.split_at(9).0;
 /// The optional tail: the external force (0 when a file has none).
@@ -145,6 +156,7 @@ mod tests {
     #[test]
     fn the_columns_in_the_order_of_the_doors() {
         let all: Vec<&str> = POSE_COLUMNS.iter().map(|c| c.name).collect();
+        assert_eq!(all, NAMES);
         assert_eq!(
             all,
             ["x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "fex", "fey", "fez"]

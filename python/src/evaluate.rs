@@ -5,7 +5,7 @@
 use cablestab::batch::CHUNK;
 use cablestab::record::{self, ColumnKind, COLUMNS};
 use cablestab::sensitivity::DetailedReport;
-use cablestab::{PoseInput, Robot, StabilityContext};
+use cablestab::{pose_columns, Robot, StabilityContext};
 use numpy::ndarray::ArrayView2;
 use numpy::{PyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyMemoryError;
@@ -17,8 +17,9 @@ use crate::records::{self, Lean, Values};
 use crate::robot::robot_arg;
 
 /// The input columns of a pose, in the order of an (N, 12) array; an (N, 9) array
-/// has no external force (the names of `cablestab batch`'s input).
-pub const POSE_COLUMNS: [&str; 12] = ["x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "fex", "fey", "fez"];
+/// has no external force: the core's pose columns
+/// ([`cablestab::pose_columns::POSE_COLUMNS`]), the names of `cablestab batch`'s input.
+pub const POSE_COLUMNS: [&str; 12] = cablestab::pose_columns::NAMES;
 
 /// Refuses a non-finite value of `view`, named by its row in the whole table
 /// (`first_row` + its row here) and its column.
@@ -206,12 +207,7 @@ pub fn pose<'py>(
     detail: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let robot = robot_arg(robot)?;
-    let pose = PoseInput {
-        position: [x, y, z],
-        velocity: [vx, vy, vz],
-        acceleration: [ax, ay, az],
-        external_force: [fex, fey, fez],
-    };
+    let pose = pose_columns::pose_of(&[x, y, z, vx, vy, vz, ax, ay, az, fex, fey, fez]);
     let model = model.to_string();
     let (report, speed_max, context) = py.detach(|| -> PyResult<_> {
         let context = context(robot, &model)?;

@@ -146,15 +146,14 @@ fn split<'a>(lean: &'a mut Lean, lengths: &[usize]) -> Vec<(Vec<Piece<'a>>, Opti
     jobs
 }
 
-/// Row `i` of an (N, 9) or (N, 12) array as a pose (no external force for 9 columns).
+/// Row `i` of an (N, 9) or (N, 12) array as a pose: its columns are the core's
+/// pose columns, in order (no external force for 9 columns).
 pub fn pose_at(view: &ArrayView2<'_, f64>, i: usize) -> PoseInput {
-    let v = |k: usize| if k < view.ncols() { view[[i, k]] } else { 0.0 };
-    PoseInput {
-        position: [v(0), v(1), v(2)],
-        velocity: [v(3), v(4), v(5)],
-        acceleration: [v(6), v(7), v(8)],
-        external_force: [v(9), v(10), v(11)],
+    let mut values = [0.0; 12];
+    for (k, value) in values.iter_mut().enumerate().take(view.ncols()) {
+        *value = view[[i, k]];
     }
+    cablestab::pose_columns::pose_of(&values)
 }
 
 /// One chunk: its rows `start..start + n` of `view`, warm-started along themselves,

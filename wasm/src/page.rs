@@ -4,6 +4,7 @@
 //! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,
 //! tested natively like [`crate::api`].
 
+use cablestab::pose_columns::{self, FORCE, MOTION};
 use cablestab::single_cable::CableGiven;
 use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4, PAPER_ZETAS};
@@ -199,9 +200,12 @@ pub fn best_omega_s(context: &StabilityContext, height: f64, nx: usize, ny: usiz
     ))
 }
 
-/// Columns of the CLI's `batch` input (`cablestab batch --input`).
-const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
-const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
+/// Columns of the CLI's `batch` input (`cablestab batch --input`): the time, then the
+/// core's pose columns ([`cablestab::pose_columns::POSE_COLUMNS`]), the external force
+/// optional.
+fn required_names() -> impl Iterator<Item = &'static str> {
+    std::iter::once("t").chain(MOTION.iter().map(|c| c.name))
+}
 /// The most rows a page trajectory may have (as `Calculator::trajectory`).
 pub const MAX_ROWS: usize = crate::api::MAX_POSES;
 
@@ -252,21 +256,33 @@ pub fn parse_trajectory_csv(
     let sep = separator(header);
     let headers: Vec<&str> = header.split(sep).map(|h| h.trim().trim_matches('"')).collect();
     let index = |column: &str| headers.iter().position(|h| *h == column);
-    let mut required = [0usize; 10];
-    for (slot, column) in required.iter_mut().zip(REQUIRED) {
-        *slot = index(column).ok_or_else(|| {
-            csv_error(format!(
-                "{name}: missing column {column:?} (need {}; {})",
-                REQUIRED.join(","),
-                found(&headers)
-            ))
-        })?;
-    }
-    let optional = OPTIONAL.map(index);
+    let need = || required_names().collect::<Vec<_>>().join(",");
+    let required = required_names()
+        .map(|column| {
+            index(column).ok_or_else(|| {
+                csv_error(format!(
+                    "{name}: missing column {column:?} (need {}; {})",
+                    need(),
+                    found(&headers)
+                ))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let optional: Vec<Option<usize>> = FORCE.iter().map(|c| index(c.name)).collect();
     let has_force = optional.iter().all(Option::is_some);
     if !has_force && optional.iter().any(Option::is_some) {
-        return Err(csv_error(format!("{name}: give all of fex,fey,fez or none")));
+        return Err(csv_error(format!(
+            "{name}: give all of {} or none",
+            pose_columns::names(FORCE, ",")
+        )));
     }
+    // The time and the pose columns, in the order of the core's table.
+    let columns: Vec<(usize, &str)> = required
+        .iter()
+        .copied()
+        .zip(required_names())
+        .chain(optional.iter().flatten().copied().zip(FORCE.iter().map(|c| c.name)))
+        .collect();
     let mut times = Vec::new();
     let mut poses = Vec::new();
     for (index, line) in lines {
@@ -300,27 +316,12 @@ pub fn parse_trajectory_csv(
                 )))
             }
         };
-        let v: Vec<f64> = required
+        let v: Vec<f64> = columns
             .iter()
-            .zip(REQUIRED)
-            .map(|(&c, label)| field(c, label))
+            .map(|&(c, label)| field(c, label))
             .collect::<Result<_, _>>()?;
-        let force = if has_force {
-            [
-                field(optional[0].unwrap_or(0), "fex")?,
-                field(optional[1].unwrap_or(0), "fey")?,
-                field(optional[2].unwrap_or(0), "fez")?,
-            ]
-        } else {
-            [0.0; 3]
-        };
         times.push(v[0]);
-        poses.push(PoseInput {
-            position: [v[1], v[2], v[3]],
-            velocity: [v[4], v[5], v[6]],
-            acceleration: [v[7], v[8], v[9]],
-            external_force: force,
-        });
+        poses.push(pose_columns::pose_of(&v[1..]));
     }
     if poses.is_empty() {
         return Err(csv_error(format!("{name}: no poses after the header")));

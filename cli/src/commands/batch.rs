@@ -1,12 +1,15 @@
 //! `cablestab batch`: a CSV of poses in, a CSV of pose records out, streamed.
 //!
-//! The input is read in blocks of [`BLOCK`] rows; each block is cut into chunks of
-//! [`CHUNK`] rows that run in parallel, each chunk warm-started within itself (the
-//! catenary optimum is unique, so chunking changes results only at round-off level),
-//! and the chunks are written in input order before the next block is read. Memory is
-//! bounded by the block, whatever the file's size.
+//! The input is read in blocks of [`BLOCK`] rows; each block goes through the core's
+//! batch ([`cablestab::batch::map_chunks`]): chunks of [`CHUNK`] rows in parallel, each
+//! a warm-started [`cablestab::batch::run_warm_each`] (the catenary optimum is unique,
+//! so chunking changes results only at round-off level), and the chunks are written in
+//! input order before the next block is read. Memory is bounded by the block, whatever
+//! the file's size.
 //!
-//! The output columns are the input columns, then the pose record of the core
+//! The input columns are `t` and the core's pose columns
+//! ([`cablestab::pose_columns::POSE_COLUMNS`]), the external force optional. The
+//! output columns are the input columns, then the pose record of the core
 //! ([`cablestab::record::COLUMNS`]), then `reason`. A cell whose quantity does not
 //! exist ([`cablestab::record::defined`]: a tension where P is infeasible, the index
 //! where it is undefined) is left empty. A row that cannot be evaluated (a value that
@@ -20,17 +23,16 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 
-use cablestab::record::{self, ColumnKind, COLUMNS};
+use cablestab::batch::{self, run_warm_each};
+use cablestab::pose_columns::{self, FORCE, MOTION};
+use cablestab::record::{self, ColumnKind, Reason, COLUMNS};
 use cablestab::speed_limit::{self, Motion, SpeedLimit};
-use cablestab::stability::TrajectoryWarmStart;
-use cablestab::{InputError, PoseInput, StabilityContext};
-use rayon::prelude::*;
+use cablestab::{PoseInput, StabilityContext};
 
 use crate::config::RobotArgs;
 
-/// Input columns; the external force columns are optional.
-const REQUIRED: [&str; 10] = ["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"];
-const OPTIONAL: [&str; 3] = ["fex", "fey", "fez"];
+/// The time column, before the pose columns ([`MOTION`], then the optional [`FORCE`]).
+const TIME: &str = "t";
 /// Rows of one parallel chunk, one warm-started run: the core's, so that the batch and
 /// Python's `evaluate` give the same bits.
 const CHUNK: usize = cablestab::batch::CHUNK;
@@ -64,33 +66,42 @@ pub struct Args {
     json: bool,
 }
 
-/// Where each input column is.
+/// Where each input column is: the time, then the pose columns.
 struct Layout {
-    required: [usize; 10],
-    force: Option<[usize; 3]>,
+    required: Vec<usize>,
+    force: Option<Vec<usize>>,
+}
+
+/// The required column names: the time, then [`MOTION`].
+fn required_names() -> impl Iterator<Item = &'static str> {
+    std::iter::once(TIME).chain(MOTION.iter().map(|c| c.name))
 }
 
 impl Layout {
     fn of(headers: &csv::StringRecord, name: &str) -> Result<Layout, String> {
         let index = |column: &str| headers.iter().position(|h| h == column);
-        let mut required = [0usize; 10];
-        for (slot, column) in required.iter_mut().zip(REQUIRED) {
-            *slot = index(column)
-                .ok_or_else(|| format!("{name}: missing column {column:?} (need {})", REQUIRED.join(",")))?;
-        }
-        let optional = OPTIONAL.map(index);
-        let force = match optional {
-            [Some(x), Some(y), Some(z)] => Some([x, y, z]),
-            [None, None, None] => None,
-            _ => return Err(format!("{name}: give all of fex,fey,fez or none")),
+        let need = || required_names().collect::<Vec<_>>().join(",");
+        let required = required_names()
+            .map(|column| index(column).ok_or_else(|| format!("{name}: missing column {column:?} (need {})", need())))
+            .collect::<Result<Vec<_>, _>>()?;
+        let optional: Vec<Option<usize>> = FORCE.iter().map(|c| index(c.name)).collect();
+        let force = if optional.iter().all(Option::is_some) {
+            Some(optional.into_iter().flatten().collect())
+        } else if optional.iter().all(Option::is_none) {
+            None
+        } else {
+            return Err(format!(
+                "{name}: give all of {} or none",
+                pose_columns::names(FORCE, ",")
+            ));
         };
         Ok(Layout { required, force })
     }
 
     fn header(&self, speed_limit: bool) -> String {
-        let mut names: Vec<&str> = REQUIRED.to_vec();
+        let mut names: Vec<&str> = required_names().collect();
         if self.force.is_some() {
-            names.extend(OPTIONAL);
+            names.extend(FORCE.iter().map(|c| c.name));
         }
         names.extend(COLUMNS.iter().map(|c| c.name));
         if speed_limit {
@@ -109,6 +120,13 @@ struct Row {
     raw: Vec<String>,
 }
 
+impl Row {
+    /// The pose of a row that was read.
+    fn pose(&self) -> Option<&PoseInput> {
+        self.parsed.as_ref().ok().map(|(_, pose)| pose)
+    }
+}
+
 fn parse_row(record: &csv::StringRecord, layout: &Layout, line: usize) -> Row {
     let field = |column: usize, label: &str| -> Result<f64, String> {
         let text = record.get(column).unwrap_or("");
@@ -119,29 +137,22 @@ fn parse_row(record: &csv::StringRecord, layout: &Layout, line: usize) -> Row {
         }
     };
     let parsed = (|| {
-        let mut v = [0.0; 10];
-        for ((slot, &column), label) in v.iter_mut().zip(&layout.required).zip(REQUIRED) {
+        // The time, then the pose columns in the order of the core's table.
+        let columns = layout.required.iter().chain(layout.force.iter().flatten());
+        let labels = required_names().chain(FORCE.iter().map(|c| c.name));
+        let mut v = [0.0; 1 + pose_columns::POSE_COLUMNS.len()];
+        let mut given = 0;
+        for ((slot, &column), label) in v.iter_mut().zip(columns).zip(labels) {
             *slot = field(column, label)?;
+            given += 1;
         }
-        let mut external_force = [0.0; 3];
-        if let Some(columns) = layout.force {
-            for ((slot, column), label) in external_force.iter_mut().zip(columns).zip(OPTIONAL) {
-                *slot = field(column, label)?;
-            }
-        }
-        let pose = PoseInput {
-            position: [v[1], v[2], v[3]],
-            velocity: [v[4], v[5], v[6]],
-            acceleration: [v[7], v[8], v[9]],
-            external_force,
-        };
-        Ok((v[0], pose))
+        Ok((v[0], pose_columns::pose_of(&v[1..given])))
     })();
     let raw = match &parsed {
         Ok(_) => Vec::new(),
         Err(_) => {
-            let mut columns: Vec<usize> = layout.required.to_vec();
-            columns.extend(layout.force.into_iter().flatten());
+            let mut columns: Vec<usize> = layout.required.clone();
+            columns.extend(layout.force.iter().flatten());
             columns
                 .iter()
                 .map(|&c| record.get(c).unwrap_or("").to_string())
@@ -161,14 +172,17 @@ struct Tally {
 }
 
 impl Tally {
-    fn count(&mut self, outcome: &Outcome) {
+    /// Counts a row: its record, or `None` for a row that could not be read.
+    fn count(&mut self, row: Option<&batch::Row>) {
         self.rows += 1;
-        match outcome {
-            Outcome::Report(report) => {
-                self.infeasible += usize::from(!report.feasible());
-                self.unstable += usize::from(report.feasible() && !report.stable());
+        match row {
+            Some(row) if !matches!(row.reason, Some(Reason::Unevaluated(_))) => {
+                let flag = |name: &str| record::index_of(name).is_some_and(|i| row.values[i] == 1.0);
+                let feasible = flag("feasible");
+                self.infeasible += usize::from(!feasible);
+                self.unstable += usize::from(feasible && !flag("stable"));
             }
-            Outcome::Refused(_) | Outcome::Unread(_) => self.unevaluated += 1,
+            _ => self.unevaluated += 1,
         }
     }
 
@@ -201,16 +215,7 @@ fn push_text(line: &mut String, text: &str) {
     }
 }
 
-/// One row's result: a report, a pose the core refused, or a row that could not be read.
-/// One lives on the stack per row and is never stored, so its size does not matter.
-#[allow(clippy::large_enum_variant)]
-enum Outcome<'a> {
-    Report(cablestab::PoseReport),
-    Refused(InputError),
-    Unread(&'a str),
-}
-
-/// Solves and formats one chunk, warm-started row to row.
+/// Solves and formats one chunk: the core's warm-started run of its rows.
 fn run_chunk(
     context: &StabilityContext,
     rows: &[Row],
@@ -218,40 +223,30 @@ fn run_chunk(
     options: &Args,
     name: &str,
 ) -> Result<(String, Tally), String> {
-    let strict = options.strict;
-    let mut warm = TrajectoryWarmStart::default();
     let mut text = String::with_capacity(rows.len() * 640);
     let mut tally = Tally::default();
-    let speed_max = context.robot().spec().speed_max;
-    for row in rows {
-        let outcome = match &row.parsed {
-            Ok((_, pose)) => match context.evaluate_along(pose, &mut warm) {
-                Ok(report) => Outcome::Report(report),
-                Err(error) => Outcome::Refused(error),
-            },
-            Err(message) => Outcome::Unread(message),
-        };
-        match (&outcome, strict) {
-            (Outcome::Refused(error), true) => return Err(format!("{name}: line {}: {error}", row.line)),
-            (Outcome::Unread(message), true) => return Err(format!("{name}: {message}")),
-            _ => {}
+    run_warm_each(context, rows, Row::pose, |i, result| {
+        let row = &rows[i];
+        if options.strict {
+            match (&result, &row.parsed) {
+                (
+                    Some(batch::Row {
+                        reason: Some(Reason::Unevaluated(error)),
+                        ..
+                    }),
+                    _,
+                ) => return Err(format!("{name}: line {}: {error}", row.line)),
+                (None, Err(message)) => return Err(format!("{name}: {message}")),
+                _ => {}
+            }
         }
         push_inputs(&mut text, row, has_force);
-        let (values, defined, why) = match &outcome {
-            Outcome::Report(report) => (
-                record::values(Ok(report)),
-                record::defined(Some(report)),
-                record::reason(Ok(report), speed_max).map(|r| r.to_string()),
-            ),
-            Outcome::Refused(error) => (
-                record::values(Err(error)),
-                record::defined(None),
-                record::reason(Err(error), speed_max).map(|r| r.to_string()),
-            ),
-            Outcome::Unread(message) => (
+        let (values, defined, why) = match (&result, &row.parsed) {
+            (Some(r), _) => (r.values, r.defined, r.reason.as_ref().map(|r| r.to_string())),
+            (None, parsed) => (
                 record::UNEVALUATED,
                 record::defined(None),
-                Some(format!("not read: {message}")),
+                parsed.as_ref().err().map(|message| format!("not read: {message}")),
             ),
         };
         for ((column, value), defined) in COLUMNS.iter().zip(values).zip(defined) {
@@ -284,8 +279,9 @@ fn run_chunk(
             push_text(&mut text, &why);
         }
         text.push('\n');
-        tally.count(&outcome);
-    }
+        tally.count(result.as_ref());
+        Ok(())
+    })?;
     Ok((text, tally))
 }
 
@@ -300,9 +296,13 @@ fn push_inputs(text: &mut String, row: &Row, has_force: bool) {
     match &row.parsed {
         Ok((time, p)) => {
             text.push_str(ryu::Buffer::new().format(*time));
-            let force = if has_force { &p.external_force[..] } else { &[] };
-            for &value in p.position.iter().chain(&p.velocity).chain(&p.acceleration).chain(force) {
-                push_value(text, ColumnKind::Real, value);
+            let given = if has_force {
+                pose_columns::POSE_COLUMNS.len()
+            } else {
+                MOTION.len()
+            };
+            for value in &pose_columns::values_of(p)[..given] {
+                push_value(text, ColumnKind::Real, *value);
             }
         }
         Err(_) => {
@@ -393,10 +393,11 @@ fn stream(
             Ok(total)
         });
         for block in read {
-            let chunks = block?
-                .par_chunks(CHUNK)
-                .map(|rows| run_chunk(context, rows, layout.force.is_some(), args, name))
-                .collect::<Result<Vec<_>, String>>()?;
+            let chunks = batch::map_chunks(&block?, |rows| {
+                run_chunk(context, rows, layout.force.is_some(), args, name)
+            })
+            .into_iter()
+            .collect::<Result<Vec<_>, String>>()?;
             if texts.send(chunks).is_err() {
                 break; // the writer failed: its error is returned below
             }
