@@ -27,6 +27,10 @@ pub struct RobotField {
     pub unit: &'static str,
     /// One line for people.
     pub description: &'static str,
+    /// Its name in a form (`Minimum tension`).
+    pub label: &'static str,
+    /// Its symbol in plain text, `_` before a subscript (`T_min`, `rho`, `EA`).
+    pub symbol: &'static str,
     /// Its value in [`RobotSpec::PAPER`] (0 when absent there).
     pub default: f64,
     /// For an optional field, what it means when absent (0): `computed`, `inextensible`.
@@ -70,16 +74,16 @@ macro_rules! fields {
             fields!(@pulley $i, $n, 2, "z"),
         ] $($rest)*)
     };
-    (@rows [$($done:tt)*] plain $field:literal, $parameter:literal, $unit:literal, $desc:literal, $($place:ident).+; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] plain $field:literal, $parameter:literal, $unit:literal, $label:literal, $symbol:literal, $desc:literal, $($place:ident).+; $($rest:tt)*) => {
         fields!(@rows [$($done)*
-            RobotField { field: $field, parameter: $parameter, unit: $unit, description: $desc,
+            RobotField { field: $field, parameter: $parameter, unit: $unit, description: $desc, label: $label, symbol: $symbol,
                 default: RobotSpec::PAPER.$($place).+, absent: None,
                 get: |s| s.$($place).+, set: |s, v| s.$($place).+ = v },
         ] $($rest)*)
     };
-    (@rows [$($done:tt)*] optional $field:literal, $parameter:literal, $unit:literal, $absent:literal, $desc:literal, $place:ident; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] optional $field:literal, $parameter:literal, $unit:literal, $label:literal, $symbol:literal, $absent:literal, $desc:literal, $place:ident; $($rest:tt)*) => {
         fields!(@rows [$($done)*
-            RobotField { field: $field, parameter: $parameter, unit: $unit, description: $desc,
+            RobotField { field: $field, parameter: $parameter, unit: $unit, description: $desc, label: $label, symbol: $symbol,
                 default: or_zero(RobotSpec::PAPER.$place), absent: Some($absent),
                 get: |s| or_zero(s.$place), set: |s, v| s.$place = nonzero(v) },
         ] $($rest)*)
@@ -90,6 +94,8 @@ macro_rules! fields {
             parameter: concat!("B", $n, "_", $name),
             unit: "m",
             description: concat!("Pulley exit point B", $n, ", ", $name),
+            label: concat!("Pulley B", $n, " ", $name),
+            symbol: concat!("B", $n, "_", $name),
             default: RobotSpec::PAPER.pulleys[$i][$axis],
             absent: None,
             get: |s| s.pulleys[$i][$axis],
@@ -104,22 +110,22 @@ pub const ROBOT_FIELDS: &[RobotField] = &fields! { @rows []
     pulley 1, "2";
     pulley 2, "3";
     pulley 3, "4";
-    plain "robot.cable_density", "rho", "kg/m", "Cable linear density", cable_density;
-    plain "robot.end_effector_mass", "m_p", "kg", "End-effector mass", end_effector_mass;
-    plain "robot.tension_min", "T_min", "N", "Lower tension bound (at the end-effector)", tension_min;
-    plain "robot.tension_max", "T_max", "N", "Upper tension bound (at both ends)", tension_max;
-    plain "robot.sag_ratio_max", "r_max", "1", "Sag-to-span limit (catenary only)", sag_ratio_max;
-    plain "robot.gravity", "g", "m/s2", "Gravitational acceleration", gravity;
-    plain "robot.speed_max", "v_max", "m/s", "Maximum extreme speed of the velocity function f(v)", speed_max;
-    plain "robot.weights.p1", "p1", "1", "Weight of R_Th in the stability index", weights.p1;
-    plain "robot.weights.p2", "p2", "1", "Weight of R_sh in the stability index", weights.p2;
-    plain "robot.weights.q1", "q1", "1", "Weight of R_Tv in the stability index", weights.q1;
-    plain "robot.weights.q2", "q2", "1", "Weight of R_sv in the stability index", weights.q2;
-    optional "robot.midline_top", "z_M", "m", "computed",
+    plain "robot.cable_density", "rho", "kg/m", "Cable density", "rho", "Cable linear density", cable_density;
+    plain "robot.end_effector_mass", "m_p", "kg", "End-effector mass", "m_p", "End-effector mass", end_effector_mass;
+    plain "robot.tension_min", "T_min", "N", "Minimum tension", "T_min", "Lower tension bound (at the end-effector)", tension_min;
+    plain "robot.tension_max", "T_max", "N", "Maximum tension", "T_max", "Upper tension bound (at both ends)", tension_max;
+    plain "robot.sag_ratio_max", "r_max", "1", "Largest sag-to-span ratio", "r_max", "Sag-to-span limit (catenary only)", sag_ratio_max;
+    plain "robot.gravity", "g", "m/s2", "Gravity", "g", "Gravitational acceleration", gravity;
+    plain "robot.speed_max", "v_max", "m/s", "Maximum speed", "v_max", "Maximum extreme speed of the velocity function f(v)", speed_max;
+    plain "robot.weights.p1", "p1", "1", "Weight p1", "p_1", "Weight of R_Th in the stability index", weights.p1;
+    plain "robot.weights.p2", "p2", "1", "Weight p2", "p_2", "Weight of R_sh in the stability index", weights.p2;
+    plain "robot.weights.q1", "q1", "1", "Weight q1", "q_1", "Weight of R_Tv in the stability index", weights.q1;
+    plain "robot.weights.q2", "q2", "1", "Weight q2", "q_2", "Weight of R_sv in the stability index", weights.q2;
+    optional "robot.midline_top", "z_M", "m", "Midline top", "z_M", "computed",
         "Top of the vertical midline; 0 = computed (highest statically feasible midline point)", midline_top;
-    optional "robot.cable_stiffness", "cable_stiffness", "N", "inextensible",
+    optional "robot.cable_stiffness", "cable_stiffness", "N", "Cable stiffness", "EA", "inextensible",
         "Axial stiffness EA of the cables; 0 = inextensible (docs/SPEC.md section 12)", cable_stiffness;
-    plain "robot.omega_min", "omega_min", "1",
+    plain "robot.omega_min", "omega_min", "1", "Least dynamic index", "omega_min",
         "Least Omega_d accepted, in [0, 1): the margin is Omega_d - omega_min (docs/SPEC.md section 14.1)", omega_min;
 };
 

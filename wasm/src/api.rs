@@ -120,6 +120,31 @@ pub fn limits() -> Value {
     })
 }
 
+/// The robot's numbers ([`cablestab::robot_fields::ROBOT_FIELDS`]), in order: `{field,
+/// parameter, unit, label, symbol, description, default, absent}` (`absent`: what an
+/// empty optional field means, or null). The page's robot form is built from here.
+pub fn robot_fields() -> Value {
+    cablestab::robot_fields::ROBOT_FIELDS
+        .iter()
+        .map(|r| {
+            json!({"field": r.field, "parameter": r.parameter, "unit": r.unit, "label": r.label,
+                   "symbol": r.symbol, "description": r.description, "default": r.default, "absent": r.absent})
+        })
+        .collect()
+}
+
+/// The paper's study inputs (docs/SPEC.md sections 1 and 5): its spiral, the spiral's
+/// pose at t = 0 and the paper robot's cable weight per metre `rho g`, N/m. The page's
+/// defaults are read from here.
+pub fn paper_defaults() -> Value {
+    let spiral = cablestab::trajectory::Spiral::default();
+    json!({
+        "spiral": json_of(&spiral).unwrap_or(Value::Null),
+        "pose": json_of(&spiral.pose(0.0)).unwrap_or(Value::Null),
+        "cable_weight": Robot::default().cable_weight_per_length(),
+    })
+}
+
 /// The paper's robot with every field filled in.
 pub fn default_robot() -> Value {
     json_of(&Robot::default()).unwrap_or(Value::Null)
@@ -540,6 +565,33 @@ pub fn series_map(study: &Study) -> BTreeMap<&str, &[f64]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_robot_fields_are_the_paper_robot_s_numbers() {
+        let fields = robot_fields();
+        let robot = default_robot();
+        let fields = fields.as_array().unwrap();
+        assert_eq!(fields.len(), cablestab::robot_fields::ROBOT_FIELDS.len());
+        assert_eq!(fields[5]["field"], json!("robot.pulleys[1].z"));
+        assert_eq!(fields[5]["default"], robot["pulleys"][1][2]);
+        let density = fields.iter().find(|f| f["field"] == "robot.cable_density").unwrap();
+        assert_eq!(density["default"], robot["cable_density"]);
+        assert_eq!(
+            (&density["label"], &density["unit"]),
+            (&json!("Cable density"), &json!("kg/m"))
+        );
+        let stiffness = fields.iter().find(|f| f["field"] == "robot.cable_stiffness").unwrap();
+        assert_eq!(stiffness["absent"], json!("inextensible"));
+    }
+
+    #[test]
+    fn the_paper_defaults_are_the_spiral_at_its_start() {
+        let defaults = paper_defaults();
+        assert_eq!(defaults["pose"]["position"], json!([28.5, 20.0, 10.0]));
+        assert_eq!(defaults["spiral"]["centre"], json!([18.5, 20.0]));
+        assert_eq!(defaults["pose"]["acceleration"][2], json!(-0.2));
+        assert_eq!(defaults["cable_weight"], json!(0.188 * 9.8));
+    }
 
     #[test]
     fn default_robot_has_every_field() {

@@ -119,6 +119,20 @@ pub fn input_limits() -> Result<JsValue, JsValue> {
     to_js(&api::limits())
 }
 
+/// The robot's numbers, one object each: `{field, parameter, unit, label, symbol,
+/// description, default, absent}` (docs/SPEC.md section 1); the robot form's fields.
+#[wasm_bindgen(js_name = robotFields)]
+pub fn robot_fields() -> Result<JsValue, JsValue> {
+    to_js(&api::robot_fields())
+}
+
+/// The paper's study inputs: `{spiral, pose, cable_weight}`, its spiral (docs/SPEC.md
+/// section 5), the spiral's pose at t = 0 and the cable weight per metre rho g (N/m).
+#[wasm_bindgen(js_name = paperDefaults)]
+pub fn paper_defaults() -> Result<JsValue, JsValue> {
+    to_js(&api::paper_defaults())
+}
+
 /// The paper's camera robot, every field filled in (docs/SPEC.md section 1).
 #[wasm_bindgen(js_name = defaultRobot)]
 pub fn default_robot() -> Result<JsValue, JsValue> {

@@ -3,11 +3,11 @@
 // state lives in the URL hash, so a link reproduces the view. Each view is a module;
 // this file starts the core and wires the page.
 
-import init, { defaultRobot, inputLimits, validateRobot } from './pkg/cablestab_wasm.js';
+import init, { defaultRobot, inputLimits, paperDefaults, validateRobot } from './pkg/cablestab_wasm.js';
 import { Heatmap } from './heatmap.js';
 import { View3D } from './view3d.js';
 import { $, $$, clearErrors, showError } from './fields.js';
-import { VIEWS, app, errorMessage, readHash, writeHash } from './state.js';
+import { VIEWS, app, errorMessage, readHash, setPaperDefaults, writeHash } from './state.js';
 import { clone, debounce, download, fmt } from './util.js';
 import { applyRobot, applyRobotForm, buildRobotForm, checkRobotForm } from './robot.js';
 import { buildPoseForm, computePose, poseFromSpiral, render3d, setPoseInputs } from './pose.js';
@@ -177,6 +177,7 @@ async function main() {
   const t0 = performance.now();
   await init();
   app.timings.load = performance.now() - t0;
+  setPaperDefaults(paperDefaults());
   app.paperRobot = defaultRobot();
   app.paperValid = validateRobot(app.paperRobot);
   $('#trajectory-limit').textContent = inputLimits().poses.toLocaleString('en').replace(/,/g, '\u202f');

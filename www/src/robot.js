@@ -1,28 +1,41 @@
 // The robot panel shared by every view: pulleys, cable and limits, weights; checked
 // by the core as the person types, the last good robot kept meanwhile.
 
-import { Calculator, MapCalculator, validateRobot } from './pkg/cablestab_wasm.js';
+import { Calculator, MapCalculator, robotFields, validateRobot } from './pkg/cablestab_wasm.js';
 import { $, $$, clearErrors, fieldRow, numberInput, showError, valueOf } from './fields.js';
 import { app, errorField, errorMessage, writeHash } from './state.js';
 import { CABLE_COLOURS, clone, fmt } from './util.js';
 
-const SCALARS = [
-  ['cable_density', 'Cable density', 'ρ', 'kg/m'],
-  ['end_effector_mass', 'End-effector mass', 'm<sub>p</sub>', 'kg'],
-  ['tension_min', 'Minimum tension', 'T<sub>min</sub>', 'N'],
-  ['tension_max', 'Maximum tension', 'T<sub>max</sub>', 'N'],
-  ['sag_ratio_max', 'Largest sag-to-span ratio', 'r<sub>max</sub>', ''],
-  ['gravity', 'Gravity', 'g', 'm/s²'],
-  ['speed_max', 'Maximum speed', 'v<sub>max</sub>', 'm/s'],
-  ['midline_top', 'Midline top', 'z<sub>M</sub>', 'm'],
-  ['cable_stiffness', 'Cable stiffness', 'EA', 'N'],
-];
+const GREEK = { rho: 'ρ', omega: 'ω' };
 
-/** Optional fields: empty means what the placeholder says (docs/SPEC.md sections 4 and 12). */
-const OPTIONAL = { midline_top: 'computed', cable_stiffness: 'inextensible' };
+/** A table symbol as HTML: `T_min` -> T<sub>min</sub>, `rho` -> ρ. */
+export function symbolHtml(symbol) {
+  const [base, sub] = symbol.split('_');
+  return `${GREEK[base] || base}${sub ? `<sub>${sub}</sub>` : ''}`;
+}
+
+/** A table unit as the page writes it: `1` (a pure number) -> none, `m/s2` -> m/s². */
+export function unitText(unit) {
+  return unit === '1' ? '' : unit.replace(/s2$/, 's²');
+}
+
+/**
+ * The robot's numbers from the core's table (`robotFields`): the pulleys' coordinates,
+ * the weights, and the other numbers, which are the form's scalar rows. An optional
+ * field left empty means what its placeholder says (docs/SPEC.md sections 4 and 12).
+ */
+function robotForm() {
+  const fields = robotFields();
+  const under = (prefix) => fields.filter((f) => f.field.startsWith(prefix));
+  const weights = under('robot.weights.');
+  const pulleys = under('robot.pulleys[');
+  const scalars = fields.filter((f) => !weights.includes(f) && !pulleys.includes(f));
+  return { pulleys, weights, scalars };
+}
 
 export function buildRobotForm() {
   const { state } = app;
+  const form = robotForm();
   const rows = $('#pulley-rows');
   rows.innerHTML = '';
   state.robot.pulleys.forEach((b, i) => {
@@ -30,9 +43,9 @@ export function buildRobotForm() {
     tr.dataset.groupLabel = `Pulley B${i + 1} (m)`;
     tr.innerHTML = `<th scope="row"><span class="dot" style="background:${CABLE_COLOURS[i]}"></span>B${i + 1}</th>`;
     let first = null;
-    ['x', 'y', 'z'].forEach((axis, k) => {
+    form.pulleys.slice(3 * i, 3 * i + 3).forEach((f, k) => {
       const td = document.createElement('td');
-      const input = numberInput({ scope: 'robot', field: `robot.pulleys[${i}].${axis}`, label: `Pulley B${i + 1} ${axis}`, unit: 'm', value: b[k] });
+      const input = numberInput({ scope: 'robot', field: f.field, label: f.label, unit: unitText(f.unit), value: b[k] });
       input.setAttribute('aria-label', input.dataset.label);
       first = first || input;
       td.appendChild(input);
@@ -45,16 +58,18 @@ export function buildRobotForm() {
   });
   const scalars = $('#robot-scalars');
   scalars.querySelectorAll('.field').forEach((n) => n.remove());
-  for (const [key, label, symbol, unit] of SCALARS) {
-    const optional = key in OPTIONAL;
-    scalars.appendChild(fieldRow({ scope: 'robot', field: `robot.${key}`, label, unit, value: state.robot[key], optional, placeholder: OPTIONAL[key] }, `${label} ${symbol}`));
+  for (const f of form.scalars) {
+    const key = f.field.slice('robot.'.length);
+    const optional = f.absent !== null;
+    scalars.appendChild(fieldRow({ scope: 'robot', field: f.field, label: f.label, unit: unitText(f.unit), value: state.robot[key], optional, placeholder: f.absent || undefined }, `${f.label} ${symbolHtml(f.symbol)}`));
   }
   const weights = $('#weights-row');
   weights.innerHTML = '';
-  for (const key of ['p1', 'p2', 'q1', 'q2']) {
+  for (const f of form.weights) {
+    const key = f.field.slice('robot.weights.'.length);
     const label = document.createElement('label');
-    const input = numberInput({ scope: 'robot', field: `robot.weights.${key}`, label: `Weight ${key}`, value: state.robot.weights[key] });
-    label.innerHTML = `${key[0]}<sub>${key[1]}</sub>`;
+    const input = numberInput({ scope: 'robot', field: f.field, label: f.label, value: state.robot.weights[key] });
+    label.innerHTML = symbolHtml(f.symbol);
     label.htmlFor = input.id;
     weights.append(label, input);
   }

@@ -7,16 +7,24 @@ export const MODELS = ['straight', 'catenary'];
 export const VIEWS = ['pose', 'study', 'workspace', 'trajectory', 'cable'];
 const KEYS = ['robot', 'pose', 'study', 'workspace', 'cable'];
 
+/** The page's defaults; the paper's pose, spiral and cable weight are the core's (setPaperDefaults). */
 export const DEFAULTS = {
   view: 'pose',
-  pose: { position: [28.5, 20, 10], velocity: [0, 2 * Math.PI, 0], acceleration: [-0.4 * Math.PI ** 2, 0, -0.2], external_force: [0, 0, 0] },
-  study: { spiral: { radius: 10, angular_speed: 0.2 * Math.PI, centre: [18.5, 20], start_height: 10, start_speed: 0, acceleration: -0.2 }, duration: 10, samples: 1001 },
+  pose: null,
+  study: { spiral: null, duration: 10, samples: 1001 },
   zeta: 0.5,
   workspace: { height: 10, nx: 201, ny: 181, model: 'catenary', quantity: 'omega_s', speed: 0, keepScale: false },
-  cable: { span: 100, rise: 13, weight: 0.188 * 9.8, given: 'horizontal_force', value: 800 },
+  cable: { span: 100, rise: 13, weight: null, given: 'horizontal_force', value: 800 },
   trajectory: { model: 'catenary' },
   model3d: 'catenary',
 };
+
+/** Fills in the paper's defaults from the core (`paperDefaults()` of the module), once it is loaded. */
+export function setPaperDefaults({ pose, spiral, cable_weight }) {
+  DEFAULTS.pose = pose;
+  DEFAULTS.study.spiral = spiral;
+  DEFAULTS.cable.weight = cable_weight;
+}
 
 /** Mutable page state shared by the views. */
 export const app = {

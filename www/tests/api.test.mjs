@@ -13,7 +13,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..')
 const pkg = path.join(root, 'target/www/pkg');
 const api = await import(path.join(pkg, 'cablestab_wasm.js'));
 api.initSync({ module: fs.readFileSync(path.join(pkg, 'cablestab_wasm_bg.wasm')) });
-const { Calculator, defaultRobot, recordColumns, validateRobot, solveCable, graSequences } = api;
+const { Calculator, defaultRobot, paperDefaults, recordColumns, robotFields, validateRobot, solveCable, graSequences } = api;
 
 const close = (got, want, rel = 1e-6) => assert.ok(Math.abs(got - want) <= rel * Math.abs(want), `${got} vs ${want}`);
 
@@ -41,6 +41,43 @@ test('defaultRobot is the paper robot and validates', () => {
   assert.equal(robot.cable_density, 0.188);
   assert.equal(robot.midline_top, null);
   assert.deepEqual(validateRobot({}), robot);
+});
+
+test('robotFields is every number of the paper robot, where the core names it', () => {
+  const robot = defaultRobot();
+  const fields = robotFields();
+  const at = (field) => {
+    const m = field.match(/^robot\.pulleys\[(\d)\]\.([xyz])$/);
+    if (m) return robot.pulleys[Number(m[1])]['xyz'.indexOf(m[2])];
+    const w = field.match(/^robot\.weights\.(\w+)$/);
+    return w ? robot.weights[w[1]] : robot[field.slice('robot.'.length)] ?? 0;
+  };
+  for (const f of fields) assert.equal(f.default, at(f.field), f.field);
+  assert.equal(fields.length, 12 + 14);
+  assert.deepEqual(fields.filter((f) => f.absent).map((f) => [f.field, f.absent]), [['robot.midline_top', 'computed'], ['robot.cable_stiffness', 'inextensible']]);
+  // A bad value of each field is refused with that field's name (or a group above it).
+  for (const f of fields.filter((g) => !g.field.startsWith('robot.weights'))) {
+    const e = thrown(() => validateRobot(setField(robot, f.field, -1e300)));
+    assert.ok(f.field.startsWith(e.field), `${f.field}: ${e.field}`);
+  }
+});
+
+/** A copy of `robot` with `field` set to `value`. */
+function setField(robot, field, value) {
+  const copy = JSON.parse(JSON.stringify(robot));
+  const m = field.match(/^robot\.pulleys\[(\d)\]\.([xyz])$/);
+  if (m) copy.pulleys[Number(m[1])]['xyz'.indexOf(m[2])] = value;
+  else copy[field.slice('robot.'.length)] = value;
+  return copy;
+}
+
+test('paperDefaults is the paper spiral and its start pose', () => {
+  const { spiral, pose, cable_weight } = paperDefaults();
+  assert.deepEqual(spiral.centre, [18.5, 20]);
+  assert.deepEqual(pose.position, [28.5, 20, 10]);
+  close(pose.velocity[1], 2 * Math.PI, 1e-15);
+  close(pose.acceleration[0], -0.4 * Math.PI * Math.PI, 1e-15);
+  assert.equal(cable_weight, defaultRobot().cable_density * defaultRobot().gravity);
 });
 
 test('a bad robot throws the core message with the field', () => {
