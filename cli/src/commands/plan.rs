@@ -195,7 +195,7 @@ fn write_outputs(
     per_interval: usize,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut poses = String::from("t,x,y,z,vx,vy,vz,ax,ay,az\n");
+    let mut poses = super::pose_header().join(",") + "\n";
     for (t, p) in plan.poses(per_interval) {
         poses += &super::pose_row(t, &p).join(",");
         poses.push('\n');

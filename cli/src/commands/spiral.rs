@@ -20,9 +20,7 @@ pub fn run(args: Args) -> Result<(), String> {
     spiral.validate().map_err(|e| e.to_string())?;
     let times = sample_times(args.spiral.duration, args.spiral.samples).map_err(|e| e.to_string())?;
     let mut writer = csv::Writer::from_path(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
-    writer
-        .write_record(["t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"])
-        .map_err(|e| e.to_string())?;
+    writer.write_record(super::pose_header()).map_err(|e| e.to_string())?;
     for t in times {
         writer
             .write_record(super::pose_row(t, &spiral.pose(t)))
