@@ -137,11 +137,19 @@ pub const fn names_without<const N: usize>(skip: Inputs) -> [&'static str; N] {
 /// The pose of `values`, given in the order of [`POSE_COLUMNS`]: nine (no external
 /// force) or twelve numbers; the columns not given are 0.
 pub fn pose_of(values: &[f64]) -> PoseInput {
-    let mut pose = PoseInput::default();
-    for (column, &value) in POSE_COLUMNS.iter().zip(values) {
-        (column.set)(&mut pose, value);
+    // The table's layout: four vectors of three (a test checks it against `set`), so
+    // a door that only reads poses keeps none of the table's accessors.
+    let mut vectors = [[0.0; 3]; 4];
+    for (i, &value) in values.iter().take(POSE_COLUMNS.len()).enumerate() {
+        vectors[i / 3][i % 3] = value;
     }
-    pose
+    let [position, velocity, acceleration, external_force] = vectors;
+    PoseInput {
+        position,
+        velocity,
+        acceleration,
+        external_force,
+    }
 }
 
 /// The twelve numbers of `pose` in the order of [`POSE_COLUMNS`].
@@ -182,6 +190,11 @@ mod tests {
             .map(|i| [1e-300, -2.5, 1e300, 5e-324][i % 4] * (i + 1) as f64)
             .collect();
         let pose = pose_of(&values);
+        let mut set = PoseInput::default();
+        for (column, &value) in POSE_COLUMNS.iter().zip(&values) {
+            (column.set)(&mut set, value);
+        }
+        assert_eq!(values_of(&set), values_of(&pose));
         assert_eq!(pose.velocity[1], values[4]);
         assert_eq!(pose.external_force[2], values[11]);
         assert_eq!(

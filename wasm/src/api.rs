@@ -121,28 +121,36 @@ pub fn limits() -> Value {
 }
 
 /// The robot's numbers ([`cablestab::robot_fields::ROBOT_FIELDS`]), in order: `{field,
-/// parameter, unit, label, symbol, description, default, absent}` (`absent`: what an
-/// empty optional field means, or null). The page's robot form is built from here.
+/// unit, label, symbol, absent}` (`absent`: what an empty optional field means, or
+/// null). The page's robot form is built from here, its values from [`default_robot`].
 pub fn robot_fields() -> Value {
     cablestab::robot_fields::ROBOT_FIELDS
         .iter()
-        .map(|r| {
-            json!({"field": r.field, "parameter": r.parameter, "unit": r.unit, "label": r.label,
-                   "symbol": r.symbol, "description": r.description, "default": r.default, "absent": r.absent})
-        })
+        .map(|r| json!({"field": r.field, "unit": r.unit, "label": r.label, "symbol": r.symbol, "absent": r.absent}))
         .collect()
 }
 
 /// The paper's study inputs (docs/SPEC.md sections 1 and 5): its spiral, the spiral's
 /// pose at t = 0 and the paper robot's cable weight per metre `rho g`, N/m. The page's
 /// defaults are read from here.
-pub fn paper_defaults() -> Value {
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PaperDefaults {
+    /// The paper's spiral.
+    pub spiral: cablestab::trajectory::Spiral,
+    /// Its pose at t = 0.
+    pub pose: PoseInput,
+    /// `rho g` of the paper's robot, N/m.
+    pub cable_weight: f64,
+}
+
+/// [`PaperDefaults`] of the paper.
+pub fn paper_defaults() -> PaperDefaults {
     let spiral = cablestab::trajectory::Spiral::default();
-    json!({
-        "spiral": json_of(&spiral).unwrap_or(Value::Null),
-        "pose": json_of(&spiral.pose(0.0)).unwrap_or(Value::Null),
-        "cable_weight": Robot::default().cable_weight_per_length(),
-    })
+    PaperDefaults {
+        spiral,
+        pose: spiral.pose(0.0),
+        cable_weight: Robot::default().cable_weight_per_length(),
+    }
 }
 
 /// The paper's robot with every field filled in.
@@ -573,9 +581,8 @@ mod tests {
         let fields = fields.as_array().unwrap();
         assert_eq!(fields.len(), cablestab::robot_fields::ROBOT_FIELDS.len());
         assert_eq!(fields[5]["field"], json!("robot.pulleys[1].z"));
-        assert_eq!(fields[5]["default"], robot["pulleys"][1][2]);
         let density = fields.iter().find(|f| f["field"] == "robot.cable_density").unwrap();
-        assert_eq!(density["default"], robot["cable_density"]);
+        assert!(robot["cable_density"].is_number());
         assert_eq!(
             (&density["label"], &density["unit"]),
             (&json!("Cable density"), &json!("kg/m"))
@@ -587,10 +594,10 @@ mod tests {
     #[test]
     fn the_paper_defaults_are_the_spiral_at_its_start() {
         let defaults = paper_defaults();
-        assert_eq!(defaults["pose"]["position"], json!([28.5, 20.0, 10.0]));
-        assert_eq!(defaults["spiral"]["centre"], json!([18.5, 20.0]));
-        assert_eq!(defaults["pose"]["acceleration"][2], json!(-0.2));
-        assert_eq!(defaults["cable_weight"], json!(0.188 * 9.8));
+        assert_eq!(defaults.pose.position, [28.5, 20.0, 10.0]);
+        assert_eq!(defaults.spiral.centre, [18.5, 20.0]);
+        assert_eq!(defaults.pose.acceleration[2], -0.2);
+        assert_eq!(defaults.cable_weight, 0.188 * 9.8);
     }
 
     #[test]

@@ -4,7 +4,7 @@
 //! checked for results that cannot be computed. Plain Rust on `serde_json::Value`,
 //! tested natively like [`crate::api`].
 
-use cablestab::pose_columns::{self, FORCE, MOTION};
+use cablestab::pose_columns::{self, NAMES};
 use cablestab::single_cable::CableGiven;
 use cablestab::stability::{PoseReport, StabilityContext};
 use cablestab::study::{StudyParameters, PAPER_EPSILON_MIN, PAPER_TABLE_3, PAPER_TABLE_4, PAPER_ZETAS};
@@ -204,7 +204,7 @@ pub fn best_omega_s(context: &StabilityContext, height: f64, nx: usize, ny: usiz
 /// core's pose columns ([`cablestab::pose_columns::POSE_COLUMNS`]), the external force
 /// optional.
 fn required_names() -> impl Iterator<Item = &'static str> {
-    std::iter::once("t").chain(MOTION.iter().map(|c| c.name))
+    std::iter::once("t").chain(NAMES[..9].iter().copied())
 }
 /// The most rows a page trajectory may have (as `Calculator::trajectory`).
 pub const MAX_ROWS: usize = crate::api::MAX_POSES;
@@ -268,12 +268,13 @@ pub fn parse_trajectory_csv(
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let optional: Vec<Option<usize>> = FORCE.iter().map(|c| index(c.name)).collect();
+    let force_names = &NAMES[9..];
+    let optional: Vec<Option<usize>> = force_names.iter().map(|c| index(c)).collect();
     let has_force = optional.iter().all(Option::is_some);
     if !has_force && optional.iter().any(Option::is_some) {
         return Err(csv_error(format!(
             "{name}: give all of {} or none",
-            pose_columns::names(FORCE, ",")
+            force_names.join(",")
         )));
     }
     // The time and the pose columns, in the order of the core's table.
@@ -281,7 +282,7 @@ pub fn parse_trajectory_csv(
         .iter()
         .copied()
         .zip(required_names())
-        .chain(optional.iter().flatten().copied().zip(FORCE.iter().map(|c| c.name)))
+        .chain(optional.iter().flatten().copied().zip(force_names.iter().copied()))
         .collect();
     let mut times = Vec::new();
     let mut poses = Vec::new();
