@@ -35,10 +35,31 @@ pub struct RobotField {
     pub default: f64,
     /// For an optional field, what it means when absent (0): `computed`, `inextensible`.
     pub absent: Option<&'static str>,
+}
+
+/// How to read and set the number of a row: kept apart from [`ROBOT_FIELDS`] (in the
+/// same order, made by the same rows), so that a door that only shows the table (the
+/// page) keeps none of the accessors.
+struct Access {
+    get: fn(&RobotSpec) -> f64,
+    set: fn(&mut RobotSpec, f64),
+}
+
+impl RobotField {
+    fn access(&self) -> &'static Access {
+        let i = ROBOT_FIELDS.iter().position(|r| r.field == self.field);
+        &ACCESS[i.expect("every row is in the table")]
+    }
+
     /// Its value in a spec (0 when absent).
-    pub get: fn(&RobotSpec) -> f64,
+    pub fn get(&self, spec: &RobotSpec) -> f64 {
+        (self.access().get)(spec)
+    }
+
     /// Sets it in a spec (0 makes an optional field absent).
-    pub set: fn(&mut RobotSpec, f64),
+    pub fn set(&self, spec: &mut RobotSpec, value: f64) {
+        (self.access().set)(spec, value)
+    }
 }
 
 impl fmt::Debug for RobotField {
@@ -63,29 +84,36 @@ fn nonzero(value: f64) -> Option<f64> {
     (value != 0.0).then_some(value)
 }
 
-/// Builds [`ROBOT_FIELDS`]: `pulley` rows become three fields (x, y, z) of pulley `i`,
-/// `plain` rows read `spec.place`, `optional` rows `spec.place` as 0 for absent.
+/// Builds [`ROBOT_FIELDS`] and [`ACCESS`] from the same rows: `pulley` rows become
+/// three fields (x, y, z) of pulley `i`, `plain` rows read `spec.place`, `optional`
+/// rows `spec.place` as 0 for absent.
 macro_rules! fields {
-    (@rows [$($done:tt)*]) => { [$($done)*] };
-    (@rows [$($done:tt)*] pulley $i:literal, $n:literal; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] [$($access:tt)*]) => { ([$($done)*], [$($access)*]) };
+    (@rows [$($done:tt)*] [$($access:tt)*] pulley $i:literal, $n:literal; $($rest:tt)*) => {
         fields!(@rows [$($done)*
             fields!(@pulley $i, $n, 0, "x"),
             fields!(@pulley $i, $n, 1, "y"),
             fields!(@pulley $i, $n, 2, "z"),
+        ] [$($access)*
+            Access { get: |s| s.pulleys[$i][0], set: |s, v| s.pulleys[$i][0] = v },
+            Access { get: |s| s.pulleys[$i][1], set: |s, v| s.pulleys[$i][1] = v },
+            Access { get: |s| s.pulleys[$i][2], set: |s, v| s.pulleys[$i][2] = v },
         ] $($rest)*)
     };
-    (@rows [$($done:tt)*] plain $field:literal, $parameter:literal, $unit:literal, $label:literal, $symbol:literal, $desc:literal, $($place:ident).+; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] [$($access:tt)*] plain $field:literal, $parameter:literal, $unit:literal, $label:literal, $symbol:literal, $desc:literal, $($place:ident).+; $($rest:tt)*) => {
         fields!(@rows [$($done)*
             RobotField { field: $field, parameter: $parameter, unit: $unit, description: $desc, label: $label, symbol: $symbol,
-                default: RobotSpec::PAPER.$($place).+, absent: None,
-                get: |s| s.$($place).+, set: |s, v| s.$($place).+ = v },
+                default: RobotSpec::PAPER.$($place).+, absent: None },
+        ] [$($access)*
+            Access { get: |s| s.$($place).+, set: |s, v| s.$($place).+ = v },
         ] $($rest)*)
     };
-    (@rows [$($done:tt)*] optional $field:literal, $parameter:literal, $unit:literal, $label:literal, $symbol:literal, $absent:literal, $desc:literal, $place:ident; $($rest:tt)*) => {
+    (@rows [$($done:tt)*] [$($access:tt)*] optional $field:literal, $parameter:literal, $unit:literal, $label:literal, $symbol:literal, $absent:literal, $desc:literal, $place:ident; $($rest:tt)*) => {
         fields!(@rows [$($done)*
             RobotField { field: $field, parameter: $parameter, unit: $unit, description: $desc, label: $label, symbol: $symbol,
-                default: or_zero(RobotSpec::PAPER.$place), absent: Some($absent),
-                get: |s| or_zero(s.$place), set: |s, v| s.$place = nonzero(v) },
+                default: or_zero(RobotSpec::PAPER.$place), absent: Some($absent) },
+        ] [$($access)*
+            Access { get: |s| or_zero(s.$place), set: |s, v| s.$place = nonzero(v) },
         ] $($rest)*)
     };
     (@pulley $i:literal, $n:literal, $axis:literal, $name:literal) => {
@@ -98,14 +126,17 @@ macro_rules! fields {
             symbol: concat!("B", $n, "_", $name),
             default: RobotSpec::PAPER.pulleys[$i][$axis],
             absent: None,
-            get: |s| s.pulleys[$i][$axis],
-            set: |s, v| s.pulleys[$i][$axis] = v,
         }
     };
 }
 
 /// The robot's numbers, in the order of the FMUs' parameters.
-pub const ROBOT_FIELDS: &[RobotField] = &fields! { @rows []
+pub const ROBOT_FIELDS: &[RobotField] = &TABLE.0;
+
+/// The accessors of [`ROBOT_FIELDS`], row by row.
+static ACCESS: [Access; ROBOT_FIELDS.len()] = TABLE.1;
+
+const TABLE: ([RobotField; 26], [Access; 26]) = fields! { @rows [] []
     pulley 0, "1";
     pulley 1, "2";
     pulley 2, "3";
@@ -190,7 +221,7 @@ pub fn spec_of_parameters<'a>(parameters: impl IntoIterator<Item = (&'a str, f64
 pub fn spec_of<'a>(values: impl IntoIterator<Item = (&'a RobotField, f64)>) -> RobotSpec {
     let mut spec = RobotSpec::PAPER;
     for (row, value) in values {
-        (row.set)(&mut spec, value);
+        row.set(&mut spec, value);
     }
     spec
 }
@@ -204,7 +235,7 @@ mod tests {
     fn every_number_of_the_paper_robot_once_and_back() {
         let paper = RobotSpec::default();
         for (i, row) in ROBOT_FIELDS.iter().enumerate() {
-            assert_eq!((row.get)(&paper).to_bits(), row.default.to_bits(), "{}", row.field);
+            assert_eq!(row.get(&paper).to_bits(), row.default.to_bits(), "{}", row.field);
             assert_eq!(robot_field(row.field).parameter, row.parameter);
             assert_eq!(
                 ROBOT_FIELDS.iter().position(|r| r.field == row.field),
@@ -246,7 +277,7 @@ mod tests {
             omega_min: 0.05,
         })
         .unwrap();
-        let copied = spec_of(ROBOT_FIELDS.iter().map(|r| (r, (r.get)(other.spec()))));
+        let copied = spec_of(ROBOT_FIELDS.iter().map(|r| (r, r.get(other.spec()))));
         assert_eq!(&copied, other.spec());
         assert_eq!(spec_of([]), paper);
         let named = spec_of_parameters([("B3_y", 91.0), ("cable_model", 1.0), ("z_M", 12.0)]);

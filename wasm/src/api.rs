@@ -130,27 +130,16 @@ pub fn robot_fields() -> Value {
         .collect()
 }
 
-/// The paper's study inputs (docs/SPEC.md sections 1 and 5): its spiral, the spiral's
-/// pose at t = 0 and the paper robot's cable weight per metre `rho g`, N/m. The page's
-/// defaults are read from here.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct PaperDefaults {
-    /// The paper's spiral.
-    pub spiral: cablestab::trajectory::Spiral,
-    /// Its pose at t = 0.
-    pub pose: PoseInput,
-    /// `rho g` of the paper's robot, N/m.
-    pub cable_weight: f64,
-}
-
-/// [`PaperDefaults`] of the paper.
-pub fn paper_defaults() -> PaperDefaults {
+/// The paper's study inputs (docs/SPEC.md sections 1 and 5): `{spiral, pose,
+/// cable_weight}`, its spiral, the spiral's pose at t = 0 and the paper robot's cable
+/// weight per metre `rho g`, N/m. The page's defaults are read from here.
+pub fn paper_defaults() -> Value {
     let spiral = cablestab::trajectory::Spiral::default();
-    PaperDefaults {
-        spiral,
-        pose: spiral.pose(0.0),
-        cable_weight: Robot::default().cable_weight_per_length(),
-    }
+    json!({
+        "spiral": json_of(&spiral).unwrap_or(Value::Null),
+        "pose": json_of(&spiral.pose(0.0)).unwrap_or(Value::Null),
+        "cable_weight": Robot::default().cable_weight_per_length(),
+    })
 }
 
 /// The paper's robot with every field filled in.
@@ -594,10 +583,10 @@ mod tests {
     #[test]
     fn the_paper_defaults_are_the_spiral_at_its_start() {
         let defaults = paper_defaults();
-        assert_eq!(defaults.pose.position, [28.5, 20.0, 10.0]);
-        assert_eq!(defaults.spiral.centre, [18.5, 20.0]);
-        assert_eq!(defaults.pose.acceleration[2], -0.2);
-        assert_eq!(defaults.cable_weight, 0.188 * 9.8);
+        assert_eq!(defaults["pose"]["position"], json!([28.5, 20.0, 10.0]));
+        assert_eq!(defaults["spiral"]["centre"], json!([18.5, 20.0]));
+        assert_eq!(defaults["pose"]["acceleration"][2], json!(-0.2));
+        assert_eq!(defaults["cable_weight"], json!(0.188 * 9.8));
     }
 
     #[test]

@@ -130,10 +130,7 @@ pub fn robot_fields() -> Result<JsValue, JsValue> {
 /// section 5), the spiral's pose at t = 0 and the cable weight per metre rho g (N/m).
 #[wasm_bindgen(js_name = paperDefaults)]
 pub fn paper_defaults() -> Result<JsValue, JsValue> {
-    // Serialised from the structs, so the objects keep their fields' order.
-    api::paper_defaults()
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| js_error(ApiError::plain(e.to_string())))
+    to_js(&api::paper_defaults())
 }
 
 /// The paper's camera robot, every field filled in (docs/SPEC.md section 1).

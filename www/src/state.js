@@ -21,7 +21,9 @@ export const DEFAULTS = {
 
 /** Fills in the paper's defaults from the core (`paperDefaults()` of the module), once it is loaded. */
 export function setPaperDefaults({ pose, spiral, cable_weight }) {
-  DEFAULTS.pose = pose;
+  // The pose in the order of its form (the URL and the exports write it so).
+  const { position, velocity, acceleration, external_force } = pose;
+  DEFAULTS.pose = { position, velocity, acceleration, external_force };
   DEFAULTS.study.spiral = spiral;
   DEFAULTS.cable.weight = cable_weight;
 }
