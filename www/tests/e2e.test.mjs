@@ -99,9 +99,10 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   measured.wasm_bytes = wasm;
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
-  // The module's size budget (docs/browser.md): 395 065 bytes measured with forward
-  // statics, the real-cable outputs of every pose and the speed limit, plus 4 KiB.
-  assert.ok(wasm <= 395065 + 4096, `wasm module is ${wasm} bytes`);
+  // The module's size budget (docs/browser.md): 402 931 bytes measured with forward
+  // statics, the real-cable outputs of every pose, the speed limit and the input
+  // tables behind the robot form, plus 4 KiB.
+  assert.ok(wasm <= 402931 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
   // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.
   assert.equal(cells, 2 * 4 * 11);
