@@ -275,7 +275,7 @@ fn bad_input_names_the_field() {
     assert_eq!(
         field(
             PlanLimits {
-                jerk_max: Some(1.0),
+                jerk_max: Some(-1.0),
                 ..base
             },
             options(10)

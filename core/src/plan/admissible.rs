@@ -18,6 +18,8 @@ pub enum Limit {
     SpeedMax,
     /// `|a| <= a_max`.
     AccelerationMax,
+    /// The jerk bound `jerk_max` (docs/SPEC.md section 15.7).
+    JerkMax,
     /// `Omega_d >= omega_min`.
     Margin,
     /// A cable bound of the distribution at P (docs/SPEC.md section 3).
@@ -40,6 +42,7 @@ impl std::fmt::Display for Limit {
         match self {
             Limit::SpeedMax => write!(f, "v_max"),
             Limit::AccelerationMax => write!(f, "a_max"),
+            Limit::JerkMax => write!(f, "jerk_max"),
             Limit::Margin => write!(f, "Omega_d >= omega_min"),
             Limit::Cable { constraint } => write!(f, "{constraint}"),
             Limit::Unstable => write!(f, "stability (Q infeasible)"),

@@ -13,9 +13,11 @@
 //! the forward pass takes at each point the largest admitted u that lands in the next
 //! set (`x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i`). The plan is then checked between the
 //! grid points and, where a pose between them fails, the sets of the two points around
-//! it are shrunk and the plan made again (section 15.4).
+//! it are shrunk and the plan made again (section 15.4). A jerk bound is a pass after
+//! TOPP-RA that lowers the profile where it is exceeded ([`jerk`], section 15.7).
 
 pub mod admissible;
+mod jerk;
 pub mod path;
 mod sets;
 
@@ -43,7 +45,8 @@ pub struct PlanLimits {
     pub v_max: f64,
     /// Largest acceleration `|a|`, m/s^2.
     pub a_max: f64,
-    /// Largest jerk, m/s^3; a bound on jerk is not supported (refused when given).
+    /// Largest jerk `|da/dt|` between grid points, m/s^3 (docs/SPEC.md section 15.7);
+    /// `None`: not bounded.
     pub jerk_max: Option<f64>,
     /// Least Omega_d accepted, in [0, 1).
     pub omega_min: f64,
@@ -83,11 +86,7 @@ impl PlanLimits {
         positive("plan.a_max", self.a_max)?;
         crate::robot::at_most("plan.a_max", self.a_max, crate::robot::MAX_COORDINATE, "m/s^2")?;
         if let Some(jerk) = self.jerk_max {
-            finite("plan.jerk_max", jerk)?;
-            return Err(InputError::invalid(
-                "plan.jerk_max",
-                "a jerk bound is not supported by this planner (second order: speed and acceleration)",
-            ));
+            positive("plan.jerk_max", jerk)?;
         }
         finite("plan.omega_min", self.omega_min)?;
         if !(0.0..1.0).contains(&self.omega_min) {
@@ -229,6 +228,21 @@ pub struct Plan {
     pub evaluations: usize,
     /// Rounds of shrinking after a failed check between grid points.
     pub repairs: usize,
+    /// What the jerk bound did, when one was given.
+    pub jerk: Option<JerkReport>,
+}
+
+/// What the jerk bound did to a plan (docs/SPEC.md section 15.7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JerkReport {
+    /// Duration of the plan without the jerk bound, s.
+    pub unbounded_duration: f64,
+    /// Largest jerk of the plan without the bound, m/s^3.
+    pub unbounded_jerk: f64,
+    /// Largest jerk of the plan, m/s^3 (at most `jerk_max`).
+    pub largest_jerk: f64,
+    /// Rounds of lowering the profile (0: the bound did not bind).
+    pub rounds: usize,
 }
 
 /// A run of intervals with the same binding.
@@ -279,6 +293,17 @@ impl Plan {
             a.t + 2.0 * (s - a.s) / denominator
         };
         (t, pose_at(&self.path.at(s), x, a.u))
+    }
+
+    /// The largest jerk of the plan (docs/SPEC.md 15.7): `|a_{i+1} - a_i| / dt_i` of its
+    /// grid poses, with `|a_0| / dt_0` and `|a_N| / dt_{N-1}` at a path end at rest.
+    pub fn largest_jerk(&self) -> f64 {
+        let path: Vec<PathPoint> = self.grid.iter().map(|g| self.path.at(g.s)).collect();
+        let s: Vec<f64> = self.grid.iter().map(|g| g.s).collect();
+        let x: Vec<f64> = self.grid.iter().map(|g| g.x).collect();
+        let u: Vec<f64> = self.grid.iter().map(|g| g.u).collect();
+        let at_rest = [x[0] == 0.0, x[x.len() - 1] == 0.0];
+        jerk::largest(&path, &s, &x, &u, at_rest)
     }
 
     /// The runs of intervals with the same binding.
@@ -372,6 +397,26 @@ pub enum PlanError {
         /// What holds it.
         limit: Limit,
     },
+    /// The jerk pass did not bring every jerk within `jerk_max`.
+    #[error("plan.jerk_max: the jerk could not be brought within {jerk_max} m/s^3 after {rounds} rounds of slowing down; use a larger jerk_max or fewer points")]
+    JerkNotConverged {
+        /// The bound asked, m/s^3.
+        jerk_max: f64,
+        /// Rounds taken.
+        rounds: usize,
+    },
+    /// The slower profile the jerk bound needs is refused by the core at a point.
+    #[error(
+        "plan.jerk_max: slowing down to keep the jerk within {jerk_max} m/s^3 makes path point {point} fail ({limit})"
+    )]
+    JerkRefused {
+        /// The bound asked, m/s^3.
+        jerk_max: f64,
+        /// The point (1-based).
+        point: usize,
+        /// What fails.
+        limit: Limit,
+    },
     /// Poses between grid points still failed after every round of shrinking.
     #[error("between path points {point} and {}: a pose still fails ({limit}) after {MAX_REPAIRS} rounds of slowing down; use more points", point + 1)]
     NotVerified {
@@ -446,9 +491,24 @@ pub fn plan(
         }
         let curve: Vec<Boundary> = curves.iter().map(|c| c.expect("computed above")).collect();
         let sets = backward(&points, &curve, limits, &parameters, &mut search)?;
-        let (x, u, bindings, failures) = forward(&points, &curve, &sets, limits, &parameters, &mut search)?;
+        let (mut x, mut u, mut bindings, failures) = forward(&points, &curve, &sets, limits, &parameters, &mut search)?;
         if failures.is_empty() {
-            return finish(path, points, &parameters, &x, &u, &curve, bindings, &search, round);
+            let jerk = limits
+                .jerk_max
+                .map(|j_max| {
+                    let tops: Vec<f64> = sets.iter().map(|set| set.0[1]).collect();
+                    let profile = (&mut x, &mut u, &mut bindings);
+                    bound_jerk(&points, &parameters, limits, j_max, &tops, profile, &mut search)
+                })
+                .transpose()?;
+            let mut plan = finish(path, points, &parameters, &x, &u, &curve, bindings, &search, round)?;
+            plan.jerk = jerk.map(|(rounds, unbounded_duration, unbounded_jerk)| JerkReport {
+                unbounded_duration,
+                unbounded_jerk,
+                largest_jerk: plan.largest_jerk(),
+                rounds,
+            });
+            return Ok(plan);
         }
         if round == MAX_REPAIRS {
             let (i, limit) = failures[0];
@@ -464,6 +524,54 @@ pub fn plan(
         }
     }
     unreachable!("the last round returns")
+}
+
+/// Applies the jerk bound to the profile `(x, u)` (docs/SPEC.md 15.7), labelling the
+/// intervals it changed; returns the rounds taken, the unbounded duration and jerk.
+fn bound_jerk(
+    points: &[GridPoint],
+    parameters: &[f64],
+    limits: &PlanLimits,
+    j_max: f64,
+    tops: &[f64],
+    (x, u, bindings): (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<Binding>),
+    search: &mut Search,
+) -> Result<(usize, f64, f64), PlanError> {
+    let path: Vec<PathPoint> = points.iter().map(|p| p.point).collect();
+    let at_rest = [limits.start_speed == 0.0, limits.end_speed == 0.0];
+    let unbounded = (
+        jerk::duration(parameters, x),
+        jerk::largest(&path, parameters, x, u, at_rest),
+    );
+    let before = x.clone();
+    let rounds =
+        jerk::limit(points, parameters, x, u, tops, at_rest, [j_max, limits.a_max], search).map_err(|failure| {
+            match failure {
+                jerk::JerkFailure::NotConverged => PlanError::JerkNotConverged {
+                    jerk_max: j_max,
+                    rounds: jerk::MAX_ROUNDS,
+                },
+                jerk::JerkFailure::Refused(i, limit) => PlanError::JerkRefused {
+                    jerk_max: j_max,
+                    point: i + 1,
+                    limit,
+                },
+            }
+        })?;
+    for i in 0..x.len() - 1 {
+        if x[i] != before[i] || x[i + 1] != before[i + 1] {
+            let phase = if u[i] > 0.0 {
+                Phase::Accelerating
+            } else {
+                Phase::Braking
+            };
+            bindings[i] = Binding {
+                phase,
+                limit: Limit::JerkMax,
+            };
+        }
+    }
+    Ok((rounds, unbounded.0, unbounded.1))
 }
 
 /// The grid points with Q solved, and the verdict of each at rest.
@@ -782,6 +890,7 @@ fn finish(
         grid,
         evaluations: search.evaluations,
         repairs,
+        jerk: None,
     })
 }
 
