@@ -109,6 +109,9 @@ fn bad_input_names_the_field_and_writes_nothing() {
     );
     run(&good, &["--a-max", "1", "--omega-min", "-0.1"], "--omega-min");
     run(&good, &["--a-max", "NaN"], "--a-max");
+    for bad in ["0", "-1", "NaN", "inf"] {
+        run(&good, &["--a-max", "1", "--j-max", bad], "--j-max");
+    }
     run(
         &file("one.csv", "x,y,z\n30,30,10\n"),
         &["--a-max", "1"],
@@ -136,4 +139,61 @@ fn bad_input_names_the_field_and_writes_nothing() {
     );
     let top = file("top.csv", "x,y,z\n50,45,10\n50,45,22.5\n");
     run(&top, &["--a-max", "1"], "fails at rest");
+}
+
+#[test]
+fn a_jerk_bound_holds_on_the_plan_csv_and_batch_finds_every_pose_safe() {
+    let dir = scratch("plan_jerk");
+    let path = dir.join("path.csv");
+    std::fs::write(&path, "x,y,z\n30,30,10\n50,40,12\n70,50,10\n").unwrap();
+    let out_dir = dir.join("out");
+    let out = cablestab(&[
+        "plan",
+        "--path",
+        path.to_str().unwrap(),
+        "--a-max",
+        "1",
+        "--v-max",
+        "4",
+        "--j-max",
+        "0.5",
+        "--points",
+        "150",
+        "--output",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("jerk: largest") && stdout.contains("jerk_max"),
+        "{stdout}"
+    );
+    let plan = std::fs::read_to_string(out_dir.join("plan.csv")).unwrap();
+    let t = column(&plan, "t");
+    let a: Vec<[f64; 3]> = {
+        let (x, y, z) = (column(&plan, "ax"), column(&plan, "ay"), column(&plan, "az"));
+        (0..t.len()).map(|k| [x[k], y[k], z[k]]).collect()
+    };
+    let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    let n = t.len();
+    // Starts and ends at rest: the acceleration is zero before and after.
+    let mut jerks = vec![norm(a[0]) / (t[1] - t[0]), norm(a[n - 1]) / (t[n - 1] - t[n - 2])];
+    for k in 0..n - 1 {
+        jerks.push(norm(std::array::from_fn(|i| a[k + 1][i] - a[k][i])) / (t[k + 1] - t[k]));
+    }
+    let largest = jerks.iter().copied().fold(0.0, f64::max);
+    assert!(largest <= 0.5 * (1.0 + 1e-6), "jerk {largest}");
+    let results = dir.join("results.csv");
+    let out = cablestab(&[
+        "batch",
+        "--input",
+        out_dir.join("plan.csv").to_str().unwrap(),
+        "--output",
+        results.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&results).unwrap();
+    let (feasible, stable) = (column(&text, "feasible"), column(&text, "stable"));
+    assert_eq!(feasible.len(), n);
+    assert!((0..n).all(|k| feasible[k] == 1.0 && stable[k] == 1.0));
 }

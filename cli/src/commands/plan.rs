@@ -41,6 +41,12 @@ pub struct Args {
     /// Largest speed |v|, m/s (default: the robot's speed_max).
     #[arg(long, allow_negative_numbers = true)]
     v_max: Option<f64>,
+    /// Largest jerk |da/dt| between grid points, m/s^3 (default: not bounded). A pass
+    /// after the time-optimal plan slows it where the jerk is above (docs/SPEC.md
+    /// section 15.7): within the bound, not time-optimal; the summary gives the
+    /// duration without the bound.
+    #[arg(long, allow_negative_numbers = true)]
+    j_max: Option<f64>,
     /// Speed at the start, m/s.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     start_speed: f64,
@@ -106,6 +112,7 @@ pub fn run(args: Args) -> Result<(), String> {
         v_max: args.v_max.unwrap_or(context.robot().spec().speed_max),
         start_speed: args.start_speed,
         end_speed: args.end_speed,
+        jerk_max: args.j_max,
         ..PlanLimits::new(&context, args.a_max)
     };
     let options = PlanOptions {
@@ -129,18 +136,10 @@ pub fn run(args: Args) -> Result<(), String> {
 /// The core's field names (`plan.a_max`) as the command's flags (`--a-max`).
 fn flag_names(message: &str) -> String {
     let mut text = message.to_string();
-    for field in [
-        "a_max",
-        "v_max",
-        "omega_min",
-        "start_speed",
-        "end_speed",
-        "points",
-        "jerk_max",
-    ] {
+    for field in ["a_max", "v_max", "omega_min", "start_speed", "end_speed", "points"] {
         text = text.replace(&format!("plan.{field}"), &format!("--{}", field.replace('_', "-")));
     }
-    text
+    text.replace("plan.jerk_max", "--j-max")
 }
 
 fn summarise(args: &Args, plan: &Plan) {
@@ -150,6 +149,7 @@ fn summarise(args: &Args, plan: &Plan) {
             "duration": plan.duration,
             "points": plan.grid.len(),
             "evaluations": plan.evaluations,
+            "jerk": plan.jerk,
             "segments": segments,
         });
         out!("{}", to_json(&summary).unwrap_or_default());
@@ -161,6 +161,14 @@ fn summarise(args: &Args, plan: &Plan) {
         plan.duration,
         plan.grid.len()
     );
+    if let Some(jerk) = &plan.jerk {
+        out!(
+            "jerk: largest {:.4} m/s^3 (without the bound {:.4} m/s^3 in {:.3} s)",
+            jerk.largest_jerk,
+            jerk.unbounded_jerk,
+            jerk.unbounded_duration
+        );
+    }
     out!(
         "{:>10} {:>10} {:>10} {:>10}  binding",
         "t from",
