@@ -1,5 +1,5 @@
 //! The jerk bound of a plan (docs/SPEC.md section 15.7): a pass after TOPP-RA, which is
-//! second order, that lowers the profile where the jerk between grid points exceeds
+//! second order, that slows the profile where the jerk between grid points exceeds
 //! `j_max`.
 //!
 //! The jerk of interval i is the finite difference of the grid poses' accelerations,
@@ -7,19 +7,21 @@
 //! point i, [`super::Plan::poses`]) and `dt_i = 2 ds_i / (sqrt(x_i) + sqrt(x_{i+1}))`:
 //! the discrete form of `j = P''' s-dot^3 + 3 P'' s-dot s-ddot + P' s-dddot`. A path end
 //! at rest adds `|a_0| / dt_0` (resp. `|a_N| / dt_{N-1}`): the acceleration is zero
-//! before the start and after the end. Where a jerk exceeds `j_max`, the pass multiplies
-//! `x` at the points it depends on by `(j_max / j)^(2/3)` (the factor that scales a
-//! jerk to `j_max` when the whole profile is scaled, jerk going as `x^(3/2)`), tapered
-//! to 1 over [`TAPER`] points on either side, and repeats until every jerk is within
-//! `j_max` (x only decreases). Then every changed `(x, u)` pair is re-checked by the
-//! core ([`GridPoint::check`] and its interval's poses); the points of a refused one
-//! are lowered by 5 % and the whole is repeated. The result is not time-optimal.
+//! before the start and after the end.
+//!
+//! Two candidates, the faster kept: jerk-limited backward and forward sweeps under the
+//! TOPP-RA profile ([`passes`], the double-S construction of L. Biagiotti and C.
+//! Melchiorri, *Trajectory Planning for Automatic Machines and Robots*, 2008, section
+//! 3.4, on the grid), and a local lowering of the profile ([`shave`]). Then every changed
+//! `(x, u)` pair is re-checked by the core ([`GridPoint::check`] and its interval's
+//! poses); where one is refused the cap is lowered there and the whole is repeated. The
+//! result is within the bound, not time-optimal.
 
 use super::admissible::{pose_at, GridPoint, Limit};
 use super::path::PathPoint;
 use super::sets::Search;
 
-/// Points on either side of a violation over which its factor tapers to 1.
+/// Least points on either side of a jerk above `j_max` over which its factor tapers to 1.
 pub const TAPER: usize = 3;
 /// Most rounds of lowering before the pass says it did not converge.
 pub const MAX_ROUNDS: usize = 200_000;
@@ -41,8 +43,6 @@ pub(crate) enum JerkFailure {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Term {
     jerk: f64,
-    /// The interval's duration, s.
-    dt: f64,
     first: usize,
     last: usize,
 }
@@ -67,7 +67,6 @@ fn terms(path: &[PathPoint], parameters: &[f64], x: &[f64], u: &[f64], at_rest: 
     if at_rest[0] {
         terms.push(Term {
             jerk: crate::pose::norm3(a[0]) / dt(0),
-            dt: dt(0),
             first: 0,
             last: 1,
         });
@@ -80,7 +79,6 @@ fn terms(path: &[PathPoint], parameters: &[f64], x: &[f64], u: &[f64], at_rest: 
             } else {
                 crate::pose::norm3(change) / dt(i)
             },
-            dt: dt(i),
             first: i,
             last: (i + 2).min(n - 1),
         });
@@ -88,7 +86,6 @@ fn terms(path: &[PathPoint], parameters: &[f64], x: &[f64], u: &[f64], at_rest: 
     if at_rest[1] {
         terms.push(Term {
             jerk: crate::pose::norm3(a[n - 1]) / dt(n - 2),
-            dt: dt(n - 2),
             first: n - 2,
             last: n - 1,
         });
@@ -104,7 +101,9 @@ pub(crate) fn largest(path: &[PathPoint], parameters: &[f64], x: &[f64], u: &[f6
         .fold(0.0, f64::max)
 }
 
-/// Lowers `x` until every jerk is within `j_max` (the ends, `x_0` and `x_N`, kept);
+/// Lowers `x` until every jerk is within `j_max` (the ends, `x_0` and `x_N`, kept): each
+/// jerk j above multiplies x at its points by `(j_max / j)^(2/3)`, tapered to 1 over as
+/// many points as the change of acceleration needs at `j_max`. Returns
 /// the rounds taken, `None` after [`MAX_ROUNDS`].
 fn shave(path: &[PathPoint], parameters: &[f64], x: &mut [f64], at_rest: [bool; 2], j_max: f64) -> Option<usize> {
     let n = x.len();
@@ -125,7 +124,7 @@ fn shave(path: &[PathPoint], parameters: &[f64], x: &mut [f64], at_rest: [bool; 
             };
             // The change of acceleration needs `jump / j_max` seconds: the taper spans
             // as many intervals as that takes.
-            let needed = term.jerk * term.dt / j_max / term.dt.max(f64::MIN_POSITIVE);
+            let needed = term.jerk / j_max;
             let taper = if needed.is_finite() {
                 (needed.ceil() as usize).clamp(TAPER, n)
             } else {

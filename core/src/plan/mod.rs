@@ -14,7 +14,7 @@
 //! set (`x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i`). The plan is then checked between the
 //! grid points and, where a pose between them fails, the sets of the two points around
 //! it are shrunk and the plan made again (section 15.4). A jerk bound is a pass after
-//! TOPP-RA that lowers the profile where it is exceeded ([`jerk`], section 15.7).
+//! TOPP-RA that lowers the profile where it is exceeded (section 15.7).
 
 pub mod admissible;
 mod jerk;
