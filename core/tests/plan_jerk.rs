@@ -164,3 +164,27 @@ fn bad_jerk_bounds_are_named() {
         Err(e) => assert!(e.to_string().contains("plan.jerk_max"), "{e}"),
     }
 }
+
+#[test]
+fn a_polyline_keeps_its_jerk_bound_through_its_corner() {
+    let context = context(CableModel::Catenary);
+    let path = Path::through(
+        context.robot(),
+        &[[30.0, 30.0, 10.0], [50.0, 30.0, 10.0], [50.0, 50.0, 11.0]],
+        Curve::Polyline,
+    )
+    .unwrap();
+    let plan = plan(&context, &path, &limits(&context, 3.0, 1.0, Some(0.8)), &options(61)).unwrap();
+    let report = plan.jerk.unwrap();
+    println!(
+        "polyline: {:.4} s against {:.4} s unbounded, {} rounds",
+        plan.duration, report.unbounded_duration, report.rounds
+    );
+    // The bounded plan stops where the unbounded one does, and nowhere else.
+    let unbounded = cablestab::plan::plan(&context, &path, &limits(&context, 3.0, 1.0, None), &options(61)).unwrap();
+    let stops = |plan: &Plan| -> Vec<usize> { (0..plan.grid.len()).filter(|&k| plan.grid[k].speed == 0.0).collect() };
+    assert_eq!(stops(&plan), stops(&unbounded));
+    assert!(jerk_of_poses(&plan) <= 0.8 * (1.0 + 1e-9));
+    assert!(plan.duration >= report.unbounded_duration);
+    assert_admitted(&context, &plan, 0.0);
+}
