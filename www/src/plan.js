@@ -6,7 +6,7 @@
 
 import { $, clearErrors, fieldRow, showError, staleScope, valueOf } from './fields.js';
 import { app, errorMessage } from './state.js';
-import { View3D } from './view3d.js';
+import { View3D, sceneCables } from './view3d.js';
 import { download, fmt } from './util.js';
 import { makePlot } from './plots.js';
 
@@ -361,13 +361,7 @@ function render3d() {
   $('#plan-at-out').textContent = `t = ${fmt(r.grid.t[k], 4)} s, ${fmt(r.grid.speed[k], 4)} m/s`;
   let report;
   try { report = app.calculator.pose(pose, r.model); } catch (e) { $('#plan-status').textContent = errorMessage(e); return; }
-  let cables = null;
-  let range = [0, 1];
-  if (report.distribution && report.profiles) {
-    cables = report.profiles.map((points, i) => ({ points, H: report.distribution.cables[i].horizontal_force }));
-    const all = report.distribution.cables.flatMap((c) => [c.tension_effector, c.tension_pulley]);
-    range = [Math.min(...all), Math.max(...all)];
-  }
+  const { cables, range } = sceneCables(report);
   view3d.setScene({ pulleys: app.calculator.robot().pulleys, midline: app.midline.centre, position: pose.position, cables, tensionRange: range });
 }
 

@@ -7,6 +7,7 @@ import { recordColumns, spiralPose } from './pkg/cablestab_wasm.js';
 import { $, clearErrors, fieldError, numberInput, setValue, showError, valueOf } from './fields.js';
 import { MODELS, app, errorField, errorMessage, numbersShown, writeHash } from './state.js';
 import { CABLE_COLOURS, clone, fmt, inputText, readNumber } from './util.js';
+import { sceneCables } from './view3d.js';
 
 export const VECTORS = [
   ['position', 'Position', 'P', 'm'],
@@ -358,13 +359,7 @@ export function render3d() {
   if (!results.pose || !view3d || !calculator) return;
   const report = results.pose[state.model3d];
   const robot = calculator.robot();
-  let cables = null;
-  let range = [0, 1];
-  if (report.distribution && report.profiles) {
-    cables = report.profiles.map((points, i) => ({ points, tensions: report.tensions[i] }));
-    const all = report.distribution.cables.flatMap((c) => [c.tension_effector, c.tension_pulley]);
-    range = [Math.min(...all), Math.max(...all)];
-  }
+  const { cables, range } = sceneCables(report);
   view3d.setScene({ pulleys: robot.pulleys, midline: app.midline.centre, position: report.pose.position, cables, tensionRange: range });
 }
 

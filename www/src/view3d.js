@@ -6,6 +6,16 @@
 
 import { CABLE_COLOURS, fmt, rgb, tensionColour } from './util.js';
 
+/** The cables of a pose report as a scene draws them (each with the core's tension along
+ * it) and the range of their end tensions: `{cables: null, range: [0, 1]}` when the
+ * report has no distribution. */
+export function sceneCables(report) {
+  if (!report.distribution || !report.profiles) return { cables: null, range: [0, 1] };
+  const cables = report.profiles.map((points, i) => ({ points, tensions: report.tensions[i] }));
+  const all = report.distribution.cables.flatMap((c) => [c.tension_effector, c.tension_pulley]);
+  return { cables, range: [Math.min(...all), Math.max(...all)] };
+}
+
 export class View3D {
   constructor(canvas, legend) {
     this.canvas = canvas;

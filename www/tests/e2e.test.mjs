@@ -99,13 +99,13 @@ test('the page loads with no console error and shows numbers within 1 s', async 
   measured.wasm_bytes = wasm;
   // Times are benchmark figures, printed with the measurements below, not asserted:
   // on a shared machine a timed test fails for reasons that are not the page's.
-  // The module's size budget (docs/browser.md): @SIZE@ bytes measured with forward
+  // The module's size budget (docs/browser.md): 508 854 bytes measured with forward
   // statics, the real-cable outputs of every pose, the speed limit, the input tables
   // behind the robot form (+7 866), the page's map rows, bounds and tension profiles
   // from the core (+13 375 bytes) and the plan
-  // (`planPath`: the core's TOPP-RA planner, its path and the plan's files, +68 142),
+  // (`planPath`: the core's TOPP-RA planner, its path and the plan's files, +68 142) with its jerk bound (+21 685),
   // plus 4 KiB.
-  assert.ok(wasm <= @SIZE_RAW@ + 4096, `wasm module is ${wasm} bytes`);
+  assert.ok(wasm <= 508854 + 4096, `wasm module is ${wasm} bytes`);
   const cells = await page.$$eval('#cable-table td[data-value]', (tds) => tds.length);
   // Nine cable quantities and the two winch rows (L0, stretch), 4 cables, 2 models.
   assert.equal(cells, 2 * 4 * 11);
