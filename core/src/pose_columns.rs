@@ -157,6 +157,26 @@ pub fn values_of(pose: &PoseInput) -> [f64; 12] {
     std::array::from_fn(|i| (POSE_COLUMNS[i].get)(pose))
 }
 
+/// One comma-separated line of numbers, each in Rust's shortest round-trip form.
+pub(crate) fn number_line(values: impl IntoIterator<Item = f64>) -> String {
+    let cells: Vec<String> = values.into_iter().map(|v| v.to_string()).collect();
+    cells.join(",") + "\n"
+}
+
+/// The header line of a pose file in `cablestab batch`'s input format, as `spiral`
+/// and `plan` write it: `t`, then the [`MOTION`] columns (`t,x,y,z,vx,vy,vz,ax,ay,az`).
+pub fn motion_header() -> String {
+    let names: Vec<&str> = std::iter::once("t").chain(MOTION.iter().map(|c| c.name)).collect();
+    names.join(",") + "\n"
+}
+
+/// The line of [`motion_header`]'s columns for `pose` at time `t`, every number in
+/// Rust's shortest round-trip form (a reader gets the same bits back).
+pub fn motion_line(t: f64, pose: &PoseInput) -> String {
+    let values = values_of(pose);
+    number_line(std::iter::once(t).chain(values.into_iter().take(MOTION.len())))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

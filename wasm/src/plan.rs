@@ -3,7 +3,7 @@
 //! `cablestab plan`) or along the paper's spiral, with the files `cablestab plan --output`
 //! writes: the poses in `batch`'s input format, the profile and the winch lengths.
 
-use cablestab::plan::{plan, Curve, Path, Plan, PlanError, PlanLimits, PlanOptions};
+use cablestab::plan::{files, plan, Curve, Path, Plan, PlanError, PlanLimits, PlanOptions};
 use cablestab::trajectory::Spiral;
 use cablestab::{PoseEvaluator, Robot, RobotSpec};
 use serde::{Deserialize, Serialize};
@@ -217,10 +217,11 @@ fn plan_json(
     });
     let segments: Vec<Value> = segments.iter().map(segment_json).collect();
     let poses: Vec<&cablestab::PoseInput> = plan_poses.iter().map(|(_, p)| p).collect();
-    let (winches, winches_error) = match winches_csv(context, plan, per_interval) {
-        Ok(text) => (Value::String(text), Value::Null),
-        Err(message) => (Value::Null, Value::String(message)),
-    };
+    let (winches, winches_error) =
+        match files::winches_csv(plan, context, per_interval).map_err(|e| format!("winch lengths: {e}")) {
+            Ok(text) => (Value::String(text), Value::Null),
+            Err(message) => (Value::Null, Value::String(message)),
+        };
     Ok(json!({
         "duration": plan.duration,
         "length": plan.path().length(),
@@ -231,8 +232,8 @@ fn plan_json(
         "grid": grid,
         "segments": segments,
         "poses": json_poses(&poses)?,
-        "plan_csv": plan_csv(plan, per_interval),
-        "profile_csv": profile_csv(plan),
+        "plan_csv": files::poses_csv(plan, per_interval),
+        "profile_csv": files::profile_csv(plan),
         "winches_csv": winches,
         "winches_error": winches_error,
     }))
@@ -273,54 +274,6 @@ fn segment_json(segment: &cablestab::plan::Segment) -> Value {
         "cable": cable,
         "text": segment.binding.to_string(),
     })
-}
-
-/// A row of numbers in Rust's shortest round-trip form, as the CLI writes them.
-fn row(values: impl IntoIterator<Item = f64>) -> String {
-    let cells: Vec<String> = values.into_iter().map(|v| v.to_string()).collect();
-    cells.join(",") + "\n"
-}
-
-/// The plan's poses in `batch`'s input format (`cablestab plan`'s plan.csv).
-pub fn plan_csv(plan: &Plan, per_interval: usize) -> String {
-    let mut text = String::from("t,x,y,z,vx,vy,vz,ax,ay,az\n");
-    for (t, p) in plan.poses(per_interval) {
-        text += &row(std::iter::once(t)
-            .chain(p.position)
-            .chain(p.velocity)
-            .chain(p.acceleration));
-    }
-    text
-}
-
-/// Each grid point's speed beside its limit curve (`cablestab plan`'s profile.csv).
-pub fn profile_csv(plan: &Plan) -> String {
-    let mut text = String::from("s,t,x,y,z,speed,speed_limit,phase,limit\n");
-    for g in &plan.grid {
-        let numbers = row([
-            g.s,
-            g.t,
-            g.position[0],
-            g.position[1],
-            g.position[2],
-            g.speed,
-            g.speed_limit,
-        ]);
-        text += &format!("{},{},{}\n", numbers.trim_end(), g.binding.phase, g.binding.limit);
-    }
-    text
-}
-
-/// The winch lengths `time,L0_1..L0_4`, an fmpy input file (`cablestab plan`'s winches.csv).
-pub fn winches_csv(context: &PoseEvaluator, plan: &Plan, per_interval: usize) -> Result<String, String> {
-    let mut text = String::from("time,L0_1,L0_2,L0_3,L0_4\n");
-    for (t, lengths) in plan
-        .winch_lengths(context, per_interval)
-        .map_err(|e| format!("winch lengths: {e}"))?
-    {
-        text += &row(std::iter::once(t).chain(lengths));
-    }
-    Ok(text)
 }
 
 #[cfg(test)]

@@ -116,21 +116,3 @@ pub fn speed_limit_line(limit: &cablestab::speed_limit::SpeedLimit) -> String {
         format!("speed limit 0 m/s: not admissible even at rest ({})", limit.binding)
     }
 }
-
-/// The header of the pose files `spiral` and `plan` write: `t`, then the core's pose
-/// columns without the external force (`t,x,y,z,vx,vy,vz,ax,ay,az`), `batch`'s input.
-pub(crate) fn pose_header() -> Vec<&'static str> {
-    std::iter::once("t")
-        .chain(cablestab::pose_columns::MOTION.iter().map(|c| c.name))
-        .collect()
-}
-
-/// A row of [`pose_header`]'s columns for `pose` at time `t`, each number in Rust's
-/// shortest round-trip form.
-pub(crate) fn pose_row(t: f64, pose: &cablestab::PoseInput) -> Vec<String> {
-    let motion = cablestab::pose_columns::MOTION.len();
-    std::iter::once(t)
-        .chain(cablestab::pose_columns::values_of(pose).into_iter().take(motion))
-        .map(|v| v.to_string())
-        .collect()
-}

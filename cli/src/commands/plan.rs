@@ -9,7 +9,7 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
-use cablestab::plan::{plan, Curve, Path, Plan, PlanLimits, PlanOptions};
+use cablestab::plan::{files, plan, Curve, Path, Plan, PlanLimits, PlanOptions};
 use cablestab::trajectory::Spiral;
 use cablestab::PoseEvaluator;
 
@@ -203,32 +203,9 @@ fn write_outputs(
     per_interval: usize,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut poses = super::pose_header().join(",") + "\n";
-    for (t, p) in plan.poses(per_interval) {
-        poses += &super::pose_row(t, &p).join(",");
-        poses.push('\n');
-    }
-    let mut profile = String::from("s,t,x,y,z,speed,speed_limit,phase,limit\n");
-    for g in &plan.grid {
-        profile += &format!(
-            "{},{},{},{},{},{},{},{},{}\n",
-            g.s,
-            g.t,
-            g.position[0],
-            g.position[1],
-            g.position[2],
-            g.speed,
-            g.speed_limit,
-            g.binding.phase,
-            g.binding.limit
-        );
-    }
-    let mut winches = String::from("time,L0_1,L0_2,L0_3,L0_4\n");
-    for (t, lengths) in plan.winch_lengths(context, per_interval).map_err(|e| e.to_string())? {
-        let row: Vec<String> = std::iter::once(t).chain(lengths).map(|v| v.to_string()).collect();
-        winches += &row.join(",");
-        winches.push('\n');
-    }
+    let poses = files::poses_csv(plan, per_interval);
+    let profile = files::profile_csv(plan);
+    let winches = files::winches_csv(plan, context, per_interval).map_err(|e| e.to_string())?;
     let files = [("plan.csv", poses), ("profile.csv", profile), ("winches.csv", winches)];
     let partial = |name: &str| dir.join(format!("{name}.partial"));
     let result = (|| {

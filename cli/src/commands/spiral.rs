@@ -1,7 +1,9 @@
 //! `cablestab spiral`: the paper's spiral as a pose CSV (the input of `batch`).
 
+use std::io::Write;
 use std::path::PathBuf;
 
+use cablestab::pose_columns;
 use cablestab::trajectory::sample_times;
 
 use crate::config::SpiralArgs;
@@ -19,14 +21,16 @@ pub fn run(args: Args) -> Result<(), String> {
     let spiral = args.spiral.spiral();
     spiral.validate().map_err(|e| e.to_string())?;
     let times = sample_times(args.spiral.duration, args.spiral.samples).map_err(|e| e.to_string())?;
-    let mut writer = csv::Writer::from_path(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
-    writer.write_record(super::pose_header()).map_err(|e| e.to_string())?;
+    let failed = |e: std::io::Error| format!("{}: {e}", args.output.display());
+    let mut writer = std::io::BufWriter::new(std::fs::File::create(&args.output).map_err(failed)?);
+    writer
+        .write_all(pose_columns::motion_header().as_bytes())
+        .map_err(failed)?;
     for t in times {
-        writer
-            .write_record(super::pose_row(t, &spiral.pose(t)))
-            .map_err(|e| e.to_string())?;
+        let line = pose_columns::motion_line(t, &spiral.pose(t));
+        writer.write_all(line.as_bytes()).map_err(failed)?;
     }
-    writer.flush().map_err(|e| e.to_string())?;
+    writer.flush().map_err(failed)?;
     out!(
         "{} poses of the paper's spiral written to {}",
         args.spiral.samples,

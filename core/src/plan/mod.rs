@@ -17,6 +17,7 @@
 //! TOPP-RA that lowers the profile where it is exceeded (section 15.7).
 
 pub mod admissible;
+pub mod files;
 mod jerk;
 pub mod path;
 mod sets;
