@@ -112,6 +112,7 @@ def plan(
     omega_min: Optional[float] = None,
     cable_stiffness: Optional[float] = None,
     winches: bool = True,
+    jerk_max: Optional[float] = None,
 ) -> Dict[str, Any]:
     """`path` None is the paper's spiral; `points` None means 200, `per_interval` None 1."""
 def simulate(

@@ -133,6 +133,7 @@ def plan(
     a_max: float,
     *,
     v_max: Optional[float] = None,
+    jerk_max: Optional[float] = None,
     start_speed: float = 0.0,
     end_speed: float = 0.0,
     points: int = 200,
@@ -158,6 +159,8 @@ def plan(
         ``"spiral"`` (the paper's spiral, 10 s)
     a_max : largest acceleration |a| [m/s^2], > 0
     v_max : largest speed |v| [m/s] (default: the robot's ``speed_max``)
+    jerk_max : largest jerk [m/s^3] on every grid interval (docs/SPEC.md section
+        15.7: a pass after TOPP-RA, not time-optimal; default: no bound)
     start_speed, end_speed : speeds at the ends [m/s] (default at rest)
     points : grid points along the path (2..100000)
     per_interval : poses per grid interval in the result (1..1000)
@@ -178,7 +181,8 @@ def plan(
     ``speed`` beside ``speed_limit`` (the limit curve) [m/s], and ``phase`` and
     ``limit`` of the interval that starts there, categoricals), ``segments`` (the runs
     of one binding, as ``plan --json``) and ``winches`` (``time``, ``L0_1``..``L0_4``
-    [m], the plant FMU's input table; with ``winches=True``).
+    [m], the plant FMU's input table; with ``winches=True``) and, with ``jerk_max``,
+    ``jerk`` (what the bound did: the durations and largest jerks, as ``plan --json``).
 
     Raises ``InputError`` naming the keyword (``a_max``, ``omega_min``, ...) or the
     waypoint (``path[3]``, counted from 0: NaN, repeated, outside the workspace);
@@ -187,7 +191,7 @@ def plan(
     import pandas as pd
 
     values = {"a_max": a_max, "start_speed": start_speed, "end_speed": end_speed}
-    values.update({n: v for n, v in (("v_max", v_max), ("omega_min", omega_min),
+    values.update({n: v for n, v in (("v_max", v_max), ("jerk_max", jerk_max), ("omega_min", omega_min),
                                      ("cable_stiffness", cable_stiffness)) if v is not None})
     checked = {name: real(name, value) for name, value in values.items()}
     if isinstance(path, str):
@@ -205,13 +209,16 @@ def plan(
             raise input_error("path", f"expected an (N, 3) array of x, y, z waypoints, got {waypoints.shape}")
     result = _core.plan(robot, waypoints, checked["a_max"], checked.get("v_max"), checked["start_speed"],
                         checked["end_speed"], points, per_interval, text("curve", curve), text("model", model),
-                        checked.get("omega_min"), checked.get("cable_stiffness"), bool(winches))
+                        checked.get("omega_min"), checked.get("cable_stiffness"), bool(winches),
+                        checked.get("jerk_max"))
     poses = pd.DataFrame(result["poses"])
     profile = pd.DataFrame(result["profile"])
     for name in ("phase", "limit"):
         profile[name] = pd.Categorical(profile[name])
     poses.attrs.update(duration=result["duration"], evaluations=result["evaluations"],
                        repairs=result["repairs"], profile=profile, segments=result["segments"])
+    if "jerk" in result:
+        poses.attrs["jerk"] = result["jerk"]
     if winches:
         poses.attrs["winches"] = pd.DataFrame(result["winches"])
     return poses

@@ -154,21 +154,22 @@ fn winches_dict<'py>(
 
 /// plan(robot, path, a_max, v_max=None, start_speed=0.0, end_speed=0.0, points=200,
 ///      per_interval=1, curve="spline", model="catenary", omega_min=None,
-///      cable_stiffness=None, winches=True) -> dict
+///      cable_stiffness=None, winches=True, jerk_max=None) -> dict
 ///
 /// The fastest safe plan (docs/SPEC.md section 15) along `path`, an (N, 3) array of
 /// x, y, z waypoints (m), or None for the paper's spiral (10 s), with `cablestab
 /// plan`'s options: `a_max` (m/s^2), `v_max` (m/s, default the robot's speed_max),
 /// the start and end speeds (m/s), the grid `points`, the poses `per_interval`, the
 /// `curve` ("spline" or "polyline"), the cable `model`, and the robot's `omega_min`
-/// and `cable_stiffness` (N) overridden when given. Returns `duration` (s),
+/// and `cable_stiffness` (N) overridden when given, and `jerk_max` (m/s^3, a bound on
+/// the jerk, section 15.7; None: no bound). Returns `duration` (s),
 /// `evaluations`, `repairs`, `poses` and `profile` (dicts of arrays, as plan.csv and
 /// profile.csv), `segments` (as `--json`) and, with `winches`, the winch lengths (as
-/// winches.csv).
+/// winches.csv) and `jerk` (with `jerk_max`: the summary `plan --json` gives).
 #[pyfunction]
 #[pyo3(signature = (robot, path, a_max, v_max=None, start_speed=0.0, end_speed=0.0, points=None,
                     per_interval=None, curve="spline", model="catenary", omega_min=None,
-                    cable_stiffness=None, winches=true))]
+                    cable_stiffness=None, winches=true, jerk_max=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan<'py>(
     py: Python<'py>,
@@ -185,6 +186,7 @@ pub fn plan<'py>(
     omega_min: Option<f64>,
     cable_stiffness: Option<f64>,
     winches: bool,
+    jerk_max: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let robot = robot_with(robot_arg(robot)?, omega_min, cable_stiffness)?;
     let model = self::model(model)?;
@@ -203,6 +205,7 @@ pub fn plan<'py>(
             v_max: v_max.unwrap_or(context.robot().spec().speed_max),
             start_speed,
             end_speed,
+            jerk_max,
             ..PlanLimits::new(&context, a_max)
         };
         let options = PlanOptions {
@@ -221,6 +224,9 @@ pub fn plan<'py>(
     dict.set_item("segments", to_python(py, &plan.segments())?)?;
     if winches {
         dict.set_item("winches", winches_dict(py, &plan, &context, per_interval)?)?;
+    }
+    if let Some(jerk) = &plan.jerk {
+        dict.set_item("jerk", to_python(py, jerk)?)?;
     }
     Ok(dict)
 }

@@ -169,6 +169,18 @@ def test_a_polyline_plan_with_every_option_is_the_cli_s(cli, tmp_path):
     assert again.equals(frame) and "winches" not in again.attrs
 
 
+def test_a_jerk_bounded_plan_is_the_cli_s_bit_for_bit(cli, tmp_path):
+    summary, files = plan_files(cli, tmp_path, "--spiral", "--a-max", 3, "--v-max", 5, "--j-max", 2,
+                                "--points", 60)
+    frame = cablestab.plan(None, "spiral", 3.0, v_max=5.0, jerk_max=2.0, points=60)
+    assert_plan_matches(frame, summary, files)
+    assert frame.attrs["jerk"] == summary["jerk"]
+    assert frame.attrs["jerk"]["largest_jerk"] <= 2.0
+    unbounded = cablestab.plan(None, "spiral", 3.0, v_max=5.0, points=60, winches=False)
+    assert "jerk" not in unbounded.attrs
+    assert frame.attrs["duration"] >= unbounded.attrs["duration"]
+
+
 def test_the_plan_re_checked_by_evaluate_keeps_the_margin():
     frame = cablestab.plan(None, "spiral", 1.0, points=30, omega_min=0.02, per_interval=4, winches=False)
     record = cablestab.evaluate({"omega_min": 0.02}, frame[MOTION].to_numpy())
@@ -184,6 +196,10 @@ BAD_PLANS = [
     ({"omega_min": -0.1}, "omega_min"),
     ({"v_max": 50.0}, "v_max"),
     ({"start_speed": -1.0}, "start_speed"),
+    ({"jerk_max": 0.0}, "jerk_max"),
+    ({"jerk_max": -1e-300}, "jerk_max"),
+    ({"jerk_max": float("inf")}, "jerk_max"),
+    ({"jerk_max": float("nan")}, "jerk_max"),
     ({"points": 1}, "points"),
     ({"points": 2.5}, "points"),
     ({"per_interval": 0}, "per_interval"),
