@@ -180,11 +180,24 @@ fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
     (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }
 
+/// The `--config` that builds the tests' libraries of the platforms this machine can
+/// only link, never run (macOS: no runner here, where Windows has wine and aarch64
+/// qemu), at opt-level 0: the tests read only their export tables, which the
+/// opt-level does not change, for about half the CPU of opt-level 1.
+const LINK_ONLY_CONFIG: &str = "profile.fmu-test.opt-level=0";
+
+/// Whether the tests can run `platform`'s binaries on this machine (natively, under
+/// wine or under qemu).
+fn runs_here(platform: &Platform) -> bool {
+    !platform.rust_target.ends_with("apple-darwin")
+}
+
 /// Builds the libraries in cargo profile `profile` for every platform the machine can
-/// build: all of them in one cargo invocation, so that the single-threaded LTO of one platform
+/// build: in one cargo invocation, so that the single-threaded LTO of one platform
 /// overlaps the compiling of the others (five invocations one after the other left a
-/// core idle). When that invocation fails, each platform is built on its own to find
-/// the ones that cannot be built here.
+/// core idle); in the tests' profile, the platforms the tests only link in a second
+/// invocation at opt-level 0 ([`LINK_ONLY_CONFIG`]). When an invocation fails, each of
+/// its platforms is built on its own to find the ones that cannot be built here.
 pub fn build_all(profile: &str) -> Builds {
     let mut builds = Builds::default();
     if std::env::var_os(NATIVE_ONLY).is_some() {
@@ -208,9 +221,9 @@ pub fn build_all(profile: &str) -> Builds {
     builds.zig_bin = Some(bin.clone());
     let (buildable, unavailable) = installed_platforms();
     builds.skipped.extend(unavailable);
-    let zigbuild = |platforms: &[Platform]| {
+    let zigbuild = |platforms: &[Platform], config: &[&str]| {
         let mut command = Command::new(bin.join("cargo-zigbuild"));
-        command.args(["zigbuild", "--profile", profile, "--lib"]);
+        command.args(["zigbuild", "--profile", profile, "--lib"]).args(config);
         for package in PACKAGES {
             command.args(["-p", package.name]);
         }
@@ -219,15 +232,28 @@ pub fn build_all(profile: &str) -> Builds {
         }
         run(command.env("PATH", &path))
     };
-    let failed: Vec<(Platform, String)> = match zigbuild(&buildable) {
-        Ok(()) => Vec::new(),
-        Err(all) => {
-            eprintln!("xtask: the cross build of every platform at once failed ({all}); building each on its own");
-            buildable
-                .iter()
-                .filter_map(|&p| zigbuild(&[p]).err().map(|e| (p, e)))
-                .collect()
+    let build_group = |platforms: &[Platform], config: &[&str]| -> Vec<(Platform, String)> {
+        if platforms.is_empty() {
+            return Vec::new();
         }
+        match zigbuild(platforms, config) {
+            Ok(()) => Vec::new(),
+            Err(all) => {
+                eprintln!("xtask: the cross build of these platforms at once failed ({all}); building each on its own");
+                platforms
+                    .iter()
+                    .filter_map(|&p| zigbuild(&[p], config).err().map(|e| (p, e)))
+                    .collect()
+            }
+        }
+    };
+    let failed: Vec<(Platform, String)> = if profile == crate::fmu::TESTED {
+        let (run, link): (Vec<Platform>, Vec<Platform>) = buildable.iter().partition(|p| runs_here(p));
+        let mut failed = build_group(&run, &[]);
+        failed.extend(build_group(&link, &["--config", LINK_ONLY_CONFIG]));
+        failed
+    } else {
+        build_group(&buildable, &[])
     };
     for platform in buildable {
         if let Some((_, e)) = failed.iter().find(|(p, _)| *p == platform) {
