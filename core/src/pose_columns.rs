@@ -4,14 +4,39 @@
 //! every door (`x`, `vy`, `fez`: the CSV header of `cablestab batch`, the page's
 //! trajectory file, Python's arrays, the FMU's inputs), where it sits as the core's
 //! errors name it (`pose.velocity.y`), its unit, its description, which input of
-//! [`crate::record::Inputs`] it is and how to read and set it on a [`PoseInput`].
+//! [`Inputs`] it is and how to read and set it on a [`PoseInput`].
 //! The order is position, velocity, acceleration, external force; the external force
 //! is the optional tail ([`FORCE`]) of the doors that read many poses.
 
 use std::fmt;
 
 use crate::pose::PoseInput;
-use crate::record::Inputs;
+
+/// A set of a pose's inputs (a bit set): which group a pose column belongs to, and
+/// which inputs a record column depends on (`record::Column::depends`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Inputs(u8);
+
+impl Inputs {
+    /// The position P.
+    pub const POSITION: Inputs = Inputs(1);
+    /// The velocity v.
+    pub const VELOCITY: Inputs = Inputs(2);
+    /// The acceleration a.
+    pub const ACCELERATION: Inputs = Inputs(4);
+    /// The external force f_e.
+    pub const EXTERNAL_FORCE: Inputs = Inputs(8);
+    /// What the tension distribution needs: `F = m_p (a + g e_z) - f_e` at P (not the
+    /// velocity: the end-effector is a point mass).
+    pub const LOAD: Inputs = Inputs(1 | 4 | 8);
+    /// Every input.
+    pub const ALL: Inputs = Inputs(15);
+
+    /// Whether every input of `other` is in this set.
+    pub const fn contains(self, other: Inputs) -> bool {
+        self.0 & other.0 == other.0
+    }
+}
 
 /// One number of a pose.
 #[derive(Clone, Copy)]

@@ -22,30 +22,7 @@ use crate::evaluation::PoseReport;
 use crate::sensitivity::{Jacobian, TensionSensitivity};
 use crate::tension::Infeasibility;
 
-/// Which inputs of a pose a column depends on (a bit set).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Inputs(u8);
-
-impl Inputs {
-    /// The position P.
-    pub const POSITION: Inputs = Inputs(1);
-    /// The velocity v.
-    pub const VELOCITY: Inputs = Inputs(2);
-    /// The acceleration a.
-    pub const ACCELERATION: Inputs = Inputs(4);
-    /// The external force f_e.
-    pub const EXTERNAL_FORCE: Inputs = Inputs(8);
-    /// What the tension distribution needs: `F = m_p (a + g e_z) - f_e` at P (not the
-    /// velocity: the end-effector is a point mass).
-    pub const LOAD: Inputs = Inputs(1 | 4 | 8);
-    /// Every input.
-    pub const ALL: Inputs = Inputs(15);
-
-    /// Whether every input of `other` is in this set.
-    pub const fn contains(self, other: Inputs) -> bool {
-        self.0 & other.0 == other.0
-    }
-}
+pub use crate::pose_columns::Inputs;
 
 /// What kind of number a column holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -33,7 +33,7 @@ use crate::tension::{Constraint, TensionDistribution};
 /// The pose quantities the tensions depend on, in the column order of a
 /// [`TensionSensitivity`]: position x, y, z (m), acceleration x, y, z (m/s^2),
 /// external force x, y, z (N).
-pub const PARAMETERS: [&str; 9] = crate::pose_columns::names_without(crate::record::Inputs::VELOCITY);
+pub const PARAMETERS: [&str; 9] = crate::pose_columns::names_without(crate::pose_columns::Inputs::VELOCITY);
 
 /// A 4x9 Jacobian: one row per cable, one column per entry of [`PARAMETERS`].
 pub type Jacobian = [[f64; 9]; 4];

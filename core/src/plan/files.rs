@@ -1,9 +1,10 @@
 //! The plan's three tables as text, the same in every door that writes them
 //! (`cablestab plan --output`, the page's downloads): `plan.csv`, the poses in
 //! `cablestab batch`'s input format; `profile.csv`, each grid point's speed beside its
-//! limit curve and the binding of the interval that starts there; `winches.csv`, the
-//! winch lengths as an fmpy input table (docs/SPEC.md sections 15.5 and 15.6). Every
-//! number is in Rust's shortest round-trip form, so a reader gets the same bits back.
+//! limit curve and the binding of the interval that starts there (docs/SPEC.md
+//! section 15.5); `winches.csv`, the unstrained cable lengths of section 12 as an fmpy
+//! input table. Every number is in Rust's shortest round-trip form, so a reader gets
+//! the same bits back.
 
 use super::{Plan, WinchError};
 use crate::evaluation::PoseEvaluator;
