@@ -18,7 +18,8 @@ use std::time::Instant;
 
 use clap::Parser;
 
-/// Runs the task named on the command line and says how long it took. Without a task,
+/// Runs the task named on the command line and says how long it took and the CPU time
+/// it used, its children's included. Without a task,
 /// or with an unknown one, prints the usage and exits with 2.
 fn main() -> ExitCode {
     let task = cli::Cli::parse().task;
@@ -26,9 +27,10 @@ fn main() -> ExitCode {
     let start = Instant::now();
     let result = task.run();
     let seconds = start.elapsed().as_secs_f64();
+    let cpu = shell::cpu_so_far();
     match result {
         Ok(()) => {
-            eprintln!("xtask: {name} done in {seconds:.0} s");
+            eprintln!("xtask: {name} done in {seconds:.0} s, {cpu:.0} CPU-s");
             ExitCode::SUCCESS
         }
         Err(message) => {

@@ -1,8 +1,9 @@
 //! Running commands from xtask, always from the workspace root.
 
 use std::io::{BufRead, BufReader, Read};
+use std::os::unix::process::ExitStatusExt;
 use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
 use std::thread::JoinHandle;
 use std::time::Instant;
 
@@ -15,22 +16,67 @@ pub fn root() -> PathBuf {
 }
 
 /// Runs `command` in the workspace root and fails with its name if it fails; says
-/// what it runs before and how long it took after.
+/// what it runs before, and after how long it took and the CPU time it and its
+/// children used (user + system), the figures BENCHMARKS.md adds up.
 pub fn run(command: &mut Command) -> Result<(), String> {
     let shown = format!("{command:?}");
     eprintln!("xtask: running {shown}");
     let start = Instant::now();
-    let status = command
+    let child = command
         .current_dir(root())
-        .status()
+        .spawn()
         .map_err(|e| format!("{shown}: {e}"))?;
+    let (status, cpu) = wait_with_cpu(child).map_err(|e| format!("{shown}: {e}"))?;
     let seconds = start.elapsed().as_secs_f64();
     if status.success() {
-        eprintln!("xtask: ok in {seconds:.1} s: {shown}");
+        eprintln!("xtask: ok in {seconds:.1} s, {cpu:.1} CPU-s: {shown}");
         Ok(())
     } else {
         Err(format!("{shown} failed ({status}) after {seconds:.1} s"))
     }
+}
+
+/// The CPU seconds (user + system) this process and every child it has waited for
+/// used so far: `getrusage(2)` of itself and of its children.
+pub fn cpu_so_far() -> f64 {
+    [libc::RUSAGE_SELF, libc::RUSAGE_CHILDREN]
+        .into_iter()
+        .map(|who| {
+            // SAFETY: as in wait_with_cpu; getrusage only writes into `usage`.
+            let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+            // SAFETY: `usage` is a live local and `who` one of the two defined values.
+            unsafe { libc::getrusage(who, &mut usage) };
+            cpu_seconds(&usage)
+        })
+        .sum()
+}
+
+fn cpu_seconds(usage: &libc::rusage) -> f64 {
+    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    seconds(usage.ru_utime) + seconds(usage.ru_stime)
+}
+
+/// Waits for `child` and returns its status with the CPU seconds (user + system) it
+/// and the descendants it waited for used: `wait4(2)`, which the standard library's
+/// `Child::wait` does not expose.
+fn wait_with_cpu(child: Child) -> std::io::Result<(ExitStatus, f64)> {
+    let pid = libc::pid_t::try_from(child.id()).map_err(std::io::Error::other)?;
+    let mut status = 0;
+    // SAFETY: `rusage` is plain data that wait4 fills; a zeroed one is a valid value.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    loop {
+        // SAFETY: `pid` is our own child, not yet reaped (we own `child` and never call
+        // its wait); both pointers are to live locals.
+        let reaped = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+        if reaped == pid {
+            break;
+        }
+        let error = std::io::Error::last_os_error();
+        if error.kind() != std::io::ErrorKind::Interrupted {
+            return Err(error);
+        }
+    }
+    Ok((ExitStatus::from_raw(status), cpu_seconds(&usage)))
 }
 
 /// Runs `command`, returning its standard output; fails with its standard error.
@@ -168,7 +214,7 @@ impl Step {
 
     /// Waits for the step; fails if it failed.
     pub fn finish(mut self) -> Result<(), String> {
-        let status = self.child.wait().map_err(|e| format!("[{}]: {e}", self.label));
+        let status = wait_with_cpu(self.child).map_err(|e| format!("[{}]: {e}", self.label));
         let ended = self
             .readers
             .drain(..)
@@ -178,11 +224,11 @@ impl Step {
         // When it ended, not when it was waited for (after the steps beside it).
         let seconds = ended.duration_since(self.start).as_secs_f64();
         match status? {
-            status if status.success() => {
-                eprintln!("xtask: [{}] passed in {seconds:.0} s", self.label);
+            (status, cpu) if status.success() => {
+                eprintln!("xtask: [{}] passed in {seconds:.0} s, {cpu:.0} CPU-s", self.label);
                 Ok(())
             }
-            status => Err(format!("[{}] failed ({status}) after {seconds:.0} s", self.label)),
+            (status, _) => Err(format!("[{}] failed ({status}) after {seconds:.0} s", self.label)),
         }
     }
 }
