@@ -35,6 +35,8 @@ use crate::shell::{self, cargo, root, run};
 /// The fmpy release the tests are written against.
 const FMPY: &str = "fmpy==0.3.32";
 const PYTEST: &str = "pytest==9.2.0";
+/// pytest on both cores: the FMU tests are the last step of the suite's longest chain.
+const PYTEST_XDIST: &str = "pytest-xdist==3.9.0";
 /// The second importer: libcosim (Open Simulation Platform) on the FMI Library, a wheel.
 const LIBCOSIMPY: &str = "libcosimpy==0.0.6";
 const HEADER: &str = "fmu/include/cablestab.h";
@@ -143,12 +145,13 @@ fn build_fmus(profile: &str) -> Result<(Vec<PathBuf>, Builds), String> {
     Ok((fmus, builds))
 }
 
-/// The plant's FMUs (FMI 2.0 and 3.0) around this machine's library of the dev profile
-/// (`target/debug`, built by the caller), written into `target/python-fmu`: the Python
-/// tests step them beside the package, which they install in the same profile.
+/// The plant's FMUs (FMI 2.0 and 3.0) around this machine's library of the dev profile,
+/// as `cargo test` builds it ([`shell::tested_cdylib`]), written into
+/// `target/python-fmu`: the Python tests step them beside the package, which they
+/// install in the same profile.
 pub fn dev_plant() -> Result<Vec<PathBuf>, String> {
     let platform = cross::LINUX_X86_64;
-    let path = root().join("target/debug").join(platform.library(cross::PLANT));
+    let path = shell::tested_cdylib(cross::PLANT.library)?;
     let builds = Builds {
         built: vec![Built {
             platform,
@@ -253,9 +256,10 @@ fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     Ok(())
 }
 
-/// The virtual environment `target/venv` with fmpy, pytest and libcosimpy.
+/// The virtual environment `target/venv` with fmpy, pytest (and pytest-xdist) and
+/// libcosimpy.
 fn venv() -> Result<PathBuf, String> {
-    shell::venv("venv", &[FMPY, PYTEST, LIBCOSIMPY])
+    shell::venv("venv", &[FMPY, PYTEST, PYTEST_XDIST, LIBCOSIMPY])
 }
 
 /// The folder of the FMI headers fmpy ships (`fmpy/c-code`).
@@ -327,7 +331,20 @@ pub fn test() -> Result<(), String> {
     // loader searches before the C program's RUNPATH: a libcablestab_fmu.so left there
     // by an earlier build (even of an older commit) would stand in for the one under test.
     run(Command::new(&python)
-        .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/fmu"])
+        // One worker per core, an idle one taking tests from the other's queue: on the
+        // idle machine 27 s against 47 s on one, for the same CPU (BENCHMARKS.md).
+        .args([
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "-n",
+            "auto",
+            "--dist",
+            "worksteal",
+        ])
+        .arg("tests/fmu")
         .env_remove("LD_LIBRARY_PATH")
         .env("CABLESTAB_ROOT", root())
         .env("CABLESTAB_CLI", &programs.cli)

@@ -75,20 +75,6 @@ pub fn test() -> Result<(), String> {
         .env("MATURIN_PEP517_ARGS", "--profile dev")
         .env("PATH", path_with(&python)))?;
     let programs = shell::test_programs()?;
-    // The plant FMU's library in the dev profile, as `cargo test --workspace` left it
-    // (the package's own library left out: with the workspace's features cargo would
-    // link it again over the one maturin has just built).
-    shell::cargo(&[
-        "build",
-        "--workspace",
-        "--exclude",
-        "xtask",
-        "--exclude",
-        "xtask-bindgen",
-        "--exclude",
-        "cablestab-python",
-        "--lib",
-    ])?;
     let plants = fmu::dev_plant()?;
     run(Command::new(&python)
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/python"])

@@ -144,28 +144,54 @@ pub struct TestPrograms {
     pub spiral_lengths: PathBuf,
 }
 
+/// The packages `cargo test` builds and tests in the dev profile: the workspace but
+/// xtask's own two, whose features would change the others' (they are tested in the
+/// xtask profile).
+pub const TESTED_PACKAGES: [&str; 5] = ["--workspace", "--exclude", "xtask", "--exclude", "xtask-bindgen"];
+
 /// Builds [`TestPrograms`] with the workspace's features and its dev-dependencies (an
-/// example is among them), as `cargo test --workspace --exclude xtask` resolves them:
+/// example is among them), as `cargo test` of [`TESTED_PACKAGES`] resolves them:
 /// the same artefacts, built once for the Rust checks and these tests, where a release
 /// CLI cost its own dependency tree (BENCHMARKS.md, the test suite).
 pub fn test_programs() -> Result<TestPrograms, String> {
-    cargo(&[
-        "build",
-        "--workspace",
-        "--exclude",
-        "xtask",
-        "--exclude",
-        "xtask-bindgen",
-        "--bin",
-        "cablestab",
-        "--example",
-        "spiral_lengths",
-    ])?;
+    let mut args = vec!["build"];
+    args.extend(TESTED_PACKAGES);
+    args.extend(["--bin", "cablestab", "--example", "spiral_lengths"]);
+    cargo(&args)?;
     let debug = root().join("target/debug");
     Ok(TestPrograms {
         cli: debug.join("cablestab"),
         spiral_lengths: debug.join("examples/spiral_lengths"),
     })
+}
+
+/// The shared library (cdylib) of the workspace's library `library` (its crate name) as
+/// `cargo test` of [`TESTED_PACKAGES`] builds it for the tests that link it: found in
+/// cargo's artefact messages of that command with `--no-run`, which after the Rust
+/// checks builds nothing. A build of the library on its own would resolve other features
+/// and compile the core and its dependencies once more (40 CPU-s).
+pub fn tested_cdylib(library: &str) -> Result<PathBuf, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let messages = output(
+        Command::new(cargo)
+            .arg("test")
+            .args(TESTED_PACKAGES)
+            .args(["--no-run", "--message-format=json-render-diagnostics"]),
+    )?;
+    let suffix = format!(
+        "{}{library}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    );
+    messages
+        .lines()
+        .filter_map(|line| serde_json::from_str::<serde_json::Value>(line).ok())
+        .filter(|message| message["reason"] == "compiler-artifact" && message["target"]["name"] == library)
+        .filter_map(|message| message["filenames"].as_array().cloned())
+        .flatten()
+        .filter_map(|file| file.as_str().map(PathBuf::from))
+        .find(|file| file.file_name().is_some_and(|name| name.to_string_lossy() == suffix))
+        .ok_or_else(|| format!("`cargo test --no-run` names no {suffix}"))
 }
 
 /// The result of a thread started for `what`, a panic in it as an error.

@@ -13,6 +13,12 @@ use crate::{docs, fmu, python, shell};
 /// waits for the first and finds it built. Each chain's installs and test runs fill
 /// the time the others spend compiling.
 pub fn test() -> Result<(), String> {
+    // Every build of the suite from scratch, as on a new machine: incremental
+    // compilation's saved state cost a quarter more CPU for the workspace's crates
+    // (`cargo test --no-run`: 112 against 85 CPU-s) and about 1 GB of disk, and a run with
+    // nothing changed compiles nothing either way (BENCHMARKS.md, the test suite). The
+    // chains inherit it; a developer's own `cargo test` keeps its incremental builds.
+    std::env::set_var("CARGO_INCREMENTAL", "0");
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
     let fmu = shell::Step::start("fmu", &Task::TestFmu.name())?;
     let www = shell::Step::start("www", &Task::TestWww.name())?;
@@ -38,14 +44,9 @@ pub fn test() -> Result<(), String> {
 fn rust_checks() -> Result<(), String> {
     shell::cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     shell::cargo_env(&["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])?;
-    shell::cargo(&[
-        "test",
-        "--workspace",
-        "--exclude",
-        "xtask",
-        "--exclude",
-        "xtask-bindgen",
-    ])?;
+    let mut test = vec!["test"];
+    test.extend(shell::TESTED_PACKAGES);
+    shell::cargo(&test)?;
     shell::cargo(&["test", "-p", "xtask", "--profile", "xtask"])
 }
 

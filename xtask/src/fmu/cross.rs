@@ -180,11 +180,15 @@ fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
     (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }
 
-/// The `--config` that builds the tests' libraries of the platforms this machine can
-/// only link, never run (macOS: no runner here, where Windows has wine and aarch64
-/// qemu), at opt-level 0: the tests read only their export tables, which the
-/// opt-level does not change, for about half the CPU of opt-level 1.
-const LINK_ONLY_CONFIG: &str = "profile.fmu-test.opt-level=0";
+/// The `--config` that builds the tests' libraries of `platform`, when this machine can
+/// only link it, never run it (macOS: no runner here, where Windows has wine and
+/// aarch64 qemu), at opt-level 0: the tests read only their export tables, which the
+/// opt-level does not change, for about half the CPU of opt-level 1. A flag of the
+/// target's own (rustc takes the last `-C opt-level`), so that every platform builds
+/// in the same invocation.
+fn link_only_config(platform: &Platform) -> Option<String> {
+    (!runs_here(platform)).then(|| format!("target.{}.rustflags=[\"-Copt-level=0\"]", platform.rust_target))
+}
 
 /// Whether the tests can run `platform`'s binaries on this machine (natively, under
 /// wine or under qemu).
@@ -195,9 +199,9 @@ fn runs_here(platform: &Platform) -> bool {
 /// Builds the libraries in cargo profile `profile` for every platform the machine can
 /// build: in one cargo invocation, so that the single-threaded LTO of one platform
 /// overlaps the compiling of the others (five invocations one after the other left a
-/// core idle); in the tests' profile, the platforms the tests only link in a second
-/// invocation at opt-level 0 ([`LINK_ONLY_CONFIG`]). When an invocation fails, each of
-/// its platforms is built on its own to find the ones that cannot be built here.
+/// core idle); in the tests' profile, the platforms the tests only link at opt-level 0
+/// ([`link_only_config`]). When the invocation fails, each platform is built on its own
+/// to find the ones that cannot be built here.
 pub fn build_all(profile: &str) -> Builds {
     let mut builds = Builds::default();
     if std::env::var_os(NATIVE_ONLY).is_some() {
@@ -207,7 +211,14 @@ pub fn build_all(profile: &str) -> Builds {
             .collect();
         return builds;
     }
-    let bin = match zig_venv() {
+    // The Rust targets download while pip installs zig: the build needs both.
+    let platforms = std::thread::spawn(installed_platforms);
+    let zig = zig_venv();
+    let (buildable, unavailable) = platforms.join().unwrap_or_else(|_| {
+        let why = "installing the Rust targets panicked".to_string();
+        (Vec::new(), PLATFORMS.iter().map(|&p| (p, why.clone())).collect())
+    });
+    let bin = match zig {
         Ok(bin) => bin,
         Err(e) => {
             builds.skipped = PLATFORMS
@@ -219,7 +230,6 @@ pub fn build_all(profile: &str) -> Builds {
     };
     let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
     builds.zig_bin = Some(bin.clone());
-    let (buildable, unavailable) = installed_platforms();
     builds.skipped.extend(unavailable);
     let zigbuild = |platforms: &[Platform], config: &[&str]| {
         let mut command = Command::new(bin.join("cargo-zigbuild"));
@@ -247,14 +257,12 @@ pub fn build_all(profile: &str) -> Builds {
             }
         }
     };
-    let failed: Vec<(Platform, String)> = if profile == crate::fmu::TESTED {
-        let (run, link): (Vec<Platform>, Vec<Platform>) = buildable.iter().partition(|p| runs_here(p));
-        let mut failed = build_group(&run, &[]);
-        failed.extend(build_group(&link, &["--config", LINK_ONLY_CONFIG]));
-        failed
-    } else {
-        build_group(&buildable, &[])
+    let link_only: Vec<String> = match profile == crate::fmu::TESTED {
+        true => buildable.iter().filter_map(link_only_config).collect(),
+        false => Vec::new(),
     };
+    let config: Vec<&str> = link_only.iter().flat_map(|c| ["--config", c.as_str()]).collect();
+    let failed = build_group(&buildable, &config);
     for platform in buildable {
         if let Some((_, e)) = failed.iter().find(|(p, _)| *p == platform) {
             builds.skipped.push((platform, e.clone()));
