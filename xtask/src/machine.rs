@@ -36,17 +36,18 @@ fn lock_file(name: &str) -> PathBuf {
 /// A Debian package and a file it installs, by which xtask sees that it is there.
 pub type Wanted<'a> = (&'a str, &'a str);
 
-/// Installs the packages of `wanted` whose file is missing, with apt-get: the
-/// recommended packages too when `recommends`. See [`install_with`].
-pub fn apt_install(wanted: &[Wanted], recommends: bool) -> Result<(), String> {
-    install_with(Path::new("apt-get"), wanted, recommends)
+/// Installs the packages of `wanted` whose file is missing, with apt-get, without the
+/// packages they only recommend (Chromium's recommendations came to 96 packages and
+/// 433 MB: printing, Samba, Perl, avahi; none needed headless). See [`install_with`].
+pub fn apt_install(wanted: &[Wanted]) -> Result<(), String> {
+    install_with(Path::new("apt-get"), wanted)
 }
 
 /// Installs the missing packages of `wanted` with `apt_get` (a program taking apt-get's
 /// arguments), under the lock `apt`: one `update` then one `install` of the packages
 /// still missing once the lock is held (none: no apt-get at all). A run that exits with
 /// 100, apt's code for a lock held by another process, is tried again, a few times.
-pub fn install_with(apt_get: &Path, wanted: &[Wanted], recommends: bool) -> Result<(), String> {
+pub fn install_with(apt_get: &Path, wanted: &[Wanted]) -> Result<(), String> {
     if missing(wanted).is_empty() {
         return Ok(());
     }
@@ -61,10 +62,9 @@ pub fn install_with(apt_get: &Path, wanted: &[Wanted], recommends: bool) -> Resu
         retry_on_lock(|| run(Command::new(apt_get).args(wait_for_lock).arg("update")))?;
         retry_on_lock(|| {
             let mut install = Command::new(apt_get);
-            install.args(wait_for_lock).args(["install", "-y"]);
-            if !recommends {
-                install.arg("--no-install-recommends");
-            }
+            install
+                .args(wait_for_lock)
+                .args(["install", "-y", "--no-install-recommends"]);
             run(install.args(&packages).env("DEBIAN_FRONTEND", "noninteractive"))
         })
     })
@@ -162,7 +162,7 @@ mod tests {
         let chains: Vec<_> = (0..2)
             .map(|_| {
                 let (apt_get, file) = (apt_get.clone(), file.clone());
-                std::thread::spawn(move || install_with(&apt_get, &[(file.as_str(), "tool")], false))
+                std::thread::spawn(move || install_with(&apt_get, &[(file.as_str(), "tool")]))
             })
             .collect();
         for chain in chains {
@@ -182,7 +182,7 @@ mod tests {
     fn nothing_missing_runs_no_apt_get() {
         let wanted = [("/", "root-folder")];
         assert!(missing(&wanted).is_empty());
-        assert_eq!(install_with(Path::new("/nonexistent/apt-get"), &wanted, false), Ok(()));
+        assert_eq!(install_with(Path::new("/nonexistent/apt-get"), &wanted), Ok(()));
     }
 
     #[test]

@@ -255,7 +255,7 @@ const WASM_FEATURES: [&str; 6] = [
 
 /// Debian's chromium for the end-to-end tests (Playwright cannot download a browser here).
 fn ensure_chromium() -> Result<(), String> {
-    machine::apt_install(&[(CHROMIUM, "chromium"), (CHROMIUM, "fonts-dejavu-core")], true)
+    machine::apt_install(&[(CHROMIUM, "chromium"), (CHROMIUM, "fonts-dejavu-core")])
 }
 
 fn copy_file(from: &Path, to: &Path) -> Result<(), String> {

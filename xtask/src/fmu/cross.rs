@@ -180,27 +180,23 @@ fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
     (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }
 
-/// The `--config` that builds the tests' libraries of `platform`, when this machine can
-/// only link it, never run it (macOS: no runner here, where Windows has wine and
-/// aarch64 qemu), at opt-level 0: the tests read only their export tables, which the
-/// opt-level does not change, for about half the CPU of opt-level 1. A flag of the
-/// target's own (rustc takes the last `-C opt-level`), so that every platform builds
-/// in the same invocation.
-fn link_only_config(platform: &Platform) -> Option<String> {
-    (!runs_here(platform)).then(|| format!("target.{}.rustflags=[\"-Copt-level=0\"]", platform.rust_target))
-}
-
-/// Whether the tests can run `platform`'s binaries on this machine (natively, under
-/// wine or under qemu).
-fn runs_here(platform: &Platform) -> bool {
-    !platform.rust_target.ends_with("apple-darwin")
+/// The `--config` that builds the tests' libraries of `platform` at opt-level 0 when
+/// this machine does not run it natively: Windows runs under wine and aarch64 under
+/// qemu for the harness's 1000 spiral steps only, macOS is only linked (no runner here),
+/// and the tests read the export tables, which the opt-level does not change. The
+/// numbers do not change either (no fast-math at any level: the harness compares them
+/// with Linux x86-64). About half the CPU of opt-level 1. A flag of the target's own
+/// (rustc takes the last `-C opt-level`), so that every platform builds in one
+/// invocation.
+fn not_native_config(platform: &Platform) -> Option<String> {
+    (*platform != LINUX_X86_64).then(|| format!("target.{}.rustflags=[\"-Copt-level=0\"]", platform.rust_target))
 }
 
 /// Builds the libraries in cargo profile `profile` for every platform the machine can
 /// build: in one cargo invocation, so that the single-threaded LTO of one platform
 /// overlaps the compiling of the others (five invocations one after the other left a
-/// core idle); in the tests' profile, the platforms the tests only link at opt-level 0
-/// ([`link_only_config`]). When the invocation fails, each platform is built on its own
+/// core idle); in the tests' profile, the platforms the tests do not run natively at
+/// opt-level 0 ([`not_native_config`]). When the invocation fails, each platform is built on its own
 /// to find the ones that cannot be built here.
 pub fn build_all(profile: &str) -> Builds {
     let mut builds = Builds::default();
@@ -257,11 +253,11 @@ pub fn build_all(profile: &str) -> Builds {
             }
         }
     };
-    let link_only: Vec<String> = match profile == crate::fmu::TESTED {
-        true => buildable.iter().filter_map(link_only_config).collect(),
+    let not_native: Vec<String> = match profile == crate::fmu::TESTED {
+        true => buildable.iter().filter_map(not_native_config).collect(),
         false => Vec::new(),
     };
-    let config: Vec<&str> = link_only.iter().flat_map(|c| ["--config", c.as_str()]).collect();
+    let config: Vec<&str> = not_native.iter().flat_map(|c| ["--config", c.as_str()]).collect();
     let failed = build_group(&buildable, &config);
     for platform in buildable {
         if let Some((_, e)) = failed.iter().find(|(p, _)| *p == platform) {

@@ -112,7 +112,7 @@ const TOOLS: [(&str, &str); 4] = [
 
 /// Installs the Debian packages of [`TOOLS`] that are missing, in one apt-get run.
 pub fn install_tools() -> Result<(), String> {
-    machine::apt_install(&TOOLS, false)
+    machine::apt_install(&TOOLS)
 }
 
 /// The harness arguments after the program: library, GUID, steps, step size, vrs.
