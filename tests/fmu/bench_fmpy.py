@@ -1,5 +1,5 @@
 """Wall time of fmpy simulations with 10 000 communication steps (a benchmark, not a
-test): `target/venv/bin/python tests/fmu/bench_fmpy.py` after `cargo xtask fmu`.
+test): `target/python-venv/bin/python tests/fmu/bench_fmpy.py` after `cargo xtask fmu`.
 
 Co-Simulation over the paper's 10 s spiral with 1 ms steps (built-in spiral and
 the spiral as input signals) and Model Exchange with 10 000 output points, catenary

@@ -2,7 +2,7 @@
 "Closed-loop co-simulation"): a PD controller on the pose error commands the four
 winch lengths every 1 ms; a push of 200 N in x at t = 0.5 s.
 
-    target/venv/bin/python tests/fmu/closed_loop.py [fmi2|fmi3]
+    target/python-venv/bin/python tests/fmu/closed_loop.py [fmi2|fmi3]
 
 prints the steady offset, the settling time (2 % band) and the overshoot of x."""
 

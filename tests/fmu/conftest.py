@@ -1,4 +1,4 @@
-"""Shared helpers of the FMU tests (run by `cargo xtask test` in target/venv).
+"""Shared helpers of the FMU tests (run by `cargo xtask test` in target/python-venv).
 
 `cargo xtask test` builds target/fmu/*.fmu, the dev CLI and the C program before
 running these tests and passes their paths; CABLESTAB_ROOT is the workspace root.

@@ -9,9 +9,9 @@
 //! `target/fmu/CableRobotPlant-fmi3.fmu`; it regenerates the C header
 //! `fmu/include/cablestab.h`.
 //!
-//! `test` builds the same, checks that the checked-in header is current, installs
-//! fmpy, pytest and libcosimpy (the second importer, libcosim on the FMI Library) into
-//! a virtual environment under `target/venv`, validates the FMUs, checks every
+//! `test` builds the same, checks that the checked-in header is current, uses the
+//! tests' Python environment (fmpy, pytest and libcosimpy, the second importer:
+//! libcosim on the FMI Library; [`crate::python::venv`]), validates the FMUs, checks every
 //! binary's export and import tables ([`platforms`]), steps the spiral with the
 //! Windows DLL under wine and the aarch64 library under qemu-user against Linux,
 //! compiles the C program of `tests/c_abi` and runs the Python tests of `tests/fmu`
@@ -32,13 +32,6 @@ use cross::{Builds, Built, Package};
 
 use crate::shell::{self, cargo, root, run};
 
-/// The fmpy release the tests are written against.
-const FMPY: &str = "fmpy==0.3.32";
-const PYTEST: &str = "pytest==9.2.0";
-/// pytest on both cores: the FMU tests are the last step of the suite's longest chain.
-const PYTEST_XDIST: &str = "pytest-xdist==3.9.0";
-/// The second importer: libcosim (Open Simulation Platform) on the FMI Library, a wheel.
-const LIBCOSIMPY: &str = "libcosimpy==0.0.6";
 const HEADER: &str = "fmu/include/cablestab.h";
 /// The cargo profile of the FMUs users get (`cargo xtask fmu`): fat LTO, one codegen unit.
 const SHIPPED: &str = "release";
@@ -256,12 +249,6 @@ fn write_zip(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     Ok(())
 }
 
-/// The virtual environment `target/venv` with fmpy, pytest (and pytest-xdist) and
-/// libcosimpy.
-fn venv() -> Result<PathBuf, String> {
-    shell::venv("venv", &[FMPY, PYTEST, PYTEST_XDIST, LIBCOSIMPY])
-}
-
 /// The folder of the FMI headers fmpy ships (`fmpy/c-code`).
 fn fmpy_c_code(python: &Path) -> Result<PathBuf, String> {
     let out = Command::new(python)
@@ -279,7 +266,7 @@ pub fn test() -> Result<(), String> {
     // Downloads and installs, beside the cross builds that keep both cores busy.
     let tools = std::thread::spawn(|| {
         platforms::install_tools()?;
-        venv()
+        crate::python::venv()
     });
     let built = build_fmus(TESTED);
     let tools = shell::joined(tools, "installing the FMU tests' tools");

@@ -21,8 +21,13 @@ use crate::shell::run;
 /// folder, locked with `flock`; the lock goes with the file handle, also when the
 /// process dies). Blocks until every other holder, in any process, has finished.
 pub fn exclusive<T>(name: &str, task: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
-    let path = lock_file(name);
-    let file = File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    exclusive_at(&lock_file(name), task)
+}
+
+/// Runs `task` while holding the lock of the file `path` (created if missing), as
+/// [`exclusive`] does.
+pub fn exclusive_at<T>(path: &Path, task: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    let file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
     file.lock().map_err(|e| format!("locking {}: {e}", path.display()))?;
     let result = task();
     drop(file);

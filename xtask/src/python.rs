@@ -15,22 +15,28 @@ use std::process::Command;
 use crate::fmu;
 use crate::shell::{self, root, run};
 
-/// Exact versions the tests and the sweep example are written against.
-const PINNED: [&str; 10] = [
+/// Exact versions the Python and FMU tests and the sweep example are written against.
+const PINNED: [&str; 12] = [
     "maturin==1.16.0",
     "numpy==2.4.6",
     "pandas==3.1.2",
     "pyarrow==26.0.1",
     "dask[distributed]==2026.11.0",
-    // The plant FMU stepped beside `simulate` (the FMU tests' release).
+    // The importer of the FMU tests, and of the plant FMU stepped beside `simulate`.
     "fmpy==0.3.32",
+    // The FMU tests' second importer: libcosim (Open Simulation Platform) on the FMI
+    // Library, a wheel.
+    "libcosimpy==0.0.6",
     "distributed==2026.11.0",
     "matplotlib==3.11.2",
     "pytest==9.2.0",
+    // The FMU tests on both cores: they are the last step of the suite's longest chain.
+    "pytest-xdist==3.9.0",
     "ziglang==0.17.1",
 ];
 
-/// The virtual environment `target/python-venv` with [`PINNED`].
+/// The virtual environment `target/python-venv` with [`PINNED`]: one for the Python
+/// package's tests and the FMU tests (one download and install of fmpy and pytest).
 pub fn venv() -> Result<PathBuf, String> {
     shell::venv("python-venv", &PINNED)
 }

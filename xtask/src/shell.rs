@@ -113,8 +113,16 @@ pub fn cargo_env(args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
 
 /// The virtual environment `target/<name>` with exactly `pins` installed; returns its
 /// `python`. Created on first use; pip runs again only when the pins change (the
-/// marker file `cablestab-pins.txt` in it lists what was installed).
+/// marker file `cablestab-pins.txt` in it lists what was installed). Under the lock
+/// `target/<name>.lock`: two chains of the suite share an environment, and the second
+/// waits for the first's install.
 pub fn venv(name: &str, pins: &[&str]) -> Result<PathBuf, String> {
+    let lock = root().join("target").join(format!("{name}.lock"));
+    std::fs::create_dir_all(root().join("target")).map_err(|e| format!("target: {e}"))?;
+    crate::machine::exclusive_at(&lock, || venv_unlocked(name, pins))
+}
+
+fn venv_unlocked(name: &str, pins: &[&str]) -> Result<PathBuf, String> {
     let venv = root().join("target").join(name);
     let python = venv.join("bin/python");
     if !python.exists() {
