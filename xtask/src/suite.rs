@@ -38,10 +38,14 @@ pub fn test() -> Result<(), String> {
     }
 }
 
-/// clippy, rustdoc and every cargo test. xtask's own tests run in its profile (the
+/// The dev CLI, clippy, rustdoc and every cargo test. xtask's own tests run in its profile (the
 /// alias's), where its dependencies are already built with its features; the rest of
 /// the workspace in the dev profile without xtask, whose features would change them.
 fn rust_checks() -> Result<(), String> {
+    // First the dev CLI the page's and the FMUs' tests compare with (the tests below need
+    // it too): with nothing changed those chains then wait a moment for cargo's lock on
+    // target/debug, not for clippy (9 s of the page's chain, the longest when warm).
+    shell::test_programs()?;
     shell::cargo(&["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"])?;
     shell::cargo_env(&["doc", "--workspace", "--no-deps"], &[("RUSTDOCFLAGS", "-D warnings")])?;
     let mut test = vec!["test"];
