@@ -19,6 +19,7 @@ pub fn test() -> Result<(), String> {
     // nothing changed compiles nothing either way (BENCHMARKS.md, the test suite). The
     // chains inherit it; a developer's own `cargo test` keeps its incremental builds.
     std::env::set_var("CARGO_INCREMENTAL", "0");
+    python::share_pyo3_environment()?;
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
     let fmu = shell::Step::start("fmu", &Task::TestFmu.name())?;
     let www = shell::Step::start("www", &Task::TestWww.name())?;
