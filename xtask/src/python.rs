@@ -41,13 +41,13 @@ pub fn venv() -> Result<PathBuf, String> {
     shell::venv("python-venv", &PINNED)
 }
 
-/// Sets in this process's environment, for every cargo command after it, what maturin
-/// sets for the package's build when it builds against the base interpreter
-/// (`MATURIN_PEP517_USE_BASE_PYTHON`): the interpreter, its signature and the extension
-/// module. pyo3's build script reruns when any of them changes (a known pyo3 pitfall), so
-/// with clippy and cargo test under other values each run rebuilt pyo3 twice, after
-/// maturin and after clippy (about 30 CPU-s of every warm run).
-pub fn share_pyo3_environment() -> Result<(), String> {
+/// What maturin sets for the package's build when it builds against the base
+/// interpreter (`MATURIN_PEP517_USE_BASE_PYTHON`, here with it): the interpreter, its
+/// signature and the extension module. pyo3's build script reruns when any of them
+/// changes (a known pyo3 pitfall), so with clippy and cargo test under other values
+/// each run rebuilt pyo3 twice, after maturin and after clippy (about 30 CPU-s of every
+/// warm run); the suite sets these for all its commands ([`crate::suite`]).
+pub fn pyo3_environment() -> Result<Vec<(&'static str, String)>, String> {
     const ASK: &str = "import os, sys\n\
         print(os.path.realpath(sys.executable))\n\
         print(f'{sys.implementation.name}-{sys.version_info[0]}.{sys.version_info[1]}-{64 if sys.maxsize > 2**32 else 32}bit')";
@@ -56,16 +56,13 @@ pub fn share_pyo3_environment() -> Result<(), String> {
     let (Some(interpreter), Some(signature)) = (lines.next(), lines.next()) else {
         return Err(format!("python3 did not name its executable and version: {answer:?}"));
     };
-    for (name, value) in [
-        ("MATURIN_PEP517_USE_BASE_PYTHON", "1"),
-        ("PYO3_PYTHON", interpreter),
-        ("PYTHON_SYS_EXECUTABLE", interpreter),
-        ("PYO3_ENVIRONMENT_SIGNATURE", signature),
-        ("PYO3_BUILD_EXTENSION_MODULE", "1"),
-    ] {
-        std::env::set_var(name, value);
-    }
-    Ok(())
+    Ok(vec![
+        ("MATURIN_PEP517_USE_BASE_PYTHON", "1".into()),
+        ("PYO3_PYTHON", interpreter.into()),
+        ("PYTHON_SYS_EXECUTABLE", interpreter.into()),
+        ("PYO3_ENVIRONMENT_SIGNATURE", signature.into()),
+        ("PYO3_BUILD_EXTENSION_MODULE", "1".into()),
+    ])
 }
 
 /// `PATH` with the environment's `bin` first (maturin finds zig and pip there).
@@ -89,7 +86,7 @@ pub fn build() -> Result<(), String> {
 
 /// Installs `./python` into the environment and runs `tests/python`.
 pub fn test() -> Result<(), String> {
-    share_pyo3_environment()?;
+    let pyo3 = pyo3_environment()?;
     let python = venv()?;
     // As a user installs it; maturin comes from the pinned environment (no download).
     run(Command::new(&python)
@@ -107,6 +104,7 @@ pub fn test() -> Result<(), String> {
         // release wheel's LTO build, for a pytest run about 20 s longer (BENCHMARKS.md,
         // the test suite). `cargo xtask python` and the README's install stay release.
         .env("MATURIN_PEP517_ARGS", "--profile dev")
+        .envs(pyo3)
         .env("PATH", path_with(&python)))?;
     let programs = shell::test_programs()?;
     let plants = fmu::dev_plant()?;

@@ -19,7 +19,10 @@ pub fn test() -> Result<(), String> {
     // nothing changed compiles nothing either way (BENCHMARKS.md, the test suite). The
     // chains inherit it; a developer's own `cargo test` keeps its incremental builds.
     std::env::set_var("CARGO_INCREMENTAL", "0");
-    python::share_pyo3_environment()?;
+    // Set before any thread starts: the chains and every command inherit them.
+    for (name, value) in python::pyo3_environment()? {
+        std::env::set_var(name, value);
+    }
     shell::cargo(&["fmt", "--all", "--", "--check"])?;
     let fmu = shell::Step::start("fmu", &Task::TestFmu.name())?;
     let www = shell::Step::start("www", &Task::TestWww.name())?;
