@@ -101,9 +101,13 @@ pub fn cargo(args: &[&str]) -> Result<(), String> {
     cargo_env(args, &[])
 }
 
+/// The cargo that runs xtask (`CARGO`, set by `cargo run`), or the one on the PATH.
+fn cargo_command() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
 pub fn cargo_env(args: &[&str], env: &[(&str, &str)]) -> Result<(), String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut command = Command::new(cargo);
+    let mut command = cargo_command();
     command.args(args);
     for (key, value) in env {
         command.env(key, value);
@@ -179,9 +183,8 @@ pub fn test_programs() -> Result<TestPrograms, String> {
 /// checks builds nothing. A build of the library on its own would resolve other features
 /// and compile the core and its dependencies once more (40 CPU-s).
 pub fn tested_cdylib(library: &str) -> Result<PathBuf, String> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let messages = output(
-        Command::new(cargo)
+        cargo_command()
             .arg("test")
             .args(TESTED_PACKAGES)
             .args(["--no-run", "--message-format=json-render-diagnostics"]),

@@ -253,9 +253,10 @@ pub fn build_all(profile: &str) -> Builds {
             }
         }
     };
-    let not_native: Vec<String> = match profile == crate::fmu::TESTED {
-        true => buildable.iter().filter_map(not_native_config).collect(),
-        false => Vec::new(),
+    let not_native: Vec<String> = if profile == crate::fmu::TESTED {
+        buildable.iter().filter_map(not_native_config).collect()
+    } else {
+        Vec::new()
     };
     let config: Vec<&str> = not_native.iter().flat_map(|c| ["--config", c.as_str()]).collect();
     let failed = build_group(&buildable, &config);
