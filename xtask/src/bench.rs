@@ -11,8 +11,7 @@ const POSES: usize = 100_000;
 const RUNS: usize = 5;
 
 pub fn run_all() -> Result<(), String> {
-    cargo(&["bench", "-p", "cablestab"])?;
-    cargo(&["bench", "-p", "cablestab-fmu", "--bench", "step"])?;
+    cargo(&["bench", "-p", "cablestab-bench"])?;
     batch()
 }
 

@@ -139,8 +139,10 @@ fn venv_unlocked(name: &str, pins: &[&str]) -> Result<PathBuf, String> {
     let marker = venv.join("cablestab-pins.txt");
     let wanted = pins.join("\n");
     if std::fs::read_to_string(&marker).ok().as_deref() != Some(wanted.as_str()) {
+        // No byte-compiling of everything installed: Python compiles what is imported,
+        // once, on first import (the test environment's pins: 39 -> 16 to 24 CPU-s).
         run(Command::new(&python)
-            .args(["-m", "pip", "install", "--quiet"])
+            .args(["-m", "pip", "install", "--quiet", "--no-compile"])
             .args(pins))?;
         std::fs::write(&marker, &wanted).map_err(|e| format!("{}: {e}", marker.display()))?;
     }
@@ -158,8 +160,17 @@ pub struct TestPrograms {
 
 /// The packages `cargo test` builds and tests in the dev profile: the workspace but
 /// xtask's own two, whose features would change the others' (they are tested in the
-/// xtask profile).
-pub const TESTED_PACKAGES: [&str; 5] = ["--workspace", "--exclude", "xtask", "--exclude", "xtask-bindgen"];
+/// xtask profile), and the benchmarks, whose criterion tree only `cargo bench` needs
+/// (clippy checks them).
+pub const TESTED_PACKAGES: [&str; 7] = [
+    "--workspace",
+    "--exclude",
+    "xtask",
+    "--exclude",
+    "xtask-bindgen",
+    "--exclude",
+    "cablestab-bench",
+];
 
 /// Builds [`TestPrograms`] with the workspace's features and its dev-dependencies (an
 /// example is among them), as `cargo test` of [`TESTED_PACKAGES`] resolves them:

@@ -180,23 +180,32 @@ fn installed_platforms() -> (Vec<Platform>, Vec<(Platform, String)>) {
     (buildable, unavailable.into_iter().map(|p| (p, why.clone())).collect())
 }
 
-/// The `--config` that builds the tests' libraries of `platform` at opt-level 0 when
-/// this machine does not run it natively: Windows runs under wine and aarch64 under
-/// qemu for the harness's 1000 spiral steps only, macOS is only linked (no runner here),
-/// and the tests read the export tables, which the opt-level does not change. The
-/// numbers do not change either (no fast-math at any level: the harness compares them
-/// with Linux x86-64). About half the CPU of opt-level 1. A flag of the target's own
-/// (rustc takes the last `-C opt-level`), so that every platform builds in one
-/// invocation.
-fn not_native_config(platform: &Platform) -> Option<String> {
-    (*platform != LINUX_X86_64).then(|| format!("target.{}.rustflags=[\"-Copt-level=0\"]", platform.rust_target))
+/// The `--config` of `platform`'s own rustflags (rustc takes the last `-C opt-level`,
+/// so every platform builds in one invocation):
+/// - always `-fno-sanitize=undefined` for zig's linker: zig otherwise compiles its
+///   UBSan runtime for every target, which no Rust object calls (the libraries come
+///   out without it either way): 14 CPU-s of every Linux and macOS link on a new
+///   machine, a third of their cross build (BENCHMARKS.md, the test suite);
+/// - for the tests' libraries of a platform this machine does not run natively,
+///   opt-level 0: Windows runs under wine and aarch64 under qemu for the harness's
+///   1000 spiral steps only, macOS is only linked (no runner here), and the tests read
+///   the export tables, which the opt-level does not change. The numbers do not change
+///   either (no fast-math at any level: the harness compares them with Linux x86-64).
+///   About half the CPU of opt-level 1.
+fn target_rustflags(platform: &Platform, tests: bool) -> String {
+    let mut flags = vec!["-Clink-arg=-fno-sanitize=undefined"];
+    if tests && *platform != LINUX_X86_64 {
+        flags.push("-Copt-level=0");
+    }
+    let quoted: Vec<String> = flags.iter().map(|f| format!("\"{f}\"")).collect();
+    format!("target.{}.rustflags=[{}]", platform.rust_target, quoted.join(", "))
 }
 
 /// Builds the libraries in cargo profile `profile` for every platform the machine can
 /// build: in one cargo invocation, so that the single-threaded LTO of one platform
 /// overlaps the compiling of the others (five invocations one after the other left a
 /// core idle); in the tests' profile, the platforms the tests do not run natively at
-/// opt-level 0 ([`not_native_config`]). When the invocation fails, each platform is built on its own
+/// opt-level 0 ([`target_rustflags`]). When the invocation fails, each platform is built on its own
 /// to find the ones that cannot be built here.
 pub fn build_all(profile: &str) -> Builds {
     let mut builds = Builds::default();
@@ -253,12 +262,9 @@ pub fn build_all(profile: &str) -> Builds {
             }
         }
     };
-    let not_native: Vec<String> = if profile == crate::fmu::TESTED {
-        buildable.iter().filter_map(not_native_config).collect()
-    } else {
-        Vec::new()
-    };
-    let config: Vec<&str> = not_native.iter().flat_map(|c| ["--config", c.as_str()]).collect();
+    let tests = profile == crate::fmu::TESTED;
+    let rustflags: Vec<String> = buildable.iter().map(|p| target_rustflags(p, tests)).collect();
+    let config: Vec<&str> = rustflags.iter().flat_map(|c| ["--config", c.as_str()]).collect();
     let failed = build_group(&buildable, &config);
     for platform in buildable {
         if let Some((_, e)) = failed.iter().find(|(p, _)| *p == platform) {

@@ -10,20 +10,15 @@ use std::hint::black_box;
 use cablestab::cable::catenary_ends;
 use cablestab::pose::cable_spans;
 use cablestab::study::{paper_study, StudyParameters};
-use cablestab::trajectory::Spiral;
 use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
 use cablestab::{solve_tensions, tension_distribution, CableModel, PoseEvaluator, Robot, SolveOptions};
+use cablestab_bench::spiral_poses;
 use criterion::{criterion_group, criterion_main, Criterion};
-
-fn poses() -> Vec<cablestab::PoseInput> {
-    let spiral = Spiral::default();
-    (0..1001).map(|k| spiral.pose(k as f64 * 0.01)).collect()
-}
 
 fn single_pose(c: &mut Criterion) {
     let robot = Robot::default();
-    let poses = poses();
+    let poses = spiral_poses(1001, 0.01);
     let mut k = 0;
     c.bench_function("straight pose", |b| {
         b.iter(|| {
@@ -76,7 +71,7 @@ fn single_pose(c: &mut Criterion) {
 fn floor(c: &mut Criterion) {
     let robot = Robot::default();
     let weight = robot.cable_weight_per_length();
-    let samples: Vec<_> = poses()
+    let samples: Vec<_> = spiral_poses(1001, 0.01)
         .iter()
         .map(|p| {
             let spans = cable_spans(&robot, p.position).unwrap();
@@ -102,7 +97,7 @@ fn floor(c: &mut Criterion) {
 }
 
 fn stability_sample(c: &mut Criterion) {
-    let poses = poses();
+    let poses = spiral_poses(1001, 0.01);
     let context = PoseEvaluator::new(Robot::default(), CableModel::Catenary).unwrap();
     let mut warm = TrajectoryWarmStart::default();
     let mut k = 0;

@@ -9,17 +9,12 @@ use cablestab::forward::{forward_statics, ForwardInput};
 use cablestab::pose::cable_spans;
 use cablestab::real_cables::real_cables;
 use cablestab::stiffness::{stiffness_matrix, Stiffness};
-use cablestab::trajectory::Spiral;
 use cablestab::winch::cable_states;
-use cablestab::{solve_tensions, tension_distribution, CableModel, PoseInput, Robot, RobotSpec, SolveOptions};
+use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, RobotSpec, SolveOptions};
+use cablestab_bench::spiral_poses;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const EA: f64 = 1e6;
-
-fn poses() -> Vec<PoseInput> {
-    let spiral = Spiral::default();
-    (0..1001).map(|k| spiral.pose(k as f64 * 0.01)).collect()
-}
 
 fn elastic_robot() -> Robot {
     Robot::new(RobotSpec {
@@ -30,7 +25,7 @@ fn elastic_robot() -> Robot {
 }
 
 fn inverse(c: &mut Criterion) {
-    let poses = poses();
+    let poses = spiral_poses(1001, 0.01);
     let fast = SolveOptions { lambda_interval: false };
     for (name, robot) in [("inextensible", Robot::default()), ("elastic", elastic_robot())] {
         let solutions: Vec<[f64; 4]> = poses
@@ -84,7 +79,7 @@ fn inverse(c: &mut Criterion) {
 }
 
 fn forward(c: &mut Criterion) {
-    let poses = poses();
+    let poses = spiral_poses(1001, 0.01);
     for (name, robot) in [("inextensible", Robot::default()), ("elastic", elastic_robot())] {
         let inputs: Vec<ForwardInput> = poses
             .iter()
@@ -119,7 +114,7 @@ fn forward(c: &mut Criterion) {
 }
 
 fn stiffness(c: &mut Criterion) {
-    let poses = poses();
+    let poses = spiral_poses(1001, 0.01);
     let robot = elastic_robot();
     let solved: Vec<_> = poses
         .iter()

@@ -6,14 +6,9 @@
 use std::hint::black_box;
 
 use cablestab::speed_limit::{Motion, SpeedLimit};
-use cablestab::trajectory::Spiral;
-use cablestab::{CableModel, PoseEvaluator, PoseInput, Robot, RobotSpec};
+use cablestab::{CableModel, PoseEvaluator, Robot, RobotSpec};
+use cablestab_bench::spiral_poses;
 use criterion::{criterion_group, criterion_main, Criterion};
-
-fn poses() -> Vec<PoseInput> {
-    let spiral = Spiral::default();
-    (0..101).map(|k| spiral.pose(k as f64 * 0.1)).collect()
-}
 
 fn speed_limit(c: &mut Criterion) {
     let robot = Robot::new(RobotSpec {
@@ -22,7 +17,7 @@ fn speed_limit(c: &mut Criterion) {
     })
     .unwrap();
     let context = PoseEvaluator::new(robot, CableModel::Catenary).unwrap();
-    let poses = poses();
+    let poses = spiral_poses(101, 0.1);
     let curved: Vec<Motion> = poses.iter().map(|p| Motion::of_pose(p).unwrap()).collect();
     let straight: Vec<Motion> = curved.iter().map(|m| Motion::along(m.direction)).collect();
     for (name, motions) in [("along the spiral's path", &curved), ("straight pass", &straight)] {

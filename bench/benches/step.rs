@@ -1,5 +1,5 @@
 //! One Co-Simulation step with catenary cables through the exported FMI functions,
-//! called as a native importer would (`cargo bench -p cablestab-fmu --bench step`).
+//! called as a native importer would (`cargo bench -p cablestab-bench --bench step`).
 //!
 //! - `fmi2DoStep/built-in spiral`: `fmi2DoStep` alone, the pose from the spiral;
 //! - `fmi2 step/inputs`: `fmi2SetReal` of the 12 inputs, `fmi2DoStep`, `fmi2GetReal`
