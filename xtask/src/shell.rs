@@ -139,10 +139,11 @@ fn venv_unlocked(name: &str, pins: &[&str]) -> Result<PathBuf, String> {
     let marker = venv.join("cablestab-pins.txt");
     let wanted = pins.join("\n");
     if std::fs::read_to_string(&marker).ok().as_deref() != Some(wanted.as_str()) {
-        // No byte-compiling of everything installed: Python compiles what is imported,
-        // once, on first import (the test environment's pins: 39 -> 16 to 24 CPU-s).
+        // pip byte-compiles what it installs (about half its CPU): not `--no-compile`,
+        // which leaves every later import to compile its modules again where
+        // PYTHONDONTWRITEBYTECODE is set (it doubled the CPU of the Python tests).
         run(Command::new(&python)
-            .args(["-m", "pip", "install", "--quiet", "--no-compile"])
+            .args(["-m", "pip", "install", "--quiet"])
             .args(pins))?;
         std::fs::write(&marker, &wanted).map_err(|e| format!("{}: {e}", marker.display()))?;
     }
