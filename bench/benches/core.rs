@@ -13,7 +13,7 @@ use cablestab::study::{paper_study, StudyParameters};
 use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
 use cablestab::{solve_tensions, tension_distribution, CableModel, PoseEvaluator, Robot, SolveOptions};
-use cablestab_bench::spiral_poses;
+use cablestab_bench::{catenary_forces, spiral_poses};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn single_pose(c: &mut Criterion) {
@@ -33,14 +33,7 @@ fn single_pose(c: &mut Criterion) {
         })
     });
     // Warm: each pose starts from the solution of the previous sample (10 ms earlier).
-    let solutions: Vec<[f64; 4]> = poses
-        .iter()
-        .map(|p| {
-            tension_distribution(&robot, CableModel::Catenary, p, None)
-                .unwrap()
-                .horizontal_forces()
-        })
-        .collect();
+    let solutions: Vec<[f64; 4]> = catenary_forces(&robot, &poses);
     c.bench_function("catenary pose, warm along the spiral, with lambda interval", |b| {
         b.iter(|| {
             k = (k % (poses.len() - 1)) + 1;

@@ -11,7 +11,7 @@ use cablestab::real_cables::real_cables;
 use cablestab::stiffness::{stiffness_matrix, Stiffness};
 use cablestab::winch::cable_states;
 use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, RobotSpec, SolveOptions};
-use cablestab_bench::spiral_poses;
+use cablestab_bench::{catenary_forces, spiral_poses};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const EA: f64 = 1e6;
@@ -28,14 +28,7 @@ fn inverse(c: &mut Criterion) {
     let poses = spiral_poses(1001, 0.01);
     let fast = SolveOptions { lambda_interval: false };
     for (name, robot) in [("inextensible", Robot::default()), ("elastic", elastic_robot())] {
-        let solutions: Vec<[f64; 4]> = poses
-            .iter()
-            .map(|p| {
-                tension_distribution(&robot, CableModel::Catenary, p, None)
-                    .unwrap()
-                    .horizontal_forces()
-            })
-            .collect();
+        let solutions: Vec<[f64; 4]> = catenary_forces(&robot, &poses);
         let mut k = 0;
         c.bench_function(&format!("{name} catenary pose, warm along the spiral"), |b| {
             b.iter(|| {
