@@ -231,6 +231,8 @@ mod tests {
     use super::*;
     use crate::Robot;
 
+    // Every field set to a value of its own, an EA among them (refused without `elastic`).
+    #[cfg(feature = "elastic")]
     #[test]
     fn every_number_of_the_paper_robot_once_and_back() {
         let paper = RobotSpec::default();

@@ -63,6 +63,7 @@ fn solved_state(material: &CableMaterial, model: CableModel, cable: &CableState)
 mod tests {
     use super::*;
     use crate::pose::cable_spans;
+    #[cfg(feature = "elastic")]
     use crate::robot::RobotSpec;
     use crate::trajectory::Spiral;
 

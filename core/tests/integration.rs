@@ -4,6 +4,8 @@
 
 mod bad_input;
 mod catenary_identities;
+// Its robots carry an axial stiffness EA, which a core without `elastic` refuses.
+#[cfg(feature = "elastic")]
 mod door_edges;
 #[cfg(feature = "elastic")]
 mod elastic;
