@@ -1,5 +1,5 @@
 //! The benchmarks of cablestab (`cargo bench -p cablestab-bench`, targets and figures in
-//! BENCHMARKS.md), and the poses they share.
+//! BENCHMARKS.md), and the poses and warm starts they share.
 
 use cablestab::trajectory::Spiral;
 use cablestab::{tension_distribution, CableModel, PoseInput, Robot};
