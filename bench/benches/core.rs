@@ -12,8 +12,8 @@ use cablestab::pose::cable_spans;
 use cablestab::study::{paper_study, StudyParameters};
 use cablestab::trajectory::TrajectoryWarmStart;
 use cablestab::workspace::{workspace_map, WorkspaceGrid};
-use cablestab::{solve_tensions, tension_distribution, CableModel, PoseEvaluator, Robot, SolveOptions};
-use cablestab_bench::{catenary_forces, spiral_poses};
+use cablestab::{tension_distribution, CableModel, PoseEvaluator, Robot, SolveOptions};
+use cablestab_bench::{bench_warm_catenary, catenary_forces, spiral_poses};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn single_pose(c: &mut Criterion) {
@@ -34,30 +34,23 @@ fn single_pose(c: &mut Criterion) {
     });
     // Warm: each pose starts from the solution of the previous sample (10 ms earlier).
     let solutions: Vec<[f64; 4]> = catenary_forces(&robot, &poses);
-    c.bench_function("catenary pose, warm along the spiral, with lambda interval", |b| {
-        b.iter(|| {
-            k = (k % (poses.len() - 1)) + 1;
-            tension_distribution(
-                &robot,
-                CableModel::Catenary,
-                black_box(&poses[k]),
-                Some(&solutions[k - 1]),
-            )
-        })
-    });
+    bench_warm_catenary(
+        c,
+        "catenary pose, warm along the spiral, with lambda interval",
+        &robot,
+        &poses,
+        &solutions,
+        SolveOptions::default(),
+    );
     let fast = SolveOptions { lambda_interval: false };
-    c.bench_function("catenary pose, warm along the spiral", |b| {
-        b.iter(|| {
-            k = (k % (poses.len() - 1)) + 1;
-            solve_tensions(
-                &robot,
-                CableModel::Catenary,
-                black_box(&poses[k]),
-                Some(&solutions[k - 1]),
-                fast,
-            )
-        })
-    });
+    bench_warm_catenary(
+        c,
+        "catenary pose, warm along the spiral",
+        &robot,
+        &poses,
+        &solutions,
+        fast,
+    );
 }
 
 /// The floor: the four catenaries of each spiral pose at its solved H, in a tight loop.

@@ -10,8 +10,8 @@ use cablestab::pose::cable_spans;
 use cablestab::real_cables::real_cables;
 use cablestab::stiffness::{stiffness_matrix, Stiffness};
 use cablestab::winch::cable_states;
-use cablestab::{solve_tensions, tension_distribution, CableModel, Robot, RobotSpec, SolveOptions};
-use cablestab_bench::{catenary_forces, spiral_poses};
+use cablestab::{tension_distribution, CableModel, Robot, RobotSpec, SolveOptions};
+use cablestab_bench::{bench_warm_catenary, catenary_forces, spiral_poses};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const EA: f64 = 1e6;
@@ -29,19 +29,9 @@ fn inverse(c: &mut Criterion) {
     let fast = SolveOptions { lambda_interval: false };
     for (name, robot) in [("inextensible", Robot::default()), ("elastic", elastic_robot())] {
         let solutions: Vec<[f64; 4]> = catenary_forces(&robot, &poses);
+        let name_warm = format!("{name} catenary pose, warm along the spiral");
+        bench_warm_catenary(c, &name_warm, &robot, &poses, &solutions, fast);
         let mut k = 0;
-        c.bench_function(&format!("{name} catenary pose, warm along the spiral"), |b| {
-            b.iter(|| {
-                k = (k % (poses.len() - 1)) + 1;
-                solve_tensions(
-                    &robot,
-                    CableModel::Catenary,
-                    black_box(&poses[k]),
-                    Some(&solutions[k - 1]),
-                    fast,
-                )
-            })
-        });
         c.bench_function(&format!("{name} catenary pose, cold"), |b| {
             b.iter(|| {
                 k = (k + 1) % poses.len();

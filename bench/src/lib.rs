@@ -1,8 +1,11 @@
 //! The benchmarks of cablestab (`cargo bench -p cablestab-bench`, targets and figures in
 //! BENCHMARKS.md), and the poses and warm starts they share.
 
+use std::hint::black_box;
+
 use cablestab::trajectory::Spiral;
-use cablestab::{tension_distribution, CableModel, PoseInput, Robot};
+use cablestab::{solve_tensions, tension_distribution, CableModel, PoseInput, Robot, SolveOptions};
+use criterion::Criterion;
 
 /// `count` poses of the paper's spiral (docs/SPEC.md section 5), `dt` seconds apart
 /// from t = 0.
@@ -26,4 +29,30 @@ pub fn catenary_forces(robot: &Robot, poses: &[PoseInput]) -> Vec<[f64; 4]> {
                 .horizontal_forces()
         })
         .collect()
+}
+
+/// The benchmark `name`: the catenary distribution of each pose of `poses` after the
+/// first, solved with `options` from the forces `warm[k - 1]` of the sample before
+/// (from [`catenary_forces`]), the poses taken in turn.
+pub fn bench_warm_catenary(
+    c: &mut Criterion,
+    name: &str,
+    robot: &Robot,
+    poses: &[PoseInput],
+    warm: &[[f64; 4]],
+    options: SolveOptions,
+) {
+    let mut k = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            k = (k % (poses.len() - 1)) + 1;
+            solve_tensions(
+                robot,
+                CableModel::Catenary,
+                black_box(&poses[k]),
+                Some(&warm[k - 1]),
+                options,
+            )
+        })
+    });
 }
